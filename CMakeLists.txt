@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(hestia VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(HESTIA_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(HESTIA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HESTIA_BENCH "Build the benchmarks under bench/" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+# Warnings apply to Hestia's own targets only (hestia_warnings), never to
+# the system headers of PCL, OpenCV and friends.
+add_library(hestia_warnings INTERFACE)
+target_compile_options(hestia_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(HESTIA_WERROR)
+  target_compile_options(hestia_warnings INTERFACE -Werror)
+endif()
+if(HESTIA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SWIPL REQUIRED IMPORTED_TARGET swipl)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+enable_testing()
+
+add_subdirectory(kb)
+add_subdirectory(controller)
+add_subdirectory(tests)
+if(HESTIA_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,200 @@
+// The embedded SWI-Prolog engine that holds Hestia's knowledge base.
+//
+// Contract
+// - Engine::instance() initialises SWI-Prolog once per process (LC_NUMERIC=C,
+//   SWI-Prolog's signal handling left on, so that C-stack overflows are
+//   Prolog exceptions, not crashes) and loads the rule modules from
+//   rules_dir(). There is one Engine per process; it is never destroyed.
+// - halt/0,1 called from Prolog never exits the host: it is cancelled and
+//   the goal that called it fails with an error.
+// - Thread safety: every member function may be called from any thread. A
+//   thread that has no Prolog engine borrows one from a pool for as long as
+//   it holds a Query (attach costs ~0.3 ms, so engines are reused). A Query
+//   belongs to the thread that created it: iterate and destroy it there.
+//   Prolog's own database is thread-safe; a load_facts() is atomic for
+//   other threads (one transaction).
+// - Errors: a Prolog exception becomes PrologError (its message as
+//   SWI-Prolog prints it, and its error term); a facts file with errors
+//   becomes FactsError listing every diagnostic; other failures (engine
+//   start-up, a missing rules directory) are Error. All derive from Error.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "hestia/kb/value.hpp"
+
+namespace hestia::kb {
+
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// An exception raised by Prolog code, e.g. error(existence_error(node, x), _).
+class PrologError : public Error {
+ public:
+  PrologError(const std::string& message, Value term) : Error(message), term_(std::move(term)) {}
+  // The exception term as thrown.
+  const Value& term() const { return term_; }
+  // For error(Formal, Context): the name of Formal (existence_error, ...),
+  // else the name of the thrown term.
+  std::string formal_name() const;
+  // For error(Formal, _): Formal itself; else the thrown term.
+  const Value& formal() const;
+
+ private:
+  Value term_;
+};
+
+struct Diagnostic {
+  enum class Severity { Error, Warning };
+  std::string file;
+  int line = 0;    // 1-based; 0 when the problem is the file as a whole
+  int column = 0;  // 1-based, in characters
+  Severity severity = Severity::Error;
+  std::string code;  // short name of the check, e.g. syntax, unknown_node
+  std::string message;
+
+  // file:line:col: error|warning: message [code]
+  std::string to_string() const;
+};
+
+class FactsError : public Error {
+ public:
+  explicit FactsError(std::vector<Diagnostic> diagnostics);
+  const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+
+ private:
+  std::vector<Diagnostic> diagnostics_;
+};
+
+// Values bound to the named variables of a goal before it runs. Binding
+// through this, rather than pasting text into the goal, keeps user input
+// from being read as Prolog.
+using Bindings = std::vector<std::pair<std::string, Value>>;
+
+// One answer: the goal's named variables (not those starting with `_`), in
+// order of first appearance, with their values.
+class Solution {
+ public:
+  const Value& operator[](std::string_view name) const;  // throws Error if absent
+  const std::vector<std::pair<std::string, Value>>& bindings() const { return bindings_; }
+  template <typename T>
+  T get(std::string_view name) const;
+
+ private:
+  friend class Query;
+  std::vector<std::pair<std::string, Value>> bindings_;
+};
+
+template <>
+inline std::int64_t Solution::get<std::int64_t>(std::string_view n) const { return (*this)[n].as_int(); }
+template <>
+inline double Solution::get<double>(std::string_view n) const { return (*this)[n].as_double(); }
+template <>
+inline std::string Solution::get<std::string>(std::string_view n) const { return (*this)[n].text(); }
+template <>
+inline std::vector<std::string> Solution::get<std::vector<std::string>>(std::string_view n) const {
+  return (*this)[n].as_atoms();
+}
+template <>
+inline Value Solution::get<Value>(std::string_view n) const { return (*this)[n]; }
+
+// An open query. Move-only; solutions come one at a time from next().
+class Query {
+ public:
+  Query(Query&&) noexcept;
+  Query& operator=(Query&&) = delete;
+  Query(const Query&) = delete;
+  ~Query();
+
+  // The next solution, or nullopt when there are no more. Throws PrologError
+  // if the goal raises; the query is then finished.
+  std::optional<Solution> next();
+
+  class iterator {
+   public:
+    using value_type = Solution;
+    using difference_type = std::ptrdiff_t;
+    iterator() = default;
+    explicit iterator(Query* q) : q_(q) { ++*this; }
+    const Solution& operator*() const { return *cur_; }
+    const Solution* operator->() const { return &*cur_; }
+    iterator& operator++() {
+      cur_ = q_->next();
+      if (!cur_) q_ = nullptr;
+      return *this;
+    }
+    bool operator==(const iterator& o) const { return q_ == o.q_; }
+
+   private:
+    Query* q_ = nullptr;
+    std::optional<Solution> cur_;
+  };
+  iterator begin() { return iterator(this); }
+  iterator end() { return iterator(); }
+
+ private:
+  friend class Engine;
+  struct Impl;
+  explicit Query(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+class Engine {
+ public:
+  // The process's engine, started on first use. Throws Error if SWI-Prolog
+  // cannot start or the rule modules cannot be loaded.
+  static Engine& instance();
+
+  // Where the rule modules (hestia.pl and the modules it loads) are read
+  // from: $HESTIA_RULES_DIR if set, else the source tree's kb/prolog.
+  static std::filesystem::path rules_dir();
+  // The bundled facts folder: $HESTIA_FACTS_DIR if set, else facts/.
+  static std::filesystem::path facts_dir();
+  // The default house: thesis_house.pl in facts_dir().
+  static std::filesystem::path default_house();
+
+  // Files named by the paths: a file as is; a folder gives its *.pl files in
+  // name order. Throws Error naming a path that does not exist.
+  static std::vector<std::filesystem::path> expand_facts_paths(
+      const std::vector<std::filesystem::path>& paths);
+
+  // Consult a Prolog source file (a rule module, or a test file).
+  void consult(const std::filesystem::path& file);
+
+  // Read, check and load caretaker facts files, replacing the house facts
+  // atomically. Returns the warnings. Throws FactsError with every
+  // diagnostic when any file has an error; the facts in force are then
+  // unchanged. Nothing in a facts file is executed.
+  std::vector<Diagnostic> load_facts(const std::vector<std::filesystem::path>& files);
+  // As load_facts(), but changes nothing; returns errors and warnings.
+  std::vector<Diagnostic> check_facts(const std::vector<std::filesystem::path>& files);
+
+  // Add a clause (Prolog text, e.g. "doors:state(door_one, closed)") at the
+  // end of its predicate, in module `module`, after binding `bindings`.
+  void assertz(std::string_view clause, const Bindings& bindings = {},
+               std::string_view module = "user");
+  // Remove the first clause that unifies; false if none did.
+  bool retract(std::string_view clause, const Bindings& bindings = {},
+               std::string_view module = "user");
+
+  // Run a goal (Prolog text, module user, where the rule modules' exports
+  // are visible). Throws PrologError on a syntax error in the goal.
+  Query query(std::string_view goal, const Bindings& bindings = {});
+  // The first solution, or nullopt if the goal fails.
+  std::optional<Solution> first(std::string_view goal, const Bindings& bindings = {});
+  // True if the goal succeeds.
+  bool holds(std::string_view goal, const Bindings& bindings = {});
+
+ private:
+  Engine();
+};
+
+}  // namespace hestia::kb

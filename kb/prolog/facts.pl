@@ -1,0 +1,408 @@
+:- module(facts,
+          [ load_house/2,               % +Files, -Diagnostics
+            check_house/3,              % +Files, -Facts, -Diagnostics
+            house_limits/1              % -Limits
+          ]).
+:- use_module(library(error)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(pairs)).
+:- use_module(library(readutil)).
+:- use_module(library(rbtrees)).
+:- use_module(house).
+:- use_module(topology).
+
+/** <module> Safe loading of caretaker facts files
+
+A facts file is data. It is read term by term with read_term/3 and
+nothing in it is ever called: directives, rules and unknown predicates
+are errors at their line. Every problem in every file is reported, not
+only the first, and loading is all or nothing: when any file has an
+error, the facts already loaded stay in force.
+
+Hostile input fails fast: before a file is parsed, a scanner in C++
+(`facts:'$scan_limits'/3`, registered by the embedding program) checks
+its size, the length of its numbers and names and the number of tokens
+in each clause (which bounds nesting depth) against house_limits/1, because SWI-Prolog's reader cannot be
+stopped inside a huge integer.
+
+A diagnostic is a term
+diagnostic(File, Line, Column, Severity, Code, Message): Severity is
+`error` or `warning`, Code a short atom naming the check, Message a
+string that says what to do.
+
+```
+?- load_house(['facts/thesis_house.pl'], Diagnostics).
+Diagnostics = [].
+```
+*/
+
+%!  house_limits(-Limits) is det.
+%
+%   Limits is a dict of the caps applied to each facts file before it is
+%   parsed: max_bytes (file size), max_digits (of a number), max_name
+%   (characters in a name or quoted atom), max_tokens (in one clause,
+%   which also bounds its nesting depth) and
+%   max_diagnostics (reported per file before giving up).
+
+house_limits(_{ max_bytes: 16777216,
+                max_digits: 32,
+                max_name: 1024,
+                max_tokens: 4096,
+                max_diagnostics: 200 }).
+
+%!  load_house(+Files, -Diagnostics) is det.
+%
+%   Check Files and, if none has an error, replace all house facts with
+%   theirs in one transaction. Diagnostics lists every error and
+%   warning, in file order. When it holds an error, the house facts are
+%   unchanged.
+
+load_house(Files, Diagnostics) :-
+    check_house(Files, Facts, Diagnostics),
+    (   memberchk(diagnostic(_,_,_,error,_,_), Diagnostics)
+    ->  true
+    ;   transaction(replace_house(Facts))
+    ).
+
+replace_house(Facts) :-
+    forall(fact_schema(Head, _),
+           ( functor(Head, Name, Arity),
+             functor(Generic, Name, Arity),
+             retractall(house:Generic) )),
+    forall(member(Fact, Facts), assertz(house:Fact)).
+
+%!  check_house(+Files, -Facts, -Diagnostics) is det.
+%
+%   Read and check Files without changing anything. Facts is the list of
+%   valid facts, duplicates removed, in file order.
+
+check_house(Files, Facts, Diagnostics) :-
+    must_be(list, Files),
+    maplist(read_file_facts, Files, Located, FileDiags),
+    append(Located, AllLocated),
+    append(FileDiags, Diags0),
+    semantic_checks(AllLocated, Facts, Diags1),
+    append(Diags0, Diags1, Diags2),
+    sort_diagnostics(Diags2, Diagnostics).
+
+% Facts located as fact(Term, File, Line, Column).
+read_file_facts(File, Located, Diags) :-
+    must_be(atomic, File),
+    house_limits(Limits),
+    (   \+ exists_file(File)
+    ->  Located = [],
+        Diags = [diagnostic(File, 0, 0, error, no_file,
+                            "cannot read the file: it does not exist")]
+    ;   size_file(File, Bytes),
+        Bytes > Limits.max_bytes
+    ->  Located = [],
+        format(string(M), "file is ~D bytes, over the limit of ~D; \c
+                           split the house into several files",
+               [Bytes, Limits.max_bytes]),
+        Diags = [diagnostic(File, 1, 1, error, file_too_large, M)]
+    ;   catch(read_file_to_string(File, Text, [encoding(utf8)]), E, true),
+        (   nonvar(E)
+        ->  message_to_string(E, M),
+            Located = [],
+            Diags = [diagnostic(File, 0, 0, error, unreadable, M)]
+        ;   read_text_facts(File, Text, Limits, Located, Diags)
+        )
+    ).
+
+read_text_facts(File, Text, Limits, Located, Diags) :-
+    '$scan_limits'(Text, limits(Limits.max_digits, Limits.max_name,
+                                Limits.max_tokens, 20), Problems),
+    (   Problems \== []
+    ->  Located = [],
+        maplist(limit_diagnostic(File), Problems, Diags)
+    ;   setup_call_cleanup(
+            open_string(Text, In),
+            read_terms(In, File, Text, Limits.max_diagnostics, Located, Diags),
+            close(In))
+    ).
+
+limit_diagnostic(File, problem(Line, Col, Code, Message),
+                 diagnostic(File, Line, Col, error, Code, Message)).
+
+read_terms(In, File, Text, MaxDiags, Located, Diags) :-
+    read_terms(In, File, Text, MaxDiags, Located, [], Diags0),
+    reverse(Diags0, Diags).
+
+read_terms(In, File, Text, MaxDiags, Located, Acc, Diags) :-
+    length(Acc, N),
+    (   N >= MaxDiags
+    ->  Located = [],
+        Diags = [diagnostic(File, 0, 0, error, too_many_errors,
+                            "too many errors; fix these and check again")|Acc]
+    ;   catch(read_term(In, Term,
+                        [ subterm_positions(Pos),
+                          variable_names(Vars),
+                          syntax_errors(error),
+                          module(facts_syntax),
+                          backquoted_string(false)
+                        ]),
+              Error, true),
+        (   nonvar(Error)
+        ->  read_error_diagnostic(File, Text, Error, D),
+            (   D = diagnostic(_,_,_,_,_,_), \+ stream_at_end(In)
+            ->  read_terms(In, File, Text, MaxDiags, Located, [D|Acc], Diags)
+            ;   Located = [],
+                Diags = [D|Acc]
+            )
+        ;   Term == end_of_file
+        ->  Located = [],
+            Diags = Acc
+        ;   term_start(Pos, Start),
+            offset_line_col(Text, Start, Line, Col),
+            check_clause(Term, Vars, Pos, Text, File, Line, Col, Result),
+            (   Result = ok(Fact)
+            ->  Located = [fact(Fact, File, Line, Col)|Rest],
+                Acc1 = Acc
+            ;   Result = warning(D)
+            ->  Located = Rest,
+                Acc1 = [D|Acc]
+            ;   Result = error(D),
+                Located = Rest,
+                Acc1 = [D|Acc]
+            ),
+            read_terms(In, File, Text, MaxDiags, Rest, Acc1, Diags)
+        )
+    ).
+
+stream_at_end(In) :-
+    at_end_of_stream(In).
+
+term_start(Pos, Start) :-
+    arg(1, Pos, Start),
+    integer(Start),
+    !.
+term_start(_, 0).
+
+read_error_diagnostic(File, _Text, error(syntax_error(What), stream(_, Line, LinePos, _)),
+                      diagnostic(File, Line, Col, error, syntax, Message)) :-
+    !,
+    Col is LinePos + 1,
+    syntax_message(What, Message).
+read_error_diagnostic(File, _, Error, diagnostic(File, 0, 0, error, syntax, M)) :-
+    message_to_string(Error, M).
+
+syntax_message(What, Message) :-
+    (   syntax_hint(What, Hint)
+    ->  true
+    ;   Hint = "check the brackets, quotes and commas of this fact"
+    ),
+    (   atom(What) -> atomic_list_concat(Words, '_', What),
+                      atomic_list_concat(Words, ' ', Text)
+    ;   term_string(What, Text)
+    ),
+    format(string(Message), "syntax error: ~w; ~w", [Text, Hint]).
+
+syntax_hint(operator_expected,
+            "a fact ends with a full stop and its arguments are separated by commas").
+syntax_hint(end_of_clause_expected, "end each fact with a full stop").
+syntax_hint(cannot_start_term, "check for a missing argument or an extra comma").
+syntax_hint(end_of_file, "the last fact has no full stop").
+syntax_hint(end_of_file_in_quoted(_), "a quote is not closed").
+syntax_hint(illegal_number, "write numbers as digits, e.g. 100 or 2.5").
+
+message_to_string(Error, String) :-
+    message_to_codes(Error, Codes),
+    string_codes(String, Codes).
+
+message_to_codes(Term, Codes) :-
+    '$messages':translate_message(Term, Lines, []),
+    with_output_to(codes(Codes), print_message_lines(current_output, '', Lines)).
+
+%   check_clause(+Term, +Vars, +Pos, +Text, +File, +Line, +Col, -Result)
+%   Result is ok(Fact), warning(Diag) or error(Diag).
+check_clause((:- Directive), _, _, _, File, Line, Col, Result) :-
+    !,
+    (   harmless_declaration(Directive)
+    ->  Result = warning(diagnostic(File, Line, Col, warning, declaration,
+                 "this declaration is not needed in a facts file and is ignored"))
+    ;   Result = error(diagnostic(File, Line, Col, error, directive,
+                 "directives are not allowed: a facts file is data and nothing in it is run; remove this line"))
+    ).
+check_clause((?- _), _, _, _, File, Line, Col,
+             error(diagnostic(File, Line, Col, error, directive,
+                   "queries are not allowed: a facts file is data and nothing in it is run; remove this line"))) :- !.
+check_clause((_ :- _), _, _, _, File, Line, Col,
+             error(diagnostic(File, Line, Col, error, rule,
+                   "rules are not allowed in a facts file: write facts only, such as room(kitchen)."))) :- !.
+check_clause((_ --> _), _, _, _, File, Line, Col,
+             error(diagnostic(File, Line, Col, error, rule,
+                   "grammar rules are not allowed in a facts file: write facts only"))) :- !.
+check_clause(Term, Vars, Pos, Text, File, Line, Col, Result) :-
+    (   \+ callable(Term)
+    ->  format(string(M), "~q is not a fact: write a fact such as room(kitchen).", [Term]),
+        Result = error(diagnostic(File, Line, Col, error, not_a_fact, M))
+    ;   Vars = [Name=_|_]
+    ->  format(string(M), "facts cannot hold variables, found ~w: write a name in lower case, or quote it as '~w'", [Name, Name]),
+        Result = error(diagnostic(File, Line, Col, error, variable, M))
+    ;   functor(Term, Name, Arity),
+        functor(Schema, Name, Arity),
+        fact_schema(Schema, _)
+    ->  check_args(Term, Schema, Pos, Text, File, Line, Col, Result)
+    ;   functor(Term, Name, Arity),
+        unknown_predicate_message(Name, Arity, M),
+        Result = error(diagnostic(File, Line, Col, error, unknown_predicate, M))
+    ).
+
+harmless_declaration(Directive) :-
+    Directive =.. [Decl, Spec],
+    memberchk(Decl, [dynamic, discontiguous]),
+    comma_list(Spec, PIs),
+    forall(member(PI, PIs),
+           ( PI = Name/Arity, atom(Name), integer(Arity),
+             functor(H, Name, Arity), fact_schema(H, _) )).
+
+comma_list(Var, [Var]) :- var(Var), !.
+comma_list((A, B), L) :- !, comma_list(A, LA), comma_list(B, LB), append(LA, LB, L).
+comma_list(A, [A]).
+
+unknown_predicate_message(Name, Arity, Message) :-
+    findall(N/A, ( fact_schema(H, _), functor(H, N, A) ), Known),
+    (   memberchk(Name/Other, Known)
+    ->  format(string(Message), "~w/~w is not a fact predicate, but ~w/~w is: check the number of arguments",
+               [Name, Arity, Name, Other])
+    ;   findall(D-(N/A), ( member(N/A, Known), name_distance(Name, N, D), D =< 2 ), Close),
+        keysort(Close, [_-Best|_])
+    ->  format(string(Message), "unknown fact predicate ~w/~w; did you mean ~w?", [Name, Arity, Best])
+    ;   atomic_list_concat(Known, ', ', KnownText),
+        format(string(Message), "unknown fact predicate ~w/~w; the known ones are ~w",
+               [Name, Arity, KnownText])
+    ).
+
+name_distance(A, B, D) :-
+    closest_by_distance(A, [B], D).
+
+closest_by_distance(A, [B], D) :-
+    atom_codes(A, AC), atom_codes(B, BC),
+    topology:edit_distance(AC, BC, D).
+
+check_args(Term, Schema, Pos, Text, File, Line, Col, Result) :-
+    Term =.. [Name|Args],
+    Schema =.. [_|Types],
+    length(Args, Arity),
+    numlist(1, Arity, Ns),
+    (   member(N, Ns),
+        nth1(N, Args, Arg),
+        nth1(N, Types, Type),
+        \+ valid_arg(Type, Arg)
+    ->  arg_position(Pos, N, Text, Line, Col, ALine, ACol),
+        type_message(Type, Name/Arity, N, Arg, M),
+        Result = error(diagnostic(File, ALine, ACol, error, type, M))
+    ;   Result = ok(Term)
+    ).
+
+valid_arg(node, X)      :- atom(X), X \== [].
+valid_arg(direction, X) :- atom(X), direction(X).
+valid_arg(cost, X)      :- number(X), X > 0, X =:= X.   % X =:= X rejects NaN
+
+type_message(node, PI, N, Arg, M) :-
+    format(string(M), "argument ~w of ~w must be a node name (an atom such as kitchen), not ~q",
+           [N, PI, Arg]).
+type_message(direction, PI, N, Arg, M) :-
+    format(string(M), "argument ~w of ~w must be north, south, east or west, not ~q",
+           [N, PI, Arg]).
+type_message(cost, PI, N, Arg, M) :-
+    format(string(M), "argument ~w of ~w must be a cost, a number greater than 0, not ~q",
+           [N, PI, Arg]).
+
+arg_position(term_position(_,_,_,_,ArgsPos), N, Text, _, _, Line, Col) :-
+    nth1(N, ArgsPos, APos),
+    term_start(APos, Start),
+    !,
+    offset_line_col(Text, Start, Line, Col).
+arg_position(_, _, _, Line, Col, Line, Col).
+
+%   offset_line_col(+Text, +Offset, -Line, -Col): 1-based line and
+%   column of the character at Offset.
+offset_line_col(Text, Offset, Line, Col) :-
+    sub_string(Text, 0, Offset, _, Before),
+    split_string(Before, "\n", "", Parts),
+    length(Parts, Line),
+    last(Parts, LastPart),
+    string_length(LastPart, Len),
+    Col is Len + 1.
+
+%   Checks across all files: duplicates, nodes with two types, names
+%   that are used but never declared. Lookups go through red-black trees
+%   so that a house of 100 000 facts checks in well under a second.
+semantic_checks(Located, Facts, Diags) :-
+    dedupe(Located, Unique, DupDiags),
+    findall(F, member(fact(F,_,_,_), Unique), Facts),
+    findall(N-t(T, loc(Fi,Li,Co)),
+            ( member(fact(F,Fi,Li,Co), Unique), type_fact(F, N, T) ),
+            Typed),
+    two_type_diags(Typed, TypeDiags),
+    findall(N-T, member(N-t(T, _), Typed), TypePairs0),
+    sort(1, @<, TypePairs0, TypePairs),
+    list_to_rbtree(TypePairs, Types),
+    findall(D, ( member(fact(F,Fi,Li,Co), Unique),
+                 reference_diag(F, Fi, Li, Co, Types, D) ), RefDiags),
+    append([DupDiags, TypeDiags, RefDiags], Diags).
+
+type_fact(room(N), N, room).
+type_fact(door(N), N, door).
+type_fact(interior(N), N, interior).
+type_fact(cross(N), N, cross).
+
+dedupe(Located, Unique, Diags) :-
+    rb_empty(Seen0),
+    foldl(dedupe_one, Located, t(Seen0, [], []), t(_, URev, DRev)),
+    reverse(URev, Unique),
+    reverse(DRev, Diags).
+
+dedupe_one(fact(F, Fi, Li, Co), t(Seen, U, D), t(Seen1, U1, D1)) :-
+    (   rb_lookup(F, loc(FF, FL, _), Seen)
+    ->  Seen1 = Seen, U1 = U,
+        format(string(M), "duplicate of the fact at ~w:~w; remove one", [FF, FL]),
+        D1 = [diagnostic(Fi, Li, Co, warning, duplicate, M)|D]
+    ;   rb_insert_new(Seen, F, loc(Fi, Li, Co), Seen1),
+        U1 = [fact(F, Fi, Li, Co)|U],
+        D1 = D
+    ).
+
+two_type_diags(Typed, Diags) :-
+    msort(Typed, Sorted),
+    group_pairs_by_key(Sorted, Groups),
+    findall(diagnostic(Fi, Li, Co, error, two_types, M),
+            ( member(N-TLs, Groups),
+              TLs = [t(T1, _)|_],
+              member(t(T2, loc(Fi, Li, Co)), TLs), T2 \== T1,
+              format(string(M), "~w is declared both ~w and ~w; a node has one type", [N, T1, T2])
+            ),
+            Diags).
+
+reference_diag(connection(A, B, _, _), Fi, Li, Co, Types, D) :-
+    member(N, [A, B]),
+    \+ rb_lookup(N, _, Types),
+    unknown_node_diag(N, Fi, Li, Co, Types, D).
+reference_diag(connection(A, A, _, _), Fi, Li, Co, _,
+               diagnostic(Fi, Li, Co, error, self_loop, M)) :-
+    format(string(M), "connection from ~w to itself; a connection joins two different nodes", [A]).
+reference_diag(closed(N), Fi, Li, Co, Types, D) :-
+    (   \+ rb_lookup(N, _, Types)
+    ->  unknown_node_diag(N, Fi, Li, Co, Types, D)
+    ;   \+ rb_lookup(N, door, Types)
+    ->  format(string(M), "closed(~w): ~w is not a door; only doors can be closed", [N, N]),
+        D = diagnostic(Fi, Li, Co, error, not_a_door, M)
+    ).
+
+unknown_node_diag(N, Fi, Li, Co, Types, diagnostic(Fi, Li, Co, error, unknown_node, M)) :-
+    rb_keys(Types, Declared),
+    topology:closest_names(N, Declared, 3, Close),
+    (   Close == []
+    ->  format(string(M), "unknown node ~w: declare it with room/1, door/1, interior/1 or cross/1", [N])
+    ;   atomic_list_concat(Close, ', ', CloseText),
+        format(string(M), "unknown node ~w; did you mean ~w?", [N, CloseText])
+    ).
+
+sort_diagnostics(Diags, Sorted) :-
+    map_list_to_pairs(diag_key, Diags, Keyed),
+    keysort(Keyed, SortedPairs),
+    pairs_values(SortedPairs, Sorted).
+
+diag_key(diagnostic(F, L, C, _, _, _), k(F, L, C)).

@@ -1,0 +1,242 @@
+:- module(routing,
+          [ route/3,                    % +From, +To, -Route
+            route/4,                    % +From, +To, -Route, +Options
+            route_blockers/3,           % +From, +To, -Doors
+            route_blockers/4,           % +From, +To, -Doors, +Options
+            reachable/2,                % +From, -Nodes
+            reachable/3,                % +From, -Nodes, +Options
+            default_unknown_door_penalty/1 % -Penalty
+          ]).
+:- use_module(library(error)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(option)).
+:- use_module(library(pairs)).
+:- use_module(library(aggregate)).
+:- use_module(house).
+:- use_module(topology).
+:- use_module(actions).
+:- use_module(doors).
+
+/** <module> Minimum-cost routes between house nodes
+
+The thesis (section 4.4.2) enumerated every loop-free path and kept the
+cheapest, which is exponential in the size of the house. Here the
+search is Dijkstra's, run in C++ (foreign predicates of module
+`hestia_graph`, registered by the embedding program) over a graph that
+is rebuilt only when the topology facts change: a door changing state
+only updates the door table. Staleness is detected with the database
+generation of each fact predicate, so any change to the facts, however
+it was made, is seen by the next query.
+
+A step from node A to node B is allowed when there is an edge between
+them, the Table 4.1 action for their types is not `nd`, and neither of
+them is a closed door. An `unknown` door may be passed by default at a
+cost penalty per door; the option unknown_doors(forbid) treats it as
+closed.
+
+Ties between routes of equal cost are broken deterministically: fewer
+steps first; among routes with the same cost and step count, each node
+is reached from the predecessor whose name is first in standard order.
+The answer therefore does not depend on the order in which facts were
+written.
+
+```
+?- route(kitchen, bathroom, route(Path, Actions, Directions, Cost)).
+Path = [kitchen, door_one, interior_corridor_one, door_three, bathroom],
+Actions = [cd, cd, cd, cd],
+Directions = [east, east, south, south],
+Cost = 400.
+```
+*/
+
+%!  default_unknown_door_penalty(-Penalty) is det.
+%
+%   The cost added for each `unknown` door a route passes through,
+%   unless the option unknown_door_penalty(P) says otherwise. It is one
+%   thesis edge (100), so a known-open detour of up to one extra edge is
+%   preferred to an unknown door.
+
+default_unknown_door_penalty(100).
+
+%!  route(+From, +To, -Route) is semidet.
+%!  route(+From, +To, -Route, +Options) is semidet.
+%
+%   Route is the minimum-cost route from node From to node To, a term
+%   route(Path, Actions, Directions, Cost): Path lists the nodes from
+%   From to To, Actions and Directions have one element per step
+%   (Table 4.1 action and heading), Cost is the sum of the edge costs
+%   plus penalties. Fails if there is no route. Options:
+%
+%     - unknown_doors(+Policy)
+%       `allow` (default) routes through doors in state `unknown` at a
+%       penalty; `forbid` treats them as closed.
+%     - unknown_door_penalty(+Cost)
+%       The penalty per unknown door (default: see
+%       default_unknown_door_penalty/1).
+%     - closed(+Doors)
+%       Treat these doors as closed for this query only.
+%     - open(+Doors)
+%       Treat these doors as open for this query only (closed/1 wins
+%       for a door in both lists).
+%
+%   @error existence_error(node, N) if From or To is not a node.
+%   @error existence_error(door, D) if an option names a non-door.
+%   @error domain_error(route_option, O) for an unknown option.
+
+route(From, To, Route) :-
+    route(From, To, Route, []).
+
+route(From, To, route(Path, Actions, Directions, Cost), Options) :-
+    must_be_node(From),
+    must_be_node(To),
+    route_options(Options, Opts),
+    sync_graph,
+    hestia_graph:'$route'(From, To, Opts, Path, Actions, Directions, Cost).
+
+%!  route_blockers(+From, +To, -Doors) is nondet.
+%!  route_blockers(+From, +To, -Doors, +Options) is nondet.
+%
+%   Doors is a set (sorted list) of blocking doors whose opening would
+%   give a route from From to To. Blocking doors are the closed ones,
+%   and the unknown ones under unknown_doors(forbid). The first answer
+%   is a smallest such set (ties: the one giving the cheapest route);
+%   on backtracking come alternatives that avoid one door of it, by
+%   increasing size, none a superset of an earlier answer. If a route
+%   exists, the only answer is []. Fails if From and To are not
+%   connected even with every door open. Options as route/4.
+
+route_blockers(From, To, Doors) :-
+    route_blockers(From, To, Doors, []).
+
+route_blockers(From, To, Doors, Options) :-
+    must_be_node(From),
+    must_be_node(To),
+    route_options(Options, Opts),
+    sync_graph,
+    (   hestia_graph:'$route'(From, To, Opts, _, _, _, _)
+    ->  Doors = []
+    ;   hestia_graph:'$blockers'(From, To, Opts, [], First),
+        findall(Alt,
+                ( member(Avoid, First),
+                  hestia_graph:'$blockers'(From, To, Opts, [Avoid], Alt)
+                ),
+                Alts),
+        minimal_sets([First|Alts], Sets),
+        member(Doors, Sets)
+    ).
+
+% Keep the first of equal sets, order by size (stably, so the optimal
+% set leads its size), and drop any set that contains an earlier one.
+minimal_sets(Sets0, Sets) :-
+    map_list_to_pairs(length, Sets0, Keyed),
+    keysort(Keyed, Sorted),
+    pairs_values(Sorted, BySize),
+    foldl(add_if_minimal, BySize, [], Rev),
+    reverse(Rev, Sets).
+
+add_if_minimal(Set, Kept, Kept) :-
+    member(K, Kept),
+    subset(K, Set),
+    !.
+add_if_minimal(Set, Kept, [Set|Kept]).
+
+%!  reachable(+From, -Nodes) is det.
+%!  reachable(+From, -Nodes, +Options) is det.
+%
+%   Nodes is the sorted list of nodes that have a route from From,
+%   From included, under the door states and Options (as route/4).
+
+reachable(From, Nodes) :-
+    reachable(From, Nodes, []).
+
+reachable(From, Nodes, Options) :-
+    must_be_node(From),
+    route_options(Options, Opts),
+    sync_graph,
+    hestia_graph:'$reachable'(From, Opts, Nodes).
+
+%   Options, checked, as the term the foreign search takes:
+%   opts(UnknownPolicy, Penalty, ClosedDoors, OpenDoors).
+route_options(Options, opts(Unknown, Penalty, Closed, Open)) :-
+    must_be(list, Options),
+    maplist(known_route_option, Options),
+    option(unknown_doors(Unknown), Options, allow),
+    must_be(oneof([allow, forbid]), Unknown),
+    default_unknown_door_penalty(DefPenalty),
+    option(unknown_door_penalty(Penalty), Options, DefPenalty),
+    must_be(number, Penalty),
+    (   Penalty >= 0
+    ->  true
+    ;   domain_error(non_negative_penalty, Penalty)
+    ),
+    option(closed(Closed), Options, []),
+    option(open(Open), Options, []),
+    must_be(list, Closed),
+    must_be(list, Open),
+    maplist(must_be_door, Closed),
+    maplist(must_be_door, Open).
+
+known_route_option(Option) :-
+    (   var(Option)
+    ->  instantiation_error(Option)
+    ;   functor(Option, Name, 1),
+        memberchk(Name, [unknown_doors, unknown_door_penalty, closed, open])
+    ->  true
+    ;   domain_error(route_option, Option)
+    ).
+
+%   The C++ graph mirrors the facts. Each half is reloaded only when the
+%   database generation of its predicates differs from the one the
+%   graph was built from. Reloading is serialised so that concurrent
+%   queries do not build the same graph twice.
+sync_graph :-
+    topology_generation(TG),
+    hestia_graph:'$generations'(CTG, _),
+    (   TG == CTG
+    ->  true
+    ;   with_mutex(hestia_graph_sync, load_topology(TG))
+    ),
+    door_generation(DG),
+    hestia_graph:'$generations'(_, CDG),
+    (   DG == CDG
+    ->  true
+    ;   with_mutex(hestia_graph_sync, load_doors(DG))
+    ).
+
+topology_generation(G) :-
+    aggregate_all(max(X),
+                  ( member(P, [ house:room(_), house:door(_),
+                                house:interior(_), house:cross(_),
+                                house:connection(_,_,_,_) ]),
+                    predicate_property(P, last_modified_generation(X))
+                  ),
+                  G).
+
+door_generation(G) :-
+    aggregate_all(max(X),
+                  ( member(P, [ doors:state(_,_), house:closed(_) ]),
+                    predicate_property(P, last_modified_generation(X))
+                  ),
+                  G).
+
+load_topology(G) :-
+    findall(N-T, node_type(N, T), Nodes),
+    findall(e(A, B, D, R, C, AB, BA),
+            ( house:connection(A, B, D, C),
+              reverse_direction(D, R),
+              pair_action(A, B, AB),
+              pair_action(B, A, BA)
+            ),
+            Edges),
+    hestia_graph:'$set_topology'(G, Nodes, Edges).
+
+pair_action(A, B, Action) :-
+    (   node_type(A, TA), node_type(B, TB)
+    ->  transition(TA, TB, Action)
+    ;   Action = nd                     % an undeclared node: not a step
+    ).
+
+load_doors(G) :-
+    non_open_doors(Pairs),
+    hestia_graph:'$set_doors'(G, Pairs).

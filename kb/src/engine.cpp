@@ -1,0 +1,505 @@
+#include "hestia/kb/engine.hpp"
+
+#include <SWI-Prolog.h>
+
+#include <algorithm>
+#include <clocale>
+#include <cstdlib>
+#include <mutex>
+#include <sstream>
+
+#include "foreign.hpp"
+
+#ifndef HESTIA_SOURCE_DIR
+#define HESTIA_SOURCE_DIR "."
+#endif
+
+namespace hestia::kb {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kMaxDepth = 10000;  // deeper terms are refused, not recursed into
+
+// --- engines for threads that have none -----------------------------------
+
+std::mutex pool_mutex;
+std::vector<PL_engine_t> pool;
+
+// While alive, the calling thread has a Prolog engine: its own if it has
+// one, else one borrowed from the pool.
+class EngineLease {
+ public:
+  EngineLease() {
+    if (PL_thread_self() > 0) return;
+    {
+      std::lock_guard lock(pool_mutex);
+      if (!pool.empty()) {
+        engine_ = pool.back();
+        pool.pop_back();
+      }
+    }
+    if (!engine_) engine_ = PL_create_engine(nullptr);
+    if (!engine_) throw Error("cannot create a Prolog engine for this thread");
+    if (PL_set_engine(engine_, nullptr) != PL_ENGINE_SET) {
+      give_back();
+      throw Error("cannot attach a Prolog engine to this thread");
+    }
+  }
+  EngineLease(const EngineLease&) = delete;
+  EngineLease& operator=(const EngineLease&) = delete;
+  ~EngineLease() {
+    if (!engine_) return;
+    PL_set_engine(nullptr, nullptr);
+    give_back();
+  }
+
+ private:
+  void give_back() {
+    std::lock_guard lock(pool_mutex);
+    pool.push_back(engine_);
+    engine_ = nullptr;
+  }
+  PL_engine_t engine_ = nullptr;
+};
+
+// --- term conversion -------------------------------------------------------
+
+std::string get_text(term_t t, unsigned flags) {
+  char* s = nullptr;
+  size_t len = 0;
+  // BUF_STACK, then copy: BUF_MALLOC + PL_free double-freed on 9.0.4.
+  if (!PL_get_nchars(t, &len, &s, flags | REP_UTF8 | BUF_STACK)) return {};
+  return std::string(s, len);
+}
+
+std::string atom_name(atom_t a) {
+  size_t len = 0;
+  const char* s = PL_atom_nchars(a, &len);
+  return s ? std::string(s, len) : std::string();
+}
+
+Value to_value(term_t t, int depth = 0) {
+  if (depth > kMaxDepth) throw Error("answer term nested deeper than " + std::to_string(kMaxDepth));
+  switch (PL_term_type(t)) {
+    case PL_VARIABLE: return Value();
+    case PL_INTEGER: {
+      int64_t v = 0;
+      if (PL_get_int64(t, &v)) return Value::integer(v);
+      return Value::big_integer(get_text(t, CVT_INTEGER));
+    }
+    case PL_RATIONAL: return Value::big_integer(get_text(t, CVT_WRITE));
+    case PL_FLOAT: {
+      double d = 0;
+      if (!PL_get_float(t, &d)) throw Error("cannot read a float");
+      return Value::real(d);
+    }
+    case PL_ATOM: {
+      atom_t a = 0;
+      if (!PL_get_atom(t, &a)) throw Error("cannot read an atom");
+      return Value::atom(atom_name(a));
+    }
+    case PL_STRING: return Value::string(get_text(t, CVT_STRING));
+    case PL_NIL: return Value::list({});
+    case PL_LIST_PAIR: {
+      std::vector<Value> items;
+      term_t head = PL_new_term_ref(), tail = PL_copy_term_ref(t);
+      while (PL_get_list(tail, head, tail)) items.push_back(to_value(head, depth + 1));
+      if (PL_get_nil(tail)) return Value::list(std::move(items));
+      // A partial list: keep it as '[|]'(H, T) so nothing is lost.
+      Value rest = to_value(tail, depth + 1);
+      for (auto it = items.rbegin(); it != items.rend(); ++it)
+        rest = Value::compound("[|]", {*it, rest});
+      return rest;
+    }
+    default: {
+      atom_t name = 0;
+      size_t arity = 0;
+      if (!PL_get_name_arity(t, &name, &arity)) return Value::atom(get_text(t, CVT_WRITEQ));
+      std::vector<Value> args;
+      args.reserve(arity);
+      term_t arg = PL_new_term_ref();
+      for (size_t i = 1; i <= arity; ++i) {
+        PL_get_arg(i, t, arg);
+        args.push_back(to_value(arg, depth + 1));
+      }
+      return Value::compound(atom_name(name), std::move(args));
+    }
+  }
+}
+
+bool put_value(term_t t, const Value& v) {
+  switch (v.kind()) {
+    case Value::Kind::Variable: return PL_put_variable(t);
+    case Value::Kind::Integer: return PL_put_int64(t, v.as_int());
+    case Value::Kind::BigInteger:
+      return PL_chars_to_term(v.text().c_str(), t);
+    case Value::Kind::Float: return PL_put_float(t, v.as_double());
+    case Value::Kind::Atom: {
+      const std::string& s = v.as_atom();
+      return PL_unify_chars(t, PL_ATOM | REP_UTF8, s.size(), s.c_str());
+    }
+    case Value::Kind::String: {
+      const std::string& s = v.as_string();
+      return PL_unify_chars(t, PL_STRING | REP_UTF8, s.size(), s.c_str());
+    }
+    case Value::Kind::List: {
+      if (!PL_put_nil(t)) return false;
+      const auto& items = v.as_list();
+      term_t h = PL_new_term_ref();
+      for (auto it = items.rbegin(); it != items.rend(); ++it)
+        if (!PL_put_variable(h) || !put_value(h, *it) || !PL_cons_list(t, h, t)) return false;
+      return true;
+    }
+    case Value::Kind::Compound: {
+      const auto& args = v.args();
+      term_t a = PL_new_term_refs(static_cast<int>(args.size()));
+      for (size_t i = 0; i < args.size(); ++i)
+        if (!put_value(a + static_cast<int>(i), args[i])) return false;
+      atom_t name = PL_new_atom_mbchars(REP_UTF8, v.functor().size(), v.functor().c_str());
+      functor_t f = PL_new_functor_sz(name, args.size());
+      PL_unregister_atom(name);
+      return PL_cons_functor_v(t, f, a);
+    }
+  }
+  return false;
+}
+
+// --- exceptions ------------------------------------------------------------
+
+module_t user_module() { return PL_new_module(PL_new_atom("user")); }
+
+std::string message_of(term_t ex) {
+  fid_t f = PL_open_foreign_frame();
+  term_t a = PL_new_term_refs(2);
+  std::string text;
+  predicate_t p = PL_predicate("message_text", 2, "hestia_host");
+  if (PL_put_term(a, ex) && PL_call_predicate(nullptr, PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION, p, a))
+    text = get_text(a + 1, CVT_STRING | CVT_ATOM);
+  PL_clear_exception();
+  PL_discard_foreign_frame(f);
+  return text.empty() ? "Prolog exception" : text;
+}
+
+// Turn a pending exception (recorded, so it survives closing its query)
+// into a PrologError.
+[[noreturn]] void throw_recorded(record_t rec) {
+  term_t ex = PL_new_term_ref();
+  PL_recorded(rec, ex);
+  PL_erase(rec);
+  Value v = to_value(ex);
+  std::string msg = message_of(ex);
+  throw PrologError(msg, std::move(v));
+}
+
+// Call pred(args...) once in module user. Throws on exception.
+bool call_once(const char* name, int arity, const char* module, term_t args) {
+  predicate_t p = PL_predicate(name, arity, module);
+  qid_t q = PL_open_query(user_module(), PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION, p, args);
+  if (!q) throw Error("cannot open a Prolog query");
+  int rc = PL_next_solution(q);
+  record_t rec = nullptr;
+  if (!rc) {
+    if (term_t ex = PL_exception(q)) rec = PL_record(ex);
+  }
+  PL_cut_query(q);
+  if (rec) throw_recorded(rec);
+  return rc != 0;
+}
+
+// Parse Prolog text into `term`, binding named variables from `bindings`.
+// Returns the named variables, in order.
+std::vector<std::pair<std::string, term_t>> parse(std::string_view text, const Bindings& bindings,
+                                                  term_t term) {
+  term_t a = PL_new_term_refs(3);
+  if (!PL_unify_chars(a, PL_STRING | REP_UTF8, text.size(), text.data()))
+    throw Error("cannot pass goal text to Prolog");
+  if (!call_once("parse_goal", 3, "hestia_host", a) || !PL_put_term(term, a + 1))
+    throw Error("cannot parse goal text");
+  std::vector<std::pair<std::string, term_t>> vars;
+  term_t list = PL_copy_term_ref(a + 2), head = PL_new_term_ref();
+  while (PL_get_list(list, head, list)) {
+    term_t name = PL_new_term_ref(), var = PL_new_term_ref();
+    PL_get_arg(1, head, name);
+    PL_get_arg(2, head, var);
+    vars.emplace_back(get_text(name, CVT_ATOM), var);
+  }
+  for (const auto& [name, value] : bindings) {
+    auto it = std::find_if(vars.begin(), vars.end(), [&](auto& p) { return p.first == name; });
+    if (it == vars.end()) throw Error("binding for " + name + ", which the goal does not use");
+    term_t v = PL_new_term_ref();
+    if (!put_value(v, value) || !PL_unify(it->second, v))
+      throw Error("cannot bind " + name + " to " + value.to_prolog());
+  }
+  return vars;
+}
+
+term_t qualified(std::string_view module, term_t t) {
+  term_t q = PL_new_term_ref();
+  term_t m = PL_new_term_ref();
+  if (!PL_unify_chars(m, PL_ATOM | REP_UTF8, module.size(), module.data()) ||
+      !PL_cons_functor(q, PL_new_functor(PL_new_atom(":"), 2), m, t))
+    throw Error("cannot build a module-qualified term");
+  return q;
+}
+
+// Runs `body` inside a foreign frame that is discarded afterwards.
+template <typename F>
+auto in_frame(F&& body) {
+  EngineLease lease;
+  fid_t f = PL_open_foreign_frame();
+  try {
+    auto r = body();
+    PL_discard_foreign_frame(f);
+    return r;
+  } catch (...) {
+    PL_discard_foreign_frame(f);
+    throw;
+  }
+}
+
+fs::path env_or(const char* var, const fs::path& fallback) {
+  const char* v = std::getenv(var);
+  return v && *v ? fs::path(v) : fallback;
+}
+
+Diagnostic to_diagnostic(const Value& d) {
+  const auto& a = d.args();
+  Diagnostic out;
+  out.file = a.at(0).kind() == Value::Kind::Atom ? a[0].as_atom() : a[0].to_prolog();
+  out.line = static_cast<int>(a.at(1).as_int());
+  out.column = static_cast<int>(a.at(2).as_int());
+  out.severity = a.at(3).as_atom() == "error" ? Diagnostic::Severity::Error : Diagnostic::Severity::Warning;
+  out.code = a.at(4).as_atom();
+  out.message = a.at(5).text();
+  return out;
+}
+
+Value files_value(const std::vector<fs::path>& files) {
+  std::vector<Value> items;
+  for (const auto& f : files) items.push_back(Value::atom(f.string()));
+  return Value::list(std::move(items));
+}
+
+}  // namespace
+
+// --- errors ----------------------------------------------------------------
+
+const Value& PrologError::formal() const {
+  if (term_.kind() == Value::Kind::Compound && term_.functor() == "error" && term_.args().size() == 2)
+    return term_.args()[0];
+  return term_;
+}
+
+std::string PrologError::formal_name() const {
+  const Value& f = formal();
+  if (f.kind() == Value::Kind::Compound || f.kind() == Value::Kind::Atom) return f.text();
+  return {};
+}
+
+std::string Diagnostic::to_string() const {
+  std::ostringstream s;
+  s << file << ':' << line << ':' << column << ": "
+    << (severity == Severity::Error ? "error" : "warning") << ": " << message << " [" << code << ']';
+  return s.str();
+}
+
+namespace {
+std::string facts_error_summary(const std::vector<Diagnostic>& ds) {
+  std::size_t errors = std::count_if(ds.begin(), ds.end(), [](const Diagnostic& d) {
+    return d.severity == Diagnostic::Severity::Error;
+  });
+  std::string s = std::to_string(errors) + (errors == 1 ? " error" : " errors") + " in facts";
+  for (const auto& d : ds) s += "\n" + d.to_string();
+  return s;
+}
+}  // namespace
+
+FactsError::FactsError(std::vector<Diagnostic> diagnostics)
+    : Error(facts_error_summary(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+const Value& Solution::operator[](std::string_view name) const {
+  for (const auto& [n, v] : bindings_)
+    if (n == name) return v;
+  throw Error("no variable " + std::string(name) + " in this solution");
+}
+
+// --- queries ---------------------------------------------------------------
+
+struct Query::Impl {
+  EngineLease lease;  // first member: released last
+  fid_t frame = 0;
+  qid_t qid = 0;
+  std::vector<std::pair<std::string, term_t>> vars;
+  bool done = false;
+
+  void close() {
+    if (qid) {
+      PL_cut_query(qid);
+      qid = 0;
+    }
+    if (frame) {
+      PL_discard_foreign_frame(frame);
+      frame = 0;
+    }
+  }
+  ~Impl() { close(); }
+};
+
+Query::Query(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Query::Query(Query&&) noexcept = default;
+Query::~Query() = default;
+
+std::optional<Solution> Query::next() {
+  if (!impl_ || impl_->done) return std::nullopt;
+  int rc = PL_next_solution(impl_->qid);
+  if (rc == PL_S_EXCEPTION) {
+    record_t rec = PL_record(PL_exception(impl_->qid));
+    impl_->done = true;
+    PL_cut_query(impl_->qid);
+    impl_->qid = 0;
+    throw_recorded(rec);
+  }
+  if (rc == PL_S_FALSE) {
+    impl_->done = true;
+    impl_->close();
+    return std::nullopt;
+  }
+  Solution s;
+  for (const auto& [name, t] : impl_->vars)
+    if (!name.starts_with('_')) s.bindings_.emplace_back(name, to_value(t));
+  if (rc == PL_S_LAST) {
+    impl_->done = true;
+    impl_->close();
+  }
+  return s;
+}
+
+// --- engine ----------------------------------------------------------------
+
+Engine::Engine() {
+  // Prolog reads and writes floats with '.', whatever the user's locale.
+  setenv("LC_NUMERIC", "C", 1);
+  std::setlocale(LC_NUMERIC, "C");
+  register_graph_predicates();
+  register_limit_predicates();
+  static char arg0[] = "hestia", q[] = "--quiet", nopacks[] = "--no-packs", f[] = "-f",
+              none[] = "none", tty[] = "--no-tty";
+  static char* argv[] = {arg0, q, nopacks, f, none, tty, nullptr};
+  if (!PL_initialise(6, argv)) throw Error("SWI-Prolog could not start (PL_initialise failed)");
+  const fs::path main = rules_dir() / "hestia.pl";
+  if (!fs::exists(main))
+    throw Error("rule modules not found: " + main.string() + " does not exist; set HESTIA_RULES_DIR");
+  consult(rules_dir() / "host.pl");
+  in_frame([&] {
+    term_t a = PL_new_term_ref();
+    const std::string path = main.string();
+    if (!PL_unify_chars(a, PL_ATOM | REP_UTF8, path.size(), path.c_str()) ||
+        !call_once("load_rules", 1, "hestia_host", a))
+      throw Error("cannot load the rule modules from " + path);
+    return 0;
+  });
+}
+
+Engine& Engine::instance() {
+  static Engine engine;
+  return engine;
+}
+
+fs::path Engine::rules_dir() { return env_or("HESTIA_RULES_DIR", fs::path(HESTIA_SOURCE_DIR) / "kb" / "prolog"); }
+fs::path Engine::facts_dir() { return env_or("HESTIA_FACTS_DIR", fs::path(HESTIA_SOURCE_DIR) / "facts"); }
+fs::path Engine::default_house() { return facts_dir() / "thesis_house.pl"; }
+
+std::vector<fs::path> Engine::expand_facts_paths(const std::vector<fs::path>& paths) {
+  std::vector<fs::path> out;
+  for (const auto& p : paths) {
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      std::vector<fs::path> found;
+      for (const auto& e : fs::directory_iterator(p, ec))
+        if (e.is_regular_file() && e.path().extension() == ".pl") found.push_back(e.path());
+      std::sort(found.begin(), found.end());
+      if (found.empty()) throw Error(p.string() + ": folder has no .pl facts files");
+      out.insert(out.end(), found.begin(), found.end());
+    } else if (fs::exists(p, ec)) {
+      out.push_back(p);
+    } else {
+      throw Error(p.string() + ": no such file or folder; pass a facts file or a folder of .pl files");
+    }
+  }
+  return out;
+}
+
+void Engine::consult(const fs::path& file) {
+  in_frame([&] {
+    term_t a = PL_new_term_ref();
+    const std::string s = file.string();
+    if (!PL_unify_chars(a, PL_ATOM | REP_UTF8, s.size(), s.c_str())) throw Error("bad path");
+    if (!call_once("consult", 1, "system", a)) throw Error("cannot load " + s);
+    return 0;
+  });
+}
+
+namespace {
+std::vector<Diagnostic> run_facts(const char* pred, int arity, const std::vector<fs::path>& files) {
+  return in_frame([&] {
+    term_t a = PL_new_term_refs(arity);
+    if (!put_value(a, files_value(files))) throw Error("cannot pass file names to Prolog");
+    if (!call_once(pred, arity, "facts", a)) throw Error(std::string("facts:") + pred + " failed");
+    std::vector<Diagnostic> out;
+    for (const Value& d : to_value(a + arity - 1).as_list()) out.push_back(to_diagnostic(d));
+    return out;
+  });
+}
+}  // namespace
+
+std::vector<Diagnostic> Engine::load_facts(const std::vector<fs::path>& files) {
+  auto ds = run_facts("load_house", 2, files);
+  if (std::any_of(ds.begin(), ds.end(),
+                  [](const Diagnostic& d) { return d.severity == Diagnostic::Severity::Error; }))
+    throw FactsError(std::move(ds));
+  return ds;
+}
+
+std::vector<Diagnostic> Engine::check_facts(const std::vector<fs::path>& files) {
+  return run_facts("check_house", 3, files);
+}
+
+void Engine::assertz(std::string_view clause, const Bindings& bindings, std::string_view module) {
+  in_frame([&] {
+    term_t t = PL_new_term_ref();
+    parse(clause, bindings, t);
+    call_once("assertz", 1, "system", qualified(module, t));
+    return 0;
+  });
+}
+
+bool Engine::retract(std::string_view clause, const Bindings& bindings, std::string_view module) {
+  return in_frame([&] {
+    term_t t = PL_new_term_ref();
+    parse(clause, bindings, t);
+    return call_once("retract", 1, "system", qualified(module, t));
+  });
+}
+
+Query Engine::query(std::string_view goal, const Bindings& bindings) {
+  auto impl = std::make_unique<Query::Impl>();
+  impl->frame = PL_open_foreign_frame();
+  term_t g = PL_new_term_ref();
+  impl->vars = parse(goal, bindings, g);  // on throw, ~Impl discards the frame
+  impl->qid = PL_open_query(user_module(), PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION | PL_Q_EXT_STATUS,
+                            PL_predicate("call", 1, "system"), g);
+  if (!impl->qid) throw Error("cannot open a Prolog query");
+  return Query(std::move(impl));
+}
+
+std::optional<Solution> Engine::first(std::string_view goal, const Bindings& bindings) {
+  Query q = query(goal, bindings);
+  return q.next();
+}
+
+bool Engine::holds(std::string_view goal, const Bindings& bindings) {
+  return first(goal, bindings).has_value();
+}
+
+}  // namespace hestia::kb
