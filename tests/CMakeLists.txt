@@ -1,1 +1,6 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# Each subfolder mirrors a top-level folder of the project.
+add_subdirectory(kb)
+add_subdirectory(controller)
