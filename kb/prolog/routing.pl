@@ -83,6 +83,8 @@ default_unknown_door_penalty(100).
 %   @error existence_error(node, N) if From or To is not a node.
 %   @error existence_error(door, D) if an option names a non-door.
 %   @error domain_error(route_option, O) for an unknown option.
+%   @error domain_error(unknown_doors_policy, P) unless P is allow or
+%          forbid.
 
 route(From, To, Route) :-
     route(From, To, Route, []).
@@ -162,7 +164,11 @@ route_options(Options, opts(Unknown, Penalty, Closed, Open)) :-
     must_be(list, Options),
     maplist(known_route_option, Options),
     option(unknown_doors(Unknown), Options, allow),
-    must_be(oneof([allow, forbid]), Unknown),
+    must_be(atom, Unknown),
+    (   memberchk(Unknown, [allow, forbid])
+    ->  true
+    ;   domain_error(unknown_doors_policy, Unknown)
+    ),
     default_unknown_door_penalty(DefPenalty),
     option(unknown_door_penalty(Penalty), Options, DefPenalty),
     must_be(number, Penalty),

@@ -1,0 +1,145 @@
+:- use_module(testing).
+:- use_module(library(readutil)).
+
+%   check_text(+Text, -Diags): check Text as a facts file; nothing loaded.
+check_text(Text, Diags) :-
+    setup_call_cleanup(
+        tmp_file_stream(text, File, Out),
+        write(Out, Text),
+        close(Out)),
+    call_cleanup(check_house([File], _, Diags0), delete_file(File)),
+    maplist(strip_file, Diags0, Diags).
+
+strip_file(diagnostic(_, L, C, S, Code, _), d(L, C, S, Code)).
+
+codes(Text, Codes) :-
+    check_text(Text, Diags),
+    findall(Code, member(d(_, _, _, Code), Diags), Codes).
+
+message_of(Text, Code, Msg) :-
+    setup_call_cleanup(tmp_file_stream(text, F, Out), write(Out, Text), close(Out)),
+    call_cleanup(check_house([F], _, Ds), delete_file(F)),
+    member(diagnostic(_, _, _, _, Code, Msg), Ds), !.
+
+:- begin_tests(facts, [setup(thesis_house)]).
+
+test(thesis_house_clean, Diags == []) :-
+    current_prolog_flag(hestia_default_house, F),
+    check_house([F], _, Diags).
+
+test(thesis_house_fact_count, N == 23) :-
+    current_prolog_flag(hestia_default_house, F),
+    check_house([F], Facts, _),
+    length(Facts, N).
+
+test(syntax_error_position, Diags == [d(2, 9, error, syntax)]) :-
+    check_text("room(a).\nroom(b) room(c).\nroom(d).\n", Diags).
+
+test(continues_after_syntax_error, Codes == [syntax, unknown_predicate]) :-
+    codes("room(a.\nrom(b).\n", Codes).
+
+test(directive_rejected, Codes == [directive]) :-
+    codes(":- initialization(shell('touch /tmp/hestia_pwned')).\nroom(a).\n", Codes).
+
+test(directive_not_run) :-
+    tmp_file(pwned, Marker),
+    format(string(T), ":- shell('touch ~w').~n:- initialization(shell('touch ~w')).~n", [Marker, Marker]),
+    check_text(T, _),
+    assertion(\+ exists_file(Marker)).
+
+test(rule_rejected, Codes == [rule]) :-
+    codes("room(X) :- shell(ls).\n", Codes).
+
+test(query_rejected, Codes == [directive]) :-
+    codes("?- halt.\n", Codes).
+
+test(dynamic_declaration_warned, Diags == [d(1, 1, warning, declaration)]) :-
+    check_text(":- dynamic cross/1, closed/1.\nroom(a).\n", Diags).
+
+test(unknown_predicate_suggestion, true(sub_string(M, _, _, _, "connection/4"))) :-
+    message_of("conection(a, b, east, 1).\n", unknown_predicate, M).
+
+test(wrong_arity, true(sub_string(M, _, _, _, "room/1"))) :-
+    message_of("room(a, b).\n", unknown_predicate, M).
+
+test(variable_rejected, Codes == [variable]) :-
+    codes("room(X).\n", Codes).
+
+test(bad_direction_at_argument, Diags == [d(2, 18, error, type)]) :-
+    check_text("room(a). room(b).\nconnection(a, b, up, 1).\n", Diags).
+
+test(non_positive_cost, Codes == [type, type]) :-
+    codes("room(a). room(b).\nconnection(a, b, east, 0).\nconnection(a, b, west, -5).\n", Codes).
+
+test(cost_not_number, Codes == [type]) :-
+    codes("room(a). room(b).\nconnection(a, b, east, far).\n", Codes).
+
+test(unknown_node_suggestion, true(sub_string(M, _, _, _, "kitchen"))) :-
+    message_of("room(kitchen). door(d).\nconnection(kitchn, d, east, 1).\n", unknown_node, M).
+
+test(two_types, Codes == [two_types]) :-
+    codes("room(a). door(a).\n", Codes).
+
+test(duplicate_warning, Diags == [d(2, 1, warning, duplicate)]) :-
+    check_text("room(a).\nroom(a).\n", Diags).
+
+test(closed_not_a_door, Codes == [not_a_door]) :-
+    codes("room(a).\nclosed(a).\n", Codes).
+
+test(self_loop, Codes == [self_loop]) :-
+    codes("room(a).\nconnection(a, a, east, 1).\n", Codes).
+
+test(every_error_reported, N == 4) :-
+    codes("rom(a).\nroom(b) :- true.\n:- halt.\nroom(X).\n", Codes),
+    length(Codes, N).
+
+test(missing_file, Codes == [no_file]) :-
+    check_house(['/nonexistent/house.pl'], _, Ds),
+    findall(C, member(diagnostic(_,_,_,_,C,_), Ds), Codes).
+
+test(huge_integer_refused, Codes == [number_too_long]) :-
+    length(L, 100000), maplist(=(0'7), L), atom_codes(Digits, L),
+    format(string(T), "room(a). room(b).~nconnection(a, b, east, ~w).~n", [Digits]),
+    codes(T, Codes).
+
+test(deep_term_refused, Codes == [clause_too_long]) :-
+    length(L, 100000), maplist(=("f("), L), atomic_list_concat(L, Open),
+    length(R, 100000), maplist(=(")"), R), atomic_list_concat(R, Close),
+    format(string(T), "room(~wa~w).~n", [Open, Close]),
+    codes(T, Codes).
+
+test(long_name_refused, Codes == [name_too_long]) :-
+    length(L, 5000), maplist(=(0'a), L), atom_codes(Name, L),
+    format(string(T), "room(~w).~n", [Name]),
+    codes(T, Codes).
+
+test(digits_in_comments_and_quotes_ignored, Codes == []) :-
+    length(L, 200), maplist(=(0'9), L), atom_codes(D, L),
+    format(string(T), "% ~w~nroom(a). /* ~w */~n", [D, D]),
+    codes(T, Codes).
+
+:- end_tests(facts).
+
+:- begin_tests(facts_loading, [setup(thesis_house), cleanup(thesis_house)]).
+
+test(bad_edit_keeps_old_facts, Cost == 700) :-
+    setup_call_cleanup(tmp_file_stream(text, F, Out),
+                       write(Out, "room(kitchen).\nconnection(kitchen, nowhere, east, 1).\n"),
+                       close(Out)),
+    call_cleanup(load_house([F], Diags), delete_file(F)),
+    assertion(memberchk(diagnostic(_, 2, _, error, unknown_node, _), Diags)),
+    route(kitchen, bedroom, route(_, _, _, Cost)).
+
+test(good_load_replaces, Nodes == [a, b]) :-
+    load_test_house("room(a). room(b). connection(a, b, east, 1).\n"),
+    findall(N, node(N), Nodes).
+
+test(several_files_one_house, Cost == 2) :-
+    setup_call_cleanup(tmp_file_stream(text, F1, O1), write(O1, "room(a). room(b). door(d).\n"), close(O1)),
+    setup_call_cleanup(tmp_file_stream(text, F2, O2),
+                       write(O2, "connection(a, d, east, 1). connection(d, b, east, 1).\n"), close(O2)),
+    call_cleanup(load_house([F1, F2], Diags), (delete_file(F1), delete_file(F2))),
+    assertion(Diags == []),
+    route(a, b, route(_, _, _, Cost)).
+
+:- end_tests(facts_loading).

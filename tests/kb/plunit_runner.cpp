@@ -1,0 +1,31 @@
+// Runs one plunit file inside the real embedded engine, so that the rule
+// modules see the foreign predicates the hestia binary registers. One
+// ctest entry per .plt file: a failure shows the file:line plunit prints.
+//
+// usage: plunit_runner FILE.plt   (exit 0: all passed, 1: failures/errors)
+#include <iostream>
+
+#include "hestia/kb/engine.hpp"
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::cerr << "usage: plunit_runner FILE.plt\n";
+    return 1;
+  }
+  using hestia::kb::Engine;
+  using hestia::kb::Value;
+  try {
+    Engine& kb = Engine::instance();
+    kb.holds("set_prolog_flag(hestia_default_house, H)",
+             {{"H", Value::atom(Engine::default_house().string())}});
+    kb.holds("use_module(library(plunit)), hestia_host:load_rules(F)", {{"F", Value::atom(argv[1])}});
+    if (!kb.holds("run_tests")) {
+      std::cerr << argv[1] << ": some tests failed (see above)\n";
+      return 1;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << argv[1] << ": " << e.what() << "\n";
+    return 1;
+  }
+}
