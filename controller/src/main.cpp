@@ -1,7 +1,8 @@
-#include "hestia/kb/engine.hpp"
+// hestia: see controller/include/hestia/controller/cli.hpp.
 #include <iostream>
-int main() {
-  auto& e = hestia::kb::Engine::instance();
-  e.load_facts({hestia::kb::Engine::default_house()});
-  for (auto& s : e.query("route(kitchen, bedroom, R)")) std::cout << s["R"].to_prolog() << "\n";
+
+#include "hestia/controller/cli.hpp"
+
+int main(int argc, char** argv) {
+  return hestia::controller::run_cli(argc, argv, std::cout, std::cerr);
 }

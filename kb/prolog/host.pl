@@ -2,9 +2,12 @@
           [ parse_goal/3,               % +Text, -Goal, -Bindings
             parse_clause/3,             % +Text, -Clause, -Bindings
             message_text/2,             % +Term, -String
-            load_rules/1                % +File
+            load_rules/1,               % +File
+            limited_call/2              % :Goal, +Limits
           ]).
 :- use_module(library(error)).
+:- use_module(library(sandbox)).
+:- use_module(library(time)).
 
 /** <module> Glue between the C++ engine and Prolog
 
@@ -102,3 +105,42 @@ prolog:error_message(rules_not_loaded(File, Problems)) -->
 
 problem_lines([]) --> [].
 problem_lines([P|Ps]) --> [nl, '  ~w'-[P]], problem_lines(Ps).
+
+%!  limited_call(:Goal, +Limits) is nondet.
+%
+%   Call Goal under Limits, a term limits(Seconds, Inferences, Sandbox):
+%   Seconds of wall time for the whole run of Goal including
+%   backtracking into it (0: none), at most Inferences (0: none), and if
+%   Sandbox is `true`, only when library(sandbox) finds Goal free of side
+%   effects (no files, shell, assert, halt, ...).
+%
+%   @error time_limit_exceeded when the time runs out.
+%   @error resource_error(inferences) when the inferences run out.
+%   @error permission_error(call, sandboxed, G) for an unsafe Goal.
+
+:- meta_predicate limited_call(0, +).
+
+limited_call(Goal, limits(Seconds, Inferences, Sandbox)) :-
+    must_be(nonneg, Inferences),
+    must_be(number, Seconds),
+    (   Sandbox == true
+    ->  safe_goal(Goal)
+    ;   true
+    ),
+    (   Seconds > 0
+    ->  setup_call_cleanup(
+            alarm(Seconds, throw(time_limit_exceeded), Id, [install(true)]),
+            inference_limited(Goal, Inferences),
+            remove_alarm(Id))
+    ;   inference_limited(Goal, Inferences)
+    ).
+
+inference_limited(Goal, 0) :-
+    !,
+    call(Goal).
+inference_limited(Goal, Inferences) :-
+    call_with_inference_limit(Goal, Inferences, Result),
+    (   Result == inference_limit_exceeded
+    ->  throw(error(resource_error(inferences), context(limited_call/2, _)))
+    ;   true
+    ).

@@ -246,3 +246,12 @@ pair_action(A, B, Action) :-
 load_doors(G) :-
     non_open_doors(Pairs),
     hestia_graph:'$set_doors'(G, Pairs).
+
+% For library(sandbox), used by `hestia query` and the console: keeping
+% the C++ mirror of the facts in sync changes no Prolog-visible state, and
+% the searches only read it.
+:- multifile sandbox:safe_primitive/1.
+sandbox:safe_primitive(routing:sync_graph).
+sandbox:safe_primitive(hestia_graph:'$route'(_,_,_,_,_,_,_)).
+sandbox:safe_primitive(hestia_graph:'$blockers'(_,_,_,_,_)).
+sandbox:safe_primitive(hestia_graph:'$reachable'(_,_,_)).

@@ -483,12 +483,28 @@ bool Engine::retract(std::string_view clause, const Bindings& bindings, std::str
 }
 
 Query Engine::query(std::string_view goal, const Bindings& bindings) {
+  return query(goal, bindings, QueryLimits{});
+}
+
+Query Engine::query(std::string_view goal, const Bindings& bindings, const QueryLimits& limits) {
   auto impl = std::make_unique<Query::Impl>();
   impl->frame = PL_open_foreign_frame();
-  term_t g = PL_new_term_ref();
+  term_t g = PL_new_term_refs(2);
   impl->vars = parse(goal, bindings, g);  // on throw, ~Impl discards the frame
+  const bool limited = limits.seconds > 0 || limits.inferences > 0 || limits.sandboxed;
+  if (limited) {
+    const Value lim = Value::compound(
+        "limits", {Value::real(limits.seconds), Value::integer(limits.inferences),
+                   Value::atom(limits.sandboxed ? "true" : "false")});
+    term_t user_goal = PL_new_term_ref();
+    if (!PL_put_term(user_goal, g) || !PL_put_term(g, qualified("user", user_goal)) ||
+        !put_value(g + 1, lim))
+      throw Error("cannot build a limited query");
+  }
   impl->qid = PL_open_query(user_module(), PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION | PL_Q_EXT_STATUS,
-                            PL_predicate("call", 1, "system"), g);
+                            limited ? PL_predicate("limited_call", 2, "hestia_host")
+                                    : PL_predicate("call", 1, "system"),
+                            g);
   if (!impl->qid) throw Error("cannot open a Prolog query");
   return Query(std::move(impl));
 }

@@ -106,6 +106,13 @@ inline std::vector<std::string> Solution::get<std::vector<std::string>>(std::str
 template <>
 inline Value Solution::get<Value>(std::string_view n) const { return (*this)[n]; }
 
+// Limits for a goal from an untrusted source (the console, `hestia query`).
+struct QueryLimits {
+  double seconds = 0.0;         // wall time for the whole query; 0: none
+  std::int64_t inferences = 0;  // 0: none
+  bool sandboxed = false;       // refuse goals with side effects (library(sandbox))
+};
+
 // An open query. Move-only; solutions come one at a time from next().
 class Query {
  public:
@@ -188,6 +195,10 @@ class Engine {
   // Run a goal (Prolog text, module user, where the rule modules' exports
   // are visible). Throws PrologError on a syntax error in the goal.
   Query query(std::string_view goal, const Bindings& bindings = {});
+  // As query(), under limits: exceeding one raises PrologError with formal
+  // time_limit_exceeded or resource_error(inferences); an unsafe goal
+  // under `sandboxed` raises permission_error before anything runs.
+  Query query(std::string_view goal, const Bindings& bindings, const QueryLimits& limits);
   // The first solution, or nullopt if the goal fails.
   std::optional<Solution> first(std::string_view goal, const Bindings& bindings = {});
   // True if the goal succeeds.

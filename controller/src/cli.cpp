@@ -1,0 +1,337 @@
+#include "hestia/controller/cli.hpp"
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hestia/kb/engine.hpp"
+#include "json_value.hpp"
+
+namespace hestia::controller {
+namespace {
+
+using kb::Value;
+using json = nlohmann::ordered_json;
+
+// Options every knowledge-base command shares.
+struct KbOptions {
+  std::vector<std::string> facts;
+  bool json = false;
+};
+
+void add_kb_options(CLI::App* cmd, KbOptions& o) {
+  cmd->add_option("--facts", o.facts,
+                  "facts file, or folder of .pl files; repeatable (default: the thesis house)");
+  cmd->add_flag("--json", o.json, "print the answer as one JSON value");
+}
+
+// An error that has already been explained to the user.
+struct Reported {
+  int code;
+};
+
+class Command {
+ public:
+  Command(const KbOptions& o, std::ostream& out, std::ostream& err) : o_(o), out_(out), err_(err) {}
+
+  // Loads the house. Warnings go to stderr; errors are all printed and end
+  // the command with exit code 1.
+  kb::Engine& kb() {
+    kb::Engine& e = kb::Engine::instance();
+    std::vector<std::filesystem::path> paths(o_.facts.begin(), o_.facts.end());
+    if (paths.empty()) paths.push_back(kb::Engine::default_house());
+    try {
+      for (const auto& d : e.load_facts(kb::Engine::expand_facts_paths(paths)))
+        err_ << d.to_string() << "\n";
+    } catch (const kb::FactsError& fe) {
+      json diags = json::array();
+      for (const auto& d : fe.diagnostics()) {
+        err_ << d.to_string() << "\n";
+        diags.push_back({{"file", d.file},
+                         {"line", d.line},
+                         {"column", d.column},
+                         {"severity", d.severity == kb::Diagnostic::Severity::Error ? "error" : "warning"},
+                         {"code", d.code},
+                         {"message", d.message}});
+      }
+      err_ << "hestia: the facts have errors; fix them and run again\n";
+      if (o_.json) out_ << json{{"error", "invalid_facts"}, {"diagnostics", diags}}.dump() << "\n";
+      throw Reported{kInputError};
+    }
+    return e;
+  }
+
+  // Reports a Prolog error at the CLI boundary, as text and, with --json,
+  // as {"error": kind, ...}.
+  [[noreturn]] void fail(const kb::PrologError& e) {
+    const Value& f = e.formal();
+    json j{{"error", e.formal_name().empty() ? "prolog_error" : e.formal_name()},
+           {"message", e.what()}};
+    std::string human = e.what();
+    if (e.formal_name() == "existence_error" && f.args().size() == 2 && f.args()[0].is_atom()) {
+      const std::string& kind = f.args()[0].as_atom();
+      const std::string name = f.args()[1].is_atom() ? f.args()[1].as_atom() : f.args()[1].to_prolog();
+      j["error"] = "unknown_" + kind;
+      j[kind] = name;
+      j["suggestions"] = suggestions(kind, name);
+      human = "unknown " + kind + " '" + name + "'";
+      const auto& s = j["suggestions"];
+      if (!s.empty()) {
+        human += "; did you mean ";
+        for (std::size_t i = 0; i < s.size(); ++i)
+          human += (i ? ", " : "") + s[i].get<std::string>();
+        human += "?";
+      } else {
+        human += "; `hestia query 'node(N)'` lists the known nodes";
+      }
+    }
+    err_ << "hestia: error: " << human << "\n";
+    if (o_.json) out_ << j.dump() << "\n";
+    throw Reported{kInputError};
+  }
+
+  void usage_error(const std::string& message) {
+    err_ << "hestia: error: " << message << "\n";
+    if (o_.json) out_ << json{{"error", "usage"}, {"message", message}}.dump() << "\n";
+    throw Reported{kInputError};
+  }
+
+  std::ostream& out() { return out_; }
+  std::ostream& err() { return err_; }
+  bool json_mode() const { return o_.json; }
+
+ private:
+  json suggestions(const std::string& kind, const std::string& name) {
+    json s = json::array();
+    try {
+      const char* goal = kind == "door"
+                             ? "findall(D, house:door(D), Ds), topology:closest_names(N, Ds, 3, C)"
+                             : "closest_nodes(N, 3, C)";
+      if (auto sol = kb::Engine::instance().first(goal, {{"N", Value::atom(name)}}))
+        for (const auto& c : (*sol)["C"].as_atoms()) s.push_back(c);
+    } catch (const kb::Error&) {
+    }
+    return s;
+  }
+
+  const KbOptions& o_;
+  std::ostream& out_;
+  std::ostream& err_;
+};
+
+std::string action_phrase(const std::string& a) {
+  if (a == "cd") return "cross the door";
+  if (a == "fc") return "follow the corridor";
+  return a;
+}
+
+std::string number_text(const Value& v) {
+  if (v.kind() == Value::Kind::Integer) return std::to_string(v.as_int());
+  std::ostringstream s;
+  s << v.as_double();
+  return s.str();
+}
+
+json number_json(const Value& v) { return to_json(v); }
+
+Value atom_list(const std::vector<std::string>& xs) {
+  std::vector<Value> items;
+  for (const auto& x : xs) items.push_back(Value::atom(x));
+  return Value::list(std::move(items));
+}
+
+// --- hestia route -----------------------------------------------------------
+
+struct RouteArgs {
+  KbOptions kb;
+  std::string from, to;
+  std::vector<std::string> closed;
+  std::string unknown_doors = "allow";
+  std::optional<double> unknown_penalty;
+};
+
+int cmd_route(const RouteArgs& a, std::ostream& out, std::ostream& err) {
+  Command c(a.kb, out, err);
+  kb::Engine& e = c.kb();
+  std::vector<Value> opts{Value::compound("closed", {atom_list(a.closed)}),
+                          Value::compound("unknown_doors", {Value::atom(a.unknown_doors)})};
+  if (a.unknown_penalty) opts.push_back(Value::compound("unknown_door_penalty", {Value::real(*a.unknown_penalty)}));
+  const kb::Bindings b{{"F", Value::atom(a.from)}, {"T", Value::atom(a.to)}, {"O", Value::list(opts)}};
+  try {
+    auto sol = e.first("route(F, T, route(P, A, D, C), O)", b);
+    if (!sol) {
+      std::vector<std::string> blockers;
+      if (auto bl = e.first("route_blockers(F, T, B, O)", {b[0], b[1], b[2]}))
+        blockers = (*bl)["B"].as_atoms();
+      if (c.json_mode()) {
+        out << json{{"error", "no_route"}, {"from", a.from}, {"to", a.to}, {"blocked_by", blockers}}.dump()
+            << "\n";
+      }
+      err << "hestia: no route from " << a.from << " to " << a.to;
+      if (blockers.empty()) {
+        err << ": they are not connected, even with every door open\n";
+      } else {
+        err << ": blocked by door" << (blockers.size() > 1 ? "s " : " ");
+        for (std::size_t i = 0; i < blockers.size(); ++i) err << (i ? ", " : "") << blockers[i];
+        err << "; opening " << (blockers.size() > 1 ? "them" : "it") << " gives a route\n";
+      }
+      return kNoAnswer;
+    }
+    const auto path = (*sol)["P"].as_atoms();
+    const auto actions = (*sol)["A"].as_atoms();
+    const auto dirs = (*sol)["D"].as_atoms();
+    const Value& cost = (*sol)["C"];
+    if (c.json_mode()) {
+      out << json{{"from", a.from},   {"to", a.to},           {"path", path},
+                  {"actions", actions}, {"directions", dirs}, {"cost", number_json(cost)}}
+                 .dump()
+          << "\n";
+      return kOk;
+    }
+    out << a.from << " -> " << a.to << ": cost " << number_text(cost) << ", " << actions.size()
+        << (actions.size() == 1 ? " step" : " steps") << "\n";
+    std::size_t w = 4;
+    for (const auto& n : path) w = std::max(w, n.size());
+    for (std::size_t i = 0; i < actions.size(); ++i) {
+      out << "  " << std::setw(2) << i + 1 << ". " << std::left << std::setw(static_cast<int>(w)) << path[i]
+          << "  " << std::setw(5) << dirs[i] << "  " << std::setw(19) << action_phrase(actions[i]) << "  -> "
+          << path[i + 1] << std::right << "\n";
+    }
+    return kOk;
+  } catch (const kb::PrologError& pe) {
+    c.fail(pe);
+  }
+}
+
+// --- hestia query -----------------------------------------------------------
+
+struct QueryArgs {
+  KbOptions kb;
+  std::string goal;
+  double time_limit = 2.0;
+  std::int64_t inferences = 10'000'000;
+  std::size_t max_solutions = 1000;
+};
+
+int cmd_query(const QueryArgs& a, std::ostream& out, std::ostream& err) {
+  Command c(a.kb, out, err);
+  kb::Engine& e = c.kb();
+  kb::QueryLimits limits{a.time_limit, a.inferences, true};
+  json answers = json::array();
+  std::size_t count = 0;
+  bool truncated = false;
+  try {
+    kb::Query q = e.query(a.goal, {}, limits);
+    while (auto sol = q.next()) {
+      ++count;
+      json obj = json::object();
+      std::string line;
+      for (const auto& [name, value] : sol->bindings()) {
+        obj[name] = to_json(value);
+        line += (line.empty() ? "" : ",\n") + name + " = " + value.to_prolog();
+      }
+      if (c.json_mode())
+        answers.push_back(std::move(obj));
+      else
+        out << (line.empty() ? "true" : line) << ".\n";
+      if (count >= a.max_solutions) {
+        truncated = true;
+        break;
+      }
+    }
+  } catch (const kb::PrologError& pe) {
+    if (pe.formal_name() == "time_limit_exceeded" || pe.formal_name() == "resource_error" ||
+        pe.formal_name() == "permission_error") {
+      err << "hestia: error: " << pe.what() << "\n";
+      if (pe.formal_name() == "permission_error")
+        err << "hestia: queries may only read the knowledge base; change doors and facts through "
+               "their commands\n";
+      else
+        err << "hestia: the query was stopped by its limits; see --time-limit and --inferences\n";
+      if (c.json_mode())
+        out << json{{"error", pe.formal_name()}, {"message", pe.what()}}.dump() << "\n";
+      return kInputError;
+    }
+    c.fail(pe);
+  }
+  if (truncated) err << "hestia: stopped after " << a.max_solutions << " solutions (--max-solutions)\n";
+  if (c.json_mode()) out << answers.dump() << "\n";
+  if (count == 0) {
+    if (!c.json_mode()) out << "false.\n";
+    return kNoAnswer;
+  }
+  return kOk;
+}
+
+}  // namespace
+
+int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  CLI::App app{"Hestia: the knowledge base and controller of an assistive home robot.\n"
+               "Facts about the house live in an embedded SWI-Prolog engine; routes come\n"
+               "from its rules. Exit codes: 0 success, 1 usage or input error, 2 no answer.",
+               "hestia"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "hestia 0.1.0");
+
+  RouteArgs ra;
+  auto* route = app.add_subcommand("route", "Minimum-cost route between two nodes of the house");
+  route->add_option("FROM", ra.from, "start node, e.g. kitchen")->required();
+  route->add_option("TO", ra.to, "goal node, e.g. bedroom")->required();
+  route->add_option("--closed", ra.closed, "treat these doors as closed for this query")->delimiter(',');
+  route->add_option("--unknown-doors", ra.unknown_doors,
+                    "route through doors in state unknown (allow, at a penalty) or not (forbid)")
+      ->check(CLI::IsMember({"allow", "forbid"}))
+      ->capture_default_str();
+  route->add_option("--unknown-door-penalty", ra.unknown_penalty,
+                    "cost added per unknown door passed (default 100)")
+      ->check(CLI::NonNegativeNumber);
+  add_kb_options(route, ra.kb);
+  route->footer("Example: hestia route kitchen bedroom --closed door_two --json");
+
+  QueryArgs qa;
+  auto* query = app.add_subcommand("query", "Run a read-only Prolog goal over the knowledge base");
+  query->add_option("GOAL", qa.goal, "a Prolog goal, e.g. 'route(kitchen, bedroom, R)'")->required();
+  query->add_option("--time-limit", qa.time_limit, "seconds the goal may run")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  query->add_option("--inferences", qa.inferences, "inferences the goal may use")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  query->add_option("--max-solutions", qa.max_solutions, "stop after this many solutions")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  add_kb_options(query, qa.kb);
+  query->footer("Example: hestia query 'reachable(kitchen, Nodes)' --json");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    std::ostringstream o, r;
+    int rc = app.exit(e, o, r);
+    out << o.str();
+    err << r.str();
+    return rc == 0 ? kOk : kInputError;
+  }
+
+  try {
+    if (route->parsed()) return cmd_route(ra, out, err);
+    if (query->parsed()) return cmd_query(qa, out, err);
+  } catch (const Reported& r) {
+    return r.code;
+  } catch (const kb::Error& e) {
+    err << "hestia: error: " << e.what() << "\n";
+    return kInputError;
+  } catch (const std::exception& e) {
+    err << "hestia: internal error: " << e.what() << "\n";
+    return kInputError;
+  }
+  return kInputError;
+}
+
+}  // namespace hestia::controller
