@@ -1,1 +1,12 @@
+# Google Benchmark programs (not tests: no ctest entries). Results and how
+# to rerun them: docs/benchmarks.md.
+find_package(benchmark REQUIRED)
 
+add_library(hestia_house_gen STATIC house_gen.cpp)
+target_include_directories(hestia_house_gen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hestia_house_gen PRIVATE hestia_warnings)
+
+add_executable(route_bench route_bench.cpp)
+target_link_libraries(route_bench PRIVATE hestia_house_gen hestia::kb Boost::headers
+                      benchmark::benchmark hestia_warnings)
+target_compile_definitions(route_bench PRIVATE HESTIA_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -261,8 +261,8 @@ House generate_house(std::size_t n, std::uint64_t seed) {
   if (h.pairs.empty()) h.pairs.emplace_back(candidates[0], candidates[1]);
 
   // A door whose state does not change any pair's route: the door of a
-  // reachable room that is in no pair. Failing that, any open door that
-  // is not a pair room's own door.
+  // reachable room that is in no pair. Failing that (tiny houses), an open
+  // door that leaves every pair connected when closed.
   auto in_pair = [&](std::uint32_t v) {
     return std::any_of(h.pairs.begin(), h.pairs.end(),
                        [v](const auto& p) { return p.first == v || p.second == v; });
@@ -273,13 +273,23 @@ House generate_house(std::size_t n, std::uint64_t seed) {
       h.toggle_door = room_door[r];
       break;
     }
-  if (h.toggle_door == UINT32_MAX) {
-    for (std::uint32_t d = 0; d < n && h.toggle_door == UINT32_MAX; ++d) {
-      if (h.nodes[d].kind != Kind::Door || h.is_closed(d)) continue;
-      bool pair_door = std::any_of(room_nodes.begin(), room_nodes.end(),
-                                   [&](std::uint32_t r) { return room_door[r] == d && in_pair(r); });
-      if (!pair_door) h.toggle_door = d;
+  for (std::uint32_t d = 0; d < n && h.toggle_door == UINT32_MAX; ++d) {
+    if (h.nodes[d].kind != Kind::Door || h.is_closed(d)) continue;
+    std::vector<char> seen(n, 0);
+    std::vector<std::uint32_t> stack{h.pairs[0].first};
+    seen[h.pairs[0].first] = 1;
+    while (!stack.empty()) {
+      std::uint32_t u = stack.back();
+      stack.pop_back();
+      for (std::uint32_t v : adj[u])
+        if (!seen[v] && v != d) {
+          seen[v] = 1;
+          stack.push_back(v);
+        }
     }
+    if (std::all_of(h.pairs.begin(), h.pairs.end(),
+                    [&](const auto& p) { return seen[p.first] && seen[p.second]; }))
+      h.toggle_door = d;
   }
   if (h.toggle_door == UINT32_MAX) throw std::logic_error("house generator: no door to toggle");
   return h;

@@ -20,7 +20,8 @@
 // - pairs: up to 8 (From, To) room pairs, far apart (rooms nearest to
 //   opposite corners of the grid), each with a route under the closed
 //   doors. toggle_door: an open door that lies on no route between other
-//   nodes (a room door of a room in no pair) when there is one.
+//   nodes (the door of a room in no pair) when there is one, else an open
+//   door whose closing leaves every pair connected.
 #pragma once
 
 #include <cstdint>

@@ -11,6 +11,7 @@
 
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -43,14 +44,17 @@ using BglGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directed
 
 // The same steps routing allows: no ND step, nothing into or out of a
 // closed door.
-BglGraph build_bgl(const House& h) {
-  BglGraph g(h.nodes.size());
+// (Held by unique_ptr: copying an adjacency_list trips GCC 12's
+// -Wmaybe-uninitialized inside Boost.)
+std::unique_ptr<BglGraph> build_bgl(const House& h) {
+  auto gp = std::make_unique<BglGraph>(h.nodes.size());
+  BglGraph& g = *gp;
   for (const Connection& c : h.connections) {
     if (h.is_closed(c.from) || h.is_closed(c.to)) continue;
     if (step_allowed(h.nodes[c.from].kind, h.nodes[c.to].kind)) boost::add_edge(c.from, c.to, c.cost, g);
     if (step_allowed(h.nodes[c.to].kind, h.nodes[c.from].kind)) boost::add_edge(c.to, c.from, c.cost, g);
   }
-  return g;
+  return gp;
 }
 
 struct BglSearch {
@@ -85,7 +89,7 @@ struct Prepared {
   House house;
   fs::path file;
   std::uintmax_t bytes = 0;
-  BglGraph bgl;
+  std::unique_ptr<BglGraph> bgl;
   std::vector<int> bgl_cost;        // per pair
   std::vector<std::size_t> bgl_len; // nodes on the path, per pair
   std::vector<Bindings> bindings;   // per pair: F, T
@@ -125,7 +129,7 @@ class Houses {
       BglSearch s;
       for (std::size_t i = 0; i < p->house.pairs.size(); ++i) {
         const auto& [a, b] = p->house.pairs[i];
-        p->bgl_cost.push_back(s.route(p->bgl, a, b));
+        p->bgl_cost.push_back(s.route(*p->bgl, a, b));
         p->bgl_len.push_back(s.path.size());
         p->bindings.push_back(pair_bindings(p->house, i));
       }
@@ -258,7 +262,7 @@ void BM_BGL_Dijkstra(benchmark::State& st) {
     std::size_t i = 0;
     for (auto _ : st) {
       const auto& [a, b] = p.house.pairs[i++ % p.house.pairs.size()];
-      int cost = s.route(p.bgl, a, b);
+      int cost = s.route(*p.bgl, a, b);
       benchmark::DoNotOptimize(cost);
       benchmark::DoNotOptimize(s.path.data());
     }
@@ -296,7 +300,7 @@ void BM_Thesis_AllPaths(benchmark::State& st) {
     auto found = attempts.find(n);
     if (found == attempts.end()) {
       const auto t0 = Clock::now();
-      auto r = e.first("thesis_allpaths:shortest_within(F, T, 10, R)", b);
+      auto r = e.first("thesis_allpaths:allpaths_within(F, T, 10, R)", b);
       const double secs = seconds_since(t0);
       const Value& res = r ? (*r)["R"] : Value::atom("none");
       if (res.is_atom() && res.as_atom() == "timeout") {
@@ -318,7 +322,7 @@ void BM_Thesis_AllPaths(benchmark::State& st) {
         continue;
       }
       const auto t0 = Clock::now();
-      auto r = e.first("thesis_allpaths:shortest(F, T, P, A, D, C, N)", b);
+      auto r = e.first("thesis_allpaths:allpaths_shortest(F, T, P, A, D, C, N)", b);
       st.SetIterationTime(seconds_since(t0));
       benchmark::DoNotOptimize(r);
     }
@@ -370,7 +374,7 @@ void BM_LoadHouse(benchmark::State& st) {
 
 constexpr std::size_t kSizes[] = {20, 1000, 10000, 100000};
 // Extra sizes for the thesis search only, to show its exponential growth.
-constexpr std::size_t kThesisSizes[] = {30, 36, 50, 100, 150, 200, 300};
+constexpr std::size_t kThesisSizes[] = {30, 36, 50, 100, 150, 200, 250, 300, 400, 500};
 
 void register_all() {
   using benchmark::RegisterBenchmark;

@@ -1,7 +1,6 @@
 :- module(thesis_allpaths,
-          [ goToFrom/6,                 % ?From, ?To, -Path, -Actions, -Directions, -Cost
-            shortest/7,                 % +From, +To, -Path, -Actions, -Directions, -Cost, -NPaths
-            shortest_within/4           % +From, +To, +Seconds, -Result
+          [ allpaths_shortest/7,        % +From, +To, -Path, -Actions, -Directions, -Cost, -NPaths
+            allpaths_within/4           % +From, +To, +Seconds, -Result
           ]).
 :- use_module(library(lists)).
 :- use_module(library(time)).
@@ -19,10 +18,13 @@ loop-free paths, which grows exponentially with the house.
 
 This is the baseline Hestia's routing (Dijkstra in C++) replaces; it is
 not part of the knowledge base. Consult it into an engine that has the
-rule modules loaded (module `house` must exist).
+rule modules loaded (module `house` must exist). The exports have names
+of their own because consulting imports them into `user`, where the
+kb's thesis module already put goToFrom/6; call goToFrom/6 of this
+module qualified, thesis_allpaths:goToFrom/6.
 
 ```
-?- shortest(kitchen, bedroom, P, A, D, C, N).
+?- allpaths_shortest(kitchen, bedroom, P, A, D, C, N).
 P = [kitchen, door_one, interior_corridor_one, corridor,
      interior_corridor_two, interior_corridor_three, door_four, bedroom],
 A = [cd, cd, fc, fc, fc, cd, cd],
@@ -111,27 +113,27 @@ path(Node, To, Visited, Path, [Action|Actions], [Dir|Dirs], Cost) :-
     path(Next, To, [Next|Visited], Path, Actions, Dirs, RestCost),
     Cost is StepCost + RestCost.
 
-%!  shortest(+From, +To, -Path, -Actions, -Directions, -Cost, -NPaths) is semidet.
+%!  allpaths_shortest(+From, +To, -Path, -Actions, -Directions, -Cost, -NPaths) is semidet.
 %
 %   All loop-free paths are collected with findall/3 and the cheapest
 %   (the first found among equals) is kept. NPaths is how many there
 %   were. Fails if there is none.
 
-shortest(From, To, Path, Actions, Directions, Cost, NPaths) :-
+allpaths_shortest(From, To, Path, Actions, Directions, Cost, NPaths) :-
     findall(C-r(P, A, D), goToFrom(From, To, P, A, D, C), All),
     All \== [],
     length(All, NPaths),
     keysort(All, [Cost-r(Path, Actions, Directions)|_]).
 
-%!  shortest_within(+From, +To, +Seconds, -Result) is det.
+%!  allpaths_within(+From, +To, +Seconds, -Result) is det.
 %
 %   Result is route(Path, Actions, Directions, Cost, NPaths), `none` if
 %   there is no path, or `timeout` if the search did not finish within
 %   Seconds (wall clock).
 
-shortest_within(From, To, Seconds, Result) :-
+allpaths_within(From, To, Seconds, Result) :-
     catch(call_with_time_limit(Seconds,
-                               (   shortest(From, To, P, A, D, C, N)
+                               (   allpaths_shortest(From, To, P, A, D, C, N)
                                ->  Result0 = route(P, A, D, C, N)
                                ;   Result0 = none
                                )),

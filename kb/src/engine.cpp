@@ -447,7 +447,8 @@ std::vector<Diagnostic> run_facts(const char* pred, int arity, const std::vector
     if (!put_value(a, files_value(files))) throw Error("cannot pass file names to Prolog");
     if (!call_once(pred, arity, "facts", a)) throw Error(std::string("facts:") + pred + " failed");
     std::vector<Diagnostic> out;
-    for (const Value& d : to_value(a + arity - 1).as_list()) out.push_back(to_diagnostic(d));
+    const Value diags = to_value(a + arity - 1);
+    for (const Value& d : diags.as_list()) out.push_back(to_diagnostic(d));
     return out;
   });
 }

@@ -1,1 +1,8 @@
-
+# End-to-end tests of the real `hestia` binary: exit codes, text, --json.
+add_executable(cli_e2e_tests cli_e2e_test.cpp)
+target_link_libraries(cli_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json hestia_warnings)
+target_compile_definitions(cli_e2e_tests PRIVATE
+  HESTIA_BIN="$<TARGET_FILE:hestia>"
+  HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(cli_e2e_tests hestia)
+gtest_discover_tests(cli_e2e_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -1,0 +1,303 @@
+// End-to-end: run the real hestia binary as a user would and check exit
+// code, stdout and stderr separately.
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("hestia_e2e_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs hestia with args; stdout and stderr go to files, no shell involved.
+  Result hestia(std::vector<std::string> args) {
+    args.insert(args.begin(), HESTIA_BIN);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    pid_t pid = 0;
+    Result r;
+    if (posix_spawn(&pid, HESTIA_BIN, &fa, nullptr, argv.data(), environ) != 0) {
+      posix_spawn_file_actions_destroy(&fa);
+      ADD_FAILURE() << "cannot start " << HESTIA_BIN;
+      return r;
+    }
+    posix_spawn_file_actions_destroy(&fa);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+
+  fs::path dir_;
+};
+
+const std::vector<std::string> kKitchenBedroom = {
+    "kitchen", "door_one", "interior_corridor_one", "corridor", "interior_corridor_two",
+    "interior_corridor_three", "door_four", "bedroom"};
+
+TEST_F(Cli, RouteTextShowsEveryStep) {
+  Result r = hestia({"route", "kitchen", "bedroom"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("kitchen -> bedroom: cost 700, 7 steps"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("7. door_four"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cross the door"), std::string::npos);
+  EXPECT_EQ(r.err, "");
+}
+
+TEST_F(Cli, RouteJsonIsExactlyOneObject) {
+  Result r = hestia({"route", "kitchen", "bedroom", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);  // throws (fails the test) on trailing text
+  EXPECT_EQ(j.size(), 6u);
+  EXPECT_EQ(j["from"], "kitchen");
+  EXPECT_EQ(j["to"], "bedroom");
+  EXPECT_EQ(j["path"].get<std::vector<std::string>>(), kKitchenBedroom);
+  EXPECT_EQ(j["actions"].get<std::vector<std::string>>(),
+            (std::vector<std::string>{"cd", "cd", "fc", "fc", "fc", "cd", "cd"}));
+  EXPECT_EQ(j["directions"].get<std::vector<std::string>>(),
+            (std::vector<std::string>{"east", "east", "east", "east", "east", "south", "south"}));
+  EXPECT_TRUE(j["cost"].is_number_integer());
+  EXPECT_EQ(j["cost"], 700);
+}
+
+TEST_F(Cli, ReverseRouteFollowsExecutionResult44) {
+  Result r = hestia({"route", "bedroom", "kitchen", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_EQ(j["directions"].get<std::vector<std::string>>(),
+            (std::vector<std::string>{"north", "north", "west", "west", "west", "west", "west"}));
+}
+
+TEST_F(Cli, NoRouteExitsTwoWithBlockers) {
+  Result r = hestia({"route", "living_room", "kitchen", "--closed", "door_one", "--json"});
+  EXPECT_EQ(r.code, 2);
+  json j = json::parse(r.out);
+  EXPECT_EQ(j, json::parse(R"({"error":"no_route","from":"living_room","to":"kitchen","blocked_by":["door_one"]})"));
+  EXPECT_NE(r.err.find("blocked by door door_one"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, ClosedListTakesCommas) {
+  Result r = hestia({"route", "kitchen", "bedroom", "--closed", "door_two,door_four", "--json"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(json::parse(r.out)["blocked_by"], json::parse(R"(["door_four"])"));
+}
+
+TEST_F(Cli, UnknownNodeSuggestsAndExitsOne) {
+  Result r = hestia({"route", "kitchn", "bedroom"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("unknown node 'kitchn'; did you mean kitchen?"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST_F(Cli, UnknownNodeJson) {
+  Result r = hestia({"route", "kitchen", "bedrom", "--json"});
+  EXPECT_EQ(r.code, 1);
+  json j = json::parse(r.out);
+  EXPECT_EQ(j["error"], "unknown_node");
+  EXPECT_EQ(j["node"], "bedrom");
+  EXPECT_EQ(j["suggestions"][0], "bedroom");
+}
+
+TEST_F(Cli, UnknownDoorInClosed) {
+  Result r = hestia({"route", "kitchen", "bedroom", "--closed", "dor_one"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("unknown door 'dor_one'; did you mean door_one"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, UsageErrorExitsOne) {
+  EXPECT_EQ(hestia({"route", "kitchen"}).code, 1);
+  EXPECT_EQ(hestia({"frobnicate"}).code, 1);
+  EXPECT_EQ(hestia({}).code, 1);
+  EXPECT_EQ(hestia({"route", "a", "b", "--unknown-doors", "sometimes"}).code, 1);
+}
+
+TEST_F(Cli, HelpOnEverySubcommand) {
+  for (const char* sub : {"route", "query"}) {
+    Result r = hestia({sub, "--help"});
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.out.find("--json"), std::string::npos) << sub << ": " << r.out;
+    EXPECT_NE(r.out.find("--facts"), std::string::npos) << sub;
+  }
+  Result top = hestia({"--help"});
+  EXPECT_EQ(top.code, 0);
+  EXPECT_NE(top.out.find("route"), std::string::npos);
+  EXPECT_NE(top.out.find("query"), std::string::npos);
+}
+
+TEST_F(Cli, FactsFileWithSyntaxErrorGivesPosition) {
+  fs::path f = write("bad.pl", "room(a).\nroom(b) room(c).\n");
+  Result r = hestia({"route", "a", "b", "--facts", f.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(f.string() + ":2:9: error: syntax error"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, FactsErrorsAllReportedInJson) {
+  fs::path f = write("bad.pl", "room(a).\n:- shell('true').\nconnection(a, b, up, 1).\n");
+  Result r = hestia({"route", "a", "a", "--facts", f.string(), "--json"});
+  EXPECT_EQ(r.code, 1);
+  json j = json::parse(r.out);
+  EXPECT_EQ(j["error"], "invalid_facts");
+  ASSERT_EQ(j["diagnostics"].size(), 2u) << r.out;
+  EXPECT_EQ(j["diagnostics"][0]["line"], 2);
+  EXPECT_EQ(j["diagnostics"][0]["code"], "directive");
+  EXPECT_EQ(j["diagnostics"][1]["line"], 3);
+  EXPECT_EQ(j["diagnostics"][1]["column"], 18);
+  EXPECT_EQ(j["diagnostics"][1]["code"], "type");
+}
+
+TEST_F(Cli, FactsFolderAndRepeatedFacts) {
+  fs::create_directories(dir_ / "house");
+  write("house/1_nodes.pl", "room(a). room(b). door(d).\n");
+  write("house/2_edges.pl", "connection(a, d, east, 5). connection(d, b, east, 7).\n");
+  Result r = hestia({"route", "a", "b", "--facts", (dir_ / "house").string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["cost"], 12);
+
+  fs::path nodes = write("nodes.pl", "room(a). room(b). door(d).\n");
+  fs::path edges = write("edges.pl", "connection(a, d, east, 1). connection(d, b, north, 1).\n");
+  Result r2 = hestia({"route", "b", "a", "--facts", nodes.string(), "--facts", edges.string(), "--json"});
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  EXPECT_EQ(json::parse(r2.out)["directions"], json::parse(R"(["south","west"])"));
+}
+
+TEST_F(Cli, MissingFactsPath) {
+  Result r = hestia({"route", "a", "b", "--facts", (dir_ / "nope.pl").string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("no such file or folder"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, HostileFactsFailFast) {
+  std::string digits(1'000'000, '9');
+  fs::path f = write("huge.pl", "room(a). room(b).\nconnection(a, b, east, " + digits + ").\n");
+  Result r = hestia({"route", "a", "b", "--facts", f.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(":2:24: error:"), std::string::npos) << r.err.substr(0, 300);
+  EXPECT_NE(r.err.find("[number_too_long]"), std::string::npos);
+
+  std::string deep;
+  for (int i = 0; i < 100'000; ++i) deep += "f(";
+  deep += "a";
+  for (int i = 0; i < 100'000; ++i) deep += ")";
+  fs::path g = write("deep.pl", "room(" + deep + ").\n");
+  Result r2 = hestia({"route", "a", "b", "--facts", g.string()});
+  EXPECT_EQ(r2.code, 1);
+  EXPECT_NE(r2.err.find("[clause_too_long]"), std::string::npos) << r2.err.substr(0, 300);
+}
+
+TEST_F(Cli, QueryPrintsEveryBinding) {
+  Result r = hestia({"query", "member(X, [a, b])"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "X = a.\nX = b.\n");
+}
+
+TEST_F(Cli, QueryJsonTypes) {
+  Result r = hestia({"query", "X = [kitchen, 700, 1.5, \"text\"], Y = f(a)", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0]["X"], json::parse(R"(["kitchen", 700, 1.5, "text"])"));
+  EXPECT_EQ(j[0]["Y"], json::parse(R"({"functor":"f","args":["a"]})"));
+}
+
+TEST_F(Cli, QueryRoute) {
+  Result r = hestia({"query", "route(kitchen, bathroom, route(P, _, _, C))", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_EQ(j[0]["C"], 400);
+  EXPECT_EQ(j[0].size(), 2u) << "anonymous variables are not reported";
+}
+
+TEST_F(Cli, QueryNoSolutionExitsTwo) {
+  Result r = hestia({"query", "route(living_room, kitchen, R, [closed([door_one])])"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "false.\n");
+  Result j = hestia({"query", "fail", "--json"});
+  EXPECT_EQ(j.code, 2);
+  EXPECT_EQ(json::parse(j.out), json::array());
+}
+
+TEST_F(Cli, QueryHaltDoesNotExit) {
+  Result r = hestia({"query", "halt"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("sandboxed"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, QueryCannotChangeFacts) {
+  Result r = hestia({"query", "retract(house:room(kitchen))"});
+  EXPECT_EQ(r.code, 1);
+  Result s = hestia({"query", "closeDoor(door_one)"});
+  EXPECT_EQ(s.code, 1);
+  EXPECT_NE(s.err.find("change doors and facts through their commands"), std::string::npos);
+}
+
+TEST_F(Cli, QueryLimitsStopRunaway) {
+  Result r = hestia({"query", "repeat, fail", "--json"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(json::parse(r.out)["error"], "resource_error");
+  Result t = hestia({"query", "length(L, N), N > 100000000", "--time-limit", "0.5", "--inferences", "100000000000"});
+  EXPECT_EQ(t.code, 1);
+  EXPECT_NE(t.err.find("--time-limit"), std::string::npos) << t.err;
+}
+
+TEST_F(Cli, QuerySyntaxError) {
+  Result r = hestia({"query", "route(kitchen,"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("Syntax error"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, QueryHugeIntegerRefused) {
+  Result r = hestia({"query", "X = " + std::string(100'000, '1')});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("resource"), std::string::npos) << r.err.substr(0, 300);
+}
+
+}  // namespace
