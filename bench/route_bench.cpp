@@ -84,11 +84,18 @@ struct BglSearch {
 
 // --- houses ----------------------------------------------------------------
 
+// Facts per file when a house is loaded for the query benchmarks (see
+// Houses::load).
+constexpr std::size_t kFactsPerSplitFile = 200;
+
 struct Prepared {
   std::size_t n = 0;
   House house;
-  fs::path file;
+  fs::path file;                    // the whole house in one file
+  std::vector<fs::path> split;      // the same facts, kFactsPerSplitFile per file
   std::uintmax_t bytes = 0;
+  double split_load_s = 0;          // last load_facts(split) by Houses::load
+  double first_route_s = 0;         // the first route/3 after it (builds the graph)
   std::unique_ptr<BglGraph> bgl;
   std::vector<int> bgl_cost;        // per pair
   std::vector<std::size_t> bgl_len; // nodes on the path, per pair
@@ -124,6 +131,8 @@ class Houses {
       p->house = generate_house(n);
       p->file = dir_ / ("house_" + std::to_string(n) + ".pl");
       write_facts(p->house, p->file);
+      p->split = write_facts_split(p->house, dir_ / ("house_" + std::to_string(n)), "part",
+                                   kFactsPerSplitFile);
       p->bytes = fs::file_size(p->file);
       p->bgl = build_bgl(p->house);
       BglSearch s;
@@ -139,15 +148,22 @@ class Houses {
   }
 
   // Loaded into the engine, graph built (by a first route query), and
-  // route/3 checked against BGL on every pair.
+  // route/3 checked against BGL on every pair. The house is loaded with
+  // Engine::load_facts (every check runs) from the split files: loading
+  // one big file costs O(facts x file size) in kb 0.1 (see
+  // docs/benchmarks.md), which would take minutes at 10 000 nodes.
   Prepared& load(std::size_t n) {
     Prepared& p = get(n);
     if (loaded_ == n) return p;
     Engine& e = Engine::instance();
-    e.load_facts({p.file});
+    auto t0 = Clock::now();
+    e.load_facts(p.split);
+    p.split_load_s = seconds_since(t0);
     loaded_ = n;
     for (std::size_t i = 0; i < p.bindings.size(); ++i) {
+      t0 = Clock::now();
       auto s = e.first("route(F, T, R)", p.bindings[i]);
+      if (i == 0) p.first_route_s = seconds_since(t0);
       const std::int64_t cost = s ? (*s)["R"].args().at(3).as_int() : -1;
       if (cost != p.bgl_cost[i])
         throw std::logic_error("route/3 and BGL disagree on pair " + std::to_string(i) + " of house " +
@@ -162,8 +178,8 @@ class Houses {
     Engine::instance().load_facts({Engine::default_house()});
     loaded_ = kThesis;
   }
-  // A benchmark reloaded house n itself (same content).
-  void loaded(std::size_t n) { loaded_ = n; }
+  // A benchmark changed the loaded house: load again on the next load().
+  void unload() { loaded_ = 0; }
 
  private:
   static constexpr std::size_t kThesis = 1;  // generated houses have >= 16 nodes
@@ -277,6 +293,7 @@ void BM_BGL_Dijkstra(benchmark::State& st) {
 // twice.
 struct ThesisAttempt {
   double seconds = 0;
+  std::int64_t paths = 0;
   bool reused = false;
 };
 
@@ -311,8 +328,7 @@ void BM_Thesis_AllPaths(benchmark::State& st) {
       if (!res.is_atom() && res.args().at(3).as_int() != p.bgl_cost[0])
         throw std::logic_error("thesis all-paths cost differs from Dijkstra's");
       if (res.is_atom()) throw std::logic_error("thesis all-paths found no path");
-      found = attempts.emplace(n, ThesisAttempt{secs, false}).first;
-      st.counters["loop_free_paths"] = static_cast<double>(res.args().at(4).as_int());
+      found = attempts.emplace(n, ThesisAttempt{secs, res.args().at(4).as_int(), false}).first;
     }
     ThesisAttempt& att = found->second;
     for (auto _ : st) {
@@ -327,6 +343,7 @@ void BM_Thesis_AllPaths(benchmark::State& st) {
       benchmark::DoNotOptimize(r);
     }
     common_counters(st, p);
+    st.counters["loop_free_paths"] = static_cast<double>(att.paths);
   });
 }
 
@@ -346,23 +363,56 @@ void BM_Route_ThesisHouse(benchmark::State& st) {
   });
 }
 
-// Engine::load_facts of the generated file: read, check every fact, and
-// replace the house in one transaction. The graph is built lazily by the
-// next route query; that first query is reported as first_route_ms.
+// Engine::load_facts of the generated house as one file: read, check
+// every fact, and replace the house in one transaction. A first attempt
+// runs the same predicate (facts:load_house/2, which load_facts calls)
+// under call_with_time_limit(10, ...); a house whose load does not finish
+// in 10 s (and every larger one) is skipped. A slow attempt is itself the
+// first measurement (manual time), so it is not repeated needlessly.
+struct LoadAttempt {
+  double seconds = 0;
+  bool reused = false;
+};
+
 void BM_LoadHouse(benchmark::State& st) {
+  static std::size_t too_slow_from = SIZE_MAX;
+  static std::map<std::size_t, LoadAttempt> attempts;
+  const auto n = static_cast<std::size_t>(st.range(0));
+  if (n >= too_slow_from) {
+    st.SkipWithError("exceeds 10 s (a smaller house already did)");
+    return;
+  }
   guarded(st, [&] {
-    const auto n = static_cast<std::size_t>(st.range(0));
     Prepared& p = houses().get(n);
     Engine& e = Engine::instance();
+    auto found = attempts.find(n);
+    if (found == attempts.end()) {
+      houses().unload();  // whatever happens next, the loaded house changes
+      const Bindings files{{"Fs", Value::list({Value::atom(p.file.string())})}};
+      const auto t0 = Clock::now();
+      try {
+        if (!e.holds("call_with_time_limit(10, facts:load_house(Fs, _))", files))
+          throw std::logic_error("facts:load_house/2 failed");
+      } catch (const hestia::kb::PrologError& err) {
+        if (err.formal_name() != "time_limit_exceeded") throw;
+        too_slow_from = n;
+        st.SkipWithError("exceeds 10 s");
+        return;
+      }
+      found = attempts.emplace(n, LoadAttempt{seconds_since(t0), false}).first;
+    }
+    LoadAttempt& att = found->second;
     for (auto _ : st) {
+      if (!att.reused && att.seconds > 0.5) {
+        att.reused = true;
+        st.SetIterationTime(att.seconds);
+        continue;
+      }
+      const auto t0 = Clock::now();
       auto warnings = e.load_facts({p.file});
+      st.SetIterationTime(seconds_since(t0));
       benchmark::DoNotOptimize(warnings);
     }
-    houses().loaded(n);
-    const auto t0 = Clock::now();
-    auto s = e.first("route(F, T, R)", p.bindings[0]);
-    st.counters["first_route_ms"] = seconds_since(t0) * 1e3;
-    if (!s) throw std::logic_error("no route after loading");
     st.counters["nodes"] = static_cast<double>(n);
     st.counters["facts"] = static_cast<double>(p.house.nodes.size() + p.house.connections.size() +
                                                p.house.closed.size());
@@ -370,11 +420,26 @@ void BM_LoadHouse(benchmark::State& st) {
   });
 }
 
+// The same house as files of kFactsPerSplitFile facts each, as the query
+// benchmarks load it: measured once, when Houses::load loaded it (so it
+// costs nothing extra here), with the first route query after it, which
+// builds the C++ graph (first_route_ms).
+void BM_LoadHouseSplit(benchmark::State& st) {
+  guarded(st, [&] {
+    const auto n = static_cast<std::size_t>(st.range(0));
+    Prepared& p = houses().load(n);
+    for (auto _ : st) st.SetIterationTime(p.split_load_s);
+    st.counters["nodes"] = static_cast<double>(n);
+    st.counters["files"] = static_cast<double>(p.split.size());
+    st.counters["first_route_ms"] = p.first_route_s * 1e3;
+  });
+}
+
 // --- registration ----------------------------------------------------------
 
 constexpr std::size_t kSizes[] = {20, 1000, 10000, 100000};
 // Extra sizes for the thesis search only, to show its exponential growth.
-constexpr std::size_t kThesisSizes[] = {30, 36, 50, 100, 150, 200, 250, 300, 400, 500};
+constexpr std::size_t kThesisSizes[] = {30, 36, 50, 100, 200, 300, 400, 500};
 
 void register_all() {
   using benchmark::RegisterBenchmark;
@@ -398,13 +463,19 @@ void register_all() {
         ->UseManualTime()
         ->Unit(benchmark::kMillisecond);
     if (main_size) {
-      auto* b = RegisterBenchmark("BM_LoadHouse", BM_LoadHouse)->Arg(arg)->Unit(benchmark::kMillisecond);
-      if (n >= 100000)
+      RegisterBenchmark("BM_LoadHouseSplit", BM_LoadHouseSplit)
+          ->Arg(arg)
+          ->UseManualTime()
+          ->Iterations(1)
+          ->Unit(benchmark::kMillisecond);
+      auto* b = RegisterBenchmark("BM_LoadHouse", BM_LoadHouse)
+                    ->Arg(arg)
+                    ->UseManualTime()
+                    ->Unit(benchmark::kMillisecond);
+      if (n >= 10000)
         b->Iterations(1);
-      else if (n >= 10000)
-        b->Iterations(3);
       else if (n >= 1000)
-        b->Iterations(10);
+        b->Iterations(3);
     }
   }
 }

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Quick start, command 1: install what is missing, build, and run the main
+# job on the bundled default house (the thesis house): the route from the
+# kitchen to the bedroom, as text and as JSON.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/install-deps.sh
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DHESTIA_BENCH=OFF >/dev/null
+cmake --build build --target hestia
+echo
+echo "== hestia route kitchen bedroom   (thesis Execution Result 4.1)"
+./build/controller/hestia route kitchen bedroom
+echo
+echo "== hestia route living_room kitchen --closed door_one --json   (Execution Result 4.7)"
+./build/controller/hestia route living_room kitchen --closed door_one --json || test $? -eq 2

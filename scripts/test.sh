@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Quick start, command 2 (and CI's .ci/run): install what is missing, build
+# with warnings as errors, and run every test: plunit files, GoogleTest,
+# and end-to-end tests of the binary. Then the same tests again in an
+# AddressSanitizer + UndefinedBehaviorSanitizer build.
+#   HESTIA_SKIP_SANITIZE=1  skip the sanitizer pass (quicker local runs)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/install-deps.sh
+jobs=$(nproc)
+
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHESTIA_WERROR=ON >/dev/null
+cmake --build build -j "$jobs"
+ctest --test-dir build -j "$jobs" --output-on-failure --timeout 300
+
+if [ "${HESTIA_SKIP_SANITIZE:-0}" != 1 ]; then
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DHESTIA_WERROR=ON \
+        -DHESTIA_SANITIZE=ON -DHESTIA_BENCH=OFF >/dev/null
+  cmake --build build-asan -j "$jobs"
+  # SWI-Prolog keeps its atom and clause tables until exit: that is not a
+  # leak of ours, so leak detection is off; every other check stays on.
+  ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600
+fi
