@@ -20,6 +20,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kMaxDepth = 10000;  // deeper terms are refused, not recursed into
+// An answer is copied into C++ memory: a bound on its size keeps a goal
+// such as length(L, 100000000) from exhausting the host.
+constexpr std::size_t kMaxCells = 2'000'000;
 
 // --- engines for threads that have none -----------------------------------
 
@@ -79,8 +82,10 @@ std::string atom_name(atom_t a) {
   return s ? std::string(s, len) : std::string();
 }
 
-Value to_value(term_t t, int depth = 0) {
+Value to_value(term_t t, std::size_t& cells, int depth = 0) {
   if (depth > kMaxDepth) throw Error("answer term nested deeper than " + std::to_string(kMaxDepth));
+  if (++cells > kMaxCells)
+    throw Error("answer term larger than " + std::to_string(kMaxCells) + " cells; ask for less");
   switch (PL_term_type(t)) {
     case PL_VARIABLE: return Value();
     case PL_INTEGER: {
@@ -104,10 +109,14 @@ Value to_value(term_t t, int depth = 0) {
     case PL_LIST_PAIR: {
       std::vector<Value> items;
       term_t head = PL_new_term_ref(), tail = PL_copy_term_ref(t);
-      while (PL_get_list(tail, head, tail)) items.push_back(to_value(head, depth + 1));
+      while (PL_get_list(tail, head, tail)) {
+        if (++cells > kMaxCells)
+          throw Error("answer list longer than " + std::to_string(kMaxCells) + " cells; ask for less");
+        items.push_back(to_value(head, cells, depth + 1));
+      }
       if (PL_get_nil(tail)) return Value::list(std::move(items));
       // A partial list: keep it as '[|]'(H, T) so nothing is lost.
-      Value rest = to_value(tail, depth + 1);
+      Value rest = to_value(tail, cells, depth + 1);
       for (auto it = items.rbegin(); it != items.rend(); ++it)
         rest = Value::compound("[|]", {*it, rest});
       return rest;
@@ -121,11 +130,17 @@ Value to_value(term_t t, int depth = 0) {
       term_t arg = PL_new_term_ref();
       for (size_t i = 1; i <= arity; ++i) {
         PL_get_arg(i, t, arg);
-        args.push_back(to_value(arg, depth + 1));
+        args.push_back(to_value(arg, cells, depth + 1));
       }
       return Value::compound(atom_name(name), std::move(args));
     }
   }
+}
+
+Value to_value(term_t t) {
+  if (!PL_is_acyclic(t)) throw Error("the answer is a cyclic term (such as X = f(X)), which cannot be copied out");
+  std::size_t cells = 0;
+  return to_value(t, cells);
 }
 
 bool put_value(term_t t, const Value& v) {
