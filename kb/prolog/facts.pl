@@ -126,17 +126,20 @@ limit_diagnostic(File, problem(Line, Col, Code, Message),
                  diagnostic(File, Line, Col, error, Code, Message)).
 
 read_terms(In, File, Text, MaxDiags, Located, Diags) :-
-    read_terms(In, File, Text, MaxDiags, Located, [], Diags0),
+    read_terms(In, r(File, Text, MaxDiags), pos(0, 1, 0), Located, [], 0, Diags0),
     reverse(Diags0, Diags).
 
-read_terms(In, File, Text, MaxDiags, Located, Acc, Diags) :-
-    length(Acc, N),
+%   Pos0 = pos(Offset, Line, LineStart) is where the previous term began:
+%   line numbers are found by scanning only the text between two terms,
+%   so a file is scanned once, however many terms it holds.
+read_terms(In, R, Pos0, Located, Acc, N, Diags) :-
+    R = r(File, Text, MaxDiags),
     (   N >= MaxDiags
     ->  Located = [],
         Diags = [diagnostic(File, 0, 0, error, too_many_errors,
                             "too many errors; fix these and check again")|Acc]
     ;   catch(read_term(In, Term,
-                        [ subterm_positions(Pos),
+                        [ subterm_positions(TermPos),
                           variable_names(Vars),
                           syntax_errors(error),
                           module(facts_syntax),
@@ -144,31 +147,54 @@ read_terms(In, File, Text, MaxDiags, Located, Acc, Diags) :-
                         ]),
               Error, true),
         (   nonvar(Error)
-        ->  read_error_diagnostic(File, Text, Error, D),
-            (   D = diagnostic(_,_,_,_,_,_), \+ stream_at_end(In)
-            ->  read_terms(In, File, Text, MaxDiags, Located, [D|Acc], Diags)
+        ->  read_error_diagnostic(File, Text, Pos0, Pos1, Error, D),
+            N1 is N + 1,
+            (   \+ stream_at_end(In)
+            ->  read_terms(In, R, Pos1, Located, [D|Acc], N1, Diags)
             ;   Located = [],
                 Diags = [D|Acc]
             )
         ;   Term == end_of_file
         ->  Located = [],
             Diags = Acc
-        ;   term_start(Pos, Start),
-            offset_line_col(Text, Start, Line, Col),
-            check_clause(Term, Vars, Pos, Text, File, Line, Col, Result),
+        ;   term_start(TermPos, Start),
+            advance(Text, Start, Pos0, Pos1),
+            pos_line_col(Pos1, Line, Col),
+            check_clause(Term, Vars, TermPos, Text, File, Pos1, Result),
             (   Result = ok(Fact)
             ->  Located = [fact(Fact, File, Line, Col)|Rest],
-                Acc1 = Acc
+                Acc1 = Acc, N1 = N
             ;   Result = warning(D)
             ->  Located = Rest,
-                Acc1 = [D|Acc]
+                Acc1 = [D|Acc], N1 = N
             ;   Result = error(D),
                 Located = Rest,
-                Acc1 = [D|Acc]
+                Acc1 = [D|Acc], N1 is N + 1
             ),
-            read_terms(In, File, Text, MaxDiags, Rest, Acc1, Diags)
+            read_terms(In, R, Pos1, Rest, Acc1, N1, Diags)
         )
     ).
+
+%   advance(+Text, +Offset, +Pos0, -Pos): Pos describes Offset, which is
+%   at or after the offset of Pos0.
+advance(Text, Offset, pos(O0, L0, LS0), pos(Offset, L, LS)) :-
+    (   Offset =< O0
+    ->  L = L0, LS = LS0
+    ;   Len is Offset - O0,
+        sub_string(Text, O0, Len, _, Between),
+        split_string(Between, "\n", "", Parts),
+        length(Parts, K),
+        L is L0 + K - 1,
+        (   K =:= 1
+        ->  LS = LS0
+        ;   last(Parts, LastPart),
+            string_length(LastPart, LL),
+            LS is Offset - LL
+        )
+    ).
+
+pos_line_col(pos(Offset, Line, LineStart), Line, Col) :-
+    Col is Offset - LineStart + 1.
 
 stream_at_end(In) :-
     at_end_of_stream(In).
@@ -179,12 +205,15 @@ term_start(Pos, Start) :-
     !.
 term_start(_, 0).
 
-read_error_diagnostic(File, _Text, error(syntax_error(What), stream(_, Line, LinePos, _)),
+read_error_diagnostic(File, Text, Pos0, Pos,
+                      error(syntax_error(What), stream(_, Line, LinePos, CharNo)),
                       diagnostic(File, Line, Col, error, syntax, Message)) :-
+    integer(CharNo),
     !,
-    Col is LinePos + 1,
+    advance(Text, CharNo, Pos0, Pos),   % where the next term's scan resumes
+    Col is LinePos + 1,                 % SWI-Prolog's column is the token's
     syntax_message(What, Message).
-read_error_diagnostic(File, _, Error, diagnostic(File, 0, 0, error, syntax, M)) :-
+read_error_diagnostic(File, _, Pos, Pos, Error, diagnostic(File, 0, 0, error, syntax, M)) :-
     message_to_string(Error, M).
 
 syntax_message(What, Message) :-
@@ -214,9 +243,14 @@ message_to_codes(Term, Codes) :-
     '$messages':translate_message(Term, Lines, []),
     with_output_to(codes(Codes), print_message_lines(current_output, '', Lines)).
 
-%   check_clause(+Term, +Vars, +Pos, +Text, +File, +Line, +Col, -Result)
+%   check_clause(+Term, +Vars, +TermPos, +Text, +File, +Pos, -Result)
+%   Pos is the pos/3 of the clause start (see advance/4).
 %   Result is ok(Fact), warning(Diag) or error(Diag).
-check_clause((:- Directive), _, _, _, File, Line, Col, Result) :-
+check_clause(Term, Vars, TermPos, Text, File, Pos, Result) :-
+    pos_line_col(Pos, Line, Col),
+    check_clause_(Term, Vars, TermPos, Text, File, Pos, Line, Col, Result).
+
+check_clause_((:- Directive), _, _, _, File, _, Line, Col, Result) :-
     !,
     (   harmless_declaration(Directive)
     ->  Result = warning(diagnostic(File, Line, Col, warning, declaration,
@@ -224,16 +258,16 @@ check_clause((:- Directive), _, _, _, File, Line, Col, Result) :-
     ;   Result = error(diagnostic(File, Line, Col, error, directive,
                  "directives are not allowed: a facts file is data and nothing in it is run; remove this line"))
     ).
-check_clause((?- _), _, _, _, File, Line, Col,
+check_clause_((?- _), _, _, _, File, _, Line, Col,
              error(diagnostic(File, Line, Col, error, directive,
                    "queries are not allowed: a facts file is data and nothing in it is run; remove this line"))) :- !.
-check_clause((_ :- _), _, _, _, File, Line, Col,
+check_clause_((_ :- _), _, _, _, File, _, Line, Col,
              error(diagnostic(File, Line, Col, error, rule,
                    "rules are not allowed in a facts file: write facts only, such as room(kitchen)."))) :- !.
-check_clause((_ --> _), _, _, _, File, Line, Col,
+check_clause_((_ --> _), _, _, _, File, _, Line, Col,
              error(diagnostic(File, Line, Col, error, rule,
                    "grammar rules are not allowed in a facts file: write facts only"))) :- !.
-check_clause(Term, Vars, Pos, Text, File, Line, Col, Result) :-
+check_clause_(Term, Vars, Pos, Text, File, ClausePos, Line, Col, Result) :-
     (   \+ callable(Term)
     ->  format(string(M), "~q is not a fact: write a fact such as room(kitchen).", [Term]),
         Result = error(diagnostic(File, Line, Col, error, not_a_fact, M))
@@ -243,7 +277,7 @@ check_clause(Term, Vars, Pos, Text, File, Line, Col, Result) :-
     ;   functor(Term, Name, Arity),
         functor(Schema, Name, Arity),
         fact_schema(Schema, _)
-    ->  check_args(Term, Schema, Pos, Text, File, Line, Col, Result)
+    ->  check_args(Term, Schema, Pos, Text, File, ClausePos, Line, Col, Result)
     ;   functor(Term, Name, Arity),
         unknown_predicate_message(Name, Arity, M),
         Result = error(diagnostic(File, Line, Col, error, unknown_predicate, M))
@@ -281,7 +315,7 @@ closest_by_distance(A, [B], D) :-
     atom_codes(A, AC), atom_codes(B, BC),
     topology:edit_distance(AC, BC, D).
 
-check_args(Term, Schema, Pos, Text, File, Line, Col, Result) :-
+check_args(Term, Schema, Pos, Text, File, ClausePos, Line, Col, Result) :-
     Term =.. [Name|Args],
     Schema =.. [_|Types],
     length(Args, Arity),
@@ -290,42 +324,55 @@ check_args(Term, Schema, Pos, Text, File, Line, Col, Result) :-
         nth1(N, Args, Arg),
         nth1(N, Types, Type),
         \+ valid_arg(Type, Arg)
-    ->  arg_position(Pos, N, Text, Line, Col, ALine, ACol),
+    ->  arg_position(Pos, N, Text, ClausePos, Line, Col, ALine, ACol),
         type_message(Type, Name/Arity, N, Arg, M),
         Result = error(diagnostic(File, ALine, ACol, error, type, M))
     ;   Result = ok(Term)
     ).
 
 valid_arg(node, X)      :- atom(X), X \== [].
+valid_arg(id, X)        :- atom(X), X \== [].
+valid_arg(name, X)      :- ( atom(X), X \== [] ; string(X) ).
 valid_arg(direction, X) :- atom(X), direction(X).
-valid_arg(cost, X)      :- number(X), X > 0, X =:= X.   % X =:= X rejects NaN
+valid_arg(cost, X)      :- finite(X), X > 0.
+valid_arg(metres, X)    :- finite(X).
+valid_arg(radians, X)   :- finite(X).
+valid_arg(positive_metres, X) :- finite(X), X > 0.
+valid_arg(polygon, X)   :- polygon(X).
+valid_arg(shape, circle(X, Y, R)) :- finite(X), finite(Y), finite(R), R > 0.
+valid_arg(shape, polygon(Ps)) :- polygon(Ps).
 
-type_message(node, PI, N, Arg, M) :-
-    format(string(M), "argument ~w of ~w must be a node name (an atom such as kitchen), not ~q",
-           [N, PI, Arg]).
-type_message(direction, PI, N, Arg, M) :-
-    format(string(M), "argument ~w of ~w must be north, south, east or west, not ~q",
-           [N, PI, Arg]).
-type_message(cost, PI, N, Arg, M) :-
-    format(string(M), "argument ~w of ~w must be a cost, a number greater than 0, not ~q",
-           [N, PI, Arg]).
+finite(X) :- number(X), X =:= X, abs(X) =\= inf.    % X =:= X rejects NaN
 
-arg_position(term_position(_,_,_,_,ArgsPos), N, Text, _, _, Line, Col) :-
+polygon(Ps) :-
+    is_list(Ps),
+    length(Ps, N), N >= 3,
+    forall(member(P, Ps), ( P = point(X, Y), finite(X), finite(Y) )).
+
+type_message(Type, PI, N, Arg, M) :-
+    type_description(Type, What),
+    format(string(M), "argument ~w of ~w must be ~w, not ~q", [N, PI, What, Arg]).
+
+type_description(node, "a node name (an atom such as kitchen)").
+type_description(direction, "north, south, east or west").
+type_description(cost, "a cost, a number greater than 0").
+type_description(id, "a name (an atom such as ana)").
+type_description(name, "a name, an atom or a string such as \"Ana\"").
+type_description(metres, "a number of metres").
+type_description(positive_metres, "a number of metres greater than 0").
+type_description(radians, "an angle in radians").
+type_description(polygon, "a list of at least 3 point(X, Y), in metres").
+type_description(shape, "circle(X, Y, Radius) or polygon([point(X, Y), ...]), in metres").
+
+arg_position(term_position(_,_,_,_,ArgsPos), N, Text, ClausePos, _, _, Line, Col) :-
     nth1(N, ArgsPos, APos),
     term_start(APos, Start),
     !,
-    offset_line_col(Text, Start, Line, Col).
-arg_position(_, _, _, Line, Col, Line, Col).
+    advance(Text, Start, ClausePos, Pos),
+    pos_line_col(Pos, Line, Col).
+arg_position(_, _, _, _, Line, Col, Line, Col).
 
-%   offset_line_col(+Text, +Offset, -Line, -Col): 1-based line and
-%   column of the character at Offset.
-offset_line_col(Text, Offset, Line, Col) :-
-    sub_string(Text, 0, Offset, _, Before),
-    split_string(Before, "\n", "", Parts),
-    length(Parts, Line),
-    last(Parts, LastPart),
-    string_length(LastPart, Len),
-    Col is Len + 1.
+
 
 %   Checks across all files: duplicates, nodes with two types, names
 %   that are used but never declared. Lookups go through red-black trees

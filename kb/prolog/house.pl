@@ -5,7 +5,14 @@
             cross/1,                    % ?Node
             connection/4,               % ?From, ?To, ?Direction, ?Cost
             closed/1,                   % ?Door
-            fact_schema/2               % ?Head, ?Doc
+            waypoint/4,                 % ?Node, ?X, ?Y, ?Yaw
+            region/2,                   % ?Room, ?Polygon
+            door_width/2,               % ?Door, ?Width
+            hazard/4,                   % ?Id, ?Kind, ?Room, ?Shape
+            person/2,                   % ?Id, ?Name
+            default_room/2,             % ?Person, ?Room
+            fact_schema/2,              % ?Head, ?Doc
+            fact_type/1                 % ?Type
           ]).
 
 /** <module> The facts a caretaker writes about a house
@@ -28,7 +35,13 @@ To = door_one, Dir = east, Cost = 100.
     interior/1,
     cross/1,
     connection/4,
-    closed/1.
+    closed/1,
+    waypoint/4,
+    region/2,
+    door_width/2,
+    hazard/4,
+    person/2,
+    default_room/2.
 
 %!  room(?Room) is nondet.
 %   Room is a tagged room (thesis Table 4.1 node type `room`).
@@ -46,11 +59,47 @@ To = door_one, Dir = east, Cost = 100.
 %   Door is closed when the facts are loaded (thesis `closed/1`). The
 %   robot's later observations, kept by the doors module, override it.
 
+%!  waypoint(?Node, ?X, ?Y, ?Yaw) is nondet.
+%   The metric pose of Node in the map frame (ROS REP-103: x east, y
+%   north, metres; Yaw in radians, counter-clockwise from x).
+%!  region(?Room, ?Polygon) is nondet.
+%   The floor area of Room: a list of at least three point(X, Y)
+%   vertices in metres, map frame, in order around the room.
+%!  door_width(?Door, ?Width) is nondet.
+%   The clear width of Door's doorway, in metres.
+%!  hazard(?Id, ?Kind, ?Room, ?Shape) is nondet.
+%   A static hazard a caretaker marked (a stove, stairs): Kind is an
+%   atom, Room the room it is in, Shape circle(X, Y, Radius) or
+%   polygon(Points) in metres, map frame.
+%!  person(?Id, ?Name) is nondet.
+%   A person the robot serves: Id an atom, Name an atom or string.
+%!  default_room(?Person, ?Room) is nondet.
+%   Where Person usually is, when the robot has not seen them.
+
+%!  fact_type(?Type) is nondet.
+%
+%   The argument types fact_schema/2 uses: `node` (an atom naming a
+%   node), `direction` (north, south, east or west), `cost` (a number
+%   > 0), `metres` (a finite number), `positive_metres`, `radians` (a
+%   finite number), `polygon` (a list of >= 3 point(X, Y)), `shape`
+%   (circle(X, Y, R) with R > 0, or polygon(Points)), `id` (an atom) and
+%   `name` (an atom or a string).
+
+fact_type(node).
+fact_type(direction).
+fact_type(cost).
+fact_type(metres).
+fact_type(positive_metres).
+fact_type(radians).
+fact_type(polygon).
+fact_type(shape).
+fact_type(id).
+fact_type(name).
+
 %!  fact_schema(?Head, ?Doc) is nondet.
 %
 %   Head is a fact a caretaker may write, with each argument replaced by
-%   its type: `node` (an atom naming a node), `direction` (north, south,
-%   east or west) or `cost` (a number > 0). Doc says what it means.
+%   its type (see fact_type/1). Doc says what it means.
 
 fact_schema(room(node),       "a room").
 fact_schema(door(node),       "a door").
@@ -59,3 +108,10 @@ fact_schema(cross(node),      "a junction outside any room").
 fact_schema(connection(node, node, direction, cost),
             "an edge, written once, usable both ways").
 fact_schema(closed(node),     "a door that is closed at start").
+fact_schema(waypoint(node, metres, metres, radians),
+            "the metric pose of a node, map frame").
+fact_schema(region(node, polygon), "the floor polygon of a room").
+fact_schema(door_width(node, positive_metres), "the clear width of a doorway").
+fact_schema(hazard(id, id, node, shape), "a static hazard in a room").
+fact_schema(person(id, name), "a person the robot serves").
+fact_schema(default_room(id, node), "where a person usually is").

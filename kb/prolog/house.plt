@@ -20,6 +20,6 @@ test(schema_types_known, fail) :-
     fact_schema(Head, _),
     Head =.. [_|Types],
     member(T, Types),
-    \+ memberchk(T, [node, direction, cost]).
+    \+ fact_type(T).
 
 :- end_tests(house).

@@ -160,6 +160,9 @@ reachable(From, Nodes, Options) :-
 
 %   Options, checked, as the term the foreign search takes:
 %   opts(UnknownPolicy, Penalty, ClosedDoors, OpenDoors).
+route_options([], opts(allow, Penalty, [], [])) :-
+    !,
+    default_unknown_door_penalty(Penalty).
 route_options(Options, opts(Unknown, Penalty, Closed, Open)) :-
     must_be(list, Options),
     maplist(known_route_option, Options),
@@ -210,21 +213,24 @@ sync_graph :-
     ;   with_mutex(hestia_graph_sync, load_doors(DG))
     ).
 
+%   Written out rather than aggregated: this runs before every query.
 topology_generation(G) :-
-    aggregate_all(max(X),
-                  ( member(P, [ house:room(_), house:door(_),
-                                house:interior(_), house:cross(_),
-                                house:connection(_,_,_,_) ]),
-                    predicate_property(P, last_modified_generation(X))
-                  ),
-                  G).
+    generation(house:room(_), G1),
+    generation(house:door(_), G2),
+    generation(house:interior(_), G3),
+    generation(house:cross(_), G4),
+    generation(house:connection(_,_,_,_), G5),
+    G is max(max(G1, G2), max(max(G3, G4), G5)).
 
 door_generation(G) :-
-    aggregate_all(max(X),
-                  ( member(P, [ doors:state(_,_), house:closed(_) ]),
-                    predicate_property(P, last_modified_generation(X))
-                  ),
-                  G).
+    generation(doors:state(_,_), G1),
+    generation(house:closed(_), G2),
+    G is max(G1, G2).
+
+generation(Head, G) :-
+    predicate_property(Head, last_modified_generation(G)),
+    !.
+generation(_, 0).
 
 load_topology(G) :-
     findall(N-T, node_type(N, T), Nodes),

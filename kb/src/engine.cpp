@@ -71,9 +71,14 @@ class EngineLease {
 std::string get_text(term_t t, unsigned flags) {
   char* s = nullptr;
   size_t len = 0;
-  // BUF_STACK, then copy: BUF_MALLOC + PL_free double-freed on 9.0.4.
-  if (!PL_get_nchars(t, &len, &s, flags | REP_UTF8 | BUF_STACK)) return {};
-  return std::string(s, len);
+  std::string out;
+  // BUF_STACK, then copy: BUF_MALLOC + PL_free double-freed on 9.0.4. The
+  // mark/release pair frees the buffer, else a long-running host dies of
+  // "Too many stacked strings" after ~10^6 calls.
+  PL_STRINGS_MARK();
+  if (PL_get_nchars(t, &len, &s, flags | REP_UTF8 | BUF_STACK)) out.assign(s, len);
+  PL_STRINGS_RELEASE();
+  return out;
 }
 
 std::string atom_name(atom_t a) {
@@ -325,7 +330,10 @@ std::string facts_error_summary(const std::vector<Diagnostic>& ds) {
     return d.severity == Diagnostic::Severity::Error;
   });
   std::string s = std::to_string(errors) + (errors == 1 ? " error" : " errors") + " in facts";
-  for (const auto& d : ds) s += "\n" + d.to_string();
+  for (const auto& d : ds) {
+    s += '\n';
+    s += d.to_string();
+  }
   return s;
 }
 }  // namespace

@@ -168,9 +168,13 @@ foreign_t pl_scan_limits(term_t text, term_t limits, term_t problems) {
     return false;
   char* s = nullptr;
   std::size_t len = 0;
-  if (!PL_get_nchars(text, &len, &s, CVT_STRING | CVT_ATOM | CVT_EXCEPTION | REP_UTF8 | BUF_STACK))
-    return false;
-  const std::vector<Problem> found = Scanner({s, len}, digits, name, tokens, max_problems).run();
+  std::vector<Problem> found;
+  bool ok = false;
+  PL_STRINGS_MARK();  // frees the BUF_STACK copy when done
+  ok = PL_get_nchars(text, &len, &s, CVT_STRING | CVT_ATOM | CVT_EXCEPTION | REP_UTF8 | BUF_STACK);
+  if (ok) found = Scanner({s, len}, digits, name, tokens, max_problems).run();
+  PL_STRINGS_RELEASE();
+  if (!ok) return false;
 
   term_t list = PL_copy_term_ref(problems), head = PL_new_term_ref();
   functor_t problem = PL_new_functor(PL_new_atom("problem"), 4);

@@ -64,9 +64,11 @@ Snapshot snapshot() {
   return {s.graph, s.doors};
 }
 
-bool get_atom_arg(term_t t, int n, atom_t* a) {
-  term_t arg = PL_new_term_ref();
-  return PL_get_arg(n, t, arg) && PL_get_atom(arg, a);
+// Reads argument n of t as an atom, through the caller's scratch term
+// reference: a fresh PL_new_term_ref() per call would pile up six refs per
+// edge until the foreign call returns.
+bool get_atom_arg(term_t t, int n, term_t scratch, atom_t* a) {
+  return PL_get_arg(n, t, scratch) && PL_get_atom(scratch, a);
 }
 
 std::optional<NodeType> node_type_of(atom_t a) {
@@ -128,10 +130,10 @@ foreign_t pl_set_topology(term_t gen, term_t nodes, term_t edges) {
   while (PL_get_list(list, head, list)) {
     atom_t a = 0, b = 0, dab = 0, dba = 0, aab = 0, aba = 0;
     double cost = 0;
-    if (!get_atom_arg(head, 1, &a) || !get_atom_arg(head, 2, &b) || !get_atom_arg(head, 3, &dab) ||
-        !get_atom_arg(head, 4, &dba) || !PL_get_arg(5, head, cost_t) ||
-        !PL_get_float(cost_t, &cost) || !get_atom_arg(head, 6, &aab) ||
-        !get_atom_arg(head, 7, &aba))
+    if (!get_atom_arg(head, 1, key, &a) || !get_atom_arg(head, 2, key, &b) ||
+        !get_atom_arg(head, 3, key, &dab) || !get_atom_arg(head, 4, key, &dba) ||
+        !PL_get_arg(5, head, cost_t) || !PL_get_float(cost_t, &cost) ||
+        !get_atom_arg(head, 6, key, &aab) || !get_atom_arg(head, 7, key, &aba))
       return PL_type_error("edge", head);
     if (!(cost >= 0.0) || !std::isfinite(cost)) return PL_domain_error("edge_cost", cost_t);
     auto ia = ag->index.find(a), ib = ag->index.find(b);
@@ -229,7 +231,7 @@ bool parse_query(term_t from, term_t to, term_t opts, Query& q, bool* type_error
   atom_t policy = 0;
   term_t pen = PL_new_term_ref(), cl = PL_new_term_ref(), op = PL_new_term_ref();
   double penalty = 0;
-  if (!get_atom_arg(opts, 1, &policy) || !PL_get_arg(2, opts, pen) ||
+  if (!get_atom_arg(opts, 1, cl, &policy) || !PL_get_arg(2, opts, pen) ||
       !PL_get_float(pen, &penalty) || !PL_get_arg(3, opts, cl) || !PL_get_arg(4, opts, op) ||
       !node_list(cl, g, q.closed) || !node_list(op, g, q.open)) {
     *type_error = true;
