@@ -335,23 +335,4 @@ std::string facts_text(const House& h) {
 
 void write_facts(const House& h, const std::filesystem::path& file) { write_text(file, facts_text(h)); }
 
-std::vector<std::filesystem::path> write_facts_split(const House& h, const std::filesystem::path& dir,
-                                                     const std::string& stem,
-                                                     std::size_t facts_per_file) {
-  if (facts_per_file == 0) throw std::invalid_argument("facts_per_file must be > 0");
-  std::filesystem::create_directories(dir);
-  const std::vector<std::string> lines = fact_lines(h);
-  std::vector<std::filesystem::path> files;
-  for (std::size_t first = 0; first < lines.size(); first += facts_per_file) {
-    char name[32];
-    std::snprintf(name, sizeof name, "_%04zu.pl", files.size());
-    files.push_back(dir / (stem + name));
-    std::string text = header(h);
-    for (std::size_t i = first; i < std::min(lines.size(), first + facts_per_file); ++i) text += lines[i];
-    write_text(files.back(), text);
-  }
-  return files;
-}
-
-
 }  // namespace hestia::bench

@@ -76,10 +76,5 @@ House generate_house(std::size_t n, std::uint64_t seed = kDefaultSeed);
 // cross/1, connection/4, closed/1).
 std::string facts_text(const House& h);
 void write_facts(const House& h, const std::filesystem::path& file);
-// The same facts split over files of at most facts_per_file facts each,
-// written as dir/<stem>_0000.pl, ...; returns the files in order.
-std::vector<std::filesystem::path> write_facts_split(const House& h, const std::filesystem::path& dir,
-                                                     const std::string& stem,
-                                                     std::size_t facts_per_file);
 
 }  // namespace hestia::bench

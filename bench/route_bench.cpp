@@ -84,17 +84,12 @@ struct BglSearch {
 
 // --- houses ----------------------------------------------------------------
 
-// Facts per file when a house is loaded for the query benchmarks (see
-// Houses::load).
-constexpr std::size_t kFactsPerSplitFile = 200;
-
 struct Prepared {
   std::size_t n = 0;
   House house;
   fs::path file;                    // the whole house in one file
-  std::vector<fs::path> split;      // the same facts, kFactsPerSplitFile per file
   std::uintmax_t bytes = 0;
-  double split_load_s = 0;          // last load_facts(split) by Houses::load
+  double load_s = 0;                // last load_facts by Houses::load
   double first_route_s = 0;         // the first route/3 after it (builds the graph)
   std::unique_ptr<BglGraph> bgl;
   std::vector<int> bgl_cost;        // per pair
@@ -131,8 +126,6 @@ class Houses {
       p->house = generate_house(n);
       p->file = dir_ / ("house_" + std::to_string(n) + ".pl");
       write_facts(p->house, p->file);
-      p->split = write_facts_split(p->house, dir_ / ("house_" + std::to_string(n)), "part",
-                                   kFactsPerSplitFile);
       p->bytes = fs::file_size(p->file);
       p->bgl = build_bgl(p->house);
       BglSearch s;
@@ -149,16 +142,14 @@ class Houses {
 
   // Loaded into the engine, graph built (by a first route query), and
   // route/3 checked against BGL on every pair. The house is loaded with
-  // Engine::load_facts (every check runs) from the split files: loading
-  // one big file costs O(facts x file size) in kb 0.1 (see
-  // docs/benchmarks.md), which would take minutes at 10 000 nodes.
+  // Engine::load_facts, every check running, as a caretaker's file is.
   Prepared& load(std::size_t n) {
     Prepared& p = get(n);
     if (loaded_ == n) return p;
     Engine& e = Engine::instance();
     auto t0 = Clock::now();
-    e.load_facts(p.split);
-    p.split_load_s = seconds_since(t0);
+    e.load_facts({p.file});
+    p.load_s = seconds_since(t0);
     loaded_ = n;
     for (std::size_t i = 0; i < p.bindings.size(); ++i) {
       t0 = Clock::now();
@@ -235,8 +226,9 @@ void BM_Route_Warm(benchmark::State& st) {
 
 // Cold: a door changes state, then a route query, which must reload the
 // door table before searching. The toggled door is a room door off every
-// query's route, so the answers stay the same; it is set back to its
-// initial state afterwards. With exclude_toggle, set_door_state/2 itself
+// query's route, so the answers stay the same (in the 20-node house, which
+// has no spare room, a door whose closing leaves every pair connected);
+// it is set back to its initial state afterwards. With exclude_toggle, set_door_state/2 itself
 // is left out of the timing (PauseTiming), leaving the query's reload.
 void run_cold(benchmark::State& st, bool exclude_toggle) {
   guarded(st, [&] {
@@ -286,7 +278,8 @@ void BM_BGL_Dijkstra(benchmark::State& st) {
   });
 }
 
-// The thesis's all-paths search on the farthest pair. A first attempt
+// The thesis's all-paths search on the first pair (rooms nearest to two
+// opposite corners). A first attempt
 // runs under call_with_time_limit(10, ...); a house whose attempt does not
 // finish (and every larger one) is skipped. When the attempt was slow it
 // is itself the measurement (manual time), so a 9 s query is not run
@@ -417,21 +410,7 @@ void BM_LoadHouse(benchmark::State& st) {
     st.counters["facts"] = static_cast<double>(p.house.nodes.size() + p.house.connections.size() +
                                                p.house.closed.size());
     st.counters["file_kB"] = static_cast<double>(p.bytes) / 1024.0;
-  });
-}
-
-// The same house as files of kFactsPerSplitFile facts each, as the query
-// benchmarks load it: measured once, when Houses::load loaded it (so it
-// costs nothing extra here), with the first route query after it, which
-// builds the C++ graph (first_route_ms).
-void BM_LoadHouseSplit(benchmark::State& st) {
-  guarded(st, [&] {
-    const auto n = static_cast<std::size_t>(st.range(0));
-    Prepared& p = houses().load(n);
-    for (auto _ : st) st.SetIterationTime(p.split_load_s);
-    st.counters["nodes"] = static_cast<double>(n);
-    st.counters["files"] = static_cast<double>(p.split.size());
-    st.counters["first_route_ms"] = p.first_route_s * 1e3;
+    st.counters["first_route_ms"] = houses().load(n).first_route_s * 1e3;
   });
 }
 
@@ -439,7 +418,7 @@ void BM_LoadHouseSplit(benchmark::State& st) {
 
 constexpr std::size_t kSizes[] = {20, 1000, 10000, 100000};
 // Extra sizes for the thesis search only, to show its exponential growth.
-constexpr std::size_t kThesisSizes[] = {30, 36, 50, 100, 200, 300, 400, 500};
+constexpr std::size_t kThesisSizes[] = {30, 36, 50, 100, 200, 300, 400, 450, 500};
 
 void register_all() {
   using benchmark::RegisterBenchmark;
@@ -463,11 +442,6 @@ void register_all() {
         ->UseManualTime()
         ->Unit(benchmark::kMillisecond);
     if (main_size) {
-      RegisterBenchmark("BM_LoadHouseSplit", BM_LoadHouseSplit)
-          ->Arg(arg)
-          ->UseManualTime()
-          ->Iterations(1)
-          ->Unit(benchmark::kMillisecond);
       auto* b = RegisterBenchmark("BM_LoadHouse", BM_LoadHouse)
                     ->Arg(arg)
                     ->UseManualTime()

@@ -36,3 +36,47 @@ connection(door_two, living_room, north, 100).
 connection(interior_corridor_two, interior_corridor_three, east, 100).
 connection(interior_corridor_three, door_four, south, 100).
 connection(door_four, bedroom, south, 100).
+
+% ---------------------------------------------------------------------------
+% Metric layout. The thesis gives no coordinates (its Figure 4.23 is a
+% gmapping map without a scale), so these are INVENTED, plausible values
+% that agree with the directions above: map frame as in ROS REP-103 (x east,
+% y north, metres; yaw in radians, counter-clockwise from east). The
+% corridor runs east along y = 0; the kitchen is at its west end, the
+% living room north of it, the bathroom and the bedroom south.
+
+% waypoint(Node, X, Y, Yaw): where the robot stands at a node, and facing.
+waypoint(kitchen,                 -2.0,  0.0,  3.1416).
+waypoint(door_one,                 0.0,  0.0,  0.0).
+waypoint(interior_corridor_one,    1.5,  0.0,  0.0).
+waypoint(door_three,               1.5, -1.0, -1.5708).
+waypoint(bathroom,                 1.5, -2.8, -1.5708).
+waypoint(corridor,                 3.8,  0.0,  0.0).
+waypoint(interior_corridor_two,    6.0,  0.0,  0.0).
+waypoint(door_two,                 6.0,  1.0,  1.5708).
+waypoint(living_room,              6.0,  3.5,  1.5708).
+waypoint(interior_corridor_three,  8.5,  0.0,  0.0).
+waypoint(door_four,                8.5, -1.0, -1.5708).
+waypoint(bedroom,                  8.5, -3.0, -1.5708).
+
+% region(Room, Polygon): each room's floor, vertices counter-clockwise.
+region(kitchen,     [point(-4.0, -2.5), point(0.0, -2.5), point(0.0, 2.5), point(-4.0, 2.5)]).
+region(corridor,    [point(0.0, -1.0), point(10.5, -1.0), point(10.5, 1.0), point(0.0, 1.0)]).
+region(bathroom,    [point(0.0, -4.5), point(3.5, -4.5), point(3.5, -1.0), point(0.0, -1.0)]).
+region(living_room, [point(3.5, 1.0), point(10.5, 1.0), point(10.5, 6.0), point(3.5, 6.0)]).
+region(bedroom,     [point(6.5, -5.0), point(10.5, -5.0), point(10.5, -1.0), point(6.5, -1.0)]).
+
+% door_width(Door, Metres): the clear opening of each doorway.
+door_width(door_one,   0.90).
+door_width(door_two,   0.90).
+door_width(door_three, 0.80).
+door_width(door_four,  0.80).
+
+% hazard(Id, Kind, Room, Shape): static hazards a caretaker marked.
+hazard(stove, stove, kitchen, circle(-3.4, 2.0, 0.45)).
+hazard(bath_step, step, bathroom,
+       polygon([point(2.6, -4.5), point(3.5, -4.5), point(3.5, -3.6), point(2.6, -3.6)])).
+
+% person(Id, Name) and default_room(Person, Room): who lives here.
+person(ana, "Ana").
+default_room(ana, living_room).

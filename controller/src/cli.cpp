@@ -31,6 +31,15 @@ void add_kb_options(CLI::App* cmd, KbOptions& o) {
   cmd->add_flag("--json", o.json, "print the answer as one JSON value");
 }
 
+json diagnostic_json(const kb::Diagnostic& d) {
+  return {{"file", d.file},
+          {"line", d.line},
+          {"col", d.column},
+          {"severity", d.severity == kb::Diagnostic::Severity::Error ? "error" : "warning"},
+          {"code", d.code},
+          {"message", d.message}};
+}
+
 // An error that has already been explained to the user.
 struct Reported {
   int code;
@@ -53,12 +62,7 @@ class Command {
       json diags = json::array();
       for (const auto& d : fe.diagnostics()) {
         err_ << d.to_string() << "\n";
-        diags.push_back({{"file", d.file},
-                         {"line", d.line},
-                         {"column", d.column},
-                         {"severity", d.severity == kb::Diagnostic::Severity::Error ? "error" : "warning"},
-                         {"code", d.code},
-                         {"message", d.message}});
+        diags.push_back(diagnostic_json(d));
       }
       err_ << "hestia: the facts have errors; fix them and run again\n";
       if (o_.json) out_ << json{{"error", "invalid_facts"}, {"diagnostics", diags}}.dump() << "\n";
@@ -269,6 +273,42 @@ int cmd_query(const QueryArgs& a, std::ostream& out, std::ostream& err) {
   return kOk;
 }
 
+// --- hestia check -----------------------------------------------------------
+
+struct CheckArgs {
+  std::vector<std::string> paths;
+  bool json = false;
+};
+
+int cmd_check(const CheckArgs& a, std::ostream& out, std::ostream& err) {
+  std::vector<std::filesystem::path> paths(a.paths.begin(), a.paths.end());
+  if (paths.empty()) paths.push_back(kb::Engine::default_house());
+  std::vector<std::filesystem::path> files;
+  try {
+    files = kb::Engine::expand_facts_paths(paths);
+  } catch (const kb::Error& e) {
+    err << "hestia: error: " << e.what() << "\n";
+    if (a.json) out << json{{"error", "no_such_path"}, {"message", e.what()}}.dump() << "\n";
+    return kInputError;
+  }
+  const auto diags = kb::Engine::instance().check_facts(files);
+  std::size_t errors = 0;
+  json list = json::array();
+  for (const auto& d : diags) {
+    if (d.severity == kb::Diagnostic::Severity::Error) ++errors;
+    if (a.json)
+      list.push_back(diagnostic_json(d));
+    else
+      out << d.to_string() << "\n";
+  }
+  if (a.json) out << list.dump() << "\n";
+  const std::size_t warnings = diags.size() - errors;
+  err << files.size() << (files.size() == 1 ? " file" : " files") << " checked: " << errors
+      << (errors == 1 ? " error" : " errors") << ", " << warnings << (warnings == 1 ? " warning" : " warnings")
+      << "\n";
+  return errors ? kInputError : kOk;
+}
+
 }  // namespace
 
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
@@ -309,6 +349,12 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   add_kb_options(query, qa.kb);
   query->footer("Example: hestia query 'reachable(kitchen, Nodes)' --json");
 
+  CheckArgs ca;
+  auto* check = app.add_subcommand("check", "Check facts files: schema, names, contradictions, reachability");
+  check->add_option("PATH", ca.paths, "facts files or folders of .pl files (default: the thesis house)");
+  check->add_flag("--json", ca.json, "print the diagnostics as a JSON list");
+  check->footer("Exit code 0: clean or warnings only; 1: errors.\nExample: hestia check facts/ --json");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -322,6 +368,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   try {
     if (route->parsed()) return cmd_route(ra, out, err);
     if (query->parsed()) return cmd_query(qa, out, err);
+    if (check->parsed()) return cmd_check(ca, out, err);
   } catch (const Reported& r) {
     return r.code;
   } catch (const kb::Error& e) {

@@ -11,6 +11,7 @@
 :- use_module(library(rbtrees)).
 :- use_module(house).
 :- use_module(topology).
+:- use_module(house_check).
 
 /** <module> Safe loading of caretaker facts files
 
@@ -82,7 +83,7 @@ check_house(Files, Facts, Diagnostics) :-
     maplist(read_file_facts, Files, Located, FileDiags),
     append(Located, AllLocated),
     append(FileDiags, Diags0),
-    semantic_checks(AllLocated, Facts, Diags1),
+    house_diagnostics(AllLocated, Facts, Diags1),
     append(Diags0, Diags1, Diags2),
     sort_diagnostics(Diags2, Diagnostics).
 
@@ -373,79 +374,6 @@ arg_position(term_position(_,_,_,_,ArgsPos), N, Text, ClausePos, _, _, Line, Col
 arg_position(_, _, _, _, Line, Col, Line, Col).
 
 
-
-%   Checks across all files: duplicates, nodes with two types, names
-%   that are used but never declared. Lookups go through red-black trees
-%   so that a house of 100 000 facts checks in well under a second.
-semantic_checks(Located, Facts, Diags) :-
-    dedupe(Located, Unique, DupDiags),
-    findall(F, member(fact(F,_,_,_), Unique), Facts),
-    findall(N-t(T, loc(Fi,Li,Co)),
-            ( member(fact(F,Fi,Li,Co), Unique), type_fact(F, N, T) ),
-            Typed),
-    two_type_diags(Typed, TypeDiags),
-    findall(N-T, member(N-t(T, _), Typed), TypePairs0),
-    sort(1, @<, TypePairs0, TypePairs),
-    list_to_rbtree(TypePairs, Types),
-    findall(D, ( member(fact(F,Fi,Li,Co), Unique),
-                 reference_diag(F, Fi, Li, Co, Types, D) ), RefDiags),
-    append([DupDiags, TypeDiags, RefDiags], Diags).
-
-type_fact(room(N), N, room).
-type_fact(door(N), N, door).
-type_fact(interior(N), N, interior).
-type_fact(cross(N), N, cross).
-
-dedupe(Located, Unique, Diags) :-
-    rb_empty(Seen0),
-    foldl(dedupe_one, Located, t(Seen0, [], []), t(_, URev, DRev)),
-    reverse(URev, Unique),
-    reverse(DRev, Diags).
-
-dedupe_one(fact(F, Fi, Li, Co), t(Seen, U, D), t(Seen1, U1, D1)) :-
-    (   rb_lookup(F, loc(FF, FL, _), Seen)
-    ->  Seen1 = Seen, U1 = U,
-        format(string(M), "duplicate of the fact at ~w:~w; remove one", [FF, FL]),
-        D1 = [diagnostic(Fi, Li, Co, warning, duplicate, M)|D]
-    ;   rb_insert_new(Seen, F, loc(Fi, Li, Co), Seen1),
-        U1 = [fact(F, Fi, Li, Co)|U],
-        D1 = D
-    ).
-
-two_type_diags(Typed, Diags) :-
-    msort(Typed, Sorted),
-    group_pairs_by_key(Sorted, Groups),
-    findall(diagnostic(Fi, Li, Co, error, two_types, M),
-            ( member(N-TLs, Groups),
-              TLs = [t(T1, _)|_],
-              member(t(T2, loc(Fi, Li, Co)), TLs), T2 \== T1,
-              format(string(M), "~w is declared both ~w and ~w; a node has one type", [N, T1, T2])
-            ),
-            Diags).
-
-reference_diag(connection(A, B, _, _), Fi, Li, Co, Types, D) :-
-    member(N, [A, B]),
-    \+ rb_lookup(N, _, Types),
-    unknown_node_diag(N, Fi, Li, Co, Types, D).
-reference_diag(connection(A, A, _, _), Fi, Li, Co, _,
-               diagnostic(Fi, Li, Co, error, self_loop, M)) :-
-    format(string(M), "connection from ~w to itself; a connection joins two different nodes", [A]).
-reference_diag(closed(N), Fi, Li, Co, Types, D) :-
-    (   \+ rb_lookup(N, _, Types)
-    ->  unknown_node_diag(N, Fi, Li, Co, Types, D)
-    ;   \+ rb_lookup(N, door, Types)
-    ->  format(string(M), "closed(~w): ~w is not a door; only doors can be closed", [N, N]),
-        D = diagnostic(Fi, Li, Co, error, not_a_door, M)
-    ).
-
-unknown_node_diag(N, Fi, Li, Co, Types, diagnostic(Fi, Li, Co, error, unknown_node, M)) :-
-    rb_keys(Types, Declared),
-    topology:closest_names(N, Declared, 3, Close),
-    (   Close == []
-    ->  format(string(M), "unknown node ~w: declare it with room/1, door/1, interior/1 or cross/1", [N])
-    ;   atomic_list_concat(Close, ', ', CloseText),
-        format(string(M), "unknown node ~w; did you mean ~w?", [N, CloseText])
-    ).
 
 sort_diagnostics(Diags, Sorted) :-
     map_list_to_pairs(diag_key, Diags, Keyed),

@@ -8,7 +8,12 @@ check_text(Text, Diags) :-
         write(Out, Text),
         close(Out)),
     call_cleanup(check_house([File], _, Diags0), delete_file(File)),
-    maplist(strip_file, Diags0, Diags).
+    exclude(whole_house_warning, Diags0, Diags1),
+    maplist(strip_file, Diags1, Diags).
+
+% These tests use tiny houses without poses; house_check.plt tests these.
+whole_house_warning(diagnostic(_, _, _, warning, Code, _)) :-
+    memberchk(Code, [no_waypoint, unreachable]).
 
 strip_file(diagnostic(_, L, C, S, Code, _), d(L, C, S, Code)).
 
@@ -27,7 +32,7 @@ test(thesis_house_clean, Diags == []) :-
     current_prolog_flag(hestia_default_house, F),
     check_house([F], _, Diags).
 
-test(thesis_house_fact_count, N == 23) :-
+test(thesis_house_fact_count, N == 48) :-
     current_prolog_flag(hestia_default_house, F),
     check_house([F], Facts, _),
     length(Facts, N).
@@ -83,7 +88,7 @@ test(two_types, Codes == [two_types]) :-
 test(duplicate_warning, Diags == [d(2, 1, warning, duplicate)]) :-
     check_text("room(a).\nroom(a).\n", Diags).
 
-test(closed_not_a_door, Codes == [not_a_door]) :-
+test(closed_not_a_door, Codes == [wrong_type]) :-
     codes("room(a).\nclosed(a).\n", Codes).
 
 test(self_loop, Codes == [self_loop]) :-
@@ -139,7 +144,7 @@ test(several_files_one_house, Cost == 2) :-
     setup_call_cleanup(tmp_file_stream(text, F2, O2),
                        write(O2, "connection(a, d, east, 1). connection(d, b, east, 1).\n"), close(O2)),
     call_cleanup(load_house([F1, F2], Diags), (delete_file(F1), delete_file(F2))),
-    assertion(Diags == []),
+    assertion(\+ memberchk(diagnostic(_, _, _, error, _, _), Diags)),
     route(a, b, route(_, _, _, Cost)).
 
 :- end_tests(facts_loading).

@@ -4,7 +4,7 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(pairs)).
-:- use_module(library(rbtrees)).
+:- use_module(library(aggregate)).
 :- use_module(topology, []).
 :- use_module(actions).
 
@@ -14,8 +14,9 @@ The checks that need the whole house, run after each fact passed its
 schema check (facts:check_house/3): duplicates and contradictions,
 names used but never declared, steps that Table 4.1 does not allow,
 doors that join fewer than two places, rooms nobody can reach, nodes
-without a pose. Lookups go through red-black trees, so a house of
-100 000 facts checks in well under a second.
+without a pose. Lookups go through thread-local tables indexed by
+SWI-Prolog's clause indexing (hash tables in C): measured, this is
+several times faster than red-black trees for a 10 000-node house.
 
 ```
 ?- house_diagnostics([fact(room(a), 'h.pl', 1, 1), fact(room(a), 'h.pl', 2, 1)], F, D).
@@ -31,24 +32,38 @@ D = [diagnostic('h.pl', 2, 1, warning, duplicate, "duplicate of the fact at h.pl
 %   each valid by the schema. Facts is the same without duplicates.
 %   Diagnostics are the problems found, in no particular order.
 
+:- thread_local
+    declared/3,                 % Node, Type, Loc: first declaration
+    person_id/1,                % Id
+    adjacent/2,                 % A, B: an allowed step, both ways
+    visited/1,                  % Node: found by the component search
+    has_waypoint/1.             % Node
+
 house_diagnostics(Located, Facts, Diags) :-
+    setup_call_cleanup(
+        clear_tables,
+        diagnostics(Located, Facts, Diags),
+        clear_tables).
+
+clear_tables :-
+    retractall(declared(_, _, _)),
+    retractall(person_id(_)),
+    retractall(adjacent(_, _)),
+    retractall(visited(_)),
+    retractall(has_waypoint(_)).
+
+diagnostics(Located, Facts, Diags) :-
     dedupe(Located, Unique, DupDiags),
     findall(F, member(fact(F,_,_,_), Unique), Facts),
-    findall(N-t(T, loc(Fi,Li,Co)),
-            ( member(fact(F,Fi,Li,Co), Unique), type_fact(F, N, T) ),
-            Typed),
-    two_type_diags(Typed, TypeDiags),
-    first_per_key(Typed, FirstTyped),
-    list_to_rbtree(FirstTyped, Types),
-    findall(P-x, member(fact(person(P, _),_,_,_), Unique), People0),
-    sort(1, @<, People0, People1),
-    list_to_rbtree(People1, People),
+    declare_nodes(Unique, TypeDiags),
+    forall(member(fact(person(P, _),_,_,_), Unique), assertz(person_id(P))),
+    forall(member(fact(waypoint(N,_,_,_),_,_,_), Unique), assertz(has_waypoint(N))),
     findall(D, ( member(fact(F,Fi,Li,Co), Unique),
-                 reference_diag(F, loc(Fi,Li,Co), Types, People, D) ), RefDiags),
+                 reference_diag(F, loc(Fi,Li,Co), D) ), RefDiags),
     single_value_diags(Unique, SingleDiags),
-    connection_diags(Unique, Types, ConnDiags),
-    graph_diags(Unique, Types, GraphDiags),
-    pose_diags(Unique, Types, PoseDiags),
+    connection_diags(Unique, ConnDiags),
+    graph_diags(Unique, GraphDiags),
+    pose_diags(Unique, PoseDiags),
     append([DupDiags, TypeDiags, RefDiags, SingleDiags, ConnDiags, GraphDiags, PoseDiags],
            Diags).
 
@@ -60,65 +75,69 @@ type_fact(cross(N), N, cross).
 diag(loc(F, L, C), Severity, Code, Format, Args, diagnostic(F, L, C, Severity, Code, M)) :-
     format(string(M), Format, Args).
 
-% Keep the first pair of each key (the list is in file order).
-first_per_key(Pairs, Firsts) :-
-    foldl(first_key, Pairs, t(Seen0, []), t(_, Rev)) -> true ; true,
-    rb_empty(Seen0),
-    foldl(first_key, Pairs, t(Seen0, []), t(_, Rev)),
-    reverse(Rev, Firsts0),
-    keysort(Firsts0, Firsts).
-
-first_key(K-V, t(Seen, Acc), t(Seen1, Acc1)) :-
-    (   rb_insert_new(Seen, K, x, Seen1)
-    ->  Acc1 = [K-V|Acc]
-    ;   Seen1 = Seen, Acc1 = Acc
-    ).
-
+%   Exact duplicates: sort numbered facts so equal ones are adjacent, the
+%   first in file order leading.
 dedupe(Located, Unique, Diags) :-
-    rb_empty(Seen0),
-    foldl(dedupe_one, Located, t(Seen0, [], []), t(_, URev, DRev)),
-    reverse(URev, Unique),
-    reverse(DRev, Diags).
+    foldl(number_fact, Located, Numbered, 0, _),
+    msort(Numbered, Sorted),
+    dupes(Sorted, none, Kept, Diags),
+    keysort(Kept, ByIndex),
+    pairs_values(ByIndex, Unique).
 
-dedupe_one(fact(F, Fi, Li, Co), t(Seen, U, D), t(Seen1, U1, D1)) :-
-    (   rb_lookup(F, loc(FF, FL, _), Seen)
-    ->  Seen1 = Seen, U1 = U,
-        diag(loc(Fi, Li, Co), warning, duplicate,
-             "duplicate of the fact at ~w:~w; remove one", [FF, FL], Dg),
-        D1 = [Dg|D]
-    ;   rb_insert_new(Seen, F, loc(Fi, Li, Co), Seen1),
-        U1 = [fact(F, Fi, Li, Co)|U],
-        D1 = D
+number_fact(fact(F, Fi, Li, Co), F-(I-loc(Fi, Li, Co)), I0, I) :-
+    I is I0 + 1.
+
+dupes([], _, [], []).
+dupes([F-(I-Loc)|T], Prev, Kept, Diags) :-
+    (   Prev = F-loc(PF, PL, _)
+    ->  Kept = Kept1,
+        diag(Loc, warning, duplicate, "duplicate of the fact at ~w:~w; remove one", [PF, PL], D),
+        Diags = [D|Diags1],
+        Prev1 = Prev
+    ;   Loc = loc(Fi, Li, Co),
+        Kept = [I-fact(F, Fi, Li, Co)|Kept1],
+        Diags = Diags1,
+        Prev1 = F-Loc
+    ),
+    dupes(T, Prev1, Kept1, Diags1).
+
+%   The first declaration of a node wins; a later one with another type
+%   is an error.
+declare_nodes(Unique, Diags) :-
+    foldl(declare_node, Unique, Diags0, []),
+    Diags = Diags0.
+
+declare_node(fact(F, Fi, Li, Co), Diags, Tail) :-
+    (   type_fact(F, N, T)
+    ->  (   declared(N, T0, _)
+        ->  (   T0 == T
+            ->  Diags = Tail
+            ;   diag(loc(Fi, Li, Co), error, two_types,
+                     "~w is declared both ~w and ~w; a node has one type", [N, T0, T], D),
+                Diags = [D|Tail]
+            )
+        ;   assertz(declared(N, T, loc(Fi, Li, Co))),
+            Diags = Tail
+        )
+    ;   Diags = Tail
     ).
-
-two_type_diags(Typed, Diags) :-
-    msort(Typed, Sorted),
-    group_pairs_by_key(Sorted, Groups),
-    findall(D,
-            ( member(N-TLs, Groups),
-              TLs = [t(T1, _)|_],
-              member(t(T2, Loc), TLs), T2 \== T1,
-              diag(Loc, error, two_types,
-                   "~w is declared both ~w and ~w; a node has one type", [N, T1, T2], D)
-            ),
-            Diags).
 
 %   Names a fact uses must be declared, with the right type.
-reference_diag(Fact, Loc, Types, People, D) :-
+reference_diag(Fact, Loc, D) :-
     reference(Fact, Name, Wanted),
     (   Wanted == person
-    ->  \+ rb_lookup(Name, _, People),
+    ->  \+ person_id(Name),
         diag(Loc, error, unknown_person,
              "unknown person ~w: declare it with person(~w, Name)", [Name, Name], D)
-    ;   \+ rb_lookup(Name, t(_, _), Types)
-    ->  unknown_node_diag(Name, Loc, Types, D)
+    ;   \+ declared(Name, _, _)
+    ->  unknown_node_diag(Name, Loc, D)
     ;   Wanted \== any,
-        rb_lookup(Name, t(Type, _), Types),
+        declared(Name, Type, _),
         Type \== Wanted
     ->  functor(Fact, F, A),
         diag(Loc, error, wrong_type, "~w/~w needs a ~w, but ~w is a ~w", [F, A, Wanted, Name, Type], D)
     ).
-reference_diag(connection(A, A, _, _), Loc, _, _, D) :-
+reference_diag(connection(A, A, _, _), Loc, D) :-
     diag(Loc, error, self_loop,
          "connection from ~w to itself; a connection joins two different nodes", [A], D).
 
@@ -132,8 +151,8 @@ reference(hazard(_, _, R, _), R, room).
 reference(default_room(P, _), P, person).
 reference(default_room(_, R), R, room).
 
-unknown_node_diag(N, Loc, Types, D) :-
-    rb_keys(Types, Declared),
+unknown_node_diag(N, Loc, D) :-
+    findall(K, declared(K, _, _), Declared),
     topology:closest_names(N, Declared, 3, Close),
     (   Close == []
     ->  diag(Loc, error, unknown_node,
@@ -148,7 +167,7 @@ single_value_diags(Unique, Diags) :-
     findall(Key-f(F, loc(Fi,Li,Co)),
             ( member(fact(F,Fi,Li,Co), Unique), single_key(F, Key) ),
             Keyed),
-    msort_stable(Keyed, Sorted),
+    keysort(Keyed, Sorted),                 % stable: file order within a key
     group_pairs_by_key(Sorted, Groups),
     findall(D,
             ( member(Key-[f(_, loc(FF, FL, _))|Rest], Groups),
@@ -173,13 +192,9 @@ key_text(hazard(N), T) :- format(string(T), "hazard with id ~w", [N]).
 key_text(person(N), T) :- format(string(T), "person with id ~w", [N]).
 key_text(default_room(N), T) :- format(string(T), "default room for ~w", [N]).
 
-% Sort on keys only, keeping file order within a key.
-msort_stable(Pairs, Sorted) :-
-    keysort(Pairs, Sorted).
-
 %   The same pair connected twice: a duplicate if both say the same,
 %   a contradiction otherwise. And steps Table 4.1 does not allow.
-connection_diags(Unique, Types, Diags) :-
+connection_diags(Unique, Diags) :-
     findall(K-c(Dir, Cost, loc(Fi,Li,Co)),
             ( member(fact(connection(A, B, D0, Cost), Fi, Li, Co), Unique),
               A \== B,
@@ -202,8 +217,8 @@ connection_diags(Unique, Types, Diags) :-
             PairDiags),
     findall(D,
             ( member(fact(connection(A, B, _, _), Fi, Li, Co), Unique),
-              rb_lookup(A, t(TA, _), Types),
-              rb_lookup(B, t(TB, _), Types),
+              declared(A, TA, _),
+              declared(B, TB, _),
               transition(TA, TB, nd),
               transition(TB, TA, nd),
               diag(loc(Fi, Li, Co), error, nd_step,
@@ -218,105 +233,87 @@ canonical_pair(A, B, Dir, B-A, Rev) :- topology:reverse_direction(Dir, Rev).
 
 %   Doors that join fewer than two places; rooms cut off from the rest
 %   even with every door open.
-graph_diags(Unique, Types, Diags) :-
-    findall(A-B, ( member(fact(connection(A, B, _, _),_,_,_), Unique),
-                   allowed_either_way(A, B, Types) ), Edges0),
-    findall(B-A, member(A-B, Edges0), Back),
-    append(Edges0, Back, Edges1),
-    sort(Edges1, Edges),
-    group_pairs_by_key(Edges, Adj0),
-    list_to_rbtree(Adj0, Adj),
+graph_diags(Unique, Diags) :-
+    forall(( member(fact(connection(A, B, _, _),_,_,_), Unique),
+             A \== B,
+             allowed_either_way(A, B) ),
+           ( assertz(adjacent(A, B)), assertz(adjacent(B, A)) )),
     findall(D,
-            ( rb_in(Door, t(door, Loc), Types),
-              ( rb_lookup(Door, Ns, Adj) -> length(Ns, K) ; K = 0 ),
+            ( declared(Door, door, Loc),
+              ( setof(X, adjacent(Door, X), Xs) -> length(Xs, K) ; K = 0 ),
               K < 2,
               diag(Loc, error, dangling_door,
                    "door ~w joins ~w place(s); a door must connect two places", [Door, K], D)
             ),
             DoorDiags),
-    findall(R, rb_in(R, t(room, _), Types), Rooms),
-    unreachable_room_diags(Rooms, Adj, Types, RoomDiags),
+    findall(R, declared(R, room, _), Rooms),
+    unreachable_room_diags(Rooms, RoomDiags),
     append(DoorDiags, RoomDiags, Diags).
 
-allowed_either_way(A, B, Types) :-
-    rb_lookup(A, t(TA, _), Types),
-    rb_lookup(B, t(TB, _), Types),
+allowed_either_way(A, B) :-
+    declared(A, TA, _),
+    declared(B, TB, _),
     (   transition(TA, TB, X), X \== nd
     ->  true
     ;   transition(TB, TA, Y), Y \== nd
     ).
 
-unreachable_room_diags(Rooms, _, _, []) :-
+%   The component with the most rooms is the house; a room outside it
+%   cannot be reached. Components are found one room at a time, each
+%   marking what it visits.
+unreachable_room_diags(Rooms, []) :-
     length(Rooms, N), N < 2, !.
-unreachable_room_diags(Rooms, Adj, Types, Diags) :-
-    components(Rooms, Adj, Components),
-    map_list_to_pairs(room_count(Rooms), Components, Counted),
-    keysort(Counted, Sorted),
-    last(Sorted, _-Main),
-    Main = [Anchor|_] -> true ; true,
-    list_to_rbtree_set(Main, MainSet),
+unreachable_room_diags(Rooms, Diags) :-
+    foldl(room_component, Rooms, Components, []),
+    foldl(bigger_component, Components, 0-[], _-Main),
+    Main = [Anchor|_],
+    retractall(visited(_)),
+    forall(member(R, Main), assertz(visited(R))),
     findall(D,
             ( member(R, Rooms),
-              \+ rb_lookup(R, _, MainSet),
-              rb_lookup(R, t(room, Loc), Types),
-              main_room(Rooms, MainSet, Anchor),
+              \+ visited(R),
+              declared(R, room, Loc),
               diag(Loc, warning, unreachable,
                    "room ~w cannot be reached from ~w, even with every door open; connect it", [R, Anchor], D)
             ),
             Diags).
 
-main_room(Rooms, Set, Room) :-
-    member(Room, Rooms),
-    rb_lookup(Room, _, Set),
-    !.
-
-room_count(Rooms, Component, Count) :-
-    list_to_rbtree_set(Component, Set),
-    aggregate_all(count, ( member(R, Rooms), rb_lookup(R, _, Set) ), Count0),
-    Count is Count0.
-
-list_to_rbtree_set(List, Tree) :-
-    sort(List, Sorted),
-    findall(X-x, member(X, Sorted), Pairs),
-    list_to_rbtree(Pairs, Tree).
-
-% Connected components containing the given start nodes, each a sorted
-% list, found by breadth-first search.
-components(Starts, Adj, Components) :-
-    rb_empty(Seen0),
-    foldl(component(Adj), Starts, Seen0-[], _-Rev),
-    reverse(Rev, Components).
-
-component(Adj, Start, Seen-Acc, Seen1-Acc1) :-
-    (   rb_lookup(Start, _, Seen)
-    ->  Seen1 = Seen, Acc1 = Acc
-    ;   rb_insert_new(Seen, Start, x, S0),
-        bfs([Start], Adj, S0, Seen1, [Start], Nodes),
-        sort(Nodes, Sorted),
-        Acc1 = [Sorted|Acc]
+% Components as lists of the rooms they hold, in order of their first room.
+room_component(Room, Cs, Tail) :-
+    (   visited(Room)
+    ->  Cs = Tail
+    ;   assertz(visited(Room)),
+        dfs([Room], [Room], Nodes),
+        include(is_room, Nodes, RoomsIn),
+        msort(RoomsIn, Sorted),
+        Cs = [Sorted|Tail]
     ).
 
-bfs([], _, Seen, Seen, Nodes, Nodes).
-bfs([N|Queue], Adj, Seen0, Seen, Nodes0, Nodes) :-
-    ( rb_lookup(N, Ns, Adj) -> true ; Ns = [] ),
-    foldl(visit, Ns, t(Seen0, Queue, Nodes0), t(Seen1, Queue1, Nodes1)),
-    bfs(Queue1, Adj, Seen1, Seen, Nodes1, Nodes).
+is_room(N) :- declared(N, room, _).
 
-visit(N, t(Seen, Q, Ns), t(Seen1, Q1, Ns1)) :-
-    (   rb_insert_new(Seen, N, x, Seen1)
-    ->  append(Q, [N], Q1), Ns1 = [N|Ns]
-    ;   Seen1 = Seen, Q1 = Q, Ns1 = Ns
+dfs([], Nodes, Nodes).
+dfs([N|Stack], Nodes0, Nodes) :-
+    findall(M, ( adjacent(N, M), \+ visited(M) ), Next0),
+    sort(Next0, Next),
+    forall(member(M, Next), assertz(visited(M))),
+    append(Next, Stack, Stack1),
+    append(Next, Nodes0, Nodes1),
+    dfs(Stack1, Nodes1, Nodes).
+
+% The component with the most rooms; the first one found on ties.
+bigger_component(Component, Best0-Main0, Best-Main) :-
+    length(Component, Count),
+    (   Count > Best0
+    ->  Best = Count, Main = Component
+    ;   Best = Best0, Main = Main0
     ).
 
 %   Poses: every node should have a waypoint (a warning, since routing
 %   works without), and a room's waypoint should lie inside its region.
-pose_diags(Unique, Types, Diags) :-
-    findall(N-x, member(fact(waypoint(N,_,_,_),_,_,_), Unique), W0),
-    sort(1, @<, W0, W1),
-    list_to_rbtree(W1, Waypoints),
+pose_diags(Unique, Diags) :-
     findall(D,
-            ( rb_in(N, t(_, Loc), Types),
-              \+ rb_lookup(N, _, Waypoints),
+            ( declared(N, _, Loc),
+              \+ has_waypoint(N),
               diag(Loc, warning, no_waypoint,
                    "~w has no waypoint(~w, X, Y, Yaw): the robot cannot drive to it", [N, N], D)
             ),
@@ -340,5 +337,9 @@ point_in_polygon(X, Y, Points) :-
 
 crossings([_], _, _, N, N) :- !.
 crossings([point(X1, Y1), point(X2, Y2)|Rest], X, Y, N0, N) :-
-    (   (Y1 > Y) =\= (Y2 > Y) -> true ; fail )
-    ->  true ; true.
+    (   ( Y1 > Y, Y2 =< Y ; Y2 > Y, Y1 =< Y ),
+        X < X1 + (Y - Y1) * (X2 - X1) / (Y2 - Y1)
+    ->  N1 is N0 + 1
+    ;   N1 = N0
+    ),
+    crossings([point(X2, Y2)|Rest], X, Y, N1, N).

@@ -3,6 +3,9 @@
 :- use_module(library(assoc)).
 :- use_module(library(apply)).
 :- use_module(library(lists)).
+:- use_module(library(yall)).
+:- use_module(library(pairs)).
+:- use_module(library(aggregate)).
 
 % Two routes of equal cost and length from a to b, through d1/i1 and
 % through d2/i2; and a cheaper-looking detour c with more steps.
@@ -159,23 +162,53 @@ test(disconnected_no_blockers, fail) :-
 
 % Property: on random houses, the foreign Dijkstra agrees with a plain
 % Bellman-Ford written here over edge/4, step_action/3 and door states.
+%   The houses pass the facts checker: no ND steps, each pair connected
+%   once, and no door joining fewer than two places (such doors are
+%   dropped, repeatedly, since dropping one may strand another).
 random_house(Seed, Text) :-
     set_random(seed(Seed)),
     N = 30,
     numlist(1, N, Is),
     maplist(random_node, Is, Nodes),
-    findall(C, ( between(1, 70, _),
-                 random_member(A-_, Nodes), random_member(B-_, Nodes), A \== B,
-                 random_member(D, [north, south, east, west]),
-                 random_between(1, 9, Cost),
-                 format(string(C), "connection(~w, ~w, ~w, ~w).~n", [A, B, D, Cost]) ),
+    findall(c(P, Q, D, Cost),
+            ( between(1, 70, _),
+              random_member(A-TA, Nodes), random_member(B-TB, Nodes), A \== B,
+              transition(TA, TB, Act), Act \== nd,
+              msort([A, B], [P, Q]),
+              random_member(D, [north, south, east, west]),
+              random_between(1, 9, Cost) ),
             Conns0),
-    sort(Conns0, Conns),
-    findall(S, ( member(Name-Type, Nodes), format(string(S), "~w(~w).~n", [Type, Name]) ), Decls),
-    findall(S, ( member(Name-door, Nodes), random(X), X < 0.2,
+    sort(1, @<, Conns0, Conns1),
+    one_per_pair(Conns1, Conns2),
+    drop_dangling_doors(Nodes, Conns2, Nodes1, Conns),
+    findall(S, ( member(Name-Type, Nodes1), format(string(S), "~w(~w).~n", [Type, Name]) ), Decls),
+    findall(S, ( member(c(A, B, D, C), Conns),
+                 format(string(S), "connection(~w, ~w, ~w, ~w).~n", [A, B, D, C]) ), ConnLines),
+    findall(S, ( member(Name-door, Nodes1), random(X), X < 0.2,
                  format(string(S), "closed(~w).~n", [Name]) ), Closed),
-    append([Decls, Conns, Closed], Lines),
+    append([Decls, ConnLines, Closed], Lines),
     atomic_list_concat(Lines, Text).
+
+node_in(Names, N-_) :- memberchk(N, Names).
+touches(Names, c(A, B, _, _)) :- ( memberchk(A, Names) ; memberchk(B, Names) ), !.
+
+one_per_pair(Conns, Unique) :-
+    findall((P-Q)-C, ( member(C, Conns), C = c(P, Q, _, _) ), Keyed),
+    keysort(Keyed, Sorted),
+    group_pairs_by_key(Sorted, Groups),
+    findall(C, member(_-[C|_], Groups), Unique).
+
+drop_dangling_doors(Nodes, Conns, NodesOut, ConnsOut) :-
+    findall(D, ( member(D-door, Nodes),
+                 aggregate_all(count, ( member(c(A, B, _, _), Conns), ( A == D ; B == D ) ), K),
+                 K < 2 ),
+            Dangling),
+    (   Dangling == []
+    ->  NodesOut = Nodes, ConnsOut = Conns
+    ;   exclude(node_in(Dangling), Nodes, Nodes1),
+        exclude(touches(Dangling), Conns, Conns1),
+        drop_dangling_doors(Nodes1, Conns1, NodesOut, ConnsOut)
+    ).
 
 random_node(I, Name-Type) :-
     random_member(Type, [room, door, door, interior, cross]),

@@ -185,12 +185,15 @@ TEST_F(Cli, FactsErrorsAllReportedInJson) {
   EXPECT_EQ(r.code, 1);
   json j = json::parse(r.out);
   EXPECT_EQ(j["error"], "invalid_facts");
-  ASSERT_EQ(j["diagnostics"].size(), 2u) << r.out;
-  EXPECT_EQ(j["diagnostics"][0]["line"], 2);
-  EXPECT_EQ(j["diagnostics"][0]["code"], "directive");
-  EXPECT_EQ(j["diagnostics"][1]["line"], 3);
-  EXPECT_EQ(j["diagnostics"][1]["column"], 18);
-  EXPECT_EQ(j["diagnostics"][1]["code"], "type");
+  json errors = json::array();
+  for (const auto& d : j["diagnostics"])
+    if (d["severity"] == "error") errors.push_back(d);
+  ASSERT_EQ(errors.size(), 2u) << r.out;
+  EXPECT_EQ(errors[0]["line"], 2);
+  EXPECT_EQ(errors[0]["code"], "directive");
+  EXPECT_EQ(errors[1]["line"], 3);
+  EXPECT_EQ(errors[1]["col"], 18);
+  EXPECT_EQ(errors[1]["code"], "type");
 }
 
 TEST_F(Cli, FactsFolderAndRepeatedFacts) {
