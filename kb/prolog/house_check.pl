@@ -320,6 +320,7 @@ pose_diags(Unique, Diags) :-
             Missing),
     findall(D,
             ( member(fact(region(R, Polygon),_,_,_), Unique),
+              declared(R, room, _),
               member(fact(waypoint(R, X, Y, _), Fi, Li, Co), Unique),
               \+ point_in_polygon(X, Y, Polygon),
               diag(loc(Fi, Li, Co), warning, waypoint_outside_region,
