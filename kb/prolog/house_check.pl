@@ -37,7 +37,7 @@ D = [diagnostic('h.pl', 2, 1, warning, duplicate, "duplicate of the fact at h.pl
     person_id/1,                % Id
     adjacent/2,                 % A, B: an allowed step, both ways
     visited/1,                  % Node: found by the component search
-    has_waypoint/1.             % Node
+    waypoint_at/4.              % Node, X, Y, Loc: first waypoint
 
 house_diagnostics(Located, Facts, Diags) :-
     setup_call_cleanup(
@@ -50,14 +50,15 @@ clear_tables :-
     retractall(person_id(_)),
     retractall(adjacent(_, _)),
     retractall(visited(_)),
-    retractall(has_waypoint(_)).
+    retractall(waypoint_at(_, _, _, _)).
 
 diagnostics(Located, Facts, Diags) :-
     dedupe(Located, Unique, DupDiags),
     findall(F, member(fact(F,_,_,_), Unique), Facts),
     declare_nodes(Unique, TypeDiags),
     forall(member(fact(person(P, _),_,_,_), Unique), assertz(person_id(P))),
-    forall(member(fact(waypoint(N,_,_,_),_,_,_), Unique), assertz(has_waypoint(N))),
+    forall(( member(fact(waypoint(N,X,Y,_),Fi,Li,Co), Unique), \+ waypoint_at(N, _, _, _) ),
+           assertz(waypoint_at(N, X, Y, loc(Fi,Li,Co)))),
     findall(D, ( member(fact(F,Fi,Li,Co), Unique),
                  reference_diag(F, loc(Fi,Li,Co), D) ), RefDiags),
     single_value_diags(Unique, SingleDiags),
@@ -313,7 +314,7 @@ bigger_component(Component, Best0-Main0, Best-Main) :-
 pose_diags(Unique, Diags) :-
     findall(D,
             ( declared(N, _, Loc),
-              \+ has_waypoint(N),
+              \+ waypoint_at(N, _, _, _),
               diag(Loc, warning, no_waypoint,
                    "~w has no waypoint(~w, X, Y, Yaw): the robot cannot drive to it", [N, N], D)
             ),
@@ -321,9 +322,9 @@ pose_diags(Unique, Diags) :-
     findall(D,
             ( member(fact(region(R, Polygon),_,_,_), Unique),
               declared(R, room, _),
-              member(fact(waypoint(R, X, Y, _), Fi, Li, Co), Unique),
+              waypoint_at(R, X, Y, Loc),
               \+ point_in_polygon(X, Y, Polygon),
-              diag(loc(Fi, Li, Co), warning, waypoint_outside_region,
+              diag(Loc, warning, waypoint_outside_region,
                    "the waypoint of ~w (~w, ~w) lies outside its region", [R, X, Y], D)
             ),
             Outside),
