@@ -1,6 +1,8 @@
 :- module(doors,
           [ door_state/2,               % ?Door, ?State
+            door_state/4,               % ?Door, ?State, ?Source, ?Time
             set_door_state/2,           % +Door, +State
+            set_door_state/4,           % +Door, +State, +Source, +Time
             door_state_value/1,         % ?State
             non_open_doors/1            % -Pairs
           ]).
@@ -22,6 +24,7 @@ S = closed.
 */
 
 :- dynamic state/2.                     % state(Door, State), robot-set
+:- dynamic state_since/3.               % state_since(Door, Source, Time)
 
 %!  door_state_value(?State) is nondet.
 %
@@ -57,6 +60,22 @@ effective_state(Door, State) :-
     ;   State = open
     ).
 
+%!  door_state(?Door, ?State, ?Source, ?Time) is nondet.
+%
+%   As door_state/2, with who set the state (Source, e.g. `cli` or
+%   `perception`) and when (Time, seconds since the Unix epoch). A state
+%   that comes from the facts has Source `facts` and Time 0; a door
+%   nobody set has Source `default` and Time 0.
+
+door_state(Door, State, Source, Time) :-
+    door_state(Door, State),
+    (   state_since(Door, S, T)
+    ->  Source = S, Time = T
+    ;   house:closed(Door), \+ state(Door, _)
+    ->  Source = facts, Time = 0
+    ;   Source = default, Time = 0
+    ).
+
 %!  set_door_state(+Door, +State) is det.
 %
 %   Record that Door is now in State. Routing sees the change at its
@@ -67,14 +86,27 @@ effective_state(Door, State) :-
 %          or unknown.
 
 set_door_state(Door, State) :-
+    get_time(Now),
+    set_door_state(Door, State, prolog, Now).
+
+%!  set_door_state(+Door, +State, +Source, +Time) is det.
+%
+%   As set_door_state/2, recording who set it and when. This is what
+%   the C++ knowledge base calls after the state store has committed.
+
+set_door_state(Door, State, Source, Time) :-
     must_be_door(Door),
     must_be(atom, State),
     (   door_state_value(State)
     ->  true
     ;   domain_error(door_state, State)
     ),
+    must_be(atom, Source),
+    must_be(number, Time),
     transaction(( retractall(state(Door, _)),
-                  assertz(state(Door, State)) )).
+                  retractall(state_since(Door, _, _)),
+                  assertz(state(Door, State)),
+                  assertz(state_since(Door, Source, Time)) )).
 
 %!  non_open_doors(-Pairs) is det.
 %

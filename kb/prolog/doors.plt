@@ -31,6 +31,13 @@ test(not_a_door, error(existence_error(door, kitchen))) :-
 test(not_a_door_query, error(existence_error(door, kitchen))) :-
     door_state(kitchen, _).
 
+test(source_and_time, [S-Src-T == closed-cli-12.5, cleanup(reset_doors)]) :-
+    set_door_state(door_one, closed, cli, 12.5),
+    door_state(door_one, S, Src, T).
+
+test(default_source, Src == default) :-
+    door_state(door_two, _, Src, _).
+
 test(non_open, [Pairs == [door_two-unknown], cleanup(reset_doors)]) :-
     set_door_state(door_one, open),
     set_door_state(door_two, unknown),
@@ -44,8 +51,8 @@ test(non_open, [Pairs == [door_two-unknown], cleanup(reset_doors)]) :-
                                                       closed(d).\n")),
                                 cleanup(thesis_house) ]).
 
-test(closed_fact_gives_closed, S == closed) :-
-    door_state(d, S).
+test(closed_fact_gives_closed, S-Src == closed-facts) :-
+    door_state(d, S, Src, _).
 
 test(robot_overrides_fact, [S == open, cleanup(reset_doors)]) :-
     set_door_state(d, open),

@@ -14,6 +14,8 @@ foreign predicates that only the hestia binary registers.
 :- user:use_module(doors).
 :- user:use_module(routing).
 :- user:use_module(thesis).
+:- user:use_module(hazards).
+:- user:use_module(people).
 :- user:use_module(house_check).
 :- user:use_module(facts).
 :- user:use_module(host).

@@ -54,4 +54,5 @@ load_checked(Files) :-
 %   Forget every door state the robot set; doors are as the facts say.
 
 reset_doors :-
-    retractall(doors:state(_, _)).
+    retractall(doors:state(_, _)),
+    retractall(doors:state_since(_, _, _)).
