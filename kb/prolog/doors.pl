@@ -4,6 +4,7 @@
             set_door_state/2,           % +Door, +State
             set_door_state/4,           % +Door, +State, +Source, +Time
             door_state_value/1,         % ?State
+            check_door_state/2,         % +Door, +State
             non_open_doors/1            % -Pairs
           ]).
 :- use_module(library(error)).
@@ -95,18 +96,26 @@ set_door_state(Door, State) :-
 %   the C++ knowledge base calls after the state store has committed.
 
 set_door_state(Door, State, Source, Time) :-
-    must_be_door(Door),
-    must_be(atom, State),
-    (   door_state_value(State)
-    ->  true
-    ;   domain_error(door_state, State)
-    ),
+    check_door_state(Door, State),
     must_be(atom, Source),
     must_be(number, Time),
     transaction(( retractall(state(Door, _)),
                   retractall(state_since(Door, _, _)),
                   assertz(state(Door, State)),
                   assertz(state_since(Door, Source, Time)) )).
+
+%!  check_door_state(+Door, +State) is det.
+%
+%   Succeeds if Door may be set to State, else throws the error
+%   set_door_state/2 would. Changes nothing.
+
+check_door_state(Door, State) :-
+    must_be_door(Door),
+    must_be(atom, State),
+    (   door_state_value(State)
+    ->  true
+    ;   domain_error(door_state, State)
+    ).
 
 %!  non_open_doors(-Pairs) is det.
 %

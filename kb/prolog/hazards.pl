@@ -1,6 +1,7 @@
 :- module(hazards,
           [ hazard_zone/5,              % ?Id, ?Kind, ?Room, ?Shape, ?Origin
             add_observed_hazard/5,      % +Id, +Kind, +Room, +Shape, +Confidence
+            check_observed_hazard/5,    % +Id, +Kind, +Room, +Shape, +Confidence
             remove_observed_hazard/1,   % +Id
             observed_hazard/5           % ?Id, ?Kind, ?Room, ?Shape, ?Confidence
           ]).
@@ -50,6 +51,17 @@ hazard_zone(Id, Kind, Room, Shape, observed) :-
 %   @error permission_error(modify, hazard, Id) if Id is a marked hazard.
 
 add_observed_hazard(Id, Kind, Room, Shape, Confidence) :-
+    check_observed_hazard(Id, Kind, Room, Shape, Confidence),
+    transaction(( retractall(observed_hazard(Id, _, _, _, _)),
+                  assertz(observed_hazard(Id, Kind, Room, Shape, Confidence)) )).
+
+%!  check_observed_hazard(+Id, +Kind, +Room, +Shape, +Confidence) is det.
+%
+%   Succeeds if add_observed_hazard/5 would accept the hazard, else
+%   throws its error. Changes nothing: the C++ knowledge base calls it
+%   before it writes the state store.
+
+check_observed_hazard(Id, Kind, Room, Shape, Confidence) :-
     must_be(atom, Id),
     must_be(atom, Kind),
     must_be_node(Room),
@@ -59,9 +71,7 @@ add_observed_hazard(Id, Kind, Room, Shape, Confidence) :-
     (   house:hazard(Id, _, _, _)
     ->  permission_error(modify, hazard, Id)
     ;   true
-    ),
-    transaction(( retractall(observed_hazard(Id, _, _, _, _)),
-                  assertz(observed_hazard(Id, Kind, Room, Shape, Confidence)) )).
+    ).
 
 %!  remove_observed_hazard(+Id) is semidet.
 %

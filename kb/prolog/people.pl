@@ -1,6 +1,7 @@
 :- module(people,
           [ person_seen/3,              % ?Person, ?Room, ?Time
             see_person/3,               % +Person, +Room, +Time
+            check_sighting/3,           % +Person, +Room, +Time
             forget_sightings/1,         % +Person
             person_location/3           % +Person, -Room, -How
           ]).
@@ -35,15 +36,23 @@ Room = kitchen, How = seen(1765000000.0).
 %   @error existence_error(node, Room) if Room is not a node.
 
 see_person(Person, Room, Time) :-
-    must_be(atom, Person),
-    (   house:person(Person, _) -> true ; existence_error(person, Person) ),
-    must_be_node(Room),
-    must_be(number, Time),
+    check_sighting(Person, Room, Time),
     (   person_seen(Person, _, T0), T0 > Time
     ->  true
     ;   transaction(( retractall(person_seen(Person, _, _)),
                       assertz(person_seen(Person, Room, Time)) ))
     ).
+
+%!  check_sighting(+Person, +Room, +Time) is det.
+%
+%   Succeeds if see_person/3 would accept the sighting, else throws its
+%   error. Changes nothing.
+
+check_sighting(Person, Room, Time) :-
+    must_be(atom, Person),
+    (   house:person(Person, _) -> true ; existence_error(person, Person) ),
+    must_be_node(Room),
+    must_be(number, Time).
 
 %!  forget_sightings(+Person) is det.
 %
