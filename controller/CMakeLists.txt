@@ -1,5 +1,5 @@
 # hestia::controller — CLI wiring (and, later, the scheduler and console).
-add_library(hestia_controller src/cli.cpp src/json_value.cpp)
+add_library(hestia_controller src/cli.cpp src/command.cpp src/state_commands.cpp src/json_value.cpp)
 add_library(hestia::controller ALIAS hestia_controller)
 target_include_directories(hestia_controller PUBLIC include PRIVATE src)
 target_link_libraries(hestia_controller

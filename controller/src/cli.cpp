@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "command.hpp"
 #include "hestia/kb/engine.hpp"
 #include "json_value.hpp"
 
@@ -18,116 +19,6 @@ namespace {
 
 using kb::Value;
 using json = nlohmann::ordered_json;
-
-// Options every knowledge-base command shares.
-struct KbOptions {
-  std::vector<std::string> facts;
-  bool json = false;
-};
-
-void add_kb_options(CLI::App* cmd, KbOptions& o) {
-  cmd->add_option("--facts", o.facts,
-                  "facts file, or folder of .pl files; repeatable (default: the thesis house)");
-  cmd->add_flag("--json", o.json, "print the answer as one JSON value");
-}
-
-json diagnostic_json(const kb::Diagnostic& d) {
-  return {{"file", d.file},
-          {"line", d.line},
-          {"col", d.column},
-          {"severity", d.severity == kb::Diagnostic::Severity::Error ? "error" : "warning"},
-          {"code", d.code},
-          {"message", d.message}};
-}
-
-// An error that has already been explained to the user.
-struct Reported {
-  int code;
-};
-
-class Command {
- public:
-  Command(const KbOptions& o, std::ostream& out, std::ostream& err) : o_(o), out_(out), err_(err) {}
-
-  // Loads the house. Warnings go to stderr; errors are all printed and end
-  // the command with exit code 1.
-  kb::Engine& kb() {
-    kb::Engine& e = kb::Engine::instance();
-    std::vector<std::filesystem::path> paths(o_.facts.begin(), o_.facts.end());
-    if (paths.empty()) paths.push_back(kb::Engine::default_house());
-    try {
-      for (const auto& d : e.load_facts(kb::Engine::expand_facts_paths(paths)))
-        err_ << d.to_string() << "\n";
-    } catch (const kb::FactsError& fe) {
-      json diags = json::array();
-      for (const auto& d : fe.diagnostics()) {
-        err_ << d.to_string() << "\n";
-        diags.push_back(diagnostic_json(d));
-      }
-      err_ << "hestia: the facts have errors; fix them and run again\n";
-      if (o_.json) out_ << json{{"error", "invalid_facts"}, {"diagnostics", diags}}.dump() << "\n";
-      throw Reported{kInputError};
-    }
-    return e;
-  }
-
-  // Reports a Prolog error at the CLI boundary, as text and, with --json,
-  // as {"error": kind, ...}.
-  [[noreturn]] void fail(const kb::PrologError& e) {
-    const Value& f = e.formal();
-    json j{{"error", e.formal_name().empty() ? "prolog_error" : e.formal_name()},
-           {"message", e.what()}};
-    std::string human = e.what();
-    if (e.formal_name() == "existence_error" && f.args().size() == 2 && f.args()[0].is_atom()) {
-      const std::string& kind = f.args()[0].as_atom();
-      const std::string name = f.args()[1].is_atom() ? f.args()[1].as_atom() : f.args()[1].to_prolog();
-      j["error"] = "unknown_" + kind;
-      j[kind] = name;
-      j["suggestions"] = suggestions(kind, name);
-      human = "unknown " + kind + " '" + name + "'";
-      const auto& s = j["suggestions"];
-      if (!s.empty()) {
-        human += "; did you mean ";
-        for (std::size_t i = 0; i < s.size(); ++i)
-          human += (i ? ", " : "") + s[i].get<std::string>();
-        human += "?";
-      } else {
-        human += "; `hestia query 'node(N)'` lists the known nodes";
-      }
-    }
-    err_ << "hestia: error: " << human << "\n";
-    if (o_.json) out_ << j.dump() << "\n";
-    throw Reported{kInputError};
-  }
-
-  void usage_error(const std::string& message) {
-    err_ << "hestia: error: " << message << "\n";
-    if (o_.json) out_ << json{{"error", "usage"}, {"message", message}}.dump() << "\n";
-    throw Reported{kInputError};
-  }
-
-  std::ostream& out() { return out_; }
-  std::ostream& err() { return err_; }
-  bool json_mode() const { return o_.json; }
-
- private:
-  json suggestions(const std::string& kind, const std::string& name) {
-    json s = json::array();
-    try {
-      const char* goal = kind == "door"
-                             ? "findall(D, house:door(D), Ds), topology:closest_names(N, Ds, 3, C)"
-                             : "closest_nodes(N, 3, C)";
-      if (auto sol = kb::Engine::instance().first(goal, {{"N", Value::atom(name)}}))
-        for (const auto& c : (*sol)["C"].as_atoms()) s.push_back(c);
-    } catch (const kb::Error&) {
-    }
-    return s;
-  }
-
-  const KbOptions& o_;
-  std::ostream& out_;
-  std::ostream& err_;
-};
 
 std::string action_phrase(const std::string& a) {
   if (a == "cd") return "cross the door";
@@ -162,7 +53,7 @@ struct RouteArgs {
 
 int cmd_route(const RouteArgs& a, std::ostream& out, std::ostream& err) {
   Command c(a.kb, out, err);
-  kb::Engine& e = c.kb();
+  kb::Engine& e = c.kb().engine();
   std::vector<Value> opts{Value::compound("closed", {atom_list(a.closed)}),
                           Value::compound("unknown_doors", {Value::atom(a.unknown_doors)})};
   if (a.unknown_penalty) opts.push_back(Value::compound("unknown_door_penalty", {Value::real(*a.unknown_penalty)}));
@@ -225,7 +116,7 @@ struct QueryArgs {
 
 int cmd_query(const QueryArgs& a, std::ostream& out, std::ostream& err) {
   Command c(a.kb, out, err);
-  kb::Engine& e = c.kb();
+  kb::Engine& e = c.kb().engine();
   kb::QueryLimits limits{a.time_limit, a.inferences, true};
   json answers = json::array();
   std::size_t count = 0;
@@ -355,6 +246,27 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   check->add_flag("--json", ca.json, "print the diagnostics as a JSON list");
   check->footer("Exit code 0: clean or warnings only; 1: errors.\nExample: hestia check facts/ --json");
 
+  DoorArgs da;
+  auto* door = app.add_subcommand("door", "Set a door's state, durably (written to the state file first)");
+  door->add_option("ACTION", da.action, "open, close or unknown")
+      ->required()
+      ->check(CLI::IsMember({"open", "close", "unknown"}));
+  door->add_option("DOOR", da.door, "the door, e.g. door_one")->required();
+  door->add_option("--source", da.source, "who says so, recorded in the log")->capture_default_str();
+  add_kb_options(door, da.kb);
+  door->footer("Example: hestia door close door_one --state /tmp/state.db");
+
+  KbOptions sa;
+  auto* state = app.add_subcommand("state", "The robot's current dynamic state: doors, hazards, people seen");
+  add_kb_options(state, sa);
+
+  LogArgs la;
+  auto* log = app.add_subcommand("log", "The history of every change to the dynamic state");
+  log->add_option("--since", la.since, "only changes at or after this time: epoch seconds, "
+                                       "2026-12-13T09:00 (UTC), or an age such as 2h");
+  log->add_option("--limit", la.limit, "at most this many entries")->capture_default_str();
+  add_kb_options(log, la.kb);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -369,6 +281,9 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (route->parsed()) return cmd_route(ra, out, err);
     if (query->parsed()) return cmd_query(qa, out, err);
     if (check->parsed()) return cmd_check(ca, out, err);
+    if (door->parsed()) return cmd_door(da, out, err);
+    if (state->parsed()) return cmd_state(sa, out, err);
+    if (log->parsed()) return cmd_log(la, out, err);
   } catch (const Reported& r) {
     return r.code;
   } catch (const kb::Error& e) {

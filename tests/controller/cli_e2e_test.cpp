@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 extern char** environ;
@@ -54,9 +55,18 @@ class Cli : public ::testing::Test {
     posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
     posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
     posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    // The default state file lives under XDG_DATA_HOME: keep it in the
+    // test's folder, never in the user's home.
+    std::vector<std::string> env_store;
+    for (char** e = environ; *e; ++e)
+      if (std::string_view(*e).substr(0, 14) != "XDG_DATA_HOME=") env_store.emplace_back(*e);
+    env_store.push_back("XDG_DATA_HOME=" + (dir_ / "xdg").string());
+    std::vector<char*> envp;
+    for (auto& e : env_store) envp.push_back(e.data());
+    envp.push_back(nullptr);
     pid_t pid = 0;
     Result r;
-    if (posix_spawn(&pid, HESTIA_BIN, &fa, nullptr, argv.data(), environ) != 0) {
+    if (posix_spawn(&pid, HESTIA_BIN, &fa, nullptr, argv.data(), envp.data()) != 0) {
       posix_spawn_file_actions_destroy(&fa);
       ADD_FAILURE() << "cannot start " << HESTIA_BIN;
       return r;
@@ -233,6 +243,101 @@ TEST_F(Cli, HostileFactsFailFast) {
   Result r2 = hestia({"route", "a", "b", "--facts", g.string()});
   EXPECT_EQ(r2.code, 1);
   EXPECT_NE(r2.err.find("[clause_too_long]"), std::string::npos) << r2.err.substr(0, 300);
+}
+
+TEST_F(Cli, DoorCloseIsDurableAndRouteHonoursIt) {
+  const std::string db = (dir_ / "state.db").string();
+  Result c = hestia({"door", "close", "door_one", "--state", db, "--json"});
+  ASSERT_EQ(c.code, 0) << c.err;
+  json j = json::parse(c.out);
+  EXPECT_EQ(j["door"], "door_one");
+  EXPECT_EQ(j["state"], "closed");
+  EXPECT_EQ(j["previous"], "open");
+  EXPECT_EQ(j["seq"], 1);
+
+  // A new process sees the stored state: the route is blocked.
+  Result r = hestia({"route", "living_room", "kitchen", "--state", db, "--json"});
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_EQ(json::parse(r.out)["blocked_by"], json::parse(R"(["door_one"])"));
+
+  Result o = hestia({"door", "open", "door_one", "--state", db});
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("door_one: closed -> open"), std::string::npos) << o.out;
+  EXPECT_EQ(hestia({"route", "living_room", "kitchen", "--state", db}).code, 0);
+}
+
+TEST_F(Cli, DoorDefaultStateFileUnderXdgDataHome) {
+  ASSERT_EQ(hestia({"door", "unknown", "door_two"}).code, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "xdg" / "hestia" / "state.db"));
+  Result s = hestia({"state", "--json"});
+  ASSERT_EQ(s.code, 0) << s.err;
+  bool found = false;
+  const json state = json::parse(s.out);
+  for (const auto& d : state["doors"])
+    if (d["door"] == "door_two") {
+      found = true;
+      EXPECT_EQ(d["state"], "unknown");
+      EXPECT_EQ(d["source"], "cli");
+    }
+  EXPECT_TRUE(found) << s.out;
+}
+
+TEST_F(Cli, ReadOnlyCommandsDoNotCreateTheStateFile) {
+  EXPECT_EQ(hestia({"route", "kitchen", "bedroom"}).code, 0);
+  EXPECT_EQ(hestia({"state"}).code, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "xdg" / "hestia" / "state.db"));
+}
+
+TEST_F(Cli, DoorUnknownNameWritesNothing) {
+  const std::string db = (dir_ / "state.db").string();
+  Result r = hestia({"door", "close", "dor_one", "--state", db});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("unknown door 'dor_one'; did you mean door_one?"), std::string::npos) << r.err;
+  Result log = hestia({"log", "--state", db, "--json"});
+  EXPECT_EQ(json::parse(log.out), json::array());
+  EXPECT_EQ(hestia({"door", "ajar", "door_one", "--state", db}).code, 1);
+}
+
+TEST_F(Cli, LogListsEveryChangeInOrder) {
+  const std::string db = (dir_ / "state.db").string();
+  for (const char* action : {"close", "open", "unknown"})
+    ASSERT_EQ(hestia({"door", action, "door_three", "--state", db, "--source", "e2e"}).code, 0);
+  Result r = hestia({"log", "--state", db, "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  ASSERT_EQ(j.size(), 3u);
+  EXPECT_EQ(j[0]["seq"], 1);
+  EXPECT_EQ(j[2]["detail"]["state"], "unknown");
+  EXPECT_EQ(j[2]["detail"]["previous"], "open");
+  EXPECT_EQ(j[1]["detail"]["source"], "e2e");
+  EXPECT_EQ(json::parse(hestia({"log", "--state", db, "--since", "1h", "--json"}).out).size(), 3u);
+  EXPECT_EQ(json::parse(hestia({"log", "--state", db, "--since", "2999-01-01", "--json"}).out).size(), 0u);
+  EXPECT_EQ(hestia({"log", "--state", db, "--since", "yesterday"}).code, 1);
+  Result text = hestia({"log", "--state", db});
+  EXPECT_NE(text.out.find("door_three"), std::string::npos);
+}
+
+TEST_F(Cli, CorruptStateFileIsAnErrorNotAReset) {
+  fs::path db = write("state.db", std::string(8192, 'x'));
+  Result r = hestia({"route", "kitchen", "bedroom", "--state", db.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find(db.string()), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(db), std::string(8192, 'x'));
+  Result d = hestia({"door", "close", "door_one", "--state", db.string(), "--json"});
+  EXPECT_EQ(d.code, 1);
+  EXPECT_EQ(json::parse(d.out)["error"], "state_corrupt") << d.out;
+}
+
+TEST_F(Cli, StoredStateForRemovedDoorIsKeptAndReported) {
+  const std::string db = (dir_ / "state.db").string();
+  ASSERT_EQ(hestia({"door", "close", "door_four", "--state", db}).code, 0);
+  fs::path house = write("small.pl", "room(a). room(b). door(door_x). connection(a, door_x, east, 1).\n"
+                                     "connection(door_x, b, east, 1).\n");
+  Result r = hestia({"route", "a", "b", "--facts", house.string(), "--state", db});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("[not_replayed]"), std::string::npos) << r.err;
+  Result log = hestia({"log", "--state", db, "--json"});
+  EXPECT_EQ(json::parse(log.out).size(), 1u);
 }
 
 TEST_F(Cli, QueryPrintsEveryBinding) {

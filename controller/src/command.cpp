@@ -1,0 +1,150 @@
+#include "command.hpp"
+
+#include <cmath>
+#include <ctime>
+#include <iostream>
+#include <stdexcept>
+
+namespace hestia::controller {
+
+using kb::Value;
+
+void add_kb_options(CLI::App* cmd, KbOptions& o) {
+  cmd->add_option("--facts", o.facts,
+                  "facts file, or folder of .pl files; repeatable (default: the thesis house)");
+  cmd->add_option("--state", o.state,
+                  "state file of the robot's door states, hazards and sightings "
+                  "(default: $XDG_DATA_HOME/hestia/state.db)");
+  cmd->add_flag("--json", o.json, "print the answer as one JSON value");
+}
+
+json diagnostic_json(const kb::Diagnostic& d) {
+  return {{"file", d.file},
+          {"line", d.line},
+          {"col", d.column},
+          {"severity", d.severity == kb::Diagnostic::Severity::Error ? "error" : "warning"},
+          {"code", d.code},
+          {"message", d.message}};
+}
+
+kb::KnowledgeBase& Command::kb(bool writes) {
+  if (kb_) return *kb_;
+  kb::KnowledgeBase::Options opt;
+  opt.facts.assign(o_.facts.begin(), o_.facts.end());
+  opt.read_only = !writes;
+  try {
+    opt.state = o_.state.empty() ? kb::StateStore::default_path() : std::filesystem::path(o_.state);
+    kb_ = std::make_unique<kb::KnowledgeBase>(opt);
+  } catch (const kb::FactsError& fe) {
+    json diags = json::array();
+    for (const auto& d : fe.diagnostics()) {
+      err_ << d.to_string() << "\n";
+      diags.push_back(diagnostic_json(d));
+    }
+    err_ << "hestia: the facts have errors; fix them and run again (`hestia check` lists them)\n";
+    if (o_.json) out_ << json{{"error", "invalid_facts"}, {"diagnostics", diags}}.dump() << "\n";
+    throw Reported{kInputError};
+  } catch (const kb::StateError& se) {
+    fail(std::string("state_") + kb::to_string(se.code()), se.what(), kInputError);
+  } catch (const kb::PrologError& pe) {
+    fail(pe);
+  } catch (const kb::Error& e) {
+    fail("input", e.what(), kInputError);
+  }
+  for (const auto& d : kb_->warnings()) err_ << d.to_string() << "\n";
+  return *kb_;
+}
+
+void Command::fail(const std::string& code, const std::string& message, int exit_code) {
+  err_ << "hestia: error: " << message << "\n";
+  if (o_.json) out_ << json{{"error", code}, {"message", message}}.dump() << "\n";
+  throw Reported{exit_code};
+}
+
+void Command::fail(const kb::PrologError& e) {
+  const Value& f = e.formal();
+  json j{{"error", e.formal_name().empty() ? "prolog_error" : e.formal_name()}, {"message", e.what()}};
+  std::string human = e.what();
+  if (e.formal_name() == "existence_error" && f.args().size() == 2 && f.args()[0].is_atom()) {
+    const std::string& kind = f.args()[0].as_atom();
+    const std::string name = f.args()[1].is_atom() ? f.args()[1].as_atom() : f.args()[1].to_prolog();
+    j["error"] = "unknown_" + kind;
+    j[kind] = name;
+    j["suggestions"] = suggestions(kind, name);
+    human = "unknown " + kind + " '" + name + "'";
+    const auto& s = j["suggestions"];
+    if (!s.empty()) {
+      human += "; did you mean ";
+      for (std::size_t i = 0; i < s.size(); ++i) human += (i ? ", " : "") + s[i].get<std::string>();
+      human += "?";
+    } else if (kind == "node" || kind == "door") {
+      human += std::string("; `hestia query '") + (kind == "door" ? "door(D)" : "node(N)") +
+               "'` lists the known ones";
+    }
+  }
+  err_ << "hestia: error: " << human << "\n";
+  if (o_.json) out_ << j.dump() << "\n";
+  throw Reported{kInputError};
+}
+
+json Command::suggestions(const std::string& kind, const std::string& name) {
+  json s = json::array();
+  const char* goal = kind == "door" ? "findall(D, house:door(D), Ds), topology:closest_names(N, Ds, 3, C)"
+                     : kind == "node" ? "closest_nodes(N, 3, C)"
+                                      : nullptr;
+  if (!goal) return s;
+  try {
+    if (auto sol = kb::Engine::instance().first(goal, {{"N", Value::atom(name)}}))
+      for (const auto& c : (*sol)["C"].as_atoms()) s.push_back(c);
+  } catch (const kb::Error&) {
+  }
+  return s;
+}
+
+std::string iso_time(double t) {
+  if (!std::isfinite(t)) return "?";
+  std::time_t secs = static_cast<std::time_t>(std::floor(t));
+  std::tm tm{};
+  gmtime_r(&secs, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+double parse_time(const std::string& text, double now) {
+  auto bad = [&] {
+    return std::invalid_argument("'" + text +
+                                 "' is not a time: give seconds since the epoch, an ISO date "
+                                 "such as 2026-12-13T09:00 (UTC), or an age such as 15m, 2h, 3d");
+  };
+  if (text.empty()) throw bad();
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == text.size() && std::isfinite(v)) return v;
+  if (used > 0 && used + 1 == text.size() && v >= 0) {
+    switch (text.back()) {
+      case 's': return now - v;
+      case 'm': return now - v * 60;
+      case 'h': return now - v * 3600;
+      case 'd': return now - v * 86400;
+      default: break;
+    }
+  }
+  std::tm tm{};
+  std::string t = text;
+  if (!t.empty() && (t.back() == 'Z' || t.back() == 'z')) t.pop_back();
+  const char* end = nullptr;
+  for (const char* fmt : {"%Y-%m-%dT%H:%M:%S", "%Y-%m-%dT%H:%M", "%Y-%m-%d %H:%M:%S", "%Y-%m-%d %H:%M", "%Y-%m-%d"}) {
+    tm = std::tm{};
+    end = strptime(t.c_str(), fmt, &tm);
+    if (end && *end == '\0') return static_cast<double>(timegm(&tm));
+  }
+  throw bad();
+}
+
+}  // namespace hestia::controller

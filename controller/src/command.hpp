@@ -1,0 +1,88 @@
+// Shared pieces of the CLI subcommands (internal to hestia::controller).
+//
+// Command opens the knowledge base for a subcommand and reports errors at
+// the one boundary where exceptions become exit codes: everything a
+// subcommand cannot handle becomes Reported{code} after it was explained on
+// stderr (and as JSON on stdout with --json).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <iosfwd>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "hestia/controller/cli.hpp"
+#include "hestia/kb/engine.hpp"
+#include "hestia/kb/knowledge_base.hpp"
+
+namespace hestia::controller {
+
+using json = nlohmann::ordered_json;
+
+// Options every knowledge-base command shares.
+struct KbOptions {
+  std::vector<std::string> facts;
+  std::string state;  // empty: the default state file
+  bool json = false;
+};
+
+void add_kb_options(CLI::App* cmd, KbOptions& o);
+
+json diagnostic_json(const kb::Diagnostic& d);
+
+// An error that has already been explained to the user.
+struct Reported {
+  int code;
+};
+
+class Command {
+ public:
+  Command(const KbOptions& o, std::ostream& out, std::ostream& err) : o_(o), out_(out), err_(err) {}
+
+  // The house facts plus the stored state. `writes`: the command changes
+  // state, so the state file is created if absent; otherwise an absent file
+  // is an empty state. Warnings go to stderr; errors end the command.
+  kb::KnowledgeBase& kb(bool writes = false);
+
+  // Reports a Prolog error, as text and, with --json, as {"error": kind, ...}.
+  [[noreturn]] void fail(const kb::PrologError& e);
+  [[noreturn]] void fail(const std::string& code, const std::string& message, int exit_code);
+
+  std::ostream& out() { return out_; }
+  std::ostream& err() { return err_; }
+  bool json_mode() const { return o_.json; }
+
+ private:
+  json suggestions(const std::string& kind, const std::string& name);
+
+  const KbOptions& o_;
+  std::ostream& out_;
+  std::ostream& err_;
+  std::unique_ptr<kb::KnowledgeBase> kb_;
+};
+
+// Seconds since the Unix epoch as ISO 8601 UTC, e.g. 2026-12-13T16:50:00Z.
+std::string iso_time(double t);
+// Parses a time given by a user: seconds since the epoch ("1765650000"),
+// ISO 8601 in UTC ("2026-12-13", "2026-12-13T16:50", "...:30Z"), or an age
+// ("90s", "15m", "2h", "3d": that long before now). Throws
+// std::invalid_argument naming the text.
+double parse_time(const std::string& text, double now);
+
+// Subcommands on the dynamic state (state_commands.cpp).
+struct DoorArgs {
+  KbOptions kb;
+  std::string action, door, source = "cli";
+};
+int cmd_door(const DoorArgs& a, std::ostream& out, std::ostream& err);
+int cmd_state(const KbOptions& a, std::ostream& out, std::ostream& err);
+struct LogArgs {
+  KbOptions kb;
+  std::string since;
+  std::size_t limit = 1000;
+};
+int cmd_log(const LogArgs& a, std::ostream& out, std::ostream& err);
+
+}  // namespace hestia::controller

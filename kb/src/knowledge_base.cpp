@@ -1,0 +1,122 @@
+#include "hestia/kb/knowledge_base.hpp"
+
+#include <chrono>
+
+namespace hestia::kb {
+namespace fs = std::filesystem;
+
+namespace {
+
+Diagnostic replay_note(const fs::path& state, const std::string& what, const std::string& why) {
+  Diagnostic d;
+  d.file = state.string();
+  d.severity = Diagnostic::Severity::Warning;
+  d.code = "not_replayed";
+  d.message = what + " is kept in the state file but not used: " + why;
+  return d;
+}
+
+}  // namespace
+
+double KnowledgeBase::now() {
+  using namespace std::chrono;
+  return duration<double>(system_clock::now().time_since_epoch()).count();
+}
+
+KnowledgeBase::KnowledgeBase(const Options& options) : engine_(Engine::instance()) {
+  std::vector<fs::path> paths = options.facts;
+  if (paths.empty()) paths.push_back(Engine::default_house());
+  warnings_ = engine_.load_facts(Engine::expand_facts_paths(paths));
+  // Robot-set state from a previous run must not leak into this one.
+  engine_.holds("retractall(doors:state(_, _)), retractall(doors:state_since(_, _, _)), "
+                "retractall(hazards:observed_hazard(_, _, _, _, _)), "
+                "retractall(people:person_seen(_, _, _))");
+  if (!options.state.empty()) {
+    if (options.read_only && !fs::exists(options.state)) return;  // empty state, nothing created
+    StateStore::Options so;
+    so.read_only = options.read_only;
+    store_ = std::make_unique<StateStore>(options.state, so);
+    replay();
+  }
+}
+
+void KnowledgeBase::replay() {
+  const fs::path& file = store_->path();
+  for (const DoorRecord& d : store_->doors()) {
+    try {
+      engine_.holds("set_door_state(D, S, Src, T)",
+                    {{"D", Value::atom(d.door)}, {"S", Value::atom(d.state)},
+                     {"Src", Value::atom(d.source)}, {"T", Value::real(d.time)}});
+    } catch (const PrologError& e) {
+      warnings_.push_back(replay_note(file, "the state of door " + d.door, e.what()));
+    }
+  }
+  for (const HazardRecord& h : store_->hazards()) {
+    try {
+      engine_.holds("term_string(Shape, ShapeText), add_observed_hazard(Id, K, R, Shape, C)",
+                    {{"ShapeText", Value::string(h.shape)}, {"Id", Value::atom(h.id)},
+                     {"K", Value::atom(h.kind)}, {"R", Value::atom(h.room)},
+                     {"C", Value::real(h.confidence)}});
+    } catch (const PrologError& e) {
+      warnings_.push_back(replay_note(file, "hazard " + h.id, e.what()));
+    }
+  }
+  for (const SightingRecord& s : store_->sightings()) {
+    try {
+      engine_.holds("see_person(P, R, T)", {{"P", Value::atom(s.person)},
+                                            {"R", Value::atom(s.room)},
+                                            {"T", Value::real(s.time)}});
+    } catch (const PrologError& e) {
+      warnings_.push_back(replay_note(file, "the sighting of " + s.person, e.what()));
+    }
+  }
+}
+
+StateStore& KnowledgeBase::writable_store() {
+  if (!store_) throw Error("no state file is open, so the change cannot be made durable; pass --state FILE");
+  return *store_;
+}
+
+std::int64_t KnowledgeBase::set_door_state(const std::string& door, const std::string& state,
+                                           const std::string& source, double time) {
+  std::lock_guard lock(write_mutex_);
+  StateStore& store = writable_store();
+  // Validate against the facts first: a rejected change writes nothing.
+  engine_.holds("check_door_state(D, S)",
+                {{"D", Value::atom(door)}, {"S", Value::atom(state)}});
+  const std::int64_t seq = store.set_door({door, state, source, time});
+  engine_.holds("set_door_state(D, S, Src, T)", {{"D", Value::atom(door)}, {"S", Value::atom(state)},
+                                                 {"Src", Value::atom(source)}, {"T", Value::real(time)}});
+  return seq;
+}
+
+std::int64_t KnowledgeBase::add_hazard(const HazardRecord& h) {
+  std::lock_guard lock(write_mutex_);
+  StateStore& store = writable_store();
+  const Bindings b{{"ShapeText", Value::string(h.shape)}, {"Id", Value::atom(h.id)},
+                   {"K", Value::atom(h.kind)}, {"R", Value::atom(h.room)},
+                   {"C", Value::real(h.confidence)}};
+  engine_.holds("term_string(Shape, ShapeText), check_observed_hazard(Id, K, R, Shape, C)", b);
+  const std::int64_t seq = store.put_hazard(h);
+  engine_.holds("term_string(Shape, ShapeText), add_observed_hazard(Id, K, R, Shape, C)", b);
+  return seq;
+}
+
+std::int64_t KnowledgeBase::remove_hazard(const std::string& id, const std::string& source, double time) {
+  std::lock_guard lock(write_mutex_);
+  const std::int64_t seq = writable_store().remove_hazard(id, source, time);
+  engine_.holds("ignore(remove_observed_hazard(Id))", {{"Id", Value::atom(id)}});
+  return seq;
+}
+
+std::int64_t KnowledgeBase::record_sighting(const SightingRecord& s) {
+  std::lock_guard lock(write_mutex_);
+  StateStore& store = writable_store();
+  const Bindings b{{"P", Value::atom(s.person)}, {"R", Value::atom(s.room)}, {"T", Value::real(s.time)}};
+  engine_.holds("check_sighting(P, R, T)", b);
+  const std::int64_t seq = store.record_sighting(s);
+  engine_.holds("see_person(P, R, T)", b);
+  return seq;
+}
+
+}  // namespace hestia::kb
