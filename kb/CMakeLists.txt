@@ -6,10 +6,13 @@ add_library(hestia_kb
   src/route_graph.cpp
   src/prolog_graph.cpp
   src/limit_scan.cpp
+  src/state_store.cpp
+  src/knowledge_base.cpp
 )
 add_library(hestia::kb ALIAS hestia_kb)
 target_include_directories(hestia_kb PUBLIC include)
-target_link_libraries(hestia_kb PUBLIC PkgConfig::SWIPL PRIVATE hestia_warnings)
+find_package(SQLite3 REQUIRED)
+target_link_libraries(hestia_kb PUBLIC PkgConfig::SWIPL PRIVATE SQLite::SQLite3 hestia_warnings)
 target_compile_definitions(hestia_kb PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Each rule module's plunit file is its own ctest entry (see tests/kb).

@@ -206,13 +206,24 @@ term_start(Pos, Start) :-
     !.
 term_start(_, 0).
 
+% SWI-Prolog gives no position for an unclosed block comment: point at
+% the first /* after the previous term.
 read_error_diagnostic(File, Text, Pos0, Pos,
-                      error(syntax_error(What), stream(_, Line, LinePos, CharNo)),
+                      error(syntax_error(end_of_file_in_block_comment), _),
+                      diagnostic(File, Line, Col, error, syntax,
+                                 "syntax error: a /* comment is not closed with */")) :-
+    Pos0 = pos(O0, _, _),
+    sub_string(Text, B, _, _, "/*"), B >= O0,
+    !,
+    advance(Text, B, Pos0, Pos),
+    pos_line_col(Pos, Line, Col).
+read_error_diagnostic(File, Text, Pos0, Pos,
+                      error(syntax_error(What), stream(_, _, _, CharNo)),
                       diagnostic(File, Line, Col, error, syntax, Message)) :-
     integer(CharNo),
     !,
-    advance(Text, CharNo, Pos0, Pos),   % where the next term's scan resumes
-    Col is LinePos + 1,                 % SWI-Prolog's column is the token's
+    advance(Text, CharNo, Pos0, Pos),   % columns from the character offset,
+    pos_line_col(Pos, Line, Col),       % as for terms (SWI's LinePos is off by one)
     syntax_message(What, Message).
 read_error_diagnostic(File, _, Pos, Pos, Error, diagnostic(File, 0, 0, error, syntax, M)) :-
     message_to_string(Error, M).
@@ -275,6 +286,9 @@ check_clause_(Term, Vars, Pos, Text, File, ClausePos, Line, Col, Result) :-
     ;   Vars = [Name=_|_]
     ->  format(string(M), "facts cannot hold variables, found ~w: write a name in lower case, or quote it as '~w'", [Name, Name]),
         Result = error(diagnostic(File, Line, Col, error, variable, M))
+    ;   \+ ground(Term)                 % only anonymous variables, `_`
+    ->  Result = error(diagnostic(File, Line, Col, error, variable,
+                       "facts cannot hold variables, found _: write the name of what is meant"))
     ;   functor(Term, Name, Arity),
         functor(Schema, Name, Arity),
         fact_schema(Schema, _)
@@ -304,7 +318,8 @@ unknown_predicate_message(Name, Arity, Message) :-
     ;   findall(D-(N/A), ( member(N/A, Known), name_distance(Name, N, D), D =< 2 ), Close),
         keysort(Close, [_-Best|_])
     ->  format(string(Message), "unknown fact predicate ~w/~w; did you mean ~w?", [Name, Arity, Best])
-    ;   atomic_list_concat(Known, ', ', KnownText),
+    ;   maplist(term_to_atom, Known, KnownAtoms),
+        atomic_list_concat(KnownAtoms, ', ', KnownText),
         format(string(Message), "unknown fact predicate ~w/~w; the known ones are ~w",
                [Name, Arity, KnownText])
     ).

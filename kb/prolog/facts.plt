@@ -37,7 +37,7 @@ test(thesis_house_fact_count, N == 48) :-
     check_house([F], Facts, _),
     length(Facts, N).
 
-test(syntax_error_position, Diags == [d(2, 9, error, syntax)]) :-
+test(syntax_error_position, Diags == [d(2, 8, error, syntax)]) :-
     check_text("room(a).\nroom(b) room(c).\nroom(d).\n", Diags).
 
 test(continues_after_syntax_error, Codes == [syntax, unknown_predicate]) :-
@@ -63,6 +63,15 @@ test(dynamic_declaration_warned, Diags == [d(1, 1, warning, declaration)]) :-
 
 test(unknown_predicate_suggestion, true(sub_string(M, _, _, _, "connection/4"))) :-
     message_of("conection(a, b, east, 1).\n", unknown_predicate, M).
+
+test(unknown_predicate_far_from_all, true(sub_string(M, _, _, _, "the known ones are"))) :-
+    message_of("furniture(sofa, a).\n", unknown_predicate, M).
+
+test(anonymous_variable, Codes == [variable]) :-
+    codes("room(a). room(b).\nconnection(a, _, north, 1).\n", Codes).
+
+test(unclosed_block_comment, Diags == [d(2, 1, error, syntax)]) :-
+    check_text("room(a).\n/* a comment\nroom(b).\n", Diags).
 
 test(wrong_arity, true(sub_string(M, _, _, _, "room/1"))) :-
     message_of("room(a, b).\n", unknown_predicate, M).

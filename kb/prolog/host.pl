@@ -32,7 +32,10 @@ parse_goal(Text, Goal, Bindings) :-
     must_be(text, Text),
     check_caps(Text),
     term_string(Goal, Text, [variable_names(Bindings), syntax_errors(error)]),
-    must_be(callable, Goal).
+    (   Goal == end_of_file
+    ->  syntax_error(empty_goal)
+    ;   must_be(callable, Goal)
+    ).
 
 %!  parse_clause(+Text, -Clause, -Bindings) is det.
 %
@@ -124,7 +127,8 @@ limited_call(Goal, limits(Seconds, Inferences, Sandbox)) :-
     must_be(nonneg, Inferences),
     must_be(number, Seconds),
     (   Sandbox == true
-    ->  safe_goal(Goal)
+    ->  read_only_goal(Goal),
+        safe_goal(Goal)
     ;   true
     ),
     (   Seconds > 0
@@ -134,6 +138,40 @@ limited_call(Goal, limits(Seconds, Inferences, Sandbox)) :-
             remove_alarm(Id))
     ;   inference_limited(Goal, Inferences)
     ).
+
+% library(sandbox) accepts assert and retract of dynamic predicates that
+% are visible in the goal's module, and the house facts are (measured:
+% retract(room(kitchen)) passed safe_goal/1). So a sandboxed goal may not
+% mention any database change at all, wherever it sits in the goal.
+read_only_goal(Goal) :-
+    (   sub_term(T, Goal),
+        callable(T),
+        functor(T, Name, Arity),
+        database_change(Name, Arity)
+    ->  permission_error(modify, database, T)
+    ;   true
+    ).
+
+database_change(assert, 1).
+database_change(asserta, 1).
+database_change(assertz, 1).
+database_change(assert, 2).
+database_change(asserta, 2).
+database_change(assertz, 2).
+database_change(retract, 1).
+database_change(retractall, 1).
+database_change(abolish, 1).
+database_change(abolish, 2).
+database_change(erase, 1).
+database_change(recorda, 2).
+database_change(recorda, 3).
+database_change(recordz, 2).
+database_change(recordz, 3).
+database_change(flag, 3).
+database_change(nb_setval, 2).
+database_change(b_setval, 2).
+database_change(transaction, 1).
+database_change(set_prolog_flag, 2).
 
 inference_limited(Goal, 0) :-
     !,

@@ -1,6 +1,6 @@
 :- use_module(testing).
 
-:- begin_tests(host).
+:- begin_tests(host, [setup(thesis_house)]).
 
 test(parse_goal, Names == ['To', 'R']) :-
     parse_goal("route(kitchen, To, R)", _, Bindings),
@@ -8,6 +8,18 @@ test(parse_goal, Names == ['To', 'R']) :-
 
 test(syntax_error, error(syntax_error(_))) :-
     parse_goal("route(kitchen,", _, _).
+
+test(empty_goal, error(syntax_error(empty_goal))) :-
+    parse_goal("  ", _, _).
+
+test(sandbox_refuses_unqualified_retract, error(permission_error(modify, database, _))) :-
+    limited_call(retract(room(kitchen)), limits(1, 100000, true)).
+
+test(sandbox_refuses_hidden_assert, error(permission_error(modify, database, _))) :-
+    limited_call((G = assertz(room(x)), call(G)), limits(1, 100000, true)).
+
+test(sandbox_allows_reads, N == 12) :-
+    limited_call(aggregate_all(count, node(_), N), limits(1, 1000000, true)).
 
 test(not_callable, error(type_error(callable, 42))) :-
     parse_goal("42", _, _).

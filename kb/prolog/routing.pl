@@ -233,6 +233,8 @@ generation(Head, G) :-
 generation(_, 0).
 
 load_topology(G) :-
+    door_generation(DG),
+    non_open_doors(Doors),
     findall(N-T, node_type(N, T), Nodes),
     findall(e(A, B, D, R, C, AB, BA),
             ( house:connection(A, B, D, C),
@@ -241,7 +243,7 @@ load_topology(G) :-
               pair_action(B, A, BA)
             ),
             Edges),
-    hestia_graph:'$set_topology'(G, Nodes, Edges).
+    hestia_graph:'$set_topology'(G, DG, Nodes, Edges, Doors).
 
 pair_action(A, B, Action) :-
     (   node_type(A, TA), node_type(B, TB)

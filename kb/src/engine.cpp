@@ -6,6 +6,7 @@
 #include <clocale>
 #include <cstdlib>
 #include <mutex>
+#include <vector>
 #include <sstream>
 
 #include "foreign.hpp"
@@ -25,45 +26,31 @@ constexpr int kMaxDepth = 10000;  // deeper terms are refused, not recursed into
 constexpr std::size_t kMaxCells = 2'000'000;
 
 // --- engines for threads that have none -----------------------------------
+//
+// A thread that calls in without a Prolog engine gets one of its own, kept
+// for the thread's life and destroyed when it exits: reusing one engine on
+// another OS thread aborts SWI-Prolog 9.0.4 (pl-thread.c stack_avail: the
+// engine keeps the C-stack base of the thread that created it; measured by
+// tests/kb/engine_test.cpp). Attaching costs ~0.3 ms, once per thread, so
+// callers with many short tasks should use a pool of long-lived threads.
 
-std::mutex pool_mutex;
-std::vector<PL_engine_t> pool;
+struct ThreadEngine {
+  bool attached = false;
+  ~ThreadEngine() {
+    if (attached) PL_thread_destroy_engine();
+  }
+};
 
-// While alive, the calling thread has a Prolog engine: its own if it has
-// one, else one borrowed from the pool.
 class EngineLease {
  public:
   EngineLease() {
     if (PL_thread_self() > 0) return;
-    {
-      std::lock_guard lock(pool_mutex);
-      if (!pool.empty()) {
-        engine_ = pool.back();
-        pool.pop_back();
-      }
-    }
-    if (!engine_) engine_ = PL_create_engine(nullptr);
-    if (!engine_) throw Error("cannot create a Prolog engine for this thread");
-    if (PL_set_engine(engine_, nullptr) != PL_ENGINE_SET) {
-      give_back();
-      throw Error("cannot attach a Prolog engine to this thread");
-    }
+    thread_local ThreadEngine engine;
+    if (PL_thread_attach_engine(nullptr) < 0) throw Error("cannot create a Prolog engine for this thread");
+    engine.attached = true;
   }
   EngineLease(const EngineLease&) = delete;
   EngineLease& operator=(const EngineLease&) = delete;
-  ~EngineLease() {
-    if (!engine_) return;
-    PL_set_engine(nullptr, nullptr);
-    give_back();
-  }
-
- private:
-  void give_back() {
-    std::lock_guard lock(pool_mutex);
-    pool.push_back(engine_);
-    engine_ = nullptr;
-  }
-  PL_engine_t engine_ = nullptr;
 };
 
 // --- term conversion -------------------------------------------------------
@@ -81,10 +68,16 @@ std::string get_text(term_t t, unsigned flags) {
   return out;
 }
 
+// UTF-8, whatever the atom's internal encoding (PL_atom_nchars gives
+// Latin-1 bytes, or nothing for wide atoms).
 std::string atom_name(atom_t a) {
   size_t len = 0;
-  const char* s = PL_atom_nchars(a, &len);
-  return s ? std::string(s, len) : std::string();
+  char* s = nullptr;
+  std::string out;
+  PL_STRINGS_MARK();
+  if (PL_atom_mbchars(a, &len, &s, REP_UTF8 | CVT_EXCEPTION)) out.assign(s, len);
+  PL_STRINGS_RELEASE();
+  return out;
 }
 
 Value to_value(term_t t, std::size_t& cells, int depth = 0) {
@@ -152,8 +145,14 @@ bool put_value(term_t t, const Value& v) {
   switch (v.kind()) {
     case Value::Kind::Variable: return PL_put_variable(t);
     case Value::Kind::Integer: return PL_put_int64(t, v.as_int());
-    case Value::Kind::BigInteger:
-      return PL_chars_to_term(v.text().c_str(), t);
+    case Value::Kind::BigInteger: {
+      // Digits only: anything else would be read as Prolog text.
+      const std::string& d = v.text();
+      const std::size_t start = !d.empty() && d[0] == '-' ? 1 : 0;
+      if (d.size() == start || d.find_first_not_of("0123456789", start) != std::string::npos)
+        throw Error("big integer binding '" + d + "' is not a decimal integer");
+      return PL_chars_to_term(d.c_str(), t);
+    }
     case Value::Kind::Float: return PL_put_float(t, v.as_double());
     case Value::Kind::Atom: {
       const std::string& s = v.as_atom();
@@ -349,14 +348,37 @@ const Value& Solution::operator[](std::string_view name) const {
 
 // --- queries ---------------------------------------------------------------
 
+// Prolog queries on one thread nest: an inner one must be finished before
+// its outer one moves on or closes (else SWI-Prolog 9.0.4 aborts in
+// discardChoicesAfter). The open ones are kept on a per-thread stack;
+// closing an outer query first closes the inner ones, which then refuse
+// to go on.
+thread_local std::vector<void*> open_queries;  // Query::Impl*, innermost last
+
 struct Query::Impl {
   EngineLease lease;  // first member: released last
   fid_t frame = 0;
   qid_t qid = 0;
   std::vector<std::pair<std::string, term_t>> vars;
   bool done = false;
+  bool closed_by_outer = false;
+
+  Impl() {
+    frame = PL_open_foreign_frame();
+    open_queries.push_back(this);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  bool innermost() const { return !open_queries.empty() && open_queries.back() == this; }
 
   void close() {
+    if (std::find(open_queries.begin(), open_queries.end(), this) == open_queries.end()) return;
+    while (!innermost()) {
+      Impl* inner = static_cast<Impl*>(open_queries.back());
+      inner->close();
+      inner->done = inner->closed_by_outer = true;
+    }
     if (qid) {
       PL_cut_query(qid);
       qid = 0;
@@ -365,6 +387,7 @@ struct Query::Impl {
       PL_discard_foreign_frame(frame);
       frame = 0;
     }
+    open_queries.pop_back();
   }
   ~Impl() { close(); }
 };
@@ -374,7 +397,11 @@ Query::Query(Query&&) noexcept = default;
 Query::~Query() = default;
 
 std::optional<Solution> Query::next() {
+  if (impl_ && impl_->closed_by_outer)
+    throw Error("this query was closed because an older query on the same thread was closed first");
   if (!impl_ || impl_->done) return std::nullopt;
+  if (!impl_->innermost())
+    throw Error("a newer query on this thread is still open; finish or destroy it before going on with this one");
   int rc = PL_next_solution(impl_->qid);
   if (rc == PL_S_EXCEPTION) {
     record_t rec = PL_record(PL_exception(impl_->qid));
@@ -512,7 +539,6 @@ Query Engine::query(std::string_view goal, const Bindings& bindings) {
 
 Query Engine::query(std::string_view goal, const Bindings& bindings, const QueryLimits& limits) {
   auto impl = std::make_unique<Query::Impl>();
-  impl->frame = PL_open_foreign_frame();
   term_t g = PL_new_term_refs(2);
   impl->vars = parse(goal, bindings, g);  // on throw, ~Impl discards the frame
   const bool limited = limits.seconds > 0 || limits.inferences > 0 || limits.sandboxed;

@@ -97,11 +97,41 @@ foreign_t pl_generations(term_t tg, term_t dg) {
          (hd ? PL_unify_int64(dg, d) : PL_unify_atom_chars(dg, "none"));
 }
 
-// '$set_topology'(+Gen, +Nodes, +Edges): Nodes = [Name-Type, ...] (first
-// type of a name wins), Edges = [e(A,B,DirAB,DirBA,Cost,ActAB,ActBA), ...].
-foreign_t pl_set_topology(term_t gen, term_t nodes, term_t edges) {
-  std::int64_t g = 0;
-  if (!PL_get_int64_ex(gen, &g)) return false;
+// The door table of graph g from Pairs = [Door-State, ...] of non-open
+// doors. Null with a Prolog exception pending on a malformed list.
+std::shared_ptr<const std::vector<DoorState>> door_table(const AtomGraph& g, term_t pairs) {
+  static const atom_t closed = PL_new_atom("closed"), unknown = PL_new_atom("unknown");
+  auto doors = std::make_shared<std::vector<DoorState>>(g.graph->node_count(), DoorState::Open);
+  term_t head = PL_new_term_ref(), list = PL_copy_term_ref(pairs);
+  term_t key = PL_new_term_ref(), val = PL_new_term_ref();
+  while (PL_get_list(list, head, list)) {
+    atom_t d = 0, st = 0;
+    if (!PL_get_arg(1, head, key) || !PL_get_arg(2, head, val) || !PL_get_atom(key, &d) ||
+        !PL_get_atom(val, &st)) {
+      PL_type_error("door_state_pair", head);
+      return nullptr;
+    }
+    auto it = g.index.find(d);
+    if (it == g.index.end()) continue;
+    (*doors)[it->second] = st == closed    ? DoorState::Closed
+                           : st == unknown ? DoorState::Unknown
+                                           : DoorState::Open;
+  }
+  if (!PL_get_nil(list)) {
+    PL_type_error("list", pairs);
+    return nullptr;
+  }
+  return doors;
+}
+
+// '$set_topology'(+Gen, +DoorGen, +Nodes, +Edges, +DoorPairs): Nodes =
+// [Name-Type, ...] (first type of a name wins), Edges =
+// [e(A,B,DirAB,DirBA,Cost,ActAB,ActBA), ...], DoorPairs as '$set_doors'.
+// Graph and door table are installed together, so no query ever sees the
+// new graph with the doors of none.
+foreign_t pl_set_topology(term_t gen, term_t door_gen, term_t nodes, term_t edges, term_t door_pairs) {
+  std::int64_t g = 0, dg = 0;
+  if (!PL_get_int64_ex(gen, &g) || !PL_get_int64_ex(door_gen, &dg)) return false;
   static const atom_t nd = PL_new_atom("nd");
   auto ag = std::make_shared<AtomGraph>();
   std::vector<NodeSpec> specs;
@@ -149,13 +179,15 @@ foreign_t pl_set_topology(term_t gen, term_t nodes, term_t edges) {
   } catch (const std::exception& e) {
     return PL_resource_error("memory");
   }
+  auto doors = door_table(*ag, door_pairs);
+  if (!doors) return false;
   State& s = state();
   std::lock_guard lock(s.mu);
   s.graph = std::move(ag);
-  s.doors.reset();  // indices changed: door states must be reloaded
-  s.have_topology = true;
-  s.have_doors = false;
+  s.doors = std::move(doors);
+  s.have_topology = s.have_doors = true;
   s.topology_gen = g;
+  s.door_gen = dg;
   return true;
 }
 
@@ -163,25 +195,10 @@ foreign_t pl_set_topology(term_t gen, term_t nodes, term_t edges) {
 foreign_t pl_set_doors(term_t gen, term_t pairs) {
   std::int64_t g = 0;
   if (!PL_get_int64_ex(gen, &g)) return false;
-  static const atom_t closed = PL_new_atom("closed"), unknown = PL_new_atom("unknown");
   Snapshot snap = snapshot();
   if (!snap.graph) return PL_existence_error("route_graph", gen);
-  auto doors = std::make_shared<std::vector<DoorState>>(snap.graph->graph->node_count(),
-                                                        DoorState::Open);
-  term_t head = PL_new_term_ref(), list = PL_copy_term_ref(pairs);
-  term_t key = PL_new_term_ref(), val = PL_new_term_ref();
-  while (PL_get_list(list, head, list)) {
-    atom_t d = 0, st = 0;
-    if (!PL_get_arg(1, head, key) || !PL_get_arg(2, head, val) || !PL_get_atom(key, &d) ||
-        !PL_get_atom(val, &st))
-      return PL_type_error("door_state_pair", head);
-    auto it = snap.graph->index.find(d);
-    if (it == snap.graph->index.end()) continue;
-    (*doors)[it->second] = st == closed    ? DoorState::Closed
-                           : st == unknown ? DoorState::Unknown
-                                           : DoorState::Open;
-  }
-  if (!PL_get_nil(list)) return PL_type_error("list", pairs);
+  auto doors = door_table(*snap.graph, pairs);
+  if (!doors) return false;
   State& s = state();
   std::lock_guard lock(s.mu);
   if (s.graph != snap.graph) return true;  // topology replaced meanwhile: stay stale
@@ -274,7 +291,8 @@ foreign_t pl_route(term_t from, term_t to, term_t opts, term_t path, term_t acti
   const RouteGraph& g = *q.snap.graph->graph;
   auto r = g.route(q.from, q.to, door_span(q.snap), q.opt);
   if (!r) return false;
-  const bool integral = g.integral_costs() && q.integral_penalty;
+  // Whole sums come back as integers while they fit in 64 bits.
+  const bool integral = g.integral_costs() && q.integral_penalty && std::fabs(r->cost) < 9.0e18;
   return unify_nodes(path, g, r->path) && unify_atoms(actions, r->actions) &&
          unify_atoms(directions, r->directions) &&
          (integral ? PL_unify_int64(cost, static_cast<std::int64_t>(std::llround(r->cost)))
@@ -307,7 +325,7 @@ foreign_t pl_reachable(term_t from, term_t opts, term_t nodes) {
 void register_graph_predicates() {
   const char* m = "hestia_graph";
   PL_register_foreign_in_module(m, "$generations", 2, reinterpret_cast<pl_function_t>(pl_generations), 0);
-  PL_register_foreign_in_module(m, "$set_topology", 3, reinterpret_cast<pl_function_t>(pl_set_topology), 0);
+  PL_register_foreign_in_module(m, "$set_topology", 5, reinterpret_cast<pl_function_t>(pl_set_topology), 0);
   PL_register_foreign_in_module(m, "$set_doors", 2, reinterpret_cast<pl_function_t>(pl_set_doors), 0);
   PL_register_foreign_in_module(m, "$route", 7, reinterpret_cast<pl_function_t>(pl_route), 0);
   PL_register_foreign_in_module(m, "$blockers", 5, reinterpret_cast<pl_function_t>(pl_blockers), 0);

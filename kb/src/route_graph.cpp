@@ -14,6 +14,7 @@ constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 // Costs are sums of doubles; two routes that add the same numbers in a
 // different order must still tie, so equality allows a relative epsilon.
 bool same_cost(double a, double b) {
+  if (a == b) return true;  // also inf == inf, where a - b is NaN
   return std::fabs(a - b) <= 1e-9 * std::max({1.0, std::fabs(a), std::fabs(b)});
 }
 
@@ -101,7 +102,8 @@ RouteGraph::RouteGraph(std::vector<NodeSpec> nodes, std::vector<ArcSpec> arcs)
   }
   // Parallel arcs: keep the cheapest, so that the search sees one arc per
   // ordered pair and the answer does not depend on fact order.
-  std::sort(arcs.begin(), arcs.end(), [](const ArcSpec& x, const ArcSpec& y) {
+  // Stable, so that of equal-cost parallel arcs the first given is kept.
+  std::stable_sort(arcs.begin(), arcs.end(), [](const ArcSpec& x, const ArcSpec& y) {
     if (x.from != y.from) return x.from < y.from;
     if (x.to != y.to) return x.to < y.to;
     return x.cost < y.cost;

@@ -5,4 +5,5 @@ target_compile_definitions(cli_e2e_tests PRIVATE
   HESTIA_BIN="$<TARGET_FILE:hestia>"
   HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_e2e_tests hestia)
-gtest_discover_tests(cli_e2e_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+gtest_discover_tests(cli_e2e_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+include(${CMAKE_CURRENT_SOURCE_DIR}/corpus.cmake)

@@ -186,7 +186,7 @@ TEST_F(Cli, FactsFileWithSyntaxErrorGivesPosition) {
   fs::path f = write("bad.pl", "room(a).\nroom(b) room(c).\n");
   Result r = hestia({"route", "a", "b", "--facts", f.string()});
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find(f.string() + ":2:9: error: syntax error"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(f.string() + ":2:8: error: syntax error"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, FactsErrorsAllReportedInJson) {

@@ -7,4 +7,4 @@ target_compile_definitions(facts_corpus_tests PRIVATE
   HESTIA_BIN="$<TARGET_FILE:hestia>"
   HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(facts_corpus_tests hestia)
-gtest_discover_tests(facts_corpus_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+gtest_discover_tests(facts_corpus_tests TEST_PREFIX "corpus." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -38,9 +38,9 @@ const fs::path kPwnedMarker = "/tmp/hestia_corpus_pwned";
 // Codes found while reading one file, before the house is put together:
 // they do not depend on the other files checked with it.
 const std::set<std::string> kFileLocalCodes = {
-    "syntax",         "directive",       "declaration",     "rule",          "not_a_fact",
-    "variable",       "unknown_predicate", "type",          "name_too_long", "number_too_long",
-    "clause_too_long", "file_too_large", "unreadable",      "no_file",       "too_many_errors"};
+    "syntax", "directive", "declaration", "rule", "not_a_fact", "variable", "unknown_predicate", "type",
+    "name_too_long", "number_too_long", "clause_too_long", "file_too_large", "unreadable", "no_file",
+    "too_many_errors"};
 
 struct Result {
   bool started = false;
@@ -126,10 +126,11 @@ bool has_error(const std::vector<std::string>& expected) {
                      [](const std::string& e) { return e.find(" error ") != std::string::npos; });
 }
 
-// A Prolog variable name leaking into a message: _123, _G123.
+// A fresh Prolog variable's name leaking into a message: _123 or _G123
+// (not door_1, which is a name).
 bool has_variable_name(const std::string& message) {
   static const std::regex kVar(R"((^|[^A-Za-z0-9_])_G?[0-9]+)");
-  return std::regex_search(message, kVar) || message.find("_G") != std::string::npos;
+  return std::regex_search(message, kVar);
 }
 
 // Parses hestia's stdout as one JSON list of well-formed diagnostics;
@@ -180,13 +181,14 @@ class FactsCorpus : public ::testing::TestWithParam<std::string> {
   fs::path dir_;
 };
 
-TEST_P(FactsCorpus, ReportsExactlyTheExpectedDiagnostics) {
+TEST_P(FactsCorpus, Check) {
   const fs::path file = kCorpus / (GetParam() + ".pl");
   const std::vector<std::string> expected = read_expected(kCorpus / (GetParam() + ".expected"));
 
   const Result r = hestia({"check", file.string(), "--json"}, dir_);
   ASSERT_TRUE(r.started) << "cannot start " << HESTIA_BIN;
-  ASSERT_TRUE(r.exited) << "hestia check was killed by signal " << r.code << "; stderr: " << r.err.substr(0, 500);
+  ASSERT_TRUE(r.exited) << "hestia check was killed by signal " << r.code
+                        << "; stderr: " << r.err.substr(0, 500);
   ASSERT_TRUE(r.code == 0 || r.code == 1) << "exit code " << r.code << "; stderr: " << r.err.substr(0, 500);
 
   const json list = diagnostics(r);
@@ -206,24 +208,18 @@ TEST_P(FactsCorpus, ReportsExactlyTheExpectedDiagnostics) {
     EXPECT_FALSE(message.empty()) << d.dump();
     EXPECT_FALSE(has_variable_name(message)) << "a Prolog variable name in the message: " << d.dump();
   }
-}
 
-// The text output says the same as --json, one `file:line:col: severity:
-// message [code]` line per diagnostic, with the same exit code.
-TEST_P(FactsCorpus, TextOutputMatchesJson) {
-  const fs::path file = kCorpus / (GetParam() + ".pl");
-  const Result j = hestia({"check", file.string(), "--json"}, dir_);
-  ASSERT_TRUE(j.started && j.exited);
-  const json list = diagnostics(j);
+  // Without --json: the same diagnostics as `file:line:col: severity:
+  // message [code]` lines, and the same exit code.
   const Result t = hestia({"check", file.string()}, dir_);
-  ASSERT_TRUE(t.started && t.exited) << "killed by signal " << t.code;
-  EXPECT_EQ(t.code, j.code);
-  std::string want;
+  ASSERT_TRUE(t.started && t.exited) << "hestia check (text) was killed by signal " << t.code;
+  EXPECT_EQ(t.code, r.code);
+  std::string text;
   for (const auto& d : list)
-    want += d["file"].get<std::string>() + ":" + std::to_string(d["line"].get<long long>()) + ":" +
+    text += d["file"].get<std::string>() + ":" + std::to_string(d["line"].get<long long>()) + ":" +
             std::to_string(d["col"].get<long long>()) + ": " + d["severity"].get<std::string>() + ": " +
             d["message"].get<std::string>() + " [" + d["code"].get<std::string>() + "]\n";
-  EXPECT_EQ(t.out, want);
+  EXPECT_EQ(t.out, text) << "the text output differs from --json";
 }
 
 INSTANTIATE_TEST_SUITE_P(Broken, FactsCorpus, ::testing::ValuesIn(corpus_stems()), test_name);
@@ -241,8 +237,9 @@ TEST_F(FactsCorpusFolder, EveryFileHasItsExpectedSidecar) {
   std::set<std::string> pl(stems.begin(), stems.end());
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(kCorpus, ec)) {
-    if (e.path().extension() == ".expected")
+    if (e.path().extension() == ".expected") {
       EXPECT_TRUE(pl.count(e.path().stem().string())) << e.path() << " has no .pl file";
+    }
   }
   for (const auto& s : stems) {
     EXPECT_TRUE(fs::exists(kCorpus / (s + ".expected"))) << s << ".pl has no .expected file";
@@ -285,7 +282,9 @@ TEST_F(FactsCorpusFolder, FolderArgumentReportsEveryFile) {
   for (const auto& s : corpus_stems()) {
     const std::string f = (kCorpus / (s + ".pl")).string();
     const auto expected = read_expected(kCorpus / (s + ".expected"));
-    if (!expected.empty()) EXPECT_GT(count[f], 0u) << s << ".pl: nothing reported when checking the folder";
+    if (!expected.empty()) {
+      EXPECT_GT(count[f], 0u) << s << ".pl: nothing reported when checking the folder";
+    }
     std::vector<std::string> want;
     for (const auto& e : expected)
       if (kFileLocalCodes.count(e.substr(e.rfind(' ') + 1))) want.push_back(e);
@@ -311,7 +310,8 @@ TEST_F(FactsCorpusFolder, DirectivesAreNeverRun) {
       const Result r = hestia(args, dir_);
       ASSERT_TRUE(r.started && r.exited) << f;
       EXPECT_EQ(r.code, 1) << args[0] << " " << f.filename().string() << ": " << r.err.substr(0, 300);
-      EXPECT_FALSE(fs::exists(kPwnedMarker)) << args[0] << " " << f.filename().string() << " ran its directive";
+      EXPECT_FALSE(fs::exists(kPwnedMarker))
+          << args[0] << " " << f.filename().string() << " ran its directive";
     }
   }
 }

@@ -255,6 +255,24 @@ TEST(RouteGraph, ZeroCostArcsAreAllowed) {
   EXPECT_EQ(names(g, r->path), (V{"a", "c"}));  // fewer steps
 }
 
+// kb bug (route_graph.cpp same_cost): two finite costs whose sum overflows
+// to infinity make every later comparison of that key "not equal"
+// (inf - inf is NaN), so the search drops the node as stale and reports no
+// route although one exists. The facts checker accepts such costs (finite).
+TEST(RouteGraph, CostsWhoseSumOverflowsStillGiveARoute) {
+  Builder b;
+  b.add("a");
+  b.add("b");
+  b.add("c");
+  b.edge("a", "b", 1.5e308);
+  b.edge("b", "c", 1.5e308);
+  const RouteGraph g = b.build();
+  auto r = g.route(b.id("a"), b.id("c"), {}, {});
+  ASSERT_TRUE(r) << "a - b - c exists";
+  EXPECT_EQ(names(g, r->path), (V{"a", "b", "c"}));
+  EXPECT_TRUE(g.route(b.id("a"), b.id("b"), {}, {}));
+}
+
 TEST(RouteGraph, InvalidInputThrowsInvalidArgument) {
   std::vector<NodeSpec> nodes = {{1, "a", NodeType::Room}, {2, "b", NodeType::Room}};
   auto make = [&](ArcSpec a) { return RouteGraph(nodes, {a}); };

@@ -5,12 +5,16 @@
 //   SWI-Prolog's signal handling left on, so that C-stack overflows are
 //   Prolog exceptions, not crashes) and loads the rule modules from
 //   rules_dir(). There is one Engine per process; it is never destroyed.
-// - halt/0,1 called from Prolog never exits the host: it is cancelled and
-//   the goal that called it fails with an error.
+// - halt/0,1 called from Prolog never exits the host: the halt is cancelled
+//   and the goal that called it fails.
 // - Thread safety: every member function may be called from any thread. A
-//   thread that has no Prolog engine borrows one from a pool for as long as
-//   it holds a Query (attach costs ~0.3 ms, so engines are reused). A Query
-//   belongs to the thread that created it: iterate and destroy it there.
+//   thread that has no Prolog engine gets its own on first use (~0.3 ms),
+//   kept until the thread exits; engines are not moved between threads
+//   (that aborts SWI-Prolog 9.0.4), so run many short tasks on a pool of
+//   long-lived threads. A Query belongs to the thread that created it:
+//   iterate and destroy it there. Queries on one thread nest: while a newer
+//   Query is open, an older one's next() throws Error, and destroying the
+//   older one first closes the newer.
 //   Prolog's own database is thread-safe; a load_facts() is atomic for
 //   other threads (one transaction).
 // - Errors: a Prolog exception becomes PrologError (its message as

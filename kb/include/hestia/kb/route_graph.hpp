@@ -36,7 +36,8 @@ struct NodeSpec {
 };
 
 // One direction of a connection. Steps whose Table 4.1 action is ND are not
-// given to the graph at all.
+// given to the graph at all. Of parallel arcs (same from and to) the
+// cheapest is kept; among equally cheap ones, the first given.
 struct ArcSpec {
   std::uint32_t from;
   std::uint32_t to;

@@ -1,0 +1,214 @@
+// The state store: Hestia's durable log and current dynamic state (door
+// states, hazards, where people were last seen) in one SQLite file.
+//
+// The data flow is "commit first, assert second": the layer above writes a
+// change here, and only after the mutator has returned tells the Prolog
+// engine. This class never talks to Prolog.
+//
+// Contract
+// - Units: every time is seconds since the Unix epoch (UTC), as given by
+//   the caller (the observation's time, not the commit's); it must be
+//   finite. Confidence is in [0, 1]. A hazard's shape is opaque text here
+//   (Prolog term text such as "circle(1.0,2.0,0.5)"); it is stored and
+//   returned as given.
+// - Text fields must be non-empty, valid UTF-8 without control characters
+//   (a shape may contain tab and newline), at most kMaxNameBytes bytes
+//   (kMaxShapeBytes for a shape). A door state is one of open, closed,
+//   unknown.
+// - Durability: the file is in WAL mode with synchronous=FULL. Every
+//   mutator is one transaction that changes the current state and appends
+//   one Event; it returns only after COMMIT, so once it has returned the
+//   change survives a crash of the process (and, as far as the disk honours
+//   fsync, of the machine). If it throws, nothing was written -- except
+//   after an I/O error during COMMIT itself (disk failing), when the change
+//   may or may not have reached the disk: reopen and read to find out.
+// - Event seqs are assigned in commit order, are unique and never reused
+//   (not even after forget_person() deleted the newest events).
+// - Privacy: secure_delete is on for every connection, so deleted rows are
+//   overwritten with zeros. forget_person() deletes the person's sighting
+//   and every event that names them, then checkpoints the WAL with TRUNCATE:
+//   afterwards the name is in neither the database file nor its -wal file.
+//   (If another connection's read keeps the checkpoint from finishing
+//   within the busy timeout, the -wal file still holds the old pages until
+//   the next checkpoint; the destructor tries again.)
+// - Opening never resets, recreates or repairs an existing file. A new file
+//   is built under a temporary name and moved into place only when complete,
+//   so a crash while creating leaves no half-made file. An existing file is
+//   used only if it is a Hestia state file of version <= kSchemaVersion;
+//   an older one is migrated (all steps in one transaction). Anything else
+//   (a newer version, a damaged file, a foreign or empty file, a directory)
+//   is refused with a StateError and the file is left as it was.
+// - Several StateStore objects, in one process or several, may use the same
+//   file: SQLite serialises writers, and a writer waits up to
+//   Options::busy_timeout_ms (polling about every millisecond) for
+//   another's transaction before failing with StateError::Code::Locked.
+//   Opening read-write takes the write lock once (to migrate, or to check
+//   that it can), so a file locked for longer than the timeout is refused
+//   at opening. Readers are never blocked by a writer (WAL).
+// - Thread safety: every member function may be called from any thread;
+//   calls on one StateStore are serialised by an internal mutex (one SQLite
+//   connection per StateStore). Use one StateStore per thread for parallel
+//   reads.
+// - Errors: everything fails with StateError (derived from Error), whose
+//   what() names the file, says what went wrong and what to do next, and
+//   whose code() tells the kind of failure. Invalid arguments are
+//   StateError with Code::InvalidArgument, naming the bad value; nothing is
+//   written. std::bad_alloc may escape.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hestia/kb/engine.hpp"
+
+namespace hestia::kb {
+
+class StateError : public Error {
+ public:
+  enum class Code {
+    InvalidArgument,  // a bad record or option; nothing was written
+    NotFound,         // the file does not exist (read-only open)
+    NotAFile,         // the path is a directory or another non-regular file
+    Permission,       // the OS refused to create or open the file or folder
+    ReadOnly,         // a write on a read-only store or a write-protected file
+    Locked,           // another connection held the lock past the busy timeout
+    Corrupt,          // damaged, empty, or not a Hestia state file
+    TooNew,           // written by a newer Hestia (schema version too high)
+    NeedsMigration,   // older schema, but opened read-only so not migrated
+    Io,               // disk full, I/O error, or another SQLite failure
+  };
+
+  // what() is "state file 'FILE': PROBLEM; ADVICE".
+  StateError(Code code, std::filesystem::path file, const std::string& problem,
+             const std::string& advice);
+
+  Code code() const { return code_; }
+  const std::filesystem::path& file() const { return file_; }
+
+ private:
+  Code code_;
+  std::filesystem::path file_;
+};
+
+// The short name of a code, e.g. "locked" (for logs and the CLI).
+const char* to_string(StateError::Code code);
+
+struct DoorRecord {
+  std::string door;
+  std::string state;   // open | closed | unknown
+  std::string source;  // who said so, e.g. "cli", "perception"
+  double time = 0.0;   // seconds since the Unix epoch
+};
+
+struct HazardRecord {
+  std::string id;
+  std::string kind;
+  std::string room;
+  std::string shape;        // Prolog term text, opaque here, e.g. "circle(1.0,2.0,0.5)"
+  double confidence = 1.0;  // [0, 1]
+  std::string source;
+  double time = 0.0;  // seconds since the Unix epoch
+};
+
+struct SightingRecord {
+  std::string person;
+  std::string room;
+  double time = 0.0;  // seconds since the Unix epoch
+  std::string source;
+};
+
+// One entry of the durable log.
+//   kind              subject    detail (a JSON object)
+//   door              door       {"state","previous" (null if none),"source"}
+//   hazard_added      hazard id  {"kind","room","shape","confidence","source","replaced"}
+//   hazard_removed    hazard id  {"kind","room","source"}  (source: who removed it)
+//   person_seen       person     {"room","source"}
+//   person_forgotten  ""         {"sightings","events"}  (counts deleted; no name)
+struct Event {
+  std::int64_t seq = 0;  // commit order, from 1
+  double time = 0.0;     // the record's time, seconds since the Unix epoch
+  std::string kind;
+  std::string subject;
+  std::string detail;  // JSON text
+};
+
+class StateStore {
+ public:
+  static constexpr int kSchemaVersion = 2;
+  static constexpr std::size_t kMaxNameBytes = 1024;
+  static constexpr std::size_t kMaxShapeBytes = 64 * 1024;
+
+  struct Options {
+    // Open an existing file for reading only: mutators throw
+    // Code::ReadOnly; an absent file is Code::NotFound (nothing is created);
+    // an older schema is Code::NeedsMigration (not migrated). As for any
+    // WAL file, reading needs the -shm file to exist or its folder to be
+    // writable.
+    bool read_only = false;
+    // How long to wait for another connection's lock, in milliseconds (>= 0).
+    int busy_timeout_ms = 2000;
+    // Run PRAGMA quick_check when opening (reads the whole file: about
+    // 0.8 s per 100 MB here); a failure is Code::Corrupt.
+    bool check_integrity = true;
+  };
+
+  // Opens `file`, creating it (mode 0600) and missing parent folders (mode
+  // 0700) if it does not exist, and migrating an older schema.
+  explicit StateStore(std::filesystem::path file);
+  StateStore(std::filesystem::path file, Options options);
+  StateStore(StateStore&&) noexcept;
+  StateStore& operator=(StateStore&&) noexcept;
+  StateStore(const StateStore&) = delete;
+  StateStore& operator=(const StateStore&) = delete;
+  ~StateStore();  // a moved-from StateStore may only be destroyed or assigned
+
+  // $XDG_DATA_HOME/hestia/state.db if XDG_DATA_HOME is an absolute path,
+  // else $HOME/.local/share/hestia/state.db (HOME from the password
+  // database if unset). Throws StateError if there is no home folder.
+  static std::filesystem::path default_path();
+
+  const std::filesystem::path& path() const;
+  int schema_version() const;  // kSchemaVersion once opened
+  bool read_only() const;
+
+  // Mutators: one transaction each, durable when they return. They return
+  // the seq of the event appended.
+
+  // Upsert: one current row per door.
+  std::int64_t set_door(const DoorRecord& record);
+  // Upsert by id.
+  std::int64_t put_hazard(const HazardRecord& record);
+  // Deletes the hazard; returns 0 (and writes nothing) if there is none.
+  std::int64_t remove_hazard(const std::string& id, const std::string& source, double time);
+  // The current row per person is where they were last recorded.
+  std::int64_t record_sighting(const SightingRecord& record);
+  // Deletes the person's sighting and every event whose subject is the
+  // person or whose detail has a JSON string equal to the name, appends a
+  // person_forgotten event that does not name them, and scrubs the file
+  // (see Privacy above). Door and hazard rows are not changed. Appends the
+  // event even if nothing was known about the person.
+  std::int64_t forget_person(const std::string& person, double time);
+
+  // Current state.
+  std::vector<DoorRecord> doors() const;          // sorted by door (bytewise)
+  std::vector<HazardRecord> hazards() const;      // sorted by id
+  std::vector<SightingRecord> sightings() const;  // sorted by person
+
+  // Events with time >= since, in seq order, at most `limit` of them.
+  std::vector<Event> events(double since = -std::numeric_limits<double>::infinity(),
+                            std::size_t limit = std::numeric_limits<std::size_t>::max()) const;
+  // The highest seq ever assigned (0 for a new file), even if that event
+  // has since been deleted by forget_person().
+  std::int64_t last_seq() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hestia::kb

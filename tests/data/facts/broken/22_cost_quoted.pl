@@ -1,0 +1,17 @@
+% a cost written in quotes ('100'), which makes it an atom, not a number
+room(kitchen).
+room(bedroom).
+door(kitchen_door).
+interior(hall).
+
+connection(kitchen, kitchen_door, east, 100).
+connection(kitchen_door, hall, east, 100).
+connection(hall, bedroom, east, 100).
+
+waypoint(kitchen, 0.0, 0.0, 0.0).
+waypoint(kitchen_door, 1.0, 0.0, 0.0).
+waypoint(hall, 2.0, 0.0, 0.0).
+waypoint(bedroom, 3.0, 0.0, 0.0).
+room(attic).
+waypoint(attic, 2.0, 1.0, 0.0).
+connection(hall, attic, north, '100').

@@ -1,0 +1,17 @@
+% a back door connected on the kitchen side only
+room(kitchen).
+room(bedroom).
+door(kitchen_door).
+interior(hall).
+
+connection(kitchen, kitchen_door, east, 100).
+connection(kitchen_door, hall, east, 100).
+connection(hall, bedroom, east, 100).
+
+waypoint(kitchen, 0.0, 0.0, 0.0).
+waypoint(kitchen_door, 1.0, 0.0, 0.0).
+waypoint(hall, 2.0, 0.0, 0.0).
+waypoint(bedroom, 3.0, 0.0, 0.0).
+door(back_door).
+waypoint(back_door, 0.0, 1.0, 0.0).
+connection(kitchen, back_door, north, 100).

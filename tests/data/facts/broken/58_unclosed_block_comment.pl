@@ -1,0 +1,17 @@
+% a block comment opened to keep an old layout and never closed
+room(kitchen).
+room(bedroom).
+door(kitchen_door).
+interior(hall).
+
+connection(kitchen, kitchen_door, east, 100).
+connection(kitchen_door, hall, east, 100).
+connection(hall, bedroom, east, 100).
+
+waypoint(kitchen, 0.0, 0.0, 0.0).
+waypoint(kitchen_door, 1.0, 0.0, 0.0).
+waypoint(hall, 2.0, 0.0, 0.0).
+waypoint(bedroom, 3.0, 0.0, 0.0).
+/* old layout, kept for reference
+room(garage).
+waypoint(garage, -3.0, 0.0, 0.0).
