@@ -6,6 +6,7 @@
 #include <clocale>
 #include <cstdlib>
 #include <mutex>
+#include <shared_mutex>
 #include <vector>
 #include <sstream>
 
@@ -355,6 +356,11 @@ const Value& Solution::operator[](std::string_view name) const {
 // to go on.
 thread_local std::vector<void*> open_queries;  // Query::Impl*, innermost last
 
+// SWI-Prolog 9.0.4 readers can see a transaction half committed (measured:
+// a reload of the same house made node(kitchen) fail in another thread).
+// So a load_facts() excludes solution searches, which share this lock.
+std::shared_mutex reload_mutex;
+
 struct Query::Impl {
   EngineLease lease;  // first member: released last
   fid_t frame = 0;
@@ -402,7 +408,11 @@ std::optional<Solution> Query::next() {
   if (!impl_ || impl_->done) return std::nullopt;
   if (!impl_->innermost())
     throw Error("a newer query on this thread is still open; finish or destroy it before going on with this one");
-  int rc = PL_next_solution(impl_->qid);
+  int rc = 0;
+  {
+    std::shared_lock lock(reload_mutex);
+    rc = PL_next_solution(impl_->qid);
+  }
   if (rc == PL_S_EXCEPTION) {
     record_t rec = PL_record(PL_exception(impl_->qid));
     impl_->done = true;
@@ -505,6 +515,7 @@ std::vector<Diagnostic> run_facts(const char* pred, int arity, const std::vector
 }  // namespace
 
 std::vector<Diagnostic> Engine::load_facts(const std::vector<fs::path>& files) {
+  std::unique_lock lock(reload_mutex);
   auto ds = run_facts("load_house", 2, files);
   if (std::any_of(ds.begin(), ds.end(),
                   [](const Diagnostic& d) { return d.severity == Diagnostic::Severity::Error; }))

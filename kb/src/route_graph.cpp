@@ -102,11 +102,14 @@ RouteGraph::RouteGraph(std::vector<NodeSpec> nodes, std::vector<ArcSpec> arcs)
   }
   // Parallel arcs: keep the cheapest, so that the search sees one arc per
   // ordered pair and the answer does not depend on fact order.
-  // Stable, so that of equal-cost parallel arcs the first given is kept.
-  std::stable_sort(arcs.begin(), arcs.end(), [](const ArcSpec& x, const ArcSpec& y) {
+  // A total order, so that which of equal-cost parallel arcs is kept does
+  // not depend on the order they were given in.
+  std::sort(arcs.begin(), arcs.end(), [](const ArcSpec& x, const ArcSpec& y) {
     if (x.from != y.from) return x.from < y.from;
     if (x.to != y.to) return x.to < y.to;
-    return x.cost < y.cost;
+    if (x.cost != y.cost) return x.cost < y.cost;
+    if (x.direction != y.direction) return x.direction < y.direction;
+    return x.action < y.action;
   });
   arcs.erase(std::unique(arcs.begin(), arcs.end(),
                          [](const ArcSpec& x, const ArcSpec& y) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string_view>
 
 namespace hestia::kb {
@@ -30,24 +31,46 @@ bool is_alnum(char c) {
   return is_lower(c) || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
          static_cast<unsigned char>(c) >= 0x80;
 }
+
 bool is_symbol_char(char c) { return std::string_view("#$&*+-./:<=>?@^~\\").find(c) != std::string_view::npos; }
 
-bool needs_quotes(const std::string& a) {
-  if (a.empty()) return true;
-  if (a == "[]" || a == "{}" || a == "!" || a == ";" || a == ",") return a == ",";
-  if (is_lower(a[0])) {
-    for (char c : a)
-      if (!is_alnum(c)) return true;
-    return false;
-  }
+bool is_identifier(const std::string& a) {
+  if (a.empty() || !is_lower(a[0])) return false;
   for (char c : a)
-    if (!is_symbol_char(c)) return true;
+    if (!is_alnum(c)) return false;
+  return true;
+}
+
+bool is_symbol_atom(const std::string& a) {
+  if (a.empty()) return false;
+  for (char c : a)
+    if (!is_symbol_char(c)) return false;
+  return true;
+}
+
+// Whether an atom reads back as itself without quotes, standing alone: a
+// lower-case identifier, a symbol atom such as =.. (but not '.' or one
+// that opens a comment), or one of the solo atoms.
+bool needs_quotes(const std::string& a) {
+  if (a == "[]") return true;  // the atom '[]' is not the empty list
+  if (a == "{}" || a == "!" || a == ";") return false;
+  if (is_identifier(a)) return false;
+  if (is_symbol_atom(a)) return a == "." || a.find("/*") != std::string::npos;
+  return true;
+}
+
+bool is_word_operator(const std::string& a) {
+  for (const char* op : {"is", "mod", "rem", "xor", "div", "rdiv", "divmod", "as", "dynamic",
+                         "discontiguous", "initialization", "meta_predicate", "module_transparent",
+                         "multifile", "public", "thread_local", "table"})
+    if (a == op) return true;
   return false;
 }
 
 std::string quoted(const std::string& s, char q) {
   std::string out(1, q);
   for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
     if (c == q || c == '\\') {
       out += '\\';
       out += c;
@@ -55,6 +78,10 @@ std::string quoted(const std::string& s, char q) {
       out += "\\n";
     } else if (c == '\t') {
       out += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%x\\", u);
+      out += buf;
     } else {
       out += c;
     }
@@ -65,20 +92,55 @@ std::string quoted(const std::string& s, char q) {
 
 std::string atom_text(const std::string& a) { return needs_quotes(a) ? quoted(a, '\'') : a; }
 
+// The shortest text that reads back as the same double.
 std::string float_text(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (std::isnan(v)) return "1.5NaN";
+  if (std::isinf(v)) return v > 0 ? "1.0Inf" : "-1.0Inf";
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.15g", v);
+  for (int precision = 15; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
   std::string s(buf);
   if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  if (s.find('e') != std::string::npos && s.find('.') == std::string::npos)
+    s.insert(s.find('e'), ".0");  // 1e+300 is not a Prolog float; 1.0e+300 is
   return s;
 }
 
+// Infix is used only for these operators, and only between operands that
+// cannot bind to them (so no brackets are ever needed): anything else is
+// written in canonical form, f(A, B), which always reads back the same.
 bool is_infix(const std::string& f) {
-  return f == "-" || f == "=" || f == ":" || f == "/" || f == "+" || f == "*" || f == "," ||
-         f == "==" || f == "@";
+  return f == "-" || f == "=" || f == ":" || f == "/" || f == "+" || f == "*" || f == "==";
 }
+
+bool plain_operand(const Value& v) {
+  switch (v.kind()) {
+    case Value::Kind::Atom: {
+      // Quoted atoms are safe next to an operator; bare ones only if they
+      // are not operators themselves.
+      const std::string& a = v.as_atom();
+      return needs_quotes(a) || (is_identifier(a) && !is_word_operator(a));
+    }
+    case Value::Kind::Integer: return v.as_int() >= 0;
+    case Value::Kind::Float: return v.as_double() >= 0 && std::isfinite(v.as_double()) && !std::signbit(v.as_double());
+    case Value::Kind::BigInteger: return !v.text().empty() && v.text()[0] != '-';
+    case Value::Kind::String:
+    case Value::Kind::List: return true;
+    case Value::Kind::Compound: {
+      // f(...) or 'a b'(...), never an operator's term (it may be written
+      // infix, or in canonical form glued to the operator beside it).
+      const std::string& f = v.functor();
+      return (is_identifier(f) && !is_word_operator(f)) || (needs_quotes(f) && !is_symbol_atom(f) && f != "," && f != "|");
+    }
+    case Value::Kind::Variable: return true;
+  }
+  return false;
+}
+
+constexpr int kMaxPrintDepth = 10000;
+
 }  // namespace
 
 Value Value::integer(std::int64_t v) {
@@ -166,7 +228,10 @@ std::vector<std::string> Value::as_atoms() const {
   return out;
 }
 
-std::string Value::to_prolog() const {
+std::string Value::to_prolog() const { return to_prolog(0); }
+
+std::string Value::to_prolog(int depth) const {
+  if (depth > kMaxPrintDepth) throw TypeError("term nested deeper than " + std::to_string(kMaxPrintDepth) + " to print");
   switch (kind_) {
     case Kind::Variable: return "_";
     case Kind::Integer: return std::to_string(int_);
@@ -178,20 +243,20 @@ std::string Value::to_prolog() const {
       std::string s = "[";
       for (std::size_t i = 0; i < items_.size(); ++i) {
         if (i) s += ',';
-        s += items_[i].to_prolog();
+        s += items_[i].to_prolog(depth + 1);
       }
       return s + "]";
     }
     case Kind::Compound: {
-      if (items_.size() == 2 && is_infix(text_)) {
-        std::string s = items_[0].to_prolog() + (text_ == "=" || text_ == "==" ? " " + text_ + " " : text_) +
-                        items_[1].to_prolog();
-        return text_ == "," ? "(" + s + ")" : s;
+      if (items_.size() == 2 && is_infix(text_) && plain_operand(items_[0]) && plain_operand(items_[1])) {
+        const bool spaced = text_ == "=" || text_ == "==";
+        return items_[0].to_prolog(depth + 1) + (spaced ? " " + text_ + " " : text_) +
+               items_[1].to_prolog(depth + 1);
       }
       std::string s = atom_text(text_) + "(";
       for (std::size_t i = 0; i < items_.size(); ++i) {
         if (i) s += ',';
-        s += items_[i].to_prolog();
+        s += items_[i].to_prolog(depth + 1);
       }
       return s + ")";
     }

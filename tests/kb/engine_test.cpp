@@ -16,6 +16,8 @@
 #include <fstream>
 #include <optional>
 #include <ostream>
+#include <set>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -429,21 +431,24 @@ TEST_F(EngineTest, NestedQueriesInsideAnIteration) {
   EXPECT_EQ(in_thread, 60 + 3 * 400);
 }
 
-// kb bug: two live Queries on one thread must be destroyed in reverse order
-// of creation; destroying the older one first aborts the process in
-// SWI-Prolog (discardChoicesAfter: Assertion failed: onStack(local, me)),
-// and resuming an older query while a newer one is open crashes too.
-TEST_F(EngineTest, TwoLiveQueriesDestroyedOldestFirst) {
-  GTEST_SKIP() << "kb bug: destroying the older of two live Queries on one thread aborts the "
-                  "process (SWI-Prolog assertion in discardChoicesAfter); see the report";
+// Queries on one thread nest (SWI-Prolog aborts otherwise): while a newer
+// one is open, the older one refuses to go on; destroying the older one
+// first closes the newer, which then refuses too. Nothing aborts.
+TEST_F(EngineTest, TwoLiveQueriesNestOrRefuse) {
   std::optional<Query> q1(engine().query("member(X, [1, 2, 3])"));
   EXPECT_EQ(q1->next()->get<std::int64_t>("X"), 1);
   std::optional<Query> q2(engine().query("member(Y, [a, b, c])"));
   EXPECT_EQ(q2->next()->get<std::string>("Y"), "a");
-  q1.reset();  // either works or throws Error; must not abort
-  EXPECT_EQ(q2->next()->get<std::string>("Y"), "b");
+  EXPECT_THROW(q1->next(), Error);  // q2 is still open
+  q1.reset();                       // closes q2 first
+  EXPECT_THROW(q2->next(), Error);
   q2.reset();
   EXPECT_TRUE(engine().holds("true"));
+  // Properly nested use goes on working.
+  Query outer = engine().query("member(X, [1, 2])");
+  EXPECT_EQ(outer.next()->get<std::int64_t>("X"), 1);
+  { Query inner = engine().query("member(Y, [a])"); EXPECT_TRUE(inner.next().has_value()); }
+  EXPECT_EQ(outer.next()->get<std::int64_t>("X"), 2);
 }
 
 // --- errors ------------------------------------------------------------------
@@ -1277,17 +1282,30 @@ TEST_F(EngineTest, FourThreadsRouteConcurrently) {
   EXPECT_EQ(route("kitchen", "bathroom")->path, (V{"kitchen", "door_six", "bathroom"}));
 }
 
-TEST_F(EngineTest, ThreadsWithoutAnEngineReuseOneFromThePool) {
+// Each OS thread gets an engine of its own on first use and keeps it for
+// its life (engines are never moved between threads: that aborts
+// SWI-Prolog 9.0.4, see the next test).
+TEST_F(EngineTest, ThreadsWithoutAnEngineKeepTheirOwn) {
   const std::string main_id = engine().first("thread_self(T), term_string(T, S)")->get<std::string>("S");
-  V ids;
+  V first, again;
+  std::vector<std::thread> threads;
+  std::mutex mu;
   for (int i = 0; i < 3; ++i)
-    std::thread([&] {
-      ids.push_back(engine().first("thread_self(T), term_string(T, S)")->get<std::string>("S"));
-    }).join();
-  ASSERT_EQ(ids.size(), 3U);
-  EXPECT_NE(ids[0], main_id);
-  EXPECT_EQ(ids[0], ids[1]);  // given back and borrowed again, not created anew
-  EXPECT_EQ(ids[1], ids[2]);
+    threads.emplace_back([&] {
+      auto id = [&] { return engine().first("thread_self(T), term_string(T, S)")->get<std::string>("S"); };
+      const std::string a = id(), b = id();
+      std::lock_guard lock(mu);
+      first.push_back(a);
+      again.push_back(b);
+    });
+  for (auto& t : threads) t.join();
+  ASSERT_EQ(first.size(), 3U);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_NE(first[i], main_id);
+    EXPECT_EQ(first[i], again[i]) << "a thread keeps its engine between queries";
+  }
+  std::set<std::string> distinct(first.begin(), first.end());
+  EXPECT_EQ(distinct.size(), 3U) << "concurrent threads have engines of their own";
 }
 
 // kb bug: a pooled engine created on one OS thread and lent to another
@@ -1296,8 +1314,6 @@ TEST_F(EngineTest, ThreadsWithoutAnEngineReuseOneFromThePool) {
 // failed: here > info->c_stack_base"). Holding a Query for the thread's
 // life (so that it keeps one engine) avoids it.
 TEST_F(EngineTest, ConcurrentDoorChangesFromThreadsWithoutAnEngine) {
-  GTEST_SKIP() << "kb bug: transactions in pooled engines lent across OS threads abort the "
-                  "process (pl-thread.c stack_avail assertion); see the report";
   ASSERT_TRUE(engine().load_facts({kData / "ring_house.pl"}).empty());
   std::atomic<int> errors{0};
   std::vector<std::thread> threads;
@@ -1321,16 +1337,10 @@ TEST_F(EngineTest, ConcurrentDoorChangesFromThreadsWithoutAnEngine) {
 
 // Stress test (probabilistic): reloading a house while other threads route
 // must be invisible to them (engine.hpp: "a load_facts() is atomic for
-// other threads"). Two kb bugs show up here, usually within the time
-// budget (not always: it is a race):
-//  - queries fail with existence_error(node, a) "did you mean a?":
-//    SWI-Prolog 9.0.4 readers can see a transaction half committed
-//    (reproducible in plain swipl, see the report);
-//  - a route passes through a door that is closed the whole time: after
-//    '$set_topology' the door table is null until '$set_doors', and a query
-//    that synced just before routes with every door open.
-// Query threads hold a Query for their life to keep one engine (see
-// ConcurrentDoorChangesFromThreadsWithoutAnEngine).
+// queries run through this API"). It caught two bugs, both fixed: readers
+// seeing SWI-Prolog 9.0.4 transactions half committed (node(kitchen)
+// failing), and a query routing through a closed door while the graph had
+// been rebuilt but its door table not yet.
 TEST_F(EngineTest, StressConcurrentReloadsAreInvisibleToQueries) {
   const fs::path house = kData / "ring_house.pl";
   ASSERT_TRUE(engine().load_facts({house}).empty());

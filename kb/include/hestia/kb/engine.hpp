@@ -16,7 +16,8 @@
 //   Query is open, an older one's next() throws Error, and destroying the
 //   older one first closes the newer.
 //   Prolog's own database is thread-safe; a load_facts() is atomic for
-//   other threads (one transaction).
+//   queries run through this API (it excludes their solution searches,
+//   since SWI-Prolog 9.0.4 readers can see a transaction half done).
 // - Errors: a Prolog exception becomes PrologError (its message as
 //   SWI-Prolog prints it, and its error term); a facts file with errors
 //   becomes FactsError listing every diagnostic; other failures (engine

@@ -37,7 +37,8 @@ struct NodeSpec {
 
 // One direction of a connection. Steps whose Table 4.1 action is ND are not
 // given to the graph at all. Of parallel arcs (same from and to) the
-// cheapest is kept; among equally cheap ones, the first given.
+// cheapest is kept; among equally cheap ones, the one with the smallest
+// (direction, action) labels, whatever the order they were given in.
 struct ArcSpec {
   std::uint32_t from;
   std::uint32_t to;

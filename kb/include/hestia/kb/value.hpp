@@ -54,13 +54,17 @@ class Value {
   const std::vector<Value>& args() const;
   std::vector<std::string> as_atoms() const;  // a list of atoms
 
-  // The term in Prolog syntax, quoted where needed (like writeq/1), with
-  // the common infix operators (- = : / + *) written infix.
+  // The term in Prolog syntax: it reads back as the same term. Atoms are
+  // quoted where needed; a - b, a = b and the like are written infix when
+  // their operands need no brackets, any other compound in canonical form
+  // f(A, B). Throws TypeError for a term nested over 10 000 deep.
   std::string to_prolog() const;
 
   friend bool operator==(const Value&, const Value&) = default;
 
  private:
+  std::string to_prolog(int depth) const;
+
   Kind kind_ = Kind::Variable;
   std::int64_t int_ = 0;
   double float_ = 0.0;
