@@ -18,7 +18,10 @@ if [ "${HESTIA_SKIP_SANITIZE:-0}" != 1 ]; then
         -DHESTIA_SANITIZE=ON -DHESTIA_BENCH=OFF >/dev/null
   cmake --build build-asan -j "$jobs"
   # SWI-Prolog keeps its atom and clause tables until exit: that is not a
-  # leak of ours, so leak detection is off; every other check stays on.
-  ASAN_OPTIONS=detect_leaks=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+  # leak of ours, so leak detection is off. It also installs its own
+  # signal stack in each thread it runs in, which ASan's would fight with
+  # when the thread exits ("unable to unmap"): ASan keeps off it. Every
+  # other check stays on.
+  ASAN_OPTIONS=detect_leaks=0:use_sigaltstack=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600
 fi

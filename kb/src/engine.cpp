@@ -81,10 +81,8 @@ std::string atom_name(atom_t a) {
   return out;
 }
 
-Value to_value(term_t t, std::size_t& cells, int depth = 0) {
-  if (depth > kMaxDepth) throw Error("answer term nested deeper than " + std::to_string(kMaxDepth));
-  if (++cells > kMaxCells)
-    throw Error("answer term larger than " + std::to_string(kMaxCells) + " cells; ask for less");
+// A scalar (anything but a list cell or compound) as a Value.
+Value scalar_value(term_t t) {
   switch (PL_term_type(t)) {
     case PL_VARIABLE: return Value();
     case PL_INTEGER: {
@@ -105,41 +103,107 @@ Value to_value(term_t t, std::size_t& cells, int depth = 0) {
     }
     case PL_STRING: return Value::string(get_text(t, CVT_STRING));
     case PL_NIL: return Value::list({});
-    case PL_LIST_PAIR: {
-      std::vector<Value> items;
-      term_t head = PL_new_term_ref(), tail = PL_copy_term_ref(t);
-      while (PL_get_list(tail, head, tail)) {
-        if (++cells > kMaxCells)
-          throw Error("answer list longer than " + std::to_string(kMaxCells) + " cells; ask for less");
-        items.push_back(to_value(head, cells, depth + 1));
-      }
-      if (PL_get_nil(tail)) return Value::list(std::move(items));
-      // A partial list: keep it as '[|]'(H, T) so nothing is lost.
-      Value rest = to_value(tail, cells, depth + 1);
-      for (auto it = items.rbegin(); it != items.rend(); ++it)
-        rest = Value::compound("[|]", {*it, rest});
-      return rest;
-    }
-    default: {
-      atom_t name = 0;
-      size_t arity = 0;
-      if (!PL_get_name_arity(t, &name, &arity)) return Value::atom(get_text(t, CVT_WRITEQ));
-      std::vector<Value> args;
-      args.reserve(arity);
-      term_t arg = PL_new_term_ref();
-      for (size_t i = 1; i <= arity; ++i) {
-        PL_get_arg(i, t, arg);
-        args.push_back(to_value(arg, cells, depth + 1));
-      }
-      return Value::compound(atom_name(name), std::move(args));
-    }
+    default: return Value::atom(get_text(t, CVT_WRITEQ));
   }
 }
 
-Value to_value(term_t t) {
-  if (!PL_is_acyclic(t)) throw Error("the answer is a cyclic term (such as X = f(X)), which cannot be copied out");
+// Copies a term out with an explicit stack, not recursion: a deep answer
+// must not overflow the C stack (it did, at ~4 000 levels, in the
+// sanitizer build, whose frames are large).
+Value to_value(term_t root) {
+  if (!PL_is_acyclic(root)) throw Error("the answer is a cyclic term (such as X = f(X)), which cannot be copied out");
+  struct Frame {
+    term_t first;      // the children, first of n consecutive term refs
+    std::size_t n;     // how many children
+    atom_t name;       // 0: a list of n elements; else a compound's name
+    term_t tail;       // for a list: its tail if not [] (a partial list), else 0
+    std::size_t next;  // children pushed so far
+  };
+  std::vector<Frame> stack;
+  std::vector<Value> done;  // finished values, children before their parent
   std::size_t cells = 0;
-  return to_value(t, cells);
+  auto count = [&] {
+    if (++cells > kMaxCells)
+      throw Error("answer term larger than " + std::to_string(kMaxCells) + " cells; ask for less");
+  };
+  auto open = [&](term_t t) {
+    count();
+    const int type = PL_term_type(t);
+    if (type == PL_LIST_PAIR) {
+      std::vector<term_t> items;
+      term_t head = PL_new_term_ref(), tail = PL_copy_term_ref(t);
+      while (PL_get_list(tail, head, tail)) {
+        count();
+        items.push_back(PL_copy_term_ref(head));
+      }
+      term_t refs = PL_new_term_refs(static_cast<int>(items.size()));
+      for (std::size_t i = 0; i < items.size(); ++i)
+        if (!PL_put_term(refs + static_cast<int>(i), items[i])) throw Error("cannot read a list");
+      stack.push_back({refs, items.size(), 0, PL_get_nil(tail) ? 0 : tail, 0});
+    } else if (type == PL_TERM || type == PL_DICT) {
+      atom_t name = 0;
+      size_t arity = 0;
+      if (!PL_get_name_arity(t, &name, &arity)) {
+        done.push_back(Value::atom(get_text(t, CVT_WRITEQ)));
+        return;
+      }
+      term_t refs = PL_new_term_refs(static_cast<int>(arity));
+      for (size_t i = 0; i < arity; ++i)
+        if (!PL_get_arg(i + 1, t, refs + static_cast<int>(i))) throw Error("cannot read a compound");
+      stack.push_back({refs, arity, name, 0, 0});
+    } else {
+      done.push_back(scalar_value(t));
+    }
+    if (stack.size() > static_cast<std::size_t>(kMaxDepth))
+      throw Error("answer term nested deeper than " + std::to_string(kMaxDepth));
+  };
+  fid_t fid = PL_open_foreign_frame();
+  try {
+    open(root);
+    while (!stack.empty()) {
+      Frame& f = stack.back();
+      if (f.next < f.n) {
+        const term_t child = f.first + static_cast<int>(f.next++);
+        open(child);  // may grow the stack: f is not used after this
+        continue;
+      }
+      if (f.tail && f.next == f.n) {  // a partial list's tail, converted last
+        f.next++;
+        open(f.tail);
+        continue;
+      }
+      Frame g = f;
+      stack.pop_back();
+      if (g.name) {
+        std::vector<Value> args(std::make_move_iterator(done.end() - static_cast<std::ptrdiff_t>(g.n)),
+                                std::make_move_iterator(done.end()));
+        done.resize(done.size() - g.n);
+        done.push_back(Value::compound(atom_name(g.name), std::move(args)));
+      } else {
+        // A partial list is kept as '[|]'(H, T) so that nothing is lost.
+        std::optional<Value> rest;
+        if (g.tail) {
+          rest = std::move(done.back());
+          done.pop_back();
+        }
+        std::vector<Value> items(std::make_move_iterator(done.end() - static_cast<std::ptrdiff_t>(g.n)),
+                                 std::make_move_iterator(done.end()));
+        done.resize(done.size() - g.n);
+        if (!rest) {
+          done.push_back(Value::list(std::move(items)));
+        } else {
+          for (auto it = items.rbegin(); it != items.rend(); ++it)
+            rest = Value::compound("[|]", {std::move(*it), std::move(*rest)});
+          done.push_back(std::move(*rest));
+        }
+      }
+    }
+  } catch (...) {
+    PL_close_foreign_frame(fid);
+    throw;
+  }
+  PL_close_foreign_frame(fid);
+  return std::move(done.back());
 }
 
 bool put_value(term_t t, const Value& v) {
