@@ -162,8 +162,9 @@ read_terms(In, R, Pos0, Located, Acc, N, Diags) :-
             advance(Text, Start, Pos0, Pos1),
             pos_line_col(Pos1, Line, Col),
             check_clause(Term, Vars, TermPos, Text, File, Pos1, Result),
-            (   Result = ok(Fact)
-            ->  Located = [fact(Fact, File, Line, Col)|Rest],
+            (   Result = ok(Fact0)
+            ->  resolve_paths(Fact0, File, Fact),
+                Located = [fact(Fact, File, Line, Col)|Rest],
                 Acc1 = Acc, N1 = N
             ;   Result = warning(D)
             ->  Located = Rest,
@@ -196,6 +197,18 @@ advance(Text, Offset, pos(O0, L0, LS0), pos(Offset, L, LS)) :-
 
 pos_line_col(pos(Offset, Line, LineStart), Line, Col) :-
     Col is Offset - LineStart + 1.
+
+% A map/1 path is relative to the facts file that names it.
+resolve_paths(map(Path), File, map(Abs)) :-
+    !,
+    file_directory_name(File, Dir),
+    atom_string(PathAtom, Path),
+    (   is_absolute_file_name(PathAtom)
+    ->  Abs = PathAtom
+    ;   directory_file_path(Dir, PathAtom, Abs0),
+        absolute_file_name(Abs0, Abs)
+    ).
+resolve_paths(Fact, _, Fact).
 
 stream_at_end(In) :-
     at_end_of_stream(In).
@@ -349,6 +362,7 @@ check_args(Term, Schema, Pos, Text, File, ClausePos, Line, Col, Result) :-
 valid_arg(node, X)      :- atom(X), X \== [].
 valid_arg(id, X)        :- atom(X), X \== [].
 valid_arg(name, X)      :- ( atom(X), X \== [] ; string(X) ).
+valid_arg(path, X)      :- ( atom(X), X \== [] ; string(X), X \== "" ).
 valid_arg(direction, X) :- atom(X), direction(X).
 valid_arg(cost, X)      :- finite(X), X > 0.
 valid_arg(metres, X)    :- finite(X).
@@ -374,6 +388,7 @@ type_description(direction, "north, south, east or west").
 type_description(cost, "a cost, a number greater than 0").
 type_description(id, "a name (an atom such as ana)").
 type_description(name, "a name, an atom or a string such as \"Ana\"").
+type_description(path, "a file name such as 'maps/house.yaml', relative to this file").
 type_description(metres, "a number of metres").
 type_description(positive_metres, "a number of metres greater than 0").
 type_description(radians, "an angle in radians").

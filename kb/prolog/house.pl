@@ -11,6 +11,7 @@
             hazard/4,                   % ?Id, ?Kind, ?Room, ?Shape
             person/2,                   % ?Id, ?Name
             default_room/2,             % ?Person, ?Room
+            map/1,                      % ?File
             fact_schema/2,              % ?Head, ?Doc
             fact_type/1                 % ?Type
           ]).
@@ -41,7 +42,8 @@ To = door_one, Dir = east, Cost = 100.
     door_width/2,
     hazard/4,
     person/2,
-    default_room/2.
+    default_room/2,
+    map/1.
 
 %!  room(?Room) is nondet.
 %   Room is a tagged room (thesis Table 4.1 node type `room`).
@@ -76,6 +78,10 @@ To = door_one, Dir = east, Cost = 100.
 %!  default_room(?Person, ?Room) is nondet.
 %   Where Person usually is, when the robot has not seen them.
 
+%!  map(?File) is nondet.
+%   The occupancy map of the house (a ROS map_server YAML file). Written
+%   relative to the facts file; held here as an absolute path.
+
 %!  fact_type(?Type) is nondet.
 %
 %   The argument types fact_schema/2 uses: `node` (an atom naming a
@@ -83,7 +89,8 @@ To = door_one, Dir = east, Cost = 100.
 %   > 0), `metres` (a finite number), `positive_metres`, `radians` (a
 %   finite number), `polygon` (a list of >= 3 point(X, Y)), `shape`
 %   (circle(X, Y, R) with R > 0, or polygon(Points)), `id` (an atom) and
-%   `name` (an atom or a string).
+%   `name` (an atom or a string), `path` (a file name, an atom or a
+%   string, relative to the facts file).
 
 fact_type(node).
 fact_type(direction).
@@ -95,6 +102,7 @@ fact_type(polygon).
 fact_type(shape).
 fact_type(id).
 fact_type(name).
+fact_type(path).
 
 %!  fact_schema(?Head, ?Doc) is nondet.
 %
@@ -115,3 +123,4 @@ fact_schema(door_width(node, positive_metres), "the clear width of a doorway").
 fact_schema(hazard(id, id, node, shape), "a static hazard in a room").
 fact_schema(person(id, name), "a person the robot serves").
 fact_schema(default_room(id, node), "where a person usually is").
+fact_schema(map(path), "the occupancy map (ROS map_server YAML), relative to this file").

@@ -185,6 +185,7 @@ single_key(door_width(D, _), door_width(D)).
 single_key(hazard(Id, _, _, _), hazard(Id)).
 single_key(person(Id, _), person(Id)).
 single_key(default_room(P, _), default_room(P)).
+single_key(map(_), map).
 
 key_text(waypoint(N), T) :- format(string(T), "waypoint for ~w", [N]).
 key_text(region(N), T) :- format(string(T), "region for ~w", [N]).
@@ -192,6 +193,7 @@ key_text(door_width(N), T) :- format(string(T), "width for door ~w", [N]).
 key_text(hazard(N), T) :- format(string(T), "hazard with id ~w", [N]).
 key_text(person(N), T) :- format(string(T), "person with id ~w", [N]).
 key_text(default_room(N), T) :- format(string(T), "default room for ~w", [N]).
+key_text(map, "map/1 fact").
 
 %   The same pair connected twice: a duplicate if both say the same,
 %   a contradiction otherwise. And steps Table 4.1 does not allow.

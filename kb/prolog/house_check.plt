@@ -109,6 +109,17 @@ test(default_room_not_a_room, Codes == [wrong_type]) :-
 test(person_twice, Codes == [contradiction]) :-
     with_base("person(ana, 'Ana'). person(ana, 'Anna').\n", T), codes_of(T, Codes).
 
+test(map_resolved_relative_to_file, true(sub_atom(Abs, _, _, 0, '/maps/house.yaml'))) :-
+    with_base("map('maps/house.yaml').\n", T),
+    setup_call_cleanup(tmp_file_stream(text, F, Out), write(Out, T), close(Out)),
+    call_cleanup(check_house([F], Facts, _), delete_file(F)),
+    memberchk(map(Abs), Facts),
+    file_directory_name(F, Dir),
+    sub_atom(Abs, 0, _, _, Dir).
+
+test(second_map_contradicts, Codes == [contradiction]) :-
+    with_base("map('a.yaml'). map('b.yaml').\n", T), codes_of(T, Codes).
+
 test(nan_rejected, Codes == [type]) :-
     with_base("waypoint(zz, nan, 0, 0).\n", T), codes_of(T, Codes).
 
