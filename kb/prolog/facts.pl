@@ -8,7 +8,6 @@
 :- use_module(library(apply)).
 :- use_module(library(pairs)).
 :- use_module(library(readutil)).
-:- use_module(library(rbtrees)).
 :- use_module(house).
 :- use_module(topology).
 :- use_module(house_check).

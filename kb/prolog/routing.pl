@@ -12,7 +12,6 @@
 :- use_module(library(apply)).
 :- use_module(library(option)).
 :- use_module(library(pairs)).
-:- use_module(library(aggregate)).
 :- use_module(house).
 :- use_module(topology).
 :- use_module(actions).
