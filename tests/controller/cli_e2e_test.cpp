@@ -1,9 +1,6 @@
 // End-to-end: run the real hestia binary as a user would and check exit
 // code, stdout and stderr separately.
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -11,27 +8,17 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <string_view>
 #include <vector>
 
-extern char** environ;
+#include "run_hestia.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using Result = hestia::testing::Run;
+using hestia::testing::slurp;
 
 class Cli : public ::testing::Test {
  protected:
@@ -43,40 +30,9 @@ class Cli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // Runs hestia with args; stdout and stderr go to files, no shell involved.
   Result hestia(std::vector<std::string> args) {
-    args.insert(args.begin(), HESTIA_BIN);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    // The default state file lives under XDG_DATA_HOME: keep it in the
-    // test's folder, never in the user's home.
-    std::vector<std::string> env_store;
-    for (char** e = environ; *e; ++e)
-      if (std::string_view(*e).substr(0, 14) != "XDG_DATA_HOME=") env_store.emplace_back(*e);
-    env_store.push_back("XDG_DATA_HOME=" + (dir_ / "xdg").string());
-    std::vector<char*> envp;
-    for (auto& e : env_store) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    pid_t pid = 0;
-    Result r;
-    if (posix_spawn(&pid, HESTIA_BIN, &fa, nullptr, argv.data(), envp.data()) != 0) {
-      posix_spawn_file_actions_destroy(&fa);
-      ADD_FAILURE() << "cannot start " << HESTIA_BIN;
-      return r;
-    }
-    posix_spawn_file_actions_destroy(&fa);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(out);
-    r.err = slurp(err);
+    Result r = hestia::testing::run_program(HESTIA_BIN, std::move(args), dir_);
+    if (!r.started) ADD_FAILURE() << "cannot start " << HESTIA_BIN;
     return r;
   }
 

@@ -3,10 +3,7 @@
 // diagnostics listed in NN_name.expected (`LINE SEVERITY CODE` per line, in
 // the order they are printed), with the right exit code and without
 // crashing. One test case per file, named after it.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,7 +19,7 @@
 #include <string>
 #include <vector>
 
-extern char** environ;
+#include "run_hestia.hpp"
 
 namespace {
 
@@ -42,19 +39,8 @@ const std::set<std::string> kFileLocalCodes = {
     "name_too_long", "number_too_long", "clause_too_long", "file_too_large", "unreadable", "no_file",
     "too_many_errors"};
 
-struct Result {
-  bool started = false;
-  bool exited = false;  // false: killed by a signal
-  int code = -1;        // exit code, or the signal number
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using Result = hestia::testing::Run;
+using hestia::testing::slurp;
 
 // A per-test scratch folder for the captured stdout and stderr.
 fs::path scratch_dir() {
@@ -69,30 +55,7 @@ fs::path scratch_dir() {
 
 // Runs hestia with args; stdout and stderr go to files in dir, no shell.
 Result hestia(std::vector<std::string> args, const fs::path& dir) {
-  args.insert(args.begin(), HESTIA_BIN);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const fs::path out = dir / "stdout", err = dir / "stderr";
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  pid_t pid = 0;
-  Result r;
-  const int rc = posix_spawn(&pid, HESTIA_BIN, &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return r;
-  r.started = true;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  r.exited = WIFEXITED(status);
-  r.code = r.exited ? WEXITSTATUS(status) : WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  return hestia::testing::run_program(HESTIA_BIN, std::move(args), dir);
 }
 
 // One diagnostic as the .expected files write it.
@@ -187,7 +150,7 @@ TEST_P(FactsCorpus, Check) {
 
   const Result r = hestia({"check", file.string(), "--json"}, dir_);
   ASSERT_TRUE(r.started) << "cannot start " << HESTIA_BIN;
-  ASSERT_TRUE(r.exited) << "hestia check was killed by signal " << r.code
+  ASSERT_TRUE(r.exited) << "hestia check was killed: status " << r.code
                         << "; stderr: " << r.err.substr(0, 500);
   ASSERT_TRUE(r.code == 0 || r.code == 1) << "exit code " << r.code << "; stderr: " << r.err.substr(0, 500);
 
@@ -212,7 +175,7 @@ TEST_P(FactsCorpus, Check) {
   // Without --json: the same diagnostics as `file:line:col: severity:
   // message [code]` lines, and the same exit code.
   const Result t = hestia({"check", file.string()}, dir_);
-  ASSERT_TRUE(t.started && t.exited) << "hestia check (text) was killed by signal " << t.code;
+  ASSERT_TRUE(t.started && t.exited) << "hestia check (text) was killed: status " << t.code;
   EXPECT_EQ(t.code, r.code);
   std::string text;
   for (const auto& d : list)
@@ -254,7 +217,7 @@ TEST_F(FactsCorpusFolder, EveryFileHasItsExpectedSidecar) {
 TEST_F(FactsCorpusFolder, FolderArgumentReportsEveryFile) {
   const Result r = hestia({"check", kCorpus.string(), "--json"}, dir_);
   ASSERT_TRUE(r.started) << "cannot start " << HESTIA_BIN;
-  ASSERT_TRUE(r.exited) << "killed by signal " << r.code << "; stderr: " << r.err.substr(0, 500);
+  ASSERT_TRUE(r.exited) << "killed: status " << r.code << "; stderr: " << r.err.substr(0, 500);
   EXPECT_EQ(r.code, 1) << r.err.substr(0, 500);
   const json list = diagnostics(r);
 

@@ -1,0 +1,74 @@
+// Running the real hestia binary from tests, as a user would: no shell,
+// stdin from /dev/null, stdout and stderr captured separately, and the
+// default state file kept inside the test's own folder (XDG_DATA_HOME).
+#pragma once
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+extern char** environ;
+
+namespace hestia::testing {
+
+struct Run {
+  bool started = false;
+  bool exited = false;  // false: killed by a signal
+  int code = -1;        // the exit code, or 128 + the signal number
+  std::string out, err;
+};
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs `bin args...` with its output captured in files under `dir`, and
+// XDG_DATA_HOME set to dir/xdg so that no test touches the user's state.
+inline Run run_program(const std::string& bin, std::vector<std::string> args, const std::filesystem::path& dir) {
+  args.insert(args.begin(), bin);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_store;
+  for (char** e = environ; *e; ++e)
+    if (std::string_view(*e).substr(0, 14) != "XDG_DATA_HOME=") env_store.emplace_back(*e);
+  env_store.push_back("XDG_DATA_HOME=" + (dir / "xdg").string());
+  std::vector<char*> envp;
+  for (auto& e : env_store) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  const std::filesystem::path out = dir / "stdout", err = dir / "stderr";
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  pid_t pid = 0;
+  Run r;
+  const int rc = posix_spawn(&pid, bin.c_str(), &fa, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return r;
+  r.started = true;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  r.exited = WIFEXITED(status);
+  r.code = r.exited ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+}  // namespace hestia::testing
