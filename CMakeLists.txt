@@ -35,6 +35,7 @@ pkg_check_modules(SWIPL REQUIRED IMPORTED_TARGET swipl)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 enable_testing()
 

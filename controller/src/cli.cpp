@@ -267,6 +267,17 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   log->add_option("--limit", la.limit, "at most this many entries")->capture_default_str();
   add_kb_options(log, la.kb);
 
+  WaypointArgs wa;
+  auto* wp = app.add_subcommand("waypoints", "A route as metric poses for a robot base (Nav2-style YAML, or JSON)");
+  wp->add_option("FROM", wa.from, "start node")->required();
+  wp->add_option("TO", wa.to, "goal node")->required();
+  wp->add_option("--format", wa.format, "yaml (Nav2 waypoint-follower style) or json")
+      ->check(CLI::IsMember({"yaml", "json"}))
+      ->capture_default_str();
+  add_kb_options(wp, wa.kb);
+  wp->footer("Each pose faces the next; the last keeps its node's yaw. Units: metres, radians, frame map.\n"
+             "Example: hestia waypoints kitchen bedroom --format json");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -284,6 +295,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (door->parsed()) return cmd_door(da, out, err);
     if (state->parsed()) return cmd_state(sa, out, err);
     if (log->parsed()) return cmd_log(la, out, err);
+    if (wp->parsed()) return cmd_waypoints(wa, out, err);
   } catch (const Reported& r) {
     return r.code;
   } catch (const kb::Error& e) {

@@ -85,4 +85,12 @@ struct LogArgs {
 };
 int cmd_log(const LogArgs& a, std::ostream& out, std::ostream& err);
 
+// waypoint_commands.cpp
+struct WaypointArgs {
+  KbOptions kb;
+  std::string from, to;
+  std::string format = "yaml";
+};
+int cmd_waypoints(const WaypointArgs& a, std::ostream& out, std::ostream& err);
+
 }  // namespace hestia::controller

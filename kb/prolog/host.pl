@@ -111,32 +111,185 @@ problem_lines([P|Ps]) --> [nl, '  ~w'-[P]], problem_lines(Ps).
 
 %!  limited_call(:Goal, +Limits) is nondet.
 %
-%   Call Goal under Limits, a term limits(Seconds, Inferences, Sandbox):
-%   Seconds of wall time for the whole run of Goal including
-%   backtracking into it (0: none), at most Inferences (0: none), and if
+%   Call Goal under Limits, a term limits(Seconds, Inferences, Sandbox)
+%   or limits(Seconds, Inferences, Sandbox, StackBytes): Seconds of time
+%   spent computing solutions of Goal, summed over the first solution
+%   and every backtrack into it (0: none), at most Inferences (0: none),
+%   at most StackBytes of Prolog stacks (limits/3: 256 MB), and if
 %   Sandbox is `true`, only when library(sandbox) finds Goal free of side
 %   effects (no files, shell, assert, halt, ...).
 %
+%   Goal runs in a Prolog thread of its own, one solution at a time; the
+%   caller waits for it with a timeout and checks its inference count,
+%   so the limits hold even for a goal that catches every exception: on
+%   a limit the thread is aborted (`'$aborted'` is re-thrown after any
+%   catch/3 recovery, and the abort is repeated while the thread still
+%   runs, which also stops a recovery that loops). Bindings come back as
+%   copies (attributed variables lose their constraints).
+%
 %   @error time_limit_exceeded when the time runs out.
 %   @error resource_error(inferences) when the inferences run out.
+%   @error resource_error(stack) (or another resource_error) when the
+%   stacks run out.
 %   @error permission_error(call, sandboxed, G) for an unsafe Goal.
 
 :- meta_predicate limited_call(0, +).
 
 limited_call(Goal, limits(Seconds, Inferences, Sandbox)) :-
+    !,
+    default_stack_limit(Stack),
+    limited_call(Goal, limits(Seconds, Inferences, Sandbox, Stack)).
+limited_call(Goal, limits(Seconds, Inferences, Sandbox, Stack)) :-
     must_be(nonneg, Inferences),
     must_be(number, Seconds),
+    must_be(nonneg, Stack),
     (   Sandbox == true
     ->  read_only_goal(Goal),
         safe_goal(Goal)
     ;   true
     ),
-    (   Seconds > 0
-    ->  setup_call_cleanup(
-            alarm(Seconds, throw(time_limit_exceeded), Id, [install(true)]),
-            inference_limited(Goal, Inferences),
-            remove_alarm(Id))
-    ;   inference_limited(Goal, Inferences)
+    (   Seconds =:= 0, Inferences =:= 0, Stack =:= 0
+    ->  call(Goal)
+    ;   threaded_call(Goal, Seconds, Inferences, Stack)
+    ).
+
+default_stack_limit(268435456).
+
+% How often the waiting caller checks the worker's inference count, and
+% how long it waits after each abort before aborting again.
+poll_interval(0.05).
+abort_rounds(40).
+
+threaded_call(Goal, Seconds, Inferences, Stack) :-
+    (   Seconds > 0 -> Budget0 = Seconds ; Budget0 = inf ),
+    setup_call_cleanup(
+        start_worker(Goal, Inferences, Stack, W),
+        answers(W, Goal, Budget0, Inferences),
+        stop_worker(W)).
+
+start_worker(Goal, Inferences, Stack, worker(Id, In)) :-
+    message_queue_create(In),
+    thread_self(Me),
+    (   Stack > 0 -> Opts = [stack_limit(Stack)] ; Opts = [] ),
+    thread_create(worker(Goal, Inferences, Me, In), Id, Opts).
+
+% The worker: each solution is sent as sol(Goal, Det), Det bound to
+% `true` when it was the last; the caller answers
+% `next` (backtrack) or `stop`. The end is done(Id) or error(Id, E).
+worker(Goal, Inferences, Parent, In) :-
+    thread_self(Me),
+    catch(worker_solutions(Goal, Inferences, Parent, In, Me), E,
+          thread_send_message(Parent, hestia_limited(Me, error(E)))).
+
+worker_solutions(Goal, Inferences, Parent, In, Me) :-
+    (   call_cleanup(inference_limited(Goal, Inferences), Det = true),
+        thread_send_message(Parent, hestia_limited(Me, sol(Goal, Det))),
+        thread_get_message(In, Cmd),
+        Cmd == stop
+    ->  true
+    ;   thread_send_message(Parent, hestia_limited(Me, done))
+    ).
+
+answers(W, Goal, Budget0, Inferences) :-
+    wait_answer(W, Budget0, Inferences, Answer, Budget1),
+    (   Answer = sol(Copy, Det)
+    ->  (   Det == true
+        ->  Goal = Copy
+        ;   Goal = Copy
+        ;   W = worker(_, In),
+            thread_send_message(In, next),
+            answers(W, Goal, Budget1, Inferences)
+        )
+    ;   Answer == done
+    ->  fail
+    ;   Answer = error(E),
+        throw(E)
+    ).
+
+% Wait for the worker's next message, polling so that the inference
+% count is checked and the time budget is charged only while waiting.
+wait_answer(W, Budget0, Inferences, Answer, Budget) :-
+    W = worker(Id, _),
+    poll_interval(Poll),
+    (   Budget0 == inf -> Wait = Poll ; Wait is max(0.0, min(Poll, Budget0)) ),
+    get_time(T0),
+    (   thread_self(Me),
+        thread_get_message(Me, hestia_limited(Id, A), [timeout(Wait)])
+    ->  get_time(T1),
+        charge(Budget0, T1-T0, Budget),
+        Answer = A
+    ;   get_time(T1),
+        charge(Budget0, T1-T0, Budget1),
+        (   Budget1 \== inf, Budget1 =< 0
+        ->  kill_worker(Id),
+            throw(time_limit_exceeded)
+        ;   Inferences > 0,
+            catch(thread_statistics(Id, inferences, N), _, fail),
+            N > Inferences + 1000
+        ->  kill_worker(Id),
+            throw(error(resource_error(inferences), context(limited_call/2, _)))
+        ;   wait_answer(W, Budget1, Inferences, Answer, Budget)
+        )
+    ).
+
+charge(inf, _, inf) :- !.
+charge(B0, Elapsed, B) :- B is B0 - Elapsed.
+
+% Abort the worker until it ends; its messages are dropped.
+kill_worker(Id) :-
+    abort_rounds(N),
+    kill_worker(Id, N).
+
+kill_worker(Id, N) :-
+    (   worker_ended(Id)
+    ->  true
+    ;   N =< 0
+    ->  true
+    ;   catch(thread_signal(Id, abort), _, true),
+        thread_self(Me),
+        (   thread_get_message(Me, hestia_limited(Id, _), [timeout(0.05)])
+        ->  true
+        ;   true
+        ),
+        N1 is N - 1,
+        kill_worker(Id, N1)
+    ).
+
+worker_ended(Id) :-
+    catch(thread_property(Id, status(S)), _, fail),
+    S \== running.
+
+stop_worker(worker(Id, In)) :-
+    (   worker_ended(Id)
+    ->  true
+    ;   catch(thread_send_message(In, stop), _, true),
+        (   await_end(Id, 100)
+        ->  true
+        ;   kill_worker(Id)
+        )
+    ),
+    (   worker_ended(Id)
+    ->  thread_join(Id, _)
+    ;   catch(thread_detach(Id), _, true)
+    ),
+    drain_messages(Id),
+    message_queue_destroy(In).
+
+% Wait up to N ms for the worker to end.
+await_end(Id, N) :-
+    (   worker_ended(Id)
+    ->  true
+    ;   N > 0,
+        sleep(0.001),
+        N1 is N - 1,
+        await_end(Id, N1)
+    ).
+
+drain_messages(Id) :-
+    thread_self(Me),
+    (   thread_get_message(Me, hestia_limited(Id, _), [timeout(0)])
+    ->  drain_messages(Id)
+    ;   true
     ).
 
 % library(sandbox) accepts assert and retract of dynamic predicates that

@@ -41,4 +41,68 @@ test(load_rules_rejects_warnings, error(rules_not_loaded(_, [_|_]))) :-
                        close(Out)),
     call_cleanup(load_rules(F), delete_file(F)).
 
+% --- limits that a goal cannot escape ------------------------------------
+
+% Run Goal under Limits; Outcome is the formal error name, or yes/no;
+% Secs the wall time it took.
+limited_outcome(Goal, Limits, Outcome, Secs) :-
+    get_time(T0),
+    catch(( limited_call(Goal, Limits) -> Outcome = yes ; Outcome = no ),
+          E,
+          ( E = error(F, _), callable(F) -> functor(F, Outcome, _) ; Outcome = E )),
+    get_time(T1),
+    Secs is T1 - T0.
+
+no_worker_left :-
+    thread_self(Me),
+    \+ ( thread_property(T, status(_)), T \== Me, T \== gc,
+         \+ thread_property(T, alias(_)) ).
+
+test(all_solutions_in_order, Xs == [a, b, c]) :-
+    findall(X, limited_call(member(X, [a, b, c]), limits(1, 100000, true)), Xs).
+
+test(cut_stops_the_worker, X-Left == a-true) :-
+    once(limited_call(member(X, [a, b, c]), limits(1, 100000, true))),
+    ( no_worker_left -> Left = true ; Left = false ).
+
+test(failure_is_failure, fail) :-
+    limited_call(member(_, []), limits(1, 100000, true)).
+
+test(error_is_rethrown, error(existence_error(node, nowhere))) :-
+    limited_call(route(nowhere, kitchen, _), limits(1, 1000000, true)).
+
+test(catch_all_loop_stopped_by_time, [Outcome-Fast == time_limit_exceeded-true]) :-
+    limited_outcome((repeat, catch((repeat, fail), _, true), fail),
+                    limits(0.5, 0, true), Outcome, Secs),
+    ( Secs < 1.0 -> Fast = true ; Fast = Secs ).
+
+test(catch_all_loop_stopped_by_inferences, [Outcome-Fast == resource_error-true]) :-
+    limited_outcome((repeat, catch((repeat, fail), _, true), fail),
+                    limits(0, 2000000, true), Outcome, Secs),
+    ( Secs < 2.0 -> Fast = true ; Fast = Secs ).
+
+test(looping_recovery_stopped, [Outcome-Fast == time_limit_exceeded-true]) :-
+    limited_outcome(catch((repeat, fail), _, (repeat, fail)),
+                    limits(0.5, 0, true), Outcome, Secs),
+    ( Secs < 1.0 -> Fast = true ; Fast = Secs ).
+
+test(nested_looping_recoveries_stopped, [Outcome-Fast == time_limit_exceeded-true]) :-
+    limited_outcome(catch(catch(catch((repeat, fail), _, (repeat, fail)), _, (repeat, fail)),
+                          _, (repeat, fail)),
+                    limits(0.5, 0, true), Outcome, Secs),
+    ( Secs < 1.5 -> Fast = true ; Fast = Secs ).
+
+test(stack_limit, Outcome == resource_error) :-
+    limited_outcome(length(_, 100000000), limits(5, 0, true, 16000000), Outcome, _).
+
+test(time_is_charged_only_while_computing, Xs == [a, b]) :-
+    findall(X, ( limited_call(member(X, [a, b]), limits(0.3, 0, true)), sleep(0.2) ), Xs).
+
+test(sandbox_still_refuses_halt, error(permission_error(_, _, _))) :-
+    limited_call(halt, limits(1, 1000, true)).
+
+test(no_threads_left_after_limits, Left == true) :-
+    limited_outcome((repeat, fail), limits(0.1, 0, true), _, _),
+    ( no_worker_left -> Left = true ; Left = false ).
+
 :- end_tests(host).

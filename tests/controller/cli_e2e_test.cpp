@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -126,7 +127,7 @@ TEST_F(Cli, UsageErrorExitsOne) {
 }
 
 TEST_F(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"route", "query"}) {
+  for (const char* sub : {"route", "query", "door", "state", "log", "waypoints"}) {
     Result r = hestia({sub, "--help"});
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("--json"), std::string::npos) << sub << ": " << r.out;
@@ -294,6 +295,43 @@ TEST_F(Cli, StoredStateForRemovedDoorIsKeptAndReported) {
   EXPECT_NE(r.err.find("[not_replayed]"), std::string::npos) << r.err;
   Result log = hestia({"log", "--state", db, "--json"});
   EXPECT_EQ(json::parse(log.out).size(), 1u);
+}
+
+TEST_F(Cli, WaypointsJsonFacesTheNextPose) {
+  Result r = hestia({"waypoints", "kitchen", "bathroom", "--format", "json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_EQ(j["frame_id"], "map");
+  const json& p = j["poses"];
+  ASSERT_EQ(p.size(), 5u);
+  EXPECT_EQ(p[0]["node"], "kitchen");
+  EXPECT_DOUBLE_EQ(p[0]["x"].get<double>(), -2.0);
+  EXPECT_DOUBLE_EQ(p[0]["yaw"].get<double>(), 0.0);                    // east, to door_one
+  EXPECT_NEAR(p[2]["yaw"].get<double>(), -1.5707963267948966, 1e-12);  // south, to door_three
+  EXPECT_DOUBLE_EQ(p[4]["yaw"].get<double>(), -1.5708);                // bathroom's own yaw
+  const double z = p[2]["orientation"]["z"].get<double>(), w = p[2]["orientation"]["w"].get<double>();
+  EXPECT_NEAR(z * z + w * w, 1.0, 1e-12);
+  EXPECT_NEAR(2 * std::atan2(z, w), -1.5707963267948966, 1e-12);
+}
+
+TEST_F(Cli, WaypointsYamlIsNav2Style) {
+  Result r = hestia({"waypoints", "kitchen", "bedroom"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("frame_id: map\nwaypoints:\n  - node: kitchen\n    header: {frame_id: map}\n", 0), 0u)
+      << r.out.substr(0, 200);
+  EXPECT_NE(r.out.find("orientation: {x: 0, y: 0, z:"), std::string::npos);
+  EXPECT_NE(r.out.find("- node: bedroom"), std::string::npos);
+}
+
+TEST_F(Cli, WaypointsNoRouteAndMissingWaypoint) {
+  EXPECT_EQ(hestia({"waypoints", "living_room", "kitchen", "--state", (dir_ / "s.db").string()}).code, 0);
+  ASSERT_EQ(hestia({"door", "close", "door_one", "--state", (dir_ / "s.db").string()}).code, 0);
+  EXPECT_EQ(hestia({"waypoints", "living_room", "kitchen", "--state", (dir_ / "s.db").string()}).code, 2);
+  fs::path house = write("h.pl", "room(a). room(b). door(d). connection(a, d, east, 1). connection(d, b, east, 1).\n"
+                                 "waypoint(a, 0, 0, 0). waypoint(d, 1, 0, 0).\n");
+  Result r = hestia({"waypoints", "a", "b", "--facts", house.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("node 'b' has no waypoint"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, QueryPrintsEveryBinding) {

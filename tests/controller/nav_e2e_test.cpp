@@ -293,7 +293,7 @@ TEST_F(Nav, BadMapIsAnErrorNamingTheFile) {
   EXPECT_NE(j["message"].get<std::string>().find("gone.pgm"), std::string::npos) << r.out;
 }
 
-TEST_F(Nav, SyntheticPlanGoesAroundThePillar) {
+TEST_F(Nav, SyntheticPlanIsCollisionFree) {
   const auto args = synthetic();
   Result r = hestia(std::vector<std::string>{"plan", "a", "b", "--json"} + args);
   ASSERT_EQ(r.code, 0) << r.err;

@@ -1,0 +1,36 @@
+// hestia plan | map: metric paths along a route, and pictures of the house
+// (internal to hestia::controller). The knowledge base is read here and
+// handed to hestia::navigation as plain structs.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <iosfwd>
+#include <string>
+
+#include "command.hpp"
+
+namespace hestia::controller {
+
+struct PlanArgs {
+  KbOptions kb;
+  std::string from, to;
+  std::string map;  // map_server YAML; required
+  std::string png;  // empty: no picture
+  double robot_radius = 0.25;
+  bool unknown_free = false;
+  double time_budget = 1.0;  // seconds per segment
+};
+int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err);
+
+struct MapArgs {
+  KbOptions kb;
+  std::string map;  // empty: the house drawn on a blank canvas
+  std::string png;  // required
+};
+int cmd_map(const MapArgs& a, std::ostream& out, std::ostream& err);
+
+// Register the subcommands on `app`, binding their options to `a`.
+CLI::App* add_plan_subcommand(CLI::App& app, PlanArgs& a);
+CLI::App* add_map_subcommand(CLI::App& app, MapArgs& a);
+
+}  // namespace hestia::controller
