@@ -80,3 +80,14 @@ hazard(bath_step, step, bathroom,
 % person(Id, Name) and default_room(Person, Room): who lives here.
 person(ana, "Ana").
 default_room(ana, living_room).
+
+% Ana's day (times UTC). task(Id, Person, Activity, Room, Schedule).
+task(medication, ana, medication, kitchen, daily(9:00)).
+task_reminder(medication, 5).
+task_priority(medication, 2).
+task(video_call, ana, video_call, living_room, weekly([sun], 9:00)).
+task_priority(video_call, 1).
+task(walk, ana, walk, corridor, daily(11:00)).
+task_duration(walk, 30).
+task(lunch, ana, lunch, living_room, daily(13:00)).
+task_duration(lunch, 45).

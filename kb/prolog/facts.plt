@@ -32,7 +32,7 @@ test(thesis_house_clean, Diags == []) :-
     current_prolog_flag(hestia_default_house, F),
     check_house([F], _, Diags).
 
-test(thesis_house_fact_count, N == 48) :-
+test(thesis_house_fact_count, N == 57) :-
     current_prolog_flag(hestia_default_house, F),
     check_house([F], Facts, _),
     length(Facts, N).

@@ -17,6 +17,7 @@ foreign predicates that only the hestia binary registers.
 :- user:use_module(hazards).
 :- user:use_module(people).
 :- user:use_module(waypoints).
+:- user:use_module(tasks).
 :- user:use_module(house_check).
 :- user:use_module(facts).
 :- user:use_module(host).

@@ -12,6 +12,12 @@
             person/2,                   % ?Id, ?Name
             default_room/2,             % ?Person, ?Room
             map/1,                      % ?File
+            task/5,                     % ?Id, ?Person, ?Activity, ?Room, ?Schedule
+            task_duration/2,            % ?Task, ?Minutes
+            task_priority/2,            % ?Task, ?Priority
+            task_reminder/2,            % ?Task, ?Minutes
+            valid_schedule/1,           % @Schedule
+            week_day/2,                 % ?Name, ?Number
             fact_schema/2,              % ?Head, ?Doc
             fact_type/1                 % ?Type
           ]).
@@ -43,7 +49,11 @@ To = door_one, Dir = east, Cost = 100.
     hazard/4,
     person/2,
     default_room/2,
-    map/1.
+    map/1,
+    task/5,
+    task_duration/2,
+    task_priority/2,
+    task_reminder/2.
 
 %!  room(?Room) is nondet.
 %   Room is a tagged room (thesis Table 4.1 node type `room`).
@@ -82,6 +92,45 @@ To = door_one, Dir = east, Cost = 100.
 %   The occupancy map of the house (a ROS map_server YAML file). Written
 %   relative to the facts file; held here as an absolute path.
 
+%!  task(?Id, ?Person, ?Activity, ?Room, ?Schedule) is nondet.
+%   A scheduled task: Person is to do Activity (an atom, e.g.
+%   medication) in Room, on Schedule (see valid_schedule/1).
+%!  task_duration(?Task, ?Minutes) is nondet.
+%   How long Task takes (default 15 minutes).
+%!  task_priority(?Task, ?Priority) is nondet.
+%   An integer; of tasks due at once, the higher is served first
+%   (default 0).
+%!  task_reminder(?Task, ?Minutes) is nondet.
+%   How long before its start Task is already due (default 0).
+
+%!  valid_schedule(@Schedule) is semidet.
+%
+%   Schedule is one of the forms above, with a valid date and clock time.
+
+valid_schedule(at(date(Y, M, D), Time)) :-
+    integer(Y), integer(M), integer(D),
+    between(1, 12, M), between(1, 31, D),
+    clock(Time).
+valid_schedule(daily(Time)) :-
+    clock(Time).
+valid_schedule(weekly(Days, Time)) :-
+    is_list(Days), Days \== [],
+    forall(member(Day, Days), week_day(Day, _)),
+    clock(Time).
+valid_schedule(every(Minutes)) :-
+    integer(Minutes), Minutes > 0.
+
+clock(H:M) :- integer(H), integer(M), between(0, 23, H), between(0, 59, M).
+
+week_day(mon, 1). week_day(tue, 2). week_day(wed, 3). week_day(thu, 4).
+week_day(fri, 5). week_day(sat, 6). week_day(sun, 7).
+
+%!  week_day(?Name, ?Number) is nondet.
+%   Day names of weekly/2 schedules; 1 is Monday (day_of_the_week/2).
+
+week_day(mon, 1). week_day(tue, 2). week_day(wed, 3). week_day(thu, 4).
+week_day(fri, 5). week_day(sat, 6). week_day(sun, 7).
+
 %!  fact_type(?Type) is nondet.
 %
 %   The argument types fact_schema/2 uses: `node` (an atom naming a
@@ -90,7 +139,8 @@ To = door_one, Dir = east, Cost = 100.
 %   finite number), `polygon` (a list of >= 3 point(X, Y)), `shape`
 %   (circle(X, Y, R) with R > 0, or polygon(Points)), `id` (an atom) and
 %   `name` (an atom or a string), `path` (a file name, an atom or a
-%   string, relative to the facts file).
+%   string, relative to the facts file), `schedule` (valid_schedule/1),
+%   `minutes` (a number > 0) and `integer`.
 
 fact_type(node).
 fact_type(direction).
@@ -103,6 +153,9 @@ fact_type(shape).
 fact_type(id).
 fact_type(name).
 fact_type(path).
+fact_type(schedule).
+fact_type(minutes).
+fact_type(integer).
 
 %!  fact_schema(?Head, ?Doc) is nondet.
 %
@@ -124,3 +177,7 @@ fact_schema(hazard(id, id, node, shape), "a static hazard in a room").
 fact_schema(person(id, name), "a person the robot serves").
 fact_schema(default_room(id, node), "where a person usually is").
 fact_schema(map(path), "the occupancy map (ROS map_server YAML), relative to this file").
+fact_schema(task(id, id, id, node, schedule), "a scheduled task of a person in a room").
+fact_schema(task_duration(id, minutes), "how long a task takes").
+fact_schema(task_priority(id, integer), "of tasks due at once, the higher first").
+fact_schema(task_reminder(id, minutes), "how long before its start a task is due").

@@ -35,6 +35,7 @@ D = [diagnostic('h.pl', 2, 1, warning, duplicate, "duplicate of the fact at h.pl
 :- thread_local
     declared/3,                 % Node, Type, Loc: first declaration
     person_id/1,                % Id
+    task_id/1,                  % Id
     adjacent/2,                 % A, B: an allowed step, both ways
     visited/1,                  % Node: found by the component search
     waypoint_at/4.              % Node, X, Y, Loc: first waypoint
@@ -48,6 +49,7 @@ house_diagnostics(Located, Facts, Diags) :-
 clear_tables :-
     retractall(declared(_, _, _)),
     retractall(person_id(_)),
+    retractall(task_id(_)),
     retractall(adjacent(_, _)),
     retractall(visited(_)),
     retractall(waypoint_at(_, _, _, _)).
@@ -57,6 +59,7 @@ diagnostics(Located, Facts, Diags) :-
     findall(F, member(fact(F,_,_,_), Unique), Facts),
     declare_nodes(Unique, TypeDiags),
     forall(member(fact(person(P, _),_,_,_), Unique), assertz(person_id(P))),
+    forall(member(fact(task(T, _, _, _, _),_,_,_), Unique), assertz(task_id(T))),
     forall(( member(fact(waypoint(N,X,Y,_),Fi,Li,Co), Unique), \+ waypoint_at(N, _, _, _) ),
            assertz(waypoint_at(N, X, Y, loc(Fi,Li,Co)))),
     findall(D, ( member(fact(F,Fi,Li,Co), Unique),
@@ -130,6 +133,10 @@ reference_diag(Fact, Loc, D) :-
     ->  \+ person_id(Name),
         diag(Loc, error, unknown_person,
              "unknown person ~w: declare it with person(~w, Name)", [Name, Name], D)
+    ;   Wanted == task
+    ->  \+ task_id(Name),
+        diag(Loc, error, unknown_task,
+             "unknown task ~w: declare it with task(~w, Person, Activity, Room, Schedule)", [Name, Name], D)
     ;   \+ declared(Name, _, _)
     ->  unknown_node_diag(Name, Loc, D)
     ;   Wanted \== any,
@@ -151,6 +158,11 @@ reference(door_width(D, _), D, door).
 reference(hazard(_, _, R, _), R, room).
 reference(default_room(P, _), P, person).
 reference(default_room(_, R), R, room).
+reference(task(_, P, _, _, _), P, person).
+reference(task(_, _, _, R, _), R, room).
+reference(task_duration(T, _), T, task).
+reference(task_priority(T, _), T, task).
+reference(task_reminder(T, _), T, task).
 
 unknown_node_diag(N, Loc, D) :-
     findall(K, declared(K, _, _), Declared),
@@ -186,6 +198,10 @@ single_key(hazard(Id, _, _, _), hazard(Id)).
 single_key(person(Id, _), person(Id)).
 single_key(default_room(P, _), default_room(P)).
 single_key(map(_), map).
+single_key(task(Id, _, _, _, _), task(Id)).
+single_key(task_duration(Id, _), task_duration(Id)).
+single_key(task_priority(Id, _), task_priority(Id)).
+single_key(task_reminder(Id, _), task_reminder(Id)).
 
 key_text(waypoint(N), T) :- format(string(T), "waypoint for ~w", [N]).
 key_text(region(N), T) :- format(string(T), "region for ~w", [N]).
@@ -194,6 +210,10 @@ key_text(hazard(N), T) :- format(string(T), "hazard with id ~w", [N]).
 key_text(person(N), T) :- format(string(T), "person with id ~w", [N]).
 key_text(default_room(N), T) :- format(string(T), "default room for ~w", [N]).
 key_text(map, "map/1 fact").
+key_text(task(N), T) :- format(string(T), "task with id ~w", [N]).
+key_text(task_duration(N), T) :- format(string(T), "duration for task ~w", [N]).
+key_text(task_priority(N), T) :- format(string(T), "priority for task ~w", [N]).
+key_text(task_reminder(N), T) :- format(string(T), "reminder for task ~w", [N]).
 
 %   The same pair connected twice: a duplicate if both say the same,
 %   a contradiction otherwise. And steps Table 4.1 does not allow.

@@ -1,0 +1,97 @@
+:- use_module(testing).
+
+% 2026-12-13 is a Sunday.
+at(H, M, Stamp) :-
+    date_time_stamp(date(2026, 12, 13, H, M, 0, 0, -, -), S),
+    Stamp is integer(S).
+at_day(D, H, M, Stamp) :-
+    date_time_stamp(date(2026, 12, D, H, M, 0, 0, -, -), S),
+    Stamp is integer(S).
+
+:- begin_tests(tasks, [setup(thesis_house), cleanup((reset_doors, forget_sightings(ana)))]).
+
+test(sunday) :-
+    day_of_the_week(date(2026, 12, 13), 7).
+
+test(due_at_start, true(memberchk(medication, Ts))) :-
+    at(9, 0, Now), findall(T, due_task(Now, T), Ts).
+
+test(due_within_reminder, true(memberchk(medication, Ts))) :-
+    at(8, 56, Now), findall(T, due_task(Now, T), Ts).
+
+test(not_due_before_reminder, fail) :-
+    at(8, 54, Now), due_task(Now, medication).
+
+test(not_due_after_duration, fail) :-
+    at(9, 16, Now), due_task(Now, medication).
+
+test(walk_due_during_its_half_hour, true(due_task(Now, walk))) :-
+    at(11, 29, Now).
+
+test(weekly_only_on_its_day, fail) :-
+    at_day(14, 9, 0, Monday), due_task(Monday, video_call).
+
+test(conflict_by_priority, Chosen-Deferred == medication-video_call) :-
+    at(9, 0, Now), task_conflict(Now, Chosen, Deferred, Why),
+    assertion(sub_string(Why, _, _, _, "priority 2")).
+
+test(due_tasks_ordered, Ts == [medication, video_call]) :-
+    at(9, 1, Now), due_tasks(Now, Ts).
+
+test(next_task_morning, T-Start == medication-S) :-
+    at(7, 0, Now), next_task(ana, Now, T, Start), at(9, 0, S).
+
+test(next_task_after_lunch_is_tomorrows_medication, T-Start == medication-S) :-
+    at(14, 0, Now), next_task(ana, Now, T, Start), at_day(14, 9, 0, S).
+
+test(next_task_noon, T == lunch) :-
+    at(12, 0, Now), next_task(ana, Now, T).
+
+test(every_minutes) :-
+    load_test_house("room(a). person(p, 'P'). task(t, p, drink, a, every(30)).
+                     waypoint(a, 0, 0, 0)."),
+    at(10, 10, Now),
+    once(task_occurrence(t, Now, S)),
+    at(10, 0, Expected),
+    assertion(S =:= Expected),
+    thesis_house.
+
+test(plan_from_default_room, [Where-Cost1-Cost2 == living_room-500-600]) :-
+    forget_sightings(ana),
+    task_plan(medication, bedroom, plan(medication, person_at(Where, default),
+                                        route(_, _, _, Cost1), route(_, _, _, Cost2))).
+
+test(plan_from_last_sighting, [Where == bathroom, cleanup(forget_sightings(ana))]) :-
+    see_person(ana, bathroom, 100),
+    task_plan(medication, bedroom, plan(_, person_at(Where, seen(100)), _, route(_, _, _, 400))).
+
+test(plan_unreachable_names_doors, [Plan == unreachable(medication, guide, [door_one]), cleanup(reset_doors)]) :-
+    forget_sightings(ana),
+    set_door_state(door_one, closed),
+    task_plan(medication, bedroom, Plan).
+
+test(plan_unknown_task, error(existence_error(task, nap))) :-
+    task_plan(nap, kitchen, _).
+
+:- end_tests(tasks).
+
+:- begin_tests(tasks_check).
+
+codes_of(Text, Codes) :-
+    setup_call_cleanup(tmp_file_stream(text, F, Out), write(Out, Text), close(Out)),
+    call_cleanup(check_house([F], _, Ds), delete_file(F)),
+    findall(C, ( member(diagnostic(_, _, _, _, C, _), Ds), C \== no_waypoint ), Codes).
+
+test(bad_schedule, Codes == [type]) :-
+    codes_of("room(a). person(p, 'P'). task(t, p, x, a, daily(25:00)).\n", Codes).
+
+test(unknown_person_and_room, Codes == [unknown_person, unknown_node]) :-
+    codes_of("room(a). task(t, q, x, b, daily(9:00)).\n", Codes).
+
+test(option_for_unknown_task, Codes == [unknown_task]) :-
+    codes_of("room(a). person(p, 'P'). task(t, p, x, a, daily(9:00)). task_priority(u, 1).\n", Codes).
+
+test(priority_must_be_integer, Codes == [type]) :-
+    codes_of("room(a). person(p, 'P'). task(t, p, x, a, daily(9:00)). task_priority(t, high).\n", Codes).
+
+:- end_tests(tasks_check).
