@@ -40,6 +40,7 @@ find_package(yaml-cpp REQUIRED)
 enable_testing()
 
 add_subdirectory(kb)
+add_subdirectory(navigation)
 add_subdirectory(controller)
 add_subdirectory(tests)
 if(HESTIA_BENCH)

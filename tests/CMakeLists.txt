@@ -4,3 +4,4 @@ include(GoogleTest)
 # Each subfolder mirrors a top-level folder of the project.
 add_subdirectory(kb)
 add_subdirectory(controller)
+add_subdirectory(navigation)

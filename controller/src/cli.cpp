@@ -13,6 +13,7 @@
 #include "command.hpp"
 #include "hestia/kb/engine.hpp"
 #include "json_value.hpp"
+#include "nav_commands.hpp"
 
 namespace hestia::controller {
 namespace {
@@ -278,6 +279,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   wp->footer("Each pose faces the next; the last keeps its node's yaw. Units: metres, radians, frame map.\n"
              "Example: hestia waypoints kitchen bedroom --format json");
 
+  PlanArgs pa;
+  auto* plan = add_plan_subcommand(app, pa);
+  MapArgs ma;
+  auto* map = add_map_subcommand(app, ma);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -296,6 +302,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (state->parsed()) return cmd_state(sa, out, err);
     if (log->parsed()) return cmd_log(la, out, err);
     if (wp->parsed()) return cmd_waypoints(wa, out, err);
+    if (plan->parsed()) return cmd_plan(pa, out, err);
+    if (map->parsed()) return cmd_map(ma, out, err);
   } catch (const Reported& r) {
     return r.code;
   } catch (const kb::Error& e) {

@@ -42,6 +42,14 @@ nav::OccupancyMap load_map(Command& c, const std::string& path) {
   }
 }
 
+// --map, else the house's map/1 fact (a path already resolved against the
+// facts file that names it), else empty.
+std::string map_path(kb::Engine& e, const std::string& option) {
+  if (!option.empty()) return option;
+  if (auto s = e.first("house:map(F)")) return s->get<std::string>("F");
+  return "";
+}
+
 std::optional<nav::Waypoint> waypoint_of(kb::Engine& e, const std::string& node) {
   auto s = e.first("waypoint(N, X, Y, Yaw)", {{"N", Value::atom(node)}});
   if (!s) return std::nullopt;
@@ -122,8 +130,9 @@ void write_picture(Command& c, const nav::OccupancyMap& map, const nav::Scene& s
 
 int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
   Command c(a.kb, out, err);
-  if (a.map.empty()) report(c, "no_map", "no map: pass --map MAP.yaml");
   kb::Engine& e = c.kb().engine();
+  const std::string map_file = map_path(e, a.map);
+  if (map_file.empty()) report(c, "no_map", "no map: pass --map MAP.yaml");
   const kb::Bindings b{{"F", Value::atom(a.from)}, {"T", Value::atom(a.to)}};
   json route;
   std::vector<std::string> path;
@@ -169,7 +178,7 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
       err << "hestia: warning: node " << path[i] << " has no waypoint; the path goes straight past it\n";
     }
   }
-  const nav::OccupancyMap map = load_map(c, a.map);
+  const nav::OccupancyMap map = load_map(c, map_file);
   nav::Scene scene = scene_of(c, e);
   nav::PlanOptions opt;
   opt.robot_radius = a.robot_radius;
@@ -224,7 +233,8 @@ int cmd_map(const MapArgs& a, std::ostream& out, std::ostream& err) {
   Command c(a.kb, out, err);
   kb::Engine& e = c.kb().engine();
   const nav::Scene scene = scene_of(c, e);
-  const nav::OccupancyMap map = a.map.empty() ? nav::blank_map_for(scene) : load_map(c, a.map);
+  const std::string map_file = map_path(e, a.map);
+  const nav::OccupancyMap map = map_file.empty() ? nav::blank_map_for(scene) : load_map(c, map_file);
   int w = 0, h = 0;
   write_picture(c, map, scene, a.png, w, h);
   if (c.json_mode()) {
@@ -243,7 +253,7 @@ CLI::App* add_plan_subcommand(CLI::App& app, PlanArgs& a) {
   auto* cmd = app.add_subcommand("plan", "Metric path along the route between two nodes, over an occupancy map");
   cmd->add_option("FROM", a.from, "start node, e.g. kitchen")->required();
   cmd->add_option("TO", a.to, "goal node, e.g. bedroom")->required();
-  cmd->add_option("--map", a.map, "occupancy map: a ROS map_server YAML (image, resolution, origin)");
+  cmd->add_option("--map", a.map, "occupancy map: a ROS map_server YAML (image, resolution, origin); default: the facts' map/1");
   cmd->add_option("--png", a.png, "also draw the map, the route graph and the path into this PNG");
   cmd->add_option("--robot-radius", a.robot_radius, "metres the robot's centre keeps from obstacles and hazards")
       ->check(CLI::NonNegativeNumber)
@@ -256,18 +266,16 @@ CLI::App* add_plan_subcommand(CLI::App& app, PlanArgs& a) {
   cmd->footer(
       "Exit code 1 also for a waypoint on an obstacle or hazard (naming the node) and a segment without a\n"
       "path (naming it); 2 when there is no route.\n"
-      "Example: hestia plan bedroom kitchen --facts examples/aws_small_house/house.pl \\\n"
-      "           --map examples/aws_small_house/map.yaml --png plan.png --json");
+      "Example: hestia plan bedroom kitchen --facts examples/aws_small_house/house.pl --png plan.png --json");
   return cmd;
 }
 
 CLI::App* add_map_subcommand(CLI::App& app, MapArgs& a) {
   auto* cmd = app.add_subcommand("map", "Draw the house: map, rooms, doors by state, hazards, connections");
   cmd->add_option("--png", a.png, "the PNG to write")->required();
-  cmd->add_option("--map", a.map, "occupancy map (map_server YAML); default: a blank canvas");
+  cmd->add_option("--map", a.map, "occupancy map (map_server YAML); default: the facts' map/1, else a blank canvas");
   add_kb_options(cmd, a.kb);
-  cmd->footer("Example: hestia map --png house.png --facts examples/aws_small_house/house.pl "
-              "--map examples/aws_small_house/map.yaml");
+  cmd->footer("Example: hestia map --png house.png --facts examples/aws_small_house/house.pl");
   return cmd;
 }
 

@@ -14,7 +14,7 @@ namespace hestia::controller {
 struct PlanArgs {
   KbOptions kb;
   std::string from, to;
-  std::string map;  // map_server YAML; required
+  std::string map;  // map_server YAML; empty: the facts' map/1 (an error if none)
   std::string png;  // empty: no picture
   double robot_radius = 0.25;
   bool unknown_free = false;
@@ -24,7 +24,7 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err);
 
 struct MapArgs {
   KbOptions kb;
-  std::string map;  // empty: the house drawn on a blank canvas
+  std::string map;  // empty: the facts' map/1, else the house on a blank canvas
   std::string png;  // required
 };
 int cmd_map(const MapArgs& a, std::ostream& out, std::ostream& err);

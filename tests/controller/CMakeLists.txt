@@ -7,3 +7,4 @@ target_compile_definitions(cli_e2e_tests PRIVATE
 add_dependencies(cli_e2e_tests hestia)
 gtest_discover_tests(cli_e2e_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 include(${CMAKE_CURRENT_SOURCE_DIR}/corpus.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/nav.cmake)

@@ -2,10 +2,7 @@
 // AWS small house example and on small synthetic houses. Paths are checked
 // against the map with hestia::navigation (collision-free for the robot
 // radius, ending at the waypoints).
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -16,13 +13,11 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "hestia/navigation/map.hpp"
 #include "hestia/navigation/planner.hpp"
-
-extern char** environ;
+#include "run_hestia.hpp"
 
 namespace {
 
@@ -35,12 +30,7 @@ struct Result {
   std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using ::hestia::testing::slurp;
 
 const fs::path kExample = fs::path(HESTIA_SOURCE_DIR) / "examples" / "aws_small_house";
 
@@ -54,46 +44,16 @@ class Nav : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // Runs hestia with args and --state in the test's folder; stdout and
-  // stderr go to files, no shell involved.
+  // Runs hestia with args (and --state in the test's folder), through the
+  // shared helper: no shell, XDG_DATA_HOME inside the test's folder.
   Result hestia(std::vector<std::string> args, bool with_state = true) {
     if (with_state) {
       args.push_back("--state");
       args.push_back((dir_ / "state.db").string());
     }
-    args.insert(args.begin(), HESTIA_BIN);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    // The default state file lives under XDG_DATA_HOME: keep it in the
-    // test's folder, never in the user's home.
-    std::vector<std::string> env_store;
-    for (char** e = environ; *e; ++e)
-      if (std::string_view(*e).substr(0, 14) != "XDG_DATA_HOME=") env_store.emplace_back(*e);
-    env_store.push_back("XDG_DATA_HOME=" + (dir_ / "xdg").string());
-    std::vector<char*> envp;
-    for (auto& e : env_store) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    pid_t pid = 0;
-    Result r;
-    if (posix_spawn(&pid, HESTIA_BIN, &fa, nullptr, argv.data(), envp.data()) != 0) {
-      posix_spawn_file_actions_destroy(&fa);
-      ADD_FAILURE() << "cannot start " << HESTIA_BIN;
-      return r;
-    }
-    posix_spawn_file_actions_destroy(&fa);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    const ::hestia::testing::Run run = ::hestia::testing::run_program(HESTIA_BIN, std::move(args), dir_);
+    if (!run.started) ADD_FAILURE() << "cannot start " << HESTIA_BIN;
+    return {run.code, run.out, run.err};
   }
 
   fs::path write(const std::string& name, const std::string& text) {
@@ -256,11 +216,31 @@ TEST_F(Nav, PlanTextAndPicture) {
 }
 
 TEST_F(Nav, PlanWithoutMapIsAnError) {
-  need_example();
-  Result r = hestia({"plan", "bedroom", "kitchen", "--facts", (kExample / "house.pl").string(), "--json"});
+  (void)synthetic();  // facts without map/1
+  Result r = hestia({"plan", "a", "b", "--facts", (dir_ / "box.pl").string(), "--json"});
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(json::parse(r.out), json::parse(R"({"error":"no_map","message":"no map: pass --map MAP.yaml"})"));
   EXPECT_NE(r.err.find("no map: pass --map MAP.yaml"), std::string::npos) << r.err;
+}
+
+TEST_F(Nav, PlanUsesTheFactsMapWithoutMapOption) {
+  need_example();
+  Result with = hestia(std::vector<std::string>{"plan", "kitchen", "living_room", "--json"} + example_args());
+  Result without = hestia({"plan", "kitchen", "living_room", "--json", "--facts", (kExample / "house.pl").string()});
+  ASSERT_EQ(with.code, 0) << with.err;
+  ASSERT_EQ(without.code, 0) << without.err;
+  json a = json::parse(with.out), b = json::parse(without.out);
+  for (auto* j : {&a, &b}) {
+    (*j)["planning_ms"] = 0;
+    for (auto& s : (*j)["segments"]) s["planning_ms"] = 0;
+  }
+  EXPECT_EQ(a, b);
+  // An explicit --map wins over map/1.
+  const fs::path bad = write("bad.yaml", "image: gone.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n");
+  Result other = hestia({"plan", "kitchen", "living_room", "--facts", (kExample / "house.pl").string(), "--map",
+                         bad.string()});
+  EXPECT_EQ(other.code, 1);
+  EXPECT_NE(other.err.find("gone.pgm"), std::string::npos) << other.err;
 }
 
 TEST_F(Nav, NoRouteExitsTwo) {

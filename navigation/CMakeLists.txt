@@ -1,0 +1,23 @@
+# hestia::navigation — occupancy maps (ROS map_server YAML + PGM/PNG),
+# OMPL path planning with hazard keep-outs, pictures of the house.
+# Takes plain structs only: it does not depend on hestia::kb.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# OMPL 1.5's omplConfig.cmake gives variables, no target; its pkg-config
+# file adds -std=c++14, so wrap the variables in an imported target (only
+# OMPL's own include folder, as a system include: no warnings from it).
+find_package(ompl REQUIRED)
+if(NOT TARGET hestia_ompl)
+  add_library(hestia_ompl INTERFACE IMPORTED GLOBAL)
+  target_include_directories(hestia_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIR})
+  target_link_libraries(hestia_ompl INTERFACE ${OMPL_LIBRARIES} Eigen3::Eigen)
+endif()
+
+add_library(hestia_navigation src/map.cpp src/planner.cpp src/render.cpp)
+add_library(hestia::navigation ALIAS hestia_navigation)
+target_include_directories(hestia_navigation PUBLIC include)
+target_include_directories(hestia_navigation SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(hestia_navigation
+  PUBLIC opencv_core opencv_imgproc opencv_imgcodecs
+  PRIVATE hestia_ompl yaml-cpp Eigen3::Eigen hestia_warnings)
