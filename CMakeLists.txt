@@ -23,7 +23,9 @@ endif()
 add_library(hestia_warnings INTERFACE)
 target_compile_options(hestia_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 if(HESTIA_WERROR)
-  target_compile_options(hestia_warnings INTERFACE -Werror)
+  # GCC 12 at -O3 reports -Wrestrict inside libstdc++'s std::string code
+  # (a known false positive, GCC bug 105329): kept a warning, not an error.
+  target_compile_options(hestia_warnings INTERFACE -Werror $<$<CXX_COMPILER_ID:GNU>:-Wno-error=restrict>)
 endif()
 if(HESTIA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -10,3 +10,9 @@ add_executable(route_bench route_bench.cpp)
 target_link_libraries(route_bench PRIVATE hestia_house_gen hestia::kb Boost::headers
                       benchmark::benchmark hestia_warnings)
 target_compile_definitions(route_bench PRIVATE HESTIA_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# Console start-up to the first prompt, against swipl -q -g halt.
+add_executable(console_bench console_bench.cpp)
+target_link_libraries(console_bench PRIVATE benchmark::benchmark util hestia_warnings)
+target_compile_definitions(console_bench PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>")
+add_dependencies(console_bench hestia)

@@ -13,6 +13,7 @@
 #include "command.hpp"
 #include "hestia/kb/engine.hpp"
 #include "json_value.hpp"
+#include "console.hpp"
 #include "nav_commands.hpp"
 
 namespace hestia::controller {
@@ -279,6 +280,25 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   wp->footer("Each pose faces the next; the last keeps its node's yaw. Units: metres, radians, frame map.\n"
              "Example: hestia waypoints kitchen bedroom --format json");
 
+  ConsoleArgs coa;
+  auto* console = app.add_subcommand("console", "Interactive query console: friendly commands and read-only Prolog goals");
+  console->add_option("--time-limit", coa.time_limit, "seconds each goal may run")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  console->add_option("--inferences", coa.inferences, "inferences each goal may use")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  console->add_option("--max-solutions", coa.max_solutions,
+                      "when reading a script: print at most this many solutions of a goal")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  console->add_option("--history", coa.history_file,
+                      "history file (default: $XDG_DATA_HOME/hestia/console_history)");
+  add_kb_options(console, coa.kb);
+  console->footer("Type `help` in the console for its commands. When stdin is not a terminal, commands are\n"
+                  "read from it with no prompt; exit code 1 if any failed.\n"
+                  "Example: printf 'route kitchen bedroom\\ndoors\\n' | hestia console --json");
+
   PlanArgs pa;
   auto* plan = add_plan_subcommand(app, pa);
   MapArgs ma;
@@ -303,6 +323,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (log->parsed()) return cmd_log(la, out, err);
     if (wp->parsed()) return cmd_waypoints(wa, out, err);
     if (plan->parsed()) return cmd_plan(pa, out, err);
+    if (console->parsed()) return cmd_console(coa, std::cin, out, err);
     if (map->parsed()) return cmd_map(ma, out, err);
   } catch (const Reported& r) {
     return r.code;

@@ -112,9 +112,9 @@ problem_lines([P|Ps]) --> [nl, '  ~w'-[P]], problem_lines(Ps).
 %!  limited_call(:Goal, +Limits) is nondet.
 %
 %   Call Goal under Limits, a term limits(Seconds, Inferences, Sandbox)
-%   or limits(Seconds, Inferences, Sandbox, StackBytes): Seconds of time
-%   spent computing solutions of Goal, summed over the first solution
-%   and every backtrack into it (0: none), at most Inferences (0: none),
+%   or limits(Seconds, Inferences, Sandbox, StackBytes): Seconds of wall
+%   time for the whole run of Goal including backtracking into it (0:
+%   none), at most Inferences (0: none),
 %   at most StackBytes of Prolog stacks (limits/3: 256 MB), and if
 %   Sandbox is `true`, only when library(sandbox) finds Goal free of side
 %   effects (no files, shell, assert, halt, ...).
@@ -125,7 +125,8 @@ problem_lines([P|Ps]) --> [nl, '  ~w'-[P]], problem_lines(Ps).
 %   a limit the thread is aborted (`'$aborted'` is re-thrown after any
 %   catch/3 recovery, and the abort is repeated while the thread still
 %   runs, which also stops a recovery that loops). Bindings come back as
-%   copies (attributed variables lose their constraints).
+%   copies (attributed variables lose their constraints). Output of Goal
+%   is discarded and its input is empty (see silence_streams/1).
 %
 %   @error time_limit_exceeded when the time runs out.
 %   @error resource_error(inferences) when the inferences run out.
@@ -155,50 +156,87 @@ limited_call(Goal, limits(Seconds, Inferences, Sandbox, Stack)) :-
 
 default_stack_limit(268435456).
 
-% How often the waiting caller checks the worker's inference count, and
-% how long it waits after each abort before aborting again.
+% How often the waiting caller checks the deadline and the worker's
+% inference count.
 poll_interval(0.05).
-abort_rounds(40).
 
 threaded_call(Goal, Seconds, Inferences, Stack) :-
-    (   Seconds > 0 -> Budget0 = Seconds ; Budget0 = inf ),
+    (   Seconds > 0
+    ->  get_time(Now),
+        Deadline is Now + Seconds
+    ;   Deadline = inf
+    ),
     setup_call_cleanup(
         start_worker(Goal, Inferences, Stack, W),
-        answers(W, Goal, Budget0, Inferences),
+        answers(W, Goal, Deadline, Inferences),
         stop_worker(W)).
 
-start_worker(Goal, Inferences, Stack, worker(Id, In)) :-
+% Two queues per call: In (caller to worker: next, stop) and Out (worker
+% to caller: sol(Goal, Det), done, error(E)).
+start_worker(Goal, Inferences, Stack, worker(Id, In, Out)) :-
     message_queue_create(In),
-    thread_self(Me),
+    message_queue_create(Out),
     (   Stack > 0 -> Opts = [stack_limit(Stack)] ; Opts = [] ),
-    thread_create(worker(Goal, Inferences, Me, In), Id, Opts).
+    thread_create(worker(Goal, Inferences, In, Out), Id, Opts).
 
 % The worker: each solution is sent as sol(Goal, Det), Det bound to
-% `true` when it was the last; the caller answers
-% `next` (backtrack) or `stop`. The end is done(Id) or error(Id, E).
-worker(Goal, Inferences, Parent, In) :-
-    thread_self(Me),
-    catch(worker_solutions(Goal, Inferences, Parent, In, Me), E,
-          thread_send_message(Parent, hestia_limited(Me, error(E)))).
+% `true` when it was the last; the caller answers `next` (backtrack) or
+% `stop`. The end is `done` or error(E).
+worker(Goal, Inferences, In, Out) :-
+    catch(setup_call_cleanup(
+              silence_streams(Streams),
+              worker_solutions(Goal, Inferences, In, Out),
+              close_streams(Streams)),
+          E,
+          catch(thread_send_message(Out, error(E)), _, true)).
 
-worker_solutions(Goal, Inferences, Parent, In, Me) :-
+% A goal's output would mix with the host's (and break its JSON), and
+% its reads would take the host's input: in the worker, current and user
+% streams are a null stream (output, dropped) and an empty string (input).
+silence_streams([Null, Empty]) :-
+    open_null_stream(Null),
+    open_string("", Empty),
+    set_input(Empty),
+    set_output(Null),
+    set_stream(Empty, alias(user_input)),
+    set_stream(Null, alias(user_output)),
+    set_stream(Null, alias(user_error)).
+
+close_streams(Streams) :-
+    forall(member(S, Streams), close(S, [force(true)])).
+
+% A goal may catch the inference limit's exception and go on: so the
+% worker also compares its own inference count with the limit after
+% each solution and at the end.
+worker_solutions(Goal, Inferences, In, Out) :-
+    statistics(inferences, I0),
     (   call_cleanup(inference_limited(Goal, Inferences), Det = true),
-        thread_send_message(Parent, hestia_limited(Me, sol(Goal, Det))),
+        check_inferences(I0, Inferences),
+        thread_send_message(Out, sol(Goal, Det)),
         thread_get_message(In, Cmd),
         Cmd == stop
     ->  true
-    ;   thread_send_message(Parent, hestia_limited(Me, done))
+    ;   check_inferences(I0, Inferences),
+        thread_send_message(Out, done)
     ).
 
-answers(W, Goal, Budget0, Inferences) :-
-    wait_answer(W, Budget0, Inferences, Answer, Budget1),
+check_inferences(_, 0) :- !.
+check_inferences(I0, Inferences) :-
+    statistics(inferences, I),
+    (   I - I0 >= Inferences
+    ->  throw(error(resource_error(inferences), context(limited_call/2, _)))
+    ;   true
+    ).
+
+answers(W, Goal, Deadline, Inferences) :-
+    wait_answer(W, Deadline, Inferences, Answer),
     (   Answer = sol(Copy, Det)
     ->  (   Det == true
         ->  Goal = Copy
         ;   Goal = Copy
-        ;   W = worker(_, In),
+        ;   W = worker(_, In, _),
             thread_send_message(In, next),
-            answers(W, Goal, Budget1, Inferences)
+            answers(W, Goal, Deadline, Inferences)
         )
     ;   Answer == done
     ->  fail
@@ -206,89 +244,100 @@ answers(W, Goal, Budget0, Inferences) :-
         throw(E)
     ).
 
-% Wait for the worker's next message, polling so that the inference
-% count is checked and the time budget is charged only while waiting.
-wait_answer(W, Budget0, Inferences, Answer, Budget) :-
-    W = worker(Id, _),
+% Wait for the worker's next message, polling so that the deadline and
+% the worker's inference count are checked while it computes.
+wait_answer(W, Deadline, Inferences, Answer) :-
+    W = worker(Id, _, Out),
     poll_interval(Poll),
-    (   Budget0 == inf -> Wait = Poll ; Wait is max(0.0, min(Poll, Budget0)) ),
-    get_time(T0),
-    (   thread_self(Me),
-        thread_get_message(Me, hestia_limited(Id, A), [timeout(Wait)])
-    ->  get_time(T1),
-        charge(Budget0, T1-T0, Budget),
-        Answer = A
+    get_time(Now),
+    (   Deadline == inf
+    ->  Wait = Poll
+    ;   Wait is max(0.0, min(Poll, Deadline - Now))
+    ),
+    (   Deadline \== inf,
+        Now >= Deadline
+    ->  kill_worker(W),
+        throw(time_limit_exceeded)
+    ;   thread_get_message(Out, A, [timeout(Wait)])
+    ->  Answer = A
     ;   get_time(T1),
-        charge(Budget0, T1-T0, Budget1),
-        (   Budget1 \== inf, Budget1 =< 0
-        ->  kill_worker(Id),
-            throw(time_limit_exceeded)
-        ;   Inferences > 0,
-            catch(thread_statistics(Id, inferences, N), _, fail),
-            N > Inferences + 1000
-        ->  kill_worker(Id),
-            throw(error(resource_error(inferences), context(limited_call/2, _)))
-        ;   wait_answer(W, Budget1, Inferences, Answer, Budget)
-        )
+        Deadline \== inf,
+        T1 >= Deadline
+    ->  kill_worker(W),
+        throw(time_limit_exceeded)
+    ;   Inferences > 0,
+        catch(thread_statistics(Id, inferences, N), _, fail),
+        N > Inferences + 1000
+    ->  kill_worker(W),
+        throw(error(resource_error(inferences), context(limited_call/2, _)))
+    ;   wait_answer(W, Deadline, Inferences, Answer)
     ).
 
-charge(inf, _, inf) :- !.
-charge(B0, Elapsed, B) :- B is B0 - Elapsed.
+% Abort the worker (`'$aborted'` is re-thrown after any catch/3
+% recovery; a recovery that loops needs another abort, so they are
+% repeated). A worker busy in a long C builtin (a huge format/2 column)
+% sees the signal only when the builtin returns: after kill_rounds/1
+% the caller goes on and a detached reaper thread keeps aborting the
+% worker until it ends, then joins it and frees its queues.
+kill_worker(W) :-
+    kill_rounds(N),
+    ignore(abort_until_ended(W, N, 0.025)).
 
-% Abort the worker until it ends; its messages are dropped.
-kill_worker(Id) :-
-    abort_rounds(N),
-    kill_worker(Id, N).
-
-kill_worker(Id, N) :-
+abort_until_ended(W, N, Pause) :-
+    W = worker(Id, _, _),
     (   worker_ended(Id)
     ->  true
     ;   N =< 0
-    ->  true
+    ->  fail
     ;   catch(thread_signal(Id, abort), _, true),
-        thread_self(Me),
-        (   thread_get_message(Me, hestia_limited(Id, _), [timeout(0.05)])
-        ->  true
-        ;   true
-        ),
+        ignore(await_end(Id, Pause)),
         N1 is N - 1,
-        kill_worker(Id, N1)
-    ).
+        abort_until_ended(W, N1, Pause)
+    ),
+    !.
+
+kill_rounds(8).
 
 worker_ended(Id) :-
     catch(thread_property(Id, status(S)), _, fail),
     S \== running.
 
-stop_worker(worker(Id, In)) :-
+% Wait up to Secs for the worker to end.
+await_end(Id, Secs) :-
+    get_time(T0),
+    Deadline is T0 + Secs,
+    await_end_(Id, Deadline).
+
+await_end_(Id, Deadline) :-
+    (   worker_ended(Id)
+    ->  true
+    ;   get_time(T),
+        T < Deadline
+    ->  sleep(0.001),
+        await_end_(Id, Deadline)
+    ;   fail
+    ).
+
+stop_worker(W) :-
+    W = worker(Id, In, _),
     (   worker_ended(Id)
     ->  true
     ;   catch(thread_send_message(In, stop), _, true),
-        (   await_end(Id, 100)
-        ->  true
-        ;   kill_worker(Id)
-        )
+        ignore(await_end(Id, 0.1))
     ),
     (   worker_ended(Id)
-    ->  thread_join(Id, _)
-    ;   catch(thread_detach(Id), _, true)
-    ),
-    drain_messages(Id),
-    message_queue_destroy(In).
-
-% Wait up to N ms for the worker to end.
-await_end(Id, N) :-
-    (   worker_ended(Id)
-    ->  true
-    ;   N > 0,
-        sleep(0.001),
-        N1 is N - 1,
-        await_end(Id, N1)
+    ->  release_worker(W)
+    ;   thread_create(reap(W), _, [detached(true)])
     ).
 
-drain_messages(Id) :-
-    thread_self(Me),
-    (   thread_get_message(Me, hestia_limited(Id, _), [timeout(0)])
-    ->  drain_messages(Id)
+release_worker(worker(Id, In, Out)) :-
+    thread_join(Id, _),
+    message_queue_destroy(In),
+    message_queue_destroy(Out).
+
+reap(W) :-
+    (   abort_until_ended(W, 1000000, 0.05)
+    ->  release_worker(W)
     ;   true
     ).
 
@@ -325,6 +374,10 @@ database_change(nb_setval, 2).
 database_change(b_setval, 2).
 database_change(transaction, 1).
 database_change(set_prolog_flag, 2).
+% Loading code changes the program (library(sandbox) allows libraries).
+database_change(use_module, 1).
+database_change(use_module, 2).
+database_change(ensure_loaded, 1).
 
 inference_limited(Goal, 0) :-
     !,

@@ -95,11 +95,28 @@ test(nested_looping_recoveries_stopped, [Outcome-Fast == time_limit_exceeded-tru
 test(stack_limit, Outcome == resource_error) :-
     limited_outcome(length(_, 100000000), limits(5, 0, true, 16000000), Outcome, _).
 
-test(time_is_charged_only_while_computing, Xs == [a, b]) :-
-    findall(X, ( limited_call(member(X, [a, b]), limits(0.3, 0, true)), sleep(0.2) ), Xs).
+test(time_covers_backtracking, throws(time_limit_exceeded)) :-
+    findall(X, ( limited_call(member(X, [a, b]), limits(0.3, 0, true)), sleep(0.4) ), _).
+
+test(swallowed_inference_limit_still_reported, error(resource_error(inferences))) :-
+    limited_call((catch(repeat, _, true), fail), limits(0, 100000, true)).
+
+test(no_library_loading, error(permission_error(modify, database, _))) :-
+    limited_call(use_module(library(process)), limits(1, 100000, true)).
+
+test(goal_output_is_discarded, Out == "") :-
+    with_output_to(string(Out),
+                   limited_call(format("spoofed~n"), limits(1, 100000, true))).
 
 test(sandbox_still_refuses_halt, error(permission_error(_, _, _))) :-
     limited_call(halt, limits(1, 1000, true)).
+
+% format/2 with a huge column sees the abort only when it returns: the
+% caller must not wait for that; a reaper thread cleans up later.
+test(busy_builtin_does_not_hold_the_caller, [Outcome-Fast-Left == time_limit_exceeded-true-true]) :-
+    limited_outcome(format("~*c", [400000000, 0'x]), limits(0.2, 0, true), Outcome, Secs),
+    ( Secs < 0.8 -> Fast = true ; Fast = Secs ),
+    ( between(1, 200, _), ( no_worker_left -> true ; sleep(0.1), fail ) -> Left = true ; Left = false ).
 
 test(no_threads_left_after_limits, Left == true) :-
     limited_outcome((repeat, fail), limits(0.1, 0, true), _, _),

@@ -681,13 +681,11 @@ TEST_F(EngineTest, SandboxDoesNotLetAGoalChangeTheHouse) {
   EXPECT_EQ(r->cost.as_int(), 700);
 }
 
-// kb bug: a goal that catches every exception and loops again is not
-// stopped by either limit: `repeat, catch((repeat, fail), _, true), fail`
-// under QueryLimits{1.0, 0, true} (or {0, 2000000, true}) never returns -
-// the sandbox accepts it, the alarm fires once and is caught, and the
-// inference limit is caught the same way. The host hangs.
+// A goal that catches every exception and loops again
+// (`repeat, catch((repeat, fail), _, true), fail`) once escaped both limits
+// and hung the host; limited_call/2 now runs goals in a thread of their own
+// and aborts it, which no catch/3 can swallow.
 TEST_F(EngineTest, LimitsStopAGoalThatCatchesEverything) {
-  GTEST_SKIP() << "kb bug: hangs the process (limits swallowed by catch/3); see the report";
   const char* goal = "repeat, catch((repeat, fail), _, true), fail";
   EXPECT_EQ(limited_formal(goal, {1.0, 0, true}), "time_limit_exceeded");
   EXPECT_EQ(limited_formal(goal, {0, 2000000, true}), "resource_error");
