@@ -22,21 +22,6 @@ namespace {
 using kb::Value;
 using json = nlohmann::ordered_json;
 
-std::string action_phrase(const std::string& a) {
-  if (a == "cd") return "cross the door";
-  if (a == "fc") return "follow the corridor";
-  return a;
-}
-
-std::string number_text(const Value& v) {
-  if (v.kind() == Value::Kind::Integer) return std::to_string(v.as_int());
-  std::ostringstream s;
-  s << v.as_double();
-  return s.str();
-}
-
-json number_json(const Value& v) { return to_json(v); }
-
 Value atom_list(const std::vector<std::string>& xs) {
   std::vector<Value> items;
   for (const auto& x : xs) items.push_back(Value::atom(x));
@@ -59,47 +44,16 @@ int cmd_route(const RouteArgs& a, std::ostream& out, std::ostream& err) {
   std::vector<Value> opts{Value::compound("closed", {atom_list(a.closed)}),
                           Value::compound("unknown_doors", {Value::atom(a.unknown_doors)})};
   if (a.unknown_penalty) opts.push_back(Value::compound("unknown_door_penalty", {Value::real(*a.unknown_penalty)}));
-  const kb::Bindings b{{"F", Value::atom(a.from)}, {"T", Value::atom(a.to)}, {"O", Value::list(opts)}};
   try {
-    auto sol = e.first("route(F, T, route(P, A, D, C), O)", b);
-    if (!sol) {
-      std::vector<std::string> blockers;
-      if (auto bl = e.first("route_blockers(F, T, B, O)", {b[0], b[1], b[2]}))
-        blockers = (*bl)["B"].as_atoms();
-      if (c.json_mode()) {
-        out << json{{"error", "no_route"}, {"from", a.from}, {"to", a.to}, {"blocked_by", blockers}}.dump()
-            << "\n";
-      }
-      err << "hestia: no route from " << a.from << " to " << a.to;
-      if (blockers.empty()) {
-        err << ": they are not connected, even with every door open\n";
-      } else {
-        err << ": blocked by door" << (blockers.size() > 1 ? "s " : " ");
-        for (std::size_t i = 0; i < blockers.size(); ++i) err << (i ? ", " : "") << blockers[i];
-        err << "; opening " << (blockers.size() > 1 ? "them" : "it") << " gives a route\n";
-      }
+    const RouteAnswer r = find_route(e, a.from, a.to, Value::list(opts));
+    if (c.json_mode()) out << r.to_json().dump() << "\n";
+    if (!r.found) {
+      err << "hestia: "
+          << r.no_route_message(r.blocked_by.size() > 1 ? "; opening them gives a route" : "; opening it gives a route")
+          << "\n";
       return kNoAnswer;
     }
-    const auto path = (*sol)["P"].as_atoms();
-    const auto actions = (*sol)["A"].as_atoms();
-    const auto dirs = (*sol)["D"].as_atoms();
-    const Value& cost = (*sol)["C"];
-    if (c.json_mode()) {
-      out << json{{"from", a.from},   {"to", a.to},           {"path", path},
-                  {"actions", actions}, {"directions", dirs}, {"cost", number_json(cost)}}
-                 .dump()
-          << "\n";
-      return kOk;
-    }
-    out << a.from << " -> " << a.to << ": cost " << number_text(cost) << ", " << actions.size()
-        << (actions.size() == 1 ? " step" : " steps") << "\n";
-    std::size_t w = 4;
-    for (const auto& n : path) w = std::max(w, n.size());
-    for (std::size_t i = 0; i < actions.size(); ++i) {
-      out << "  " << std::setw(2) << i + 1 << ". " << std::left << std::setw(static_cast<int>(w)) << path[i]
-          << "  " << std::setw(5) << dirs[i] << "  " << std::setw(19) << action_phrase(actions[i]) << "  -> "
-          << path[i + 1] << std::right << "\n";
-    }
+    if (!c.json_mode()) r.print_steps(out);
     return kOk;
   } catch (const kb::PrologError& pe) {
     c.fail(pe);

@@ -27,19 +27,6 @@ namespace {
 // reader caps goals at 64 KiB anyway).
 constexpr std::size_t kMaxGoalText = 65536;
 
-std::string number_text(const Value& v) {
-  if (v.kind() == Value::Kind::Integer) return std::to_string(v.as_int());
-  std::ostringstream s;
-  s << v.as_double();
-  return s.str();
-}
-
-std::string action_phrase(const std::string& a) {
-  if (a == "cd") return "cross the door";
-  if (a == "fc") return "follow the corridor";
-  return a;
-}
-
 std::vector<std::string> words(const std::string& line) {
   std::istringstream s(line);
   std::vector<std::string> w;
@@ -252,42 +239,18 @@ struct Session::Impl {
 
   void route(const std::vector<std::string>& w) {
     if (!args_ok("route", w, 2)) return;
-    const kb::Bindings b{{"F", Value::atom(w[1])}, {"T", Value::atom(w[2])}};
     try {
-      auto sol = engine().first("route(F, T, route(P, A, D, C))", b);
-      if (!sol) {
-        std::vector<std::string> blockers;
-        if (auto bl = engine().first("route_blockers(F, T, B)", b)) blockers = (*bl)["B"].as_atoms();
-        if (!json_mode()) {
-          out << "no route from " << w[1] << " to " << w[2];
-          if (blockers.empty()) {
-            out << ": they are not connected, even with every door open\n";
-          } else {
-            out << ": blocked by door" << (blockers.size() > 1 ? "s " : " ");
-            for (std::size_t i = 0; i < blockers.size(); ++i) out << (i ? ", " : "") << blockers[i];
-            out << " (`why " << w[1] << " " << w[2] << "` explains)\n";
-          }
-        }
+      const RouteAnswer r = find_route(engine(), w[1], w[2]);
+      if (!r.found) {
+        if (!json_mode())
+          out << r.no_route_message(" (`why " + w[1] + " " + w[2] + "` explains)") << "\n";
         ok({{"command", "route"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"found", false},
-            {"blocked_by", blockers}});
+            {"blocked_by", r.blocked_by}});
         return;
       }
-      const auto path = (*sol)["P"].as_atoms();
-      const auto actions = (*sol)["A"].as_atoms();
-      const auto dirs = (*sol)["D"].as_atoms();
-      const Value& cost = (*sol)["C"];
-      if (!json_mode()) {
-        out << w[1] << " -> " << w[2] << ": cost " << number_text(cost) << ", " << actions.size()
-            << (actions.size() == 1 ? " step" : " steps") << "\n";
-        std::size_t width = 4;
-        for (const auto& n : path) width = std::max(width, n.size());
-        for (std::size_t i = 0; i < actions.size(); ++i)
-          out << "  " << std::setw(2) << i + 1 << ". " << std::left << std::setw(static_cast<int>(width)) << path[i]
-              << "  " << std::setw(5) << dirs[i] << "  " << std::setw(19) << action_phrase(actions[i]) << "  -> "
-              << path[i + 1] << std::right << "\n";
-      }
-      ok({{"command", "route"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"found", true}, {"path", path},
-          {"actions", actions}, {"directions", dirs}, {"cost", to_json(cost)}});
+      if (!json_mode()) r.print_steps(out);
+      ok({{"command", "route"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"found", true}, {"path", r.path},
+          {"actions", r.actions}, {"directions", r.directions}, {"cost", to_json(r.cost)}});
     } catch (const kb::PrologError& e) {
       prolog_fail("route", e);
     }

@@ -133,34 +133,20 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
   kb::Engine& e = c.kb().engine();
   const std::string map_file = map_path(e, a.map);
   if (map_file.empty()) report(c, "no_map", "no map: pass --map MAP.yaml");
-  const kb::Bindings b{{"F", Value::atom(a.from)}, {"T", Value::atom(a.to)}};
   json route;
   std::vector<std::string> path;
   try {
-    auto sol = e.first("route(F, T, route(P, A, D, C))", b);
-    if (!sol) {
-      std::vector<std::string> blockers;
-      if (auto bl = e.first("route_blockers(F, T, B)", b)) blockers = (*bl)["B"].as_atoms();
-      std::string msg = "no route from " + a.from + " to " + a.to;
-      if (blockers.empty()) {
-        msg += ": they are not connected, even with every door open";
-      } else {
-        msg += blockers.size() > 1 ? ": blocked by doors " : ": blocked by door ";
-        for (std::size_t i = 0; i < blockers.size(); ++i) msg += (i ? ", " : "") + blockers[i];
-        msg += blockers.size() > 1 ? "; opening them gives a route" : "; opening it gives a route";
-      }
-      c.err() << "hestia: " << msg << "\n";
-      if (c.json_mode())
-        out << json{{"error", "no_route"}, {"from", a.from}, {"to", a.to}, {"blocked_by", blockers}}.dump() << "\n";
+    const RouteAnswer r = find_route(e, a.from, a.to);
+    if (!r.found) {
+      c.err() << "hestia: "
+              << r.no_route_message(r.blocked_by.size() > 1 ? "; opening them gives a route"
+                                                            : "; opening it gives a route")
+              << "\n";
+      if (c.json_mode()) out << r.to_json().dump() << "\n";
       return kNoAnswer;
     }
-    path = (*sol)["P"].as_atoms();
-    route = json{{"from", a.from},
-                 {"to", a.to},
-                 {"path", path},
-                 {"actions", (*sol)["A"].as_atoms()},
-                 {"directions", (*sol)["D"].as_atoms()},
-                 {"cost", to_json((*sol)["C"])}};
+    path = r.path;
+    route = r.to_json();
   } catch (const kb::PrologError& pe) {
     c.fail(pe);
   }
