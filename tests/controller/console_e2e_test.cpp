@@ -23,18 +23,15 @@
 
 extern char** environ;
 
+#include "run_hestia.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hestia::testing::slurp;
 
 std::vector<std::string> env_for(const fs::path& dir, bool no_color = false) {
   std::vector<std::string> env;
@@ -87,33 +84,21 @@ class Console : public ::testing::Test {
 
   // Runs the console with `input` as its stdin (a file: not a terminal).
   ConsoleRun console(const std::string& input, std::vector<std::string> extra = {}) {
-    const fs::path in = dir_ / "stdin", out = dir_ / "stdout", err = dir_ / "stderr";
+    const fs::path in = dir_ / "stdin";
     std::ofstream(in, std::ios::binary) << input;
     auto args = base_args(std::move(extra));
-    auto argv = pointers(args);
-    auto env = env_for(dir_);
-    auto envp = pointers(env);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 0, in.c_str(), O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    pid_t pid = 0;
+    args.erase(args.begin());  // run_program puts the binary first
     ConsoleRun r;
     const auto t0 = Clock::now();
-    const int rc = posix_spawn(&pid, HESTIA_BIN, &fa, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) {
+    const hestia::testing::Run run = hestia::testing::run_program(HESTIA_BIN, std::move(args), dir_, in);
+    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!run.started) {
       ADD_FAILURE() << "cannot start " << HESTIA_BIN;
       return r;
     }
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(out);
-    r.err = slurp(err);
+    r.code = run.code;
+    r.out = run.out;
+    r.err = run.err;
     return r;
   }
 

@@ -34,9 +34,11 @@ inline std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
-// Runs `bin args...` with its output captured in files under `dir`, and
-// XDG_DATA_HOME set to dir/xdg so that no test touches the user's state.
-inline Run run_program(const std::string& bin, std::vector<std::string> args, const std::filesystem::path& dir) {
+// Runs `bin args...` with its output captured in files under `dir`, stdin
+// read from `input` (not a terminal), and XDG_DATA_HOME set to dir/xdg so
+// that no test touches the user's state.
+inline Run run_program(const std::string& bin, std::vector<std::string> args, const std::filesystem::path& dir,
+                       const std::filesystem::path& input = "/dev/null") {
   args.insert(args.begin(), bin);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -54,7 +56,7 @@ inline Run run_program(const std::string& bin, std::vector<std::string> args, co
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
   posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 0, input.c_str(), O_RDONLY, 0);
   pid_t pid = 0;
   Run r;
   const int rc = posix_spawn(&pid, bin.c_str(), &fa, nullptr, argv.data(), envp.data());
