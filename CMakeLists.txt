@@ -43,6 +43,7 @@ enable_testing()
 
 add_subdirectory(kb)
 add_subdirectory(navigation)
+add_subdirectory(perception)
 add_subdirectory(controller)
 add_subdirectory(tests)
 if(HESTIA_BENCH)

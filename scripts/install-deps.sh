@@ -10,7 +10,7 @@ PACKAGES=(
   # knowledge base
   swi-prolog-nox libsqlite3-dev sqlite3
   # perception and navigation
-  libeigen3-dev libpcl-dev libopencv-dev opencv-data liboctomap-dev libompl-dev
+  libeigen3-dev libpcl-dev libopencv-dev libopencv-contrib-dev opencv-data liboctomap-dev libompl-dev
   libboost-graph-dev
   # CLI, formats, logging, console line editing (libedit: BSD licence)
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libedit-dev

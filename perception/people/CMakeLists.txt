@@ -1,0 +1,1 @@
+# hestia::perception people: learning and recognising known people (issue #8).

@@ -1,0 +1,1 @@
+# Tests of perception/people (issue #8).

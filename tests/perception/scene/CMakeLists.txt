@@ -1,0 +1,1 @@
+# Tests of perception/scene (issue #7).
