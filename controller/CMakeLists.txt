@@ -1,15 +1,35 @@
-# hestia::controller — CLI wiring (and, later, the scheduler and console).
-add_library(hestia_controller src/cli.cpp src/command.cpp src/state_commands.cpp src/waypoint_commands.cpp src/nav_commands.cpp src/console.cpp src/console_edit.cpp src/json_value.cpp)
+# hestia::controller: CLI wiring, the console, the commands over the
+# knowledge base; and, in hestia-full only, the commands over navigation
+# and perception. Why two executables: src/heavy.hpp.
+add_library(hestia_controller
+  src/cli.cpp src/command.cpp src/state_commands.cpp src/waypoint_commands.cpp
+  src/console.cpp src/console_edit.cpp src/json_value.cpp
+  src/nav_cli.cpp)
 add_library(hestia::controller ALIAS hestia_controller)
 target_include_directories(hestia_controller PUBLIC include PRIVATE src)
 target_link_libraries(hestia_controller
   PUBLIC hestia::kb
-  PRIVATE hestia::navigation
   PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp hestia_warnings)
 
 # The console's line editing: libedit (BSD licence; GNU readline is GPL).
 pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
 target_link_libraries(hestia_controller PRIVATE PkgConfig::LIBEDIT)
 
-add_executable(hestia src/main.cpp)
-target_link_libraries(hestia PRIVATE hestia::controller hestia_warnings)
+# The implementations of the heavy commands. An object library, so that
+# every object is linked into hestia-full whatever the link order.
+add_library(hestia_controller_heavy OBJECT src/nav_commands.cpp)
+target_include_directories(hestia_controller_heavy PRIVATE src)
+target_link_libraries(hestia_controller_heavy
+  PUBLIC hestia::controller hestia::navigation
+  PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json hestia_warnings)
+
+add_executable(hestia-full src/main.cpp)
+target_link_libraries(hestia-full PRIVATE hestia_controller_heavy hestia::controller hestia_warnings)
+
+# The light binary: heavy commands are handed to hestia-full, so building
+# hestia always builds its partner too.
+add_executable(hestia src/main.cpp src/forward_heavy.cpp)
+target_include_directories(hestia PRIVATE src)
+target_link_libraries(hestia PRIVATE hestia::controller CLI11::CLI11 hestia_warnings)
+add_dependencies(hestia hestia-full hestia_rules_state)
+add_dependencies(hestia-full hestia_rules_state)

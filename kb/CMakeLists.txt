@@ -18,3 +18,16 @@ target_compile_definitions(hestia_kb PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE
 # Each rule module's plunit file is its own ctest entry (see tests/kb).
 file(GLOB HESTIA_PLUNIT_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/prolog/*.plt)
 set(HESTIA_PLUNIT_FILES ${HESTIA_PLUNIT_FILES} PARENT_SCOPE)
+
+# The rules, compiled once at build time into a saved state that every
+# start of the engine loads instead of the sources (Engine::rules_state()).
+set(HESTIA_RULES_STATE_FILE ${CMAKE_CURRENT_BINARY_DIR}/hestia-rules.prc CACHE INTERNAL "the build's saved rules state")
+file(GLOB HESTIA_RULE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/prolog/*.pl)
+add_executable(hestia-rules-state tools/make_rules_state.cpp)
+target_link_libraries(hestia-rules-state PRIVATE hestia_kb hestia_warnings)
+add_custom_command(OUTPUT ${HESTIA_RULES_STATE_FILE}
+  COMMAND hestia-rules-state ${HESTIA_RULES_STATE_FILE}
+  DEPENDS hestia-rules-state ${HESTIA_RULE_SOURCES}
+  COMMENT "Saving the rule modules as a SWI-Prolog state")
+add_custom_target(hestia_rules_state ALL DEPENDS ${HESTIA_RULES_STATE_FILE})
+target_compile_definitions(hestia_kb PRIVATE HESTIA_RULES_STATE_FILE="${HESTIA_RULES_STATE_FILE}")

@@ -14,6 +14,7 @@
 #include "hestia/kb/engine.hpp"
 #include "json_value.hpp"
 #include "console.hpp"
+#include "heavy.hpp"
 #include "nav_commands.hpp"
 
 namespace hestia::controller {
@@ -158,7 +159,14 @@ int cmd_check(const CheckArgs& a, std::ostream& out, std::ostream& err) {
 
 }  // namespace
 
+namespace {
+std::vector<const char*> saved_command_line;
+}
+
+const std::vector<const char*>& command_line() { return saved_command_line; }
+
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  saved_command_line.assign(argv, argv + argc);
   CLI::App app{"Hestia: the knowledge base and controller of an assistive home robot.\n"
                "Facts about the house live in an embedded SWI-Prolog engine; routes come\n"
                "from its rules. Exit codes: 0 success, 1 usage or input error, 2 no answer.",

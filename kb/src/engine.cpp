@@ -501,19 +501,52 @@ std::optional<Solution> Query::next() {
 
 // --- engine ----------------------------------------------------------------
 
+namespace {
+
+// The saved state is used only when it is newer than every rule module, so
+// an edited rule is never shadowed by a stale state (see rules_state()).
+bool state_is_fresh(const fs::path& state, const fs::path& rules) {
+  std::error_code ec;
+  if (state.empty() || !fs::is_regular_file(state, ec)) return false;
+  const auto built = fs::last_write_time(state, ec);
+  if (ec) return false;
+  for (const auto& e : fs::directory_iterator(rules, ec)) {
+    if (e.path().extension() != ".pl") continue;
+    const auto t = fs::last_write_time(e.path(), ec);
+    if (ec || t > built) return false;
+  }
+  return !ec;
+}
+
+}  // namespace
+
 Engine::Engine() {
   // Prolog reads and writes floats with '.', whatever the user's locale.
   setenv("LC_NUMERIC", "C", 1);
   std::setlocale(LC_NUMERIC, "C");
   register_graph_predicates();
   register_limit_predicates();
-  static char arg0[] = "hestia", q[] = "--quiet", nopacks[] = "--no-packs", f[] = "-f",
-              none[] = "none", tty[] = "--no-tty";
-  static char* argv[] = {arg0, q, nopacks, f, none, tty, nullptr};
-  if (!PL_initialise(6, argv)) throw Error("SWI-Prolog could not start (PL_initialise failed)");
   const fs::path main = rules_dir() / "hestia.pl";
   if (!fs::exists(main))
     throw Error("rule modules not found: " + main.string() + " does not exist; set HESTIA_RULES_DIR");
+  static std::string state = rules_state().string();
+  const bool from_state = state_is_fresh(state, rules_dir());
+  static char arg0[] = "hestia", q[] = "--quiet", nopacks[] = "--no-packs", f[] = "-f",
+              none[] = "none", tty[] = "--no-tty", x[] = "-x";
+  static char* argv[] = {arg0, q, nopacks, f, none, tty, x, state.data(), nullptr};
+  if (!PL_initialise(from_state ? 8 : 6, argv)) throw Error("SWI-Prolog could not start (PL_initialise failed)");
+  if (from_state) {
+    // qsave_program/2 saves the flag autoload=false; library predicates
+    // (member/2, aggregate_all/3, ...) must autoload as they do from source.
+    in_frame([&] {
+      term_t a = PL_new_term_refs(2);
+      if (!PL_put_atom_chars(a, "autoload") || !PL_put_atom_chars(a + 1, "true") ||
+          !call_once("set_prolog_flag", 2, "system", a))
+        throw Error("cannot restore the autoload flag after loading " + state);
+      return 0;
+    });
+    return;  // the rule modules are in the state already
+  }
   consult(rules_dir() / "host.pl");
   in_frame([&] {
     term_t a = PL_new_term_ref();
@@ -525,12 +558,37 @@ Engine::Engine() {
   });
 }
 
+void Engine::save_rules_state(const fs::path& file) {
+  in_frame([&] {
+    // autoload(false): save what the rules loaded, nothing more, so that
+    // a start from the state behaves as a start from the sources (library
+    // predicates still autoload on first use, as there).
+    term_t a = PL_new_term_refs(2);
+    const std::string s = file.string();
+    term_t opt = PL_new_term_ref();
+    if (!PL_unify_chars(a, PL_ATOM | REP_UTF8, s.size(), s.c_str()) ||
+        !PL_chars_to_term("[autoload(false)]", opt) || !PL_put_term(a + 1, opt) ||
+        !call_once("qsave_program", 2, "user", a))
+      throw Error("cannot save the rules state to " + s);
+    return 0;
+  });
+}
+
 Engine& Engine::instance() {
   static Engine engine;
   return engine;
 }
 
 fs::path Engine::rules_dir() { return env_or("HESTIA_RULES_DIR", fs::path(HESTIA_SOURCE_DIR) / "kb" / "prolog"); }
+fs::path Engine::rules_state() {
+  if (const char* v = std::getenv("HESTIA_RULES_STATE")) return v;  // empty: never use one
+  if (std::getenv("HESTIA_RULES_DIR")) return {};
+#ifdef HESTIA_RULES_STATE_FILE
+  return HESTIA_RULES_STATE_FILE;
+#else
+  return {};
+#endif
+}
 fs::path Engine::facts_dir() { return env_or("HESTIA_FACTS_DIR", fs::path(HESTIA_SOURCE_DIR) / "facts"); }
 fs::path Engine::default_house() { return facts_dir() / "thesis_house.pl"; }
 

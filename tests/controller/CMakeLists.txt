@@ -3,6 +3,7 @@ add_executable(cli_e2e_tests cli_e2e_test.cpp)
 target_link_libraries(cli_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json hestia_warnings)
 target_compile_definitions(cli_e2e_tests PRIVATE
   HESTIA_BIN="$<TARGET_FILE:hestia>"
+  HESTIA_RULES_STATE_FILE="${HESTIA_RULES_STATE_FILE}"
   HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_e2e_tests hestia)
 gtest_discover_tests(cli_e2e_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -400,6 +401,70 @@ TEST_F(Cli, QueryHugeIntegerRefused) {
   Result r = hestia({"query", "X = " + std::string(100'000, '1')});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("resource"), std::string::npos) << r.err.substr(0, 300);
+}
+
+}  // namespace
+
+namespace {
+
+// Start-up: the rules come from the build's saved state when it is newer
+// than every rule module, else from the sources (kb Engine::rules_state()).
+class StartUp : public Cli {
+ protected:
+  Result hestia_env(std::vector<std::string> args, std::vector<std::string> env) {
+    return hestia::testing::run_program(HESTIA_BIN, std::move(args), dir_, "/dev/null", env);
+  }
+  static constexpr const char* kFromState = "current_prolog_flag(saved_program, true)";
+};
+
+TEST_F(StartUp, FreshStateIsUsedAndAnswersAsTheSources) {
+  ASSERT_TRUE(fs::exists(HESTIA_RULES_STATE_FILE)) << "the build makes " << HESTIA_RULES_STATE_FILE;
+  Result r = hestia({"query", kFromState});
+  EXPECT_EQ(r.code, 0) << r.err;
+  Result from_state = hestia({"route", "kitchen", "bedroom", "--json"});
+  Result from_source = hestia_env({"route", "kitchen", "bedroom", "--json"}, {"HESTIA_RULES_STATE="});
+  EXPECT_EQ(from_state.code, 0) << from_state.err;
+  EXPECT_EQ(from_state.out, from_source.out);
+  // Library predicates autoload from the state as from the sources.
+  Result lib = hestia({"query", "aggregate_all(count, member(_, [a,b,c]), N)"});
+  EXPECT_EQ(lib.out, "N = 3.\n") << lib.err;
+}
+
+TEST_F(StartUp, StateOlderThanARuleModuleIsIgnored) {
+  ASSERT_TRUE(fs::exists(HESTIA_RULES_STATE_FILE));
+  const fs::path old = dir_ / "old.prc";
+  fs::copy_file(HESTIA_RULES_STATE_FILE, old);
+  Result fresh = hestia_env({"query", kFromState}, {"HESTIA_RULES_STATE=" + old.string()});
+  EXPECT_EQ(fresh.code, 0) << fresh.err;
+  fs::last_write_time(old, fs::file_time_type::clock::now() - std::chrono::hours(24 * 365 * 30));
+  Result stale = hestia_env({"query", kFromState}, {"HESTIA_RULES_STATE=" + old.string()});
+  EXPECT_EQ(stale.code, 2) << "a stale state must not be loaded: " << stale.out << stale.err;
+  Result route = hestia_env({"route", "kitchen", "bedroom"}, {"HESTIA_RULES_STATE=" + old.string()});
+  EXPECT_EQ(route.code, 0) << route.err;
+}
+
+TEST_F(StartUp, HeavyCommandsRunInHestiaFull) {
+  // `hestia map` needs OpenCV: the light binary hands it to hestia-full.
+  Result r = hestia({"map", "--png", (dir_ / "house.png").string()});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "house.png"));
+  // Its --help needs nothing heavy and is answered by hestia itself.
+  Result h = hestia({"plan", "--help"});
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("--robot-radius"), std::string::npos) << h.out;
+}
+
+TEST_F(StartUp, MissingHestiaFullIsAClearError) {
+  const fs::path alone = dir_ / "bin" / "hestia";
+  fs::create_directories(alone.parent_path());
+  fs::copy_file(HESTIA_BIN, alone);
+  Result r = hestia::testing::run_program(alone.string(), {"map", "--png", (dir_ / "x.png").string()}, dir_);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("cannot start " + (dir_ / "bin" / "hestia-full").string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("target hestia-full"), std::string::npos) << r.err;
+  // Commands over the knowledge base alone still work without it.
+  Result ok = hestia::testing::run_program(alone.string(), {"route", "kitchen", "bedroom"}, dir_);
+  EXPECT_EQ(ok.code, 0) << ok.err;
 }
 
 }  // namespace

@@ -36,9 +36,11 @@ inline std::string slurp(const std::filesystem::path& p) {
 
 // Runs `bin args...` with its output captured in files under `dir`, stdin
 // read from `input` (not a terminal), and XDG_DATA_HOME set to dir/xdg so
-// that no test touches the user's state.
+// that no test touches the user's state. `extra_env` entries (NAME=value)
+// are added to the environment.
 inline Run run_program(const std::string& bin, std::vector<std::string> args, const std::filesystem::path& dir,
-                       const std::filesystem::path& input = "/dev/null") {
+                       const std::filesystem::path& input = "/dev/null",
+                       const std::vector<std::string>& extra_env = {}) {
   args.insert(args.begin(), bin);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -47,6 +49,7 @@ inline Run run_program(const std::string& bin, std::vector<std::string> args, co
   for (char** e = environ; *e; ++e)
     if (std::string_view(*e).substr(0, 14) != "XDG_DATA_HOME=") env_store.emplace_back(*e);
   env_store.push_back("XDG_DATA_HOME=" + (dir / "xdg").string());
+  env_store.insert(env_store.end(), extra_env.begin(), extra_env.end());
   std::vector<char*> envp;
   for (auto& e : env_store) envp.push_back(e.data());
   envp.push_back(nullptr);
