@@ -113,8 +113,11 @@ problem_lines([P|Ps]) --> [nl, '  ~w'-[P]], problem_lines(Ps).
 %
 %   Call Goal under Limits, a term limits(Seconds, Inferences, Sandbox)
 %   or limits(Seconds, Inferences, Sandbox, StackBytes): Seconds of wall
-%   time for the whole run of Goal including backtracking into it (0:
-%   none), at most Inferences (0: none),
+%   time that Goal may spend running, in total over its solutions and
+%   the backtracking into it (0: none) -- the time the caller takes
+%   before asking for the next solution (a user reading an answer before
+%   typing `;`) does not count, since the worker is idle then --, at
+%   most Inferences (0: none),
 %   at most StackBytes of Prolog stacks (limits/3: 256 MB), and if
 %   Sandbox is `true`, only when library(sandbox) finds Goal free of side
 %   effects (no files, shell, assert, halt, ...).
@@ -231,18 +234,27 @@ check_inferences(I0, Inferences) :-
 answers(W, Goal, Deadline, Inferences) :-
     wait_answer(W, Deadline, Inferences, Answer),
     (   Answer = sol(Copy, Det)
-    ->  (   Det == true
+    ->  get_time(Delivered),
+        (   Det == true
         ->  Goal = Copy
         ;   Goal = Copy
         ;   W = worker(_, In, _),
+            resumed_deadline(Deadline, Delivered, Deadline1),
             thread_send_message(In, next),
-            answers(W, Goal, Deadline, Inferences)
+            answers(W, Goal, Deadline1, Inferences)
         )
     ;   Answer == done
     ->  fail
     ;   Answer = error(E),
         throw(E)
     ).
+
+% The worker waited for `next` since the solution was delivered: that
+% pause is the caller's, not the goal's, so the deadline moves by it.
+resumed_deadline(inf, _, inf) :- !.
+resumed_deadline(Deadline, Delivered, Deadline1) :-
+    get_time(Now),
+    Deadline1 is Deadline + max(0.0, Now - Delivered).
 
 % Wait for the worker's next message, polling so that the deadline and
 % the worker's inference count are checked while it computes.

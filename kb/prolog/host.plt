@@ -95,8 +95,15 @@ test(nested_looping_recoveries_stopped, [Outcome-Fast == time_limit_exceeded-tru
 test(stack_limit, Outcome == resource_error) :-
     limited_outcome(length(_, 100000000), limits(5, 0, true, 16000000), Outcome, _).
 
+% The caller's pauses between solutions (0.8 s in all) do not count
+% against the goal's 0.5 s; the goal's own time after backtracking does.
+test(pause_between_solutions_is_not_the_goals, Xs == [a, b, c]) :-
+    findall(X, ( limited_call(member(X, [a, b, c]), limits(0.5, 0, true)), sleep(0.4) ), Xs).
+
 test(time_covers_backtracking, throws(time_limit_exceeded)) :-
-    findall(X, ( limited_call(member(X, [a, b]), limits(0.3, 0, true)), sleep(0.4) ), _).
+    findall(X, ( limited_call(( member(X, [a, b]), ( X == b -> repeat, fail ; true ) ),
+                              limits(0.3, 0, false)),
+                 sleep(0.4) ), _).
 
 test(swallowed_inference_limit_still_reported, error(resource_error(inferences))) :-
     limited_call((catch(repeat, _, true), fail), limits(0, 100000, true)).
