@@ -140,7 +140,12 @@ Value to_value(term_t root) {
       for (std::size_t i = 0; i < items.size(); ++i)
         if (!PL_put_term(refs + static_cast<int>(i), items[i])) throw Error("cannot read a list");
       stack.push_back({refs, items.size(), 0, PL_get_nil(tail) ? 0 : tail, 0});
-    } else if (type == PL_TERM || type == PL_DICT) {
+    } else if (type == PL_DICT) {
+      // A dict's functor is a reserved symbol, not a text atom (reading
+      // its name raised type_error(atom, dict) and left the exception
+      // pending): it comes out as a string of its written form.
+      done.push_back(Value::string(get_text(t, CVT_WRITEQ)));
+    } else if (type == PL_TERM) {
       atom_t name = 0;
       size_t arity = 0;
       if (!PL_get_name_arity(t, &name, &arity)) {

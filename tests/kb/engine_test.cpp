@@ -253,6 +253,16 @@ TEST_F(EngineTest, BigIntegerBindingIsNotReadAsProlog) {
   }
 }
 
+TEST_F(EngineTest, DictComesOutAsItsWrittenFormAndLeavesNoPendingException) {
+  auto s = engine().first("X = f(point{x:1, y:2})");
+  ASSERT_TRUE(s);
+  const Value& x = (*s)["X"];
+  ASSERT_EQ(x.kind(), Value::Kind::Compound);
+  EXPECT_EQ(x.args().at(0), Value::string("point{x:1,y:2}"));
+  // A pending exception would make this next call fail or warn.
+  EXPECT_TRUE(engine().holds("true"));
+}
+
 TEST_F(EngineTest, SolutionListsNamedVariablesInOrderWithoutUnderscoreOnes) {
   auto s = engine().first("Zeta = 1, _Hidden = 2, Alpha = 3, _ = 4, Mid = Zeta");
   ASSERT_TRUE(s);
@@ -636,12 +646,16 @@ TEST_F(EngineTest, TimeAndInferenceLimits) {
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
   EXPECT_EQ(limited_formal("repeat, fail", {0, 100000, false}), "resource_error");
   EXPECT_EQ(limited_formal("numlist(1, 1000, L), sum_list(L, _)", {0, 100000, false}), "true");
-  // The time covers backtracking into the goal from C++.
+  // The caller's pause between solutions is not the goal's time...
   Query q = engine().query("member(X, [1, 2, 3])", {}, {0.3, 0, false});
   ASSERT_TRUE(q.next());
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_TRUE(q.next()) << "a pause before asking for the next solution used up the goal's time";
+  // ...but the goal's own running time after backtracking is.
+  Query slow = engine().query("member(X, [1, 2]), (X == 2 -> repeat, fail ; true)", {}, {0.3, 0, false});
+  ASSERT_TRUE(slow.next());
   try {
-    q.next();
+    slow.next();
     ADD_FAILURE() << "the time limit did not cover backtracking";
   } catch (const PrologError& e) {
     EXPECT_EQ(e.formal_name(), "time_limit_exceeded");

@@ -5,7 +5,8 @@
 //   is closed, and it may be moved between threads freely (it is a plain
 //   value type; concurrent reads are safe, writes need external locking).
 // - Text is UTF-8. Integers that do not fit in 64 bits are kept as their
-//   decimal text (Kind::BigInteger).
+//   decimal text (Kind::BigInteger). A SWI-Prolog dict is a String holding
+//   its written form (e.g. "point{x:1,y:2}").
 // - Accessors (as_int(), as_atom(), ...) throw hestia::kb::TypeError,
 //   naming the expected and actual kind, when the Value is of another kind.
 #pragma once
