@@ -1,0 +1,99 @@
+// Finding people in images, and the aligned crops the features are made of.
+//
+// Contract
+// - Images are cv::Mat, 8-bit, 1 channel (gray) or 3 channels (BGR, as
+//   cv::imread gives). Boxes are pixels in the image given: x, y of the top
+//   left corner, width and height.
+// - Faces come from an OpenCV cascade (Debian's opencv-data: Haar or LBP
+//   frontal face); full bodies from OpenCV's HOG people detector (its
+//   built-in linear SVM: no file). Neither downloads anything.
+// - An "aligned" image is one that is already a single crop of the target
+//   (a face crop such as the AT&T/ORL images): it is used whole, and no
+//   detector runs. Callers say so explicitly (the CLI's --aligned); nothing
+//   here guesses, because cascades often miss faces in tight crops.
+// - Thread safety: a detector is not safe to use from two threads at once
+//   (cv::CascadeClassifier keeps scratch state); use one per thread.
+//   Free functions are thread-safe.
+// - Errors: PeopleError (derived from std::runtime_error) with a message
+//   naming the file or the value and what to do next.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hestia::perception::people {
+
+class PeopleError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Box {
+  int x = 0, y = 0, w = 0, h = 0;
+  friend bool operator==(const Box&, const Box&) = default;
+};
+
+// What is detected and cropped: faces (default) or whole bodies.
+enum class Target { Face, Body };
+const char* to_string(Target t);
+
+// The crop every extractor receives: gray, this size, contrast equalised.
+// Faces: 80 x 96 (the 92 x 112 ORL aspect); bodies: 64 x 128 (HOG's window).
+cv::Size crop_size(Target t);
+
+class FaceDetector {
+ public:
+  // Debian's /usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml
+  // (or $HESTIA_FACE_CASCADE when set).
+  static std::filesystem::path default_cascade();
+  // Throws PeopleError if the file is missing or not a cascade.
+  explicit FaceDetector(const std::filesystem::path& cascade = default_cascade());
+  ~FaceDetector();
+  FaceDetector(FaceDetector&&) noexcept;
+  FaceDetector& operator=(FaceDetector&&) noexcept;
+
+  // Faces at least `min_size` pixels wide, largest first.
+  std::vector<Box> detect(const cv::Mat& image, int min_size = 40) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+class BodyDetector {
+ public:
+  BodyDetector();
+  ~BodyDetector();
+  BodyDetector(BodyDetector&&) noexcept;
+  BodyDetector& operator=(BodyDetector&&) noexcept;
+  // Upright people (HOG default people detector, 64 x 128 window, images
+  // upscaled when smaller than that), most confident first.
+  std::vector<Box> detect(const cv::Mat& image) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The image as 8-bit gray (a copy when converted). Throws PeopleError for
+// empty images or other depths.
+cv::Mat to_gray(const cv::Mat& image);
+
+// The aligned crop of `box` in `image`, at crop_size(t), histogram-equalised.
+// Faces: the box is widened to the ORL framing (hair to chin: 1.1 x the
+// detector's width, 1.34 x its width in height, centred 8 % lower), and the
+// face is rotated so that the eyes are level when both are found
+// (haarcascade_eye). The box is clipped to the image.
+cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t);
+// An aligned image used whole: to_gray, resized to crop_size(t), equalised.
+cv::Mat aligned_crop(const cv::Mat& image, Target t);
+
+// Reads an image file (PGM, PNG, JPEG, ...). Throws PeopleError naming the
+// file when it is missing or not an image.
+cv::Mat read_image(const std::filesystem::path& file);
+
+}  // namespace hestia::perception::people

@@ -1,0 +1,109 @@
+// The person identification memory (thesis section 5.4): features of
+// enrolled people, C1 deciding known or unknown, C2 naming who.
+//
+// Contract
+// - C2 is 1-nearest-neighbour over every enrolled sample (Euclidean
+//   distance). C1 is an outlier detector fitted on the enrolled samples
+//   only (no unknown people are needed): Local Outlier Factor (Breunig et
+//   al. 2000), or a clustering-based detector after He et al. 2003 (each
+//   person's samples clustered with k-means into groups of about
+//   `cluster_size`; a face is scored by its distance to the nearest
+//   cluster centre, as CBLOF scores points of large clusters). C1 needs
+//   at least 3 enrolled samples; with fewer, every face is unknown. Which is
+//   the default, and why, is measured in docs/people.md (Table 5.4 style).
+// - Online: add() and remove() update the model without refitting it from
+//   scratch: pairwise distances are kept, only the new rows are computed,
+//   and the cluster detector re-clusters only the person who changed.
+// - Threshold: C1 calls a face unknown when its score exceeds a threshold
+//   set from the enrolled samples themselves: the `quantile` of their
+//   leave-one-out scores, times `margin`. identify() reports the score
+//   divided by that threshold, so 1.0 is the boundary for any detector.
+// - All features must have the same length (the first add() sets it).
+// - Thread safety: const members may run concurrently; add() and remove()
+//   need exclusive access.
+// - Errors: PeopleError (a feature of the wrong length, an empty name).
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "hestia/perception/people/features.hpp"
+
+namespace hestia::perception::people {
+
+// Distance: the distance to the nearest sample, the threshold-only rule a
+// single recogniser uses (for comparison). None: everyone is known.
+enum class OutlierMethod { Lof, Cluster, Distance, None };
+const char* to_string(OutlierMethod m);
+// "lof", "cluster", "distance", "none"; throws PeopleError naming the text.
+OutlierMethod outlier_method_from_string(const std::string& text);
+
+struct RecognizerOptions {
+  OutlierMethod c1 = OutlierMethod::Cluster;  // measured best: docs/people.md
+  int lof_k = 3;                // neighbours for LOF
+  int cluster_size = 4;         // samples per cluster (a person with n samples gets ceil(n / 4))
+  double quantile = 0.95;       // of the leave-one-out scores of enrolled samples
+  double margin = 1.0;          // threshold = quantile score * margin
+};
+
+struct Identity {
+  std::optional<std::string> person;  // the name, when known
+  bool known = false;
+  double score = 0.0;     // C1 score / threshold: <= 1 known, > 1 unknown (0 with C1 None)
+  double distance = 0.0;  // to the nearest enrolled sample (Euclidean)
+  std::string nearest;    // C2's answer even when C1 says unknown (empty if no one is enrolled)
+};
+
+class Recognizer {
+ public:
+  explicit Recognizer(RecognizerOptions options = {});
+
+  // Adds samples of `person` (a new or an enrolled one).
+  void add(const std::string& person, const std::vector<Feature>& features);
+  // Removes every sample of `person`; returns how many there were.
+  std::size_t remove(const std::string& person);
+
+  // C1 then C2. With nobody enrolled: unknown, score infinite.
+  Identity identify(const Feature& feature) const;
+
+  std::size_t samples() const { return static_cast<std::size_t>(data_.rows); }
+  std::size_t samples(const std::string& person) const;
+  std::vector<std::string> people() const;  // sorted
+  double threshold() const { return threshold_; }
+  const RecognizerOptions& options() const { return opt_; }
+
+  // C1's raw score of a feature (higher is more unusual), for evaluation.
+  double raw_score(const Feature& feature) const;
+
+ private:
+  void refit();                       // kNN, lrd, clusters of changed people, threshold
+  void recluster(int label);
+  double lof_score(const float* dists, int exclude) const;
+  double cluster_score(const cv::Mat& q, int exclude) const;
+  double nn_distance(const float* dists, int exclude) const;
+  cv::Mat row_distances(const cv::Mat& q) const;  // 1 x n Euclidean
+
+  RecognizerOptions opt_;
+  std::vector<std::string> names_;     // label -> name
+  std::map<std::string, int> label_;   // name -> label
+  cv::Mat data_;                       // n x d, CV_32F
+  cv::Mat norms_;                      // n x 1, squared norms
+  std::vector<int> labels_;            // n
+  cv::Mat dist_;                       // n x n Euclidean, CV_32F
+  // LOF state per sample: k-distance and local reachability density.
+  std::vector<float> kdist_, lrd_;
+  std::vector<std::vector<int>> knn_;
+  // Clusters: centre rows and the person each belongs to.
+  cv::Mat centres_;
+  std::vector<int> centre_label_;
+  std::vector<int> assign_;            // sample -> centre row
+  std::vector<int> dirty_;             // labels to re-cluster
+  double threshold_ = 0.0;
+};
+
+}  // namespace hestia::perception::people

@@ -1,0 +1,218 @@
+#include "hestia/perception/people/detect.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
+#include <system_error>
+
+namespace hestia::perception::people {
+namespace fs = std::filesystem;
+
+const char* to_string(Target t) { return t == Target::Face ? "face" : "body"; }
+
+cv::Size crop_size(Target t) { return t == Target::Face ? cv::Size(80, 96) : cv::Size(64, 128); }
+
+namespace {
+
+constexpr const char* kCascadeDir = "/usr/share/opencv4/haarcascades";
+
+cv::CascadeClassifier load_cascade(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    throw PeopleError("cascade file '" + file.string() +
+                      "' does not exist; install Debian's opencv-data (apt-get install opencv-data) "
+                      "or set HESTIA_FACE_CASCADE to a cascade XML file");
+  cv::CascadeClassifier c;
+  bool ok = false;
+  try {
+    ok = c.load(file.string());
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok || c.empty())
+    throw PeopleError("cascade file '" + file.string() +
+                      "' is not an OpenCV cascade; give a Haar or LBP cascade XML file");
+  return c;
+}
+
+std::vector<Box> to_boxes(const std::vector<cv::Rect>& rs) {
+  std::vector<Box> out;
+  for (const auto& r : rs) out.push_back({r.x, r.y, r.width, r.height});
+  return out;
+}
+
+// The eye cascade, loaded once; empty when opencv-data lacks it (then faces
+// are not rotated).
+cv::CascadeClassifier* eye_cascade() {
+  thread_local std::unique_ptr<cv::CascadeClassifier> eyes = [] {
+    auto c = std::make_unique<cv::CascadeClassifier>();
+    try {
+      c->load(std::string(kCascadeDir) + "/haarcascade_eye.xml");
+    } catch (const cv::Exception&) {
+    }
+    return c;
+  }();
+  return eyes->empty() ? nullptr : eyes.get();
+}
+
+cv::Mat finish(const cv::Mat& gray, Target t) {
+  cv::Mat out;
+  cv::resize(gray, out, crop_size(t), 0, 0, cv::INTER_AREA);
+  cv::equalizeHist(out, out);
+  return out;
+}
+
+}  // namespace
+
+cv::Mat to_gray(const cv::Mat& image) {
+  if (image.empty()) throw PeopleError("the image is empty");
+  if (image.depth() != CV_8U) throw PeopleError("the image is not 8-bit; give an 8-bit gray or colour image");
+  if (image.channels() == 1) return image;
+  cv::Mat g;
+  if (image.channels() == 3)
+    cv::cvtColor(image, g, cv::COLOR_BGR2GRAY);
+  else if (image.channels() == 4)
+    cv::cvtColor(image, g, cv::COLOR_BGRA2GRAY);
+  else
+    throw PeopleError("the image has " + std::to_string(image.channels()) + " channels; give gray or colour");
+  return g;
+}
+
+cv::Mat read_image(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) throw PeopleError("image '" + file.string() + "' does not exist");
+  cv::Mat m;
+  try {
+    m = cv::imread(file.string(), cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+  }
+  if (m.empty())
+    throw PeopleError("image '" + file.string() + "' cannot be read as an image (PGM, PNG, JPEG, ...)");
+  return m;
+}
+
+// --- faces --------------------------------------------------------------------
+
+struct FaceDetector::Impl {
+  mutable cv::CascadeClassifier cascade;
+};
+
+fs::path FaceDetector::default_cascade() {
+  if (const char* e = std::getenv("HESTIA_FACE_CASCADE"); e && *e) return e;
+  return fs::path(kCascadeDir) / "haarcascade_frontalface_default.xml";
+}
+
+FaceDetector::FaceDetector(const fs::path& cascade) : impl_(std::make_unique<Impl>()) {
+  impl_->cascade = load_cascade(cascade);
+}
+FaceDetector::~FaceDetector() = default;
+FaceDetector::FaceDetector(FaceDetector&&) noexcept = default;
+FaceDetector& FaceDetector::operator=(FaceDetector&&) noexcept = default;
+
+std::vector<Box> FaceDetector::detect(const cv::Mat& image, int min_size) const {
+  const cv::Mat gray = to_gray(image);
+  cv::Mat eq;
+  cv::equalizeHist(gray, eq);
+  std::vector<cv::Rect> found;
+  impl_->cascade.detectMultiScale(eq, found, 1.1, 4, 0, cv::Size(min_size, min_size));
+  std::sort(found.begin(), found.end(), [](const cv::Rect& a, const cv::Rect& b) {
+    return a.area() != b.area() ? a.area() > b.area() : (a.y != b.y ? a.y < b.y : a.x < b.x);
+  });
+  return to_boxes(found);
+}
+
+// --- bodies -------------------------------------------------------------------
+
+struct BodyDetector::Impl {
+  mutable cv::HOGDescriptor hog;
+};
+
+BodyDetector::BodyDetector() : impl_(std::make_unique<Impl>()) {
+  impl_->hog.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+}
+BodyDetector::~BodyDetector() = default;
+BodyDetector::BodyDetector(BodyDetector&&) noexcept = default;
+BodyDetector& BodyDetector::operator=(BodyDetector&&) noexcept = default;
+
+std::vector<Box> BodyDetector::detect(const cv::Mat& image) const {
+  cv::Mat gray = to_gray(image);
+  // The detector's window is 64 x 128: smaller images are scaled up so that
+  // a body filling the picture can still be found.
+  double scale = 1.0;
+  if (gray.cols < 96 || gray.rows < 160) {
+    scale = std::max(96.0 / gray.cols, 160.0 / gray.rows);
+    cv::Mat up;
+    cv::resize(gray, up, cv::Size(), scale, scale, cv::INTER_LINEAR);
+    gray = up;
+  }
+  std::vector<cv::Rect> found;
+  std::vector<double> weights;
+  impl_->hog.detectMultiScale(gray, found, weights, 0, cv::Size(8, 8), cv::Size(16, 16), 1.05, 2.0);
+  std::vector<std::size_t> order(found.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return weights[a] > weights[b]; });
+  std::vector<Box> out;
+  const cv::Rect bounds(0, 0, image.cols, image.rows);
+  for (std::size_t i : order) {
+    const cv::Rect& r = found[i];
+    cv::Rect s(static_cast<int>(std::lround(r.x / scale)), static_cast<int>(std::lround(r.y / scale)),
+               static_cast<int>(std::lround(r.width / scale)), static_cast<int>(std::lround(r.height / scale)));
+    s &= bounds;
+    if (s.area() > 0) out.push_back({s.x, s.y, s.width, s.height});
+  }
+  return out;
+}
+
+// --- crops --------------------------------------------------------------------
+
+cv::Mat aligned_crop(const cv::Mat& image, Target t) { return finish(to_gray(image), t); }
+
+cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t) {
+  const cv::Mat gray = to_gray(image);
+  const cv::Rect bounds(0, 0, gray.cols, gray.rows);
+  if (box.w <= 0 || box.h <= 0) throw PeopleError("the box is empty");
+  if (t == Target::Body) {
+    const cv::Rect r = cv::Rect(box.x, box.y, box.w, box.h) & bounds;
+    if (r.area() == 0) throw PeopleError("the box lies outside the image");
+    return finish(gray(r), t);
+  }
+  cv::Mat src = gray;
+  cv::Rect face = cv::Rect(box.x, box.y, box.w, box.h) & bounds;
+  if (face.area() == 0) throw PeopleError("the box lies outside the image");
+  // Level the eyes when both are found in the upper half of the face.
+  if (cv::CascadeClassifier* eyes = eye_cascade()) {
+    cv::Mat upper = gray(cv::Rect(face.x, face.y, face.width, face.height / 2));
+    std::vector<cv::Rect> es;
+    const int min_eye = std::max(8, face.width / 8);
+    eyes->detectMultiScale(upper, es, 1.1, 3, 0, cv::Size(min_eye, min_eye));
+    cv::Point2f left{-1, -1}, right{-1, -1};
+    for (const auto& e : es) {
+      const cv::Point2f c(face.x + e.x + e.width / 2.0f, face.y + e.y + e.height / 2.0f);
+      if (c.x < face.x + face.width / 2.0f) {
+        if (left.x < 0) left = c;
+      } else if (right.x < 0) {
+        right = c;
+      }
+    }
+    if (left.x >= 0 && right.x >= 0) {
+      const double angle = std::atan2(right.y - left.y, right.x - left.x) * 180.0 / CV_PI;
+      if (std::abs(angle) > 2.0 && std::abs(angle) < 30.0) {
+        const cv::Point2f mid((left.x + right.x) / 2, (left.y + right.y) / 2);
+        const cv::Mat rot = cv::getRotationMatrix2D(mid, angle, 1.0);
+        cv::warpAffine(gray, src, rot, gray.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+      }
+    }
+  }
+  // The ORL framing around the cascade's box.
+  const double w = face.width * 1.1, h = face.width * 1.34;
+  const double cx = face.x + face.width / 2.0, cy = face.y + face.height / 2.0 + 0.08 * face.height;
+  cv::Rect r(static_cast<int>(std::lround(cx - w / 2)), static_cast<int>(std::lround(cy - h / 2)),
+             static_cast<int>(std::lround(w)), static_cast<int>(std::lround(h)));
+  r &= bounds;
+  return finish(src(r), t);
+}
+
+}  // namespace hestia::perception::people

@@ -1,0 +1,368 @@
+#include "hestia/perception/people/recognizer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace hestia::perception::people {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kMinSamples = 3;
+
+cv::Mat as_rows(const std::vector<Feature>& fs, int dims) {
+  cv::Mat m(static_cast<int>(fs.size()), dims, CV_32F);
+  for (std::size_t i = 0; i < fs.size(); ++i)
+    std::copy(fs[i].begin(), fs[i].end(), m.ptr<float>(static_cast<int>(i)));
+  return m;
+}
+
+cv::Mat squared_norms(const cv::Mat& rows) {
+  cv::Mat n(rows.rows, 1, CV_32F);
+  for (int i = 0; i < rows.rows; ++i) n.at<float>(i) = static_cast<float>(rows.row(i).dot(rows.row(i)));
+  return n;
+}
+
+// Euclidean distances between the rows of a (with squared norms na) and b.
+cv::Mat cross_distances(const cv::Mat& a, const cv::Mat& na, const cv::Mat& b, const cv::Mat& nb) {
+  cv::Mat g;
+  cv::gemm(a, b, -2.0, cv::noArray(), 0.0, g, cv::GEMM_2_T);
+  for (int i = 0; i < g.rows; ++i) {
+    float* r = g.ptr<float>(i);
+    const float ni = na.at<float>(i);
+    for (int j = 0; j < g.cols; ++j) r[j] = std::sqrt(std::max(0.0f, r[j] + ni + nb.at<float>(j)));
+  }
+  return g;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return kInf;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(v.size() - 1, lo + 1);
+  return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
+}
+
+}  // namespace
+
+const char* to_string(OutlierMethod m) {
+  switch (m) {
+    case OutlierMethod::Lof: return "lof";
+    case OutlierMethod::Cluster: return "cluster";
+    case OutlierMethod::Distance: return "distance";
+    case OutlierMethod::None: return "none";
+  }
+  return "?";
+}
+
+OutlierMethod outlier_method_from_string(const std::string& t) {
+  for (auto m : {OutlierMethod::Lof, OutlierMethod::Cluster, OutlierMethod::Distance, OutlierMethod::None})
+    if (t == to_string(m)) return m;
+  throw PeopleError("unknown outlier detector '" + t + "'; give lof, cluster, distance or none");
+}
+
+Recognizer::Recognizer(RecognizerOptions options) : opt_(options) {
+  if (opt_.lof_k < 1) throw PeopleError("lof_k must be at least 1");
+  if (opt_.cluster_size < 1) throw PeopleError("cluster_size must be at least 1");
+  if (!(opt_.quantile >= 0 && opt_.quantile <= 1)) throw PeopleError("quantile must be in [0, 1]");
+  if (!(opt_.margin > 0)) throw PeopleError("margin must be positive");
+}
+
+void Recognizer::add(const std::string& person, const std::vector<Feature>& features) {
+  if (person.empty()) throw PeopleError("a person's name is empty");
+  if (features.empty()) return;
+  const int dims = data_.empty() ? static_cast<int>(features.front().size()) : data_.cols;
+  if (dims == 0) throw PeopleError("a feature is empty");
+  for (const auto& f : features)
+    if (static_cast<int>(f.size()) != dims)
+      throw PeopleError("a feature has " + std::to_string(f.size()) + " values where " + std::to_string(dims) +
+                        " were expected: every sample must come from the same extractor");
+  auto [it, fresh] = label_.try_emplace(person, static_cast<int>(names_.size()));
+  if (fresh) names_.push_back(person);
+  const int label = it->second;
+
+  const cv::Mat rows = as_rows(features, dims);
+  const cv::Mat nrows = squared_norms(rows);
+  const int n = data_.rows, m = rows.rows;
+  cv::Mat dist(n + m, n + m, CV_32F);
+  if (n > 0) {
+    dist_.copyTo(dist(cv::Rect(0, 0, n, n)));
+    const cv::Mat cross = cross_distances(rows, nrows, data_, norms_);  // m x n
+    cross.copyTo(dist(cv::Rect(0, n, n, m)));
+    cv::Mat(cross.t()).copyTo(dist(cv::Rect(n, 0, m, n)));
+  }
+  cv::Mat self = cross_distances(rows, nrows, rows, nrows);
+  for (int i = 0; i < m; ++i) self.at<float>(i, i) = 0.0f;
+  self.copyTo(dist(cv::Rect(n, n, m, m)));
+  dist_ = dist;
+  if (n == 0) {
+    data_ = rows.clone();
+    norms_ = nrows.clone();
+  } else {
+    cv::vconcat(data_, rows, data_);
+    cv::vconcat(norms_, nrows, norms_);
+  }
+  labels_.insert(labels_.end(), static_cast<std::size_t>(m), label);
+  assign_.insert(assign_.end(), static_cast<std::size_t>(m), -1);
+  dirty_.push_back(label);
+  refit();
+}
+
+std::size_t Recognizer::remove(const std::string& person) {
+  auto it = label_.find(person);
+  if (it == label_.end()) return 0;
+  const int label = it->second;
+  std::vector<int> keep;
+  for (int i = 0; i < data_.rows; ++i)
+    if (labels_[static_cast<std::size_t>(i)] != label) keep.push_back(i);
+  const std::size_t removed = static_cast<std::size_t>(data_.rows) - keep.size();
+  const int k = static_cast<int>(keep.size());
+  cv::Mat data(k, data_.cols, CV_32F), norms(k, 1, CV_32F), dist(k, k, CV_32F);
+  std::vector<int> labels, assign;
+  for (int a = 0; a < k; ++a) {
+    const int i = keep[static_cast<std::size_t>(a)];
+    data_.row(i).copyTo(data.row(a));
+    norms.at<float>(a) = norms_.at<float>(i);
+    for (int b = 0; b < k; ++b) dist.at<float>(a, b) = dist_.at<float>(i, keep[static_cast<std::size_t>(b)]);
+    const int l = labels_[static_cast<std::size_t>(i)];
+    labels.push_back(l > label ? l - 1 : l);
+  }
+  // Drop the person's clusters and renumber the rest.
+  std::vector<int> new_row(centre_label_.size(), -1);
+  cv::Mat centres;
+  std::vector<int> centre_label;
+  for (std::size_t c = 0; c < centre_label_.size(); ++c) {
+    const int l = centre_label_[c];
+    if (l == label) continue;
+    new_row[c] = static_cast<int>(centre_label.size());
+    centres.push_back(centres_.row(static_cast<int>(c)));
+    centre_label.push_back(l > label ? l - 1 : l);
+  }
+  for (int a = 0; a < k; ++a) {
+    const int c = assign_[static_cast<std::size_t>(keep[static_cast<std::size_t>(a)])];
+    assign.push_back(c >= 0 ? new_row[static_cast<std::size_t>(c)] : -1);
+  }
+  data_ = k ? data : cv::Mat();
+  norms_ = norms;
+  dist_ = dist;
+  labels_ = std::move(labels);
+  assign_ = std::move(assign);
+  centres_ = centres;
+  centre_label_ = std::move(centre_label);
+  names_.erase(names_.begin() + label);
+  label_.clear();
+  for (std::size_t i = 0; i < names_.size(); ++i) label_[names_[i]] = static_cast<int>(i);
+  for (int& d : dirty_) d = d > label ? d - 1 : (d == label ? -1 : d);
+  std::erase(dirty_, -1);
+  refit();
+  return removed;
+}
+
+std::size_t Recognizer::samples(const std::string& person) const {
+  auto it = label_.find(person);
+  if (it == label_.end()) return 0;
+  return static_cast<std::size_t>(std::count(labels_.begin(), labels_.end(), it->second));
+}
+
+std::vector<std::string> Recognizer::people() const {
+  std::vector<std::string> v = names_;
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+void Recognizer::recluster(int label) {
+  // Remove the label's old clusters (their rows), then cluster its samples.
+  std::vector<int> idx;
+  for (int i = 0; i < data_.rows; ++i)
+    if (labels_[static_cast<std::size_t>(i)] == label) idx.push_back(i);
+  {
+    std::vector<int> new_row(centre_label_.size(), -1);
+    cv::Mat centres;
+    std::vector<int> centre_label;
+    for (std::size_t c = 0; c < centre_label_.size(); ++c) {
+      if (centre_label_[c] == label) continue;
+      new_row[c] = static_cast<int>(centre_label.size());
+      centres.push_back(centres_.row(static_cast<int>(c)));
+      centre_label.push_back(centre_label_[c]);
+    }
+    for (int& a : assign_) a = a >= 0 ? new_row[static_cast<std::size_t>(a)] : -1;
+    centres_ = centres;
+    centre_label_ = std::move(centre_label);
+  }
+  if (idx.empty()) return;
+  const int n = static_cast<int>(idx.size());
+  const int k = std::min(n, (n + opt_.cluster_size - 1) / opt_.cluster_size);
+  cv::Mat pts(n, data_.cols, CV_32F);
+  for (int a = 0; a < n; ++a) data_.row(idx[static_cast<std::size_t>(a)]).copyTo(pts.row(a));
+  cv::Mat best_labels, centres;
+  if (k == 1) {
+    cv::reduce(pts, centres, 0, cv::REDUCE_AVG);
+    best_labels = cv::Mat::zeros(n, 1, CV_32S);
+  } else {
+    cv::theRNG().state = 0x5eed;  // the same clusters for the same samples
+    cv::kmeans(pts, k, best_labels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-4), 3,
+               cv::KMEANS_PP_CENTERS, centres);
+  }
+  const int base = static_cast<int>(centre_label_.size());
+  for (int a = 0; a < n; ++a)
+    assign_[static_cast<std::size_t>(idx[static_cast<std::size_t>(a)])] = base + best_labels.at<int>(a);
+  for (int c = 0; c < k; ++c) {
+    centres_.push_back(centres.row(c));
+    centre_label_.push_back(label);
+  }
+}
+
+void Recognizer::refit() {
+  const int n = data_.rows;
+  // LOF neighbourhoods.
+  const int k = std::min(opt_.lof_k, std::max(0, n - 1));
+  knn_.assign(static_cast<std::size_t>(n), {});
+  kdist_.assign(static_cast<std::size_t>(n), 0.0f);
+  lrd_.assign(static_cast<std::size_t>(n), 0.0f);
+  if (k > 0) {
+    std::vector<int> order(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      const float* d = dist_.ptr<float>(i);
+      std::iota(order.begin(), order.end(), 0);
+      std::swap(order[static_cast<std::size_t>(i)], order.back());
+      std::nth_element(order.begin(), order.begin() + (k - 1), order.end() - 1,
+                       [&](int a, int b) { return d[a] < d[b]; });
+      knn_[static_cast<std::size_t>(i)].assign(order.begin(), order.begin() + k);
+      float kd = 0;
+      for (int j : knn_[static_cast<std::size_t>(i)]) kd = std::max(kd, d[j]);
+      kdist_[static_cast<std::size_t>(i)] = kd;
+    }
+    for (int i = 0; i < n; ++i) {
+      const float* d = dist_.ptr<float>(i);
+      double reach = 0;
+      for (int j : knn_[static_cast<std::size_t>(i)]) reach += std::max(kdist_[static_cast<std::size_t>(j)], d[j]);
+      lrd_[static_cast<std::size_t>(i)] = static_cast<float>(k / std::max(reach, 1e-9));
+    }
+  }
+  // Clusters of the people whose samples changed.
+  if (opt_.c1 == OutlierMethod::Cluster) {
+    std::sort(dirty_.begin(), dirty_.end());
+    dirty_.erase(std::unique(dirty_.begin(), dirty_.end()), dirty_.end());
+    for (int l : dirty_) recluster(l);
+  }
+  dirty_.clear();
+  // The threshold from leave-one-out scores of the enrolled samples.
+  threshold_ = 0.0;
+  if (opt_.c1 == OutlierMethod::None) return;
+  if (static_cast<std::size_t>(n) < kMinSamples) {
+    threshold_ = -1.0;  // no decision possible: everyone is unknown
+    return;
+  }
+  std::vector<double> scores;
+  scores.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    double s = 0;
+    switch (opt_.c1) {
+      case OutlierMethod::Lof: s = lof_score(dist_.ptr<float>(i), i); break;
+      case OutlierMethod::Cluster: s = cluster_score(data_.row(i), i); break;
+      case OutlierMethod::Distance: s = nn_distance(dist_.ptr<float>(i), i); break;
+      case OutlierMethod::None: break;
+    }
+    if (std::isfinite(s)) scores.push_back(s);
+  }
+  threshold_ = quantile(scores, opt_.quantile) * opt_.margin;
+}
+
+double Recognizer::nn_distance(const float* d, int exclude) const {
+  double best = kInf;
+  for (int j = 0; j < data_.rows; ++j)
+    if (j != exclude) best = std::min(best, static_cast<double>(d[j]));
+  return best;
+}
+
+double Recognizer::lof_score(const float* d, int exclude) const {
+  const int n = data_.rows;
+  const int k = std::min(opt_.lof_k, n - (exclude >= 0 ? 1 : 0));
+  if (k < 1) return kInf;
+  std::vector<int> order;
+  order.reserve(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j)
+    if (j != exclude) order.push_back(j);
+  std::nth_element(order.begin(), order.begin() + (k - 1), order.end(), [&](int a, int b) { return d[a] < d[b]; });
+  double reach = 0, lrd_sum = 0;
+  for (int a = 0; a < k; ++a) {
+    const auto j = static_cast<std::size_t>(order[static_cast<std::size_t>(a)]);
+    reach += std::max(static_cast<double>(kdist_[j]), static_cast<double>(d[j]));
+    lrd_sum += lrd_[j];
+  }
+  const double lrd_q = k / std::max(reach, 1e-9);
+  return (lrd_sum / k) / lrd_q;
+}
+
+double Recognizer::cluster_score(const cv::Mat& q, int exclude) const {
+  double best = kInf;
+  const int own = exclude >= 0 ? assign_[static_cast<std::size_t>(exclude)] : -1;
+  for (int c = 0; c < centres_.rows; ++c) {
+    double d;
+    if (c == own) {
+      int m = 0;
+      for (int a : assign_) m += a == c;
+      if (m <= 1) continue;  // the cluster is the sample alone
+      // The centre without the sample.
+      cv::Mat centre = (centres_.row(c) * static_cast<float>(m) - q) / static_cast<float>(m - 1);
+      d = cv::norm(q, centre, cv::NORM_L2);
+    } else {
+      d = cv::norm(q, centres_.row(c), cv::NORM_L2);
+    }
+    best = std::min(best, d);
+  }
+  return best;
+}
+
+cv::Mat Recognizer::row_distances(const cv::Mat& q) const {
+  const cv::Mat nq = squared_norms(q);
+  return cross_distances(q, nq, data_, norms_);
+}
+
+double Recognizer::raw_score(const Feature& feature) const {
+  if (data_.empty()) return kInf;
+  if (static_cast<int>(feature.size()) != data_.cols)
+    throw PeopleError("a feature has " + std::to_string(feature.size()) + " values where " +
+                      std::to_string(data_.cols) + " were expected: use the extractor the people were enrolled with");
+  const cv::Mat q(1, data_.cols, CV_32F, const_cast<float*>(feature.data()));
+  const cv::Mat d = row_distances(q);
+  switch (opt_.c1) {
+    case OutlierMethod::Lof: return lof_score(d.ptr<float>(0), -1);
+    case OutlierMethod::Cluster: return cluster_score(q, -1);
+    case OutlierMethod::Distance: return nn_distance(d.ptr<float>(0), -1);
+    case OutlierMethod::None: return 0.0;
+  }
+  return 0.0;
+}
+
+Identity Recognizer::identify(const Feature& feature) const {
+  Identity id;
+  if (data_.empty()) {
+    id.score = kInf;
+    id.distance = kInf;
+    return id;
+  }
+  const double raw = raw_score(feature);  // also checks the length
+  const cv::Mat q(1, data_.cols, CV_32F, const_cast<float*>(feature.data()));
+  const cv::Mat d = row_distances(q);
+  cv::Point min_loc;
+  double min_val = 0;
+  cv::minMaxLoc(d, &min_val, nullptr, &min_loc, nullptr);
+  id.distance = min_val;
+  id.nearest = names_[static_cast<std::size_t>(labels_[static_cast<std::size_t>(min_loc.x)])];
+  if (opt_.c1 == OutlierMethod::None) {
+    id.known = true;
+  } else if (threshold_ < 0) {
+    id.score = kInf;  // too few samples to judge
+  } else {
+    id.score = threshold_ > 0 ? raw / threshold_ : (raw > 0 ? kInf : 0.0);
+    id.known = raw <= threshold_;
+  }
+  if (id.known) id.person = id.nearest;
+  return id;
+}
+
+}  // namespace hestia::perception::people
