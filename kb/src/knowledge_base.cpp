@@ -1,5 +1,6 @@
 #include "hestia/kb/knowledge_base.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 namespace hestia::kb {
@@ -61,6 +62,14 @@ void KnowledgeBase::replay() {
       warnings_.push_back(replay_note(file, "hazard " + h.id, e.what()));
     }
   }
+  // Enrolled people before sightings: a sighting needs its person.
+  for (const PersonRecord& p : store_->persons()) {
+    try {
+      assert_enrolled(p);
+    } catch (const PrologError& e) {
+      warnings_.push_back(replay_note(file, "the enrolment of " + p.id, e.what()));
+    }
+  }
   for (const SightingRecord& s : store_->sightings()) {
     try {
       engine_.holds("see_person(P, R, T)", {{"P", Value::atom(s.person)},
@@ -70,6 +79,45 @@ void KnowledgeBase::replay() {
       warnings_.push_back(replay_note(file, "the sighting of " + s.person, e.what()));
     }
   }
+}
+
+void KnowledgeBase::assert_enrolled(const PersonRecord& p) {
+  const Bindings b{{"P", Value::atom(p.id)}, {"N", Value::string(p.name)}};
+  const bool ours = std::find(enrolled_facts_.begin(), enrolled_facts_.end(), p.id) != enrolled_facts_.end();
+  if (ours) {
+    engine_.holds("retractall(house:person(P, _)), assertz(house:person(P, N))", b);
+  } else if (!engine_.first("house:person(P, _)", {{"P", Value::atom(p.id)}})) {
+    engine_.holds("assertz(house:person(P, N))", b);
+    enrolled_facts_.push_back(p.id);
+  }
+}
+
+bool KnowledgeBase::declared_in_facts(const std::string& id) {
+  if (std::find(enrolled_facts_.begin(), enrolled_facts_.end(), id) != enrolled_facts_.end()) return false;
+  return engine_.first("house:person(P, _)", {{"P", Value::atom(id)}}).has_value();
+}
+
+std::int64_t KnowledgeBase::enroll_person(const PersonRecord& person, const std::vector<PersonSample>& samples,
+                                          const std::string& source) {
+  std::lock_guard lock(write_mutex_);
+  StateStore& store = writable_store();
+  const std::int64_t seq = store.enroll_person(person, samples, source);
+  assert_enrolled(person);
+  return seq;
+}
+
+std::int64_t KnowledgeBase::forget_person(const std::string& id, double time) {
+  std::lock_guard lock(write_mutex_);
+  StateStore& store = writable_store();
+  const std::int64_t seq = store.forget_person(id, time);
+  const Bindings b{{"P", Value::atom(id)}};
+  engine_.holds("retractall(people:person_seen(P, _, _))", b);
+  auto it = std::find(enrolled_facts_.begin(), enrolled_facts_.end(), id);
+  if (it != enrolled_facts_.end()) {
+    engine_.holds("retractall(house:person(P, _))", b);
+    enrolled_facts_.erase(it);
+  }
+  return seq;
 }
 
 StateStore& KnowledgeBase::writable_store() {

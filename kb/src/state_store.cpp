@@ -107,6 +107,39 @@ CREATE TABLE event(
 CREATE INDEX event_by_time ON event(time);
 CREATE INDEX event_by_subject ON event(subject);
 )sql"},
+    // Enrolled people and their samples (issue #8). The event table is
+    // rebuilt because its CHECK lists the kinds; seqs keep their numbers and
+    // the sequence its high-water mark.
+    {3, R"sql(
+CREATE TABLE person(
+  id TEXT PRIMARY KEY NOT NULL,
+  name TEXT NOT NULL,
+  time REAL NOT NULL);
+CREATE TABLE person_sample(
+  id INTEGER PRIMARY KEY,
+  person TEXT NOT NULL REFERENCES person(id) ON DELETE CASCADE,
+  extractor TEXT NOT NULL,
+  feature BLOB NOT NULL,
+  image BLOB,
+  time REAL NOT NULL);
+CREATE INDEX person_sample_by_person ON person_sample(person, extractor);
+CREATE TABLE event_v3(
+  seq INTEGER PRIMARY KEY AUTOINCREMENT,
+  time REAL NOT NULL,
+  kind TEXT NOT NULL CHECK(kind IN
+    ('door','hazard_added','hazard_removed','person_seen','person_forgotten',
+     'person_enrolled')),
+  subject TEXT NOT NULL,
+  detail TEXT NOT NULL);
+INSERT INTO event_v3(seq, time, kind, subject, detail)
+  SELECT seq, time, kind, subject, detail FROM event ORDER BY seq;
+DELETE FROM sqlite_sequence WHERE name = 'event_v3';
+INSERT INTO sqlite_sequence(name, seq) SELECT 'event_v3', seq FROM sqlite_sequence WHERE name = 'event';
+DROP TABLE event;
+ALTER TABLE event_v3 RENAME TO event;
+CREATE INDEX event_by_time ON event(time);
+CREATE INDEX event_by_subject ON event(subject);
+)sql"},
 };
 static_assert(std::size(kMigrations) == StateStore::kSchemaVersion);
 
@@ -119,7 +152,13 @@ const std::vector<const char*>& schema_probes(int version) {
       "SELECT id, kind, room, shape, confidence, source, time FROM hazard",
       "SELECT person, room, time, source FROM person_seen",
       "SELECT seq, time, kind, subject, detail FROM event", "SELECT seq FROM sqlite_sequence"};
-  return version == 1 ? v1 : v2;
+  static const std::vector<const char*> v3 = [] {
+    std::vector<const char*> v = v2;
+    v.push_back("SELECT id, name, time FROM person");
+    v.push_back("SELECT id, person, extractor, feature, image, time FROM person_sample");
+    return v;
+  }();
+  return version == 1 ? v1 : version == 2 ? v2 : v3;
 }
 
 // --- text helpers ------------------------------------------------------------
@@ -373,6 +412,10 @@ class Stmt {
   }
   Stmt& bind(int i, double v) { return check(sqlite3_bind_double(stmt_, i, v)); }
   Stmt& bind(int i, std::int64_t v) { return check(sqlite3_bind_int64(stmt_, i, v)); }
+  Stmt& bind_blob(int i, const void* p, std::size_t n) {
+    return check(sqlite3_bind_blob64(stmt_, i, p, n, SQLITE_TRANSIENT));
+  }
+  Stmt& bind_null(int i) { return check(sqlite3_bind_null(stmt_, i)); }
 
   // True if there is a row; false when done. Throws StateError.
   bool step();
@@ -386,6 +429,11 @@ class Stmt {
             static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col))};
   }
   double real(int col) const { return sqlite3_column_double(stmt_, col); }
+  std::string blob(int col) const {
+    auto p = static_cast<const char*>(sqlite3_column_blob(stmt_, col));
+    if (!p) return {};
+    return {p, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col))};
+  }
   std::int64_t integer(int col) const { return sqlite3_column_int64(stmt_, col); }
 
  private:
@@ -956,11 +1004,28 @@ std::int64_t StateStore::forget_person(const std::string& person, double time) {
   std::int64_t seq;
   {
     Txn t(*s.conn, what);
+    std::string name;
+    {
+      Stmt q(*s.conn, "SELECT name FROM person WHERE id = ?1", what);
+      q.bind(1, person);
+      if (q.step()) name = q.text(0);
+    }
+    Stmt del_samples(*s.conn, "DELETE FROM person_sample WHERE person = ?1", what);
+    const auto samples = del_samples.bind(1, person).run();
+    Stmt del_person(*s.conn, "DELETE FROM person WHERE id = ?1", what);
+    del_person.bind(1, person).run();
     Stmt del_seen(*s.conn, "DELETE FROM person_seen WHERE person = ?1", what);
     const auto sightings = del_seen.bind(1, person).run();
-    Stmt del_events(*s.conn, "DELETE FROM event WHERE subject = ?1 OR instr(detail, ?2) > 0", what);
-    const auto events = del_events.bind(1, person).bind(2, json_quoted(person)).run();
-    auto detail = JsonObject().integer("sightings", sightings).integer("events", events);
+    // Events that name the person by id, or by the name they were enrolled
+    // under.
+    Stmt del_events(*s.conn,
+                    "DELETE FROM event WHERE subject = ?1 OR instr(detail, ?2) > 0 OR "
+                    "(?3 <> '' AND (subject = ?3 OR instr(detail, ?4) > 0))",
+                    what);
+    del_events.bind(1, person).bind(2, json_quoted(person));
+    del_events.bind(3, name).bind(4, name.empty() ? std::string() : json_quoted(name));
+    const auto events = del_events.run();
+    auto detail = JsonObject().integer("sightings", sightings).integer("events", events).integer("samples", samples);
     seq = s.append_event(time, "person_forgotten", "", std::move(detail).done(), what);
     t.commit(what);
   }
@@ -968,6 +1033,100 @@ std::int64_t StateStore::forget_person(const std::string& person, double time) {
   // whose older frames still hold the name.
   s.checkpoint_truncate();
   return seq;
+}
+
+std::int64_t StateStore::enroll_person(const PersonRecord& person, const std::vector<PersonSample>& samples,
+                                       const std::string& source) {
+  Impl& s = *impl_;
+  const std::string what = "enrolment of a person";  // no name: messages end up in logs
+  s.check_text(what, "person id", person.id);
+  s.check_text(what, "name", person.name);
+  s.check_text(what, "source", source);
+  s.check_time(what, person.time);
+  std::string extractor;
+  for (const auto& sm : samples) {
+    s.check_text(what, "extractor", sm.extractor);
+    if (sm.feature.empty()) s.invalid(what, "a sample has an empty feature");
+    for (float v : sm.feature)
+      if (!std::isfinite(v)) s.invalid(what, "a sample's feature has a value that is not finite");
+    s.check_time(what, sm.time);
+    if (extractor.empty()) extractor = sm.extractor;
+  }
+  std::lock_guard lock(s.mu);
+  const std::string doing = "recording an enrolment";
+  s.ensure_writable(doing);
+  Txn t(*s.conn, doing);
+  bool fresh;
+  {
+    Stmt prev(*s.conn, "SELECT 1 FROM person WHERE id = ?1", doing);
+    prev.bind(1, person.id);
+    fresh = !prev.step();
+  }
+  Stmt up(*s.conn,
+          "INSERT INTO person(id, name, time) VALUES (?1, ?2, ?3) "
+          "ON CONFLICT(id) DO UPDATE SET name = excluded.name",
+          doing);
+  up.bind(1, person.id).bind(2, person.name).bind(3, person.time).run();
+  std::int64_t images = 0;
+  for (const auto& sm : samples) {
+    Stmt ins(*s.conn,
+             "INSERT INTO person_sample(person, extractor, feature, image, time) VALUES (?1, ?2, ?3, ?4, ?5)",
+             doing);
+    ins.bind(1, person.id).bind(2, sm.extractor);
+    ins.bind_blob(3, sm.feature.data(), sm.feature.size() * sizeof(float));
+    if (sm.image.empty())
+      ins.bind_null(4);
+    else
+      ins.bind_blob(4, sm.image.data(), sm.image.size());
+    ins.bind(5, sm.time).run();
+    images += !sm.image.empty();
+  }
+  auto detail = JsonObject()
+                    .str("name", person.name)
+                    .integer("samples", static_cast<std::int64_t>(samples.size()))
+                    .integer("images", images)
+                    .str("extractor", extractor.empty() ? std::string("none") : extractor)
+                    .boolean("new", fresh)
+                    .str("source", source);
+  const auto seq = s.append_event(person.time, "person_enrolled", person.id, std::move(detail).done(), doing);
+  t.commit(doing);
+  return seq;
+}
+
+std::vector<PersonRecord> StateStore::persons() const {
+  Impl& s = *impl_;
+  std::lock_guard lock(s.mu);
+  Stmt q(*s.conn,
+         "SELECT p.id, p.name, p.time, (SELECT count(*) FROM person_sample m WHERE m.person = p.id) "
+         "FROM person p ORDER BY p.id",
+         "reading enrolled people");
+  std::vector<PersonRecord> out;
+  while (q.step())
+    out.push_back({q.text(0), q.text(1), q.real(2), static_cast<std::size_t>(q.integer(3))});
+  return out;
+}
+
+std::vector<PersonSample> StateStore::person_samples(const std::string& extractor) const {
+  Impl& s = *impl_;
+  std::lock_guard lock(s.mu);
+  Stmt q(*s.conn,
+         "SELECT person, extractor, feature, image, time FROM person_sample "
+         "WHERE ?1 = '' OR extractor = ?1 ORDER BY person, id",
+         "reading enrolled samples");
+  q.bind(1, extractor);
+  std::vector<PersonSample> out;
+  while (q.step()) {
+    PersonSample sm;
+    sm.person = q.text(0);
+    sm.extractor = q.text(1);
+    const std::string f = q.blob(2);
+    sm.feature.resize(f.size() / sizeof(float));
+    std::memcpy(sm.feature.data(), f.data(), sm.feature.size() * sizeof(float));
+    sm.image = q.blob(3);
+    sm.time = q.real(4);
+    out.push_back(std::move(sm));
+  }
+  return out;
 }
 
 std::vector<DoorRecord> StateStore::doors() const {

@@ -5,6 +5,8 @@
 // down to the bytes of the file.
 #include "hestia/kb/state_store.hpp"
 
+#include "hestia/kb/knowledge_base.hpp"
+
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
@@ -150,13 +152,13 @@ TEST_F(StateStoreTest, CreatesFileMode0600AndFolders0700) {
   EXPECT_EQ(mode_of(file.string() + "-wal"), 0600u);
 }
 
-TEST_F(StateStoreTest, NewFileIsWalVersion2AndLeavesNoTemporaryFiles) {
+TEST_F(StateStoreTest, NewFileIsWalVersion3AndLeavesNoTemporaryFiles) {
   { StateStore s(db_); }
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
   EXPECT_EQ(names, std::vector<std::string>{"state.db"});
   RawDb raw(db_);
-  EXPECT_EQ(raw.integer("PRAGMA user_version"), 2);
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), 3);
   EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
   EXPECT_EQ(raw.text("PRAGMA integrity_check"), "ok");
 }
@@ -317,7 +319,7 @@ TEST_F(StateStoreTest, MigratesVersion1File) {
   }
   {
     StateStore s(db_);
-    EXPECT_EQ(s.schema_version(), 2);
+    EXPECT_EQ(s.schema_version(), 3);
     const auto doors = s.doors();
     ASSERT_EQ(doors.size(), 2u);
     EXPECT_EQ(doors[0].door, "door_one");
@@ -334,7 +336,7 @@ TEST_F(StateStoreTest, MigratesVersion1File) {
     EXPECT_EQ(s.events()[0].detail, R"({"state":"closed","previous":"open","source":"cli"})");
   }
   RawDb raw(db_);
-  EXPECT_EQ(raw.integer("PRAGMA user_version"), 2);
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), 3);
   EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
   EXPECT_EQ(raw.text("PRAGMA integrity_check"), "ok");
   // Opening again is a no-op.
@@ -363,13 +365,13 @@ TEST_F(StateStoreTest, NewerVersionRefusedAndUnchanged) {
     raw.exec(
         "CREATE TABLE door_state(door TEXT PRIMARY KEY, state TEXT, time REAL, source TEXT);"
         "INSERT INTO door_state VALUES ('d', 'open', 1.0, 'cli');"
-        "PRAGMA user_version = 3;");
+        "PRAGMA user_version = 4;");
   }
   const auto before = read_bytes(db_);
   const auto e = expect_state_error([&] { StateStore s(db_); }, Code::TooNew, db_);
   const std::string msg = e.what();
+  EXPECT_NE(msg.find("version 4"), std::string::npos) << msg;
   EXPECT_NE(msg.find("version 3"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("version 2"), std::string::npos) << msg;
   EXPECT_NE(msg.find("upgrade Hestia"), std::string::npos) << msg;
   EXPECT_EQ(read_bytes(db_), before);
   // Read-only too.
@@ -671,7 +673,7 @@ TEST_F(StateStoreTest, ForgetPersonRemovesTheNameFromTheFileBytes) {
   }
   EXPECT_EQ(ev.back().kind, "person_forgotten");
   EXPECT_EQ(ev.back().subject, "");
-  EXPECT_EQ(ev.back().detail, R"({"sightings":1,"events":)" + std::to_string(kRounds) + "}");
+  EXPECT_EQ(ev.back().detail, R"({"sightings":1,"events":)" + std::to_string(kRounds) + R"(,"samples":0})");
   // ...and from the bytes of the file and its WAL, while the store is open.
   const auto db_bytes = read_bytes(db_);
   const auto wal_bytes = read_bytes(db_.string() + "-wal");
@@ -704,11 +706,203 @@ TEST_F(StateStoreTest, ForgetMatchesWholeNamesOnly) {
   const auto ev = s.events();
   ASSERT_EQ(ev.size(), 2u);  // joanna's sighting and the forget event
   EXPECT_EQ(ev[0].subject, "joanna");
-  EXPECT_EQ(ev[1].detail, R"({"sightings":1,"events":2})");
+  EXPECT_EQ(ev[1].detail, R"({"sightings":1,"events":2,"samples":0})");
   // Current hazard rows are not changed by forgetting.
   EXPECT_EQ(s.hazards().size(), 1u);
   // Forgetting someone unknown still records the request.
   EXPECT_GT(s.forget_person("nobody", 5.0), 0);
+}
+
+// The version-2 schema as it was released, verbatim, for the migration to 3.
+constexpr const char* kV2Schema = R"sql(
+CREATE TABLE door_state(door TEXT PRIMARY KEY, state TEXT CHECK(state IN ('open','closed','unknown')),
+  time REAL, source TEXT NOT NULL DEFAULT 'unknown');
+CREATE TABLE hazard(id TEXT PRIMARY KEY NOT NULL, kind TEXT NOT NULL, room TEXT NOT NULL,
+  shape TEXT NOT NULL, confidence REAL NOT NULL CHECK(confidence >= 0 AND confidence <= 1),
+  source TEXT NOT NULL, time REAL NOT NULL);
+CREATE TABLE person_seen(person TEXT PRIMARY KEY NOT NULL, room TEXT NOT NULL, time REAL NOT NULL,
+  source TEXT NOT NULL);
+CREATE TABLE event(seq INTEGER PRIMARY KEY AUTOINCREMENT, time REAL NOT NULL,
+  kind TEXT NOT NULL CHECK(kind IN
+    ('door','hazard_added','hazard_removed','person_seen','person_forgotten')),
+  subject TEXT NOT NULL, detail TEXT NOT NULL);
+CREATE INDEX event_by_time ON event(time);
+CREATE INDEX event_by_subject ON event(subject);
+PRAGMA user_version = 2;
+)sql";
+
+TEST_F(StateStoreTest, MigratesVersion2FileKeepingEventsAndSeqs) {
+  {
+    RawDb raw(db_);
+    raw.exec(kV2Schema);
+    raw.exec(
+        "INSERT INTO door_state VALUES ('door_one', 'closed', 5.0, 'cli');"
+        "INSERT INTO person_seen VALUES ('ana', 'kitchen', 6.0, 'perception');"
+        "INSERT INTO event(time, kind, subject, detail) VALUES "
+        "(5.0, 'door', 'door_one', '{\"state\":\"closed\",\"previous\":null,\"source\":\"cli\"}'),"
+        "(6.0, 'person_seen', 'ana', '{\"room\":\"kitchen\",\"source\":\"perception\"}'),"
+        "(7.0, 'person_seen', 'bo', '{\"room\":\"hall\",\"source\":\"perception\"}');"
+        "DELETE FROM event WHERE seq = 3;");  // as forget_person leaves it: seq 3 used, gone
+    ASSERT_EQ(raw.integer("SELECT seq FROM sqlite_sequence WHERE name = 'event'"), 3);
+  }
+  {
+    StateStore s(db_);
+    EXPECT_EQ(s.schema_version(), 3);
+    const auto ev = s.events();
+    ASSERT_EQ(ev.size(), 2u);
+    EXPECT_EQ(ev[0].seq, 1);
+    EXPECT_EQ(ev[1].seq, 2);
+    EXPECT_EQ(ev[1].subject, "ana");
+    EXPECT_EQ(s.last_seq(), 3);
+    EXPECT_TRUE(s.persons().empty());
+    ASSERT_EQ(s.sightings().size(), 1u);
+    // The new event kind is accepted, and seq 3 is not reused.
+    EXPECT_EQ(s.enroll_person({"ana", "Ana", 8.0}, {{"ana", "x", {1.0f, 0.0f}, "", 8.0}}, "cli"), 4);
+  }
+  RawDb raw(db_);
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), 3);
+  EXPECT_EQ(raw.text("PRAGMA integrity_check"), "ok");
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM sqlite_schema WHERE name = 'event_v3'"), 0);
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM sqlite_schema WHERE name IN ('event_by_time', 'event_by_subject')"), 2);
+  // A kind outside the list is still refused by the rebuilt table.
+  EXPECT_THROW(raw.exec("INSERT INTO event(time, kind, subject, detail) VALUES (1, 'bogus', '', '{}')"),
+               std::runtime_error);
+}
+
+TEST_F(StateStoreTest, MigrationFromVersion2RollsBackOnFailure) {
+  {
+    RawDb raw(db_);
+    raw.exec(kV2Schema);
+    raw.exec("INSERT INTO event(time, kind, subject, detail) VALUES (1.0, 'door', 'd', '{}');");
+    raw.exec("CREATE TABLE person(x)");  // step 3 cannot create its table
+  }
+  EXPECT_THROW(StateStore{db_}, StateError);
+  RawDb raw(db_);
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), 2);
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM event"), 1);
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM sqlite_schema WHERE name = 'person_sample'"), 0);
+}
+
+TEST_F(StateStoreTest, EnrolRoundTripAndAddMoreSamples) {
+  StateStore s(db_);
+  const std::vector<float> f1{0.25f, -1.5f, 3.0f}, f2{1.0f, 2.0f, 3.5f};
+  const auto seq = s.enroll_person({"ana", "Ana María", 10.0},
+                                   {{"ana", "lbp", f1, "", 10.0}, {"ana", "lbp", f2, "PNGBYTES", 10.5}}, "cli");
+  EXPECT_EQ(seq, 1);
+  s.enroll_person({"bo", "Bo", 11.0}, {{"bo", "onnx-1", {9.0f}, "", 11.0}}, "cli");
+  s.enroll_person({"ana", "Ana", 12.0}, {{"ana", "lbp", f2, "", 12.0}}, "cli");  // more, renamed
+  const auto ps = s.persons();
+  ASSERT_EQ(ps.size(), 2u);
+  EXPECT_EQ(ps[0].id, "ana");
+  EXPECT_EQ(ps[0].name, "Ana");
+  EXPECT_EQ(ps[0].time, 10.0);  // first enrolled
+  EXPECT_EQ(ps[0].samples, 3u);
+  EXPECT_EQ(ps[1].samples, 1u);
+  const auto lbp = s.person_samples("lbp");
+  ASSERT_EQ(lbp.size(), 3u);
+  EXPECT_EQ(lbp[0].feature, f1);
+  EXPECT_EQ(lbp[0].image, "");
+  EXPECT_EQ(lbp[1].feature, f2);
+  EXPECT_EQ(lbp[1].image, "PNGBYTES");
+  EXPECT_EQ(s.person_samples().size(), 4u);
+  EXPECT_TRUE(s.person_samples("other").empty());
+  const auto ev = s.events();
+  ASSERT_EQ(ev.size(), 3u);
+  EXPECT_EQ(ev[0].kind, "person_enrolled");
+  EXPECT_EQ(ev[0].subject, "ana");
+  EXPECT_EQ(ev[0].detail,
+            R"({"name":"Ana María","samples":2,"images":1,"extractor":"lbp","new":true,"source":"cli"})");
+  EXPECT_NE(ev[2].detail.find(R"("new":false)"), std::string::npos);
+  // Bad input writes nothing.
+  expect_state_error([&] { s.enroll_person({"", "X", 1.0}, {}, "cli"); }, Code::InvalidArgument, db_);
+  expect_state_error([&] { s.enroll_person({"x", "X", 1.0}, {{"x", "lbp", {}, "", 1.0}}, "cli"); },
+                     Code::InvalidArgument, db_);
+  expect_state_error(
+      [&] { s.enroll_person({"x", "X", 1.0}, {{"x", "lbp", {std::nanf("")}, "", 1.0}}, "cli"); },
+      Code::InvalidArgument, db_);
+  EXPECT_EQ(s.persons().size(), 2u);
+  EXPECT_EQ(s.events().size(), 3u);
+}
+
+TEST_F(StateStoreTest, ForgetEnrolledPersonRemovesSamplesImagesAndBothNamesFromTheBytes) {
+  const std::string id = "zebedee_quist", name = "Zebedee Quist", image = "IMAGE_OF_ZEBEDEE_FACE";
+  StateStore s(db_);
+  std::vector<PersonSample> samples;
+  for (int i = 0; i < 40; ++i) samples.push_back({id, "lbp", std::vector<float>(64, 0.5f + i), image, 1.0});
+  s.enroll_person({id, name, 1.0}, samples, "cli");
+  s.enroll_person({"ottilie", "Ottilie Marsh", 2.0}, {{"ottilie", "lbp", std::vector<float>(64, 0.25f), "", 2.0}},
+                  "cli");
+  s.record_sighting({id, "kitchen", 3.0, "perception"});
+  // The name in some other event's detail: a hazard they reported, since
+  // removed (a current hazard row is not changed by forgetting).
+  s.put_hazard({"h1", "spill", "kitchen", "circle(0,0,1)", 0.5, name, 4.0});
+  s.remove_hazard("h1", "cli", 4.5);
+  EXPECT_EQ(mode_of(db_), 0600u);
+  EXPECT_EQ(mode_of(db_.string() + "-wal"), 0600u);
+
+  s.forget_person(id, 5.0);
+  EXPECT_EQ(s.persons().size(), 1u);
+  EXPECT_EQ(s.person_samples().size(), 1u);
+  EXPECT_TRUE(s.sightings().empty());
+  const auto ev = s.events();
+  ASSERT_EQ(ev.size(), 3u);  // ottilie's enrolment, the hazard's removal, the forget event
+  EXPECT_EQ(ev[1].kind, "hazard_removed");
+  EXPECT_EQ(ev[2].kind, "person_forgotten");
+  EXPECT_EQ(ev[2].detail, R"({"sightings":1,"events":3,"samples":40})");
+  for (const auto* f : {"", "-wal"}) {
+    const auto bytes = read_bytes(db_.string() + f);
+    EXPECT_EQ(bytes.find(id), std::string::npos) << f;
+    EXPECT_EQ(bytes.find(name), std::string::npos) << f;
+    EXPECT_EQ(bytes.find("Zebedee"), std::string::npos) << f;
+    EXPECT_EQ(bytes.find(image), std::string::npos) << f;
+  }
+  EXPECT_NE(read_bytes(db_).find("Ottilie Marsh"), std::string::npos);
+  RawDb raw(db_);
+  EXPECT_EQ(raw.text("PRAGMA integrity_check"), "ok");
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM person_sample WHERE person = 'zebedee_quist'"), 0);
+}
+
+// Enrolled people as the rules see them: person/2 for new people (not for
+// people the facts declare), sightings and person_location/3, replay on
+// reopening, and forgetting in the engine as well as in the file.
+TEST_F(StateStoreTest, KnowledgeBaseMakesEnrolledPeopleFacts) {
+  KnowledgeBase::Options o;
+  o.state = db_;
+  {
+    KnowledgeBase kb(o);
+    Engine& e = kb.engine();
+    EXPECT_FALSE(e.first("house:person(bo, _)"));
+    EXPECT_THROW(kb.record_sighting({"bo", "kitchen", 5.0, "perception"}), PrologError);
+    kb.enroll_person({"bo", "Bo", 1.0}, {{"bo", "lbp", {1.0f, 2.0f}, "", 1.0}}, "cli");
+    kb.enroll_person({"ana", "Ana", 1.0}, {{"ana", "lbp", {3.0f, 4.0f}, "", 1.0}}, "cli");  // declared in the facts
+    auto bo = e.first("house:person(bo, N)");
+    ASSERT_TRUE(bo);
+    EXPECT_EQ((*bo)["N"].to_prolog(), "\"Bo\"");
+    auto n = e.first("aggregate_all(count, house:person(ana, _), C)");
+    ASSERT_TRUE(n);
+    EXPECT_EQ((*n)["C"].as_int(), 1);  // not a second fact
+    EXPECT_TRUE(kb.declared_in_facts("ana"));
+    EXPECT_FALSE(kb.declared_in_facts("bo"));
+    kb.record_sighting({"bo", "kitchen", 5.0, "perception"});
+    auto loc = e.first("person_location(bo, R, H)");
+    ASSERT_TRUE(loc);
+    EXPECT_EQ((*loc)["R"].as_atom(), "kitchen");
+  }
+  {
+    KnowledgeBase kb(o);  // replayed from the file
+    Engine& e = kb.engine();
+    ASSERT_TRUE(e.first("house:person(bo, _)"));
+    ASSERT_TRUE(e.first("person_seen(bo, kitchen, _)"));
+    kb.forget_person("bo", 6.0);
+    EXPECT_FALSE(e.first("house:person(bo, _)"));
+    EXPECT_FALSE(e.first("person_seen(bo, _, _)"));
+    kb.forget_person("ana", 7.0);
+    EXPECT_TRUE(e.first("house:person(ana, _)"));  // the caretaker's fact stays
+    EXPECT_TRUE(kb.store()->persons().empty());
+  }
+  KnowledgeBase kb(o);
+  EXPECT_FALSE(kb.engine().first("house:person(bo, _)"));
+  EXPECT_TRUE(kb.warnings().empty());
 }
 
 TEST_F(StateStoreTest, ManyThreadsAndTwoStoresOnOneFile) {

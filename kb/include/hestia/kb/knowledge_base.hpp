@@ -56,16 +56,33 @@ class KnowledgeBase {
   std::int64_t add_hazard(const HazardRecord& hazard);
   std::int64_t remove_hazard(const std::string& id, const std::string& source, double time);
   std::int64_t record_sighting(const SightingRecord& sighting);
+  // Enrolled people (issue #8): the store keeps their samples; the engine
+  // gets person(Id, Name) for each one the facts files do not already
+  // declare, so the rules (person_location/3, see_person/3) and the
+  // console see them. `person.id` must be a Prolog atom name as the facts
+  // use (e.g. ana); the caller checks its form.
+  std::int64_t enroll_person(const PersonRecord& person, const std::vector<PersonSample>& samples,
+                             const std::string& source);
+  // Forgets the person in the store (StateStore::forget_person: samples,
+  // sightings, log entries, scrubbed file), then in the engine: the
+  // person/2 fact their enrolment made and their sighting. A person/2 fact
+  // from a facts file stays (the file is the caretaker's): declared_in_facts()
+  // tells the caller to say so.
+  std::int64_t forget_person(const std::string& id, double time);
+  // True if the facts files (not an enrolment) declare person(Id, _).
+  bool declared_in_facts(const std::string& id);
 
   static double now();  // seconds since the Unix epoch
 
  private:
   StateStore& writable_store();
   void replay();
+  void assert_enrolled(const PersonRecord& person);
 
   Engine& engine_;
   std::unique_ptr<StateStore> store_;
   std::vector<Diagnostic> warnings_;
+  std::vector<std::string> enrolled_facts_;  // ids whose person/2 an enrolment asserted
   std::mutex write_mutex_;
 };
 

@@ -1,5 +1,6 @@
 // The state store: Hestia's durable log and current dynamic state (door
-// states, hazards, where people were last seen) in one SQLite file.
+// states, hazards, where people were last seen, the people the robot has
+// learned to recognise) in one SQLite file.
 //
 // The data flow is "commit first, assert second": the layer above writes a
 // change here, and only after the mutator has returned tells the Prolog
@@ -122,13 +123,35 @@ struct SightingRecord {
   std::string source;
 };
 
+// An enrolled person (issue #8): the id the facts use (person/2), the name
+// given, when first enrolled, and how many samples are stored.
+struct PersonRecord {
+  std::string id;
+  std::string name;
+  double time = 0.0;         // seconds since the Unix epoch
+  std::size_t samples = 0;   // filled in by persons(); ignored by enroll_person()
+};
+
+// One stored sample of a person: a feature vector made by `extractor` (an
+// id naming the extractor and its parameters; features of different
+// extractors are never compared), and the aligned crop as an encoded image
+// (PNG bytes) only when the user asked to keep images.
+struct PersonSample {
+  std::string person;
+  std::string extractor;
+  std::vector<float> feature;  // stored as float32 in host byte order
+  std::string image;           // empty: not kept
+  double time = 0.0;
+};
+
 // One entry of the durable log.
 //   kind              subject    detail (a JSON object)
 //   door              door       {"state","previous" (null if none),"source"}
 //   hazard_added      hazard id  {"kind","room","shape","confidence","source","replaced"}
 //   hazard_removed    hazard id  {"kind","room","source"}  (source: who removed it)
 //   person_seen       person     {"room","source"}
-//   person_forgotten  ""         {"sightings","events"}  (counts deleted; no name)
+//   person_enrolled   person id  {"name","samples","images","extractor","new","source"}
+//   person_forgotten  ""         {"sightings","events","samples"}  (counts deleted; no name)
 struct Event {
   std::int64_t seq = 0;  // commit order, from 1
   double time = 0.0;     // the record's time, seconds since the Unix epoch
@@ -139,7 +162,7 @@ struct Event {
 
 class StateStore {
  public:
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
   static constexpr std::size_t kMaxNameBytes = 1024;
   static constexpr std::size_t kMaxShapeBytes = 64 * 1024;
 
@@ -187,17 +210,27 @@ class StateStore {
   std::int64_t remove_hazard(const std::string& id, const std::string& source, double time);
   // The current row per person is where they were last recorded.
   std::int64_t record_sighting(const SightingRecord& record);
-  // Deletes the person's sighting and every event whose subject is the
-  // person or whose detail has a JSON string equal to the name, appends a
+  // Deletes the person's enrolment (person row, every sample and image),
+  // sighting, and every event whose subject is the person (id or enrolled
+  // name) or whose detail has a JSON string equal to either, appends a
   // person_forgotten event that does not name them, and scrubs the file
   // (see Privacy above). Door and hazard rows are not changed. Appends the
   // event even if nothing was known about the person.
   std::int64_t forget_person(const std::string& person, double time);
+  // Adds samples of a person (creating the person, or renaming an enrolled
+  // one to person.name), in one transaction with one person_enrolled event.
+  // Features must be non-empty and finite. Earlier samples are kept.
+  std::int64_t enroll_person(const PersonRecord& person, const std::vector<PersonSample>& samples,
+                             const std::string& source);
 
   // Current state.
   std::vector<DoorRecord> doors() const;          // sorted by door (bytewise)
   std::vector<HazardRecord> hazards() const;      // sorted by id
   std::vector<SightingRecord> sightings() const;  // sorted by person
+  std::vector<PersonRecord> persons() const;      // sorted by id, with sample counts
+  // Samples made by `extractor` (every sample if empty), by person then in
+  // the order they were stored.
+  std::vector<PersonSample> person_samples(const std::string& extractor = "") const;
 
   // Events with time >= since, in seq order, at most `limit` of them.
   std::vector<Event> events(double since = -std::numeric_limits<double>::infinity(),
