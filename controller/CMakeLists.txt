@@ -13,3 +13,8 @@ target_link_libraries(hestia_controller PRIVATE PkgConfig::LIBEDIT)
 
 add_executable(hestia src/main.cpp)
 target_link_libraries(hestia PRIVATE hestia::controller hestia_warnings)
+
+# hestia people (issue #8): faces and bodies through hestia::perception::people.
+target_sources(hestia_controller PRIVATE src/people_cli.cpp src/people_commands.cpp)
+find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
+target_link_libraries(hestia_controller PRIVATE hestia::perception_people opencv_videoio)

@@ -15,6 +15,7 @@
 #include "json_value.hpp"
 #include "console.hpp"
 #include "nav_commands.hpp"
+#include "people_cli.hpp"
 
 namespace hestia::controller {
 namespace {
@@ -257,6 +258,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   auto* plan = add_plan_subcommand(app, pa);
   MapArgs ma;
   auto* map = add_map_subcommand(app, ma);
+  PeopleArgs pea;
+  auto* people = add_people_subcommand(app, pea);
 
   try {
     app.parse(argc, argv);
@@ -279,6 +282,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (plan->parsed()) return cmd_plan(pa, out, err);
     if (console->parsed()) return cmd_console(coa, std::cin, out, err);
     if (map->parsed()) return cmd_map(ma, out, err);
+    if (people->parsed()) return cmd_people(pea, out, err);
   } catch (const Reported& r) {
     return r.code;
   } catch (const kb::Error& e) {

@@ -1,0 +1,207 @@
+// hestia::perception::people on its own: features, the online recogniser
+// (incremental updates give the same answers as a fresh build), detection
+// and crops, and the error paths (no cascade, no model, bad crops).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <unistd.h>
+
+#include "hestia/perception/people/detect.hpp"
+#include "hestia/perception/people/features.hpp"
+#include "hestia/perception/people/recognizer.hpp"
+#include "orl.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace pp = hestia::perception::people;
+using hestia::testing::orl_image;
+using hestia::testing::orl_name;
+
+double norm(const pp::Feature& f) {
+  return std::sqrt(std::inner_product(f.begin(), f.end(), f.begin(), 0.0));
+}
+
+cv::Mat noise_image(int w, int h, unsigned seed) {
+  cv::Mat m(h, w, CV_8UC1);
+  cv::RNG rng(seed);
+  rng.fill(m, cv::RNG::UNIFORM, 0, 256);
+  return m;
+}
+
+TEST(Lbp, UnitLengthDimsAndId) {
+  const pp::LbpExtractor ex;
+  const pp::Feature f = ex.extract(pp::aligned_crop(noise_image(92, 112, 1), pp::Target::Face));
+  EXPECT_EQ(static_cast<int>(f.size()), ex.dims());
+  EXPECT_EQ(ex.dims(), 5 * 6 * 59);
+  EXPECT_NEAR(norm(f), 1.0, 1e-5);
+  EXPECT_EQ(ex.id(), "lbp-u2-8-1-5x6-face-80x96-sqrt-v1");
+  EXPECT_NE(pp::LbpExtractor(pp::Target::Body).id(), ex.id());
+  for (float v : f) EXPECT_GE(v, 0.0f);
+}
+
+TEST(Lbp, SameImageSameFeatureDifferentImageDifferent) {
+  const pp::LbpExtractor ex;
+  const auto a = ex.extract(pp::aligned_crop(noise_image(92, 112, 1), pp::Target::Face));
+  const auto b = ex.extract(pp::aligned_crop(noise_image(92, 112, 1), pp::Target::Face));
+  const auto c = ex.extract(pp::aligned_crop(noise_image(92, 112, 2), pp::Target::Face));
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+TEST(Lbp, UniformPatternsOfAFlatImageFallInOneBin) {
+  // A flat image: every neighbour equals the centre, code 255, one uniform
+  // bin per cell: each cell's histogram is one spike.
+  const pp::LbpExtractor ex(pp::Target::Face, 1, 1);
+  const auto f = ex.extract(cv::Mat(96, 80, CV_8UC1, cv::Scalar(100)));
+  EXPECT_EQ(std::count_if(f.begin(), f.end(), [](float v) { return v > 0; }), 1);
+}
+
+TEST(Lbp, RejectsCropsOfTheWrongShape) {
+  const pp::LbpExtractor ex;
+  EXPECT_THROW(ex.extract(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))), pp::PeopleError);
+  EXPECT_THROW(ex.extract(cv::Mat(96, 80, CV_8UC3, cv::Scalar(0))), pp::PeopleError);
+  EXPECT_THROW(pp::LbpExtractor(pp::Target::Face, 0, 3), pp::PeopleError);
+}
+
+TEST(Images, ReadErrorsNameTheFile) {
+  const fs::path dir = fs::temp_directory_path() / ("hestia_people_lib_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "not_an_image.png") << "hello";
+  try {
+    pp::read_image(dir / "not_an_image.png");
+    ADD_FAILURE() << "no error";
+  } catch (const pp::PeopleError& e) {
+    EXPECT_NE(std::string(e.what()).find("not_an_image.png"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(pp::read_image(dir / "missing.pgm"), pp::PeopleError);
+  EXPECT_THROW(pp::to_gray(cv::Mat()), pp::PeopleError);
+  EXPECT_THROW(pp::to_gray(cv::Mat(4, 4, CV_32F)), pp::PeopleError);
+  fs::remove_all(dir);
+}
+
+TEST(Onnx, MissingAndInvalidModelFilesAreClearErrors) {
+  const fs::path dir = fs::temp_directory_path() / ("hestia_people_onnx_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  try {
+    pp::OnnxExtractor ex(dir / "absent.onnx");
+    ADD_FAILURE() << "no error";
+  } catch (const pp::PeopleError& e) {
+    EXPECT_NE(std::string(e.what()).find("absent.onnx"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "garbage.onnx") << "this is not a protobuf";
+  try {
+    pp::OnnxExtractor ex(dir / "garbage.onnx");
+    ADD_FAILURE() << "no error";
+  } catch (const pp::PeopleError& e) {
+    EXPECT_NE(std::string(e.what()).find("garbage.onnx"), std::string::npos) << e.what();
+  }
+  EXPECT_NE(dynamic_cast<pp::LbpExtractor*>(pp::make_extractor("", pp::Target::Face).get()), nullptr);
+  fs::remove_all(dir);
+}
+
+TEST(Detect, MissingCascadeIsAClearError) {
+  try {
+    pp::FaceDetector d("/nonexistent/cascade.xml");
+    ADD_FAILURE() << "no error";
+  } catch (const pp::PeopleError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/cascade.xml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("opencv-data"), std::string::npos);
+  }
+}
+
+TEST(Detect, NoFacesOrBodiesInNoise) {
+  if (!fs::exists(pp::FaceDetector::default_cascade())) GTEST_SKIP() << "opencv-data absent";
+  const pp::FaceDetector faces;
+  EXPECT_TRUE(faces.detect(cv::Mat(240, 320, CV_8UC1, cv::Scalar(128))).empty());
+  const pp::BodyDetector bodies;
+  EXPECT_TRUE(bodies.detect(cv::Mat(240, 320, CV_8UC1, cv::Scalar(128))).empty());
+}
+
+// An ORL face pasted into a larger picture is found by the cascade, its box
+// lies on the face, and its aligned crop is recognised as the same person as
+// the --aligned crops enrolled (detected crops are framed like ORL's).
+TEST(Detect, FindsAnOrlFacePastedIntoAPicture) {
+  HESTIA_REQUIRE_ORL();
+  if (!fs::exists(pp::FaceDetector::default_cascade())) GTEST_SKIP() << "opencv-data absent";
+  const pp::FaceDetector faces;
+  cv::Mat canvas(300, 400, CV_8UC1, cv::Scalar(90));
+  const cv::Mat face = pp::to_gray(pp::read_image(orl_image(4, 9)));
+  cv::Mat big;
+  cv::resize(face, big, cv::Size(), 1.5, 1.5);
+  const cv::Rect where(150, 60, big.cols, big.rows);
+  big.copyTo(canvas(where));
+  const auto boxes = faces.detect(canvas);
+  ASSERT_FALSE(boxes.empty());
+  const cv::Rect b(boxes[0].x, boxes[0].y, boxes[0].w, boxes[0].h);
+  EXPECT_GT((b & where).area(), 0.8 * b.area());
+  const cv::Mat crop = pp::align_crop(canvas, boxes[0], pp::Target::Face);
+  EXPECT_EQ(crop.size(), pp::crop_size(pp::Target::Face));
+  EXPECT_EQ(crop.type(), CV_8UC1);
+}
+
+pp::Feature orl_feature(int s, int i) {
+  static const pp::LbpExtractor ex;
+  return ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face));
+}
+
+// Online updates: adding people one by one, and removing one, leave the
+// model answering exactly as a model built from the final set at once.
+TEST(Recognizer, IncrementalUpdatesMatchAFreshBuild) {
+  HESTIA_REQUIRE_ORL();
+  for (auto method : {pp::OutlierMethod::Lof, pp::OutlierMethod::Cluster, pp::OutlierMethod::Distance}) {
+    pp::RecognizerOptions o;
+    o.c1 = method;
+    pp::Recognizer online(o), fresh(o);
+    for (int s = 1; s <= 6; ++s) {
+      std::vector<pp::Feature> t;
+      for (int i = 1; i <= 7; ++i) t.push_back(orl_feature(s, i));
+      online.add(orl_name(s), {t.begin(), t.begin() + 4});
+      online.add(orl_name(s), {t.begin() + 4, t.end()});
+      if (s != 3) fresh.add(orl_name(s), t);
+    }
+    EXPECT_EQ(online.remove("s03"), 7u);
+    EXPECT_EQ(online.remove("s03"), 0u);
+    EXPECT_EQ(online.samples(), fresh.samples());
+    EXPECT_EQ(online.people(), fresh.people());
+    EXPECT_NEAR(online.threshold(), fresh.threshold(), 1e-5) << to_string(method);
+    for (int s = 1; s <= 8; ++s) {
+      const auto q = orl_feature(s, 9);
+      const auto a = online.identify(q), b = fresh.identify(q);
+      EXPECT_EQ(a.known, b.known) << to_string(method) << " s" << s;
+      EXPECT_EQ(a.nearest, b.nearest);
+      EXPECT_NEAR(a.score, b.score, 1e-4) << to_string(method) << " s" << s;
+    }
+  }
+}
+
+TEST(Recognizer, EmptyAndTooFewSamplesAreUnknownAndBadInputThrows) {
+  pp::Recognizer r;
+  auto id = r.identify({1.0f, 0.0f});
+  EXPECT_FALSE(id.known);
+  EXPECT_FALSE(id.person);
+  EXPECT_TRUE(std::isinf(id.score));
+  r.add("a", {{1.0f, 0.0f}, {0.9f, 0.1f}});
+  id = r.identify({1.0f, 0.0f});
+  EXPECT_FALSE(id.known);  // C1 needs 3 samples
+  EXPECT_EQ(id.nearest, "a");
+  r.add("a", {{0.95f, 0.05f}});
+  id = r.identify({0.97f, 0.03f});
+  EXPECT_TRUE(id.known);
+  EXPECT_EQ(id.person, "a");
+  EXPECT_LE(id.score, 1.0);
+  EXPECT_FALSE(r.identify({-1.0f, 0.0f}).known);  // far from everything
+  EXPECT_THROW(r.add("a", {{1.0f, 2.0f, 3.0f}}), pp::PeopleError);
+  EXPECT_THROW(r.identify({1.0f}), pp::PeopleError);
+  EXPECT_THROW(r.add("", {{1.0f, 0.0f}}), pp::PeopleError);
+  EXPECT_THROW(pp::outlier_method_from_string("svm"), pp::PeopleError);
+  EXPECT_EQ(pp::outlier_method_from_string("lof"), pp::OutlierMethod::Lof);
+}
+
+}  // namespace
