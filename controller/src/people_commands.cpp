@@ -165,6 +165,24 @@ int enroll(Command& c, const PeopleArgs& a) {
                  " frames read of video '" + a.video + "'",
              kInputError);
   }
+  // Near-duplicates of stored samples or of each other add nothing.
+  std::vector<pp::Feature> existing;
+  if (const kb::StateStore* store = kb.store())
+    for (auto& s : store->person_samples(p.extractor->id()))
+      if (s.person == a.person) existing.push_back(std::move(s.feature));
+  const std::size_t candidates = samples.size();
+  {
+    const auto keep = pp::novel_samples(features, existing);
+    std::vector<kb::PersonSample> ks;
+    std::vector<pp::Feature> kf;
+    for (std::size_t i : keep) {
+      ks.push_back(std::move(samples[i]));
+      kf.push_back(std::move(features[i]));
+    }
+    samples = std::move(ks);
+    features = std::move(kf);
+  }
+  const std::size_t duplicates = candidates - samples.size();
   // The model update an enrolment costs: the stored people, then these
   // samples added to them (online, no refit from scratch).
   pp::Recognizer model = load_model(c, kb.store(), *p.extractor, {});
@@ -173,17 +191,19 @@ int enroll(Command& c, const PeopleArgs& a) {
   const double update_ms = ms_since(t0);
   const std::string name = a.name.empty() ? a.person : a.name;
   std::int64_t seq = 0;
-  try {
-    seq = kb.enroll_person({a.person, name, now}, samples, "cli");
-  } catch (const kb::StateError& e) {
-    c.fail(std::string("state_") + kb::to_string(e.code()), e.what(), kInputError);
-  } catch (const kb::PrologError& e) {
-    c.fail(e);
+  if (!samples.empty()) {
+    try {
+      seq = kb.enroll_person({a.person, name, now}, samples, "cli");
+    } catch (const kb::StateError& e) {
+      c.fail(std::string("state_") + kb::to_string(e.code()), e.what(), kInputError);
+    } catch (const kb::PrologError& e) {
+      c.fail(e);
+    }
   }
   const std::size_t total = model.samples(a.person);
   if (c.json_mode()) {
     json j{{"person", a.person},     {"name", name},
-           {"samples", samples.size()}, {"total_samples", total},
+           {"samples", samples.size()}, {"duplicates_skipped", duplicates}, {"total_samples", total},
            {"images_kept", a.keep_images}, {"extractor", p.extractor->id()},
            {"extract_ms", extract_ms},   {"update_ms", update_ms},
            {"seq", seq}};
@@ -193,6 +213,7 @@ int enroll(Command& c, const PeopleArgs& a) {
     c.out() << "enrolled " << a.person << (name != a.person ? " (" + name + ")" : "") << ": " << samples.size()
             << (samples.size() == 1 ? " sample" : " samples");
     if (!a.video.empty()) c.out() << " (" << frames_used << " of " << frames_read << " video frames)";
+    if (duplicates) c.out() << ", " << duplicates << " near-duplicates skipped";
     c.out() << ", " << total << " in all; model updated in " << std::fixed << std::setprecision(2) << update_ms
             << " ms" << (a.keep_images ? "; crops kept" : "; no images kept") << "\n";
   }

@@ -10,3 +10,7 @@ target_include_directories(hestia_perception_people SYSTEM PUBLIC ${OpenCV_INCLU
 target_link_libraries(hestia_perception_people
   PUBLIC opencv_core opencv_imgproc opencv_imgcodecs
   PRIVATE opencv_objdetect opencv_dnn hestia_warnings)
+add_executable(dup_tmp EXCLUDE_FROM_ALL /tmp/peval/dup.cpp)
+target_link_libraries(dup_tmp PRIVATE hestia_perception_people)
+add_executable(peval_tmp EXCLUDE_FROM_ALL /tmp/peval/eval.cpp)
+target_link_libraries(peval_tmp PRIVATE hestia_perception_people)

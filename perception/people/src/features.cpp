@@ -60,20 +60,25 @@ LbpExtractor::LbpExtractor(Target target, int cells_x, int cells_y)
 std::string LbpExtractor::id() const {
   const cv::Size s = crop_size(target_);
   return std::string("lbp-u2-8-1-") + std::to_string(cells_x_) + "x" + std::to_string(cells_y_) + "-" +
-         to_string(target_) + "-" + std::to_string(s.width) + "x" + std::to_string(s.height) + "-sqrt-v1";
+         to_string(target_) + "-" + std::to_string(s.width) + "x" + std::to_string(s.height) + "-g1-sqrt-v1";
 }
 
 Feature LbpExtractor::extract(const cv::Mat& crop) const {
   check_crop(crop, target_);
+  // A light blur first: LBP(8,1) on raw pixels is as far from the same
+  // image re-encoded as JPEG (quality 75: 0.36) as from another photo of the
+  // person (0.45-0.58); with sigma 1 pixel, 0.24 against 0.47-0.67.
+  cv::Mat smooth;
+  cv::GaussianBlur(crop, smooth, cv::Size(0, 0), 1.0);
   const auto& table = uniform_table();
   const int W = crop.cols, H = crop.rows;
   // Codes of the interior pixels (the border has no full neighbourhood).
   Feature f(static_cast<std::size_t>(dims()), 0.0f);
   std::vector<int> cell_pixels(static_cast<std::size_t>(cells_x_ * cells_y_), 0);
   for (int y = 1; y < H - 1; ++y) {
-    const std::uint8_t* up = crop.ptr<std::uint8_t>(y - 1);
-    const std::uint8_t* row = crop.ptr<std::uint8_t>(y);
-    const std::uint8_t* dn = crop.ptr<std::uint8_t>(y + 1);
+    const std::uint8_t* up = smooth.ptr<std::uint8_t>(y - 1);
+    const std::uint8_t* row = smooth.ptr<std::uint8_t>(y);
+    const std::uint8_t* dn = smooth.ptr<std::uint8_t>(y + 1);
     const int cy = std::min(cells_y_ - 1, (y - 1) * cells_y_ / (H - 2));
     for (int x = 1; x < W - 1; ++x) {
       const std::uint8_t c = row[x];

@@ -338,6 +338,24 @@ double Recognizer::raw_score(const Feature& feature) const {
   return 0.0;
 }
 
+std::vector<std::size_t> novel_samples(const std::vector<Feature>& candidates, const std::vector<Feature>& existing,
+                                       double min_distance) {
+  auto far_from = [&](const Feature& f, const Feature& g) {
+    if (f.size() != g.size()) return true;
+    double s = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) s += (static_cast<double>(f[i]) - g[i]) * (static_cast<double>(f[i]) - g[i]);
+    return std::sqrt(s) > min_distance;
+  };
+  std::vector<std::size_t> kept;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Feature& f = candidates[i];
+    bool novel = std::all_of(existing.begin(), existing.end(), [&](const Feature& g) { return far_from(f, g); });
+    for (std::size_t k : kept) novel = novel && far_from(f, candidates[k]);
+    if (novel) kept.push_back(i);
+  }
+  return kept;
+}
+
 Identity Recognizer::identify(const Feature& feature) const {
   Identity id;
   if (data_.empty()) {

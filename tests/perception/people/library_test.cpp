@@ -40,7 +40,7 @@ TEST(Lbp, UnitLengthDimsAndId) {
   EXPECT_EQ(static_cast<int>(f.size()), ex.dims());
   EXPECT_EQ(ex.dims(), 5 * 6 * 59);
   EXPECT_NEAR(norm(f), 1.0, 1e-5);
-  EXPECT_EQ(ex.id(), "lbp-u2-8-1-5x6-face-80x96-sqrt-v1");
+  EXPECT_EQ(ex.id(), "lbp-u2-8-1-5x6-face-80x96-g1-sqrt-v1");
   EXPECT_NE(pp::LbpExtractor(pp::Target::Body).id(), ex.id());
   for (float v : f) EXPECT_GE(v, 0.0f);
 }

@@ -4,6 +4,7 @@
 // so that a regression fails.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <vector>
 
 #include "hestia/perception/people/detect.hpp"
@@ -59,6 +60,9 @@ Figures run(pp::OutlierMethod c1) {
       f.unknown_rejected += !id.known;
       EXPECT_EQ(id.known, id.person.has_value());
     }
+  std::printf("%s: C2 alone %d/%d; known %d correct, %d rejected, %d wrong; unknown %d/%d rejected\n",
+              pp::to_string(c1), f.c2_correct, f.known_total, f.known_correct, f.known_rejected, f.known_wrong,
+              f.unknown_rejected, f.unknown_total);
   return f;
 }
 
@@ -67,19 +71,20 @@ TEST(Protocol, DefaultClusterDetectorMeetsTheTargets) {
   const Figures f = run(pp::OutlierMethod::Cluster);
   EXPECT_EQ(f.known_total, 45);
   EXPECT_EQ(f.unknown_total, 50);
-  // Measured: C2 alone 97.8 % (44/45); with C1 91.1 % (41/45) known and
-  // 86 % (43/50) unknown rejected.
+  // Measured: C2 alone 97.8 % (44/45); with C1 88.9 % (40/45: 5
+  // rejected, 0 wrong) known and 100 % (50/50) unknown rejected.
   EXPECT_GE(f.c2(), 95.0);
-  EXPECT_GE(f.known(), 88.0) << f.known_rejected << " rejected, " << f.known_wrong << " wrong";
-  EXPECT_GE(f.unknown(), 82.0);
+  EXPECT_GE(f.known(), 86.0) << f.known_rejected << " rejected, " << f.known_wrong << " wrong";
+  EXPECT_GE(f.unknown(), 96.0);
 }
 
 TEST(Protocol, LofDetectorAsMeasured) {
   HESTIA_REQUIRE_ORL();
   const Figures f = run(pp::OutlierMethod::Lof);
-  // Measured: 82.2 % known (37/45), 88 % unknown rejected (44/50).
-  EXPECT_GE(f.known(), 78.0);
-  EXPECT_GE(f.unknown(), 84.0);
+  // Measured: 95.6 % known (43/45: 1 rejected, 1 wrong), 56 % unknown
+  // rejected (28/50): LOF keeps the known, lets the unknown through.
+  EXPECT_GE(f.known(), 92.0);
+  EXPECT_GE(f.unknown(), 50.0);
 }
 
 TEST(Protocol, WithoutC1EveryUnknownIsMistakenForSomeone) {

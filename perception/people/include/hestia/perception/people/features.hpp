@@ -8,8 +8,9 @@
 // - id() names the extractor and every parameter that changes its output.
 //   Features are only ever compared with features of the same id: the
 //   state store keeps the id beside each sample.
-// - LbpExtractor needs no file and runs on the CPU: spatially binned
-//   uniform LBP(8,1) histograms (59 bins per cell), square-rooted
+// - LbpExtractor needs no file and runs on the CPU: a Gaussian blur of
+//   sigma 1 pixel, then spatially binned uniform LBP(8,1) histograms (59
+//   bins per cell, 5 x 6 cells by default), square-rooted
 //   (Hellinger map, so that Euclidean distance behaves like chi-square on
 //   the histograms) and L2-normalised. Grid and crop size: docs/people.md
 //   says how they were chosen.

@@ -48,7 +48,7 @@ struct RecognizerOptions {
   int lof_k = 3;                // neighbours for LOF
   int cluster_size = 4;         // samples per cluster (a person with n samples gets ceil(n / 4))
   double quantile = 0.95;       // of the leave-one-out scores of enrolled samples
-  double margin = 1.0;          // threshold = quantile score * margin
+  double margin = 1.03;         // threshold = quantile score * margin
 };
 
 struct Identity {
@@ -105,5 +105,14 @@ class Recognizer {
   std::vector<int> dirty_;             // labels to re-cluster
   double threshold_ = 0.0;
 };
+
+// Indices of the candidates worth keeping as new samples of a person: those
+// farther than `min_distance` from the person's `existing` samples and
+// from the candidates kept before them. Near-duplicates (the same pose in
+// consecutive video frames) add nothing to KNN and would shrink C1's
+// leave-one-out scores, hence its threshold. 0.15 is below the distance of
+// an image to its own JPEG re-encoding (0.18-0.2 at quality 95).
+std::vector<std::size_t> novel_samples(const std::vector<Feature>& candidates, const std::vector<Feature>& existing,
+                                       double min_distance = 0.15);
 
 }  // namespace hestia::perception::people
