@@ -126,14 +126,16 @@ int enroll(Command& c, const PeopleArgs& a) {
     samples.push_back(std::move(s));
     features.push_back(std::move(f));
   };
+  std::size_t skipped_images = 0;
   for (const auto& file : a.images) {
     const cv::Mat image = read_image(c, file);
     const auto crops = p.crops(image);
-    if (crops.empty())
-      c.fail("no_face",
-             "no " + std::string(what_kind(p)) + " found in image '" + file + "'" +
-                 (p.target == pp::Target::Face ? "; if it is already a face crop, pass --aligned" : ""),
-             kInputError);
+    if (crops.empty()) {
+      c.err() << "hestia: warning: no " << what_kind(p) << " found in image '" << file << "'; skipped"
+              << (p.target == pp::Target::Face ? " (if it is already a face crop, pass --aligned)" : "") << "\n";
+      ++skipped_images;
+      continue;
+    }
     if (crops.size() > 1)
       c.err() << "hestia: warning: " << crops.size() << " " << what_kind(p) << (p.target == pp::Target::Face ? "s" : "ies")
               << " in image '" << file << "'; the largest is used\n";
@@ -159,12 +161,18 @@ int enroll(Command& c, const PeopleArgs& a) {
       ++frames_used;
       add_crop(crops.front().second);
     }
-    if (frames_used == 0)
+    if (frames_used == 0 && samples.empty())
       c.fail("no_face",
              "no " + std::string(what_kind(p)) + " found in the " + std::to_string(frames_read) +
                  " frames read of video '" + a.video + "'",
              kInputError);
   }
+  if (samples.empty())
+    c.fail("no_face",
+           "no " + std::string(what_kind(p)) + " found in " +
+               (a.images.size() == 1 ? "image '" + a.images[0] + "'" : "any of the " + std::to_string(a.images.size()) + " images") +
+               (p.target == pp::Target::Face ? "; if they are already face crops, pass --aligned" : ""),
+           kInputError);
   // Near-duplicates of stored samples or of each other add nothing.
   std::vector<pp::Feature> existing;
   if (const kb::StateStore* store = kb.store())
@@ -203,7 +211,7 @@ int enroll(Command& c, const PeopleArgs& a) {
   const std::size_t total = model.samples(a.person);
   if (c.json_mode()) {
     json j{{"person", a.person},     {"name", name},
-           {"samples", samples.size()}, {"duplicates_skipped", duplicates}, {"total_samples", total},
+           {"samples", samples.size()}, {"duplicates_skipped", duplicates}, {"images_skipped", skipped_images}, {"total_samples", total},
            {"images_kept", a.keep_images}, {"extractor", p.extractor->id()},
            {"extract_ms", extract_ms},   {"update_ms", update_ms},
            {"seq", seq}};

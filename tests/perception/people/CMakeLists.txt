@@ -5,3 +5,16 @@ add_executable(people_tests protocol_test.cpp library_test.cpp)
 target_link_libraries(people_tests PRIVATE hestia::perception_people GTest::gtest GTest::gtest_main hestia_warnings)
 target_compile_definitions(people_tests PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(people_tests TEST_PREFIX "people." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# The real `hestia people` commands (exit codes, text, --json, the state file's bytes).
+find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
+add_executable(people_e2e_tests people_e2e_test.cpp)
+target_include_directories(people_e2e_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/controller)
+target_link_libraries(people_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
+  opencv_core opencv_imgcodecs opencv_imgproc opencv_videoio hestia_warnings)
+target_include_directories(people_e2e_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(people_e2e_tests PRIVATE
+  HESTIA_BIN="$<TARGET_FILE:hestia>"
+  HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(people_e2e_tests hestia)
+gtest_discover_tests(people_e2e_tests TEST_PREFIX "people.cli." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -1,0 +1,302 @@
+// End-to-end: the real `hestia people` commands on AT&T/ORL faces, with a
+// state file in the test's folder: enrol, identify (text, --json, --room),
+// list, forget, and proof from the raw bytes of the database and its -wal
+// file (and from the sqlite3 shell) that a forgotten person's name is gone.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "orl.hpp"
+#include "run_hestia.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using hestia::testing::orl_image;
+using hestia::testing::slurp;
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+unsigned mode_of(const fs::path& p) {
+  struct stat st {};
+  if (::stat(p.c_str(), &st) != 0) return 0;
+  return st.st_mode & 07777;
+}
+
+std::vector<json> json_lines(const std::string& text) {
+  std::vector<json> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.push_back(json::parse(line));
+  return out;
+}
+
+class PeopleCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("hestia_people_e2e_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    state_ = dir_ / "state.db";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result run(const std::string& bin, std::vector<std::string> args, const fs::path& input = "/dev/null") {
+    const auto r = ::hestia::testing::run_program(bin, std::move(args), dir_, input);
+    if (!r.started) ADD_FAILURE() << "cannot start " << bin;
+    return {r.code, r.out, r.err};
+  }
+  Result hestia(std::vector<std::string> args) {
+    args.push_back("--state");
+    args.push_back(state_.string());
+    return run(HESTIA_BIN, std::move(args));
+  }
+  // enroll ID with ORL subject s, images first..last, --aligned.
+  Result enroll(const std::string& id, int s, int first = 1, int last = 7, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{"people", "enroll", id};
+    for (int i = first; i <= last; ++i) args.push_back(orl_image(s, i).string());
+    args.push_back("--aligned");
+    args.insert(args.end(), extra.begin(), extra.end());
+    return hestia(args);
+  }
+
+  fs::path dir_, state_;
+};
+
+TEST_F(PeopleCli, EnrolIdentifyListAndTheConsole) {
+  HESTIA_REQUIRE_ORL();
+  auto r = enroll("quintessa", 1, 1, 7, {"--name", "Quintessa Vole", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_EQ(j["person"], "quintessa");
+  EXPECT_EQ(j["name"], "Quintessa Vole");
+  EXPECT_EQ(j["samples"], 7);
+  EXPECT_EQ(j["images_kept"], false);
+  EXPECT_GE(j["update_ms"].get<double>(), 0.0);
+  EXPECT_EQ(mode_of(state_), 0600u);  // created by the enrolment
+  r = enroll("s02", 2);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("enrolled s02: 7 samples"), std::string::npos) << r.out;
+
+  // Identify: text, then --json (one object per face and line).
+  r = hestia({"people", "identify", orl_image(2, 9).string(), "--aligned"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("s02"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[0,0,92,112]"), std::string::npos) << r.out;
+  r = hestia({"people", "identify", orl_image(1, 8).string(), orl_image(2, 10).string(), "--aligned", "--json"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  const auto lines = json_lines(r.out);
+  ASSERT_EQ(lines.size(), 2u) << r.out;
+  EXPECT_EQ(lines[0]["person"], "quintessa");
+  EXPECT_EQ(lines[0]["name"], "Quintessa Vole");
+  EXPECT_EQ(lines[0]["known"], true);
+  EXPECT_LE(lines[0]["score"].get<double>(), 1.0);
+  EXPECT_EQ(lines[0]["box"], json::array({0, 0, 92, 112}));
+  EXPECT_EQ(lines[1]["person"], "s02");
+
+  r = hestia({"people", "list", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = json::parse(r.out);
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[0]["person"], "quintessa");
+  EXPECT_EQ(j[0]["samples"], 7);
+
+  // The console's `people` command shows enrolled people.
+  std::ofstream(dir_ / "script.txt") << "people\n";
+  r = run(HESTIA_BIN, {"console", "--state", state_.string()}, dir_ / "script.txt");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("quintessa"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Quintessa Vole"), std::string::npos) << r.out;
+}
+
+TEST_F(PeopleCli, SightingThenForgetLeavesNoNameInTheDbOrWal) {
+  HESTIA_REQUIRE_ORL();
+  // Distinctive names, so that finding them in the file's bytes means something.
+  auto r = enroll("quintessa", 1, 1, 7, {"--name", "Quintessa Vole", "--keep-images"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(enroll("s02", 2, 1, 4).code, 0);
+  // --room records a sighting the rules and `hestia state` see.
+  r = hestia({"people", "identify", orl_image(1, 8).string(), "--aligned", "--room", "kitchen"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = hestia({"query", "person(quintessa, N), person_location(quintessa, R, seen(_))", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  ASSERT_EQ(j.size(), 1u) << r.out;
+  EXPECT_EQ(j[0]["R"], "kitchen");
+  EXPECT_EQ(j[0]["N"], "Quintessa Vole");
+
+  ASSERT_NE(slurp(state_).find("Quintessa Vole") + slurp(state_.string() + "-wal").find("Quintessa Vole"),
+            2 * std::string::npos);
+  r = hestia({"people", "forget", "quintessa", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = json::parse(r.out);
+  EXPECT_EQ(j["samples"], 7);
+  EXPECT_EQ(j["sightings"], 1);
+  EXPECT_EQ(j["events"], 2);  // enrolled, seen
+  for (const char* suffix : {"", "-wal"}) {
+    const std::string bytes = slurp(state_.string() + suffix);
+    EXPECT_EQ(bytes.find("quintessa"), std::string::npos) << suffix;
+    EXPECT_EQ(bytes.find("Quintessa"), std::string::npos) << suffix;
+  }
+  // The sqlite3 shell agrees, and the log keeps only a nameless record.
+  if (fs::exists("/usr/bin/sqlite3")) {
+    auto q = run("/usr/bin/sqlite3", {state_.string(),
+                                      "SELECT count(*) FROM person WHERE id = 'quintessa';"
+                                      "SELECT count(*) FROM person_sample WHERE person = 'quintessa';"
+                                      "SELECT count(*) FROM person_sample WHERE image IS NOT NULL;"
+                                      "SELECT count(*) FROM event WHERE kind = 'person_forgotten' AND subject = '';"
+                                      "SELECT count(*) FROM person_sample;"});
+    EXPECT_EQ(q.out, "0\n0\n0\n1\n4\n") << q.err;
+  }
+  r = hestia({"log", "--json"});
+  EXPECT_EQ(r.out.find("quintessa"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("person_forgotten"), std::string::npos);
+  r = hestia({"query", "person(quintessa, _)"});
+  EXPECT_EQ(r.code, 2) << r.out;
+}
+
+TEST_F(PeopleCli, UnknownPeopleAreRejectedWithExitCode2) {
+  HESTIA_REQUIRE_ORL();
+  for (int s = 1; s <= 3; ++s) ASSERT_EQ(enroll(hestia::testing::orl_name(s), s).code, 0);
+  std::vector<std::string> args{"people", "identify", "--aligned", "--json"};
+  for (int i = 1; i <= 10; ++i) args.push_back(orl_image(18, i).string());
+  auto r = hestia(args);
+  const auto lines = json_lines(r.out);
+  ASSERT_EQ(lines.size(), 10u) << r.out << r.err;
+  int rejected = 0;
+  for (const auto& l : lines) {
+    if (l["known"].get<bool>()) continue;
+    ++rejected;
+    EXPECT_TRUE(l["person"].is_null());
+    EXPECT_GT(l["score"].get<double>(), 1.0);
+  }
+  EXPECT_GE(rejected, 8) << r.out;
+  EXPECT_EQ(r.code, rejected == 10 ? 2 : 0);
+}
+
+TEST_F(PeopleCli, EnrolFromVideoWithFrameskip) {
+  HESTIA_REQUIRE_ORL();
+  const fs::path video = dir_ / "s05.avi";
+  {
+    cv::VideoWriter w(video.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(92, 112), true);
+    ASSERT_TRUE(w.isOpened());
+    for (int rep = 0; rep < 3; ++rep)
+      for (int i = 1; i <= 7; ++i) w.write(cv::imread(orl_image(5, i).string(), cv::IMREAD_COLOR));
+  }
+  auto r = hestia({"people", "enroll", "s05", "--video", video.string(), "--frameskip", "2", "--aligned", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["video"]["frames_read"], 21);
+  EXPECT_EQ(j["video"]["frames_used"], 11);
+  // Frames 0, 2, ..., 20 show images 1, 3, 5, 7, 2, 4, 6, then 1, 3, 5, 7
+  // again: the repeats are skipped as near-duplicates.
+  EXPECT_EQ(j["samples"], 7);
+  EXPECT_EQ(j["duplicates_skipped"], 4);
+  r = hestia({"people", "list", "--json"});
+  EXPECT_EQ(json::parse(r.out).at(0)["samples"], 7) << r.out;
+}
+
+// ORL faces scaled into larger pictures: the cascade finds them (those it
+// misses are skipped with a warning), and identify reports boxes on them.
+TEST_F(PeopleCli, DetectsFacesWithoutAligned) {
+  HESTIA_REQUIRE_ORL();
+  auto picture = [&](int s, int i) {
+    cv::Mat canvas(300, 400, CV_8UC3, cv::Scalar(90, 90, 90)), big;
+    cv::resize(cv::imread(orl_image(s, i).string()), big, cv::Size(), 1.5, 1.5);
+    big.copyTo(canvas(cv::Rect(120 + 10 * i, 50, big.cols, big.rows)));
+    const fs::path p = dir_ / ("s" + std::to_string(s) + "_" + std::to_string(i) + ".png");
+    cv::imwrite(p.string(), canvas);
+    return p.string();
+  };
+  std::vector<std::string> args{"people", "enroll", "s04", "--json"};
+  for (int i = 1; i <= 7; ++i) args.push_back(picture(4, i));
+  auto r = hestia(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_GE(j["samples"].get<int>(), 4) << r.out;
+  EXPECT_EQ(j["samples"].get<int>() + j["images_skipped"].get<int>() + j["duplicates_skipped"].get<int>(), 7);
+  r = hestia({"people", "identify", picture(4, 9), "--json"});
+  const auto lines = json_lines(r.out);
+  ASSERT_GE(lines.size(), 1u) << r.err;
+  const auto& box = lines[0]["box"];
+  EXPECT_GE(box[0].get<int>(), 120);  // on the pasted face (x 210..348, y 50..218)
+  EXPECT_LE(box[0].get<int>() + box[2].get<int>(), 360);
+  EXPECT_GE(box[1].get<int>(), 40);
+  EXPECT_LE(box[1].get<int>() + box[3].get<int>(), 230);
+  // A picture with no face: a clear error naming it, suggesting --aligned.
+  const fs::path blank = dir_ / "blank.png";
+  cv::imwrite(blank.string(), cv::Mat(200, 200, CV_8UC1, cv::Scalar(128)));
+  r = hestia({"people", "identify", blank.string(), "--json"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_NE(r.err.find("no face found in image '" + blank.string() + "'"), std::string::npos) << r.err;
+  r = hestia({"people", "enroll", "s07", blank.string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("no face found in image '" + blank.string() + "'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--aligned"), std::string::npos) << r.err;
+}
+
+TEST_F(PeopleCli, InputErrorsHaveClearMessagesAndExitCodes) {
+  HESTIA_REQUIRE_ORL();
+  const std::string img = orl_image(1, 1).string();
+  auto r = hestia({"people", "identify", img, "--aligned"});
+  EXPECT_EQ(r.code, 2) << r.err;  // nobody enrolled
+  EXPECT_NE(r.err.find("nobody is enrolled"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(state_));  // reading never creates the state file
+
+  r = hestia({"people", "enroll", "Ana Garcia", img, "--aligned", "--json"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("'Ana Garcia' is not a person id"), std::string::npos) << r.err;
+  EXPECT_EQ(json::parse(r.out)["error"], "bad_name");
+
+  r = hestia({"people", "enroll", "ana", (dir_ / "missing.pgm").string(), "--aligned"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("missing.pgm' does not exist"), std::string::npos) << r.err;
+
+  r = hestia({"people", "enroll", "ana", img, "--aligned", "--model", (dir_ / "absent.onnx").string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("absent.onnx' does not exist"), std::string::npos) << r.err;
+  std::ofstream(dir_ / "bad.onnx") << "not a model";
+  r = hestia({"people", "enroll", "ana", img, "--aligned", "--model", (dir_ / "bad.onnx").string(), "--json"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(json::parse(r.out)["error"], "model_error");
+
+  r = hestia({"people", "enroll", "ana", img, "--cascade", "/nonexistent.xml"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("/nonexistent.xml"), std::string::npos) << r.err;
+
+  r = hestia({"people", "enroll", "ana"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("give images of the person"), std::string::npos) << r.err;
+
+  ASSERT_EQ(enroll("ana", 1, 1, 3).code, 0);  // ana: the thesis house's person
+  r = hestia({"people", "identify", img, "--aligned", "--room", "kitchn"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("did you mean kitchen"), std::string::npos) << r.err;
+  r = hestia({"people", "identify", img, "--aligned", "--body"});
+  EXPECT_EQ(r.code, 2);  // bodies: nobody enrolled with those features
+  EXPECT_NE(r.err.find("other options"), std::string::npos) << r.err;
+
+  // Forgetting a person the facts declare says the facts still do.
+  r = hestia({"people", "forget", "ana"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.err.find("facts files still declare person(ana"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("3 samples"), std::string::npos) << r.out;
+}
+
+}  // namespace
