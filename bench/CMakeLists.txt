@@ -16,3 +16,10 @@ add_executable(console_bench console_bench.cpp)
 target_link_libraries(console_bench PRIVATE benchmark::benchmark util hestia_warnings)
 target_compile_definitions(console_bench PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>")
 add_dependencies(console_bench hestia)
+
+# hestia people (issue #8): enrolment, identification and model update on
+# AT&T/ORL faces, against OpenCV contrib's LBPH recogniser in the same run.
+find_package(OpenCV 4 REQUIRED COMPONENTS face)
+add_executable(people_bench people_bench.cpp)
+target_link_libraries(people_bench PRIVATE hestia::perception_people opencv_face benchmark::benchmark hestia_warnings)
+target_compile_definitions(people_bench PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
