@@ -4,7 +4,7 @@
 add_library(hestia_controller
   src/cli.cpp src/command.cpp src/state_commands.cpp src/waypoint_commands.cpp
   src/console.cpp src/console_edit.cpp src/json_value.cpp
-  src/nav_cli.cpp)
+  src/nav_cli.cpp src/people_cli.cpp)
 add_library(hestia::controller ALIAS hestia_controller)
 target_include_directories(hestia_controller PUBLIC include PRIVATE src)
 target_link_libraries(hestia_controller
@@ -17,10 +17,12 @@ target_link_libraries(hestia_controller PRIVATE PkgConfig::LIBEDIT)
 
 # The implementations of the heavy commands. An object library, so that
 # every object is linked into hestia-full whatever the link order.
-add_library(hestia_controller_heavy OBJECT src/nav_commands.cpp)
+add_library(hestia_controller_heavy OBJECT src/nav_commands.cpp src/people_commands.cpp)
 target_include_directories(hestia_controller_heavy PRIVATE src)
+find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
 target_link_libraries(hestia_controller_heavy
   PUBLIC hestia::controller hestia::navigation
+         hestia::perception_people opencv_videoio  # hestia people (issue #8)
   PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json hestia_warnings)
 
 add_executable(hestia-full src/main.cpp)

@@ -11,6 +11,7 @@
 #include "heavy.hpp"
 #include "hestia/controller/cli.hpp"
 #include "nav_commands.hpp"
+#include "people_cli.hpp"
 
 namespace hestia::controller {
 
@@ -43,5 +44,6 @@ int run_in_full_binary(std::ostream& out, std::ostream& err) {
 // One line per heavy command.
 int cmd_plan(const PlanArgs&, std::ostream& out, std::ostream& err) { return run_in_full_binary(out, err); }
 int cmd_map(const MapArgs&, std::ostream& out, std::ostream& err) { return run_in_full_binary(out, err); }
+int cmd_people(const PeopleArgs&, std::ostream& out, std::ostream& err) { return run_in_full_binary(out, err); }
 
 }  // namespace hestia::controller
