@@ -284,8 +284,13 @@ TEST_F(PeopleCli, InputErrorsHaveClearMessagesAndExitCodes) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("give images of the person"), std::string::npos) << r.err;
 
+}
+
+TEST_F(PeopleCli, ErrorsAfterEnrolment) {
+  HESTIA_REQUIRE_ORL();
+  const std::string img = orl_image(1, 1).string();
   ASSERT_EQ(enroll("ana", 1, 1, 3).code, 0);  // ana: the thesis house's person
-  r = hestia({"people", "identify", img, "--aligned", "--room", "kitchn"});
+  auto r = hestia({"people", "identify", img, "--aligned", "--room", "kitchn"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("did you mean kitchen"), std::string::npos) << r.err;
   r = hestia({"people", "identify", img, "--aligned", "--body"});
