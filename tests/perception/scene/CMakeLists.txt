@@ -1,1 +1,13 @@
-# Tests of perception/scene (issue #7).
+# Tests of perception/scene (issue #7): synthetic scenes with known ground
+# truth (generated here, synthetic_scene.cpp) and the PCL sample clouds in
+# ../shared/data/pcl.
+add_library(hestia_synthetic_scene STATIC synthetic_scene.cpp)
+target_include_directories(hestia_synthetic_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hestia_synthetic_scene PUBLIC hestia::perception::scene PRIVATE hestia_warnings)
+
+add_executable(perception_scene_tests ogt_test.cpp zones_test.cpp doors_test.cpp superficial_test.cpp
+  object_map_test.cpp real_clouds_test.cpp)
+target_link_libraries(perception_scene_tests PRIVATE hestia_synthetic_scene hestia::perception::scene
+  GTest::gtest GTest::gtest_main hestia_warnings)
+target_compile_definitions(perception_scene_tests PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(perception_scene_tests TEST_PREFIX "perception." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -1,0 +1,83 @@
+// Obstacles over the Ground Tracker (OGT, thesis 4.3.2.1): hazard boxes for
+// everything that stands on the floor, from one point cloud.
+//
+// Steps: the cloud is moved to the map frame with the sensor pose; the floor
+// plane is found with RANSAC (PCL) on a subsample and checked to be near
+// horizontal and near z = 0; points within floor_threshold of it (and below
+// it) are dropped, as are points above max_height; the rest are projected on
+// the floor and grouped into clusters; each cluster of at least
+// min_cluster_points points becomes an oriented rectangle (OpenCV
+// minAreaRect) extruded from the floor to the cluster's top.
+//
+// Two implementations give the same zones on well separated obstacles
+// (docs/perception.md, docs/benchmarks.md):
+// - detect_obstacles: the fast one. Strided subsampling of organized clouds,
+//   RANSAC on a few thousand points, connected components on a 2D grid of
+//   cell cluster_tolerance (8-connected, so clusters closer than about
+//   2.8 x the tolerance may join; never split what Euclidean clustering joins).
+// - detect_obstacles_baseline: the straightforward PCL pipeline (RANSAC plane
+//   on the full cloud, ExtractIndices, KdTree EuclideanClusterExtraction at
+//   full resolution), kept as the reference and for the benchmark.
+//
+// Contract: units metres, zones in the map frame (or, with
+// FloorPrior::DominantPlane, in the plane's frame: see below). Never throws
+// for bad data: an empty cloud, all NaN, or no acceptable floor gives a
+// result with floor_found false, no zones and a message. Throws
+// std::invalid_argument for invalid parameters (naming the parameter).
+// Reentrant; no shared state.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "hestia/perception/cloud.hpp"
+#include "hestia/perception/zones.hpp"
+
+namespace hestia::perception {
+
+struct OgtParams {
+  enum class FloorPrior {
+    // The floor is the plane near z = 0 in the map frame, tilted at most
+    // floor_max_tilt; the sensor pose must be right.
+    MapFloor,
+    // The largest plane, whatever its pose (for clouds without a pose, such
+    // as the PCL sample scenes): "up" is the plane normal towards the sensor
+    // origin, zones are given in a frame whose z is that normal, whose
+    // origin is the sensor's foot on the plane, and whose x is the sensor's
+    // forward axis (z) projected onto the plane.
+    DominantPlane,
+  };
+  FloorPrior floor_prior = FloorPrior::MapFloor;
+  double floor_threshold = 0.03;   // m: points at most this high above the floor are floor
+  double floor_max_offset = 0.10;  // m: |height of the floor plane at the sensor's foot| allowed
+  double floor_max_tilt = 0.175;   // rad (10 degrees): allowed angle of the floor's normal to z
+  double ransac_distance = 0.02;   // m: RANSAC inlier distance
+  int ransac_iterations = 200;
+  std::size_t ransac_sample = 4000;  // points the plane is fitted on (fast path only)
+  double cluster_tolerance = 0.05;   // m: Euclidean tolerance (baseline), grid cell (fast)
+  std::size_t min_cluster_points = 200;  // at full resolution (thesis: 200)
+  double max_height = 2.0;  // m above the floor: higher points (ceilings, lamps) are ignored
+  double max_range = 8.0;   // m from the sensor, horizontally: farther points are ignored
+  // Fast path: use every stride-th column and row of an organized cloud
+  // (every stride^2-th point of an unorganized one); 0 picks 2 for clouds of
+  // 100 000 points or more, else 1.
+  int stride = 0;
+  std::string kind = "obstacle";
+};
+
+struct OgtResult {
+  bool floor_found = false;
+  std::string message;                     // why no floor / zero zones, for people
+  std::array<double, 4> plane{0, 0, 1, 0};  // a x + b y + c z + d = 0 (unit normal, up), map frame
+  std::size_t input_points = 0, finite_points = 0, floor_points = 0, obstacle_points = 0;
+  std::vector<Zone> zones;  // boxes, sorted by x then y of their centres
+};
+
+void validate(const OgtParams& params);  // throws std::invalid_argument
+
+OgtResult detect_obstacles(const Cloud& cloud, const SensorPose& pose, const OgtParams& params = {});
+OgtResult detect_obstacles_baseline(const Cloud& cloud, const SensorPose& pose, const OgtParams& params = {});
+
+}  // namespace hestia::perception
