@@ -13,3 +13,8 @@ target_link_libraries(hestia_controller PRIVATE PkgConfig::LIBEDIT)
 
 add_executable(hestia src/main.cpp)
 target_link_libraries(hestia PRIVATE hestia::controller hestia_warnings)
+
+# Perception commands (issue #7): hestia perceive hazards|door|objects, hestia hazards.
+target_sources(hestia_controller PRIVATE src/perceive_cli.cpp src/perceive_commands.cpp
+  src/hazards_cli.cpp src/hazards_commands.cpp)
+target_link_libraries(hestia_controller PRIVATE hestia::perception::scene)

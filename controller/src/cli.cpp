@@ -15,6 +15,8 @@
 #include "json_value.hpp"
 #include "console.hpp"
 #include "nav_commands.hpp"
+#include "hazards_cli.hpp"
+#include "perceive_cli.hpp"
 
 namespace hestia::controller {
 namespace {
@@ -257,6 +259,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   auto* plan = add_plan_subcommand(app, pa);
   MapArgs ma;
   auto* map = add_map_subcommand(app, ma);
+  PerceiveArgs pea;
+  auto* perceive = add_perceive_subcommand(app, pea);
+  HazardsArgs ha;
+  auto* hazards = add_hazards_subcommand(app, ha);
 
   try {
     app.parse(argc, argv);
@@ -279,6 +285,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (plan->parsed()) return cmd_plan(pa, out, err);
     if (console->parsed()) return cmd_console(coa, std::cin, out, err);
     if (map->parsed()) return cmd_map(ma, out, err);
+    if (perceive->parsed()) return cmd_perceive(pea, out, err);
+    if (hazards->parsed()) return cmd_hazards(ha, out, err);
   } catch (const Reported& r) {
     return r.code;
   } catch (const kb::Error& e) {

@@ -2,6 +2,7 @@
 // hazards, planned over an occupancy map by hestia::navigation.
 #include "nav_commands.hpp"
 
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <optional>
@@ -62,6 +63,21 @@ std::optional<nav::Hazard> hazard_of(const std::string& id, const std::string& k
       return nav::Hazard{id, kind,
                          nav::Circle{shape.args()[0].as_double(), shape.args()[1].as_double(),
                                      shape.args()[2].as_double()}};
+    // Perception's shapes: a sphere keeps out its circle on the floor, a box
+    // its footprint rectangle (whatever their heights: the robot is tall).
+    if (shape.kind() == Value::Kind::Compound && shape.functor() == "sphere" && shape.args().size() == 4)
+      return nav::Hazard{id, kind,
+                         nav::Circle{shape.args()[0].as_double(), shape.args()[1].as_double(),
+                                     shape.args()[3].as_double()}};
+    if (shape.kind() == Value::Kind::Compound && shape.functor() == "box" && shape.args().size() == 7) {
+      const auto& a = shape.args();
+      const double cx = a[0].as_double(), cy = a[1].as_double(), hx = a[3].as_double() / 2,
+                   hy = a[4].as_double() / 2, c = std::cos(a[6].as_double()), s = std::sin(a[6].as_double());
+      nav::Polygon p;
+      for (const auto& [u, v] : {std::pair{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}})
+        p.points.push_back({cx + c * u - s * v, cy + s * u + c * v});
+      return nav::Hazard{id, kind, p};
+    }
     if (shape.kind() == Value::Kind::Compound && shape.functor() == "polygon" && shape.args().size() == 1) {
       nav::Polygon p;
       for (const Value& pt : shape.args()[0].as_list()) {
@@ -85,7 +101,7 @@ std::vector<nav::Hazard> hazards_of(Command& c, kb::Engine& e) {
     if (auto h = hazard_of(id, kind, s["Shape"]))
       out.push_back(std::move(*h));
     else
-      c.err() << "hestia: warning: hazard " << id << " has a shape that is neither circle/3 nor polygon/1: "
+      c.err() << "hestia: warning: hazard " << id << " has a shape that is not circle/3, polygon/1, box/7 or sphere/4: "
               << s["Shape"].to_prolog() << "; ignored\n";
   }
   return out;

@@ -11,3 +11,12 @@ target_link_libraries(perception_scene_tests PRIVATE hestia_synthetic_scene hest
   GTest::gtest GTest::gtest_main hestia_warnings)
 target_compile_definitions(perception_scene_tests PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(perception_scene_tests TEST_PREFIX "perception." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# End-to-end: `hestia perceive` and `hestia hazards` on the real binary.
+add_executable(perceive_e2e_tests perceive_e2e_test.cpp)
+target_include_directories(perceive_e2e_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/controller)
+target_link_libraries(perceive_e2e_tests PRIVATE hestia_synthetic_scene GTest::gtest GTest::gtest_main
+  nlohmann_json::nlohmann_json hestia_warnings)
+target_compile_definitions(perceive_e2e_tests PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>")
+add_dependencies(perceive_e2e_tests hestia)
+gtest_discover_tests(perceive_e2e_tests TEST_PREFIX "perception.cli." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -56,7 +56,12 @@ perception::Cloud render(const SynthScene& sc) {
         const double den = w.nx * d[0] + w.ny * d[1];
         if (std::abs(den) < 1e-12) continue;
         const double tw = (w.d - w.nx * o[0] - w.ny * o[1]) / den;
-        if (tw > 0 && tw < best) best = tw;
+        if (!(tw > 0 && tw < best)) continue;
+        const double hx = o[0] + tw * d[0], hy = o[1] + tw * d[1], hz = o[2] + tw * d[2];
+        const double along = -w.ny * hx + w.nx * hy;
+        if (hz < 0 || hz > w.height) continue;
+        if (along >= w.gap_from && along <= w.gap_to && hz < w.gap_height) continue;
+        best = tw;
       }
       for (const auto& b : sc.boxes) {
         const double tb = hit_box(b, o, d);
@@ -73,6 +78,23 @@ perception::Cloud render(const SynthScene& sc) {
     }
   }
   return cloud;
+}
+
+SynthScene doorway(DoorCase c, std::uint32_t width, std::uint32_t height) {
+  SynthScene s;
+  s.width = width;
+  s.height = height;
+  s.pose = {-1.5, 0.0, 1.2, 0.0, 0.15, 0.0, true};
+  // The wall x = 0 with a 0.9 m doorway around y = 0, 2.0 m high; a far wall at x = 4.
+  SynthWall wall{1, 0, 0};
+  if (c != DoorCase::Closed) {
+    wall.gap_from = -0.45;
+    wall.gap_to = 0.45;
+    wall.gap_height = 2.0;
+  }
+  s.walls = {wall, {1, 0, 4.0}};
+  if (c == DoorCase::Occluded) s.boxes = {{-0.8, 0.0, 0.35, 1.4, 2.2, 0.0}};  // a wardrobe in front of it
+  return s;
 }
 
 SynthScene three_boxes(std::uint32_t width, std::uint32_t height) {

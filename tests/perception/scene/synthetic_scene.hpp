@@ -17,9 +17,14 @@ struct SynthBox {
   double cx, cy, sx, sy, sz, yaw;  // metres, radians; bottom on the floor
 };
 
-// A vertical wall plane: points p with nx*x + ny*y = d (|n| = 1).
+// A vertical wall plane: points p with nx*x + ny*y = d (|n| = 1), from the
+// floor to `height`, with an optional opening (a doorway) where the
+// coordinate along the wall (-ny*x + nx*y) is in [gap_from, gap_to] and z
+// is below gap_height.
 struct SynthWall {
   double nx, ny, d;
+  double height = 2.5;
+  double gap_from = 0, gap_to = 0, gap_height = 0;
 };
 
 struct SynthScene {
@@ -36,6 +41,11 @@ struct SynthScene {
 };
 
 perception::Cloud render(const SynthScene& scene);
+
+// A doorway at the origin facing +x (as door_one of the thesis house: its
+// waypoint (0, 0, yaw 0), width 0.9 m) seen from 1.5 m before it.
+enum class DoorCase { Closed, Open, Occluded };
+SynthScene doorway(DoorCase c, std::uint32_t width = 320, std::uint32_t height = 240);
 
 // Three boxes of different sizes and yaws in front of the camera.
 SynthScene three_boxes(std::uint32_t width = 640, std::uint32_t height = 480);

@@ -1,0 +1,233 @@
+// End-to-end tests of `hestia perceive` and `hestia hazards` on the real
+// binary: synthetic PCD files written here, a state file in a temp folder.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "run_hestia.hpp"
+#include "synthetic_scene.hpp"
+
+namespace fs = std::filesystem;
+namespace hp = hestia::perception;
+using json = nlohmann::json;
+using HRun = hestia::testing::Run;
+
+namespace {
+
+class Perceive : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("hestia_perceive_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    state_ = (dir_ / "state.db").string();
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  HRun hestia(std::vector<std::string> args) { return hestia::testing::run_program(HESTIA_BIN, std::move(args), dir_); }
+
+  std::string write_cloud(const std::string& name, const hestia::testing::SynthScene& s) {
+    const std::string p = (dir_ / name).string();
+    hp::save_pcd(p, hestia::testing::render(s));
+    return p;
+  }
+  static std::string pose_arg(const hp::SensorPose& p) {
+    std::ostringstream o;
+    o << p.x << "," << p.y << "," << p.z << "," << p.roll << "," << p.pitch << "," << p.yaw;
+    return o.str();
+  }
+
+  fs::path dir_;
+  std::string state_;
+};
+
+}  // namespace
+
+TEST_F(Perceive, HazardsDryRunPrintsZonesAndWritesNothing) {
+  const auto s = hestia::testing::three_boxes(320, 240);
+  const auto cloud = write_cloud("boxes.pcd", s);
+  const HRun r = hestia({"perceive", "hazards", cloud, "--pose", pose_arg(s.pose), "--optical", "--dry-run", "--json",
+                        "--state", state_});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json zones = json::parse(r.out);
+  ASSERT_EQ(zones.size(), 3u);
+  for (const auto& z : zones) {
+    EXPECT_EQ(z["kind"], "obstacle");
+    EXPECT_EQ(z["source"], "perception");
+    EXPECT_EQ(z["shape"], "box");
+    EXPECT_EQ(z["room"], "corridor");  // x 1.3 .. 2.4 m: the corridor's region
+    EXPECT_EQ(z["center"].size(), 3u);
+    EXPECT_EQ(z["size"].size(), 3u);
+    EXPECT_TRUE(z["yaw"].is_number());
+    EXPECT_EQ(z["status"], "new");
+  }
+  // The zone of the 0.6 x 0.4 x 0.5 box at (1.8, 0.45).
+  bool found = false;
+  for (const auto& z : zones)
+    if (std::hypot(z["center"][0].get<double>() - 1.8, z["center"][1].get<double>() - 0.45) < 0.05) {
+      found = true;
+      EXPECT_NEAR(z["size"][0].get<double>(), 0.6, 0.05);
+      EXPECT_NEAR(z["size"][1].get<double>(), 0.4, 0.05);
+      EXPECT_NEAR(z["size"][2].get<double>(), 0.5, 0.05);
+    }
+  EXPECT_TRUE(found) << r.out;
+  EXPECT_FALSE(fs::exists(state_));
+}
+
+TEST_F(Perceive, HazardsAreSavedMergedOnReobservationAndListed) {
+  const auto s = hestia::testing::three_boxes(320, 240);
+  const auto cloud = write_cloud("boxes.pcd", s);
+  const std::vector<std::string> cmd{"perceive", "hazards", cloud, "--pose", pose_arg(s.pose), "--optical",
+                                     "--json", "--state", state_};
+  HRun r = hestia(cmd);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json first = json::parse(r.out);
+  ASSERT_EQ(first.size(), 3u);
+  // Seen again: the same ids, updated, no new hazards.
+  r = hestia(cmd);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json second = json::parse(r.out);
+  ASSERT_EQ(second.size(), 3u);
+  std::set<std::string> a, b;
+  for (const auto& z : first) a.insert(z["id"].get<std::string>());
+  for (const auto& z : second) {
+    b.insert(z["id"].get<std::string>());
+    EXPECT_EQ(z["status"], "updated");
+  }
+  EXPECT_EQ(a, b);
+  EXPECT_TRUE(a.count("obstacle_1"));
+
+  r = hestia({"hazards", "--json", "--state", state_});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json list = json::parse(r.out);
+  int marked = 0, observed = 0;
+  for (const auto& h : list) {
+    if (h["origin"] == "marked") {
+      ++marked;
+      EXPECT_EQ(h["status"], "marked");
+      EXPECT_TRUE(h["age_s"].is_null());
+    } else {
+      ++observed;
+      EXPECT_EQ(h["source"], "perception");
+      EXPECT_EQ(h["status"], "live");
+      EXPECT_EQ(h["shape"], "box");
+      EXPECT_GE(h["age_s"].get<double>(), 0.0);
+      EXPECT_LT(h["age_s"].get<double>(), 60.0);
+      EXPECT_GT(h["expires_in_s"].get<double>(), 800.0);
+    }
+  }
+  EXPECT_EQ(marked, 2);  // the thesis house's stove and bath step
+  EXPECT_EQ(observed, 3);
+
+  r = hestia({"hazards", "--state", state_});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("obstacle_1"), std::string::npos);
+  EXPECT_NE(r.out.find("stove"), std::string::npos);
+
+  // A time to live of 0: everything observed has expired; --expire removes it.
+  r = hestia({"hazards", "--json", "--ttl", "0", "--expire", "--state", state_});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const auto& h : json::parse(r.out))
+    if (h["origin"] == "observed") {
+      EXPECT_EQ(h["status"], "removed");
+    }
+  r = hestia({"hazards", "--json", "--state", state_});
+  EXPECT_EQ(json::parse(r.out).size(), 2u);
+
+  // Keep-outs: hestia map draws box hazards without complaint.
+  ASSERT_EQ(hestia(cmd).code, 0);
+  r = hestia({"map", "--png", (dir_ / "map.png").string(), "--state", state_});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning: hazard"), std::string::npos) << r.err;
+}
+
+TEST_F(Perceive, DetectionsGiveSpheres) {
+  const auto s = hestia::testing::three_boxes(320, 240);
+  const auto cloud = write_cloud("boxes.pcd", s);
+  std::ofstream(dir_ / "dets.json") << R"([{"label":"knife","score":0.8,"box":[150,150,175,170]}])";
+  const HRun r = hestia({"perceive", "hazards", cloud, "--pose", pose_arg(s.pose), "--optical", "--detections",
+                        (dir_ / "dets.json").string(), "--dry-run", "--json", "--state", state_});
+  ASSERT_EQ(r.code, 0) << r.err;
+  int spheres = 0;
+  for (const auto& z : json::parse(r.out))
+    if (z["shape"] == "sphere") {
+      ++spheres;
+      EXPECT_EQ(z["kind"], "knife");
+      EXPECT_EQ(z["id"], "knife_1");
+      EXPECT_GT(z["radius"].get<double>(), 0.0);
+      EXPECT_DOUBLE_EQ(z["confidence"].get<double>(), 0.8);
+    }
+  EXPECT_EQ(spheres, 1);
+}
+
+TEST_F(Perceive, BadInputIsAClearError) {
+  const auto s = hestia::testing::three_boxes(160, 120);
+  const auto cloud = write_cloud("small.pcd", s);
+  HRun r = hestia({"perceive", "hazards", cloud, "--pose", "1,2,3", "--state", state_});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("expected six numbers"), std::string::npos) << r.err;
+  r = hestia({"perceive", "hazards", (dir_ / "absent.pcd").string(), "--state", state_});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+  std::ofstream(dir_ / "junk.pcd") << "not a point cloud\n";
+  r = hestia({"perceive", "hazards", (dir_ / "junk.pcd").string(), "--state", state_, "--json"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("not a readable PCD file"), std::string::npos) << r.err;
+  EXPECT_EQ(json::parse(r.out)["error"], "cloud_error");
+  std::ofstream(dir_ / "dets.json") << R"([{"label":"knife"}])";
+  r = hestia({"perceive", "hazards", cloud, "--detections", (dir_ / "dets.json").string(), "--dry-run"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("item 0"), std::string::npos) << r.err;
+}
+
+TEST_F(Perceive, NoFloorIsExitTwoWithNoZones) {
+  const auto s = hestia::testing::three_boxes(160, 120);
+  const auto cloud = write_cloud("small.pcd", s);
+  // Without --pose the PCD's viewpoint (identity) is used: the camera frame's
+  // floor is nowhere near z = 0.
+  const HRun r = hestia({"perceive", "hazards", cloud, "--json", "--dry-run", "--state", state_});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(json::parse(r.out), json::array());
+  EXPECT_NE(r.err.find("floor"), std::string::npos) << r.err;
+}
+
+TEST_F(Perceive, DoorStateFromDepthChangesRouting) {
+  const auto closed = write_cloud("closed.pcd", hestia::testing::doorway(hestia::testing::DoorCase::Closed));
+  const auto open = write_cloud("open.pcd", hestia::testing::doorway(hestia::testing::DoorCase::Open));
+  const auto pose = pose_arg(hestia::testing::doorway(hestia::testing::DoorCase::Open).pose);
+  HRun r = hestia({"perceive", "door", "door_one", closed, "--pose", pose, "--optical", "--json", "--state", state_});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_EQ(j["state"], "closed");
+  EXPECT_GT(j["confidence"].get<double>(), 0.9);
+  r = hestia({"route", "kitchen", "bedroom", "--json", "--state", state_});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(json::parse(r.out)["blocked_by"], json::array({"door_one"}));
+  r = hestia({"state", "--json", "--state", state_});
+  bool seen = false;
+  const json st = json::parse(r.out);
+  for (const auto& d : st["doors"])
+    if (d["door"] == "door_one") {
+      seen = true;
+      EXPECT_EQ(d["source"], "perception");
+    }
+  EXPECT_TRUE(seen) << r.out << r.err;
+
+  r = hestia({"perceive", "door", "door_one", open, "--pose", pose, "--optical", "--state", state_});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("door_one: open"), std::string::npos) << r.out;
+  EXPECT_EQ(hestia({"route", "kitchen", "bedroom", "--state", state_}).code, 0);
+
+  r = hestia({"perceive", "door", "door_uno", open, "--pose", pose, "--state", state_});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("door_one"), std::string::npos) << r.err;  // the suggestion
+}
