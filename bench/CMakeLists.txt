@@ -16,3 +16,8 @@ add_executable(console_bench console_bench.cpp)
 target_link_libraries(console_bench PRIVATE benchmark::benchmark util hestia_warnings)
 target_compile_definitions(console_bench PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>")
 add_dependencies(console_bench hestia)
+
+# OGT: the fast path against the plain PCL pipeline on synthetic frames (issue #7).
+add_executable(perception_bench perception_bench.cpp)
+target_link_libraries(perception_bench PRIVATE hestia_synthetic_scene hestia::perception::scene
+                      benchmark::benchmark hestia_warnings)
