@@ -71,7 +71,8 @@ CLI::App* add_perceive_subcommand(CLI::App& app, PerceiveArgs& a) {
       ->required();
   obj->add_flag("--optical", a.optical, "the clouds are in a camera optical frame");
   add_kb_options(obj, a.kb);
-  obj->footer("Prints object(Id, Label, Room, box(MinX,MinY,MinZ,MaxX,MaxY,MaxZ)) facts (--json: a list).");
+  obj->footer("Prints object(Id, Label, Room, aabb(MinX,MinY,MinZ,MaxX,MaxY,MaxZ)) facts, map frame, metres\n"
+              "(--json: a list of {\"id\",\"label\",\"room\",\"min\",\"max\",\"points\"}). Exit code 2: no object found.");
   obj->callback([&a] { a.which = "objects"; });
   return cmd;
 }

@@ -3,7 +3,9 @@
 // store (kb::KnowledgeBase: commit first, assert second).
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <iomanip>
 #include <iostream>
 #include <numbers>
@@ -13,6 +15,7 @@
 #include "hazards_commands.hpp"
 #include "hestia/perception/cloud.hpp"
 #include "hestia/perception/doors.hpp"
+#include "hestia/perception/object_map.hpp"
 #include "hestia/perception/obstacles.hpp"
 #include "hestia/perception/superficial.hpp"
 #include "perceive_cli.hpp"
@@ -373,8 +376,72 @@ int cmd_perceive(const PerceiveArgs& a, std::ostream& out, std::ostream& err) {
 
 namespace {
 
-int perceive_objects(Command& c, const PerceiveArgs&) {
-  c.fail("not_available", "hestia perceive objects is not available yet", kInputError);
+int perceive_objects(Command& c, const PerceiveArgs& a) {
+  std::ifstream in(a.frames);
+  if (!in) c.fail("frames_error", "frames '" + a.frames + "': cannot be opened; give a JSONL file", kInputError);
+  const std::filesystem::path base = std::filesystem::path(a.frames).parent_path();
+  hp::ObjectMap map;
+  std::string line;
+  int n = 0, frames = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = a.frames + ":" + std::to_string(n) + ":1: ";
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const json::parse_error& e) {
+      c.fail("frames_error", a.frames + ":" + std::to_string(n) + ":" + std::to_string(e.byte) + ": not valid JSON",
+             kInputError);
+    }
+    if (!j.is_object() || !j.contains("cloud") || !j["cloud"].is_string() || !j.contains("pose") ||
+        !j["pose"].is_array() || j["pose"].size() != 6 || !j.contains("labels") || !j["labels"].is_object())
+      c.fail("frames_error",
+             where + "a frame is {\"frame\": N, \"cloud\": \"file.pcd\", \"pose\": [x,y,z,roll,pitch,yaw], "
+                     "\"labels\": {\"label\": probability, ...}}",
+             kInputError);
+    hp::SensorPose pose;
+    double v[6];
+    for (int i = 0; i < 6; ++i) {
+      if (!j["pose"][static_cast<std::size_t>(i)].is_number()) c.fail("frames_error", where + "pose values must be numbers", kInputError);
+      v[i] = j["pose"][static_cast<std::size_t>(i)].get<double>();
+    }
+    pose = {v[0], v[1], v[2], v[3], v[4], v[5], a.optical};
+    std::map<std::string, double> labels;
+    for (auto& [k, p] : j["labels"].items()) {
+      if (!p.is_number() || p.get<double>() < 0 || p.get<double>() > 1)
+        c.fail("frames_error", where + "the probability of '" + k + "' must be a number in [0, 1]", kInputError);
+      labels[k] = p.get<double>();
+    }
+    std::filesystem::path cloud = j["cloud"].get<std::string>();
+    if (cloud.is_relative()) cloud = base / cloud;
+    map.add_frame(cloud_of(c, cloud.string()), pose, labels);
+    ++frames;
+  }
+  kb::Engine& e = c.kb().engine();
+  json list = json::array();
+  std::ostringstream facts;
+  for (const auto& o : map.objects()) {
+    const std::string id = id_stem(o.label) + "_" + std::to_string(o.instance);
+    const double cx = (o.min.x + o.max.x) / 2.0, cy = (o.min.y + o.max.y) / 2.0;
+    std::string room = "unknown";
+    try {
+      if (auto r = e.first("room_at(X, Y, R)", {{"X", Value::real(cx)}, {"Y", Value::real(cy)}}))
+        room = (*r)["R"].as_atom();
+    } catch (const kb::PrologError& ex) {
+      c.fail(ex);
+    }
+    list.push_back({{"id", id}, {"label", o.label}, {"room", room}, {"min", {o.min.x, o.min.y, o.min.z}},
+                    {"max", {o.max.x, o.max.y, o.max.z}}, {"points", o.points}});
+    facts << "object(" << Value::atom(id).to_prolog() << ", " << Value::atom(o.label).to_prolog() << ", "
+          << Value::atom(room).to_prolog() << ", aabb(" << num(o.min.x) << ", " << num(o.min.y) << ", "
+          << num(o.min.z) << ", " << num(o.max.x) << ", " << num(o.max.y) << ", " << num(o.max.z) << ")).\n";
+  }
+  if (c.json_mode())
+    c.out() << list.dump() << "\n";
+  else
+    c.out() << "% " << list.size() << " objects from " << frames << " frames of " << a.frames << "\n" << facts.str();
+  return list.empty() ? kNoAnswer : kOk;
 }
 
 }  // namespace

@@ -35,6 +35,9 @@ PlaneFit ransac_plane_full(const std::vector<Point3>& points, double distance, i
 // PCL ExtractIndices with setNegative(true).
 std::vector<Point3> extract_outliers(const std::vector<Point3>& points, const std::vector<int>& inliers);
 
+// PCL VoxelGrid: one point (the centroid) per occupied voxel of `leaf` metres.
+std::vector<Point3> voxel_downsample(const std::vector<Point3>& points, double leaf);
+
 // Labels of the 8-connected components of a W x H mask (0 = background),
 // and their count including the background (OpenCV connectedComponents).
 int connected_components(const std::vector<unsigned char>& mask, int width, int height, std::vector<int>& labels);

@@ -3,6 +3,7 @@
 // which the Debian PCL ships precompiled instantiations.
 #include <pcl/ModelCoefficients.h>
 #include <pcl/filters/extract_indices.h>
+#include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
@@ -103,6 +104,20 @@ std::vector<std::vector<int>> euclidean_clusters(const std::vector<Point3>& poin
   ec.extract(clusters);
   for (auto& c : clusters) out.push_back(std::move(c.indices));
   return out;
+}
+
+std::vector<Point3> voxel_downsample(const std::vector<Point3>& points, double leaf) {
+  if (points.empty()) return {};
+  auto cloud = to_pcl(points);
+  pcl::VoxelGrid<pcl::PointXYZ> vg;
+  vg.setInputCloud(cloud);
+  const float l = static_cast<float>(leaf);
+  vg.setLeafSize(l, l, l);
+  pcl::PointCloud<pcl::PointXYZ> out;
+  vg.filter(out);
+  std::vector<Point3> r(out.size());
+  for (std::size_t i = 0; i < out.size(); ++i) r[i] = {out[i].x, out[i].y, out[i].z};
+  return r;
 }
 
 }  // namespace hestia::perception::detail

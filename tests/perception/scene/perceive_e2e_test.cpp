@@ -231,3 +231,35 @@ TEST_F(Perceive, DoorStateFromDepthChangesRouting) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("door_one"), std::string::npos) << r.err;  // the suggestion
 }
+
+TEST_F(Perceive, ObjectsFromLabelledFrames) {
+  auto s = hestia::testing::three_boxes(160, 120);
+  s.boxes = {{2.0, 1.2, 0.5, 0.4, 0.35, 0.0}};
+  std::ofstream jl(dir_ / "frames.jsonl");
+  for (int i = 0; i <= 8; ++i) {
+    s.pose = {0, 0, 1.2, 0, 0.5, 1.2 - 1.8 * i / 8, true};
+    const double p = std::abs(std::atan2(1.2, 2.0) - s.pose.yaw) < 0.3 ? 0.9 : 0.05;
+    const std::string name = "f" + std::to_string(i) + ".pcd";
+    write_cloud(name, s);
+    jl << json{{"frame", i}, {"cloud", name}, {"pose", {0, 0, 1.2, 0, 0.5, s.pose.yaw}},
+               {"labels", {{"microwave", p}}}}.dump()
+       << "\n";
+  }
+  jl.close();
+  HRun r = hestia({"perceive", "objects", (dir_ / "frames.jsonl").string(), "--optical", "--json", "--state", state_});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json objs = json::parse(r.out);
+  ASSERT_EQ(objs.size(), 1u);
+  EXPECT_EQ(objs[0]["label"], "microwave");
+  EXPECT_EQ(objs[0]["id"], "microwave_1");
+  EXPECT_EQ(objs[0]["room"], "corridor");
+  EXPECT_LE(objs[0]["min"][0].get<double>(), 2.0);
+  EXPECT_GE(objs[0]["max"][0].get<double>(), 2.0);
+  r = hestia({"perceive", "objects", (dir_ / "frames.jsonl").string(), "--optical", "--state", state_});
+  EXPECT_NE(r.out.find("object(microwave_1, microwave, corridor, aabb("), std::string::npos) << r.out;
+
+  std::ofstream(dir_ / "bad.jsonl") << "{\"cloud\": \"f0.pcd\"}\n";
+  r = hestia({"perceive", "objects", (dir_ / "bad.jsonl").string(), "--state", state_});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("bad.jsonl:1:1:"), std::string::npos) << r.err;
+}
