@@ -83,7 +83,7 @@ TEST_F(Perceive, HazardsDryRunPrintsZonesAndWritesNothing) {
   EXPECT_FALSE(fs::exists(state_));
 }
 
-TEST_F(Perceive, HazardsAreSavedMergedOnReobservationAndListed) {
+TEST_F(Perceive, HazardsAreSavedAndMergedOnReobservation) {
   const auto s = hestia::testing::three_boxes(320, 240);
   const auto cloud = write_cloud("boxes.pcd", s);
   const std::vector<std::string> cmd{"perceive", "hazards", cloud, "--pose", pose_arg(s.pose), "--optical",
@@ -105,12 +105,19 @@ TEST_F(Perceive, HazardsAreSavedMergedOnReobservationAndListed) {
   }
   EXPECT_EQ(a, b);
   EXPECT_TRUE(a.count("obstacle_1"));
+}
+
+TEST_F(Perceive, HazardsListedWithAgeAndExpired) {
+  const auto s = hestia::testing::three_boxes(160, 120);
+  const auto cloud = write_cloud("boxes.pcd", s);
+  HRun r = hestia({"perceive", "hazards", cloud, "--pose", pose_arg(s.pose), "--optical", "--state", state_});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 zones"), std::string::npos) << r.out;
 
   r = hestia({"hazards", "--json", "--state", state_});
   ASSERT_EQ(r.code, 0) << r.err;
-  const json list = json::parse(r.out);
   int marked = 0, observed = 0;
-  for (const auto& h : list) {
+  for (const auto& h : json::parse(r.out)) {
     if (h["origin"] == "marked") {
       ++marked;
       EXPECT_EQ(h["status"], "marked");
@@ -128,26 +135,24 @@ TEST_F(Perceive, HazardsAreSavedMergedOnReobservationAndListed) {
   EXPECT_EQ(marked, 2);  // the thesis house's stove and bath step
   EXPECT_EQ(observed, 3);
 
-  r = hestia({"hazards", "--state", state_});
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("obstacle_1"), std::string::npos);
-  EXPECT_NE(r.out.find("stove"), std::string::npos);
-
   // A time to live of 0: everything observed has expired; --expire removes it.
-  r = hestia({"hazards", "--json", "--ttl", "0", "--expire", "--state", state_});
+  r = hestia({"hazards", "--ttl", "0", "--expire", "--state", state_});
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const auto& h : json::parse(r.out))
-    if (h["origin"] == "observed") {
-      EXPECT_EQ(h["status"], "removed");
-    }
+  EXPECT_NE(r.out.find("obstacle_1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("removed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("stove"), std::string::npos) << r.out;
   r = hestia({"hazards", "--json", "--state", state_});
   EXPECT_EQ(json::parse(r.out).size(), 2u);
+}
 
-  // Keep-outs: hestia map draws box hazards without complaint.
-  ASSERT_EQ(hestia(cmd).code, 0);
-  r = hestia({"map", "--png", (dir_ / "map.png").string(), "--state", state_});
+TEST_F(Perceive, BoxHazardsAreKeepOuts) {
+  const auto s = hestia::testing::three_boxes(160, 120);
+  const auto cloud = write_cloud("boxes.pcd", s);
+  ASSERT_EQ(hestia({"perceive", "hazards", cloud, "--pose", pose_arg(s.pose), "--optical", "--state", state_}).code, 0);
+  const HRun r = hestia({"map", "--png", (dir_ / "map.png").string(), "--json", "--state", state_});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find("warning: hazard"), std::string::npos) << r.err;
+  EXPECT_EQ(json::parse(r.out)["hazards"], 5) << r.out;  // 2 marked + 3 boxes
 }
 
 TEST_F(Perceive, DetectionsGiveSpheres) {
@@ -200,34 +205,41 @@ TEST_F(Perceive, NoFloorIsExitTwoWithNoZones) {
   EXPECT_NE(r.err.find("floor"), std::string::npos) << r.err;
 }
 
-TEST_F(Perceive, DoorStateFromDepthChangesRouting) {
-  const auto closed = write_cloud("closed.pcd", hestia::testing::doorway(hestia::testing::DoorCase::Closed));
-  const auto open = write_cloud("open.pcd", hestia::testing::doorway(hestia::testing::DoorCase::Open));
-  const auto pose = pose_arg(hestia::testing::doorway(hestia::testing::DoorCase::Open).pose);
-  HRun r = hestia({"perceive", "door", "door_one", closed, "--pose", pose, "--optical", "--json", "--state", state_});
+TEST_F(Perceive, ClosedDoorFromDepthBlocksTheRoute) {
+  const auto sc = hestia::testing::doorway(hestia::testing::DoorCase::Closed);
+  const auto closed = write_cloud("closed.pcd", sc);
+  HRun r = hestia({"perceive", "door", "door_one", closed, "--pose", pose_arg(sc.pose), "--optical", "--json",
+                   "--state", state_});
   ASSERT_EQ(r.code, 0) << r.err;
-  json j = json::parse(r.out);
+  const json j = json::parse(r.out);
   EXPECT_EQ(j["state"], "closed");
   EXPECT_GT(j["confidence"].get<double>(), 0.9);
+  EXPECT_EQ(j["saved"], true);
   r = hestia({"route", "kitchen", "bedroom", "--json", "--state", state_});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(json::parse(r.out)["blocked_by"], json::array({"door_one"}));
   r = hestia({"state", "--json", "--state", state_});
-  bool seen = false;
   const json st = json::parse(r.out);
+  bool seen = false;
   for (const auto& d : st["doors"])
     if (d["door"] == "door_one") {
       seen = true;
       EXPECT_EQ(d["source"], "perception");
     }
-  EXPECT_TRUE(seen) << r.out << r.err;
+  EXPECT_TRUE(seen) << r.out;
+}
 
-  r = hestia({"perceive", "door", "door_one", open, "--pose", pose, "--optical", "--state", state_});
+TEST_F(Perceive, OpenDoorFromDepthAndUnknownNames) {
+  const auto so = hestia::testing::doorway(hestia::testing::DoorCase::Open);
+  const auto open = write_cloud("open.pcd", so);
+  HRun r = hestia({"door", "close", "door_one", "--state", state_});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = hestia({"perceive", "door", "door_one", open, "--pose", pose_arg(so.pose), "--optical", "--state", state_});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("door_one: open"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("was closed"), std::string::npos) << r.out;
   EXPECT_EQ(hestia({"route", "kitchen", "bedroom", "--state", state_}).code, 0);
-
-  r = hestia({"perceive", "door", "door_uno", open, "--pose", pose, "--state", state_});
+  r = hestia({"perceive", "door", "door_uno", open, "--dry-run", "--state", state_});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("door_one"), std::string::npos) << r.err;  // the suggestion
 }
