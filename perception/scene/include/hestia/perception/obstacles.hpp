@@ -24,7 +24,8 @@
 // for bad data: an empty cloud, all NaN, or no acceptable floor gives a
 // result with floor_found false, no zones and a message. Throws
 // std::invalid_argument for invalid parameters (naming the parameter).
-// Reentrant; no shared state.
+// Reentrant: no shared state; detect_obstacles keeps per-thread scratch
+// buffers (a few MB for a 640x480 frame) between calls.
 #pragma once
 
 #include <array>
