@@ -19,7 +19,7 @@ struct PlaneFit {
 
 // RANSAC plane (PCL SACSegmentation, coefficients refined on the inliers).
 // With `axis_z`, only planes whose normal is within eps_angle of z
-// (SACMODEL_PERPENDICULAR_PLANE). Fixed seed: repeatable.
+// (SACMODEL_PERPENDICULAR_PLANE). PCL's fixed seed: repeatable.
 PlaneFit ransac_plane(const std::vector<Point3>& points, double distance, int iterations, bool axis_z,
                       double eps_angle, std::vector<int>* inliers = nullptr);
 

@@ -11,7 +11,6 @@
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <cmath>
-#include <cstdlib>
 
 #include "internal.hpp"
 
@@ -33,8 +32,8 @@ PlaneFit fit(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, double distance, 
              double eps_angle, std::vector<int>* inliers_out) {
   PlaneFit r;
   if (cloud->size() < 3) return r;
-  // PCL's RANSAC draws samples with std::rand: seed it for repeatable runs.
-  std::srand(12345);
+  // PCL seeds its RANSAC generators with 12345 unless asked for a random
+  // seed: results are repeatable and no global state is touched.
   pcl::SACSegmentation<pcl::PointXYZ> seg;
   seg.setOptimizeCoefficients(true);
   seg.setModelType(axis_z ? pcl::SACMODEL_PERPENDICULAR_PLANE : pcl::SACMODEL_PLANE);

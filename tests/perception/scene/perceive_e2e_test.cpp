@@ -83,6 +83,25 @@ TEST_F(Perceive, HazardsDryRunPrintsZonesAndWritesNothing) {
   EXPECT_FALSE(fs::exists(state_));
 }
 
+TEST_F(Perceive, BaselineGivesTheSameZones) {
+  const auto s = hestia::testing::three_boxes(160, 120);
+  const auto cloud = write_cloud("boxes.pcd", s);
+  std::vector<std::string> cmd{"perceive", "hazards", cloud, "--pose", pose_arg(s.pose), "--optical", "--dry-run",
+                               "--json", "--state", state_};
+  const HRun fast = hestia(cmd);
+  cmd.push_back("--baseline");
+  const HRun base = hestia(cmd);
+  ASSERT_EQ(fast.code, 0) << fast.err;
+  ASSERT_EQ(base.code, 0) << base.err;
+  const json a = json::parse(fast.out), b = json::parse(base.out);
+  ASSERT_EQ(a.size(), 3u);
+  ASSERT_EQ(b.size(), 3u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i]["id"], b[i]["id"]);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[i]["center"][k].get<double>(), b[i]["center"][k].get<double>(), 0.03);
+  }
+}
+
 TEST_F(Perceive, HazardsAreSavedAndMergedOnReobservation) {
   const auto s = hestia::testing::three_boxes(320, 240);
   const auto cloud = write_cloud("boxes.pcd", s);
