@@ -1,6 +1,8 @@
 // Obstacles over the Ground Tracker: the fast path and the PCL baseline.
 // No PCL headers here: PCL's RANSAC and clustering are behind internal.hpp.
 #include <algorithm>
+#include <iomanip>
+#include <sstream>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -23,6 +25,12 @@ void check(bool ok, const char* name, const char* rule) {
 
 bool pos(double v) { return std::isfinite(v) && v > 0; }
 
+std::string fmt(double v, int digits = 2) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(digits) << v;
+  return o.str();
+}
+
 double height_of(const std::array<double, 4>& pl, const Point3& p) {
   return pl[0] * p.x + pl[1] * p.y + pl[2] * p.z + pl[3];
 }
@@ -39,15 +47,15 @@ bool accept_floor(PlaneFit& f, const OgtParams& p, const Point3& sensor, std::st
     for (double& v : c) v = -v;
   const double tilt = std::acos(std::clamp(c[2], -1.0, 1.0));
   if (tilt > p.floor_max_tilt + 1e-9) {
-    why = "the largest plane is tilted " + std::to_string(tilt * 180 / std::numbers::pi) +
-          " degrees from horizontal (floor_max_tilt " + std::to_string(p.floor_max_tilt * 180 / std::numbers::pi) +
+    why = "the largest plane is tilted " + fmt(tilt * 180 / std::numbers::pi, 1) +
+          " degrees from horizontal (floor_max_tilt " + fmt(p.floor_max_tilt * 180 / std::numbers::pi, 1) +
           "); no floor in view, or the sensor pose is wrong";
     return false;
   }
   const double z0 = floor_z(c, sensor.x, sensor.y);
   if (std::abs(z0) > p.floor_max_offset) {
-    why = "the floor plane found is at z = " + std::to_string(z0) + " m under the sensor, not within " +
-          std::to_string(p.floor_max_offset) + " m of z = 0; check the sensor pose (its z is the sensor's height)";
+    why = "the floor plane found is at z = " + fmt(z0, 3) + " m under the sensor, not within " +
+          fmt(p.floor_max_offset) + " m of z = 0; check the sensor pose (its z is the sensor's height)";
     return false;
   }
   return true;
@@ -217,8 +225,8 @@ OgtResult detect_obstacles(const Cloud& cloud, const SensorPose& pose, const Ogt
     surface = std::min(r.w, r.h) >= kMinFloorWidth;
   }
   if (!f.ok || !surface || f.inliers < std::max<std::size_t>(30, sample.size() / 10)) {
-    res.message = "no floor plane near z = 0 (within " + std::to_string(p.floor_max_offset) +
-                  " m): no floor in view, or the sensor pose is wrong";
+    res.message = "no floor plane near z = 0 (within " + fmt(p.floor_max_offset) +
+                  " m): no floor in view, or the sensor pose is wrong (--pose, --optical)";
     return res;
   }
   if (!accept_floor(f, p, sensor, res.message)) return res;
