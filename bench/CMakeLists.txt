@@ -23,3 +23,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS face)
 add_executable(people_bench people_bench.cpp)
 target_link_libraries(people_bench PRIVATE hestia::perception_people opencv_face benchmark::benchmark hestia_warnings)
 target_compile_definitions(people_bench PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# OGT: the fast path against the plain PCL pipeline on synthetic frames (issue #7).
+add_executable(perception_bench perception_bench.cpp)
+target_link_libraries(perception_bench PRIVATE hestia_synthetic_scene hestia::perception::scene
+                      benchmark::benchmark hestia_warnings)

@@ -17,6 +17,8 @@
 #include "heavy.hpp"
 #include "nav_commands.hpp"
 #include "people_cli.hpp"
+#include "hazards_cli.hpp"
+#include "perceive_cli.hpp"
 
 namespace hestia::controller {
 namespace {
@@ -268,6 +270,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   auto* map = add_map_subcommand(app, ma);
   PeopleArgs pea;
   auto* people = add_people_subcommand(app, pea);
+  PerceiveArgs pca;
+  auto* perceive = add_perceive_subcommand(app, pca);
+  HazardsArgs ha;
+  auto* hazards = add_hazards_subcommand(app, ha);
 
   try {
     app.parse(argc, argv);
@@ -291,6 +297,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (console->parsed()) return cmd_console(coa, std::cin, out, err);
     if (map->parsed()) return cmd_map(ma, out, err);
     if (people->parsed()) return cmd_people(pea, out, err);
+    if (perceive->parsed()) return cmd_perceive(pca, out, err);
+    if (hazards->parsed()) return cmd_hazards(ha, out, err);
   } catch (const Reported& r) {
     return r.code;
   } catch (const kb::Error& e) {

@@ -12,6 +12,7 @@
 #include "hestia/controller/cli.hpp"
 #include "nav_commands.hpp"
 #include "people_cli.hpp"
+#include "perceive_cli.hpp"
 
 namespace hestia::controller {
 
@@ -45,5 +46,6 @@ int run_in_full_binary(std::ostream& out, std::ostream& err) {
 int cmd_plan(const PlanArgs&, std::ostream& out, std::ostream& err) { return run_in_full_binary(out, err); }
 int cmd_map(const MapArgs&, std::ostream& out, std::ostream& err) { return run_in_full_binary(out, err); }
 int cmd_people(const PeopleArgs&, std::ostream& out, std::ostream& err) { return run_in_full_binary(out, err); }
+int cmd_perceive(const PerceiveArgs&, std::ostream& out, std::ostream& err) { return run_in_full_binary(out, err); }
 
 }  // namespace hestia::controller

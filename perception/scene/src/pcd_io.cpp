@@ -1,0 +1,268 @@
+// PCD files in and out (PCL's reader and writer), and pose transforms.
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/common/io.h>
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+#include <system_error>
+
+#include "hestia/perception/cloud.hpp"
+
+namespace hestia::perception {
+
+namespace {
+
+// PCL prints its own errors on stderr; Hestia reports them itself.
+struct QuietPcl {
+  pcl::console::VERBOSITY_LEVEL old = pcl::console::getVerbosityLevel();
+  QuietPcl() { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
+  ~QuietPcl() { pcl::console::setVerbosityLevel(old); }
+};
+
+void check_readable(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec))
+    throw CloudError("point cloud '" + file.string() + "': no such file; give the path of a .pcd file");
+  if (!std::filesystem::is_regular_file(file, ec))
+    throw CloudError("point cloud '" + file.string() + "': not a regular file; give the path of a .pcd file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw CloudError("point cloud '" + file.string() + "': cannot be opened for reading; check its permissions");
+}
+
+struct Header {
+  pcl::PCLPointCloud2 cloud;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+};
+
+[[noreturn]] void bad(const std::filesystem::path& file, int line, const std::string& what) {
+  throw CloudError(file.string() + ":" + std::to_string(line) + ":1: not a readable PCD file: " + what +
+                   "; check that it is a PCD v0.7 file");
+}
+
+// PCL's reader trusts the header and can crash on a damaged one, so the
+// header is checked here first: the keys, their numbers, and that the data
+// the header promises is in the file.
+void check_header(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  int n = 0;
+  std::size_t fields = 0, sizes = 0, types = 0, counts = 0, point_step = 0;
+  unsigned long long width = 0, height = 1, points = 0;
+  bool have_fields = false, have_width = false, have_points = false;
+  std::string data;
+  std::vector<unsigned long long> size_v, count_v;
+  auto number = [&](const std::string& word) -> unsigned long long {
+    if (word.empty() || word.size() > 12 || word.find_first_not_of("0123456789") != std::string::npos)
+      bad(file, n, "'" + word + "' is not a whole number");
+    return std::stoull(word);
+  };
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.size() > 4096) bad(file, n, "a header line is too long");
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string key, w;
+    ls >> key;
+    std::vector<std::string> words;
+    while (ls >> w) words.push_back(w);
+    if (key == "VERSION" || key == "VIEWPOINT") {
+    } else if (key == "FIELDS") {
+      fields = words.size();
+      have_fields = true;
+    } else if (key == "SIZE") {
+      sizes = words.size();
+      for (auto& x : words) size_v.push_back(number(x));
+    } else if (key == "TYPE") {
+      types = words.size();
+    } else if (key == "COUNT") {
+      counts = words.size();
+      for (auto& x : words) count_v.push_back(number(x));
+    } else if (key == "WIDTH") {
+      width = number(words.empty() ? "" : words[0]);
+      have_width = true;
+    } else if (key == "HEIGHT") {
+      height = number(words.empty() ? "" : words[0]);
+    } else if (key == "POINTS") {
+      points = number(words.empty() ? "" : words[0]);
+      have_points = true;
+    } else if (key == "DATA") {
+      data = words.empty() ? "" : words[0];
+      break;
+    } else {
+      bad(file, n, "unexpected '" + key + "' in the header");
+    }
+  }
+  if (!have_fields || fields == 0) bad(file, n, "no FIELDS line");
+  if (sizes != fields || types != fields || (counts != 0 && counts != fields))
+    bad(file, n, "FIELDS, SIZE, TYPE and COUNT do not have the same number of entries");
+  if (!have_width || !have_points) bad(file, n, "no WIDTH or POINTS line");
+  if (width * height != points) bad(file, n, "WIDTH x HEIGHT is not POINTS");
+  if (points > 100'000'000ULL) bad(file, n, "more than 100 million points");
+  for (std::size_t i = 0; i < fields; ++i) point_step += size_v[i] * (counts ? count_v[i] : 1);
+  if (data != "ascii" && data != "binary" && data != "binary_compressed")
+    bad(file, n, "DATA must be ascii, binary or binary_compressed");
+  const std::streamoff start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  const unsigned long long rest = start < 0 ? 0 : static_cast<unsigned long long>(size - start);
+  if (data == "binary" && rest < points * point_step) bad(file, n, "the binary data is shorter than POINTS says");
+  if (data == "binary_compressed") {
+    if (rest < 8) bad(file, n, "the compressed data is missing");
+    in.seekg(start);
+    std::uint32_t sz[2] = {0, 0};
+    in.read(reinterpret_cast<char*>(sz), 8);
+    if (sz[0] > rest - 8) bad(file, n, "the compressed data is shorter than its header says");
+    if (sz[1] != points * point_step) bad(file, n, "the compressed data does not hold POINTS points");
+  }
+}
+
+void read(const std::filesystem::path& file, Header& h, bool header_only) {
+  check_readable(file);
+  check_header(file);
+  QuietPcl quiet;
+  pcl::PCDReader reader;
+  int version = 0, type = 0;
+  unsigned int offset = 0;
+  int rc = 0;
+  try {
+    rc = header_only ? reader.readHeader(file.string(), h.cloud, h.origin, h.orientation, version, type, offset)
+                     : reader.read(file.string(), h.cloud, h.origin, h.orientation, version);
+  } catch (const std::exception& e) {
+    throw CloudError("point cloud '" + file.string() + "': not a readable PCD file (" + e.what() +
+                     "); check that it is a PCD v0.7 file");
+  }
+  if (rc < 0)
+    throw CloudError("point cloud '" + file.string() +
+                     "': not a readable PCD file (bad header or truncated data); check that it is a PCD v0.7 file");
+}
+
+}  // namespace
+
+Cloud load_pcd(const std::filesystem::path& file) {
+  Header h;
+  read(file, h, false);
+  int fx = -1, fy = -1, fz = -1;
+  for (std::size_t i = 0; i < h.cloud.fields.size(); ++i) {
+    const auto& f = h.cloud.fields[i];
+    if (f.name == "x") fx = static_cast<int>(i);
+    if (f.name == "y") fy = static_cast<int>(i);
+    if (f.name == "z") fz = static_cast<int>(i);
+  }
+  if (fx < 0 || fy < 0 || fz < 0)
+    throw CloudError("point cloud '" + file.string() + "': has no x, y and z fields; Hestia needs 3D points");
+  for (int fi : {fx, fy, fz}) {
+    const auto& f = h.cloud.fields[static_cast<std::size_t>(fi)];
+    if (f.datatype != pcl::PCLPointField::FLOAT32 && f.datatype != pcl::PCLPointField::FLOAT64)
+      throw CloudError("point cloud '" + file.string() + "': field " + f.name +
+                       " is not a floating-point number; Hestia needs float x, y, z");
+  }
+  Cloud c;
+  const std::size_t n = std::size_t{h.cloud.width} * h.cloud.height;
+  if (h.cloud.data.size() < n * h.cloud.point_step)
+    throw CloudError("point cloud '" + file.string() + "': holds fewer points than its header says; the file is truncated");
+  c.points.resize(n);
+  c.width = h.cloud.width;
+  c.height = h.cloud.height == 0 ? 1 : h.cloud.height;
+  auto get = [&](std::size_t i, int fi) -> float {
+    const auto& f = h.cloud.fields[static_cast<std::size_t>(fi)];
+    const std::uint8_t* p = h.cloud.data.data() + i * h.cloud.point_step + f.offset;
+    if (f.datatype == pcl::PCLPointField::FLOAT32) {
+      float v;
+      std::memcpy(&v, p, sizeof v);
+      return v;
+    }
+    double v;
+    std::memcpy(&v, p, sizeof v);
+    return static_cast<float>(v);
+  };
+  for (std::size_t i = 0; i < n; ++i) c.points[i] = {get(i, fx), get(i, fy), get(i, fz)};
+  if (c.height == 1) c.width = static_cast<std::uint32_t>(n);
+  return c;
+}
+
+SensorPose pcd_viewpoint(const std::filesystem::path& file) {
+  Header h;
+  read(file, h, true);
+  SensorPose p;
+  p.x = h.origin[0];
+  p.y = h.origin[1];
+  p.z = h.origin[2];
+  const Eigen::Vector3f rpy = h.orientation.normalized().toRotationMatrix().eulerAngles(2, 1, 0);
+  p.yaw = rpy[0];
+  p.pitch = rpy[1];
+  p.roll = rpy[2];
+  return p;
+}
+
+void save_pcd(const std::filesystem::path& file, const Cloud& cloud) {
+  pcl::PCLPointCloud2 c;
+  c.width = cloud.organized() ? cloud.width : static_cast<std::uint32_t>(cloud.points.size());
+  c.height = cloud.organized() ? cloud.height : 1;
+  const char* names[3] = {"x", "y", "z"};
+  for (std::uint32_t i = 0; i < 3; ++i) {
+    pcl::PCLPointField f;
+    f.name = names[i];
+    f.offset = 4 * i;
+    f.datatype = pcl::PCLPointField::FLOAT32;
+    f.count = 1;
+    c.fields.push_back(f);
+  }
+  c.point_step = 12;
+  c.row_step = c.point_step * c.width;
+  c.is_dense = false;
+  c.data.resize(cloud.points.size() * 12);
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) std::memcpy(c.data.data() + 12 * i, &cloud.points[i], 12);
+  QuietPcl quiet;
+  pcl::PCDWriter writer;
+  int rc = -1;
+  try {
+    rc = writer.writeBinary(file.string(), c);
+  } catch (const std::exception& e) {
+    throw CloudError("point cloud '" + file.string() + "': cannot be written (" + e.what() + ")");
+  }
+  if (rc < 0) throw CloudError("point cloud '" + file.string() + "': cannot be written; check the folder exists and is writable");
+}
+
+Transform to_transform(const SensorPose& p) {
+  const double cr = std::cos(p.roll), sr = std::sin(p.roll), cp = std::cos(p.pitch), sp = std::sin(p.pitch),
+               cy = std::cos(p.yaw), sy = std::sin(p.yaw);
+  const double r[3][3] = {{cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr},
+                          {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr},
+                          {-sp, cp * sr, cp * cr}};
+  Transform t;
+  // Optical (x right, y down, z forward) to body (x forward, y left, z up).
+  const double o[3][3] = {{0, 0, 1}, {-1, 0, 0}, {0, -1, 0}};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      double v = 0;
+      if (p.optical)
+        for (int k = 0; k < 3; ++k) v += r[i][k] * o[k][j];
+      else
+        v = r[i][j];
+      t.m[i][j] = v;
+    }
+  }
+  t.m[0][3] = p.x;
+  t.m[1][3] = p.y;
+  t.m[2][3] = p.z;
+  return t;
+}
+
+Cloud transformed(const Cloud& cloud, const SensorPose& pose) {
+  const Transform t = to_transform(pose);
+  Cloud out;
+  out.width = cloud.width;
+  out.height = cloud.height;
+  out.points.resize(cloud.points.size());
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) out.points[i] = t.apply(cloud.points[i]);
+  return out;
+}
+
+}  // namespace hestia::perception
