@@ -13,3 +13,6 @@ target_link_libraries(hestia_controller PRIVATE PkgConfig::LIBEDIT)
 
 add_executable(hestia src/main.cpp)
 target_link_libraries(hestia PRIVATE hestia::controller hestia_warnings)
+
+# hestia map rooms (navigation: room segmentation, draft facts).
+target_sources(hestia_controller PRIVATE src/map_rooms_cli.cpp src/map_rooms_commands.cpp)

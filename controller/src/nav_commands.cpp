@@ -216,7 +216,11 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
 }
 
 int cmd_map(const MapArgs& a, std::ostream& out, std::ostream& err) {
+  if (a.rooms_cmd && a.rooms_cmd->parsed()) return cmd_map_rooms(a.rooms, out, err);
   Command c(a.kb, out, err);
+  if (a.png.empty())
+    c.fail("usage", "hestia map needs --png FILE (draw the house) or a subcommand: rooms; see hestia map --help",
+           kInputError);
   kb::Engine& e = c.kb().engine();
   const nav::Scene scene = scene_of(c, e);
   const std::string map_file = map_path(e, a.map);
@@ -257,11 +261,15 @@ CLI::App* add_plan_subcommand(CLI::App& app, PlanArgs& a) {
 }
 
 CLI::App* add_map_subcommand(CLI::App& app, MapArgs& a) {
-  auto* cmd = app.add_subcommand("map", "Draw the house: map, rooms, doors by state, hazards, connections");
-  cmd->add_option("--png", a.png, "the PNG to write")->required();
+  auto* cmd = app.add_subcommand(
+      "map", "Draw the house: map, rooms, doors by state, hazards, connections; or `map rooms`: propose rooms");
+  cmd->add_option("--png", a.png, "the PNG to write (required when drawing the house)");
   cmd->add_option("--map", a.map, "occupancy map (map_server YAML); default: the facts' map/1, else a blank canvas");
   add_kb_options(cmd, a.kb);
-  cmd->footer("Example: hestia map --png house.png --facts examples/aws_small_house/house.pl");
+  cmd->require_subcommand(0, 1);
+  a.rooms_cmd = add_map_rooms_subcommand(*cmd, a.rooms);
+  cmd->footer("Example: hestia map --png house.png --facts examples/aws_small_house/house.pl\n"
+              "         hestia map rooms MAP.yaml --out draft.pl --png rooms.png");
   return cmd;
 }
 

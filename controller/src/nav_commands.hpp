@@ -8,6 +8,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "map_rooms_cli.hpp"
 
 namespace hestia::controller {
 
@@ -25,7 +26,10 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err);
 struct MapArgs {
   KbOptions kb;
   std::string map;  // empty: the facts' map/1, else the house on a blank canvas
-  std::string png;  // required
+  std::string png;  // required unless a subcommand runs
+  // hestia map rooms ...: set by add_map_subcommand, run by cmd_map.
+  MapRoomsArgs rooms;
+  CLI::App* rooms_cmd = nullptr;
 };
 int cmd_map(const MapArgs& a, std::ostream& out, std::ostream& err);
 

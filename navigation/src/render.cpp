@@ -12,7 +12,7 @@ namespace {
 
 const cv::Scalar kFree(255, 255, 255), kOccupied(0, 0, 0), kUnknown(205, 205, 205);
 const cv::Scalar kEdge(200, 120, 40), kNode(200, 120, 40), kOpen(40, 170, 40), kClosed(30, 30, 220),
-    kUnknownDoor(0, 170, 240), kHazard(0, 140, 255), kPath(200, 0, 200), kText(20, 20, 20);
+    kUnknownDoor(0, 170, 240), kHazard(0, 140, 255), kPath(200, 0, 200), kText(20, 20, 20), kDoorText(20, 20, 140);
 
 struct View {
   const OccupancyMap& map;
@@ -24,6 +24,14 @@ struct View {
             static_cast<int>(std::lround((p.y - offset.y) * scale))};
   }
 };
+
+// Light colours far apart for neighbouring labels (golden-angle hues).
+cv::Vec3b pastel(int label) {
+  const int hue = static_cast<int>(std::lround(std::fmod(label * 137.508, 360.0) / 2));  // OpenCV hue: 0..179
+  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(hue, 70, 250)), bgr;
+  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+  return bgr.at<cv::Vec3b>(0, 0);
+}
 
 }  // namespace
 
@@ -71,12 +79,16 @@ cv::Mat render(const OccupancyMap& map, const Scene& scene, const RenderOptions&
       roi = cv::Rect(c0, r0, c1 - c0 + 1, r1 - r0 + 1);
     }
   }
+  const bool tint = scene.room_labels.type() == CV_32SC1 && scene.room_labels.rows == map.rows() &&
+                    scene.room_labels.cols == map.cols();
   cv::Mat base(roi.height, roi.width, CV_8UC3);
   for (int r = 0; r < roi.height; ++r)
     for (int c = 0; c < roi.width; ++c) {
       const std::int8_t v = map.value({r + roi.y, c + roi.x});
       cv::Scalar col = v == 0 ? kFree : v == 100 ? kOccupied : v == -1 ? kUnknown : cv::Scalar(255 - 2.5 * v, 255 - 2.5 * v, 255 - 2.5 * v);
       base.at<cv::Vec3b>(r, c) = cv::Vec3b(static_cast<uchar>(col[0]), static_cast<uchar>(col[1]), static_cast<uchar>(col[2]));
+      if (tint && v == 0)
+        if (const int l = scene.room_labels.at<int>(r + roi.y, c + roi.x); l > 0) base.at<cv::Vec3b>(r, c) = pastel(l);
     }
   cv::Mat img;
   cv::resize(base, img, cv::Size(), scale, scale, cv::INTER_NEAREST);
@@ -130,6 +142,12 @@ cv::Mat render(const OccupancyMap& map, const Scene& scene, const RenderOptions&
     } else {
       cv::circle(img, p, 3, kNode, cv::FILLED, cv::LINE_AA);
     }
+  }
+  for (const auto& n : scene.nodes) {
+    if (n.kind != SceneNode::Kind::Door) continue;
+    const cv::Point p = view.px(n.x, n.y) + cv::Point(7, 12);
+    cv::putText(img, n.name, p, cv::FONT_HERSHEY_SIMPLEX, 0.32, cv::Scalar(255, 255, 255), 3, cv::LINE_AA);
+    cv::putText(img, n.name, p, cv::FONT_HERSHEY_SIMPLEX, 0.32, kDoorText, 1, cv::LINE_AA);
   }
   for (const auto& n : scene.nodes) {
     if (n.kind != SceneNode::Kind::Room) continue;

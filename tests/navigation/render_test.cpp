@@ -81,6 +81,44 @@ TEST_F(Render, BlankMapCoversTheScene) {
   EXPECT_NEAR(m.cols() * 0.05, 8.5, 0.06);
 }
 
+// Dark-red text pixels (door names) in the box below and right of a door.
+int door_text_pixels(const cv::Mat& img, const OccupancyMap& m, double x, double y, int scale) {
+  const cv::Point2d p = m.world_to_image(x, y);
+  const cv::Rect box(static_cast<int>(p.x * scale) + 6, static_cast<int>(p.y * scale) + 2, 60, 14);
+  int n = 0;
+  for (int r = box.y; r < box.y + box.height && r < img.rows; ++r)
+    for (int c = box.x; c < box.x + box.width && c < img.cols; ++c) {
+      const cv::Vec3b px = img.at<cv::Vec3b>(r, c);
+      if (px[2] > px[0] + 40 && px[2] > px[1] + 40 && px[0] < 160) ++n;
+    }
+  return n;
+}
+
+TEST_F(Render, WritesDoorNamesBesideTheirDoors) {
+  const OccupancyMap m = free_map();
+  Scene named, unnamed;
+  named.nodes = {{"door_a", SceneNode::Kind::Door, 2.0, 1.5, "closed"}};
+  unnamed.nodes = {{"", SceneNode::Kind::Door, 2.0, 1.5, "closed"}};
+  const RenderOptions o{.scale = 4, .crop = false};
+  EXPECT_GT(door_text_pixels(render(m, named, o), m, 2.0, 1.5, 4), 10);
+  EXPECT_EQ(door_text_pixels(render(m, unnamed, o), m, 2.0, 1.5, 4), 0);
+}
+
+TEST_F(Render, TintsSegmentedRoomsByLabel) {
+  const OccupancyMap m = free_map();
+  Scene s;
+  s.room_labels = cv::Mat::zeros(m.rows(), m.cols(), CV_32SC1);
+  s.room_labels(cv::Rect(0, 10, 30, 30)).setTo(1);
+  s.room_labels(cv::Rect(30, 10, 30, 30)).setTo(2);
+  const cv::Mat img = render(m, s, RenderOptions{.scale = 1, .crop = false});
+  const cv::Vec3b a = img.at<cv::Vec3b>(20, 10), b = img.at<cv::Vec3b>(20, 50), plain = img.at<cv::Vec3b>(5, 10);
+  EXPECT_EQ(plain, cv::Vec3b(255, 255, 255));
+  EXPECT_NE(a, plain);
+  EXPECT_NE(b, plain);
+  EXPECT_NE(a, b);
+  EXPECT_EQ(img.at<cv::Vec3b>(0, 10), cv::Vec3b(0, 0, 0));  // walls stay black
+}
+
 TEST_F(Render, WriteErrorNamesTheFile) {
   try {
     write_png(dir_ / "no" / "such" / "dir" / "x.png", cv::Mat(2, 2, CV_8UC3, cv::Scalar(0)));

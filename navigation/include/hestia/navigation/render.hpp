@@ -7,8 +7,10 @@
 //   world<->cell transform, so north is up when the map's yaw is 0.
 // - Colours: free floor white, obstacles black, unknown grey; hazards shaded
 //   orange; route-graph edges thin blue; doors green (open), red (closed),
-//   amber (unknown); other nodes small blue dots; room names in black at
-//   their waypoints; planned paths thick magenta with their poses as dots.
+//   amber (unknown), each with its name in small dark red; other nodes small
+//   blue dots; room names in black at their waypoints; planned paths thick
+//   magenta with their poses as dots; segmented rooms (room_labels) tinted
+//   with one pastel colour per label.
 // - render() never throws for odd data (points outside the map are clipped);
 //   write_png() throws MapError naming the file when it cannot be written.
 // - Thread safety: pure functions.
@@ -41,6 +43,9 @@ struct Scene {
   std::vector<SceneEdge> edges;
   std::vector<Hazard> hazards;
   std::vector<Segment> segments;
+  // Optional: CV_32SC1 of the map's size; cells with label k > 0 are tinted
+  // with colour k (hestia map rooms). Ignored when empty or of another size.
+  cv::Mat room_labels;
 };
 
 struct RenderOptions {
