@@ -14,10 +14,21 @@ if(NOT TARGET hestia_ompl)
   target_link_libraries(hestia_ompl INTERFACE ${OMPL_LIBRARIES} Eigen3::Eigen)
 endif()
 
-add_library(hestia_navigation src/map.cpp src/planner.cpp src/render.cpp)
+add_library(hestia_navigation src/map.cpp src/planner.cpp src/render.cpp src/rooms.cpp)
 add_library(hestia::navigation ALIAS hestia_navigation)
 target_include_directories(hestia_navigation PUBLIC include)
 target_include_directories(hestia_navigation SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(hestia_navigation
   PUBLIC opencv_core opencv_imgproc opencv_imgcodecs
   PRIVATE hestia_ompl yaml-cpp Eigen3::Eigen hestia_warnings)
+
+# OctoMap from point clouds (octomap.cpp) and PCD reading (pcd_io.cpp, the
+# only file here that includes PCL: its headers are slow to compile).
+find_package(octomap REQUIRED)
+# PCL through pkg-config: its CMake config drags in VTK, which needs the C
+# language for MPI. Only pcl_io and pcl_common are linked (pkg-config's
+# pcl_io would add OpenNI too).
+pkg_check_modules(PCL_IO REQUIRED pcl_io)
+target_sources(hestia_navigation PRIVATE src/octomap.cpp src/pcd_io.cpp)
+target_include_directories(hestia_navigation SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${PCL_IO_INCLUDE_DIRS})
+target_link_libraries(hestia_navigation PUBLIC ${OCTOMAP_LIBRARIES} PRIVATE pcl_io pcl_common)

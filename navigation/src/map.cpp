@@ -3,6 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <fstream>
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -182,6 +184,30 @@ OccupancyMap load_map_yaml(const std::filesystem::path& yaml) {
     }
   }
   return OccupancyMap(std::move(values), std::move(m));
+}
+
+void save_map_yaml(const OccupancyMap& map, const std::filesystem::path& yaml) {
+  const std::filesystem::path pgm = std::filesystem::path(yaml).replace_extension(".pgm");
+  cv::Mat img(map.rows(), map.cols(), CV_8UC1);
+  for (int r = 0; r < map.rows(); ++r)
+    for (int c = 0; c < map.cols(); ++c) {
+      const std::int8_t v = map.value({r, c});
+      img.at<std::uint8_t>(r, c) = v == -1 ? 205 : v > 50 ? 0 : 254;
+    }
+  bool ok = false;
+  try {
+    ok = !img.empty() && cv::imwrite(pgm.string(), img);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok) throw MapError(pgm, "cannot write the map image: check that the folder exists and is writable");
+  std::ofstream f(yaml);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "origin: [%.6f, %.6f, %.6f]\n", map.origin().x, map.origin().y, map.origin().yaw);
+  f << "image: " << pgm.filename().string() << "\nresolution: " << std::to_string(map.resolution()) << "\n"
+    << buf << "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  f.close();
+  if (!f) throw MapError(yaml, "cannot write the map YAML: check that the folder exists and is writable");
 }
 
 }  // namespace hestia::navigation

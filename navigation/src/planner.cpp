@@ -278,7 +278,7 @@ std::vector<Point2> simplify(const ClearanceGrid& grid, std::vector<Point2> pts)
 std::vector<Point2> plan_segment(const ClearanceGrid& grid, const Waypoint& a, const Waypoint& b,
                                  const PlanOptions& options, unsigned seed) {
   const Point2 pa{a.x, a.y}, pb{b.x, b.y};
-  if (grid.segment_free(pa, pb)) return {pa, pb};
+  if (options.try_straight && grid.segment_free(pa, pb)) return {pa, pb};
   const OccupancyMap& map = grid.map();
   if (!grid.connected(map.world_to_cell(a.x, a.y), map.world_to_cell(b.x, b.y)))
     throw NoPathError(a.node, b.node, "no free way joins them on the map for a robot of this radius");
@@ -324,7 +324,7 @@ std::vector<Point2> plan_segment(const ClearanceGrid& grid, const Waypoint& a, c
     }
     pts.front() = pa;
     pts.back() = pb;
-    return simplify(grid, std::move(pts));
+    return options.simplify ? simplify(grid, std::move(pts)) : pts;
   };
 
   // RRTConnect picks a way round each obstacle at random: keep the

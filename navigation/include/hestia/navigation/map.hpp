@@ -109,4 +109,11 @@ class OccupancyMap {
 // its image. Throws MapError.
 OccupancyMap load_map_yaml(const std::filesystem::path& yaml);
 
+// Writes the map as map_server does (map_saver): `yaml` plus a PGM beside
+// it named after it (house.yaml -> house.pgm), trinary: 0 occupied, 254
+// free, 205 unknown (scale values > 50 as occupied, others free),
+// negate 0, occupied_thresh 0.65, free_thresh 0.196, the map's origin.
+// load_map_yaml() of the result gives the same cells. Throws MapError.
+void save_map_yaml(const OccupancyMap& map, const std::filesystem::path& yaml);
+
 }  // namespace hestia::navigation

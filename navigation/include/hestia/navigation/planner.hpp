@@ -66,6 +66,10 @@ struct PlanOptions {
   double time_budget_s = 1.0;  // per segment, > 0
   unsigned seed = 1;           // 0: OMPL's own seeding (not repeatable)
   int attempts = 8;            // RRTConnect runs per segment; the shortest is kept
+  // For measuring against the raw planner (bench/nav_bench): false skips
+  // the straight-line try / the shortcutting of each run.
+  bool try_straight = true;
+  bool simplify = true;
 };
 
 struct Segment {

@@ -1,0 +1,115 @@
+// A 3D occupancy map (OctoMap) built from point clouds, saved and loaded as
+// .bt files, and projected to a 2D occupancy grid over the robot's height
+// band (which map.hpp's save_map_yaml() writes for `hestia plan --map`).
+//
+// Contract
+// - Units and frames: metres and radians. Points are given in the frame of
+//   the cloud (e.g. a camera's optical frame: z forward, x right, y down);
+//   SensorPose is the pose of that frame in the map frame (REP-103: x east,
+//   y north, z up), roll about x, then pitch about y, then yaw about z
+//   (R = Rz(yaw) Ry(pitch) Rx(roll), as OctoMap's pose6d and ROS). The
+//   sensor is at the frame's origin. A camera optical frame looking along
+//   map x from height h is {0, 0, h, -pi/2, 0, -pi/2}.
+// - insert(): each point is a beam end from the sensor: cells along the
+//   beam become more likely free, the end cell more likely occupied
+//   (OctoMap's default sensor model: hit 0.7, miss 0.4, clamped to
+//   [0.12, 0.97]). Non-finite points (NaN in organized clouds) are skipped.
+//   With max_range > 0, longer beams are cut there and mark no obstacle.
+// - project(z_min, z_max): a cell of the grid (the octree's resolution,
+//   aligned with its voxels) is occupied when any occupied voxel in the band
+//   lies over it, free when only free voxels do, unknown (-1) otherwise.
+// - Errors: bad arguments throw std::invalid_argument; files that cannot be
+//   read or written throw MapError naming the file and what to do.
+// - Thread safety: const members may be called from several threads at
+//   once; insert() needs exclusive access. OctoMap itself may use OpenMP
+//   inside one insert().
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "hestia/navigation/map.hpp"
+
+namespace octomap {
+class OcTree;
+}
+namespace pcl {
+struct PointXYZ;
+template <typename PointT>
+class PointCloud;
+}  // namespace pcl
+
+namespace hestia::navigation {
+
+struct Point3 {
+  float x = 0, y = 0, z = 0;
+};
+
+struct SensorPose {
+  double x = 0, y = 0, z = 0;           // metres, map frame
+  double roll = 0, pitch = 0, yaw = 0;  // radians
+};
+
+struct InsertOptions {
+  double max_range = 5.0;  // metres; <= 0: whole beams
+  bool discretize = true;  // one ray per end voxel (OctoMap computeDiscreteUpdate)
+  // > 0: before inserting, keep one point (the first) per cube of this side
+  // (metres, in the cloud's frame); 0: every point.
+  double downsample = 0;
+};
+
+struct InsertStats {
+  std::size_t points = 0;    // given
+  std::size_t inserted = 0;  // finite, after downsampling
+  double ms = 0;             // wall time of the insertion
+};
+
+class OctoMap3D {
+ public:
+  // resolution: metres per voxel, in (0, 10]. Throws std::invalid_argument.
+  explicit OctoMap3D(double resolution = 0.05);
+  OctoMap3D(OctoMap3D&&) noexcept;
+  OctoMap3D& operator=(OctoMap3D&&) noexcept;
+  ~OctoMap3D();
+
+  // Reads a binary OctoMap (.bt, as octomap's writeBinary / octomap_saver
+  // write). Throws MapError.
+  static OctoMap3D load(const std::filesystem::path& bt);
+  // Throws MapError.
+  void save(const std::filesystem::path& bt) const;
+
+  InsertStats insert(const std::vector<Point3>& points, const SensorPose& pose, const InsertOptions& options = {});
+
+  double resolution() const;
+  std::size_t leaf_count() const;
+  std::size_t memory_bytes() const;
+  // Bounds of the known space; false when nothing is known yet.
+  bool bounds(Point3& min, Point3& max) const;
+  // Free, Occupied, or Unknown (never observed) at a point.
+  CellState state(double x, double y, double z) const;
+
+  // The 2D grid over z in [z_min, z_max] (z_min < z_max). An empty map
+  // gives a 1 x 1 unknown grid.
+  OccupancyMap project(double z_min, double z_max) const;
+
+  // The underlying tree, for callers that need OctoMap's own API.
+  const octomap::OcTree& tree() const { return *tree_; }
+
+ private:
+  explicit OctoMap3D(std::unique_ptr<octomap::OcTree> tree);
+  std::unique_ptr<octomap::OcTree> tree_;
+};
+
+// Reads the x, y, z of every point of a PCD file (ascii, binary or
+// binary_compressed; any point type with x, y, z). Throws MapError. PCL is
+// used only in this function's translation unit (pcd_io.cpp).
+std::vector<Point3> read_pcd(const std::filesystem::path& pcd);
+
+// A frame from perception as points for insert() (NaNs kept: insert()
+// skips them). Include <pcl/point_cloud.h> and <pcl/point_types.h> to call
+// it; defined in pcd_io.cpp.
+std::vector<Point3> to_points(const pcl::PointCloud<pcl::PointXYZ>& cloud);
+
+}  // namespace hestia::navigation
