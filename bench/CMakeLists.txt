@@ -16,3 +16,9 @@ add_executable(console_bench console_bench.cpp)
 target_link_libraries(console_bench PRIVATE benchmark::benchmark util hestia_warnings)
 target_compile_definitions(console_bench PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>")
 add_dependencies(console_bench hestia)
+
+# Navigation: segment planning on the AWS house against raw RRTConnect and
+# the grid optimum; OctoMap insertion against plain insertPointCloud.
+add_executable(nav_bench nav_bench.cpp)
+target_link_libraries(nav_bench PRIVATE hestia::navigation benchmark::benchmark hestia_warnings)
+target_compile_definitions(nav_bench PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

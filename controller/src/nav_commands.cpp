@@ -170,6 +170,7 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
   opt.robot_radius = a.robot_radius;
   opt.unknown_is_free = a.unknown_free;
   opt.time_budget_s = a.time_budget;
+  opt.attempts = a.attempts;
   std::vector<nav::Segment> segments;
   try {
     segments = nav::plan_route(map, waypoints, scene.hazards, opt);
@@ -249,6 +250,10 @@ CLI::App* add_plan_subcommand(CLI::App& app, PlanArgs& a) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_flag("--unknown-free", a.unknown_free, "plan through unknown map cells (default: they are obstacles)");
+  cmd->add_option("--attempts", a.attempts,
+                  "RRTConnect runs per segment, the shortest kept (8: fewer detours, ~10x the time)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   cmd->add_option("--time-budget", a.time_budget, "seconds the planner may spend per segment")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

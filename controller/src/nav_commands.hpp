@@ -20,6 +20,7 @@ struct PlanArgs {
   double robot_radius = 0.25;
   bool unknown_free = false;
   double time_budget = 1.0;  // seconds per segment
+  int attempts = 1;          // RRTConnect runs per segment, the shortest kept
 };
 int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err);
 

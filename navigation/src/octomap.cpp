@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -74,10 +75,63 @@ InsertStats OctoMap3D::insert(const std::vector<Point3>& points, const SensorPos
   }
   st.inserted = cloud.size();
   const octomap::pose6d frame(pose.x, pose.y, pose.z, pose.roll, pose.pitch, pose.yaw);
-  tree_->insertPointCloud(cloud, octomap::point3d(0, 0, 0), frame, o.max_range > 0 ? o.max_range : -1.0, false,
-                          o.discretize);
+  if (o.discretize && o.free_ray_cube > tree_->getResolution()) {
+    insert_coarse_rays(cloud, frame, o);
+  } else {
+    tree_->insertPointCloud(cloud, octomap::point3d(0, 0, 0), frame, o.max_range > 0 ? o.max_range : -1.0, false,
+                            o.discretize);
+  }
   st.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return st;
+}
+
+void OctoMap3D::insert_coarse_rays(const octomap::Pointcloud& cloud, const octomath::Pose6D& frame,
+                                   const InsertOptions& o) {
+  octomap::OcTree& t = *tree_;
+  const octomap::point3d origin = frame.trans();
+  const double max_range = o.max_range > 0 ? o.max_range : std::numeric_limits<double>::infinity();
+  octomap::KeySet occupied, free_cells, cubes;
+  const double inv = 1.0 / o.free_ray_cube;
+  octomap::KeyRay ray;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const octomap::point3d p = frame.transform(cloud[i]);
+    const octomap::point3d d = p - origin;
+    const double range = d.norm();
+    octomap::point3d end = p;
+    if (range > max_range) {
+      end = origin + d * static_cast<float>(max_range / range);
+    } else {
+      octomap::OcTreeKey k;
+      if (t.coordToKeyChecked(p, k)) occupied.insert(k);
+    }
+    // One beam per coarse cube of beam ends (cube keys reuse OcTreeKey's
+    // three 16-bit fields, offset so that negative cubes fit).
+    const auto cube = [&](float v) { return static_cast<octomap::key_type>(static_cast<int>(std::floor(v * inv)) + 32768); };
+    if (!cubes.insert(octomap::OcTreeKey(cube(end.x()), cube(end.y()), cube(end.z()))).second) continue;
+    if (t.computeRayKeys(origin, end, ray)) free_cells.insert(ray.begin(), ray.end());
+    if (range > max_range) {
+      octomap::OcTreeKey k;
+      if (t.coordToKeyChecked(end, k)) free_cells.insert(k);
+    }
+  }
+  for (const auto& k : free_cells)
+    if (!occupied.count(k)) t.updateNode(k, false, true);
+  for (const auto& k : occupied) t.updateNode(k, true, true);
+  t.updateInnerOccupancy();
+}
+
+double OctoMap3D::free_volume() const {
+  double v = 0;
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it)
+    if (!tree_->isNodeOccupied(*it)) v += std::pow(it.getSize(), 3);
+  return v;
+}
+
+double OctoMap3D::occupied_volume() const {
+  double v = 0;
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it)
+    if (tree_->isNodeOccupied(*it)) v += std::pow(it.getSize(), 3);
+  return v;
 }
 
 double OctoMap3D::resolution() const { return tree_->getResolution(); }

@@ -34,6 +34,11 @@
 
 namespace octomap {
 class OcTree;
+class Pointcloud;
+class OcTreeKey;
+}  // namespace octomap
+namespace octomath {
+class Pose6D;
 }
 namespace pcl {
 struct PointXYZ;
@@ -53,11 +58,18 @@ struct SensorPose {
 };
 
 struct InsertOptions {
-  double max_range = 5.0;  // metres; <= 0: whole beams
+  double max_range = 4.0;  // metres; <= 0: whole beams
   bool discretize = true;  // one ray per end voxel (OctoMap computeDiscreteUpdate)
   // > 0: before inserting, keep one point (the first) per cube of this side
   // (metres, in the cloud's frame); 0: every point.
   double downsample = 0;
+  // > 0 (and discretize): every end voxel is marked occupied, but free
+  // space is traced only along one beam per cube of this side (metres, map
+  // frame) around the beam ends: near the sensor the beams overlap anyway.
+  // 0: one beam per end voxel (OctoMap's computeDiscreteUpdate). Measured
+  // (docs/benchmarks.md): 0.15 m is 2.7x faster but loses half the free
+  // space seen, so it is off by default.
+  double free_ray_cube = 0;
 };
 
 struct InsertStats {
@@ -85,6 +97,9 @@ class OctoMap3D {
   double resolution() const;
   std::size_t leaf_count() const;
   std::size_t memory_bytes() const;
+  // Known volume (m³) of the free and of the occupied leaves.
+  double free_volume() const;
+  double occupied_volume() const;
   // Bounds of the known space; false when nothing is known yet.
   bool bounds(Point3& min, Point3& max) const;
   // Free, Occupied, or Unknown (never observed) at a point.
@@ -99,6 +114,7 @@ class OctoMap3D {
 
  private:
   explicit OctoMap3D(std::unique_ptr<octomap::OcTree> tree);
+  void insert_coarse_rays(const octomap::Pointcloud& cloud, const octomath::Pose6D& frame, const InsertOptions& o);
   std::unique_ptr<octomap::OcTree> tree_;
 };
 

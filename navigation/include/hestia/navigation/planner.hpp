@@ -65,7 +65,11 @@ struct PlanOptions {
   bool unknown_is_free = false;
   double time_budget_s = 1.0;  // per segment, > 0
   unsigned seed = 1;           // 0: OMPL's own seeding (not repeatable)
-  int attempts = 8;            // RRTConnect runs per segment; the shortest is kept
+  // RRTConnect runs per segment; the shortest is kept. 1 meets the issue's
+  // targets (docs/benchmarks.md: median 1.07x the grid optimum at 1.5x raw
+  // RRTConnect's time); 8 trims the worst detours (p90 1.09x, max 1.6x)
+  // at ~10x the time.
+  int attempts = 1;
   // For measuring against the raw planner (bench/nav_bench): false skips
   // the straight-line try / the shortcutting of each run.
   bool try_straight = true;
