@@ -16,3 +16,6 @@ target_link_libraries(hestia PRIVATE hestia::controller hestia_warnings)
 
 # hestia map rooms (navigation: room segmentation, draft facts).
 target_sources(hestia_controller PRIVATE src/map_rooms_cli.cpp src/map_rooms_commands.cpp)
+
+# hestia map octomap (navigation: OctoMap from point clouds, 2D projection).
+target_sources(hestia_controller PRIVATE src/map_octomap_cli.cpp src/map_octomap_commands.cpp)

@@ -218,9 +218,10 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
 
 int cmd_map(const MapArgs& a, std::ostream& out, std::ostream& err) {
   if (a.rooms_cmd && a.rooms_cmd->parsed()) return cmd_map_rooms(a.rooms, out, err);
+  if (a.octomap_cmd && a.octomap_cmd->parsed()) return cmd_map_octomap(a.octomap, out, err);
   Command c(a.kb, out, err);
   if (a.png.empty())
-    c.fail("usage", "hestia map needs --png FILE (draw the house) or a subcommand: rooms; see hestia map --help",
+    c.fail("usage", "hestia map needs --png FILE (draw the house) or a subcommand: rooms, octomap; see hestia map --help",
            kInputError);
   kb::Engine& e = c.kb().engine();
   const nav::Scene scene = scene_of(c, e);
@@ -267,14 +268,17 @@ CLI::App* add_plan_subcommand(CLI::App& app, PlanArgs& a) {
 
 CLI::App* add_map_subcommand(CLI::App& app, MapArgs& a) {
   auto* cmd = app.add_subcommand(
-      "map", "Draw the house: map, rooms, doors by state, hazards, connections; or `map rooms`: propose rooms");
+      "map", "Draw the house: map, rooms, doors by state, hazards, connections; `map rooms`: propose rooms; "
+             "`map octomap`: maps from point clouds");
   cmd->add_option("--png", a.png, "the PNG to write (required when drawing the house)");
   cmd->add_option("--map", a.map, "occupancy map (map_server YAML); default: the facts' map/1, else a blank canvas");
   add_kb_options(cmd, a.kb);
   cmd->require_subcommand(0, 1);
   a.rooms_cmd = add_map_rooms_subcommand(*cmd, a.rooms);
+  a.octomap_cmd = add_map_octomap_subcommand(*cmd, a.octomap);
   cmd->footer("Example: hestia map --png house.png --facts examples/aws_small_house/house.pl\n"
-              "         hestia map rooms MAP.yaml --out draft.pl --png rooms.png");
+              "         hestia map rooms MAP.yaml --out draft.pl --png rooms.png\n"
+              "         hestia map octomap scan.pcd --pose 0,0,1.1,-1.5708,0,-1.5708 --project map.yaml");
   return cmd;
 }
 

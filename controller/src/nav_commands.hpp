@@ -8,6 +8,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "map_octomap_cli.hpp"
 #include "map_rooms_cli.hpp"
 
 namespace hestia::controller {
@@ -28,9 +29,11 @@ struct MapArgs {
   KbOptions kb;
   std::string map;  // empty: the facts' map/1, else the house on a blank canvas
   std::string png;  // required unless a subcommand runs
-  // hestia map rooms ...: set by add_map_subcommand, run by cmd_map.
+  // hestia map rooms | octomap ...: set by add_map_subcommand, run by cmd_map.
   MapRoomsArgs rooms;
   CLI::App* rooms_cmd = nullptr;
+  MapOctomapArgs octomap;
+  CLI::App* octomap_cmd = nullptr;
 };
 int cmd_map(const MapArgs& a, std::ostream& out, std::ostream& err);
 

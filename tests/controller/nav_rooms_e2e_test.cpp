@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "run_hestia.hpp"
+#include "nav_fixture.hpp"
 
 namespace {
 
@@ -20,21 +20,8 @@ using nlohmann::json;
 
 const fs::path kExample = fs::path(HESTIA_SOURCE_DIR) / "examples" / "aws_small_house";
 
-class MapRooms : public ::testing::Test {
+class MapRooms : public hestia::testing::NavTempDir {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hestia_rooms_e2e_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  hestia::testing::Run hestia(std::vector<std::string> args) {
-    auto r = hestia::testing::run_program(HESTIA_BIN, std::move(args), dir_);
-    if (!r.started) ADD_FAILURE() << "cannot start " << HESTIA_BIN;
-    return r;
-  }
-
   // Two 4.9 m x 4.8 m rooms joined by a 0.8 m doorway, at 0.05 m: map.yaml
   // in a maps/ folder, so the draft must name it relative to itself.
   fs::path two_rooms() {
@@ -56,7 +43,6 @@ class MapRooms : public ::testing::Test {
     for (const auto& d : json::parse(r.out)) EXPECT_NE(d["severity"], "error") << d.dump();
   }
 
-  fs::path dir_;
 };
 
 TEST_F(MapRooms, DraftOfTwoRoomsChecksCleanAndPlans) {
