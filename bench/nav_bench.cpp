@@ -196,6 +196,7 @@ void BM_Plan_RawRRTConnect(benchmark::State& state) {
 // out the pairs a straight line joins.
 BENCHMARK(BM_Plan_RawRRTConnect)->Arg(0)->Arg(1)->Iterations(10)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Plan_Hestia)
+    ->Args({1, 0})  // Hestia's default
     ->Args({8, 0})
     ->Args({8, 1})
     ->Args({4, 1})
