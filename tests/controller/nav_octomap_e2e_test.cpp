@@ -69,7 +69,7 @@ TEST_F(MapOctomap, BuildsSavesAndProjects) {
   EXPECT_EQ(p.code, 0) << p.err;
 }
 
-TEST_F(MapOctomap, ErrorsNameWhatIsWrong) {
+TEST_F(MapOctomap, PoseErrorsSayWhatToGive) {
   const fs::path pcd = wall_pcd();
   auto nopose = hestia({"map", "octomap", pcd.string()});
   EXPECT_EQ(nopose.code, 1);
@@ -85,6 +85,10 @@ TEST_F(MapOctomap, ErrorsNameWhatIsWrong) {
   EXPECT_EQ(count.code, 1);
   EXPECT_NE(count.err.find("2 poses for 3 clouds"), std::string::npos) << count.err;
 
+}
+
+TEST_F(MapOctomap, FileAndBandErrorsNameThem) {
+  const fs::path pcd = wall_pcd();
   auto missing = hestia({"map", "octomap", (dir_ / "none.pcd").string(), "--pose", "0,0,0,0,0,0", "--json"});
   EXPECT_EQ(missing.code, 1);
   EXPECT_EQ(json::parse(missing.out)["error"], "cloud_error");

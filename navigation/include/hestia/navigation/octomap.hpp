@@ -67,7 +67,7 @@ struct InsertOptions {
   // space is traced only along one beam per cube of this side (metres, map
   // frame) around the beam ends: near the sensor the beams overlap anyway.
   // 0: one beam per end voxel (OctoMap's computeDiscreteUpdate). Measured
-  // (docs/benchmarks.md): 0.15 m is 2.7x faster but loses half the free
+  // (docs/benchmarks.md): 0.15 m is 2.6x faster but loses half the free
   // space seen, so it is off by default.
   double free_ray_cube = 0;
 };
