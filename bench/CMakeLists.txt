@@ -28,3 +28,9 @@ target_compile_definitions(people_bench PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOU
 add_executable(perception_bench perception_bench.cpp)
 target_link_libraries(perception_bench PRIVATE hestia_synthetic_scene hestia::perception::scene
                       benchmark::benchmark hestia_warnings)
+
+# Navigation: segment planning on the AWS house against raw RRTConnect and
+# the grid optimum; OctoMap insertion against plain insertPointCloud.
+add_executable(nav_bench nav_bench.cpp)
+target_link_libraries(nav_bench PRIVATE hestia::navigation benchmark::benchmark hestia_warnings)
+target_compile_definitions(nav_bench PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

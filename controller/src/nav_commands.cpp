@@ -186,6 +186,7 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
   opt.robot_radius = a.robot_radius;
   opt.unknown_is_free = a.unknown_free;
   opt.time_budget_s = a.time_budget;
+  opt.attempts = a.attempts;
   std::vector<nav::Segment> segments;
   try {
     segments = nav::plan_route(map, waypoints, scene.hazards, opt);
@@ -232,7 +233,12 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
 }
 
 int cmd_map(const MapArgs& a, std::ostream& out, std::ostream& err) {
+  if (a.rooms_cmd && a.rooms_cmd->parsed()) return cmd_map_rooms(a.rooms, out, err);
+  if (a.octomap_cmd && a.octomap_cmd->parsed()) return cmd_map_octomap(a.octomap, out, err);
   Command c(a.kb, out, err);
+  if (a.png.empty())
+    c.fail("usage", "hestia map needs --png FILE (draw the house) or a subcommand: rooms, octomap; see hestia map --help",
+           kInputError);
   kb::Engine& e = c.kb().engine();
   const nav::Scene scene = scene_of(c, e);
   const std::string map_file = map_path(e, a.map);

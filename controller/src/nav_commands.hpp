@@ -8,6 +8,8 @@
 #include <string>
 
 #include "command.hpp"
+#include "map_octomap_cli.hpp"
+#include "map_rooms_cli.hpp"
 
 namespace hestia::controller {
 
@@ -19,13 +21,19 @@ struct PlanArgs {
   double robot_radius = 0.25;
   bool unknown_free = false;
   double time_budget = 1.0;  // seconds per segment
+  int attempts = 1;          // RRTConnect runs per segment, the shortest kept
 };
 int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err);
 
 struct MapArgs {
   KbOptions kb;
   std::string map;  // empty: the facts' map/1, else the house on a blank canvas
-  std::string png;  // required
+  std::string png;  // required unless a subcommand runs
+  // hestia map rooms | octomap ...: set by add_map_subcommand, run by cmd_map.
+  MapRoomsArgs rooms;
+  CLI::App* rooms_cmd = nullptr;
+  MapOctomapArgs octomap;
+  CLI::App* octomap_cmd = nullptr;
 };
 int cmd_map(const MapArgs& a, std::ostream& out, std::ostream& err);
 
