@@ -13,3 +13,11 @@ target_link_libraries(hestia_controller PRIVATE PkgConfig::LIBEDIT)
 
 add_executable(hestia src/main.cpp)
 target_link_libraries(hestia PRIVATE hestia::controller hestia_warnings)
+
+# The controller loop (issue #5): scheduler, simulated base, localization,
+# task scripts, hestia run and hestia demo.
+target_sources(hestia_controller PRIVATE
+  src/sim_base.cpp src/localization.cpp src/script.cpp src/scheduler.cpp
+  src/run_cli.cpp src/run_commands.cpp src/demo_commands.cpp)
+set_source_files_properties(src/demo_commands.cpp PROPERTIES
+  COMPILE_DEFINITIONS HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

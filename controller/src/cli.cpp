@@ -15,6 +15,7 @@
 #include "json_value.hpp"
 #include "console.hpp"
 #include "nav_commands.hpp"
+#include "run_cli.hpp"
 
 namespace hestia::controller {
 namespace {
@@ -257,6 +258,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   auto* plan = add_plan_subcommand(app, pa);
   MapArgs ma;
   auto* map = add_map_subcommand(app, ma);
+  RunArgs rna;
+  auto* run = add_run_subcommand(app, rna);
+  DemoArgs dma;
+  auto* demo = add_demo_subcommand(app, dma);
 
   try {
     app.parse(argc, argv);
@@ -279,6 +284,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (plan->parsed()) return cmd_plan(pa, out, err);
     if (console->parsed()) return cmd_console(coa, std::cin, out, err);
     if (map->parsed()) return cmd_map(ma, out, err);
+    if (run->parsed()) return cmd_run(rna, out, err);
+    if (demo->parsed()) return cmd_demo(dma, out, err);
   } catch (const Reported& r) {
     return r.code;
   } catch (const kb::Error& e) {

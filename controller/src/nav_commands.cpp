@@ -235,6 +235,23 @@ int cmd_map(const MapArgs& a, std::ostream& out, std::ostream& err) {
   return kOk;
 }
 
+std::pair<int, int> draw_house(Command& c, const std::vector<DrivenPath>& paths, const std::string& png) {
+  kb::Engine& e = c.kb().engine();
+  nav::Scene scene = scene_of(c, e);
+  for (const auto& p : paths) {
+    nav::Segment seg;
+    seg.from = p.from;
+    seg.to = p.to;
+    for (const auto& q : p.poses) seg.poses.push_back({q[0], q[1], q[2]});
+    scene.segments.push_back(std::move(seg));
+  }
+  const std::string map_file = map_path(e, "");
+  const nav::OccupancyMap map = map_file.empty() ? nav::blank_map_for(scene) : load_map(c, map_file);
+  int w = 0, h = 0;
+  write_picture(c, map, scene, png, w, h);
+  return {w, h};
+}
+
 CLI::App* add_plan_subcommand(CLI::App& app, PlanArgs& a) {
   auto* cmd = app.add_subcommand("plan", "Metric path along the route between two nodes, over an occupancy map");
   cmd->add_option("FROM", a.from, "start node, e.g. kitchen")->required();

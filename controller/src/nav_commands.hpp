@@ -4,8 +4,11 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <iosfwd>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "command.hpp"
 
@@ -28,6 +31,18 @@ struct MapArgs {
   std::string png;  // required
 };
 int cmd_map(const MapArgs& a, std::ostream& out, std::ostream& err);
+
+// A path the robot drove, for pictures: poses (x, y, yaw) in metres and
+// radians, map frame.
+struct DrivenPath {
+  std::string from, to;
+  std::vector<std::array<double, 3>> poses;
+};
+
+// Draws the house (the facts' map/1, else a blank canvas) with doors by
+// state, hazards and `paths` into `png`, as `hestia map` does. Returns the
+// picture's width and height in pixels; errors are reported through `c`.
+std::pair<int, int> draw_house(Command& c, const std::vector<DrivenPath>& paths, const std::string& png);
 
 // Register the subcommands on `app`, binding their options to `a`.
 CLI::App* add_plan_subcommand(CLI::App& app, PlanArgs& a);

@@ -77,6 +77,12 @@ StateStore& KnowledgeBase::writable_store() {
   return *store_;
 }
 
+std::int64_t KnowledgeBase::log_event(const std::string& kind, const std::string& subject,
+                                      const std::string& detail_json, double time) {
+  std::lock_guard lock(write_mutex_);
+  return writable_store().append_event(kind, subject, detail_json, time);
+}
+
 std::int64_t KnowledgeBase::set_door_state(const std::string& door, const std::string& state,
                                            const std::string& source, double time) {
   std::lock_guard lock(write_mutex_);

@@ -107,6 +107,25 @@ CREATE TABLE event(
 CREATE INDEX event_by_time ON event(time);
 CREATE INDEX event_by_subject ON event(subject);
 )sql"},
+    // 3: the event log also takes kinds the store does not write itself
+    // (append_event(), e.g. the controller's decisions): the CHECK on kind
+    // becomes "not empty". SQLite cannot change a CHECK in place, so the
+    // table is rebuilt, keeping every seq and the AUTOINCREMENT high mark
+    // (seqs are never reused).
+    {3, R"sql(
+CREATE TABLE event_v3(
+  seq INTEGER PRIMARY KEY AUTOINCREMENT,
+  time REAL NOT NULL,
+  kind TEXT NOT NULL CHECK(length(kind) > 0),
+  subject TEXT NOT NULL,
+  detail TEXT NOT NULL);
+INSERT INTO sqlite_sequence(name, seq) SELECT 'event_v3', seq FROM sqlite_sequence WHERE name = 'event';
+INSERT INTO event_v3(seq, time, kind, subject, detail) SELECT seq, time, kind, subject, detail FROM event;
+DROP TABLE event;
+ALTER TABLE event_v3 RENAME TO event;
+CREATE INDEX event_by_time ON event(time);
+CREATE INDEX event_by_subject ON event(subject);
+)sql"},
 };
 static_assert(std::size(kMigrations) == StateStore::kSchemaVersion);
 
@@ -942,6 +961,28 @@ std::int64_t StateStore::record_sighting(const SightingRecord& r) {
   up.bind(1, r.person).bind(2, r.room).bind(3, r.time).bind(4, r.source).run();
   auto detail = JsonObject().str("room", r.room).str("source", r.source);
   const auto seq = s.append_event(r.time, "person_seen", r.person, std::move(detail).done(), doing);
+  t.commit(doing);
+  return seq;
+}
+
+std::int64_t StateStore::append_event(const std::string& kind, const std::string& subject,
+                                      const std::string& detail, double time) {
+  Impl& s = *impl_;
+  const std::string what = "event " + quote_value(kind);
+  s.check_text(what, "kind", kind);
+  for (const char* own : {"door", "hazard_added", "hazard_removed", "person_seen", "person_forgotten"})
+    if (kind == own)
+      s.invalid(what, "kind " + quote_value(kind) + " is written by the store itself, with its state change");
+  if (!subject.empty()) s.check_text(what, "subject", subject);
+  s.check_text(what, "detail", detail, /*shape=*/true);
+  if (detail.front() != '{' || detail.back() != '}')
+    s.invalid(what, "the detail is not a JSON object (it must start with { and end with })");
+  s.check_time(what, time);
+  std::lock_guard lock(s.mu);
+  const std::string doing = "recording " + what;
+  s.ensure_writable(doing);
+  Txn t(*s.conn, doing);
+  const auto seq = s.append_event(time, kind.c_str(), subject, detail, doing);
   t.commit(doing);
   return seq;
 }

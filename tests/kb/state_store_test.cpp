@@ -150,13 +150,13 @@ TEST_F(StateStoreTest, CreatesFileMode0600AndFolders0700) {
   EXPECT_EQ(mode_of(file.string() + "-wal"), 0600u);
 }
 
-TEST_F(StateStoreTest, NewFileIsWalVersion2AndLeavesNoTemporaryFiles) {
+TEST_F(StateStoreTest, NewFileIsWalVersion3AndLeavesNoTemporaryFiles) {
   { StateStore s(db_); }
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
   EXPECT_EQ(names, std::vector<std::string>{"state.db"});
   RawDb raw(db_);
-  EXPECT_EQ(raw.integer("PRAGMA user_version"), 2);
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), 3);
   EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
   EXPECT_EQ(raw.text("PRAGMA integrity_check"), "ok");
 }
@@ -281,6 +281,53 @@ TEST_F(StateStoreTest, EveryMutationAppendsExactlyOneEvent) {
   EXPECT_EQ(raw.integer("SELECT count(*) FROM event"), 4);
 }
 
+TEST_F(StateStoreTest, AppendEventRecordsADecisionWithoutChangingState) {
+  StateStore s(db_);
+  s.set_door({"d1", "open", "cli", 1.0});
+  const auto seq = s.append_event("decision", "medication", R"({"decision":"start","to":"bedroom"})", 2.5);
+  EXPECT_EQ(seq, 2);
+  EXPECT_EQ(s.append_event("decision", "", "{}", 3.0), 3);
+  const auto ev = s.events();
+  ASSERT_EQ(ev.size(), 3u);
+  EXPECT_EQ(ev[1].kind, "decision");
+  EXPECT_EQ(ev[1].subject, "medication");
+  EXPECT_EQ(ev[1].detail, R"({"decision":"start","to":"bedroom"})");
+  EXPECT_DOUBLE_EQ(ev[1].time, 2.5);
+  EXPECT_EQ(ev[2].subject, "");
+  ASSERT_EQ(s.doors().size(), 1u);  // no state changed
+  EXPECT_TRUE(s.hazards().empty());
+  EXPECT_TRUE(s.sightings().empty());
+  s = StateStore(db_);  // durable
+  EXPECT_EQ(s.events().size(), 3u);
+}
+
+TEST_F(StateStoreTest, AppendEventRefusesBadInputAndWritesNothing) {
+  StateStore s(db_);
+  auto refused = [&](const std::string& kind, const std::string& detail, double t, const char* names) {
+    try {
+      s.append_event(kind, "x", detail, t);
+      ADD_FAILURE() << "accepted " << kind << " " << detail;
+    } catch (const StateError& e) {
+      EXPECT_EQ(e.code(), Code::InvalidArgument);
+      EXPECT_NE(std::string(e.what()).find(names), std::string::npos) << e.what();
+    }
+  };
+  refused("door", "{}", 1.0, "written by the store itself");
+  refused("person_seen", "{}", 1.0, "written by the store itself");
+  refused("", "{}", 1.0, "kind is empty");
+  refused("decision", "[1,2]", 1.0, "not a JSON object");
+  refused("decision", "", 1.0, "detail is empty");
+  refused("decision", "{}", std::nan(""), "not a finite number");
+  EXPECT_EQ(s.last_seq(), 0);
+  StateStore ro(db_, StateStore::Options{.read_only = true});
+  try {
+    ro.append_event("decision", "x", "{}", 1.0);
+    ADD_FAILURE() << "a read-only store accepted an event";
+  } catch (const StateError& e) {
+    EXPECT_EQ(e.code(), Code::ReadOnly);
+  }
+}
+
 TEST_F(StateStoreTest, SeqsAreNeverReused) {
   StateStore s(db_);
   s.set_door({"d1", "open", "cli", 1.0});
@@ -317,7 +364,7 @@ TEST_F(StateStoreTest, MigratesVersion1File) {
   }
   {
     StateStore s(db_);
-    EXPECT_EQ(s.schema_version(), 2);
+    EXPECT_EQ(s.schema_version(), 3);
     const auto doors = s.doors();
     ASSERT_EQ(doors.size(), 2u);
     EXPECT_EQ(doors[0].door, "door_one");
@@ -334,12 +381,54 @@ TEST_F(StateStoreTest, MigratesVersion1File) {
     EXPECT_EQ(s.events()[0].detail, R"({"state":"closed","previous":"open","source":"cli"})");
   }
   RawDb raw(db_);
-  EXPECT_EQ(raw.integer("PRAGMA user_version"), 2);
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), 3);
   EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
   EXPECT_EQ(raw.text("PRAGMA integrity_check"), "ok");
   // Opening again is a no-op.
   StateStore again(db_);
   EXPECT_EQ(again.doors().size(), 2u);
+}
+
+// Version 2 as released: the event log's kinds fixed by a CHECK.
+constexpr const char* kV2Schema =
+    "CREATE TABLE door_state(door TEXT PRIMARY KEY, "
+    "state TEXT CHECK(state IN ('open','closed','unknown')), time REAL, "
+    "source TEXT NOT NULL DEFAULT 'unknown');"
+    "CREATE TABLE hazard(id TEXT PRIMARY KEY NOT NULL, kind TEXT NOT NULL, room TEXT NOT NULL, "
+    "shape TEXT NOT NULL, confidence REAL NOT NULL CHECK(confidence >= 0 AND confidence <= 1), "
+    "source TEXT NOT NULL, time REAL NOT NULL);"
+    "CREATE TABLE person_seen(person TEXT PRIMARY KEY NOT NULL, room TEXT NOT NULL, time REAL NOT NULL, "
+    "source TEXT NOT NULL);"
+    "CREATE TABLE event(seq INTEGER PRIMARY KEY AUTOINCREMENT, time REAL NOT NULL, kind TEXT NOT NULL "
+    "CHECK(kind IN ('door','hazard_added','hazard_removed','person_seen','person_forgotten')), "
+    "subject TEXT NOT NULL, detail TEXT NOT NULL);"
+    "CREATE INDEX event_by_time ON event(time);"
+    "CREATE INDEX event_by_subject ON event(subject);"
+    "PRAGMA user_version = 2;";
+
+TEST_F(StateStoreTest, MigratesVersion2EventLogKeepingSeqs) {
+  {
+    RawDb raw(db_);
+    raw.exec(kV2Schema);
+    raw.exec(
+        "INSERT INTO door_state VALUES ('door_one', 'closed', 10.0, 'cli');"
+        "INSERT INTO event(seq, time, kind, subject, detail) VALUES "
+        "(1, 10.0, 'door', 'door_one', '{}'), (5, 11.0, 'person_seen', 'ana', '{\"room\":\"kitchen\"}');"
+        "UPDATE sqlite_sequence SET seq = 7 WHERE name = 'event';");  // 6, 7 were forgotten
+  }
+  StateStore s(db_);
+  EXPECT_EQ(s.schema_version(), 3);
+  const auto ev = s.events();
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[0].seq, 1);
+  EXPECT_EQ(ev[1].seq, 5);
+  EXPECT_EQ(ev[1].detail, R"({"room":"kitchen"})");
+  EXPECT_EQ(s.last_seq(), 7);
+  EXPECT_EQ(s.append_event("decision", "medication", "{}", 12.0), 8);
+  EXPECT_EQ(s.set_door({"door_one", "open", "cli", 13.0}), 9);
+  RawDb raw(db_);
+  EXPECT_EQ(raw.text("PRAGMA integrity_check"), "ok");
+  EXPECT_EQ(raw.integer("SELECT count(*) FROM sqlite_master WHERE name IN ('event_by_time', 'event_by_subject')"), 2);
 }
 
 TEST_F(StateStoreTest, FailedMigrationRollsBack) {
@@ -363,13 +452,13 @@ TEST_F(StateStoreTest, NewerVersionRefusedAndUnchanged) {
     raw.exec(
         "CREATE TABLE door_state(door TEXT PRIMARY KEY, state TEXT, time REAL, source TEXT);"
         "INSERT INTO door_state VALUES ('d', 'open', 1.0, 'cli');"
-        "PRAGMA user_version = 3;");
+        "PRAGMA user_version = 4;");
   }
   const auto before = read_bytes(db_);
   const auto e = expect_state_error([&] { StateStore s(db_); }, Code::TooNew, db_);
   const std::string msg = e.what();
+  EXPECT_NE(msg.find("version 4"), std::string::npos) << msg;
   EXPECT_NE(msg.find("version 3"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("version 2"), std::string::npos) << msg;
   EXPECT_NE(msg.find("upgrade Hestia"), std::string::npos) << msg;
   EXPECT_EQ(read_bytes(db_), before);
   // Read-only too.

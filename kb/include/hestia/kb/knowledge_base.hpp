@@ -56,6 +56,9 @@ class KnowledgeBase {
   std::int64_t add_hazard(const HazardRecord& hazard);
   std::int64_t remove_hazard(const std::string& id, const std::string& source, double time);
   std::int64_t record_sighting(const SightingRecord& sighting);
+  // A durable record of a decision (no fact changes): StateStore::append_event.
+  std::int64_t log_event(const std::string& kind, const std::string& subject,
+                         const std::string& detail_json, double time);
 
   static double now();  // seconds since the Unix epoch
 

@@ -129,6 +129,8 @@ struct SightingRecord {
 //   hazard_removed    hazard id  {"kind","room","source"}  (source: who removed it)
 //   person_seen       person     {"room","source"}
 //   person_forgotten  ""         {"sightings","events"}  (counts deleted; no name)
+//   (any other kind)  as given   as given, through append_event() (e.g. the
+//                                controller's "decision" events)
 struct Event {
   std::int64_t seq = 0;  // commit order, from 1
   double time = 0.0;     // the record's time, seconds since the Unix epoch
@@ -139,7 +141,7 @@ struct Event {
 
 class StateStore {
  public:
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
   static constexpr std::size_t kMaxNameBytes = 1024;
   static constexpr std::size_t kMaxShapeBytes = 64 * 1024;
 
@@ -193,6 +195,14 @@ class StateStore {
   // (see Privacy above). Door and hazard rows are not changed. Appends the
   // event even if nothing was known about the person.
   std::int64_t forget_person(const std::string& person, double time);
+  // Appends one event that changes no current state: a record of what the
+  // robot decided (the controller logs kind "decision"). `kind` is a name
+  // (text as above) other than the kinds the store writes itself (door,
+  // hazard_added, hazard_removed, person_seen, person_forgotten); `subject`
+  // may be empty; `detail` is JSON object text of at most kMaxShapeBytes
+  // bytes, stored as given (the caller makes it, e.g. with nlohmann-json).
+  std::int64_t append_event(const std::string& kind, const std::string& subject,
+                            const std::string& detail, double time);
 
   // Current state.
   std::vector<DoorRecord> doors() const;          // sorted by door (bytewise)

@@ -1,0 +1,50 @@
+// The controller's clock: the real one, or a simulated one that jumps to
+// whatever time it is asked to wait for.
+//
+// Contract
+// - Times are seconds since the Unix epoch (UTC), as doubles.
+// - SimClock never sleeps: sleep_until(t) sets now() to t (or leaves it if
+//   t is earlier), so a simulated run is as fast as its computations and
+//   gives the same answers every time. RealClock::sleep_until blocks the
+//   calling thread.
+// - Thread safety: a Clock is used by one thread at a time.
+// - Nothing here throws.
+#pragma once
+
+#include <chrono>
+#include <thread>
+
+namespace hestia::controller {
+
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  virtual double now() const = 0;
+  virtual void sleep_until(double t) = 0;
+};
+
+class SimClock final : public Clock {
+ public:
+  explicit SimClock(double start) : t_(start) {}
+  double now() const override { return t_; }
+  void sleep_until(double t) override {
+    if (t > t_) t_ = t;
+  }
+
+ private:
+  double t_;
+};
+
+class RealClock final : public Clock {
+ public:
+  double now() const override {
+    using namespace std::chrono;
+    return duration<double>(system_clock::now().time_since_epoch()).count();
+  }
+  void sleep_until(double t) override {
+    const double wait = t - now();
+    if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+  }
+};
+
+}  // namespace hestia::controller

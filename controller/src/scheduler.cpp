@@ -1,0 +1,621 @@
+// The controller loop (see scheduler.hpp for what it does and promises).
+#include "hestia/controller/scheduler.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace hestia::controller {
+
+using kb::Value;
+using json = nlohmann::ordered_json;
+
+std::string clock_text(double t) {
+  if (!std::isfinite(t)) return "??:??:??";
+  const std::time_t secs = static_cast<std::time_t>(std::floor(t));
+  std::tm tm{};
+  gmtime_r(&secs, &tm);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%H:%M:%S", &tm);
+  return buf;
+}
+
+namespace {
+
+std::string fixed(double v, int digits = 2) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, std::abs(v) < 0.5 * std::pow(10.0, -digits) ? 0.0 : v);
+  return buf;
+}
+
+std::string cost_text(double c) {
+  return c == std::floor(c) && std::abs(c) < 1e15 ? std::to_string(static_cast<long long>(c)) : fixed(c);
+}
+
+std::string join(const std::vector<std::string>& xs, const std::string& sep) {
+  std::string s;
+  for (std::size_t i = 0; i < xs.size(); ++i) s += (i ? sep : "") + xs[i];
+  return s;
+}
+
+std::string name_of(const Value& v) { return v.is_atom() ? v.as_atom() : v.to_prolog(); }
+
+enum class Mode { Idle, ToPerson, Guiding, Waiting, AtTask };
+
+const char* mode_name(Mode m) {
+  switch (m) {
+    case Mode::Idle: return "idle";
+    case Mode::ToPerson: return "going to the person";
+    case Mode::Guiding: return "guiding";
+    case Mode::Waiting: return "waiting";
+    case Mode::AtTask: return "at the task";
+  }
+  return "?";
+}
+
+// The leg the robot is on, or waits to start.
+enum class Phase { ToPerson, Guide };
+
+struct Job {
+  std::string task, person, activity, room;
+  double start = 0, end = 0;  // the occurrence
+  std::string where;          // where the person is thought to be
+  Phase phase = Phase::ToPerson;
+  std::vector<std::string> path;  // the current leg's nodes
+  std::string from, to;           // the current leg's ends
+};
+
+}  // namespace
+
+struct Controller::Impl {
+  kb::KnowledgeBase& kb;
+  kb::Engine& e;
+  Clock& clock;
+  Script script;
+  TimelineSink& sink;
+  ControllerOptions opt;
+
+  SimBase base;
+  std::vector<Region> regions;
+  std::vector<NodePoint> waypoints;
+  Mode mode = Mode::Idle;
+  std::optional<Job> job;
+  std::string at_node;  // the last node reached, "" before any
+  std::set<std::pair<std::string, double>> finished;  // (task, occurrence start) done or missed
+  std::set<std::pair<std::string, double>> pending;   // seen due, not finished
+  std::set<std::pair<std::string, std::string>> explained;  // conflicts reported
+  std::string waiting_for;
+  RunSummary summary;
+  std::size_t next_event = 0;
+
+  Impl(kb::KnowledgeBase& k, Clock& c, Script s, TimelineSink& out, ControllerOptions o)
+      : kb(k), e(k.engine()), clock(c), script(std::move(s)), sink(out), opt(std::move(o)),
+        base(script.robot_pose, {script.speed, script.turn_rate}) {
+    if (!(std::isfinite(opt.tick_s) && opt.tick_s > 0))
+      throw std::invalid_argument("the controller's tick must be a number of seconds greater than 0");
+  }
+
+  // --- output -------------------------------------------------------------
+
+  void emit(const std::string& kind, const std::string& subject, const std::string& message,
+            json detail = json::object()) {
+    TimelineEntry en{clock.now(), kind, subject, message, std::move(detail)};
+    if (kind == "decision" || kind == "route") {
+      json logged{{"kind", kind}, {"message", message}};
+      for (auto& [k, v] : en.detail.items()) logged[k] = v;
+      kb.log_event("decision", subject, logged.dump(), en.time);
+    }
+    if (kind == "decision") ++summary.decisions;
+    sink.entry(en);
+  }
+
+  void decide(const std::string& subject, const std::string& what, const std::string& message,
+              json detail = json::object()) {
+    json d{{"decision", what}};
+    for (auto& [k, v] : detail.items()) d[k] = v;
+    emit("decision", subject, message, std::move(d));
+  }
+
+  void outcome(const std::string& task, double start, const std::string& result) {
+    finished.insert({task, start});
+    pending.erase({task, start});
+    summary.tasks.push_back({task, start, result, clock.now()});
+  }
+
+  // --- where things are ----------------------------------------------------
+
+  void load_geometry() {
+    for (const auto& s : e.query("waypoint(N, X, Y, _)"))
+      waypoints.push_back({s["N"].as_atom(), {s["X"].as_double(), s["Y"].as_double()}});
+    std::sort(waypoints.begin(), waypoints.end(), [](auto& a, auto& b) { return a.node < b.node; });
+    for (const auto& s : e.query("house:region(R, Ps)")) {
+      Region r{s["R"].as_atom(), {}};
+      for (const Value& p : s["Ps"].as_list()) r.polygon.push_back({p.args()[0].as_double(), p.args()[1].as_double()});
+      regions.push_back(std::move(r));
+    }
+  }
+
+  const NodePoint* waypoint(const std::string& node) const {
+    for (const auto& w : waypoints)
+      if (w.node == node) return &w;
+    return nullptr;
+  }
+
+  json pose_json(const Pose& p) const { return {{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}}; }
+
+  std::string pose_text(const Pose& p) const {
+    return "(" + fixed(p.x) + ", " + fixed(p.y) + ", " + fixed(p.yaw) + ")";
+  }
+
+  // The node to plan from: where the robot is.
+  Location here() const { return localize(base.pose(), regions, waypoints); }
+
+  // --- the rules -------------------------------------------------------------
+
+  std::vector<std::string> due(double now) {
+    auto s = e.first("due_tasks(Now, Ts)", {{"Now", Value::real(now)}});
+    return s ? (*s)["Ts"].as_atoms() : std::vector<std::string>{};
+  }
+
+  // The occurrence of `task` that has not ended at `now`: start, end.
+  std::optional<std::pair<double, double>> occurrence(const std::string& task, double now) {
+    auto s = e.first("once(task_occurrence(T, Now, S)), tasks:duration(T, D), E is S + D",
+                     {{"T", Value::atom(task)}, {"Now", Value::real(now)}});
+    if (!s) return std::nullopt;
+    return std::pair{(*s)["S"].as_double(), (*s)["E"].as_double()};
+  }
+
+  // --- the loop ----------------------------------------------------------------
+
+  RunSummary run() {
+    load_geometry();
+    if (!script.house_tasks) {
+      std::vector<Value> facts = script.task_facts;
+      e.holds("install_script_tasks(Fs)", {{"Fs", Value::list(std::move(facts))}});
+    }
+    if (script.robot_node) {
+      const NodePoint* w = waypoint(*script.robot_node);
+      if (!w) throw kb::Error("the script's robot node " + *script.robot_node + " has no waypoint/4");
+      auto s = e.first("waypoint(N, _, _, Yaw)", {{"N", Value::atom(*script.robot_node)}});
+      base = SimBase({w->at.x, w->at.y, (*s)["Yaw"].as_double()}, base.config());
+    }
+    summary.start = script.start;
+    summary.end = script.end;
+    const Location l0 = here();
+    at_node = l0.how == Location::How::AtWaypoint ? l0.node : "";
+    emit("start", "",
+         (script.title.empty() ? std::string("run") : script.title) + ": robot in " + describe(l0) + " " +
+             pose_text(base.pose()) + ", speed " + fixed(script.speed) + " m/s; until " + clock_text(script.end),
+         {{"script", script.file.string()},
+          {"title", script.title},
+          {"robot", pose_json(base.pose())},
+          {"node", l0.node},
+          {"speed", script.speed},
+          {"turn_rate", script.turn_rate},
+          {"end", script.end}});
+    for (const auto& w : script.warnings) sink.entry({script.start, "warning", "", w.to_string(), json::object()});
+
+    for (double t = script.start;; t = std::min(t + opt.tick_s, script.end)) {
+      clock.sleep_until(t);
+      apply_events(t);
+      check_missed(t);
+      if (mode == Mode::Idle) schedule(t);
+      if (mode == Mode::ToPerson || mode == Mode::Guiding) move(t);
+      sink.tick(t, status());
+      if (t >= script.end) break;
+    }
+    finish();
+    return summary;
+  }
+
+  std::string status() const {
+    if (!job) return mode_name(mode);
+    std::string s = std::string(mode_name(mode)) + " (" + job->task;
+    if (mode == Mode::ToPerson) s += ": to " + job->person + " in " + job->where;
+    if (mode == Mode::Guiding) s += ": " + job->person + " to " + job->room;
+    if (mode == Mode::Waiting) s += ": " + waiting_for;
+    return s + ")";
+  }
+
+  void finish() {
+    if (job) {
+      decide(job->task, "unfinished", job->task + ": the run ended while " + status());
+      outcome(job->task, job->start, "unfinished");
+    }
+    for (const auto& [task, start] : std::set(pending)) outcome(task, start, "unfinished");
+    summary.distance_m = base.odometer();
+    close_trail();
+    int done = 0, missed = 0;
+    std::vector<std::string> outcomes;
+    for (const auto& o : summary.tasks) {
+      done += o.outcome == "done";
+      missed += o.outcome == "missed";
+      outcomes.push_back(o.task + " " + o.outcome);
+    }
+    emit("end", "",
+         "end: " + (outcomes.empty() ? std::string("no task was due") : join(outcomes, ", ")) + "; " +
+             std::to_string(summary.replans) + (summary.replans == 1 ? " re-plan, " : " re-plans, ") +
+             std::to_string(summary.waits) + (summary.waits == 1 ? " wait, " : " waits, ") +
+             fixed(summary.distance_m) + " m driven",
+         {{"done", done},
+          {"missed", missed},
+          {"replans", summary.replans},
+          {"waits", summary.waits},
+          {"distance_m", summary.distance_m},
+          {"decisions", summary.decisions}});
+  }
+
+  // --- scheduling ----------------------------------------------------------
+
+  void check_missed(double t) {
+    if (job && t >= job->end && mode != Mode::Idle) {
+      base.stop();
+      close_trail();
+      decide(job->task, "missed",
+             job->task + ": missed; its time ended at " + clock_text(job->end) + " before it was done (" + status() +
+                 ")",
+             {{"ended", job->end}});
+      outcome(job->task, job->start, "missed");
+      job.reset();
+      mode = Mode::Idle;
+    }
+    for (const auto& [task, start] : std::set(pending)) {
+      if (job && job->task == task && job->start == start) continue;
+      auto occ = occurrence(task, start);
+      const double end = occ ? occ->second : start;
+      if (t >= end) {
+        decide(task, "missed", task + ": missed; its time ended at " + clock_text(end) + " while the robot was busy",
+               {{"ended", end}});
+        outcome(task, start, "missed");
+      }
+    }
+  }
+
+  void schedule(double t) {
+    std::vector<std::string> open;
+    std::vector<std::pair<double, double>> occs;
+    for (const auto& task : due(t)) {
+      auto occ = occurrence(task, t);
+      if (!occ || finished.count({task, occ->first})) continue;
+      pending.insert({task, occ->first});
+      open.push_back(task);
+      occs.push_back(*occ);
+    }
+    if (open.empty()) return;
+    for (std::size_t i = 1; i < open.size(); ++i) {
+      if (!explained.insert({open[0], open[i]}).second) continue;
+      auto s = e.first("task_conflict(Now, C, D, Why)",
+                       {{"Now", Value::real(t)}, {"C", Value::atom(open[0])}, {"D", Value::atom(open[i])}});
+      const std::string why = s ? (*s)["Why"].text() : "it comes first in the rules' order";
+      decide(open[0], "conflict", open[0] + " before " + open[i] + ": " + why,
+             {{"chosen", open[0]}, {"deferred", open[i]}, {"why", why}});
+    }
+    start_job(open[0], occs[0], t);
+  }
+
+  void start_job(const std::string& task, std::pair<double, double> occ, double t) {
+    auto s = e.first("house:task(T, P, A, R, _)", {{"T", Value::atom(task)}});
+    Job j;
+    j.task = task;
+    j.person = (*s)["P"].as_atom();
+    j.activity = name_of((*s)["A"]);
+    j.room = (*s)["R"].as_atom();
+    j.start = occ.first;
+    j.end = occ.second;
+    job = j;
+    decide(task, "serve",
+           task + ": serve it now: " + j.activity + " for " + j.person + " in " + j.room + ", " +
+               clock_text(j.start) + " to " + clock_text(j.end),
+           {{"person", j.person}, {"activity", j.activity}, {"room", j.room}, {"start", j.start}, {"end", j.end}});
+    find_person(t);
+  }
+
+  // Where the person is (last seen, else default room) and the leg there.
+  void find_person(double t) {
+    Job& j = *job;
+    auto s = e.first("person_location(P, R, How)", {{"P", Value::atom(j.person)}});
+    if (!s) {
+      decide(j.task, "unserved", j.task + ": " + j.person + " was never seen and has no default room; cannot serve it");
+      outcome(j.task, j.start, "unserved");
+      job.reset();
+      mode = Mode::Idle;
+      return;
+    }
+    j.where = (*s)["R"].as_atom();
+    const Value& how = (*s)["How"];
+    const std::string how_text =
+        how.is_atom() ? "default room" : "seen at " + clock_text(how.args().at(0).as_double());
+    const Location l = here();
+    decide(j.task, "locate", j.task + ": " + j.person + " is in " + j.where + " (" + how_text + "); the robot is in " + describe(l),
+           {{"person", j.person}, {"room", j.where}, {"how", how.is_atom() ? "default" : "seen"}, {"robot", l.node}});
+    (void)t;
+    if (l.node == j.where) {
+      start_leg(Phase::Guide, j.where, j.room);
+    } else {
+      warn_guide_leg();
+      start_leg(Phase::ToPerson, l.node, j.where);
+    }
+  }
+
+  // Before going to the person: say if the way on from there is blocked.
+  void warn_guide_leg() {
+    const Job& j = *job;
+    const Value leg = leg_route(j.where, j.room);
+    if (leg.functor() == "route") return;
+    decide(j.task, "report", j.task + ": the way on from " + j.where + " to " + j.room + " is " + blocked_text(leg) +
+                                 "; going to " + j.person + " first",
+           {{"from", j.where}, {"to", j.room}, {"blocked", leg_json(leg)}});
+  }
+
+  Value leg_route(const std::string& from, const std::string& to) {
+    auto s = e.first("leg_route(F, T, Ps, L)",
+                     {{"F", Value::atom(from)}, {"T", Value::atom(to)}, {"Ps", script.policies}});
+    return (*s)["L"];
+  }
+
+  static std::string blocked_text(const Value& leg) {
+    if (leg.functor() == "blocked") {
+      const auto doors = leg.args().at(0).as_atoms();
+      return std::string("blocked by ") + (doors.size() == 1 ? "door " : "doors ") + join(doors, ", ");
+    }
+    if (leg.functor() == "hazard_blocked")
+      return "blocked by hazards to avoid: " + join(leg.args().at(0).as_atoms(), ", ");
+    return "not connected, even with every door open";
+  }
+
+  static json leg_json(const Value& leg) {
+    if (leg.functor() == "blocked") return {{"doors", leg.args().at(0).as_atoms()}};
+    if (leg.functor() == "hazard_blocked") return {{"hazards", leg.args().at(0).as_atoms()}};
+    return {{"disconnected", true}};
+  }
+
+  // Plans the leg from `from` to `to` and starts driving it, or waits.
+  void start_leg(Phase phase, const std::string& from, const std::string& to) {
+    Job& j = *job;
+    j.phase = phase;
+    j.from = from;
+    j.to = to;
+    close_trail();
+    const Value leg = leg_route(from, to);
+    if (leg.functor() != "route") {
+      base.stop();
+      j.path.clear();
+      if (leg.functor() == "disconnected") {
+        decide(j.task, "unserved", j.task + ": " + from + " and " + to + " are not connected, even with every door open; cannot serve it");
+        outcome(j.task, j.start, "unserved");
+        job.reset();
+        mode = Mode::Idle;
+        return;
+      }
+      mode = Mode::Waiting;
+      ++summary.waits;
+      waiting_for = leg.functor() == "blocked" ? "a door to open" : "a hazard to be cleared";
+      const std::string ask = leg.functor() == "blocked"
+                                  ? "please open " + join(leg.args().at(0).as_atoms(), ", ")
+                                  : "please clear " + join(leg.args().at(0).as_atoms(), ", ");
+      decide(j.task, "wait", j.task + ": no route from " + from + " to " + to + ": " + blocked_text(leg) +
+                                 "; waiting (" + ask + ")",
+             {{"from", from}, {"to", to}, {"blocked", leg_json(leg)}});
+      return;
+    }
+    const auto path = leg.args().at(0).as_atoms();
+    const double cost = leg.args().at(3).as_double();
+    for (const Value& p : leg.args().at(4).as_list()) {
+      const auto& a = p.args();
+      decide(name_of(a[0]), "pass_hazard",
+             "hazard " + name_of(a[0]) + " (" + name_of(a[1]) + ") in " + name_of(a[2]) +
+                 ": the rules say pass it, at a penalty of " + cost_text(a[3].as_double()),
+             {{"hazard", name_of(a[0])}, {"kind", name_of(a[1])}, {"room", name_of(a[2])},
+              {"penalty", a[3].as_double()}});
+    }
+    j.path = path;
+    emit("route", j.task,
+         std::string(phase == Phase::ToPerson ? "to " + j.person : "guide " + j.person) + ": " + join(path, " > ") +
+             " (cost " + cost_text(cost) + ", " + std::to_string(path.size() - 1) + " steps)",
+         {{"leg", phase == Phase::ToPerson ? "to_person" : "guide"},
+          {"from", from},
+          {"to", to},
+          {"path", path},
+          {"actions", leg.args().at(1).as_atoms()},
+          {"directions", leg.args().at(2).as_atoms()},
+          {"cost", cost}});
+    std::vector<Value> nodes;
+    for (const auto& n : path) nodes.push_back(Value::atom(n));
+    auto s = e.first("path_poses(P, Poses)", {{"P", Value::list(std::move(nodes))}});
+    std::vector<Target> targets;
+    json poses = json::array();
+    std::vector<std::string> texts;
+    for (const Value& p : (*s)["Poses"].as_list()) {
+      const auto& a = p.args();
+      Target t{a[0].as_atom(), {a[1].as_double(), a[2].as_double(), a[3].as_double()}};
+      poses.push_back({{"node", t.node}, {"x", t.pose.x}, {"y", t.pose.y}, {"yaw", t.pose.yaw}});
+      texts.push_back(t.node + " " + pose_text(t.pose));
+      targets.push_back(std::move(t));
+    }
+    emit("waypoints", j.task, join(texts, ", "), {{"frame_id", "map"}, {"poses", poses}});
+    // Already standing on the first waypoint: it is reached.
+    if (!targets.empty() && at_node == targets.front().node &&
+        std::hypot(base.pose().x - targets.front().pose.x, base.pose().y - targets.front().pose.y) < 1e-9 &&
+        targets.size() > 1)
+      targets.erase(targets.begin());
+    summary.trails.push_back({from, to, {base.pose()}});
+    base.follow(std::move(targets));
+    mode = phase == Phase::ToPerson ? Mode::ToPerson : Mode::Guiding;
+    if (base.idle()) arrive();
+  }
+
+  void close_trail() {
+    if (!summary.trails.empty()) {
+      auto& poses = summary.trails.back().poses;
+      const Pose& p = base.pose();
+      if (poses.empty() || poses.back().x != p.x || poses.back().y != p.y) poses.push_back(p);
+    }
+  }
+
+  void replan(const std::string& why) {
+    Job& j = *job;
+    const Location l = here();
+    ++summary.replans;
+    decide(j.task, "replan", j.task + ": " + why + "; re-plan from " + describe(l),
+           {{"why", why}, {"robot", l.node}, {"how", describe(l)}, {"pose", pose_json(base.pose())}});
+    if (j.phase == Phase::ToPerson && l.node == j.where) {
+      base.stop();
+      arrive_person();
+      return;
+    }
+    start_leg(j.phase, l.node, j.phase == Phase::ToPerson ? j.where : j.room);
+  }
+
+  // --- motion ----------------------------------------------------------------
+
+  void move(double t) {
+    (void)t;
+    const double dt = opt.tick_s;
+    for (const Target& r : base.step(dt)) {
+      at_node = r.node;
+      if (!summary.trails.empty()) summary.trails.back().poses.push_back(base.pose());
+      emit("reached", r.node, r.node + " " + pose_text(r.pose),
+           {{"node", r.node}, {"pose", pose_json(r.pose)}});
+    }
+    if (base.idle()) arrive();
+  }
+
+  void arrive() {
+    if (job->phase == Phase::ToPerson) arrive_person();
+    else arrive_room();
+  }
+
+  void arrive_person() {
+    Job& j = *job;
+    decide(j.task, "found", j.task + ": with " + j.person + " in " + j.where + "; guiding them to " + j.room,
+           {{"person", j.person}, {"room", j.where}});
+    start_leg(Phase::Guide, j.where, j.room);
+  }
+
+  void arrive_room() {
+    Job& j = *job;
+    close_trail();
+    kb.record_sighting({j.person, j.room, clock.now(), opt.source});
+    mode = Mode::AtTask;
+    decide(j.task, "arrived", j.task + ": " + j.person + " is in " + j.room + "; " + j.activity + " can begin",
+           {{"person", j.person}, {"room", j.room}});
+  }
+
+  // --- events ------------------------------------------------------------------
+
+  void apply_events(double t) {
+    while (next_event < script.events.size() && script.events[next_event].time <= t) {
+      const ScriptEvent& ev = script.events[next_event++];
+      ++summary.events;
+      apply(ev, t);
+    }
+  }
+
+  bool ahead(const std::string& node) const {
+    for (const auto& tg : base.remaining())
+      if (tg.node == node) return true;
+    return false;
+  }
+
+  bool moving() const { return mode == Mode::ToPerson || mode == Mode::Guiding; }
+
+  void apply(const ScriptEvent& ev, double t) {
+    const auto& a = ev.term.args();
+    const std::string src = "script";
+    json d{{"event", ev.kind}, {"line", ev.line}};
+    if (ev.kind == "door_closed" || ev.kind == "door_opened") {
+      const std::string door = a.at(0).as_atom();
+      const bool closed = ev.kind == "door_closed";
+      kb.set_door_state(door, closed ? "closed" : "open", src, t);
+      d["door"] = door;
+      emit("event", door, door + (closed ? " closed" : " opened"), d);
+      if (!job) return;
+      if (closed && moving() && ahead(door)) return replan(door + " closed on the way ahead");
+      if (closed && mode == Mode::ToPerson) return warn_guide_leg();
+      if (!closed && mode == Mode::Waiting) return replan(door + " opened");
+      return;
+    }
+    if (ev.kind == "person_seen") {
+      const std::string person = a.at(0).as_atom(), room = a.at(1).as_atom();
+      kb.record_sighting({person, room, t, src});
+      d["person"] = person;
+      d["room"] = room;
+      emit("event", person, person + " seen in " + room, d);
+      if (!job || job->person != person) return;
+      Job& j = *job;
+      if (mode == Mode::ToPerson || (mode == Mode::Waiting && j.phase == Phase::ToPerson)) {
+        if (room == j.where) return;
+        j.where = room;
+        return replan(person + " is now in " + room);
+      }
+      // Guiding, waiting on the way, or at the task: the person was with the robot.
+      const std::string with = mode == Mode::AtTask ? j.room : here().node;
+      if (room == with) return;
+      j.where = room;
+      j.phase = Phase::ToPerson;
+      mode = Mode::ToPerson;
+      return replan(person + " is in " + room + ", not with the robot: go back to them");
+    }
+    if (ev.kind == "hazard") {
+      const std::string id = name_of(a.at(0)), kind = name_of(a.at(1)), room = a.at(2).as_atom();
+      kb.add_hazard({id, kind, room, a.at(3).to_prolog(), 1.0, src, t});
+      d["hazard"] = id;
+      d["kind"] = kind;
+      d["room"] = room;
+      emit("event", id, "hazard " + id + " (" + kind + ") in " + room, d);
+      if (!job) return;
+      auto r = e.first("hazard_response(K, Ps, R)", {{"K", Value::atom(kind)}, {"Ps", script.policies}});
+      const Value resp = (*r)["R"];
+      const std::string rule = resp.is_atom() ? "avoid it" : "pass it at a penalty of " + cost_text(resp.args()[0].as_double());
+      if (moving() && ahead(room))
+        return replan("hazard " + id + " (" + kind + ") in " + room + " on the route ahead; the rules say " + rule);
+      if (mode == Mode::ToPerson) return warn_guide_leg();
+      return;
+    }
+    if (ev.kind == "hazard_cleared") {
+      const std::string id = name_of(a.at(0));
+      const bool had = kb.remove_hazard(id, src, t) != 0;
+      d["hazard"] = id;
+      emit("event", id, "hazard " + id + (had ? " cleared" : " cleared (it was not known)"), d);
+      if (job && mode == Mode::Waiting) return replan("hazard " + id + " cleared");
+      return;
+    }
+    if (ev.kind == "task_done") {
+      const std::string task = a.at(0).as_atom();
+      d["task"] = task;
+      emit("event", task, task + " done", d);
+      if (job && job->task == task) {
+        const bool there = mode == Mode::AtTask;
+        base.stop();
+        close_trail();
+        decide(task, "done", task + ": done" + (there ? "" : " (before the robot brought " + job->person + ")"),
+               {{"with_robot", there}});
+        outcome(task, job->start, "done");
+        job.reset();
+        mode = Mode::Idle;
+        return;
+      }
+      const auto now_due = due(t);
+      auto occ = occurrence(task, t);
+      if (occ && !finished.count({task, occ->first}) && std::count(now_due.begin(), now_due.end(), task)) {
+        decide(task, "done", task + ": done without the robot; it will not be served", {{"with_robot", false}});
+        outcome(task, occ->first, "done");
+      }
+      return;
+    }
+  }
+};
+
+Controller::Controller(kb::KnowledgeBase& kb, Clock& clock, Script script, TimelineSink& sink,
+                       ControllerOptions options)
+    : impl_(std::make_unique<Impl>(kb, clock, std::move(script), sink, std::move(options))) {}
+
+Controller::~Controller() = default;
+
+RunSummary Controller::run() { return impl_->run(); }
+
+}  // namespace hestia::controller

@@ -1,0 +1,4 @@
+% expect: 3:9 number_too_long
+start(date(2026, 12, 13), 8:50).
+run_for(100000000000000000000000000000000000000000000000000000000000000000).
+robot(kitchen). tasks(house).
