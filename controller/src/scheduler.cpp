@@ -84,7 +84,6 @@ struct Controller::Impl {
   std::vector<NodePoint> waypoints;
   Mode mode = Mode::Idle;
   std::optional<Job> job;
-  std::string at_node;  // the last node reached, "" before any
   std::set<std::pair<std::string, double>> finished;  // (task, occurrence start) done or missed
   std::set<std::pair<std::string, double>> pending;   // seen due, not finished
   std::set<std::pair<std::string, std::string>> explained;  // conflicts reported
@@ -151,6 +150,15 @@ struct Controller::Impl {
     return "(" + fixed(p.x) + ", " + fixed(p.y) + ", " + fixed(p.yaw) + ")";
   }
 
+  // Within 0.25 m of the segment a-b, between its ends.
+  static bool on_segment(const Pose& p, const Pose& a, const Pose& b) {
+    const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
+    if (len2 <= 0) return false;
+    const double u = ((p.x - a.x) * dx + (p.y - a.y) * dy) / len2;
+    if (u < 0 || u > 1) return false;
+    return std::hypot(a.x + u * dx - p.x, a.y + u * dy - p.y) <= 0.25;
+  }
+
   // The node to plan from: where the robot is.
   Location here() const { return localize(base.pose(), regions, waypoints); }
 
@@ -186,7 +194,6 @@ struct Controller::Impl {
     summary.start = script.start;
     summary.end = script.end;
     const Location l0 = here();
-    at_node = l0.how == Location::How::AtWaypoint ? l0.node : "";
     emit("start", "",
          (script.title.empty() ? std::string("run") : script.title) + ": robot in " + describe(l0) + " " +
              pose_text(base.pose()) + ", speed " + fixed(script.speed) + " m/s; until " + clock_text(script.end),
@@ -288,8 +295,8 @@ struct Controller::Impl {
     if (open.empty()) return;
     for (std::size_t i = 1; i < open.size(); ++i) {
       if (!explained.insert({open[0], open[i]}).second) continue;
-      auto s = e.first("task_conflict(Now, C, D, Why)",
-                       {{"Now", Value::real(t)}, {"C", Value::atom(open[0])}, {"D", Value::atom(open[i])}});
+      auto s = e.first("task_preference(Now, A, B, Why)",
+                       {{"Now", Value::real(t)}, {"A", Value::atom(open[0])}, {"B", Value::atom(open[i])}});
       const std::string why = s ? (*s)["Why"].text() : "it comes first in the rules' order";
       decide(open[0], "conflict", open[0] + " before " + open[i] + ": " + why,
              {{"chosen", open[0]}, {"deferred", open[i]}, {"why", why}});
@@ -334,7 +341,7 @@ struct Controller::Impl {
            {{"person", j.person}, {"room", j.where}, {"how", how.is_atom() ? "default" : "seen"}, {"robot", l.node}});
     (void)t;
     if (l.node == j.where) {
-      start_leg(Phase::Guide, j.where, j.room);
+      arrive_person();
     } else {
       warn_guide_leg();
       start_leg(Phase::ToPerson, l.node, j.where);
@@ -360,7 +367,7 @@ struct Controller::Impl {
   static std::string blocked_text(const Value& leg) {
     if (leg.functor() == "blocked") {
       const auto doors = leg.args().at(0).as_atoms();
-      return std::string("blocked by ") + (doors.size() == 1 ? "door " : "doors ") + join(doors, ", ");
+      return "blocked by " + join(doors, ", ");
     }
     if (leg.functor() == "hazard_blocked")
       return "blocked by hazards to avoid: " + join(leg.args().at(0).as_atoms(), ", ");
@@ -406,9 +413,11 @@ struct Controller::Impl {
     const double cost = leg.args().at(3).as_double();
     for (const Value& p : leg.args().at(4).as_list()) {
       const auto& a = p.args();
+      const double pen = a[3].as_double();
       decide(name_of(a[0]), "pass_hazard",
              "hazard " + name_of(a[0]) + " (" + name_of(a[1]) + ") in " + name_of(a[2]) +
-                 ": the rules say pass it, at a penalty of " + cost_text(a[3].as_double()),
+                 (pen > 0 ? ": the rules say pass it, at a penalty of " + cost_text(pen)
+                          : ": the robot is in that room already, so it leaves it by the route"),
              {{"hazard", name_of(a[0])}, {"kind", name_of(a[1])}, {"room", name_of(a[2])},
               {"penalty", a[3].as_double()}});
     }
@@ -437,11 +446,9 @@ struct Controller::Impl {
       targets.push_back(std::move(t));
     }
     emit("waypoints", j.task, join(texts, ", "), {{"frame_id", "map"}, {"poses", poses}});
-    // Already standing on the first waypoint: it is reached.
-    if (!targets.empty() && at_node == targets.front().node &&
-        std::hypot(base.pose().x - targets.front().pose.x, base.pose().y - targets.front().pose.y) < 1e-9 &&
-        targets.size() > 1)
-      targets.erase(targets.begin());
+    // Already on the way from the first waypoint to the second (standing on
+    // it, or between the two after a re-plan): go straight on to the second.
+    while (targets.size() >= 2 && on_segment(base.pose(), targets[0].pose, targets[1].pose)) targets.erase(targets.begin());
     summary.trails.push_back({from, to, {base.pose()}});
     base.follow(std::move(targets));
     mode = phase == Phase::ToPerson ? Mode::ToPerson : Mode::Guiding;
@@ -476,7 +483,6 @@ struct Controller::Impl {
     (void)t;
     const double dt = opt.tick_s;
     for (const Target& r : base.step(dt)) {
-      at_node = r.node;
       if (!summary.trails.empty()) summary.trails.back().poses.push_back(base.pose());
       emit("reached", r.node, r.node + " " + pose_text(r.pose),
            {{"node", r.node}, {"pose", pose_json(r.pose)}});
@@ -491,6 +497,12 @@ struct Controller::Impl {
 
   void arrive_person() {
     Job& j = *job;
+    if (j.where == j.room) {
+      decide(j.task, "found", j.task + ": with " + j.person + ", who is in " + j.room + " already",
+             {{"person", j.person}, {"room", j.where}});
+      j.phase = Phase::Guide;
+      return arrive_room();
+    }
     decide(j.task, "found", j.task + ": with " + j.person + " in " + j.where + "; guiding them to " + j.room,
            {{"person", j.person}, {"room", j.where}});
     start_leg(Phase::Guide, j.where, j.room);

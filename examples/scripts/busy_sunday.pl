@@ -22,7 +22,7 @@ hazard_policy(obstacle, avoid).         % this morning, keep clear of everything
 
 at(8:59,    person_seen(ana, bathroom)).
 at(9:00:05, person_seen(ana, living_room)).
-at(9:00:30, hazard(wet_floor, spill, corridor, circle(2.5, 0.0, 0.4))).
+at(9:00:10, hazard(wet_floor, spill, corridor, circle(2.5, 0.0, 0.4))).
 at(9:04,    hazard_cleared(wet_floor)).
 at(9:09,    task_done(medication)).
 at(9:16,    task_done(video_call)).

@@ -460,7 +460,8 @@ hazard_response(Kind, Policies, Response) :-
 %     - disconnected
 %       not connected even with every door open.
 %
-%   A room with a hazard to avoid is kept off the route by closing the
+%   A hazard to avoid in From's room is passed (penalty 0): the robot is
+%   there already and the route leads out of it. A room with a hazard to avoid is kept off the route by closing the
 %   doors into it for the query; a room reached only through interiors
 %   (such as the thesis corridor) cannot be bypassed that way, and the
 %   leg is then hazard_blocked.
@@ -483,10 +484,13 @@ penalised(P, A, D, C0, Pass, route(P, A, D, C, Pass)) :-
 add_penalty(passed(_, _, _, Pen), C0, C) :- C is C0 + Pen.
 
 % Observed hazards in rooms on Path: those to avoid (ids) and to pass.
-hazards_on(Path, Policies, Avoid, Pass) :-
+% A hazard to avoid in the first node's room is passed at no penalty:
+% the robot is there already, and leaves.
+hazards_on([From|Path], Policies, Avoid, Pass) :-
     findall(H-R, ( observed_hazard(Id, Kind, Room, _, _),
-                   memberchk(Room, Path),
-                   hazard_response(Kind, Policies, R),
+                   memberchk(Room, [From|Path]),
+                   hazard_response(Kind, Policies, R0),
+                   (   R0 == avoid, Room == From -> R = pass(0) ; R = R0 ),
                    H = h(Id, Kind, Room) ),
             HRs0),
     sort(HRs0, HRs),
@@ -497,7 +501,7 @@ avoid_rooms(From, To, Policies, Avoid, Leg) :-
     findall(Room, member(h(_, _, Room), Avoid), Rooms0),
     sort(Rooms0, Rooms),
     findall(Id, member(h(Id, _, _), Avoid), Ids),
-    (   ( memberchk(From, Rooms) ; memberchk(To, Rooms) )
+    (   memberchk(To, Rooms)
     ->  Leg = hazard_blocked(Ids)
     ;   findall(D, ( member(R, Rooms), edge(R, D, _, _), house:door(D) ), Ds0),
         sort(Ds0, Ds),

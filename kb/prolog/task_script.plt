@@ -145,3 +145,11 @@ test(install_refuses_other_facts, error(domain_error(task_fact, room(x)))) :-
     install_script_tasks([room(x)]).
 
 :- end_tests(task_script_detour).
+
+:- begin_tests(task_script_leave, [setup(thesis_house), cleanup(retractall(hazards:observed_hazard(_,_,_,_,_)))]).
+
+test(leaves_the_room_it_is_in, Passed == [passed(wet, spill, corridor, 0)]) :-
+    add_observed_hazard(wet, spill, corridor, circle(3.0, 0.0, 0.3), 1.0),
+    leg_route(corridor, kitchen, [], route(_, _, _, 300, Passed)).
+
+:- end_tests(task_script_leave).

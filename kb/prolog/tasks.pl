@@ -5,6 +5,7 @@
             next_task/3,                % +Person, +Now, -Task
             next_task/4,                % +Person, +Now, -Task, -Start
             task_conflict/4,            % +Now, -Chosen, -Deferred, -Why
+            task_preference/4,          % +Now, +First, +Second, -Why
             task_plan/3                 % +Task, +RobotNode, -Plan
           ]).
 :- use_module(library(error)).
@@ -121,15 +122,26 @@ due_tasks(Now, Tasks) :-
 task_conflict(Now, Chosen, Deferred, Why) :-
     due_tasks(Now, [Chosen|Others]),
     member(Deferred, Others),
-    priority(Chosen, PC),
-    priority(Deferred, PD),
-    (   PC > PD
-    ->  format(string(Why), "~w has priority ~w, over ~w's ~w", [Chosen, PC, Deferred, PD])
-    ;   once(task_occurrence(Chosen, Now, SC)),
-        once(task_occurrence(Deferred, Now, SD)),
-        SC < SD
-    ->  format(string(Why), "same priority; ~w started first", [Chosen])
-    ;   format(string(Why), "same priority and start; ~w comes first by name", [Chosen])
+    task_preference(Now, Chosen, Deferred, Why).
+
+%!  task_preference(+Now, +First, +Second, -Why) is semidet.
+%
+%   Of two tasks due at Now, First is served before Second (the order
+%   of due_tasks/2), and Why is a string that says why. Fails if Second
+%   comes first. The controller asks this for the tasks still open, once
+%   those already done are out of the way.
+
+task_preference(Now, First, Second, Why) :-
+    priority(First, PF),
+    priority(Second, PS),
+    once(task_occurrence(First, Now, SF)),
+    once(task_occurrence(Second, Now, SS)),
+    (   PF > PS
+    ->  format(string(Why), "~w has priority ~w, over ~w's ~w", [First, PF, Second, PS])
+    ;   PF =:= PS, SF < SS
+    ->  format(string(Why), "same priority; ~w started first", [First])
+    ;   PF =:= PS, SF =:= SS, First @< Second
+    ->  format(string(Why), "same priority and start; ~w comes first by name", [First])
     ).
 
 %!  next_task(+Person, +Now, -Task) is semidet.

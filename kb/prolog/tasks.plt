@@ -35,6 +35,15 @@ test(conflict_by_priority, Chosen-Deferred == medication-video_call) :-
     at(9, 0, Now), task_conflict(Now, Chosen, Deferred, Why),
     assertion(sub_string(Why, _, _, _, "priority 2")).
 
+test(preference_explained, Why == "video_call has priority 1, over lunch's 0") :-
+    at(9, 0, Now), task_preference(Now, video_call, lunch, Why).
+
+test(preference_fails_the_other_way, fail) :-
+    at(9, 0, Now), task_preference(Now, video_call, medication, _).
+
+test(preference_same_priority_by_start, Why == "same priority; walk started first") :-
+    at(11, 10, Now), task_preference(Now, walk, lunch, Why).
+
 test(due_tasks_ordered, Ts == [medication, video_call]) :-
     at(9, 1, Now), due_tasks(Now, Ts).
 

@@ -7,6 +7,6 @@ robot(living_room).
 run_for(12).
 task(pills, ana, medication, kitchen, daily(9:00)).
 task_reminder(pills, 5).
-at(8:54:50, door_closed(door_one)).
+at(8:55:10, door_closed(door_one)).
 at(8:57, door_opened(door_one)).
 at(9:02, task_done(pills)).
