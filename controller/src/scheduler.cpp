@@ -204,7 +204,6 @@ struct Controller::Impl {
           {"speed", script.speed},
           {"turn_rate", script.turn_rate},
           {"end", script.end}});
-    for (const auto& w : script.warnings) sink.entry({script.start, "warning", "", w.to_string(), json::object()});
 
     for (double t = script.start;; t = std::min(t + opt.tick_s, script.end)) {
       clock.sleep_until(t);

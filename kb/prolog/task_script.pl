@@ -135,7 +135,7 @@ check_terms(Terms, File, Diags) :-
     convlist(term_problem(File), Terms, Diags).
 
 term_problem(File, t(Term, Vars, Pos, Text, CPos, Line, Col), D) :-
-    (   Term = (:- _) ; Term = (?- _) ; Term = (_ :- _) ; Term = (_ --> _)
+    (   not_data(Term)
     ->  D = diagnostic(File, Line, Col, error, directive,
                        "a task script is data: directives, queries and rules are not allowed; remove this line")
     ;   Vars = [Name=_|_]
@@ -167,6 +167,11 @@ term_problem(File, t(Term, Vars, Pos, Text, CPos, Line, Col), D) :-
         format(string(M), "unknown script term ~w/~w; a script holds ~w", [F, A, KnownText]),
         D = diagnostic(File, Line, Col, error, unknown_term, M)
     ).
+
+not_data((:- _)).
+not_data((?- _)).
+not_data((_ :- _)).
+not_data((_ --> _)).
 
 % The position of argument N of a term at Pos.
 sub_position(term_position(_, _, _, _, ArgsPos), N, SubPos) :-

@@ -39,6 +39,9 @@ at(8:59, task_done(pills)).\n", script(_, pose(1.0, 0.0, 0.0), _, _, _, Tasks, _
 test(directive_refused, Diags = [d(2, 1, error, directive, _)]) :-
     script_text("start(date(2026,12,13), 8:50).\n:- shell(ls).\n", none, Diags).
 
+test(rule_refused, Codes == [directive, directive]) :-
+    script_text("robot(X) :- X = kitchen.\nrun_for(1) --> [].\n", none, Diags), codes(Diags, Codes).
+
 test(unknown_door_with_suggestion, L-C-Code-Found == 4-22-unknown_name-true) :-
     script_text("start(date(2026,12,13), 8:50).\nrobot(kitchen).\nrun_for(30). tasks(house).\n\c
 at(9:00, door_closed(door_onw)).\n", none, [d(L, C, error, Code, M)]),

@@ -9,3 +9,4 @@ gtest_discover_tests(cli_e2e_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPE
 include(${CMAKE_CURRENT_SOURCE_DIR}/corpus.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/nav.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/console.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/scenario.cmake)
