@@ -16,3 +16,11 @@ add_executable(console_bench console_bench.cpp)
 target_link_libraries(console_bench PRIVATE benchmark::benchmark util hestia_warnings)
 target_compile_definitions(console_bench PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>")
 add_dependencies(console_bench hestia)
+
+# The controller: hestia demo end to end against hestia route, and the loop in-process.
+add_executable(controller_bench controller_bench.cpp)
+target_include_directories(controller_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/controller)
+target_link_libraries(controller_bench PRIVATE hestia::controller benchmark::benchmark hestia_warnings)
+target_compile_definitions(controller_bench PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>"
+                           HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(controller_bench hestia)

@@ -22,11 +22,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The timeline, with a progress line under it on a terminal: the run is
-// paced to take about kShowSeconds so the line can be read.
+// The timeline, with a progress line under it when `show`; on a terminal
+// (`pace`) the run is paced to take about kShowSeconds so the line can be
+// read.
 class ProgressTimeline : public TextTimeline {
  public:
-  ProgressTimeline(std::ostream& out, bool show) : TextTimeline(out), show_(show) {}
+  ProgressTimeline(std::ostream& out, bool show, bool pace) : TextTimeline(out), show_(show), pace_(pace) {}
 
   void entry(const TimelineEntry& e) override {
     if (e.kind == "start") {
@@ -45,6 +46,7 @@ class ProgressTimeline : public TextTimeline {
     bar.resize(kWidth, '.');
     out_ << "\r\033[K[" << bar << "] " << clock_text(now) << "  " << status.substr(0, 60) << std::flush;
     shown_ = true;
+    if (!pace_) return;
     const double ticks = std::max(1.0, end_ - start_);
     std::this_thread::sleep_for(std::chrono::duration<double>(kShowSeconds / ticks));
   }
@@ -57,7 +59,7 @@ class ProgressTimeline : public TextTimeline {
  private:
   static constexpr int kWidth = 30;
   static constexpr double kShowSeconds = 3.0;
-  bool show_;
+  bool show_, pace_;
   bool shown_ = false;
   double start_ = 0, end_ = 0;
 };
@@ -72,7 +74,7 @@ fs::path default_script() {
 int cmd_demo(const DemoArgs& a, std::ostream& out, std::ostream& err) {
   const bool tty = &out == &std::cout && isatty(STDOUT_FILENO);
   const bool show = !a.kb.json && (a.progress == "always" || (a.progress == "auto" && tty));
-  ProgressTimeline text(out, show);
+  ProgressTimeline text(out, show, show && tty);
   JsonTimeline lines(out);
   TimelineSink& sink = a.kb.json ? static_cast<TimelineSink&>(lines) : text;
   const std::string script = a.script.empty() ? default_script().string() : a.script;
@@ -99,6 +101,7 @@ int cmd_demo(const DemoArgs& a, std::ostream& out, std::ostream& err) {
                     {"waits", s.waits},
                     {"events", s.events},
                     {"decisions", s.decisions},
+                    {"logged", s.logged},
                     {"distance_m", s.distance_m}}},
                   {"png", a.png},
                   {"width", w},
@@ -109,8 +112,8 @@ int cmd_demo(const DemoArgs& a, std::ostream& out, std::ostream& err) {
     }
     out << "\nsummary: " << (done_text.empty() ? "no task was due" : done_text) << "\n"
         << "         " << s.replans << (s.replans == 1 ? " re-plan, " : " re-plans, ") << s.waits
-        << (s.waits == 1 ? " wait, " : " waits, ") << s.events << " script events, " << s.decisions
-        << " decisions logged to the state's event log"
+        << (s.waits == 1 ? " wait, " : " waits, ") << s.events << " script events; " << s.decisions
+        << " decisions and " << s.logged - s.decisions << " routes logged to the state's event log"
         << (a.kb.state.empty() ? " (a temporary state; --state FILE keeps it)" : " (" + a.kb.state + ")") << "\n"
         << "picture: " << a.png << " (" << w << " x " << h << " px: the house, doors as they ended, hazards, "
         << "the route driven)\n";

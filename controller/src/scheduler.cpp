@@ -107,6 +107,7 @@ struct Controller::Impl {
       json logged{{"kind", kind}, {"message", message}};
       for (auto& [k, v] : en.detail.items()) logged[k] = v;
       kb.log_event("decision", subject, logged.dump(), en.time);
+      ++summary.logged;
     }
     if (kind == "decision") ++summary.decisions;
     sink.entry(en);

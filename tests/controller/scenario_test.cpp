@@ -14,7 +14,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -308,17 +307,47 @@ TEST_F(RunCmd, WarningForAnEventAfterTheEnd) {
   EXPECT_NE(r.err.find("s.pl:9:1: warning: this event is after the end"), std::string::npos) << r.err;
 }
 
+// --- task facts through hestia check and hestia query ---------------------------------
+
+using TaskFacts = Dir;
+
+TEST_F(TaskFacts, CheckReportsBadTasksAtTheirPlace) {
+  const std::string house = slurp(kSource / "facts" / "thesis_house.pl");
+  const fs::path f = write("house.pl", house +
+                                           "task(nap, anna, nap, bedroom, daily(14:00)).\n"
+                                           "task(tea, ana, tea, kitchen, hourly(3)).\n"
+                                           "task_priority(tea, high).\n");
+  const std::size_t base_lines = lines_of(house).size();
+  const Result r = hestia({"check", f.string(), "--json"});
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  const json diags = json::parse(r.out);
+  std::set<std::pair<std::size_t, std::string>> got;
+  for (const auto& d : diags) got.insert({d["line"].get<std::size_t>() - base_lines, d["code"].get<std::string>()});
+  EXPECT_TRUE(got.count({1, "unknown_person"})) << r.out;
+  EXPECT_TRUE(got.count({2, "type"})) << r.out;
+  EXPECT_TRUE(got.count({3, "type"})) << r.out;
+}
+
+TEST_F(TaskFacts, PlanNamesTheBlockingDoor) {
+  const fs::path state = dir_ / "state.db";
+  ASSERT_EQ(hestia({"door", "close", "door_one", "--state", state.string()}).code, 0);
+  const Result r = hestia({"query", "task_plan(medication, kitchen, P)", "--state", state.string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json p = json::parse(r.out).at(0).at("P");
+  EXPECT_EQ(p["functor"], "unreachable") << r.out;
+  EXPECT_EQ(p["args"][1], "to_person");
+  EXPECT_EQ(p["args"][2], json::array({"door_one"}));
+}
+
 // --- hestia demo -----------------------------------------------------------------
 
 using Demo = Dir;
 
-TEST_F(Demo, TimelineSummaryAndPictureUnderTenSeconds) {
+// How long the demo takes is measured in bench/controller_bench.cpp, not here.
+TEST_F(Demo, TimelineSummaryAndPicture) {
   const fs::path png = dir_ / "demo.png";
-  const auto t0 = std::chrono::steady_clock::now();
   const Result r = hestia({"demo", "--png", png.string()});
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_LT(secs, 10.0);
   EXPECT_EQ(r.out.find('\r'), std::string::npos) << "no progress display when stdout is not a terminal";
   EXPECT_EQ(r.out.find("\033"), std::string::npos);
   // The morning: Ana in the bedroom, door_one closing, a hazard in the corridor.

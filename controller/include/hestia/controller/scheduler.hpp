@@ -77,6 +77,7 @@ struct RunSummary {
   int waits = 0;
   int events = 0;
   int decisions = 0;
+  int logged = 0;  // entries appended to the event log (decisions and routes)
   double distance_m = 0;
   // Where the base went, one polyline per leg it drove (for pictures).
   struct Trail {
