@@ -211,7 +211,7 @@ struct Controller::Impl {
       apply_events(t);
       check_missed(t);
       if (mode == Mode::Idle) schedule(t);
-      if (mode == Mode::ToPerson || mode == Mode::Guiding) move(t);
+      if (mode == Mode::ToPerson || mode == Mode::Guiding) move();
       sink.tick(t, status());
       if (t >= script.end) break;
     }
@@ -301,10 +301,10 @@ struct Controller::Impl {
       decide(open[0], "conflict", open[0] + " before " + open[i] + ": " + why,
              {{"chosen", open[0]}, {"deferred", open[i]}, {"why", why}});
     }
-    start_job(open[0], occs[0], t);
+    start_job(open[0], occs[0]);
   }
 
-  void start_job(const std::string& task, std::pair<double, double> occ, double t) {
+  void start_job(const std::string& task, std::pair<double, double> occ) {
     auto s = e.first("house:task(T, P, A, R, _)", {{"T", Value::atom(task)}});
     Job j;
     j.task = task;
@@ -318,11 +318,11 @@ struct Controller::Impl {
            task + ": serve it now: " + j.activity + " for " + j.person + " in " + j.room + ", " +
                clock_text(j.start) + " to " + clock_text(j.end),
            {{"person", j.person}, {"activity", j.activity}, {"room", j.room}, {"start", j.start}, {"end", j.end}});
-    find_person(t);
+    find_person();
   }
 
   // Where the person is (last seen, else default room) and the leg there.
-  void find_person(double t) {
+  void find_person() {
     Job& j = *job;
     auto s = e.first("person_location(P, R, How)", {{"P", Value::atom(j.person)}});
     if (!s) {
@@ -339,7 +339,6 @@ struct Controller::Impl {
     const Location l = here();
     decide(j.task, "locate", j.task + ": " + j.person + " is in " + j.where + " (" + how_text + "); the robot is in " + describe(l),
            {{"person", j.person}, {"room", j.where}, {"how", how.is_atom() ? "default" : "seen"}, {"robot", l.node}});
-    (void)t;
     if (l.node == j.where) {
       arrive_person();
     } else {
@@ -479,8 +478,7 @@ struct Controller::Impl {
 
   // --- motion ----------------------------------------------------------------
 
-  void move(double t) {
-    (void)t;
+  void move() {
     const double dt = opt.tick_s;
     for (const Target& r : base.step(dt)) {
       if (!summary.trails.empty()) summary.trails.back().poses.push_back(base.pose());
