@@ -34,3 +34,11 @@ target_link_libraries(perception_bench PRIVATE hestia_synthetic_scene hestia::pe
 add_executable(nav_bench nav_bench.cpp)
 target_link_libraries(nav_bench PRIVATE hestia::navigation benchmark::benchmark hestia_warnings)
 target_compile_definitions(nav_bench PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The controller: hestia demo end to end against hestia route, and the loop in-process.
+add_executable(controller_bench controller_bench.cpp)
+target_include_directories(controller_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/controller)
+target_link_libraries(controller_bench PRIVATE hestia::controller benchmark::benchmark hestia_warnings)
+target_compile_definitions(controller_bench PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>"
+                           HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(controller_bench hestia)

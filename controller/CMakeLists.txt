@@ -5,7 +5,11 @@ add_library(hestia_controller
   src/cli.cpp src/command.cpp src/state_commands.cpp src/waypoint_commands.cpp
   src/console.cpp src/console_edit.cpp src/json_value.cpp
   src/nav_cli.cpp src/people_cli.cpp src/perceive_cli.cpp src/hazards_cli.cpp src/hazards_commands.cpp
-  src/map_rooms_cli.cpp src/map_octomap_cli.cpp)
+  src/map_rooms_cli.cpp src/map_octomap_cli.cpp
+  # the controller loop (issue #5): scheduler, simulated base, localization,
+  # task scripts, hestia run
+  src/sim_base.cpp src/localization.cpp src/script.cpp src/scheduler.cpp
+  src/run_cli.cpp src/run_commands.cpp)
 add_library(hestia::controller ALIAS hestia_controller)
 target_include_directories(hestia_controller PUBLIC include PRIVATE src)
 target_link_libraries(hestia_controller
@@ -19,7 +23,10 @@ target_link_libraries(hestia_controller PRIVATE PkgConfig::LIBEDIT)
 # The implementations of the heavy commands. An object library, so that
 # every object is linked into hestia-full whatever the link order.
 add_library(hestia_controller_heavy OBJECT src/nav_commands.cpp src/people_commands.cpp
-  src/perceive_commands.cpp src/map_rooms_commands.cpp src/map_octomap_commands.cpp)
+  src/perceive_commands.cpp src/map_rooms_commands.cpp src/map_octomap_commands.cpp
+  src/demo_commands.cpp)
+set_source_files_properties(src/demo_commands.cpp PROPERTIES
+  COMPILE_DEFINITIONS HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(hestia_controller_heavy PRIVATE src)
 find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
 target_link_libraries(hestia_controller_heavy

@@ -19,6 +19,7 @@
 #include "people_cli.hpp"
 #include "hazards_cli.hpp"
 #include "perceive_cli.hpp"
+#include "run_cli.hpp"
 
 namespace hestia::controller {
 namespace {
@@ -274,6 +275,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   auto* perceive = add_perceive_subcommand(app, pca);
   HazardsArgs ha;
   auto* hazards = add_hazards_subcommand(app, ha);
+  RunArgs rna;
+  auto* run = add_run_subcommand(app, rna);
+  DemoArgs dma;
+  auto* demo = add_demo_subcommand(app, dma);
 
   try {
     app.parse(argc, argv);
@@ -299,6 +304,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (people->parsed()) return cmd_people(pea, out, err);
     if (perceive->parsed()) return cmd_perceive(pca, out, err);
     if (hazards->parsed()) return cmd_hazards(ha, out, err);
+    if (run->parsed()) return cmd_run(rna, out, err);
+    if (demo->parsed()) return cmd_demo(dma, out, err);
   } catch (const Reported& r) {
     return r.code;
   } catch (const kb::Error& e) {

@@ -13,6 +13,7 @@
 #include "nav_commands.hpp"
 #include "people_cli.hpp"
 #include "perceive_cli.hpp"
+#include "run_cli.hpp"
 
 namespace hestia::controller {
 
@@ -47,5 +48,6 @@ int cmd_plan(const PlanArgs&, std::ostream& out, std::ostream& err) { return run
 int cmd_map(const MapArgs&, std::ostream& out, std::ostream& err) { return run_in_full_binary(out, err); }
 int cmd_people(const PeopleArgs&, std::ostream& out, std::ostream& err) { return run_in_full_binary(out, err); }
 int cmd_perceive(const PerceiveArgs&, std::ostream& out, std::ostream& err) { return run_in_full_binary(out, err); }
+int cmd_demo(const DemoArgs&, std::ostream& out, std::ostream& err) { return run_in_full_binary(out, err); }
 
 }  // namespace hestia::controller

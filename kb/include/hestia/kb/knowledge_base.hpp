@@ -71,6 +71,9 @@ class KnowledgeBase {
   std::int64_t forget_person(const std::string& id, double time);
   // True if the facts files (not an enrolment) declare person(Id, _).
   bool declared_in_facts(const std::string& id);
+  // A durable record of a decision (no fact changes): StateStore::append_event.
+  std::int64_t log_event(const std::string& kind, const std::string& subject,
+                         const std::string& detail_json, double time);
 
   static double now();  // seconds since the Unix epoch
 

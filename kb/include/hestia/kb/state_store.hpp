@@ -152,6 +152,8 @@ struct PersonSample {
 //   person_seen       person     {"room","source"}
 //   person_enrolled   person id  {"name","samples","images","extractor","new","source"}
 //   person_forgotten  ""         {"sightings","events","samples"}  (counts deleted; no name)
+//   (any other kind)  as given   as given, through append_event() (e.g. the
+//                                controller's "decision" events)
 struct Event {
   std::int64_t seq = 0;  // commit order, from 1
   double time = 0.0;     // the record's time, seconds since the Unix epoch
@@ -222,6 +224,15 @@ class StateStore {
   // Features must be non-empty and finite. Earlier samples are kept.
   std::int64_t enroll_person(const PersonRecord& person, const std::vector<PersonSample>& samples,
                              const std::string& source);
+
+  // Appends one event that changes no current state: a record of what the
+  // robot decided (the controller logs kind "decision"). `kind` is a name
+  // (text as above) other than the kinds the store writes itself (door,
+  // hazard_added, hazard_removed, person_seen, person_forgotten); `subject`
+  // may be empty; `detail` is JSON object text of at most kMaxShapeBytes
+  // bytes, stored as given (the caller makes it, e.g. with nlohmann-json).
+  std::int64_t append_event(const std::string& kind, const std::string& subject,
+                            const std::string& detail, double time);
 
   // Current state.
   std::vector<DoorRecord> doors() const;          // sorted by door (bytewise)
