@@ -78,8 +78,11 @@ InsertStats OctoMap3D::insert(const std::vector<Point3>& points, const SensorPos
   if (o.discretize && o.free_ray_cube > tree_->getResolution()) {
     insert_coarse_rays(cloud, frame, o);
   } else {
-    tree_->insertPointCloud(cloud, octomap::point3d(0, 0, 0), frame, o.max_range > 0 ? o.max_range : -1.0, false,
+    // lazy_eval: inner nodes are updated once at the end instead of after
+    // every voxel (same leaves, measured faster: docs/benchmarks.md).
+    tree_->insertPointCloud(cloud, octomap::point3d(0, 0, 0), frame, o.max_range > 0 ? o.max_range : -1.0, true,
                             o.discretize);
+    tree_->updateInnerOccupancy();
   }
   st.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return st;
