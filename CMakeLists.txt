@@ -8,6 +8,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
+# Line tables only (-g1) instead of full debug info: backtraces, perf and
+# sanitizer reports keep file:line, and the template-heavy files (CLI11,
+# gtest, PCL) compile 25-40% faster (measured on two files, user time).
+if(CMAKE_CXX_FLAGS_RELWITHDEBINFO STREQUAL "-O2 -g -DNDEBUG")
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING "RelWithDebInfo flags" FORCE)
+endif()
 
 option(HESTIA_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(HESTIA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

@@ -26,7 +26,10 @@ file(GLOB HESTIA_RULE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/prol
 add_executable(hestia-rules-state tools/make_rules_state.cpp)
 target_link_libraries(hestia-rules-state PRIVATE hestia_kb hestia_warnings)
 add_custom_command(OUTPUT ${HESTIA_RULES_STATE_FILE}
-  COMMAND hestia-rules-state ${HESTIA_RULES_STATE_FILE}
+  # In the sanitizer build: SWI-Prolog keeps its tables until exit, which
+  # LeakSanitizer would report (as scripts/test.sh says for the tests).
+  COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0:use_sigaltstack=0
+          $<TARGET_FILE:hestia-rules-state> ${HESTIA_RULES_STATE_FILE}
   DEPENDS hestia-rules-state ${HESTIA_RULE_SOURCES}
   COMMENT "Saving the rule modules as a SWI-Prolog state")
 add_custom_target(hestia_rules_state ALL DEPENDS ${HESTIA_RULES_STATE_FILE})

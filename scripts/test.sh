@@ -14,8 +14,9 @@ cmake --build build -j "$jobs"
 ctest --test-dir build -j "$jobs" --output-on-failure --timeout 300
 
 if [ "${HESTIA_SKIP_SANITIZE:-0}" != 1 ]; then
-  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DHESTIA_WERROR=ON \
-        -DHESTIA_SANITIZE=ON -DHESTIA_BENCH=OFF >/dev/null
+  # -g1 (line tables) is all a sanitizer report needs, and compiles faster.
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O0 -g1" \
+        -DHESTIA_WERROR=ON -DHESTIA_SANITIZE=ON -DHESTIA_BENCH=OFF >/dev/null
   cmake --build build-asan -j "$jobs"
   # SWI-Prolog keeps its atom and clause tables until exit: that is not a
   # leak of ours, so leak detection is off. It also installs its own
