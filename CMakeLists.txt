@@ -36,6 +36,12 @@ endif()
 if(HESTIA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen stops trusting malloc's 16-byte alignment when it sees
+  # __SANITIZE_ADDRESS__ and then over-aligns by hand; PCL's libraries were
+  # built without ASan and free those blocks with plain free(): ASan reported
+  # bad-free inside RANSAC. ASan's malloc is 16-byte aligned on x86-64 (PCL
+  # relies on that already), so Eigen is told so.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(PkgConfig REQUIRED)
