@@ -24,6 +24,6 @@ echo
 echo "== hestia route living_room kitchen --closed door_one --json   (Execution Result 4.7)"
 ./build/controller/hestia route living_room kitchen --closed door_one --json || test $? -eq 2
 echo
-echo "== hestia plan bedroom kitchen --facts examples/aws_small_house/house.pl --png build/plan.png"
+echo "== hestia plan bedroom kitchen --facts examples/aws_small_house/house.pl --attempts 8 --png build/plan.png   (best of 8 plans per segment: fewer detours)"
 ./build/controller/hestia plan bedroom kitchen --facts examples/aws_small_house/house.pl \
-  --state build/demo-state.db --png build/plan.png
+  --state build/demo-state.db --attempts 8 --png build/plan.png
