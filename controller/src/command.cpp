@@ -3,6 +3,7 @@
 #include "json_value.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -205,6 +206,26 @@ double parse_time(const std::string& text, double now) {
     if (end && *end == '\0') return static_cast<double>(timegm(&tm));
   }
   throw bad();
+}
+
+std::optional<std::vector<double>> parse_number_list(const std::string& text, std::size_t n) {
+  std::vector<double> v;
+  std::stringstream s(text);
+  std::string item;
+  while (std::getline(s, item, ',')) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(item, &used);
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+    while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
+    if (used != item.size() || !std::isfinite(x)) return std::nullopt;
+    v.push_back(x);
+  }
+  if (v.size() != n) return std::nullopt;
+  return v;
 }
 
 }  // namespace hestia::controller

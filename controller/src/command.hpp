@@ -10,6 +10,7 @@
 #include <iosfwd>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,10 @@ std::string iso_time(double t);
 // ("90s", "15m", "2h", "3d": that long before now). Throws
 // std::invalid_argument naming the text.
 double parse_time(const std::string& text, double now);
+
+// "a,b,c" (option values such as --pose and --band) as exactly n finite
+// numbers, spaces around each allowed; nullopt for anything else.
+std::optional<std::vector<double>> parse_number_list(const std::string& text, std::size_t n);
 
 // Subcommands on the dynamic state (state_commands.cpp).
 struct DoorArgs {

@@ -22,29 +22,8 @@ struct Failed {
   json extra = json::object();
 };
 
-// "a,b,c" as exactly n finite numbers, or nullopt.
-std::optional<std::vector<double>> numbers(const std::string& text, std::size_t n) {
-  std::vector<double> v;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-      return std::nullopt;
-    }
-    while (used < item.size() && item[used] == ' ') ++used;
-    if (used != item.size() || !std::isfinite(x)) return std::nullopt;
-    v.push_back(x);
-  }
-  if (v.size() != n) return std::nullopt;
-  return v;
-}
-
 nav::SensorPose pose_of(const std::string& text) {
-  const auto v = numbers(text, 6);
+  const auto v = parse_number_list(text, 6);
   if (!v)
     throw Failed{"usage",
                  "--pose '" + text + "' is not six numbers x,y,z,roll,pitch,yaw (metres, radians), e.g. 0,0,1.1,0,0,0"};
@@ -63,7 +42,7 @@ int run(const MapOctomapArgs& a, std::ostream& out, std::ostream& err) {
   for (const auto& p : a.poses) poses.push_back(pose_of(p));
   std::optional<std::vector<double>> band;
   if (!a.project.empty()) {
-    band = numbers(a.band, 2);
+    band = parse_number_list(a.band, 2);
     if (!band || !((*band)[0] < (*band)[1]))
       throw Failed{"usage", "--band '" + a.band + "' must be z_min,z_max in metres with z_min < z_max, e.g. 0.1,1.2"};
   }

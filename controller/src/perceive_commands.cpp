@@ -29,25 +29,6 @@ namespace {
 
 constexpr const char* kSource = "perception";
 
-std::vector<double> parse_numbers(const std::string& text) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double d = 0;
-    try {
-      d = std::stod(item, &used);
-    } catch (const std::exception&) {
-      throw std::invalid_argument(item);
-    }
-    while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
-    if (used != item.size() || !std::isfinite(d)) throw std::invalid_argument(item);
-    v.push_back(d);
-  }
-  return v;
-}
-
 hp::SensorPose pose_of(Command& c, const PerceiveArgs& a, const std::string& cloud) {
   hp::SensorPose p;
   if (a.pose.empty()) {
@@ -57,15 +38,12 @@ hp::SensorPose pose_of(Command& c, const PerceiveArgs& a, const std::string& clo
       c.fail("cloud_error", e.what(), kInputError);
     }
   } else {
-    std::vector<double> v;
-    try {
-      v = parse_numbers(a.pose);
-    } catch (const std::invalid_argument&) {
-    }
-    if (v.size() != 6)
+    const auto n = parse_number_list(a.pose, 6);
+    if (!n)
       c.fail("bad_pose",
              "--pose '" + a.pose + "': expected six numbers x,y,z,roll,pitch,yaw (metres, radians), e.g. 1,0,1.2,0,0.7,0",
              kInputError);
+    const auto& v = *n;
     p = {v[0], v[1], v[2], v[3], v[4], v[5], false};
   }
   p.optical = a.optical;
