@@ -9,12 +9,12 @@
 :- use_module(library(error)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
-:- use_module(library(readutil)).
 :- use_module(house).
 :- use_module(topology).
 :- use_module(routing).
 :- use_module(hazards).
 :- use_module(facts).
+:- use_module(source_text).
 :- use_module(waypoints).
 
 /** <module> Task scripts: a simulated morning for the controller
@@ -77,64 +77,27 @@ hazard(Id, Kind, Room, Shape), hazard_cleared(Id) or task_done(Task)").
 %   Script is meaningful only if none is an error.
 
 read_script(File, Script, Diagnostics) :-
-    must_be(atomic, File),
-    facts:house_limits(Limits),
-    (   \+ exists_file(File)
-    ->  Terms = [],
-        Diags0 = [diagnostic(File, 0, 0, error, no_file,
-                             "cannot read the script: it does not exist")]
-    ;   size_file(File, Bytes), Bytes > Limits.max_bytes
-    ->  Terms = [],
-        format(string(M), "script is ~D bytes, over the limit of ~D", [Bytes, Limits.max_bytes]),
-        Diags0 = [diagnostic(File, 1, 1, error, file_too_large, M)]
-    ;   read_file_to_string(File, Text, [encoding(utf8)]),
-        facts:'$scan_limits'(Text, limits(Limits.max_digits, Limits.max_name,
-                                          Limits.max_tokens, 20), Problems),
-        (   Problems \== []
-        ->  Terms = [],
-            maplist(facts:limit_diagnostic(File), Problems, Diags0)
-        ;   setup_call_cleanup(open_string(Text, In),
-                               read_located(In, File, Text, pos(0, 1, 0), Terms, Diags0),
-                               close(In))
-        )
-    ),
+    read_source(File, located_term, [document(script), noun(term),
+                                     too_large("split the script")],
+                Terms, Diags0),
     check_terms(Terms, File, Diags1),
     (   Diags0 == [], \+ memberchk(diagnostic(_,_,_,error,_,_), Diags1)
     ->  check_whole(Terms, File, Script, Diags2)
     ;   Script = none, Diags2 = []
     ),
     append([Diags0, Diags1, Diags2], Diags3),
-    facts:sort_diagnostics(Diags3, Diagnostics).
+    sort_diagnostics(Diags3, Diagnostics).
 
-% t(Term, Vars, TermPos, Text, ClausePos, Line, Col) for each term read.
-read_located(In, File, Text, Pos0, Terms, Diags) :-
-    catch(read_term(In, Term, [ subterm_positions(TermPos),
-                                variable_names(Vars),
-                                syntax_errors(error),
-                                module(facts_syntax),
-                                backquoted_string(false) ]),
-          Error, true),
-    (   nonvar(Error)
-    ->  facts:read_error_diagnostic(File, Text, Pos0, Pos1, Error, D),
-        Diags = [D|Diags1],
-        (   at_end_of_stream(In)
-        ->  Terms = [], Diags1 = []
-        ;   read_located(In, File, Text, Pos1, Terms, Diags1)
-        )
-    ;   Term == end_of_file
-    ->  Terms = [], Diags = []
-    ;   facts:term_start(TermPos, Start),
-        facts:advance(Text, Start, Pos0, Pos1),
-        facts:pos_line_col(Pos1, Line, Col),
-        Terms = [t(Term, Vars, TermPos, Text, Pos1, Line, Col)|Terms1],
-        read_located(In, File, Text, Pos1, Terms1, Diags)
-    ).
+% t(Term, Vars, TermPos, Loc, Line, Col) for each term read; checked
+% once all are read.
+located_term(Term, Vars, TermPos, Loc, ok(t(Term, Vars, TermPos, Loc, Line, Col))) :-
+    loc_line_col(Loc, Line, Col).
 
 % Each term on its own: a known script term with well-typed arguments.
 check_terms(Terms, File, Diags) :-
     convlist(term_problem(File), Terms, Diags).
 
-term_problem(File, t(Term, Vars, Pos, Text, CPos, Line, Col), D) :-
+term_problem(File, t(Term, Vars, Pos, Loc, Line, Col), D) :-
     (   not_data(Term)
     ->  D = diagnostic(File, Line, Col, error, directive,
                        "a task script is data: directives, queries and rules are not allowed; remove this line")
@@ -155,8 +118,8 @@ term_problem(File, t(Term, Vars, Pos, Text, CPos, Line, Col), D) :-
         !,
         (   Type == event, event_arg(Arg, K)
         ->  sub_position(Pos, N, SubPos),
-            facts:arg_position(SubPos, K, Text, CPos, Line, Col, ALine, ACol)
-        ;   facts:arg_position(Pos, N, Text, CPos, Line, Col, ALine, ACol)
+            arg_line_col(Loc, SubPos, K, ALine, ACol)
+        ;   arg_line_col(Loc, Pos, N, ALine, ACol)
         ),
         format(string(M), "argument ~w of ~w/~w ~w", [N, F, A, Why]),
         (   sub_string(Why, 0, _, _, "names unknown") -> Code = unknown_name ; Code = type ),
@@ -286,7 +249,7 @@ clock_seconds(H:M:Sec, S) :-
 % The script as a whole: one of each required term, tasks from one
 % source, names of tasks known, events within the run.
 check_whole(Terms, File, Script, Diags) :-
-    findall(T-L-C, member(t(T, _, _, _, _, L, C), Terms), Located),
+    findall(T-L-C, member(t(T, _, _, _, L, C), Terms), Located),
     once_term(start(_, _), "start(date(2026,12,13), 8:50)", Located, File, StartT, D1),
     once_term(robot(_), "robot(kitchen)", Located, File, RobotT, D2),
     once_term(run_for(_), "run_for(30)", Located, File, RunT, D3),
