@@ -20,6 +20,7 @@ foreign predicates that only the hestia binary registers.
 :- user:use_module(tasks).
 :- user:use_module(task_script).
 :- user:use_module(house_check).
+:- user:use_module(house_tests).
 :- user:use_module(facts).
 :- user:use_module(host).
 

@@ -3,7 +3,8 @@
             parse_clause/3,             % +Text, -Clause, -Bindings
             message_text/2,             % +Term, -String
             load_rules/1,               % +File
-            limited_call/2              % :Goal, +Limits
+            limited_call/2,             % :Goal, +Limits
+            check_read_only/1           % :Goal
           ]).
 :- use_module(library(error)).
 :- use_module(library(sandbox)).
@@ -148,14 +149,30 @@ limited_call(Goal, limits(Seconds, Inferences, Sandbox, Stack)) :-
     must_be(number, Seconds),
     must_be(nonneg, Stack),
     (   Sandbox == true
-    ->  read_only_goal(Goal),
-        safe_goal(Goal)
+    ->  check_read_only(Goal)
     ;   true
     ),
     (   Seconds =:= 0, Inferences =:= 0, Stack =:= 0
     ->  call(Goal)
     ;   threaded_call(Goal, Seconds, Inferences, Stack)
     ).
+
+%!  check_read_only(:Goal) is det.
+%
+%   Succeeds if Goal only reads the knowledge base, the test that
+%   limited_call/2 applies to a sandboxed goal: library(sandbox) finds
+%   it free of side effects (files, shell, halt, ...) and it names no
+%   database change anywhere. For callers that run Goal later, or
+%   inside code of their own, under limited_call/2 without the sandbox.
+%
+%   @error permission_error(call, sandboxed, G) for an unsafe Goal.
+%   @error permission_error(modify, database, T) for a database change.
+
+:- meta_predicate check_read_only(0).
+
+check_read_only(Goal) :-
+    read_only_goal(Goal),
+    safe_goal(Goal).
 
 default_stack_limit(268435456).
 

@@ -3,6 +3,7 @@
             loc_line_col/3,             % +Loc, -Line, -Column
             subterm_line_col/4,         % +Loc, +SubPos, -Line, -Column
             arg_line_col/5,             % +Loc, +TermPos, +N, -Line, -Column
+            subterm_text/3,             % +Loc, +SubPos, -Text
             sort_diagnostics/2,         % +Diagnostics, -Sorted
             message_to_string/2         % +Term, -String
           ]).
@@ -35,7 +36,8 @@ lines and columns count from 1.
 %   Read File and call Check(Term, VarNames, TermPos, Loc, Result) on
 %   each term, in file order: Loc locates the term (loc_line_col/3,
 %   subterm_line_col/4) and Result must be ok(Value) (Value is added to
-%   Values), ok, error(Diag) or warning(Diag). Diagnostics are the
+%   Values), ok(Value, Warnings) (a list of diagnostics as well), ok,
+%   error(Diag) or warning(Diag). Diagnostics are the
 %   file-level, syntax and Check problems, in file order. Options:
 %
 %     - limits(+Dict)
@@ -130,6 +132,8 @@ read_terms(In, R, Pos0, Values, Acc, N, Diags) :-
             ->  Values = Rest, Acc1 = Acc, N1 = N
             ;   Result = ok(Value)
             ->  Values = [Value|Rest], Acc1 = Acc, N1 = N
+            ;   Result = ok(Value, Warnings)
+            ->  Values = [Value|Rest], reverse(Warnings, RW), append(RW, Acc, Acc1), N1 = N
             ;   Result = warning(D)
             ->  Values = Rest, Acc1 = [D|Acc], N1 = N
             ;   Result = error(D)
@@ -173,6 +177,27 @@ arg_line_col(Loc, TermPos, N, Line, Col) :-
         nth1(N, ArgsPos, APos)
     ->  subterm_line_col(Loc, APos, Line, Col)
     ;   loc_line_col(Loc, Line, Col)
+    ).
+
+%!  subterm_text(+Loc, +SubPos, -Text) is det.
+%
+%   Text is the source of the subterm whose layout is SubPos, as written
+%   (comments included), with each run of layout characters made one
+%   space, so that it fits on one line of a report. "" if SubPos has no
+%   position.
+
+subterm_text(loc(_, Source, _), SubPos, Text) :-
+    (   nonvar(SubPos),
+        arg(1, SubPos, From), integer(From),
+        arg(2, SubPos, To), integer(To),
+        To >= From
+    ->  Len is To - From,
+        sub_string(Source, From, Len, _, Raw),
+        split_string(Raw, " \t\n\r", " \t\n\r", Words0),
+        exclude(==(""), Words0, Words),
+        atomic_list_concat(Words, ' ', Atom),
+        atom_string(Atom, Text)
+    ;   Text = ""
     ).
 
 %!  sort_diagnostics(+Diagnostics, -Sorted) is det.
