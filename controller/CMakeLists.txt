@@ -3,6 +3,7 @@
 # and perception. Why two executables: src/heavy.hpp.
 add_library(hestia_controller
   src/cli.cpp src/command.cpp src/state_commands.cpp src/waypoint_commands.cpp
+  src/house_test_commands.cpp
   src/console.cpp src/console_edit.cpp src/json_value.cpp
   src/nav_cli.cpp src/people_cli.cpp src/perceive_cli.cpp src/hazards_cli.cpp src/hazards_commands.cpp
   src/map_rooms_cli.cpp src/map_octomap_cli.cpp

@@ -214,6 +214,25 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   check->add_flag("--json", ca.json, "print the diagnostics as a JSON list");
   check->footer("Exit code 0: clean or warnings only; 1: errors.\nExample: hestia check facts/ --json");
 
+  HouseTestArgs hta;
+  auto* test = app.add_subcommand("test", "Run a house's own rule unit tests (.plt files beside its facts)");
+  test->add_option("PATH", hta.paths, "house test files or folders of .plt files (default: the .plt files "
+                                      "beside the facts)");
+  test->add_option("--facts", hta.kb.facts,
+                   "facts file or folder the tests run against (repeatable; default: the folder of each "
+                   "test file, or the thesis house)");
+  test->add_flag("--json", hta.kb.json, "print one JSON document: tests, passed, failed, diagnostics");
+  test->add_option("--time-limit", hta.time_limit, "seconds each test (each case of a forall) may run")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  test->add_option("--inferences", hta.inferences, "inferences each test (each case of a forall) may use")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  test->footer("Each test starts from the facts alone (no robot-set door states, hazards or sightings); the\n"
+               "state file is never opened. Exit code 0: all passed; 1: a test failed or a file could not\n"
+               "be loaded. Writing tests: docs/house-tests.md.\n"
+               "Example: hestia test examples/aws_small_house/house.plt --json");
+
   DoorArgs da;
   auto* door = app.add_subcommand("door", "Set a door's state, durably (written to the state file first)");
   door->add_option("ACTION", da.action, "open, close or unknown")
@@ -294,6 +313,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (route->parsed()) return cmd_route(ra, out, err);
     if (query->parsed()) return cmd_query(qa, out, err);
     if (check->parsed()) return cmd_check(ca, out, err);
+    if (test->parsed()) return cmd_test(hta, out, err);
     if (door->parsed()) return cmd_door(da, out, err);
     if (state->parsed()) return cmd_state(sa, out, err);
     if (log->parsed()) return cmd_log(la, out, err);

@@ -120,6 +120,17 @@ struct LogArgs {
 };
 int cmd_log(const LogArgs& a, std::ostream& out, std::ostream& err);
 
+// hestia test (house_test_commands.cpp): the house's own rule unit tests.
+// kb.facts empty: each test file tests the facts in its folder; no paths:
+// the .plt files beside the facts (the default house if none given).
+struct HouseTestArgs {
+  KbOptions kb;  // facts and --json; the state store is never opened
+  std::vector<std::string> paths;
+  double time_limit = 5.0;            // seconds per run of a test's body
+  std::int64_t inferences = 10'000'000;  // per run of a test's body
+};
+int cmd_test(const HouseTestArgs& a, std::ostream& out, std::ostream& err);
+
 // waypoint_commands.cpp
 struct WaypointArgs {
   KbOptions kb;

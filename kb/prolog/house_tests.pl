@@ -206,8 +206,8 @@ directive(end_tests(Name), Pos, _, Open, _, ok) :-
     ;   format(string(M), "no unit is open: add :- begin_tests(~q). before its tests", [Name]),
         bad(unit_mismatch, Pos, M)
     ).
-directive(_, Pos, _, _, _, _) :-
-    bad(directive, Pos,
+directive(_, _, _, _, _, _) :-
+    bad(directive, none,
         "only :- begin_tests(Unit). and :- end_tests(Unit). may appear as directives in a house test file; \c
          nothing else in it is run: remove this line").
 
@@ -443,7 +443,8 @@ check_action(P, A, Checked) :-
     ),
     catch(checked_action(A, Checked), E,
           ( error_text(E, Text),
-            format(string(M), "~w: ~w", [A, Text]),
+            value_text(A, AT),
+            format(string(M), "~w: ~w", [AT, Text]),
             bad(setup, P, M) )).
 
 checked_action(door(D, S), door(D, S)) :-
@@ -495,7 +496,7 @@ run_house_test(Test, Limits, Result) :-
     Spec = spec(_, Setup, _, Timeout, Blocked),
     (   Blocked \== none
     ->  Status = blocked,
-        format(string(Message), "blocked: ~w", [Blocked])
+        format(string(Message), "~w", [Blocked])
     ;   test_limits(Limits, Timeout, Limits1),
         setup_call_cleanup(
             save_state(Saved),
@@ -867,6 +868,13 @@ error_text(error(domain_error(time, T), _), Text) :-
     !,
     format(string(Text), "~q is not a time: write \"2026-12-14T09:00\" (UTC), date(2026,12,14)-(9:00) \c
                           or seconds since the epoch", [T]).
+error_text(error(domain_error(door_state, S), _), Text) :-
+    !,
+    format(string(Text), "~q is not a door state: write open, closed or unknown", [S]).
+error_text(error(domain_error(hazard_shape, S), _), Text) :-
+    !,
+    format(string(Text), "~q is not a hazard shape: write circle(X, Y, Radius) or \c
+                          polygon([point(X, Y), ...]), in metres", [S]).
 error_text(E, Text) :-
     catch(message_to_string(E, T0), _, format(string(T0), "~q", [E])),
     split_string(T0, "", "\n ", [Text]).

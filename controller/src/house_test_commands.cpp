@@ -1,0 +1,242 @@
+// hestia test: the house's own rule unit tests (kb/prolog/house_tests.pl
+// reads and runs them; this file finds the files, loads the facts each
+// group of files tests, and reports). docs/house-tests.md is the user's
+// side of it.
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "hestia/kb/engine.hpp"
+
+namespace hestia::controller {
+namespace {
+
+namespace fs = std::filesystem;
+using kb::Value;
+
+// The .plt files of a folder, in name order.
+std::vector<fs::path> plt_files_in(const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().extension() == ".plt") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool has_facts(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().extension() == ".pl") return true;
+  return false;
+}
+
+fs::path folder_of(const fs::path& p) {
+  fs::path parent = p.parent_path();
+  return parent.empty() ? fs::path(".") : parent;
+}
+
+// One set of facts and the test files run against it.
+struct Group {
+  std::vector<fs::path> facts;
+  std::vector<fs::path> tests;
+};
+
+struct BadInput {
+  std::string code, message;
+};
+
+// Test files named on the command line: a .plt file as is, a folder gives
+// its .plt files.
+std::vector<fs::path> expand_test_paths(const std::vector<std::string>& paths) {
+  std::vector<fs::path> out;
+  for (const auto& s : paths) {
+    const fs::path p(s);
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      auto in = plt_files_in(p);
+      if (in.empty())
+        throw BadInput{"no_tests", "no house test files (.plt) in " + s +
+                                       "; write one (docs/house-tests.md shows how)"};
+      out.insert(out.end(), in.begin(), in.end());
+    } else if (!fs::exists(p, ec)) {
+      throw BadInput{"no_such_path", s + ": no such file or folder"};
+    } else if (p.extension() != ".plt") {
+      throw BadInput{"not_a_test_file", s + " is not a house test file (.plt); facts files are given with --facts"};
+    } else {
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+std::vector<Group> groups_for(const HouseTestArgs& a) {
+  std::vector<Group> groups;
+  if (!a.kb.facts.empty()) {
+    Group g;
+    g.facts.assign(a.kb.facts.begin(), a.kb.facts.end());
+    if (!a.paths.empty()) {
+      g.tests = expand_test_paths(a.paths);
+    } else {
+      std::set<fs::path> dirs;
+      for (const auto& f : g.facts) {
+        std::error_code ec;
+        dirs.insert(fs::is_directory(f, ec) ? f : folder_of(f));
+      }
+      for (const auto& d : dirs) {
+        auto in = plt_files_in(d);
+        g.tests.insert(g.tests.end(), in.begin(), in.end());
+      }
+      if (g.tests.empty())
+        throw BadInput{"no_tests", "no house test files (.plt) beside the facts in " + dirs.begin()->string() +
+                                       "; write one (docs/house-tests.md shows how)"};
+    }
+    groups.push_back(std::move(g));
+    return groups;
+  }
+  if (a.paths.empty()) {
+    const fs::path house = kb::Engine::default_house();
+    Group g;
+    g.facts = {house};
+    g.tests = plt_files_in(folder_of(house));
+    if (g.tests.empty())
+      throw BadInput{"no_tests", "no house test files (.plt) beside the default house " + house.string()};
+    groups.push_back(std::move(g));
+    return groups;
+  }
+  // Each test file tests the house in its own folder, as --facts FOLDER
+  // would load it. Files of one folder share one load.
+  std::map<fs::path, std::size_t> by_dir;
+  for (const auto& t : expand_test_paths(a.paths)) {
+    const fs::path dir = folder_of(t);
+    if (!has_facts(dir))
+      throw BadInput{"no_facts", "no facts (.pl files) beside " + t.string() +
+                                     ": put the test file in the house's folder, or give --facts"};
+    auto [it, fresh] = by_dir.emplace(dir, groups.size());
+    if (fresh) groups.push_back(Group{{dir}, {}});
+    groups[it->second].tests.push_back(t);
+  }
+  return groups;
+}
+
+std::string text_of(const Value& v) { return v.is_number() ? v.to_prolog() : v.text(); }
+
+}  // namespace
+
+int cmd_test(const HouseTestArgs& a, std::ostream& out, std::ostream& err) {
+  const bool js = a.kb.json;
+  std::vector<Group> groups;
+  try {
+    groups = groups_for(a);
+  } catch (const BadInput& b) {
+    err << "hestia: error: " << b.message << "\n";
+    if (js) out << json{{"error", b.code}, {"message", b.message}}.dump() << "\n";
+    return kInputError;
+  }
+
+  kb::Engine& engine = kb::Engine::instance();
+  json tests = json::array(), diagnostics = json::array();
+  std::size_t passed = 0, failed = 0, blocked = 0, unloadable = 0;
+  const Value limits = Value::compound("limits", {Value::real(a.time_limit), Value::integer(a.inferences)});
+
+  for (const auto& g : groups) {
+    try {
+      const auto facts = kb::Engine::expand_facts_paths(g.facts);
+      for (const auto& w : engine.load_facts(facts)) err << w.to_string() << "\n";
+    } catch (const kb::FactsError& fe) {
+      for (const auto& d : fe.diagnostics()) {
+        if (js)
+          diagnostics.push_back(diagnostic_json(d));
+        else
+          out << d.to_string() << "\n";
+      }
+      err << "hestia: the facts have errors, so their tests were not run; fix them (`hestia check` lists "
+             "them) and run again\n";
+      unloadable += g.tests.size();
+      continue;
+    } catch (const kb::Error& e) {
+      err << "hestia: error: " << e.what() << "\n";
+      if (js) out << json{{"error", "no_such_path"}, {"message", e.what()}}.dump() << "\n";
+      return kInputError;
+    }
+    for (const auto& file : g.tests) {
+      bool file_errors = false;
+      try {
+        kb::Query q = engine.query("house_tests:house_test_results(F, L, R)",
+                                   {{"F", Value::atom(file.string())}, {"L", limits}});
+        while (auto sol = q.next()) {
+          const Value& r = (*sol)["R"];
+          if (r.functor() == "diagnostic") {
+            const auto& x = r.args();
+            kb::Diagnostic d;
+            d.file = text_of(x[0]);
+            d.line = static_cast<int>(x[1].as_int());
+            d.column = static_cast<int>(x[2].as_int());
+            d.severity = x[3].text() == "error" ? kb::Diagnostic::Severity::Error : kb::Diagnostic::Severity::Warning;
+            d.code = x[4].text();
+            d.message = x[5].text();
+            if (d.severity == kb::Diagnostic::Severity::Error) file_errors = true;
+            if (js)
+              diagnostics.push_back(diagnostic_json(d));
+            else
+              out << d.to_string() << std::endl;
+            continue;
+          }
+          // result(File, Line, Unit, Name, Status, Message, Goal)
+          const auto& x = r.args();
+          const std::string f = text_of(x[0]), unit = x[2].text(), name = text_of(x[3]), status = x[4].text(),
+                            message = x[5].text(), goal = x[6].text();
+          const auto line = x[1].as_int();
+          if (status == "passed")
+            ++passed;
+          else if (status == "blocked")
+            ++blocked;
+          else
+            ++failed;
+          if (js) {
+            tests.push_back({{"file", f},
+                             {"line", line},
+                             {"unit", unit},
+                             {"name", name},
+                             {"status", status},
+                             {"message", message},
+                             {"goal", goal}});
+            continue;
+          }
+          out << f << ":" << line << ": " << status << ": " << unit << ":" << name;
+          if (status == "failed") {
+            out << "\n    goal: " << goal << "\n    " << message;
+          } else if (!message.empty()) {
+            out << " (" << message << ")";
+          }
+          out << std::endl;
+        }
+      } catch (const kb::PrologError& pe) {
+        err << "hestia: error: " << file.string() << ": " << pe.what() << "\n";
+        file_errors = true;
+      }
+      if (file_errors) ++unloadable;
+    }
+  }
+
+  if (js) {
+    out << json{{"tests", tests},       {"passed", passed},           {"failed", failed},
+                {"blocked", blocked},   {"files_not_loaded", unloadable}, {"diagnostics", diagnostics}}
+               .dump()
+        << "\n";
+  } else {
+    if (blocked) out << blocked << (blocked == 1 ? " test" : " tests") << " blocked (not run)\n";
+    if (unloadable)
+      out << unloadable << (unloadable == 1 ? " file" : " files")
+          << " could not be loaded: fix the errors above and run again\n";
+    out << passed << " passed, " << failed << " failed\n";
+  }
+  return failed || unloadable ? kInputError : kOk;
+}
+
+}  // namespace hestia::controller
