@@ -158,7 +158,7 @@ loc_line_col(loc(_, _, Pos), Line, Col) :-
 %   start if SubPos has no position.
 
 subterm_line_col(loc(_, Text, Pos0), SubPos, Line, Col) :-
-    (   nonvar(SubPos),
+    (   compound(SubPos),
         arg(1, SubPos, Start),
         integer(Start)
     ->  advance(Text, Start, Pos0, Pos)
@@ -187,7 +187,7 @@ arg_line_col(Loc, TermPos, N, Line, Col) :-
 %   position.
 
 subterm_text(loc(_, Source, _), SubPos, Text) :-
-    (   nonvar(SubPos),
+    (   compound(SubPos),
         arg(1, SubPos, From), integer(From),
         arg(2, SubPos, To), integer(To),
         To >= From
