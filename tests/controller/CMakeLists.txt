@@ -1,5 +1,5 @@
 # End-to-end tests of the real `hestia` binary: exit codes, text, --json.
-add_executable(cli_e2e_tests cli_e2e_test.cpp)
+add_executable(cli_e2e_tests cli_e2e_test.cpp house_test_e2e_test.cpp)
 target_link_libraries(cli_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json hestia_warnings)
 target_compile_definitions(cli_e2e_tests PRIVATE
   HESTIA_BIN="$<TARGET_FILE:hestia>"

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "hestia/navigation/map.hpp"
-#include "nav_fixture.hpp"
+#include "temp_dir_fixture.hpp"
 
 namespace {
 
@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 namespace nav = hestia::navigation;
 using nlohmann::json;
 
-class MapOctomap : public hestia::testing::NavTempDir {
+class MapOctomap : public hestia::testing::TempDirTest {
  protected:
   // An ASCII PCD of a wall 3 m ahead (x = 3), 2 m wide, 1 m tall around the sensor.
   fs::path wall_pcd() {

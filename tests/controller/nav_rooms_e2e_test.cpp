@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "nav_fixture.hpp"
+#include "temp_dir_fixture.hpp"
 
 namespace {
 
@@ -20,7 +20,7 @@ using nlohmann::json;
 
 const fs::path kExample = fs::path(HESTIA_SOURCE_DIR) / "examples" / "aws_small_house";
 
-class MapRooms : public hestia::testing::NavTempDir {
+class MapRooms : public hestia::testing::TempDirTest {
  protected:
   // Two 4.9 m x 4.8 m rooms joined by a 0.8 m doorway, at 0.05 m: map.yaml
   // in a maps/ folder, so the draft must name it relative to itself.

@@ -1,5 +1,6 @@
-// A test fixture for the end-to-end tests of `hestia map rooms | octomap`:
-// a temp folder per test, and the real hestia binary run inside it.
+// A test fixture for end-to-end tests of the real hestia binary (`hestia
+// map rooms | octomap`, `hestia test`): a temp folder per test, and the
+// binary (HESTIA_BIN) run inside it.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -13,11 +14,11 @@
 
 namespace hestia::testing {
 
-class NavTempDir : public ::testing::Test {
+class TempDirTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() / ("hestia_nav_e2e_" + std::to_string(::getpid()) + "_" +
+    dir_ = std::filesystem::temp_directory_path() / ("hestia_e2e_" + std::to_string(::getpid()) + "_" +
                                                      info->test_suite_name() + "_" + info->name());
     std::filesystem::create_directories(dir_);
   }
