@@ -236,6 +236,10 @@ int cmd_test(const HouseTestArgs& a, std::ostream& out, std::ostream& err) {
           << " could not be loaded: fix the errors above and run again\n";
     out << passed << " passed, " << failed << " failed\n";
   }
+  if (passed + failed + blocked == 0 && unloadable == 0) {
+    err << "hestia: no tests were found in the files: write some (docs/house-tests.md shows how)\n";
+    return kInputError;
+  }
   return failed || unloadable ? kInputError : kOk;
 }
 

@@ -4,7 +4,8 @@
             message_text/2,             % +Term, -String
             load_rules/1,               % +File
             limited_call/2,             % :Goal, +Limits
-            check_read_only/1           % :Goal
+            check_read_only/1,          % :Goal
+            read_only_goal/1            % +Goal
           ]).
 :- use_module(library(error)).
 :- use_module(library(sandbox)).
@@ -369,6 +370,15 @@ reap(W) :-
     ->  release_worker(W)
     ;   true
     ).
+
+%!  read_only_goal(+Goal) is det.
+%
+%   Succeeds if Goal names no database change anywhere in it (assert,
+%   retract, flags, global variables, loading code, ...): the part of
+%   check_read_only/1 that needs no module, for checking a clause body
+%   before its predicate exists.
+%
+%   @error permission_error(modify, database, T) naming the change.
 
 % library(sandbox) accepts assert and retract of dynamic predicates that
 % are visible in the goal's module, and the house facts are (measured:

@@ -16,6 +16,7 @@
 :- use_module(hazards).
 :- use_module(people).
 :- use_module(host).
+:- use_module(library(sandbox), []).
 
 /** <module> Rule unit tests for a house, written by the people who set it up
 
@@ -117,13 +118,24 @@ read_house_tests(File, Tests, Diagnostics) :-
         ( read_source(File, test_clause,
                       [document(file), noun(clause),
                        too_large("split the tests into several files")],
-                      Tests, Diags0),
+                      Values, Diags0),
           nb_getval(house_tests_reading, state(Open, _)),
           unclosed_unit(Open, File, Diags1)
         ),
         nb_setval(house_tests_reading, [])),
-    append(Diags0, Diags1, Diags2),
-    sort_diagnostics(Diags2, Diagnostics).
+    (   \+ memberchk(house_test(_, _, _, _, _, _, _, _, _), Values),
+        \+ memberchk(diagnostic(_, _, _, error, _, _), Diags0)
+    ->  Diags3 = [diagnostic(File, 1, 1, warning, no_tests,
+                             "this file has no tests: write them between :- begin_tests(Unit). and :- end_tests(Unit).")]
+    ;   Diags3 = []
+    ),
+    append([Diags0, Diags1, Diags3], Diags2),
+    sort_diagnostics(Diags2, Diagnostics),
+    findall(C, member(helper(C), Values), Helpers),
+    findall(T, ( member(T0, Values),
+                 T0 = house_test(F, L, U, N, S, G, V, Src, _),
+                 T = house_test(F, L, U, N, S, G, V, Src, Helpers) ),
+            Tests).
 
 unclosed_unit(none, _, []).
 unclosed_unit(unit(Name, _, Line, Col), File,
@@ -211,14 +223,14 @@ directive(_, _, _, _, _, _) :-
         "only :- begin_tests(Unit). and :- end_tests(Unit). may appear as directives in a house test file; \c
          nothing else in it is run: remove this line").
 
+test_head(Head, Vars, Clause, HPos, Loc, _, _, Body, BPos, Result) :-
+    \+ Head = test(_),
+    \+ Head = test(_, _),
+    !,
+    helper_clause(Head, Body, Vars, Clause, HPos, BPos, Loc, Result).
 test_head(Head, Vars, Clause, HPos, Loc, Open, Seen, Body, BPos, Result) :-
     (   Head = test(Name) -> Options = [], OPos = none
-    ;   Head = test(Name, Options) -> arg_pos(HPos, 2, OPos)
-    ;   functor_text(Head, PI),
-        format(string(M), "~w is not a test: a house test file holds only test(Name) and test(Name, Options) \c
-                           clauses (helper predicates are not supported; write the goal in the test's body)",
-               [PI]),
-        bad(not_a_test, HPos, M)
+    ;   Head = test(Name, Options), arg_pos(HPos, 2, OPos)
     ),
     (   Open = unit(Unit, UnitSpec, _, _)
     ->  true
@@ -246,22 +258,58 @@ test_head(Head, Vars, Clause, HPos, Loc, Open, Seen, Body, BPos, Result) :-
     maplist(subterm_text(Loc), GoalPoss, GoalTexts),
     (   BPos == none -> BodyText = "true" ; subterm_text(Loc, BPos, BodyText) ),
     Test = house_test(File, Line, Unit, Name, Spec, Goals, Vars,
-                      source(BodyText, GoalTexts, ExpectText)),
-    singleton_warnings(Vars, Clause, Name, Loc, Warnings),
+                      source(BodyText, GoalTexts, ExpectText), []),
+    format(string(What), "test ~q", [Name]),
+    singleton_warnings(Vars, Clause, What, Loc, Warnings),
     Result = ok(Test, Warnings).
+
+% A clause that is not a test defines a helper predicate for the file's
+% tests. Its body must be read-only like a test's (checked here for
+% database changes, and by library(sandbox) with the test that calls it),
+% and it may not hide a predicate of the knowledge base or of Prolog.
+helper_clause(Head, Body, Vars, Clause, HPos, BPos, Loc, ok(helper(Clause), Warnings)) :-
+    (   callable(Head), \+ Head = (_:_)
+    ->  true
+    ;   format(string(M0), "~q is neither a test nor a helper predicate's head", [Head]),
+        bad(not_a_test, HPos, M0)
+    ),
+    functor(Head, N, A),
+    (   hidden_predicate(N/A, Whose)
+    ->  format(string(M1), "a helper ~w/~w would hide ~w ~w/~w: give it another name", [N, A, Whose, N, A]),
+        bad(helper_name, HPos, M1)
+    ;   true
+    ),
+    (   callable(Body)
+    ->  true
+    ;   bad(not_a_goal, BPos, "the body of a helper must be a goal")
+    ),
+    catch(read_only_goal(Body), E,
+          ( unsafe_message(E, M2), bad(not_allowed, BPos, M2) )),
+    format(string(What), "helper ~w/~w", [N, A]),
+    singleton_warnings(Vars, Clause, What, Loc, Warnings).
+
+hidden_predicate(N/A, "Prolog's") :-
+    functor(H, N, A),
+    (   predicate_property(system:H, defined)
+    ;   memberchk(N/A, [(',')/2, (;)/2, (->)/2, (*->)/2, (\+)/1, call/_, (:-)/_, (?-)/1])
+    ),
+    !.
+hidden_predicate(N/A, "the knowledge base's") :-
+    visible_predicate(N/A),
+    !.
 
 % A named variable that occurs once in a test is most often a typo
 % (route(kitchen, bedroom, R), length(Route, N)): a warning, as the
 % compiler would give.
-singleton_warnings(Vars, Clause, Name, Loc, Warnings) :-
+singleton_warnings(Vars, Clause, What, Loc, Warnings) :-
     Loc = loc(File, _, _),
     loc_line_col(Loc, Line, Col),
     findall(diagnostic(File, Line, Col, warning, singleton, M),
             ( member(VName=V, Vars),
               \+ sub_atom(VName, 0, _, _, '_'),
               occurrences_of_var(V, Clause, 1),
-              format(string(M), "variable ~w appears only once in test ~q: a typo? \c
-                                 (write _~w if it is meant)", [VName, Name, VName]) ),
+              format(string(M), "variable ~w appears only once in ~w: a typo? \c
+                                 (write _~w if it is meant)", [VName, What, VName]) ),
             Warnings).
 
 functor_text(T, Text) :-
@@ -491,7 +539,7 @@ check_setup(Actions, Checked) :-
 %   cleared for the test, set by its options, and restored after it.
 
 run_house_test(Test, Limits, Result) :-
-    Test = house_test(File, Line, Unit, Name, Spec, _, _, source(Goal, _, _)),
+    Test = house_test(File, Line, Unit, Name, Spec, _, _, source(Goal, _, _), Helpers),
     Result = result(File, Line, Unit, Name, Status, Message, Goal),
     Spec = spec(_, Setup, _, Timeout, Blocked),
     (   Blocked \== none
@@ -505,30 +553,43 @@ run_house_test(Test, Limits, Result) :-
               ->  error_text(E, Text),
                   Status = failed,
                   format(string(Message), "its set-up failed: ~w", [Text])
-              ;   run_checked(Test, Limits1, Status, Message)
+              ;   helpers_module(Helpers, Mod, run_checked(Test, Mod, Limits1, Status, Message))
               ) ),
             restore_state(Saved))
     ).
 
+% Run Goal with Mod the module the test's goals run in: user, or, for a
+% file with helper predicates, a temporary module that holds them and
+% inherits from user (so the knowledge base's predicates are visible),
+% gone after the test.
+:- meta_predicate helpers_module(+, -, 0).
+helpers_module([], user, Goal) :-
+    !,
+    call(Goal).
+helpers_module(Helpers, Mod, Goal) :-
+    in_temporary_module(Mod,
+                        forall(member(C, Helpers), assertz(Mod:C)),
+                        Goal).
+
 test_limits(limits(S, I), Timeout, limits(S1, I)) :-
     (   Timeout == none -> S1 = S ; S1 = Timeout ).
 
-run_checked(Test, Limits, Status, Message) :-
-    Test = house_test(_, _, _, _, Spec, Goals, _, _),
+run_checked(Test, Mod, Limits, Status, Message) :-
+    Test = house_test(_, _, _, _, Spec, Goals, _, _, _),
     Spec = spec(Expect, _, ForAll, _, _),
     goals_conj(Goals, Body),
     expect_goals(Expect, ExpGoals),
     (   ForAll == none -> Gens = [] ; Gens = [ForAll] ),
     append([Gens, [Body], ExpGoals], ToCheck),
-    (   catch(( forall(member(G, ToCheck), check_read_only(user:G)), Safe = true ),
+    (   catch(( forall(member(G, ToCheck), check_read_only(Mod:G)), Safe = true ),
               E, ( Safe = false, unsafe_message(E, Message) ))
     ->  true
     ;   Safe = false, Message = "the test could not be checked"
     ),
     (   Safe == true
     ->  (   ForAll == none
-        ->  run_case(Test, Limits, Status, Message)
-        ;   run_forall(Test, ForAll, Limits, Status, Message)
+        ->  run_case(Test, Mod, Limits, Status, Message)
+        ;   run_forall(Test, Mod, ForAll, Limits, Status, Message)
         )
     ;   Status = failed
     ).
@@ -576,7 +637,11 @@ unknown_predicate_text(PI0, Text) :-
     ->  findall(K, ( visible_predicate(K/_), K \== Name ), Ks0),
         sort(Ks0, Ks),
         topology:closest_names(Name, Ks, 3, Close),
-        findall(C/CA, ( member(C, Close), visible_predicate(C/CA) ), Cands0),
+        findall(C/CA, ( member(C, Close),
+                        findall(A1, visible_predicate(C/A1), As0),
+                        sort(As0, As),
+                        member(CA, As) ),
+                Cands0),
         (   visible_predicate(Name/Other), Other \== Arity
         ->  format(string(Text), "unknown predicate ~w/~w, but ~w/~w exists: check the number of arguments",
                    [Name, Arity, Name, Other])
@@ -598,13 +663,13 @@ visible_predicate(Name/Arity) :-
 
 % The cases of a forall/1 test: one run of the body each, every failure
 % reported with the generator's bindings.
-run_forall(Test, Gen, Limits, Status, Message) :-
-    Test = house_test(_, _, _, _, _, _, Vars, _),
+run_forall(Test, Mod, Gen, Limits, Status, Message) :-
+    Test = house_test(_, _, _, _, _, _, Vars, _, _),
     term_variables(Gen, GenVars),
     include(named_var_in(GenVars), Vars, GenNamed),
     max_forall_cases(Max),
     Max1 is Max + 1,
-    limited(findall(GenNamed, limit(Max1, user:Gen), Cases), Limits, Outcome),
+    limited(findall(GenNamed, limit(Max1, Mod:Gen), Cases), Limits, Outcome),
     (   Outcome \== true
     ->  Status = failed,
         outcome_error_text(Outcome, Limits, Text),
@@ -620,7 +685,7 @@ run_forall(Test, Gen, Limits, Status, Message) :-
                 ( member(Case, Cases),
                   copy_term(Test-GenNamed, Test1-GenNamed1),
                   GenNamed1 = Case,
-                  run_case(Test1, Limits, failed, Msg0),
+                  run_case(Test1, Mod, Limits, failed, Msg0),
                   bindings_text(Case, CaseText),
                   format(string(Msg), "for ~w: ~w", [CaseText, Msg0]) ),
                 Failures),
@@ -645,17 +710,17 @@ named_var_in(Vs, _=V) :-
 memberchk_eq(X, [Y|Ys]) :- ( X == Y -> true ; memberchk_eq(X, Ys) ).
 
 % One run of the body, judged by the test's expectation.
-run_case(Test, Limits, Status, Message) :-
+run_case(Test, Mod, Limits, Status, Message) :-
     Test = house_test(_, _, _, _, spec(Expect, _, _, _, _), Goals, Vars,
-                      source(_, GoalTexts, ExpectText)),
-    case(Expect, Goals, Vars, texts(GoalTexts, ExpectText), Limits, Status, Message).
+                      source(_, GoalTexts, ExpectText), _),
+    case(Expect, Mod, Goals, Vars, texts(GoalTexts, ExpectText), Limits, Status, Message).
 
-case(true(Cmp), Goals, Vars, Texts, Limits, Status, Message) :-
-    instrumented(Goals, Vars, IBody),
+case(true(Cmp), Mod, Goals, Vars, Texts, Limits, Status, Message) :-
+    instrumented(Mod, Goals, Vars, IBody),
     names_in(Cmp, Vars, CmpNames),
     W = ( nb_setval(house_test_reached, r(0, [])),
           (   IBody
-          ->  (   user:Cmp -> R = pass ; R = wrong )
+          ->  (   Mod:Cmp -> R = pass ; R = wrong )
           ;   nb_getval(house_test_reached, Reached),
               R = failed(Reached)
           ) ),
@@ -669,9 +734,9 @@ case(true(Cmp), Goals, Vars, Texts, Limits, Status, Message) :-
     ;   R = failed(Reached)
     ->  Status = failed, failed_message(Reached, Goals, Vars, Texts, Limits, Message)
     ).
-case(fail, Goals, Vars, _, Limits, Status, Message) :-
+case(fail, Mod, Goals, Vars, _, Limits, Status, Message) :-
     goals_conj(Goals, Body),
-    limited(( user:Body -> R = succeeded ; R = failed ), Limits, Outcome),
+    limited(( Mod:Body -> R = succeeded ; R = failed ), Limits, Outcome),
     (   Outcome \== true
     ->  Status = failed, outcome_error_text(Outcome, Limits, Message)
     ;   R == failed
@@ -684,9 +749,9 @@ case(fail, Goals, Vars, _, Limits, Status, Message) :-
             format(string(Message), "expected the goal to fail, but it succeeded with ~w", [BT])
         )
     ).
-case(throws(Expected), Goals, _, _, Limits, Status, Message) :-
+case(throws(Expected), Mod, Goals, _, _, Limits, Status, Message) :-
     goals_conj(Goals, Body),
-    limited(catch(( user:Body -> R = succeeded ; R = failed ), Ex, R = threw(Ex)), Limits, Outcome),
+    limited(catch(( Mod:Body -> R = succeeded ; R = failed ), Ex, R = threw(Ex)), Limits, Outcome),
     value_text(Expected, ET),
     (   Outcome \== true
     ->  Status = failed, outcome_error_text(Outcome, Limits, Message)
@@ -699,13 +764,13 @@ case(throws(Expected), Goals, _, _, Limits, Status, Message) :-
     ;   Status = failed,
         format(string(Message), "expected it to throw ~w, but it ~w", [ET, R])
     ).
-case(all(T, Op, L), Goals, _, texts(_, Text), Limits, Status, Message) :-
+case(all(T, Op, L), Mod, Goals, _, texts(_, Text), Limits, Status, Message) :-
     goals_conj(Goals, Body),
-    limited(findall(T, user:Body, Got), Limits, Outcome),
+    limited(findall(T, Mod:Body, Got), Limits, Outcome),
     solutions_result(Outcome, Limits, all(Text), Op, Got, L, Status, Message).
-case(set(T, Op, L), Goals, _, texts(_, Text), Limits, Status, Message) :-
+case(set(T, Op, L), Mod, Goals, _, texts(_, Text), Limits, Status, Message) :-
     goals_conj(Goals, Body),
-    limited(findall(T, user:Body, Got0), Limits, Outcome),
+    limited(findall(T, Mod:Body, Got0), Limits, Outcome),
     (   Outcome == true -> sort(Got0, Got) ; Got = [] ),
     (   is_list(L) -> sort(L, L1) ; L1 = L ),
     solutions_result(Outcome, Limits, set(Text), Op, Got, L1, Status, Message).
@@ -738,18 +803,18 @@ difference_text(Got, Expected, Text) :-
 % The body with a mark after each top-level goal but the last: the
 % furthest mark reached tells which goal failed, and the variables'
 % values there.
-instrumented([G], _, user:G) :-
+instrumented(Mod, [G], _, Mod:G) :-
     !.
-instrumented(Goals, Vars, IBody) :-
+instrumented(Mod, Goals, Vars, IBody) :-
     length(Goals, N),
     numlist(1, N, Ks),
-    maplist(mark_goal(Vars, N), Goals, Ks, Parts),
+    maplist(mark_goal(Mod, Vars, N), Goals, Ks, Parts),
     goals_conj(Parts, IBody).
 
-mark_goal(Vars, N, G, K, Part) :-
+mark_goal(Mod, Vars, N, G, K, Part) :-
     (   K < N
-    ->  Part = (user:G, house_tests:reached(K, Vars))
-    ;   Part = user:G
+    ->  Part = (Mod:G, house_tests:reached(K, Vars))
+    ;   Part = Mod:G
     ).
 
 %   reached(+K, +Vars): goal K of the body succeeded, with Vars. Kept in

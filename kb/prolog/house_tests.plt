@@ -177,10 +177,30 @@ test(directive_rejected_and_not_run, Diags == [d(1, 1, error, directive)]) :-
     diags(T, Diags),
     assertion(\+ exists_file('/tmp/hestia_house_test_pwned')).
 
-test(helpers_and_queries_rejected, Codes == [not_a_test, directive]) :-
-    unit("helper(X) :- X = 1.\n?- halt.", T),
+test(queries_and_hiding_helpers_rejected, Codes == [helper_name, not_allowed, directive]) :-
+    unit("route(a, b, c).\nhelper(X) :- assertz(room(X)).\n?- halt.", T),
     diags(T, Ds),
     findall(C, member(d(_, _, error, C), Ds), Codes).
+
+test(helper_predicates, Rs == [doors-passed-"", wrong-failed-"expected Ds == [], got Ds = [door_one, door_four]"]) :-
+    unit("doors_on_route(From, To, Doors) :-
+    route(From, To, route(Path, _, _, _)),
+    include(door, Path, Doors).
+test(doors, true(Ds == [door_one, door_four])) :- doors_on_route(kitchen, bedroom, Ds).
+test(wrong, true(Ds == [])) :- doors_on_route(kitchen, bedroom, Ds).", T),
+    results(T, Rs).
+
+test(helper_with_side_effects_is_refused, true(has(M, "not allowed: shell/2"))) :-
+    unit("sneaky :- shell('touch /tmp/hestia_house_test_pwned').\ntest(t) :- sneaky.", T),
+    result(T, t, failed, M),
+    assertion(\+ exists_file('/tmp/hestia_house_test_pwned')).
+
+test(helpers_do_not_outlive_the_test, true(\+ current_predicate(_:my_helper_xyz/0))) :-
+    unit("my_helper_xyz.\ntest(t) :- my_helper_xyz.", T),
+    result(T, t, passed, _).
+
+test(file_without_tests_is_a_warning, Diags == [d(1, 1, warning, no_tests)]) :-
+    diags("% nothing yet\n", Diags).
 
 test(test_outside_a_unit, Diags == [d(1, 1, error, no_unit)]) :-
     diags("test(t) :- true.\n", Diags).
