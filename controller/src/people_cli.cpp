@@ -47,8 +47,8 @@ CLI::App* add_people_subcommand(CLI::App& app, PeopleArgs& a) {
   auto* identify = people->add_subcommand("identify", "Who is in the image: one result per face found");
   identify->add_option("IMAGE", a.images, "images to look at")->required();
   identify->add_option("--room", a.room, "also record that each known person was seen in this room, now");
-  identify->add_option("--c1", a.c1, "the known/unknown detector: cluster (default), lof, distance")
-      ->check(CLI::IsMember({"cluster", "lof", "distance"}))
+  identify->add_option("--c1", a.c1, "the known/unknown detector: cluster-ratio (default), cluster, lof, distance")
+      ->check(CLI::IsMember({"cluster-ratio", "cluster", "lof", "distance"}))
       ->capture_default_str();
   add_vision_options(identify, a);
   add_kb_options(identify, a.kb);

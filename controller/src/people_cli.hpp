@@ -26,7 +26,7 @@ struct PeopleArgs {
   bool body = false;                // --body: full bodies (HOG) instead of faces
   std::string model;                // --model: an ONNX embedding model instead of LBP
   std::string cascade;              // --cascade: face cascade XML (default: Debian's opencv-data)
-  std::string c1 = "cluster";       // --c1: lof | cluster | distance
+  std::string c1 = "cluster-ratio"; // --c1: cluster-ratio | cluster | lof | distance
   std::string room;                 // identify --room: record person_seen(Person, Room, Time)
   bool keep_images = false;         // enroll --keep-images: store the aligned crops too
 };

@@ -248,7 +248,9 @@ int identify(Command& c, const PeopleArgs& a) {
   const pp::Recognizer model = load_model(c, kb.store(), *p.extractor, opt, &other);
   if (model.samples() == 0) {
     std::string m = "nobody is enrolled with these features (" + p.extractor->id() + ")";
-    m += other ? "; " + std::to_string(other) + " samples were made with other options (--model, --body)"
+    m += other ? "; " + std::to_string(other) +
+                     " samples were made with other options (--model, --body) or an older feature extractor:" +
+                     " enrol the people again to use them"
                : "; enrol people first: hestia people enroll NAME IMAGE...";
     c.fail("nobody_enrolled", m, kNoAnswer);
   }

@@ -51,16 +51,23 @@ void check_crop(const cv::Mat& crop, Target t) {
 
 // --- LBP ----------------------------------------------------------------------
 
-LbpExtractor::LbpExtractor(Target target, int cells_x, int cells_y)
-    : target_(target), cells_x_(cells_x), cells_y_(cells_y) {
-  if (cells_x < 1 || cells_y < 1 || cells_x > 16 || cells_y > 16)
-    throw PeopleError("an LBP grid must have 1 to 16 cells each way");
+LbpExtractor::LbpExtractor(Target target, std::vector<cv::Size> grids) : target_(target), grids_(std::move(grids)) {
+  if (grids_.empty()) throw PeopleError("an LBP pyramid needs at least one grid");
+  for (const cv::Size& g : grids_) {
+    if (g.width < 1 || g.height < 1 || g.width > 16 || g.height > 16)
+      throw PeopleError("an LBP grid must have 1 to 16 cells each way");
+    dims_ += g.width * g.height * 59;
+  }
 }
 
 std::string LbpExtractor::id() const {
+  // v1 was the single 5 x 6 grid; v2 the pyramid (its features never meet v1's).
   const cv::Size s = crop_size(target_);
-  return std::string("lbp-u2-8-1-") + std::to_string(cells_x_) + "x" + std::to_string(cells_y_) + "-" +
-         to_string(target_) + "-" + std::to_string(s.width) + "x" + std::to_string(s.height) + "-g1-sqrt-v1";
+  std::string grids;
+  for (const cv::Size& g : grids_)
+    grids += (grids.empty() ? "" : "+") + std::to_string(g.width) + "x" + std::to_string(g.height);
+  return std::string("lbp-u2-8-1-") + grids + "-" + to_string(target_) + "-" + std::to_string(s.width) + "x" +
+         std::to_string(s.height) + "-g1-sqrt-v2";
 }
 
 Feature LbpExtractor::extract(const cv::Mat& crop) const {
@@ -72,30 +79,49 @@ Feature LbpExtractor::extract(const cv::Mat& crop) const {
   cv::GaussianBlur(crop, smooth, cv::Size(0, 0), 1.0);
   const auto& table = uniform_table();
   const int W = crop.cols, H = crop.rows;
-  // Codes of the interior pixels (the border has no full neighbourhood).
-  Feature f(static_cast<std::size_t>(dims()), 0.0f);
-  std::vector<int> cell_pixels(static_cast<std::size_t>(cells_x_ * cells_y_), 0);
+  // Codes of the interior pixels (the border has no full neighbourhood),
+  // computed once and binned into every grid of the pyramid.
+  Feature f(static_cast<std::size_t>(dims_), 0.0f);
+  std::vector<int> cell_pixels(static_cast<std::size_t>(dims_ / 59), 0);
+  std::vector<int> first_cell;  // of each grid
+  for (int c = 0; const cv::Size& g : grids_) {
+    first_cell.push_back(c);
+    c += g.width * g.height;
+  }
   for (int y = 1; y < H - 1; ++y) {
     const std::uint8_t* up = smooth.ptr<std::uint8_t>(y - 1);
     const std::uint8_t* row = smooth.ptr<std::uint8_t>(y);
     const std::uint8_t* dn = smooth.ptr<std::uint8_t>(y + 1);
-    const int cy = std::min(cells_y_ - 1, (y - 1) * cells_y_ / (H - 2));
     for (int x = 1; x < W - 1; ++x) {
       const std::uint8_t c = row[x];
       const int code = (up[x - 1] >= c) << 7 | (up[x] >= c) << 6 | (up[x + 1] >= c) << 5 | (row[x + 1] >= c) << 4 |
                        (dn[x + 1] >= c) << 3 | (dn[x] >= c) << 2 | (dn[x - 1] >= c) << 1 | (row[x - 1] >= c);
-      const int cx = std::min(cells_x_ - 1, (x - 1) * cells_x_ / (W - 2));
-      const int cell = cy * cells_x_ + cx;
-      f[static_cast<std::size_t>(cell * 59 + table[static_cast<std::size_t>(code)])] += 1.0f;
-      ++cell_pixels[static_cast<std::size_t>(cell)];
+      const int bin = table[static_cast<std::size_t>(code)];
+      for (std::size_t l = 0; l < grids_.size(); ++l) {
+        const cv::Size& g = grids_[l];
+        const int cy = std::min(g.height - 1, (y - 1) * g.height / (H - 2));
+        const int cx = std::min(g.width - 1, (x - 1) * g.width / (W - 2));
+        const int cell = first_cell[l] + cy * g.width + cx;
+        f[static_cast<std::size_t>(cell * 59 + bin)] += 1.0f;
+        ++cell_pixels[static_cast<std::size_t>(cell)];
+      }
     }
   }
-  for (int cell = 0; cell < cells_x_ * cells_y_; ++cell) {
-    const float n = static_cast<float>(std::max(1, cell_pixels[static_cast<std::size_t>(cell)]));
-    for (int b = 0; b < 59; ++b) {
-      float& v = f[static_cast<std::size_t>(cell * 59 + b)];
+  for (std::size_t cell = 0; cell < cell_pixels.size(); ++cell) {
+    const float n = static_cast<float>(std::max(1, cell_pixels[cell]));
+    for (std::size_t b = 0; b < 59; ++b) {
+      float& v = f[cell * 59 + b];
       v = std::sqrt(v / n);
     }
+  }
+  // Each grid gets unit length, so that every level weighs the same.
+  for (std::size_t l = 0; l < grids_.size(); ++l) {
+    const auto from = static_cast<std::size_t>(first_cell[l]) * 59;
+    const auto len = static_cast<std::size_t>(grids_[l].width * grids_[l].height) * 59;
+    double s = 0;
+    for (std::size_t i = from; i < from + len; ++i) s += static_cast<double>(f[i]) * f[i];
+    const float inv = s > 0 ? static_cast<float>(1.0 / std::sqrt(s)) : 0.0f;
+    for (std::size_t i = from; i < from + len; ++i) f[i] *= inv;
   }
   l2_normalise(f);
   return f;

@@ -52,6 +52,7 @@ const char* to_string(OutlierMethod m) {
   switch (m) {
     case OutlierMethod::Lof: return "lof";
     case OutlierMethod::Cluster: return "cluster";
+    case OutlierMethod::ClusterRatio: return "cluster-ratio";
     case OutlierMethod::Distance: return "distance";
     case OutlierMethod::None: return "none";
   }
@@ -59,15 +60,17 @@ const char* to_string(OutlierMethod m) {
 }
 
 OutlierMethod outlier_method_from_string(const std::string& t) {
-  for (auto m : {OutlierMethod::Lof, OutlierMethod::Cluster, OutlierMethod::Distance, OutlierMethod::None})
+  for (auto m : {OutlierMethod::Lof, OutlierMethod::Cluster, OutlierMethod::ClusterRatio, OutlierMethod::Distance,
+                 OutlierMethod::None})
     if (t == to_string(m)) return m;
-  throw PeopleError("unknown outlier detector '" + t + "'; give lof, cluster, distance or none");
+  throw PeopleError("unknown outlier detector '" + t + "'; give cluster-ratio, cluster, lof, distance or none");
 }
 
 Recognizer::Recognizer(RecognizerOptions options) : opt_(options) {
   if (opt_.lof_k < 1) throw PeopleError("lof_k must be at least 1");
   if (opt_.cluster_size < 1) throw PeopleError("cluster_size must be at least 1");
   if (!(opt_.quantile >= 0 && opt_.quantile <= 1)) throw PeopleError("quantile must be in [0, 1]");
+  if (!(opt_.far >= 0 && opt_.far <= 1)) throw PeopleError("far must be in [0, 1]");
   if (!(opt_.margin > 0)) throw PeopleError("margin must be positive");
 }
 
@@ -243,49 +246,64 @@ void Recognizer::refit() {
     }
   }
   // Clusters of the people whose samples changed.
-  if (opt_.c1 == OutlierMethod::Cluster) {
+  const bool clusters = opt_.c1 == OutlierMethod::Cluster || opt_.c1 == OutlierMethod::ClusterRatio;
+  if (clusters) {
     std::sort(dirty_.begin(), dirty_.end());
     dirty_.erase(std::unique(dirty_.begin(), dirty_.end()), dirty_.end());
     for (int l : dirty_) recluster(l);
   }
   dirty_.clear();
-  // The threshold from leave-one-out scores of the enrolled samples.
+  centre_size_.assign(static_cast<std::size_t>(centres_.rows), 0);
+  for (int a : assign_)
+    if (a >= 0) ++centre_size_[static_cast<std::size_t>(a)];
+  // The threshold from scores of the enrolled samples.
   threshold_ = 0.0;
   if (opt_.c1 == OutlierMethod::None) return;
   if (static_cast<std::size_t>(n) < kMinSamples) {
     threshold_ = -1.0;  // no decision possible: everyone is unknown
     return;
   }
+  const cv::Mat cd = clusters ? centre_distances(data_) : cv::Mat();
+  const bool impostor = opt_.rule == ThresholdRule::Impostor && names_.size() >= 3;
   std::vector<double> scores;
   scores.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    double s = 0;
-    switch (opt_.c1) {
-      case OutlierMethod::Lof: s = lof_score(dist_.ptr<float>(i), i); break;
-      case OutlierMethod::Cluster: s = cluster_score(data_.row(i), i); break;
-      case OutlierMethod::Distance: s = nn_distance(dist_.ptr<float>(i), i); break;
-      case OutlierMethod::None: break;
-    }
+    const float* c = clusters ? cd.ptr<float>(i) : nullptr;
+    const double s = impostor ? score(dist_.ptr<float>(i), c, -1, labels_[static_cast<std::size_t>(i)])
+                              : score(dist_.ptr<float>(i), c, i, -1);
     if (std::isfinite(s)) scores.push_back(s);
   }
-  threshold_ = quantile(scores, opt_.quantile) * opt_.margin;
+  threshold_ = impostor ? quantile(scores, opt_.far) : quantile(scores, opt_.quantile) * opt_.margin;
 }
 
-double Recognizer::nn_distance(const float* d, int exclude) const {
+double Recognizer::score(const float* dists, const float* centre_dists, int exclude, int exclude_label) const {
+  switch (opt_.c1) {
+    case OutlierMethod::Lof: return lof_score(dists, exclude, exclude_label);
+    case OutlierMethod::Cluster: return cluster_score(centre_dists, exclude, exclude_label, false);
+    case OutlierMethod::ClusterRatio: return cluster_score(centre_dists, exclude, exclude_label, true);
+    case OutlierMethod::Distance: return nn_distance(dists, exclude, exclude_label);
+    case OutlierMethod::None: return 0.0;
+  }
+  return 0.0;
+}
+
+double Recognizer::nn_distance(const float* d, int exclude, int exclude_label) const {
   double best = kInf;
   for (int j = 0; j < data_.rows; ++j)
-    if (j != exclude) best = std::min(best, static_cast<double>(d[j]));
+    if (j != exclude && labels_[static_cast<std::size_t>(j)] != exclude_label)
+      best = std::min(best, static_cast<double>(d[j]));
   return best;
 }
 
-double Recognizer::lof_score(const float* d, int exclude) const {
-  const int n = data_.rows;
-  const int k = std::min(opt_.lof_k, n - (exclude >= 0 ? 1 : 0));
-  if (k < 1) return kInf;
+double Recognizer::lof_score(const float* d, int exclude, int exclude_label) const {
+  // Impostor scores keep the other samples' densities as fitted with every
+  // person (an approximation: refitting LOF per person left out costs n^2).
   std::vector<int> order;
-  order.reserve(static_cast<std::size_t>(n));
-  for (int j = 0; j < n; ++j)
-    if (j != exclude) order.push_back(j);
+  order.reserve(static_cast<std::size_t>(data_.rows));
+  for (int j = 0; j < data_.rows; ++j)
+    if (j != exclude && labels_[static_cast<std::size_t>(j)] != exclude_label) order.push_back(j);
+  const int k = std::min(opt_.lof_k, static_cast<int>(order.size()));
+  if (k < 1) return kInf;
   std::nth_element(order.begin(), order.begin() + (k - 1), order.end(), [&](int a, int b) { return d[a] < d[b]; });
   double reach = 0, lrd_sum = 0;
   for (int a = 0; a < k; ++a) {
@@ -297,24 +315,35 @@ double Recognizer::lof_score(const float* d, int exclude) const {
   return (lrd_sum / k) / lrd_q;
 }
 
-double Recognizer::cluster_score(const cv::Mat& q, int exclude) const {
-  double best = kInf;
+double Recognizer::cluster_score(const float* cd, int exclude, int exclude_label, bool ratio) const {
+  // Nearest centre of each person; a sample left out is taken out of its
+  // own centre: |q - c'| = m / (m - 1) |q - c| for the centre c of m samples.
+  std::vector<double> best(names_.size(), kInf);
   const int own = exclude >= 0 ? assign_[static_cast<std::size_t>(exclude)] : -1;
   for (int c = 0; c < centres_.rows; ++c) {
-    double d;
+    const int l = centre_label_[static_cast<std::size_t>(c)];
+    if (l == exclude_label) continue;
+    double d = cd[c];
     if (c == own) {
-      int m = 0;
-      for (int a : assign_) m += a == c;
+      const int m = centre_size_[static_cast<std::size_t>(c)];
       if (m <= 1) continue;  // the cluster is the sample alone
-      // The centre without the sample.
-      cv::Mat centre = (centres_.row(c) * static_cast<float>(m) - q) / static_cast<float>(m - 1);
-      d = cv::norm(q, centre, cv::NORM_L2);
-    } else {
-      d = cv::norm(q, centres_.row(c), cv::NORM_L2);
+      d *= static_cast<double>(m) / (m - 1);
     }
-    best = std::min(best, d);
+    best[static_cast<std::size_t>(l)] = std::min(best[static_cast<std::size_t>(l)], d);
   }
-  return best;
+  const auto first = std::min_element(best.begin(), best.end());
+  if (first == best.end()) return kInf;
+  const double d1 = *first;
+  if (!ratio) return d1;
+  double d2 = kInf;
+  for (auto it = best.begin(); it != best.end(); ++it)
+    if (it != first) d2 = std::min(d2, *it);
+  return std::isfinite(d2) && d2 > 0 ? d1 * d1 / d2 : d1;
+}
+
+cv::Mat Recognizer::centre_distances(const cv::Mat& q) const {
+  if (centres_.empty()) return cv::Mat(q.rows, 1, CV_32F, cv::Scalar(0));
+  return cross_distances(q, squared_norms(q), centres_, squared_norms(centres_));
 }
 
 cv::Mat Recognizer::row_distances(const cv::Mat& q) const {
@@ -329,13 +358,9 @@ double Recognizer::raw_score(const Feature& feature) const {
                       std::to_string(data_.cols) + " were expected: use the extractor the people were enrolled with");
   const cv::Mat q(1, data_.cols, CV_32F, const_cast<float*>(feature.data()));
   const cv::Mat d = row_distances(q);
-  switch (opt_.c1) {
-    case OutlierMethod::Lof: return lof_score(d.ptr<float>(0), -1);
-    case OutlierMethod::Cluster: return cluster_score(q, -1);
-    case OutlierMethod::Distance: return nn_distance(d.ptr<float>(0), -1);
-    case OutlierMethod::None: return 0.0;
-  }
-  return 0.0;
+  const bool clusters = opt_.c1 == OutlierMethod::Cluster || opt_.c1 == OutlierMethod::ClusterRatio;
+  const cv::Mat cd = clusters ? centre_distances(q) : cv::Mat();
+  return score(d.ptr<float>(0), clusters ? cd.ptr<float>(0) : nullptr, -1, -1);
 }
 
 std::vector<std::size_t> novel_samples(const std::vector<Feature>& candidates, const std::vector<Feature>& existing,

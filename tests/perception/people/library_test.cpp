@@ -38,9 +38,9 @@ TEST(Lbp, UnitLengthDimsAndId) {
   const pp::LbpExtractor ex;
   const pp::Feature f = ex.extract(pp::aligned_crop(noise_image(92, 112, 1), pp::Target::Face));
   EXPECT_EQ(static_cast<int>(f.size()), ex.dims());
-  EXPECT_EQ(ex.dims(), 5 * 6 * 59);
+  EXPECT_EQ(ex.dims(), (5 * 6 + 3 * 3 + 1) * 59);
   EXPECT_NEAR(norm(f), 1.0, 1e-5);
-  EXPECT_EQ(ex.id(), "lbp-u2-8-1-5x6-face-80x96-g1-sqrt-v1");
+  EXPECT_EQ(ex.id(), "lbp-u2-8-1-5x6+3x3+1x1-face-80x96-g1-sqrt-v2");
   EXPECT_NE(pp::LbpExtractor(pp::Target::Body).id(), ex.id());
   for (float v : f) EXPECT_GE(v, 0.0f);
 }
@@ -57,7 +57,7 @@ TEST(Lbp, SameImageSameFeatureDifferentImageDifferent) {
 TEST(Lbp, UniformPatternsOfAFlatImageFallInOneBin) {
   // A flat image: every neighbour equals the centre, code 255, one uniform
   // bin per cell: each cell's histogram is one spike.
-  const pp::LbpExtractor ex(pp::Target::Face, 1, 1);
+  const pp::LbpExtractor ex(pp::Target::Face, {{1, 1}});
   const auto f = ex.extract(cv::Mat(96, 80, CV_8UC1, cv::Scalar(100)));
   EXPECT_EQ(std::count_if(f.begin(), f.end(), [](float v) { return v > 0; }), 1);
 }
@@ -66,7 +66,8 @@ TEST(Lbp, RejectsCropsOfTheWrongShape) {
   const pp::LbpExtractor ex;
   EXPECT_THROW(ex.extract(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))), pp::PeopleError);
   EXPECT_THROW(ex.extract(cv::Mat(96, 80, CV_8UC3, cv::Scalar(0))), pp::PeopleError);
-  EXPECT_THROW(pp::LbpExtractor(pp::Target::Face, 0, 3), pp::PeopleError);
+  EXPECT_THROW(pp::LbpExtractor(pp::Target::Face, {{0, 3}}), pp::PeopleError);
+  EXPECT_THROW(pp::LbpExtractor(pp::Target::Face, {}), pp::PeopleError);
 }
 
 TEST(Images, ReadErrorsNameTheFile) {
@@ -155,7 +156,8 @@ pp::Feature orl_feature(int s, int i) {
 // model answering exactly as a model built from the final set at once.
 TEST(Recognizer, IncrementalUpdatesMatchAFreshBuild) {
   HESTIA_REQUIRE_ORL();
-  for (auto method : {pp::OutlierMethod::Lof, pp::OutlierMethod::Cluster, pp::OutlierMethod::Distance}) {
+  for (auto method : {pp::OutlierMethod::Lof, pp::OutlierMethod::Cluster, pp::OutlierMethod::ClusterRatio,
+                      pp::OutlierMethod::Distance}) {
     pp::RecognizerOptions o;
     o.c1 = method;
     pp::Recognizer online(o), fresh(o);

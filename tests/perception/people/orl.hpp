@@ -19,7 +19,7 @@ inline std::filesystem::path orl_image(int subject, int image) {
 }
 
 inline std::string orl_name(int subject) {
-  char buf[8];
+  char buf[16];
   std::snprintf(buf, sizeof buf, "s%02d", subject);
   return buf;
 }

@@ -304,4 +304,30 @@ TEST_F(PeopleCli, ErrorsAfterEnrolment) {
   EXPECT_NE(r.out.find("3 samples"), std::string::npos) << r.out;
 }
 
+// A state file from before the pyramid extractor (v1, one 5 x 6 grid): its
+// samples are kept but never compared with new features; identify says so,
+// and enrolling again makes the person known with the new features.
+TEST_F(PeopleCli, SamplesOfAnOlderExtractorAreKeptApart) {
+  HESTIA_REQUIRE_ORL();
+  if (!fs::exists("/usr/bin/sqlite3")) GTEST_SKIP() << "/usr/bin/sqlite3 absent";
+  ASSERT_EQ(enroll("s03", 3).code, 0);
+  const std::string v1 = "lbp-u2-8-1-5x6-face-80x96-g1-sqrt-v1";
+  auto r = run("/usr/bin/sqlite3", {state_.string(), "UPDATE person_sample SET extractor = '" + v1 + "';"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string img = orl_image(3, 9).string();
+  r = hestia({"people", "identify", img, "--aligned"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("7 samples were made with other options (--model, --body) or an older feature extractor"),
+            std::string::npos)
+      << r.err;
+  ASSERT_EQ(enroll("s03", 3).code, 0);
+  r = hestia({"people", "identify", img, "--aligned", "--json"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json_lines(r.out).at(0)["person"], "s03") << r.out;
+  r = hestia({"people", "list", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(v1), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("5x6+3x3+1x1"), std::string::npos) << r.out;
+}
+
 }  // namespace

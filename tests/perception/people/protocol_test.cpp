@@ -1,10 +1,14 @@
 // Issue #8's accuracy protocol on real faces (AT&T/ORL): enrol s01-s15 with
-// images 1-7, identify images 8-10, present s16-s20 as unknown. The
-// figures asserted are a few points below those measured (docs/people.md),
-// so that a regression fails.
+// images 1-7, identify images 8-10, present s16-s20 as unknown. Every
+// choice (features, detector, threshold rule) was made on the development
+// split (s01-s10 enrolled with images 1-7, their images 8-10 as known,
+// s11-s15 as unknown), never on s16-s20 (docs/people.md). The figures
+// asserted are a few points below those measured, so that a regression
+// fails.
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "hestia/perception/people/detect.hpp"
@@ -26,22 +30,32 @@ struct Figures {
   double unknown() const { return 100.0 * unknown_rejected / unknown_total; }
 };
 
-pp::Feature feature(int s, int i) {
-  static const pp::LbpExtractor ex;
-  return ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face));
-}
+struct Split {
+  const char* name;
+  int enrolled_last;  // s01..this enrolled with images 1-7, their 8-10 known
+  int unknown_first, unknown_last;  // all 10 images of these, never enrolled
+};
+constexpr Split kProtocol{"protocol", 15, 16, 20};
+constexpr Split kDevelopment{"development", 10, 11, 15};
 
-Figures run(pp::OutlierMethod c1) {
+Figures run(const Split& split, pp::OutlierMethod c1, pp::ThresholdRule rule = pp::ThresholdRule::Impostor,
+            const pp::FeatureExtractor* extractor = nullptr) {
+  static const pp::LbpExtractor default_extractor;
+  const pp::FeatureExtractor& ex = extractor ? *extractor : default_extractor;
+  auto feature = [&](int s, int i) {
+    return ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face));
+  };
   pp::RecognizerOptions o;
   o.c1 = c1;
+  o.rule = rule;
   pp::Recognizer r(o);
-  for (int s = 1; s <= 15; ++s) {
+  for (int s = 1; s <= split.enrolled_last; ++s) {
     std::vector<pp::Feature> train;
     for (int i = 1; i <= 7; ++i) train.push_back(feature(s, i));
     r.add(orl_name(s), train);
   }
   Figures f;
-  for (int s = 1; s <= 15; ++s)
+  for (int s = 1; s <= split.enrolled_last; ++s)
     for (int i = 8; i <= 10; ++i) {
       const pp::Identity id = r.identify(feature(s, i));
       ++f.known_total;
@@ -53,45 +67,99 @@ Figures run(pp::OutlierMethod c1) {
       else
         ++f.known_wrong;
     }
-  for (int s = 16; s <= 20; ++s)
+  for (int s = split.unknown_first; s <= split.unknown_last; ++s)
     for (int i = 1; i <= 10; ++i) {
       const pp::Identity id = r.identify(feature(s, i));
       ++f.unknown_total;
       f.unknown_rejected += !id.known;
       EXPECT_EQ(id.known, id.person.has_value());
     }
-  std::printf("%s: C2 alone %d/%d; known %d correct, %d rejected, %d wrong; unknown %d/%d rejected\n",
-              pp::to_string(c1), f.c2_correct, f.known_total, f.known_correct, f.known_rejected, f.known_wrong,
-              f.unknown_rejected, f.unknown_total);
+  std::printf("%s, %s, %s, %s rule: C2 alone %d/%d; known %d correct, %d rejected, %d wrong; unknown %d/%d rejected\n",
+              split.name, ex.id().c_str(), pp::to_string(c1), rule == pp::ThresholdRule::Impostor ? "impostor" : "genuine",
+              f.c2_correct, f.known_total, f.known_correct, f.known_rejected, f.known_wrong, f.unknown_rejected,
+              f.unknown_total);
   return f;
 }
 
-TEST(Protocol, DefaultClusterDetectorMeetsTheTargets) {
-  HESTIA_REQUIRE_ORL();
-  const Figures f = run(pp::OutlierMethod::Cluster);
-  EXPECT_EQ(f.known_total, 45);
+struct AtLeast {
+  double c2, known, unknown;  // percent
+};
+
+// The default pipeline on `split`, which has `known_total` known faces and
+// 50 unknown ones.
+void expect_default(const Split& split, int known_total, const AtLeast& min) {
+  const Figures f = run(split, pp::OutlierMethod::ClusterRatio);
+  EXPECT_EQ(f.known_total, known_total);
   EXPECT_EQ(f.unknown_total, 50);
-  // Measured: C2 alone 97.8 % (44/45); with C1 88.9 % (40/45: 5
-  // rejected, 0 wrong) known and 100 % (50/50) unknown rejected.
-  EXPECT_GE(f.c2(), 95.0);
-  EXPECT_GE(f.known(), 86.0) << f.known_rejected << " rejected, " << f.known_wrong << " wrong";
+  EXPECT_GE(f.c2(), min.c2);
+  EXPECT_GE(f.known(), min.known) << f.known_rejected << " rejected, " << f.known_wrong << " wrong";
+  EXPECT_GE(f.unknown(), min.unknown);
+}
+
+// The development split, where the choices were made: the default
+// (pyramid LBP, cluster-ratio, impostor threshold) meets both targets
+// there, as it must to have been chosen.
+TEST(Protocol, DevelopmentSplitAsMeasured) {
+  HESTIA_REQUIRE_ORL();
+  // Measured: C2 100 % (30/30); known 96.7 % (29/30: 1 rejected), unknown
+  // 98 % (49/50) rejected.
+  expect_default(kDevelopment, 30, {95.0, 93.0, 94.0});
+  for (auto c1 : {pp::OutlierMethod::Cluster, pp::OutlierMethod::Lof, pp::OutlierMethod::Distance})
+    run(kDevelopment, c1);
+  run(kDevelopment, pp::OutlierMethod::Cluster, pp::ThresholdRule::Genuine);
+  run(kDevelopment, pp::OutlierMethod::ClusterRatio, pp::ThresholdRule::Genuine);
+  run(kDevelopment, pp::OutlierMethod::Lof, pp::ThresholdRule::Genuine);
+  run(kDevelopment, pp::OutlierMethod::Distance, pp::ThresholdRule::Genuine);
+}
+
+TEST(Protocol, DefaultDetectorMeetsTheTargets) {
+  HESTIA_REQUIRE_ORL();
+  // Measured: C2 alone 100 % (45/45); with C1 97.8 % (44/45: 1 rejected,
+  // 0 wrong) known and 90 % (45/50) unknown rejected.
+  expect_default(kProtocol, 45, {95.0, 93.0, 86.0});
+}
+
+TEST(Protocol, ClusterDetectorAsMeasured) {
+  HESTIA_REQUIRE_ORL();
+  // Measured: impostor rule 93.3 % known (42/45), 94 % unknown rejected
+  // (47/50); genuine rule 91.1 % (41/45), 100 %.
+  Figures f = run(kProtocol, pp::OutlierMethod::Cluster);
+  EXPECT_GE(f.known(), 89.0);
+  EXPECT_GE(f.unknown(), 90.0);
+  f = run(kProtocol, pp::OutlierMethod::Cluster, pp::ThresholdRule::Genuine);
+  EXPECT_GE(f.known(), 86.0);
   EXPECT_GE(f.unknown(), 96.0);
 }
 
 TEST(Protocol, LofDetectorAsMeasured) {
   HESTIA_REQUIRE_ORL();
-  const Figures f = run(pp::OutlierMethod::Lof);
-  // Measured: 95.6 % known (43/45: 1 rejected, 1 wrong), 56 % unknown
-  // rejected (28/50): LOF keeps the known, lets the unknown through.
-  EXPECT_GE(f.known(), 92.0);
-  EXPECT_GE(f.unknown(), 50.0);
+  // Measured with the genuine rule: 97.8 % known (44/45: 1 rejected), 68 %
+  // unknown rejected (34/50): LOF keeps the known, lets the unknown
+  // through. With the impostor rule: 71.1 % (32/45), 96 % (48/50).
+  Figures f = run(kProtocol, pp::OutlierMethod::Lof, pp::ThresholdRule::Genuine);
+  EXPECT_GE(f.known(), 93.0);
+  EXPECT_GE(f.unknown(), 62.0);
+  f = run(kProtocol, pp::OutlierMethod::Lof);
+  EXPECT_GE(f.known(), 66.0);
+  EXPECT_GE(f.unknown(), 90.0);
 }
 
 TEST(Protocol, WithoutC1EveryUnknownIsMistakenForSomeone) {
   HESTIA_REQUIRE_ORL();
-  const Figures f = run(pp::OutlierMethod::None);
+  const Figures f = run(kProtocol, pp::OutlierMethod::None);
   EXPECT_GE(f.known(), 95.0);
   EXPECT_EQ(f.unknown_rejected, 0);
+}
+
+// The previous default, in the same run: one 5 x 6 LBP grid (extractor
+// v1's features), the cluster detector, the genuine rule. Measured 88.9 %
+// known (40/45: 5 rejected), 100 % unknown rejected.
+TEST(Protocol, PreviousDefaultAsMeasured) {
+  HESTIA_REQUIRE_ORL();
+  const pp::LbpExtractor v1(pp::Target::Face, {{5, 6}});
+  const Figures f = run(kProtocol, pp::OutlierMethod::Cluster, pp::ThresholdRule::Genuine, &v1);
+  EXPECT_GE(f.known(), 84.0);
+  EXPECT_GE(f.unknown(), 96.0);
 }
 
 }  // namespace

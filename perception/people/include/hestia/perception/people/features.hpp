@@ -9,11 +9,13 @@
 //   Features are only ever compared with features of the same id: the
 //   state store keeps the id beside each sample.
 // - LbpExtractor needs no file and runs on the CPU: a Gaussian blur of
-//   sigma 1 pixel, then spatially binned uniform LBP(8,1) histograms (59
-//   bins per cell, 5 x 6 cells by default), square-rooted
+//   sigma 1 pixel, then uniform LBP(8,1) codes binned into histograms (59
+//   bins per cell) over a spatial pyramid of grids (5 x 6, 3 x 3 and the
+//   whole crop by default), each cell normalised and square-rooted
 //   (Hellinger map, so that Euclidean distance behaves like chi-square on
-//   the histograms) and L2-normalised. Grid and crop size: docs/people.md
-//   says how they were chosen.
+//   the histograms), each grid L2-normalised with equal weight, the whole
+//   vector L2-normalised. Grids and crop size: docs/people.md says how
+//   they were chosen.
 // - OnnxExtractor runs a user's embedding model (an ONNX file) through
 //   OpenCV DNN on the CPU. The crop is resized to the model's input size,
 //   replicated to 3 channels when the model wants them, scaled to [0, 1];
@@ -46,15 +48,18 @@ class FeatureExtractor {
 
 class LbpExtractor final : public FeatureExtractor {
  public:
-  // A grid of cells_x x cells_y over the crop.
-  explicit LbpExtractor(Target target = Target::Face, int cells_x = 5, int cells_y = 6);
+  // One grid of cells per pyramid level, each width x height cells (1 to
+  // 16 each way). Throws PeopleError for an empty list or a bad grid.
+  explicit LbpExtractor(Target target = Target::Face, std::vector<cv::Size> grids = default_grids());
+  static std::vector<cv::Size> default_grids() { return {{5, 6}, {3, 3}, {1, 1}}; }
   std::string id() const override;
-  int dims() const override { return cells_x_ * cells_y_ * 59; }
+  int dims() const override { return dims_; }
   Feature extract(const cv::Mat& crop) const override;
 
  private:
   Target target_;
-  int cells_x_, cells_y_;
+  std::vector<cv::Size> grids_;
+  int dims_ = 0;
 };
 
 class OnnxExtractor final : public FeatureExtractor {

@@ -7,17 +7,26 @@
 //   only (no unknown people are needed): Local Outlier Factor (Breunig et
 //   al. 2000), or a clustering-based detector after He et al. 2003 (each
 //   person's samples clustered with k-means into groups of about
-//   `cluster_size`; a face is scored by its distance to the nearest
-//   cluster centre, as CBLOF scores points of large clusters). C1 needs
-//   at least 3 enrolled samples; with fewer, every face is unknown. Which is
-//   the default, and why, is measured in docs/people.md (Table 5.4 style).
+//   `cluster_size`; a face is scored by its distance d1 to the nearest
+//   cluster centre, as CBLOF scores points of large clusters), or the same
+//   clusters with the score d1 * d1 / d2, d2 the distance to the nearest
+//   centre of any other person (a face near one person and no nearer to
+//   another than to them is ambiguous, as a stranger's face is). C1 needs
+//   at least 3 enrolled samples; with fewer, every face is unknown. Which
+//   is the default, and why, is measured in docs/people.md (Table 5.4 style).
 // - Online: add() and remove() update the model without refitting it from
 //   scratch: pairwise distances are kept, only the new rows are computed,
 //   and the cluster detector re-clusters only the person who changed.
 // - Threshold: C1 calls a face unknown when its score exceeds a threshold
-//   set from the enrolled samples themselves: the `quantile` of their
+//   set from the enrolled samples themselves. ThresholdRule::Impostor
+//   (default): each enrolled sample is scored as if its person were not
+//   enrolled (every sample of that person left out), and the threshold is
+//   the `far` quantile of those impostor scores, so that about `far` of
+//   enrolled people posing as strangers would be accepted. It needs 3
+//   enrolled people (2 left when one is out); with fewer, and with
+//   ThresholdRule::Genuine, the threshold is the `quantile` of the samples'
 //   leave-one-out scores, times `margin`. identify() reports the score
-//   divided by that threshold, so 1.0 is the boundary for any detector.
+//   divided by the threshold, so 1.0 is the boundary for any detector.
 // - All features must have the same length (the first add() sets it).
 // - Thread safety: const members may run concurrently; add() and remove()
 //   need exclusive access.
@@ -38,17 +47,23 @@ namespace hestia::perception::people {
 
 // Distance: the distance to the nearest sample, the threshold-only rule a
 // single recogniser uses (for comparison). None: everyone is known.
-enum class OutlierMethod { Lof, Cluster, Distance, None };
+// ClusterRatio: the clusters, scored d1 * d1 / d2 (above).
+enum class OutlierMethod { Lof, Cluster, ClusterRatio, Distance, None };
 const char* to_string(OutlierMethod m);
-// "lof", "cluster", "distance", "none"; throws PeopleError naming the text.
+// "lof", "cluster", "cluster-ratio", "distance", "none"; throws PeopleError
+// naming the text.
 OutlierMethod outlier_method_from_string(const std::string& text);
 
+enum class ThresholdRule { Impostor, Genuine };
+
 struct RecognizerOptions {
-  OutlierMethod c1 = OutlierMethod::Cluster;  // measured best: docs/people.md
+  OutlierMethod c1 = OutlierMethod::ClusterRatio;  // measured best: docs/people.md
+  ThresholdRule rule = ThresholdRule::Impostor;    // measured best: docs/people.md
   int lof_k = 3;                // neighbours for LOF
   int cluster_size = 4;         // samples per cluster (a person with n samples gets ceil(n / 4))
-  double quantile = 0.95;       // of the leave-one-out scores of enrolled samples
-  double margin = 1.03;         // threshold = quantile score * margin
+  double far = 0.05;            // Impostor: quantile of the enrolled impostor scores
+  double quantile = 0.95;       // Genuine: of the leave-one-out scores of enrolled samples
+  double margin = 1.03;         // Genuine: threshold = quantile score * margin
 };
 
 struct Identity {
@@ -83,10 +98,16 @@ class Recognizer {
  private:
   void refit();                       // kNN, lrd, clusters of changed people, threshold
   void recluster(int label);
-  double lof_score(const float* dists, int exclude) const;
-  double cluster_score(const cv::Mat& q, int exclude) const;
-  double nn_distance(const float* dists, int exclude) const;
-  cv::Mat row_distances(const cv::Mat& q) const;  // 1 x n Euclidean
+  // Scores leaving out the sample `exclude` (leave-one-out) or every sample
+  // of the person `exclude_label` (impostor); -1 for none.
+  // `dists`: the query's distances to the samples; `centre_dists`: to the
+  // cluster centres.
+  double score(const float* dists, const float* centre_dists, int exclude, int exclude_label) const;
+  double lof_score(const float* dists, int exclude, int exclude_label) const;
+  double cluster_score(const float* centre_dists, int exclude, int exclude_label, bool ratio) const;
+  double nn_distance(const float* dists, int exclude, int exclude_label) const;
+  cv::Mat row_distances(const cv::Mat& q) const;     // 1 x n Euclidean
+  cv::Mat centre_distances(const cv::Mat& q) const;  // rows(q) x centres Euclidean
 
   RecognizerOptions opt_;
   std::vector<std::string> names_;     // label -> name
@@ -102,6 +123,7 @@ class Recognizer {
   cv::Mat centres_;
   std::vector<int> centre_label_;
   std::vector<int> assign_;            // sample -> centre row
+  std::vector<int> centre_size_;       // samples per centre
   std::vector<int> dirty_;             // labels to re-cluster
   double threshold_ = 0.0;
 };
