@@ -66,7 +66,7 @@ const pp::LbpExtractor& extractor() {
 pp::Feature feature(const cv::Mat& gray) { return extractor().extract(pp::aligned_crop(gray, pp::Target::Face)); }
 
 // s01-s15 with images 1-7.
-pp::Recognizer enrolled_model(pp::OutlierMethod c1 = pp::OutlierMethod::Cluster) {
+pp::Recognizer enrolled_model(pp::OutlierMethod c1 = pp::RecognizerOptions{}.c1) {
   pp::RecognizerOptions o;
   o.c1 = c1;
   pp::Recognizer r(o);
@@ -184,10 +184,21 @@ void BM_Hestia_IdentifyOne(benchmark::State& state) {
 
 double chi2_alt(const cv::Mat& a, const cv::Mat& b) { return cv::compareHist(a, b, cv::HISTCMP_CHISQR_ALT); }
 
-// Trained on the protocol split; its threshold set like Hestia's: the 95th
-// percentile of leave-one-out nearest distances of the training images,
-// times 1.03 (LBPH's default threshold rejects nobody).
-cv::Ptr<cv::face::LBPHFaceRecognizer> lbph_model(bool with_threshold) {
+enum class LbphThreshold { None, Genuine, Impostor };
+
+double quantile_of(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(pos);
+  return v[lo] + (v[std::min(lo + 1, v.size() - 1)] - v[lo]) * (pos - static_cast<double>(lo));
+}
+
+// Trained on the protocol split; its threshold set by Hestia's rules
+// (LBPH's default threshold rejects nobody): Genuine, the 95th percentile
+// of leave-one-out nearest distances of the training images, times 1.03;
+// Impostor, the 5th percentile of each training image's nearest distance to
+// the other people's images.
+cv::Ptr<cv::face::LBPHFaceRecognizer> lbph_model(LbphThreshold rule) {
   auto m = cv::face::LBPHFaceRecognizer::create();
   std::vector<cv::Mat> imgs;
   std::vector<int> labels;
@@ -197,27 +208,24 @@ cv::Ptr<cv::face::LBPHFaceRecognizer> lbph_model(bool with_threshold) {
       labels.push_back(s);
     }
   m->train(imgs, labels);
-  if (with_threshold) {
-    const auto hs = m->getHistograms();
-    std::vector<double> loo;
-    for (std::size_t i = 0; i < hs.size(); ++i) {
-      double best = 1e300;
-      for (std::size_t j = 0; j < hs.size(); ++j)
-        if (j != i) best = std::min(best, chi2_alt(hs[i], hs[j]));
-      loo.push_back(best);
+  if (rule == LbphThreshold::None) return m;
+  const auto hs = m->getHistograms();
+  std::vector<double> scores;
+  for (std::size_t i = 0; i < hs.size(); ++i) {
+    double best = 1e300;
+    for (std::size_t j = 0; j < hs.size(); ++j) {
+      const bool use = rule == LbphThreshold::Genuine ? j != i : labels[j] != labels[i];
+      if (use) best = std::min(best, chi2_alt(hs[i], hs[j]));
     }
-    std::sort(loo.begin(), loo.end());
-    const double pos = 0.95 * static_cast<double>(loo.size() - 1);
-    const auto lo = static_cast<std::size_t>(pos);
-    const double q = loo[lo] + (loo[std::min(lo + 1, loo.size() - 1)] - loo[lo]) * (pos - static_cast<double>(lo));
-    m->setThreshold(q * 1.03);
+    scores.push_back(best);
   }
+  m->setThreshold(rule == LbphThreshold::Genuine ? quantile_of(scores, 0.95) * 1.03 : quantile_of(scores, 0.05));
   return m;
 }
 
 void BM_Lbph_Train(benchmark::State& state) {
   if (!need_data(state)) return;
-  for (auto _ : state) benchmark::DoNotOptimize(lbph_model(false).get());
+  for (auto _ : state) benchmark::DoNotOptimize(lbph_model(LbphThreshold::None).get());
 }
 
 void BM_Lbph_UpdateOnePerson(benchmark::State& state) {
@@ -227,7 +235,7 @@ void BM_Lbph_UpdateOnePerson(benchmark::State& state) {
   const std::vector<int> labels(7, 16);
   for (auto _ : state) {
     state.PauseTiming();
-    auto m = lbph_model(false);
+    auto m = lbph_model(LbphThreshold::None);
     state.ResumeTiming();
     m->update(imgs, labels);
   }
@@ -239,7 +247,7 @@ void BM_Lbph_Enrol300(benchmark::State& state) {
   const std::vector<int> labels(frames.size(), 16);
   for (auto _ : state) {
     state.PauseTiming();
-    auto m = lbph_model(false);
+    auto m = lbph_model(LbphThreshold::None);
     state.ResumeTiming();
     m->update(frames, labels);
   }
@@ -247,7 +255,8 @@ void BM_Lbph_Enrol300(benchmark::State& state) {
 
 void BM_Lbph_IdentifyOne(benchmark::State& state) {
   if (!need_data(state)) return;
-  const auto m = lbph_model(true);
+  const auto rule = static_cast<LbphThreshold>(state.range(0));
+  const auto m = lbph_model(rule);
   int k = 0;
   for (auto _ : state) {
     const int s = k % 15 + 1, i = k / 15 % 3 + 8;
@@ -255,7 +264,7 @@ void BM_Lbph_IdentifyOne(benchmark::State& state) {
     benchmark::DoNotOptimize(m->predict(data().gray[s][i]));
   }
   int c2 = 0, known = 0, unknown = 0;
-  const auto open = lbph_model(false);
+  const auto open = lbph_model(LbphThreshold::None);
   for (int s = 1; s <= 15; ++s)
     for (int i = 8; i <= 10; ++i) {
       c2 += open->predict(data().gray[s][i]) == s;
@@ -266,20 +275,30 @@ void BM_Lbph_IdentifyOne(benchmark::State& state) {
   state.counters["c2_acc_%"] = 100.0 * c2 / 45;
   state.counters["known_acc_%"] = 100.0 * known / 45;
   state.counters["unknown_rej_%"] = 100.0 * unknown / 50;
+  state.SetLabel(rule == LbphThreshold::Genuine ? "genuine rule" : "impostor rule");
 }
 
+constexpr auto kClusterRatio = static_cast<long>(pp::OutlierMethod::ClusterRatio);
 constexpr auto kCluster = static_cast<long>(pp::OutlierMethod::Cluster);
 constexpr auto kLof = static_cast<long>(pp::OutlierMethod::Lof);
 constexpr auto kDistance = static_cast<long>(pp::OutlierMethod::Distance);
 
 BENCHMARK(BM_Hestia_Extract300)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Hestia_Enrol300Update)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Hestia_UpdateOnePerson)->Arg(kCluster)->Arg(kLof)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Hestia_IdentifyOne)->Arg(kCluster)->Arg(kLof)->Arg(kDistance)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Hestia_UpdateOnePerson)->Arg(kClusterRatio)->Arg(kCluster)->Arg(kLof)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Hestia_IdentifyOne)
+    ->Arg(kClusterRatio)
+    ->Arg(kCluster)
+    ->Arg(kLof)
+    ->Arg(kDistance)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Lbph_Train)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Lbph_UpdateOnePerson)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Lbph_Enrol300)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Lbph_IdentifyOne)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Lbph_IdentifyOne)
+    ->Arg(static_cast<long>(LbphThreshold::Genuine))
+    ->Arg(static_cast<long>(LbphThreshold::Impostor))
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
