@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -42,8 +44,15 @@ Figures run(const Split& split, pp::OutlierMethod c1, pp::ThresholdRule rule = p
             const pp::FeatureExtractor* extractor = nullptr) {
   static const pp::LbpExtractor default_extractor;
   const pp::FeatureExtractor& ex = extractor ? *extractor : default_extractor;
-  auto feature = [&](int s, int i) {
-    return ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face));
+  // Features of each extractor computed once (the sweep runs many detectors).
+  static std::map<std::string, std::map<std::pair<int, int>, pp::Feature>> cache;
+  auto& mine = cache[ex.id()];
+  auto feature = [&](int s, int i) -> const pp::Feature& {
+    auto it = mine.find({s, i});
+    if (it == mine.end())
+      it = mine.emplace(std::pair{s, i}, ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face)))
+               .first;
+    return it->second;
   };
   pp::RecognizerOptions o;
   o.c1 = c1;
@@ -110,6 +119,32 @@ TEST(Protocol, DevelopmentSplitAsMeasured) {
   run(kDevelopment, pp::OutlierMethod::ClusterRatio, pp::ThresholdRule::Genuine);
   run(kDevelopment, pp::OutlierMethod::Lof, pp::ThresholdRule::Genuine);
   run(kDevelopment, pp::OutlierMethod::Distance, pp::ThresholdRule::Genuine);
+}
+
+// How the choices were made, on the development split only: pyramids of
+// LBP grids x detectors x threshold rules (docs/people.md's table). The
+// default must beat the previous one (v1's single 5 x 6 grid, cluster,
+// genuine rule) there.
+TEST(Protocol, DevelopmentSweep) {
+  HESTIA_REQUIRE_ORL();
+  using G = std::vector<cv::Size>;
+  const std::vector<G> pyramids{{{5, 6}}, {{4, 5}}, {{5, 6}, {2, 2}}, {{5, 6}, {3, 3}}, {{5, 6}, {7, 8}},
+                                {{5, 6}, {3, 3}, {1, 1}}};
+  double previous = 0, chosen = 0;
+  for (const G& g : pyramids) {
+    const pp::LbpExtractor ex(pp::Target::Face, g);
+    for (auto c1 : {pp::OutlierMethod::ClusterRatio, pp::OutlierMethod::Cluster, pp::OutlierMethod::Distance})
+      for (auto rule : {pp::ThresholdRule::Impostor, pp::ThresholdRule::Genuine}) {
+        const Figures f = run(kDevelopment, c1, rule, &ex);
+        const double both = f.known() + f.unknown();
+        if (g.size() == 1 && g[0] == cv::Size(5, 6) && c1 == pp::OutlierMethod::Cluster &&
+            rule == pp::ThresholdRule::Genuine)
+          previous = both;
+        if (ex.id() == pp::LbpExtractor().id() && c1 == pp::RecognizerOptions{}.c1 && rule == pp::RecognizerOptions{}.rule)
+          chosen = both;
+      }
+  }
+  EXPECT_GT(chosen, previous);
 }
 
 TEST(Protocol, DefaultDetectorMeetsTheTargets) {
