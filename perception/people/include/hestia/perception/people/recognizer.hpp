@@ -132,9 +132,11 @@ class Recognizer {
 // farther than `min_distance` from the person's `existing` samples and
 // from the candidates kept before them. Near-duplicates (the same pose in
 // consecutive video frames) add nothing to KNN and would shrink C1's
-// leave-one-out scores, hence its threshold. 0.15 is below the distance of
-// an image to its own JPEG re-encoding (0.18-0.2 at quality 95).
+// leave-one-out scores, hence its threshold. 0.10 is below the distance,
+// with the default LBP pyramid, of an image to its own JPEG re-encoding
+// (0.11-0.14 at quality 95, s01-s15's first images; 0.15 was that rule
+// for the single 5 x 6 grid, whose distances are about 1.5 times larger).
 std::vector<std::size_t> novel_samples(const std::vector<Feature>& candidates, const std::vector<Feature>& existing,
-                                       double min_distance = 0.15);
+                                       double min_distance = 0.10);
 
 }  // namespace hestia::perception::people
