@@ -183,6 +183,55 @@ TEST(Recognizer, IncrementalUpdatesMatchAFreshBuild) {
   }
 }
 
+// The impostor rule: the threshold is the `far` quantile of the enrolled
+// samples' scores with their own person left out, which are exactly what a
+// model without that person scores them (clusters are per person). So about
+// `far` of the enrolled people, posing as strangers, would be let in.
+TEST(Recognizer, ImpostorThresholdLetsInAboutFarOfTheEnrolledPosingAsStrangers) {
+  HESTIA_REQUIRE_ORL();
+  pp::RecognizerOptions o;  // cluster-ratio, impostor rule, far 0.05
+  std::vector<std::vector<pp::Feature>> people;
+  pp::Recognizer all(o);
+  for (int s = 1; s <= 10; ++s) {
+    people.emplace_back();
+    for (int i = 1; i <= 7; ++i) people.back().push_back(orl_feature(s, i));
+    all.add(orl_name(s), people.back());
+  }
+  int accepted = 0, total = 0;
+  for (int left_out = 1; left_out <= 10; ++left_out) {
+    pp::Recognizer rest(o);
+    for (int s = 1; s <= 10; ++s)
+      if (s != left_out) rest.add(orl_name(s), people[static_cast<std::size_t>(s - 1)]);
+    for (const auto& f : people[static_cast<std::size_t>(left_out - 1)]) {
+      accepted += rest.raw_score(f) <= all.threshold();
+      ++total;
+    }
+  }
+  // The 5th percentile of 70 scores lies between the 4th and 5th smallest.
+  EXPECT_EQ(total, 70);
+  EXPECT_EQ(accepted, 4);
+}
+
+TEST(Recognizer, ImpostorRuleNeedsThreePeopleElseTheGenuineRule) {
+  HESTIA_REQUIRE_ORL();
+  pp::RecognizerOptions genuine;
+  genuine.rule = pp::ThresholdRule::Genuine;
+  pp::Recognizer imp, gen(genuine);
+  for (int s = 1; s <= 3; ++s) {
+    std::vector<pp::Feature> t;
+    for (int i = 1; i <= 7; ++i) t.push_back(orl_feature(s, i));
+    imp.add(orl_name(s), t);
+    gen.add(orl_name(s), t);
+    if (s < 3)
+      EXPECT_DOUBLE_EQ(imp.threshold(), gen.threshold()) << s << " people";
+    else
+      EXPECT_NE(imp.threshold(), gen.threshold());
+  }
+  pp::RecognizerOptions bad;
+  bad.far = 1.5;
+  EXPECT_THROW(pp::Recognizer{bad}, pp::PeopleError);
+}
+
 TEST(Recognizer, EmptyAndTooFewSamplesAreUnknownAndBadInputThrows) {
   pp::Recognizer r;
   auto id = r.identify({1.0f, 0.0f});
