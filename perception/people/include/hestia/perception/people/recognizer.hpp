@@ -10,20 +10,22 @@
 //   `cluster_size`; a face is scored by its distance d1 to the nearest
 //   cluster centre, as CBLOF scores points of large clusters), or the same
 //   clusters with the score d1 * d1 / d2, d2 the distance to the nearest
-//   centre of any other person (a face near one person and no nearer to
-//   another than to them is ambiguous, as a stranger's face is). C1 needs
+//   centre of any other person (a face about as near to a second person as
+//   to the nearest is ambiguous, as a stranger's face tends to be; with one
+//   person enrolled the score is d1). C1 needs
 //   at least 3 enrolled samples; with fewer, every face is unknown. Which
 //   is the default, and why, is measured in docs/people.md (Table 5.4 style).
 // - Online: add() and remove() update the model without refitting it from
 //   scratch: pairwise distances are kept, only the new rows are computed,
-//   and the cluster detector re-clusters only the person who changed.
+//   and the cluster detectors re-cluster only the person who changed.
 // - Threshold: C1 calls a face unknown when its score exceeds a threshold
 //   set from the enrolled samples themselves. ThresholdRule::Impostor
 //   (default): each enrolled sample is scored as if its person were not
 //   enrolled (every sample of that person left out), and the threshold is
 //   the `far` quantile of those impostor scores, so that about `far` of
 //   enrolled people posing as strangers would be accepted. It needs 3
-//   enrolled people (2 left when one is out); with fewer, and with
+//   enrolled people (2 left when one is out); LOF's impostor scores keep
+//   the other samples' densities as fitted with everyone. With fewer, and with
 //   ThresholdRule::Genuine, the threshold is the `quantile` of the samples'
 //   leave-one-out scores, times `margin`. identify() reports the score
 //   divided by the threshold, so 1.0 is the boundary for any detector.
