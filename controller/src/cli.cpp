@@ -222,6 +222,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
                    "facts file or folder the tests run against (repeatable; default: the folder of each "
                    "test file, or the thesis house)");
   test->add_flag("--json", hta.kb.json, "print one JSON document: tests, passed, failed, diagnostics");
+  test->add_option("--only", hta.only, "run only this unit, or this test as UNIT:TEST (repeatable)");
   test->add_option("--time-limit", hta.time_limit, "seconds each test (each case of a forall) may run")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -126,6 +126,7 @@ int cmd_log(const LogArgs& a, std::ostream& out, std::ostream& err);
 struct HouseTestArgs {
   KbOptions kb;  // facts and --json; the state store is never opened
   std::vector<std::string> paths;
+  std::vector<std::string> only;      // "unit" or "unit:test"; empty: every test
   double time_limit = 5.0;            // seconds per run of a test's body
   std::int64_t inferences = 10'000'000;  // per run of a test's body
 };

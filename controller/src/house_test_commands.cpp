@@ -143,6 +143,9 @@ int cmd_test(const HouseTestArgs& a, std::ostream& out, std::ostream& err) {
   json tests = json::array(), diagnostics = json::array();
   std::size_t passed = 0, failed = 0, blocked = 0, unloadable = 0;
   const Value limits = Value::compound("limits", {Value::real(a.time_limit), Value::integer(a.inferences)});
+  std::vector<Value> only_items;
+  for (const auto& o : a.only) only_items.push_back(Value::string(o));
+  const Value only = Value::list(std::move(only_items));
 
   for (const auto& g : groups) {
     try {
@@ -167,8 +170,8 @@ int cmd_test(const HouseTestArgs& a, std::ostream& out, std::ostream& err) {
     for (const auto& file : g.tests) {
       bool file_errors = false;
       try {
-        kb::Query q = engine.query("house_tests:house_test_results(F, L, R)",
-                                   {{"F", Value::atom(file.string())}, {"L", limits}});
+        kb::Query q = engine.query("house_tests:house_test_results(F, L, O, R)",
+                                   {{"F", Value::atom(file.string())}, {"L", limits}, {"O", only}});
         while (auto sol = q.next()) {
           const Value& r = (*sol)["R"];
           if (r.functor() == "diagnostic") {
@@ -237,7 +240,10 @@ int cmd_test(const HouseTestArgs& a, std::ostream& out, std::ostream& err) {
     out << passed << " passed, " << failed << " failed\n";
   }
   if (passed + failed + blocked == 0 && unloadable == 0) {
-    err << "hestia: no tests were found in the files: write some (docs/house-tests.md shows how)\n";
+    if (a.only.empty())
+      err << "hestia: no tests were found in the files: write some (docs/house-tests.md shows how)\n";
+    else
+      err << "hestia: no test matches --only: give a unit name, or UNIT:TEST as the output names them\n";
     return kInputError;
   }
   return failed || unloadable ? kInputError : kOk;

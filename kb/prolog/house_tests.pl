@@ -2,6 +2,7 @@
           [ read_house_tests/3,         % +File, -Tests, -Diagnostics
             run_house_test/3,           % +Test, +Limits, -Result
             house_test_results/3,       % +File, +Limits, -Result
+            house_test_results/4,       % +File, +Limits, +Only, -Result
             house_test_option/2,        % ?Option, ?Doc
             now/1                       % -Time
           ]).
@@ -106,7 +107,7 @@ max_forall_cases(1000).
 %!  read_house_tests(+File, -Tests, -Diagnostics) is det.
 %
 %   Read and check the house test file File without running anything.
-%   Tests are house_test/8 terms in file order, for run_house_test/3;
+%   Tests are house_test/9 terms in file order, for run_house_test/3;
 %   Diagnostics are diagnostic(File, Line, Col, Severity, Code,
 %   Message), in file order. Names in set-up options (doors, rooms,
 %   people) are checked against the loaded house. Tests is meaningful
@@ -203,8 +204,12 @@ directive(begin_tests(Name, Options), Pos, Loc, Open, _, ok) :-
     ;   true
     ),
     arg_pos(Pos, 2, OPos),
-    unit_options(Options, OPos, Loc, UnitSpec),
     loc_line_col(Loc, Line, Col),
+    % the unit is open even if an option is wrong, so that its tests are
+    % not also reported as outside a unit
+    catch(unit_options(Options, OPos, Loc, UnitSpec), Bad,
+          ( set_reading(unit(Name, unit([], none, none), Line, Col), []),
+            throw(Bad) )),
     set_reading(unit(Name, UnitSpec, Line, Col), []).
 directive(end_tests(Name), Pos, _, Open, _, ok) :-
     !,
@@ -1019,9 +1024,29 @@ bindings_text(Pairs, Text) :-
 %   progress (`hestia test`).
 
 house_test_results(File, Limits, Result) :-
+    house_test_results(File, Limits, [], Result).
+
+%!  house_test_results(+File, +Limits, +Only, -Result) is nondet.
+%
+%   As house_test_results/3, running only the tests Only selects: a list
+%   of texts "Unit" (every test of the unit) or "Unit:Test", as plunit's
+%   run_tests/1 takes them; [] selects every test.
+
+house_test_results(File, Limits, Only, Result) :-
+    must_be(list, Only),
     read_house_tests(File, Tests, Diags),
     (   member(Result, Diags)
     ;   \+ memberchk(diagnostic(_, _, _, error, _, _), Diags),
         member(Test, Tests),
+        selected(Only, Test),
         run_house_test(Test, Limits, Result)
     ).
+
+selected([], _) :- !.
+selected(Only, house_test(_, _, Unit, Name, _, _, _, _, _)) :-
+    format(string(U), "~w", [Unit]),
+    format(string(UN), "~w:~w", [Unit, Name]),
+    member(Spec0, Only),
+    text_to_string(Spec0, Spec),
+    ( Spec == U ; Spec == UN ),
+    !.

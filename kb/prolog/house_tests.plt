@@ -213,6 +213,10 @@ test(nested_unit, Codes == [nested_unit]) :-
     diags(":- begin_tests(a).\n:- begin_tests(b).\n:- end_tests(a).\n", Ds),
     findall(C, member(d(_, _, error, C), Ds), Codes).
 
+test(bad_unit_option_keeps_the_unit_open, Codes == [unit_option]) :-
+    diags(":- begin_tests(u, [bogus]).\ntest(t).\n:- end_tests(u).\n", Ds),
+    findall(C, member(d(_, _, error, C), Ds), Codes).
+
 test(duplicate_test_name, Diags == [d(3, 6, error, duplicate_test)]) :-
     unit("test(t).\ntest(t).", T),
     diags(T, Diags).

@@ -84,6 +84,26 @@ TEST_F(HouseTest, TheAwsTestsFailAgainstTheThesisHouse) {
   EXPECT_TRUE(has(r.out, "unknown door 'folding_door_01_001'")) << r.out;
 }
 
+TEST_F(HouseTest, TestsIgnoreAndNeverTouchTheRobotsState) {
+  // The robot's durable state says door_one is closed; the house's tests
+  // start from the facts alone (every room reachable from the kitchen),
+  // and the state file is not changed by tests that close doors.
+  Result close = hestia({"door", "close", "door_one"});
+  ASSERT_EQ(close.code, 0) << close.err;
+  const fs::path state = dir_ / "xdg" / "hestia" / "state.db";
+  ASSERT_TRUE(fs::exists(state));
+  const std::string before = hestia::testing::slurp(state);
+  const auto wal = fs::path(state.string() + "-wal");
+  const std::string wal_before = fs::exists(wal) ? hestia::testing::slurp(wal) : "";
+  Result r = hestia({"test"});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_EQ(hestia::testing::slurp(state), before);
+  EXPECT_EQ(fs::exists(wal) ? hestia::testing::slurp(wal) : "", wal_before);
+  Result after = hestia({"state", "--json"});
+  EXPECT_TRUE(has(after.out, "door_one")) << after.out;
+  EXPECT_TRUE(has(after.out, "closed")) << after.out;
+}
+
 TEST_F(HouseTest, FailureShowsFileLineGoalAndExpectedAgainstGot) {
   const fs::path plt = house_with_tests(
       ":- begin_tests(routes).\n"
@@ -120,6 +140,20 @@ TEST_F(HouseTest, JsonListsEveryTest) {
   EXPECT_EQ(j["tests"][2]["line"], 4);
   EXPECT_EQ(j["tests"][2]["status"], "failed");
   EXPECT_TRUE(has(j["tests"][2]["message"].get<std::string>(), "door door_one is closed")) << r.out;
+}
+
+TEST_F(HouseTest, OnlyRunsTheNamedUnitsAndTests) {
+  Result unit = hestia({"test", "--only", "routes"});
+  EXPECT_EQ(unit.code, 0) << unit.out << unit.err;
+  EXPECT_TRUE(has(unit.out, ": passed: routes:kitchen_to_bathroom_cost")) << unit.out;
+  EXPECT_FALSE(has(unit.out, "reachability:")) << unit.out;
+  Result one = hestia({"test", "--only", "routes:kitchen_to_bathroom_cost", "--only",
+                       "reachability:every_room_from_the_kitchen"});
+  EXPECT_EQ(one.code, 0) << one.out << one.err;
+  EXPECT_EQ(last_line(one.out), "2 passed, 0 failed") << one.out;
+  Result none = hestia({"test", "--only", "no_such_unit"});
+  EXPECT_EQ(none.code, 1);
+  EXPECT_TRUE(has(none.err, "no test matches --only")) << none.err;
 }
 
 TEST_F(HouseTest, HostileTestsAreStoppedReportedAndTheRunGoesOn) {
