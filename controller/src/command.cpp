@@ -1,3 +1,4 @@
+#include <CLI/CLI.hpp>
 #include "command.hpp"
 
 #include "json_value.hpp"

@@ -6,7 +6,7 @@
 // stderr (and as JSON on stdout with --json).
 #pragma once
 
-#include <CLI/CLI.hpp>
+#include "cli_fwd.hpp"
 #include <iosfwd>
 #include <memory>
 #include <nlohmann/json.hpp>

@@ -1,7 +1,7 @@
 // hestia hazards: every hazard with its source, room and age (CLI11 only).
 #pragma once
 
-#include <CLI/CLI.hpp>
+#include "cli_fwd.hpp"
 #include <iosfwd>
 
 #include "command.hpp"

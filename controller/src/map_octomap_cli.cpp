@@ -1,3 +1,4 @@
+#include <CLI/CLI.hpp>
 #include "map_octomap_cli.hpp"
 
 namespace hestia::controller {

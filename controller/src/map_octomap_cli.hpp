@@ -4,7 +4,7 @@
 // command itself is in map_octomap_commands.cpp.
 #pragma once
 
-#include <CLI/CLI.hpp>
+#include "cli_fwd.hpp"
 #include <iosfwd>
 #include <string>
 #include <vector>

@@ -1,3 +1,4 @@
+#include <CLI/CLI.hpp>
 #include "map_rooms_cli.hpp"
 
 namespace hestia::controller {

@@ -3,7 +3,7 @@
 // command.hpp); the command itself is in map_rooms_commands.cpp.
 #pragma once
 
-#include <CLI/CLI.hpp>
+#include "cli_fwd.hpp"
 #include <iosfwd>
 #include <string>
 

@@ -1,6 +1,7 @@
 // Registration of hestia plan | map. Kept apart from nav_commands.cpp so
 // that the light `hestia` binary can offer these commands (and their
 // --help) without linking hestia::navigation: see heavy.hpp.
+#include <CLI/CLI.hpp>
 #include "nav_commands.hpp"
 
 namespace hestia::controller {

@@ -1,5 +1,6 @@
 // hestia plan | map: the route from the knowledge base, its waypoints and
 // hazards, planned over an occupancy map by hestia::navigation.
+#include <CLI/CLI.hpp>
 #include "nav_commands.hpp"
 
 #include <cmath>

@@ -3,7 +3,7 @@
 // handed to hestia::navigation as plain structs.
 #pragma once
 
-#include <CLI/CLI.hpp>
+#include "cli_fwd.hpp"
 #include <array>
 #include <iosfwd>
 #include <string>

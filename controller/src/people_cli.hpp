@@ -4,7 +4,7 @@
 // with OpenCV without touching `hestia`'s start-up.
 #pragma once
 
-#include <CLI/CLI.hpp>
+#include "cli_fwd.hpp"
 #include <iosfwd>
 #include <string>
 #include <vector>

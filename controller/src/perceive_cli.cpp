@@ -1,3 +1,4 @@
+#include <CLI/CLI.hpp>
 #include "perceive_cli.hpp"
 
 namespace hestia::controller {

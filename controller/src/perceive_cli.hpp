@@ -3,7 +3,7 @@
 // hestia::perception).
 #pragma once
 
-#include <CLI/CLI.hpp>
+#include "cli_fwd.hpp"
 #include <cstddef>
 #include <iosfwd>
 #include <string>

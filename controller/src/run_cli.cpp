@@ -1,4 +1,5 @@
 // hestia run | demo: registration of the subcommands (see run_cli.hpp).
+#include <CLI/CLI.hpp>
 #include "run_cli.hpp"
 
 namespace hestia::controller {

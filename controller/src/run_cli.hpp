@@ -4,7 +4,7 @@
 // run_commands.cpp and demo_commands.cpp (which draws, so needs OpenCV).
 #pragma once
 
-#include <CLI/CLI.hpp>
+#include "cli_fwd.hpp"
 #include <iosfwd>
 #include <string>
 
