@@ -12,6 +12,12 @@ add_library(hestia_controller
   src/sim_base.cpp src/localization.cpp src/script.cpp src/scheduler.cpp
   src/run_cli.cpp src/run_commands.cpp)
 add_library(hestia::controller ALIAS hestia_controller)
+# The option registrations all include CLI11 (header-only, seconds per
+# translation unit): compiled as one unit. The other sources build as usual.
+set_target_properties(hestia_controller PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+set_source_files_properties(src/cli.cpp src/nav_cli.cpp src/people_cli.cpp src/perceive_cli.cpp
+  src/hazards_cli.cpp src/map_rooms_cli.cpp src/map_octomap_cli.cpp src/run_cli.cpp
+  TARGET_DIRECTORY hestia_controller PROPERTIES UNITY_GROUP cli_registration)
 target_include_directories(hestia_controller PUBLIC include PRIVATE src)
 target_link_libraries(hestia_controller
   PUBLIC hestia::kb
