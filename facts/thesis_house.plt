@@ -55,6 +55,15 @@ test(rooms_entered_through_a_door, forall(( room(Room), Room \== kitchen, Room \
     append(_, [Before, Room], Path),
     door(Before).
 
+% With the corridor to keep out of (a spill there, say), the bathroom is
+% still reachable from the kitchen, but the bedroom is not: the corridor
+% joins the two halves of the house.
+test(bathroom_without_the_corridor) :-
+    route(kitchen, bathroom, _, [avoid([corridor])]).
+
+test(bedroom_only_through_the_corridor, fail) :-
+    route(kitchen, bedroom, _, [avoid([corridor])]).
+
 :- end_tests(routes).
 
 :- begin_tests(people_and_tasks).

@@ -38,7 +38,7 @@ Value atom_list(const std::vector<std::string>& xs) {
 struct RouteArgs {
   KbOptions kb;
   std::string from, to;
-  std::vector<std::string> closed;
+  std::vector<std::string> closed, avoid;
   std::string unknown_doors = "allow";
   std::optional<double> unknown_penalty;
 };
@@ -49,10 +49,20 @@ int cmd_route(const RouteArgs& a, std::ostream& out, std::ostream& err) {
   std::vector<Value> opts{Value::compound("closed", {atom_list(a.closed)}),
                           Value::compound("unknown_doors", {Value::atom(a.unknown_doors)})};
   if (a.unknown_penalty) opts.push_back(Value::compound("unknown_door_penalty", {Value::real(*a.unknown_penalty)}));
+  if (!a.avoid.empty()) opts.push_back(Value::compound("avoid", {atom_list(a.avoid)}));
   try {
     const RouteAnswer r = find_route(e, a.from, a.to, Value::list(opts));
     if (c.json_mode()) out << r.to_json().dump() << "\n";
     if (!r.found) {
+      if (r.blocked_by.empty() && !a.avoid.empty() &&
+          e.holds("once(route(F, T, _, [closed(C)]))",
+                  {{"F", Value::atom(a.from)}, {"T", Value::atom(a.to)}, {"C", atom_list(a.closed)}})) {
+        std::string nodes;
+        for (const auto& n : a.avoid) nodes += (nodes.empty() ? "" : ", ") + n;
+        err << "hestia: no route from " << a.from << " to " << a.to << " avoids " << nodes
+            << ": every way passes through it; route without --avoid to see it\n";
+        return kNoAnswer;
+      }
       err << "hestia: "
           << r.no_route_message(r.blocked_by.size() > 1 ? "; opening them gives a route" : "; opening it gives a route")
           << "\n";
@@ -183,6 +193,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   route->add_option("FROM", ra.from, "start node, e.g. kitchen")->required();
   route->add_option("TO", ra.to, "goal node, e.g. bedroom")->required();
   route->add_option("--closed", ra.closed, "treat these doors as closed for this query")->delimiter(',');
+  route->add_option("--avoid", ra.avoid, "never pass through these nodes (e.g. a room with a hazard)")
+      ->delimiter(',');
   route->add_option("--unknown-doors", ra.unknown_doors,
                     "route through doors in state unknown (allow, at a penalty) or not (forbid)")
       ->check(CLI::IsMember({"allow", "forbid"}))

@@ -78,6 +78,10 @@ default_unknown_door_penalty(100).
 %     - open(+Doors)
 %       Treat these doors as open for this query only (closed/1 wins
 %       for a door in both lists).
+%     - avoid(+Nodes)
+%       Never pass through these nodes (rooms, doors, junctions), e.g. a
+%       room with a hazard to keep out of. From and To are never
+%       avoided: the route starts and ends where it was asked to.
 %
 %   @error existence_error(node, N) if From or To is not a node.
 %   @error existence_error(door, D) if an option names a non-door.
@@ -158,11 +162,11 @@ reachable(From, Nodes, Options) :-
     hestia_graph:'$reachable'(From, Opts, Nodes).
 
 %   Options, checked, as the term the foreign search takes:
-%   opts(UnknownPolicy, Penalty, ClosedDoors, OpenDoors).
-route_options([], opts(allow, Penalty, [], [])) :-
+%   opts(UnknownPolicy, Penalty, ClosedDoors, OpenDoors, AvoidNodes).
+route_options([], opts(allow, Penalty, [], [], [])) :-
     !,
     default_unknown_door_penalty(Penalty).
-route_options(Options, opts(Unknown, Penalty, Closed, Open)) :-
+route_options(Options, opts(Unknown, Penalty, Closed, Open, Avoid)) :-
     must_be(list, Options),
     maplist(known_route_option, Options),
     option(unknown_doors(Unknown), Options, allow),
@@ -183,13 +187,16 @@ route_options(Options, opts(Unknown, Penalty, Closed, Open)) :-
     must_be(list, Closed),
     must_be(list, Open),
     maplist(must_be_door, Closed),
-    maplist(must_be_door, Open).
+    maplist(must_be_door, Open),
+    option(avoid(Avoid), Options, []),
+    must_be(list, Avoid),
+    maplist(must_be_node, Avoid).
 
 known_route_option(Option) :-
     (   var(Option)
     ->  instantiation_error(Option)
     ;   functor(Option, Name, 1),
-        memberchk(Name, [unknown_doors, unknown_door_penalty, closed, open])
+        memberchk(Name, [unknown_doors, unknown_door_penalty, closed, open, avoid])
     ->  true
     ;   domain_error(route_option, Option)
     ).

@@ -153,6 +153,34 @@ test(fewer_steps_win_a_cost_tie, Path == [a, d3, b]) :-
                      connection(d3, b, north, 2)."),
     route(a, b, route(Path, _, _, _)).
 
+% A hall reached through interiors, with a longer way round through a door.
+hall_house :-
+    load_test_house("room(a). room(b). room(hall). door(d). interior(i1). interior(i2).
+                     connection(a, i1, east, 100). connection(i1, hall, east, 100).
+                     connection(hall, i2, east, 100). connection(i2, b, east, 100).
+                     connection(a, d, south, 300). connection(d, b, east, 300).").
+
+test(avoid_goes_round_a_room, Path-Cost == [a, d, b]-600) :-
+    hall_house,
+    route(a, b, route(Path, _, _, Cost), [avoid([hall])]).
+
+test(avoid_never_drops_from_or_to, Path == [a, i1, hall]) :-
+    hall_house,
+    route(a, hall, route(Path, _, _, _), [avoid([hall, a])]).
+
+test(avoid_with_no_way_round, fail) :-
+    hall_house,
+    route(a, b, _, [avoid([hall, d])]).
+
+test(avoid_in_reachable_and_blockers, [true(Nodes-Doors == [a, b, d, i1, i2]-[d])]) :-
+    hall_house,
+    reachable(a, Nodes, [avoid([hall])]),
+    route_blockers(a, b, Doors, [avoid([hall]), closed([d])]).
+
+test(avoid_unknown_node, error(existence_error(node, hal), _)) :-
+    hall_house,
+    route(a, b, _, [avoid([hal])]).
+
 test(disconnected_no_blockers, fail) :-
     load_test_house("room(a). room(b). room(c). door(d).
                      connection(a, d, east, 1). connection(d, b, east, 1)."),

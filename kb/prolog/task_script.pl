@@ -429,10 +429,10 @@ hazard_response(Kind, Policies, Response) :-
 %       not connected even with every door open.
 %
 %   A hazard to avoid in From's room is passed (penalty 0): the robot is
-%   there already and the route leads out of it. A room with a hazard to avoid is kept off the route by closing the
-%   doors into it for the query; a room reached only through interiors
-%   (such as the thesis corridor) cannot be bypassed that way, and the
-%   leg is then hazard_blocked.
+%   there already and the route leads out of it. A room with a hazard to
+%   avoid is kept off the route with the route option avoid(Rooms); when
+%   every way goes through one (the thesis corridor joins the two halves
+%   of the house), or it is To itself, the leg is hazard_blocked.
 
 leg_route(From, To, Policies, Leg) :-
     (   route(From, To, route(P0, A0, D0, C0))
@@ -471,10 +471,7 @@ avoid_rooms(From, To, Policies, Avoid, Leg) :-
     findall(Id, member(h(Id, _, _), Avoid), Ids),
     (   memberchk(To, Rooms)
     ->  Leg = hazard_blocked(Ids)
-    ;   findall(D, ( member(R, Rooms), edge(R, D, _, _), house:door(D) ), Ds0),
-        sort(Ds0, Ds),
-        route(From, To, route(P, A, Dir, C0), [closed(Ds)]),
-        \+ ( member(R, Rooms), memberchk(R, P) ),
+    ;   route(From, To, route(P, A, Dir, C0), [avoid(Rooms)]),
         hazards_on(P, Policies, [], Pass)
     ->  penalised(P, A, Dir, C0, Pass, Leg)
     ;   Leg = hazard_blocked(Ids)

@@ -137,6 +137,14 @@ test(avoids_the_room_through_its_doors, Path-Cost == [a, d3, n, d4, b]-600) :-
     add_observed_hazard(wet, spill, m, circle(0, 0, 1), 1.0),
     leg_route(a, b, [], route(Path, _, _, Cost, [])).
 
+test(avoids_a_room_reached_through_interiors, Path == [a, d, b]) :-
+    load_test_house("room(a). room(b). room(hall). door(d). interior(i1). interior(i2).
+                     connection(a, i1, east, 100). connection(i1, hall, east, 100).
+                     connection(hall, i2, east, 100). connection(i2, b, east, 100).
+                     connection(a, d, south, 300). connection(d, b, east, 300)."),
+    add_observed_hazard(smoke, smoke, hall, circle(0, 0, 1), 1.0),
+    leg_route(a, b, [], route(Path, _, _, _, [])).
+
 test(install_tasks) :-
     install_script_tasks([task(t1, nobody, x, a, daily(9:00)), task_priority(t1, 4)]),
     assertion(house:task(t1, nobody, x, a, daily(9:00))),

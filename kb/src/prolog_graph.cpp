@@ -221,12 +221,12 @@ bool node_list(term_t t, const AtomGraph& g, std::vector<std::uint32_t>& out) {
 struct Query {
   Snapshot snap;
   std::uint32_t from = 0, to = 0;
-  std::vector<std::uint32_t> closed, open, forbidden;
+  std::vector<std::uint32_t> closed, open, forbidden, avoid;
   SearchOptions opt;
   bool integral_penalty = true;
 };
 
-// Parses From, To and opts(Unknown, Penalty, Closed, Open). False: the
+// Parses From, To and opts(Unknown, Penalty, Closed, Open, Avoid). False: the
 // graph does not know a node (routing validated names, so the facts
 // changed under us); a Prolog exception is pending only for bad types.
 bool parse_query(term_t from, term_t to, term_t opts, Query& q, bool* type_error) {
@@ -246,14 +246,18 @@ bool parse_query(term_t from, term_t to, term_t opts, Query& q, bool* type_error
   }
   static const atom_t forbid = PL_new_atom("forbid");
   atom_t policy = 0;
-  term_t pen = PL_new_term_ref(), cl = PL_new_term_ref(), op = PL_new_term_ref();
+  term_t pen = PL_new_term_ref(), cl = PL_new_term_ref(), op = PL_new_term_ref(), av = PL_new_term_ref();
   double penalty = 0;
   if (!get_atom_arg(opts, 1, cl, &policy) || !PL_get_arg(2, opts, pen) ||
       !PL_get_float(pen, &penalty) || !PL_get_arg(3, opts, cl) || !PL_get_arg(4, opts, op) ||
-      !node_list(cl, g, q.closed) || !node_list(op, g, q.open)) {
+      !PL_get_arg(5, opts, av) || !node_list(cl, g, q.closed) || !node_list(op, g, q.open) ||
+      !node_list(av, g, q.avoid)) {
     *type_error = true;
     return PL_type_error("route_options", opts);
   }
+  // The route starts and ends where it must, avoided or not.
+  std::erase_if(q.avoid, [&](std::uint32_t n) { return n == q.from || (to && n == q.to); });
+  q.opt.avoid = q.avoid;
   q.opt.unknown_doors_allowed = policy != forbid;
   q.opt.unknown_door_penalty = penalty;
   q.integral_penalty = penalty == std::floor(penalty);

@@ -135,6 +135,7 @@ RouteGraph::RouteGraph(std::vector<NodeSpec> nodes, std::vector<ArcSpec> arcs)
 
 RouteGraph::Pass RouteGraph::passage(std::uint32_t v, std::span<const DoorState> doors,
                                      const SearchOptions& opt) const {
+  if (contains(opt.avoid, v)) return Pass::Never;
   if (nodes_[v].type != NodeType::Door) return Pass::Free;
   if (contains(opt.forbidden, v)) return Pass::Never;
   DoorState s = v < doors.size() ? doors[v] : DoorState::Open;

@@ -51,6 +51,22 @@ const std::vector<std::string> kKitchenBedroom = {
     "kitchen", "door_one", "interior_corridor_one", "corridor", "interior_corridor_two",
     "interior_corridor_three", "door_four", "bedroom"};
 
+TEST_F(Cli, RouteAvoidNodes) {
+  // The corridor joins the two halves of the thesis house: no way round it.
+  Result r = hestia({"route", "kitchen", "bedroom", "--avoid", "corridor"});
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("no route from kitchen to bedroom avoids corridor: every way passes through it"),
+            std::string::npos)
+      << r.err;
+  // Avoiding the bathroom changes nothing for kitchen -> bedroom.
+  Result ok = hestia({"route", "kitchen", "bedroom", "--avoid", "bathroom,door_three", "--json"});
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  EXPECT_EQ(json::parse(ok.out)["path"].get<std::vector<std::string>>(), kKitchenBedroom);
+  Result bad = hestia({"route", "kitchen", "bedroom", "--avoid", "corridr"});
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("unknown node 'corridr'; did you mean corridor?"), std::string::npos) << bad.err;
+}
+
 TEST_F(Cli, RouteTextShowsEveryStep) {
   Result r = hestia({"route", "kitchen", "bedroom"});
   EXPECT_EQ(r.code, 0) << r.err;

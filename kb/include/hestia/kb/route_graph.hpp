@@ -53,6 +53,9 @@ struct SearchOptions {
   std::span<const std::uint32_t> extra_closed;  // closed for this query only
   std::span<const std::uint32_t> extra_open;    // open for this query only
   std::span<const std::uint32_t> forbidden;     // never passable (blockers)
+  // Nodes of any type never entered (a room with a hazard to keep out of);
+  // callers leave the query's own From and To out of it.
+  std::span<const std::uint32_t> avoid;
 };
 
 struct RouteResult {
