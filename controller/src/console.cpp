@@ -1,4 +1,5 @@
 #include "console.hpp"
+#include "house_test_run.hpp"
 
 #include <unistd.h>
 
@@ -70,6 +71,8 @@ const std::vector<CommandInfo>& commands() {
       {"people", "people", "the people the robot serves and where they are thought to be", "people"},
       {"check", "check", "check the facts files (syntax, names, contradictions, reachability)", "check"},
       {"reload", "reload", "re-read the facts files; a bad edit is reported and the old facts stay", "reload"},
+      {"test", "test [FILE.plt...]", "run the house's rule tests (the .plt files beside the facts) on the facts in force",
+       "test"},
       {"quit", "quit", "leave the console (also: end of input, Ctrl-D)", "quit"},
       {"GOAL.", "GOAL.", "a read-only Prolog goal ending with `.`, possibly over several lines",
        "route(kitchen, bathroom, R)."},
@@ -478,6 +481,41 @@ struct Session::Impl {
     ok({{"command", "check"}, {"ok", true}, {"diagnostics", list}});
   }
 
+  // The house's own tests, on the facts in force (after an edit: reload,
+  // then test). Each test undoes its set-up, so the console's door states
+  // and sightings are as before.
+  void test(const std::vector<std::string>& w) {
+    std::vector<std::filesystem::path> files(w.begin() + 1, w.end());
+    if (files.empty()) {
+      std::vector<std::filesystem::path> paths(a.kb.facts.begin(), a.kb.facts.end());
+      if (paths.empty()) paths.push_back(kb::Engine::default_house());
+      files = house_test_files_beside(paths);
+    }
+    if (files.empty()) {
+      fail("test", "no_tests", "no house test files (.plt) beside the facts; write one (docs/house-tests.md)");
+      return;
+    }
+    for (const auto& f : files) {
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(f, ec)) {
+        fail("test", "no_such_file", f.string() + ": no such file");
+        return;
+      }
+    }
+    HouseTestRun run(engine(), HouseTestArgs{}.time_limit, a.inferences, {}, json_mode());
+    for (const auto& f : files) run.run_file(f, out, err);
+    if (!json_mode()) run.print_summary(out);
+    json j = run.to_json();
+    if (run.failed || run.unloadable) {
+      fail("test", "tests_failed",
+           std::to_string(run.failed) + " failed, " + std::to_string(run.unloadable) + " files not loaded", j);
+      return;
+    }
+    j["command"] = "test";
+    j["ok"] = true;
+    ok(j);
+  }
+
   void reload(const std::vector<std::string>& w) {
     if (!args_ok("reload", w, 0)) return;
     try {
@@ -643,6 +681,7 @@ bool Session::command(const std::string& line) {
     else if (c == "people") m.people(w);
     else if (c == "check") m.check(w);
     else if (c == "reload") m.reload(w);
+    else if (c == "test") m.test(w);
     else input_error("unknown_command", "unknown command '" + c + "'; `help` lists the commands");
   } catch (const kb::Error& e) {
     m.fail(c, "error", e.what());

@@ -3,7 +3,7 @@
 // Contract
 // - Input is read line by line. A line whose first word is a console
 //   command (help, route, why, doors, open, close, hazards, people, check,
-//   reload, quit) runs that command. Any other line that looks like Prolog
+//   reload, test, quit) runs that command. Any other line that looks like Prolog
 //   (it ends with `.` or holds one of ()[]{},=:;|\'"<>) starts a raw goal,
 //   which may go on over several lines until one ends with `.`; anything
 //   else is an unknown command.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "house_test_run.hpp"
 #include "hestia/kb/engine.hpp"
 
 namespace hestia::controller {
@@ -83,18 +84,10 @@ std::vector<Group> groups_for(const HouseTestArgs& a) {
     if (!a.paths.empty()) {
       g.tests = expand_test_paths(a.paths);
     } else {
-      std::set<fs::path> dirs;
-      for (const auto& f : g.facts) {
-        std::error_code ec;
-        dirs.insert(fs::is_directory(f, ec) ? f : folder_of(f));
-      }
-      for (const auto& d : dirs) {
-        auto in = plt_files_in(d);
-        g.tests.insert(g.tests.end(), in.begin(), in.end());
-      }
+      g.tests = house_test_files_beside(g.facts);
       if (g.tests.empty())
-        throw BadInput{"no_tests", "no house test files (.plt) beside the facts in " + dirs.begin()->string() +
-                                       "; write one (docs/house-tests.md shows how)"};
+        throw BadInput{"no_tests", "no house test files (.plt) beside the facts in " +
+                                       g.facts.front().string() + "; write one (docs/house-tests.md shows how)"};
     }
     groups.push_back(std::move(g));
     return groups;
@@ -128,6 +121,103 @@ std::string text_of(const Value& v) { return v.is_number() ? v.to_prolog() : v.t
 
 }  // namespace
 
+std::vector<fs::path> house_test_files_beside(const std::vector<fs::path>& facts) {
+  std::set<fs::path> dirs;
+  for (const auto& f : facts) {
+    std::error_code ec;
+    dirs.insert(fs::is_directory(f, ec) ? f : folder_of(f));
+  }
+  std::vector<fs::path> out;
+  for (const auto& d : dirs) {
+    auto in = plt_files_in(d);
+    out.insert(out.end(), in.begin(), in.end());
+  }
+  return out;
+}
+
+HouseTestRun::HouseTestRun(kb::Engine& engine, double seconds, std::int64_t inferences,
+                           const std::vector<std::string>& only, bool json_mode)
+    : engine_(engine),
+      limits_(Value::compound("limits", {Value::real(seconds), Value::integer(inferences)})),
+      json_(json_mode) {
+  std::vector<Value> items;
+  for (const auto& o : only) items.push_back(Value::string(o));
+  only_ = Value::list(std::move(items));
+}
+
+void HouseTestRun::run_file(const fs::path& file, std::ostream& out, std::ostream& err) {
+  bool file_errors = false;
+  try {
+    kb::Query q = engine_.query("house_tests:house_test_results(F, L, O, R)",
+                                {{"F", Value::atom(file.string())}, {"L", limits_}, {"O", only_}});
+    while (auto sol = q.next()) {
+      const Value& r = (*sol)["R"];
+      if (r.functor() == "diagnostic") {
+        const auto& x = r.args();
+        kb::Diagnostic d;
+        d.file = text_of(x[0]);
+        d.line = static_cast<int>(x[1].as_int());
+        d.column = static_cast<int>(x[2].as_int());
+        d.severity = x[3].text() == "error" ? kb::Diagnostic::Severity::Error : kb::Diagnostic::Severity::Warning;
+        d.code = x[4].text();
+        d.message = x[5].text();
+        if (d.severity == kb::Diagnostic::Severity::Error) file_errors = true;
+        add_diagnostic(d, out);
+        continue;
+      }
+      // result(File, Line, Unit, Name, Status, Message, Goal)
+      const auto& x = r.args();
+      const std::string f = text_of(x[0]), unit = x[2].text(), name = text_of(x[3]), status = x[4].text(),
+                        message = x[5].text(), goal = x[6].text();
+      const auto line = x[1].as_int();
+      if (status == "passed")
+        ++passed;
+      else if (status == "blocked")
+        ++blocked;
+      else
+        ++failed;
+      tests.push_back({{"file", f},
+                       {"line", line},
+                       {"unit", unit},
+                       {"name", name},
+                       {"status", status},
+                       {"message", message},
+                       {"goal", goal}});
+      if (json_) continue;
+      out << f << ":" << line << ": " << status << ": " << unit << ":" << name;
+      if (status == "failed") {
+        out << "\n    goal: " << goal << "\n    " << message;
+      } else if (!message.empty()) {
+        out << " (" << message << ")";
+      }
+      out << std::endl;
+    }
+  } catch (const kb::PrologError& pe) {
+    err << "hestia: error: " << file.string() << ": " << pe.what() << "\n";
+    file_errors = true;
+  }
+  if (file_errors) ++unloadable;
+}
+
+void HouseTestRun::add_diagnostic(const kb::Diagnostic& d, std::ostream& out) {
+  diagnostics.push_back(diagnostic_json(d));
+  if (!json_) out << d.to_string() << std::endl;
+}
+
+json HouseTestRun::to_json() const {
+  return {{"tests", tests},     {"passed", passed},
+          {"failed", failed},   {"blocked", blocked},
+          {"files_not_loaded", unloadable}, {"diagnostics", diagnostics}};
+}
+
+void HouseTestRun::print_summary(std::ostream& out) const {
+  if (blocked) out << blocked << (blocked == 1 ? " test" : " tests") << " blocked (not run)\n";
+  if (unloadable)
+    out << unloadable << (unloadable == 1 ? " file" : " files")
+        << " could not be loaded: fix the errors above and run again\n";
+  out << passed << " passed, " << failed << " failed\n";
+}
+
 int cmd_test(const HouseTestArgs& a, std::ostream& out, std::ostream& err) {
   const bool js = a.kb.json;
   std::vector<Group> groups;
@@ -140,105 +230,30 @@ int cmd_test(const HouseTestArgs& a, std::ostream& out, std::ostream& err) {
   }
 
   kb::Engine& engine = kb::Engine::instance();
-  json tests = json::array(), diagnostics = json::array();
-  std::size_t passed = 0, failed = 0, blocked = 0, unloadable = 0;
-  const Value limits = Value::compound("limits", {Value::real(a.time_limit), Value::integer(a.inferences)});
-  std::vector<Value> only_items;
-  for (const auto& o : a.only) only_items.push_back(Value::string(o));
-  const Value only = Value::list(std::move(only_items));
-
+  HouseTestRun run(engine, a.time_limit, a.inferences, a.only, js);
   for (const auto& g : groups) {
     try {
       const auto facts = kb::Engine::expand_facts_paths(g.facts);
       for (const auto& w : engine.load_facts(facts)) err << w.to_string() << "\n";
     } catch (const kb::FactsError& fe) {
-      for (const auto& d : fe.diagnostics()) {
-        if (js)
-          diagnostics.push_back(diagnostic_json(d));
-        else
-          out << d.to_string() << "\n";
-      }
+      for (const auto& d : fe.diagnostics()) run.add_diagnostic(d, out);
       err << "hestia: the facts have errors, so their tests were not run; fix them (`hestia check` lists "
              "them) and run again\n";
-      unloadable += g.tests.size();
+      run.unloadable += g.tests.size();
       continue;
     } catch (const kb::Error& e) {
       err << "hestia: error: " << e.what() << "\n";
       if (js) out << json{{"error", "no_such_path"}, {"message", e.what()}}.dump() << "\n";
       return kInputError;
     }
-    for (const auto& file : g.tests) {
-      bool file_errors = false;
-      try {
-        kb::Query q = engine.query("house_tests:house_test_results(F, L, O, R)",
-                                   {{"F", Value::atom(file.string())}, {"L", limits}, {"O", only}});
-        while (auto sol = q.next()) {
-          const Value& r = (*sol)["R"];
-          if (r.functor() == "diagnostic") {
-            const auto& x = r.args();
-            kb::Diagnostic d;
-            d.file = text_of(x[0]);
-            d.line = static_cast<int>(x[1].as_int());
-            d.column = static_cast<int>(x[2].as_int());
-            d.severity = x[3].text() == "error" ? kb::Diagnostic::Severity::Error : kb::Diagnostic::Severity::Warning;
-            d.code = x[4].text();
-            d.message = x[5].text();
-            if (d.severity == kb::Diagnostic::Severity::Error) file_errors = true;
-            if (js)
-              diagnostics.push_back(diagnostic_json(d));
-            else
-              out << d.to_string() << std::endl;
-            continue;
-          }
-          // result(File, Line, Unit, Name, Status, Message, Goal)
-          const auto& x = r.args();
-          const std::string f = text_of(x[0]), unit = x[2].text(), name = text_of(x[3]), status = x[4].text(),
-                            message = x[5].text(), goal = x[6].text();
-          const auto line = x[1].as_int();
-          if (status == "passed")
-            ++passed;
-          else if (status == "blocked")
-            ++blocked;
-          else
-            ++failed;
-          if (js) {
-            tests.push_back({{"file", f},
-                             {"line", line},
-                             {"unit", unit},
-                             {"name", name},
-                             {"status", status},
-                             {"message", message},
-                             {"goal", goal}});
-            continue;
-          }
-          out << f << ":" << line << ": " << status << ": " << unit << ":" << name;
-          if (status == "failed") {
-            out << "\n    goal: " << goal << "\n    " << message;
-          } else if (!message.empty()) {
-            out << " (" << message << ")";
-          }
-          out << std::endl;
-        }
-      } catch (const kb::PrologError& pe) {
-        err << "hestia: error: " << file.string() << ": " << pe.what() << "\n";
-        file_errors = true;
-      }
-      if (file_errors) ++unloadable;
-    }
+    for (const auto& file : g.tests) run.run_file(file, out, err);
   }
 
-  if (js) {
-    out << json{{"tests", tests},       {"passed", passed},           {"failed", failed},
-                {"blocked", blocked},   {"files_not_loaded", unloadable}, {"diagnostics", diagnostics}}
-               .dump()
-        << "\n";
-  } else {
-    if (blocked) out << blocked << (blocked == 1 ? " test" : " tests") << " blocked (not run)\n";
-    if (unloadable)
-      out << unloadable << (unloadable == 1 ? " file" : " files")
-          << " could not be loaded: fix the errors above and run again\n";
-    out << passed << " passed, " << failed << " failed\n";
-  }
+  if (js)
+    out << run.to_json().dump() << "\n";
+  else
+    run.print_summary(out);
+  const std::size_t passed = run.passed, failed = run.failed, blocked = run.blocked, unloadable = run.unloadable;
   if (passed + failed + blocked == 0 && unloadable == 0) {
     if (a.only.empty())
       err << "hestia: no tests were found in the files: write some (docs/house-tests.md shows how)\n";

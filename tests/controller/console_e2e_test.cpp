@@ -181,6 +181,33 @@ TEST_F(Console, CloseWhyOpenPersistThroughTheStateStore) {
   EXPECT_EQ(e.objects()[0]["doors"][1]["state"], "open");
 }
 
+TEST_F(Console, TestRunsTheHouseTestsAndLeavesTheSessionsStateAlone) {
+  // door_one closed in this session: the house's tests still start from the
+  // facts alone, and afterwards the door is still closed.
+  ConsoleRun r = console("close door_one\ntest\nroute(kitchen, bedroom, _).\ndoors\n", {"--json"});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  auto o = r.objects();
+  ASSERT_EQ(o.size(), 4u) << r.out;
+  EXPECT_EQ(o[1]["command"], "test");
+  EXPECT_EQ(o[1]["ok"], true);
+  EXPECT_GE(o[1]["passed"].get<int>(), 8) << o[1];
+  EXPECT_EQ(o[1]["failed"], 0) << o[1];
+  EXPECT_EQ(o[2]["solutions"].size(), 0u) << o[2];  // still no route with door_one closed
+  bool still_closed = false;
+  for (const auto& d : o[3]["doors"])
+    if (d["door"] == "door_one") still_closed = d["state"] == "closed";
+  EXPECT_TRUE(still_closed) << o[3];
+
+  // A failing test file named on the line: the command fails, the run goes on.
+  std::ofstream(dir_ / "bad.plt") << ":- begin_tests(u).\ntest(t, fail) :- route(kitchen, bedroom, _).\n"
+                                     ":- end_tests(u).\n";
+  ConsoleRun f = console("open door_one\ntest " + (dir_ / "bad.plt").string() + "\nroute kitchen bedroom\n");
+  EXPECT_EQ(f.code, 1) << f.out;
+  EXPECT_NE(f.out.find("bad.plt:2: failed: u:t"), std::string::npos) << f.out;
+  EXPECT_NE(f.out.find("0 passed, 1 failed"), std::string::npos) << f.out;
+  EXPECT_NE(f.out.find("kitchen -> bedroom: cost 700"), std::string::npos) << f.out;
+}
+
 TEST_F(Console, ExitCodeIsOneIfAnyCommandFailed) {
   EXPECT_EQ(console("route kitchen bedroom\nfail.\nroute living_room kitchen\n").code, 0);
   ConsoleRun r = console("route kitchen bedroom\nfrobnicate\nroute kitchen bedroom\n");
