@@ -223,10 +223,24 @@ directive(end_tests(Name), Pos, _, Open, _, ok) :-
     ;   format(string(M), "no unit is open: add :- begin_tests(~q). before its tests", [Name]),
         bad(unit_mismatch, Pos, M)
     ).
+directive(Directive, _, Loc, _, _, warning(diagnostic(File, Line, Col, warning, declaration, M))) :-
+    harmless_directive(Directive),
+    !,
+    Loc = loc(File, _, _),
+    loc_line_col(Loc, Line, Col),
+    M = "this directive is not needed in a house test file (plunit and the knowledge base are loaded already) and is ignored".
 directive(_, _, _, _, _, _) :-
     bad(directive, none,
         "only :- begin_tests(Unit). and :- end_tests(Unit). may appear as directives in a house test file; \c
          nothing else in it is run: remove this line").
+
+% What plunit files copied from elsewhere often start with: loading plunit
+% or a standard library, which house tests have already.
+harmless_directive(use_module(library(L))) :-
+    atom(L),
+    memberchk(L, [plunit, lists, apply, aggregate, pairs, yall, error, option, ordsets, debug]).
+harmless_directive(use_module(library(L), _)) :-
+    harmless_directive(use_module(library(L))).
 
 test_head(Head, Vars, Clause, HPos, Loc, _, _, Body, BPos, Result) :-
     \+ Head = test(_),

@@ -177,6 +177,10 @@ test(directive_rejected_and_not_run, Diags == [d(1, 1, error, directive)]) :-
     diags(T, Diags),
     assertion(\+ exists_file('/tmp/hestia_house_test_pwned')).
 
+test(loading_plunit_is_a_warning, Diags == [d(1, 1, warning, declaration), d(2, 1, error, directive)]) :-
+    T = ":- use_module(library(plunit)).\n:- use_module(library(process)).\n:- begin_tests(u).\ntest(t).\n:- end_tests(u).\n",
+    diags(T, Diags).
+
 test(queries_and_hiding_helpers_rejected, Codes == [helper_name, not_allowed, directive]) :-
     unit("route(a, b, c).\nhelper(X) :- assertz(room(X)).\n?- halt.", T),
     diags(T, Ds),
