@@ -668,7 +668,7 @@ unknown_predicate_text(PI0, Text) :-
         ->  maplist([P, S]>>format(string(S), "~w", [P]), Cands0, CandTexts),
             atomic_list_concat(CandTexts, ', ', CT),
             format(string(Text), "unknown predicate ~w/~w; did you mean ~w?", [Name, Arity, CT])
-        ;   format(string(Text), "unknown predicate ~w/~w: see `help` in hestia console for the \c
+        ;   format(string(Text), "unknown predicate ~w/~w: docs/house-tests.md lists the \c
                                   knowledge base's predicates", [Name, Arity])
         )
     ;   format(string(Text), "unknown predicate ~q", [PI])
