@@ -71,8 +71,10 @@ CLI::App* add_perceive_subcommand(CLI::App& app, PerceiveArgs& a) {
                   "\"labels\":{\"microwave\":0.8,...}}")
       ->required();
   obj->add_flag("--optical", a.optical, "the clouds are in a camera optical frame");
+  obj->add_flag("--dry-run", a.dry_run, "only print: leave the stored object map as it is");
   add_kb_options(obj, a.kb);
-  obj->footer("Prints object(Id, Label, Room, aabb(MinX,MinY,MinZ,MaxX,MaxY,MaxZ)) facts, map frame, metres\n"
+  obj->footer("The map replaces the stored object map (unless --dry-run): objects:object/4 for the rules and the\n"
+              "console. Prints object(Id, Label, Room, aabb(MinX,MinY,MinZ,MaxX,MaxY,MaxZ)) facts, map frame, metres\n"
               "(--json: a list of {\"id\",\"label\",\"room\",\"min\",\"max\",\"points\"}). Exit code 2: no object found.");
   obj->callback([&a] { a.which = "objects"; });
   return cmd;

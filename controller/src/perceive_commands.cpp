@@ -396,9 +396,12 @@ int perceive_objects(Command& c, const PerceiveArgs& a) {
     map.add_frame(cloud_of(c, cloud.string()), pose, labels);
     ++frames;
   }
-  kb::Engine& e = c.kb().engine();
+  kb::KnowledgeBase& kbase = c.kb(/*writes=*/!a.dry_run);
+  kb::Engine& e = kbase.engine();
   json list = json::array();
   std::ostringstream facts;
+  std::vector<kb::ObjectRecord> records;
+  const double now = kb::KnowledgeBase::now();
   for (const auto& o : map.objects()) {
     const std::string id = id_stem(o.label) + "_" + std::to_string(o.instance);
     const double cx = (o.min.x + o.max.x) / 2.0, cy = (o.min.y + o.max.y) / 2.0;
@@ -411,14 +414,30 @@ int perceive_objects(Command& c, const PerceiveArgs& a) {
     }
     list.push_back({{"id", id}, {"label", o.label}, {"room", room}, {"min", {o.min.x, o.min.y, o.min.z}},
                     {"max", {o.max.x, o.max.y, o.max.z}}, {"points", o.points}});
+    records.push_back({id, o.label, room, o.min.x, o.min.y, o.min.z, o.max.x, o.max.y, o.max.z,
+                       static_cast<std::int64_t>(o.points), kSource, now});
     facts << "object(" << Value::atom(id).to_prolog() << ", " << Value::atom(o.label).to_prolog() << ", "
           << Value::atom(room).to_prolog() << ", aabb(" << num(o.min.x) << ", " << num(o.min.y) << ", "
           << num(o.min.z) << ", " << num(o.max.x) << ", " << num(o.max.y) << ", " << num(o.max.z) << ")).\n";
   }
+  // The new map replaces the stored one (also when it is empty: the
+  // objects are no longer there).
+  std::int64_t seq = 0;
+  if (!a.dry_run) {
+    try {
+      seq = kbase.set_objects(records, kSource, now);
+    } catch (const kb::PrologError& ex) {
+      c.fail(ex);
+    } catch (const kb::StateError& ex) {
+      c.fail("state_error", ex.what(), kInputError);
+    }
+  }
   if (c.json_mode())
     c.out() << list.dump() << "\n";
   else
-    c.out() << "% " << list.size() << " objects from " << frames << " frames of " << a.frames << "\n" << facts.str();
+    c.out() << "% " << list.size() << " objects from " << frames << " frames of " << a.frames
+            << (a.dry_run ? ", not saved (--dry-run)" : "; saved as event " + std::to_string(seq)) << "\n"
+            << facts.str();
   return list.empty() ? kNoAnswer : kOk;
 }
 

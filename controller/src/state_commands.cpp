@@ -50,8 +50,13 @@ int cmd_state(const KbOptions& a, std::ostream& out, std::ostream& err) {
                        {"shape", s["Shape"].to_prolog()}, {"confidence", s["C"].as_double()}});
   for (const auto& s : e.query("person_seen(P, R, T)"))
     people.push_back({{"person", s["P"].as_atom()}, {"room", s["R"].as_atom()}, {"time", s["T"].as_double()}});
+  json objects = json::array();
+  for (const auto& s : e.query("object(Id, L, R, aabb(X0, Y0, Z0, X1, Y1, Z1))"))
+    objects.push_back({{"id", s["Id"].as_atom()}, {"label", s["L"].as_atom()}, {"room", s["R"].as_atom()},
+                       {"min", {s["X0"].as_double(), s["Y0"].as_double(), s["Z0"].as_double()}},
+                       {"max", {s["X1"].as_double(), s["Y1"].as_double(), s["Z1"].as_double()}}});
   if (c.json_mode()) {
-    out << json{{"doors", doors}, {"hazards", hazards}, {"people", people}}.dump() << "\n";
+    out << json{{"doors", doors}, {"hazards", hazards}, {"people", people}, {"objects", objects}}.dump() << "\n";
     return kOk;
   }
   auto when = [](const json& j) {
@@ -72,6 +77,10 @@ int cmd_state(const KbOptions& a, std::ostream& out, std::ostream& err) {
   for (const auto& p : people)
     out << "  " << p["person"].get<std::string>() << " in " << p["room"].get<std::string>() << " at "
         << when(p) << "\n";
+  out << "objects mapped:" << (objects.empty() ? " none" : "") << "\n";
+  for (const auto& o : objects)
+    out << "  " << o["id"].get<std::string>() << " (" << o["label"].get<std::string>() << ") in "
+        << o["room"].get<std::string>() << "\n";
   return kOk;
 }
 

@@ -16,6 +16,7 @@ foreign predicates that only the hestia binary registers.
 :- user:use_module(thesis).
 :- user:use_module(hazards).
 :- user:use_module(people).
+:- user:use_module(objects).
 :- user:use_module(waypoints).
 :- user:use_module(tasks).
 :- user:use_module(task_script).

@@ -16,6 +16,7 @@
 :- use_module(doors).
 :- use_module(hazards).
 :- use_module(people).
+:- use_module(objects).
 :- use_module(host).
 :- use_module(library(sandbox), []).
 
@@ -51,7 +52,7 @@ in a thread of their own under a time and an inference limit
 stopped, reported as failed, and the run goes on.
 
 Every test starts from the facts alone: no door state set by the robot,
-no observed hazard, no sighting. Its options may set some for its own run
+no observed hazard, no sighting, no mapped object. Its options may set some for its own run
 (house_test_option/2 lists them); the state before the test is restored
 after it. Nothing here touches the state store.
 */
@@ -967,7 +968,8 @@ error_text(E, Text) :-
                  *        SET-UP AND STATE      *
                  *******************************/
 
-save_state(state(Doors, Since, Hazards, Seen, Times)) :-
+save_state(state(Doors, Since, Hazards, Seen, Times, Objects)) :-
+    findall(object(I, L, R, B), objects:object(I, L, R, B), Objects),
     findall(D-S, doors:state(D, S), Doors),
     findall(s(D, Src, T), doors:state_since(D, Src, T), Since),
     findall(h(I, K, R, Sh, C), observed_hazard(I, K, R, Sh, C), Hazards),
@@ -980,10 +982,12 @@ clear_state :-
     retractall(doors:state_since(_, _, _)),
     retractall(hazards:observed_hazard(_, _, _, _, _)),
     retractall(people:person_seen(_, _, _)),
+    retractall(objects:object(_, _, _, _)),
     retractall(test_time(_)).
 
-restore_state(state(Doors, Since, Hazards, Seen, Times)) :-
+restore_state(state(Doors, Since, Hazards, Seen, Times, Objects)) :-
     clear_state,
+    forall(member(O, Objects), assertz(objects:O)),
     forall(member(D-S, Doors), assertz(doors:state(D, S))),
     forall(member(s(D, Src, T), Since), assertz(doors:state_since(D, Src, T))),
     forall(member(h(I, K, R, Sh, C), Hazards), assertz(hazards:observed_hazard(I, K, R, Sh, C))),

@@ -70,6 +70,21 @@ void KnowledgeBase::replay() {
       warnings_.push_back(replay_note(file, "the enrolment of " + p.id, e.what()));
     }
   }
+  {
+    // One object at a time, so that an object whose room the facts lost is
+    // skipped alone; the map as a whole goes in with replace_objects/1.
+    std::vector<Value> kept;
+    for (const ObjectRecord& o : store_->objects()) {
+      const Value term = object_term(o);
+      try {
+        engine_.holds("O = object(I, L, R, B), check_object(I, L, R, B)", {{"O", term}});
+        kept.push_back(term);
+      } catch (const PrologError& e) {
+        warnings_.push_back(replay_note(file, "object " + o.id, e.what()));
+      }
+    }
+    if (!kept.empty()) engine_.holds("replace_objects(Os)", {{"Os", Value::list(std::move(kept))}});
+  }
   for (const SightingRecord& s : store_->sightings()) {
     try {
       engine_.holds("see_person(P, R, T)", {{"P", Value::atom(s.person)},
@@ -160,6 +175,26 @@ std::int64_t KnowledgeBase::remove_hazard(const std::string& id, const std::stri
   std::lock_guard lock(write_mutex_);
   const std::int64_t seq = writable_store().remove_hazard(id, source, time);
   engine_.holds("ignore(remove_observed_hazard(Id))", {{"Id", Value::atom(id)}});
+  return seq;
+}
+
+Value KnowledgeBase::object_term(const ObjectRecord& o) {
+  return Value::compound(
+      "object", {Value::atom(o.id), Value::atom(o.label), Value::atom(o.room),
+                 Value::compound("aabb", {Value::real(o.min_x), Value::real(o.min_y), Value::real(o.min_z),
+                                          Value::real(o.max_x), Value::real(o.max_y), Value::real(o.max_z)})});
+}
+
+std::int64_t KnowledgeBase::set_objects(const std::vector<ObjectRecord>& objects, const std::string& source,
+                                        double time) {
+  std::lock_guard lock(write_mutex_);
+  StateStore& store = writable_store();
+  std::vector<Value> terms;
+  for (const auto& o : objects) terms.push_back(object_term(o));
+  const Value list = Value::list(std::move(terms));
+  engine_.holds("forall(member(object(I, L, R, B), Os), check_object(I, L, R, B))", {{"Os", list}});
+  const std::int64_t seq = store.replace_objects(objects, source, time);
+  engine_.holds("replace_objects(Os)", {{"Os", list}});
   return seq;
 }
 

@@ -10,6 +10,7 @@
 #include <array>
 #include <cerrno>
 #include <charconv>
+#include <iterator>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -141,6 +142,19 @@ ALTER TABLE event_v3 RENAME TO event;
 CREATE INDEX event_by_time ON event(time);
 CREATE INDEX event_by_subject ON event(subject);
 )sql"},
+    // 4: the semantic object map (issue #7): the current objects; each
+    // replacement of the map is one objects_mapped event.
+    {4, R"sql(
+CREATE TABLE object(
+  id TEXT PRIMARY KEY NOT NULL,
+  label TEXT NOT NULL,
+  room TEXT NOT NULL,
+  min_x REAL NOT NULL, min_y REAL NOT NULL, min_z REAL NOT NULL,
+  max_x REAL NOT NULL, max_y REAL NOT NULL, max_z REAL NOT NULL,
+  points INTEGER NOT NULL,
+  source TEXT NOT NULL,
+  time REAL NOT NULL);
+)sql"},
 };
 static_assert(std::size(kMigrations) == StateStore::kSchemaVersion);
 
@@ -159,7 +173,12 @@ const std::vector<const char*>& schema_probes(int version) {
     v.push_back("SELECT id, person, extractor, feature, image, time FROM person_sample");
     return v;
   }();
-  return version == 1 ? v1 : version == 2 ? v2 : v3;
+  static const std::vector<const char*> v4 = [] {
+    std::vector<const char*> v = v3;
+    v.push_back("SELECT id, label, room, min_x, min_y, min_z, max_x, max_y, max_z, points, source, time FROM object");
+    return v;
+  }();
+  return version == 1 ? v1 : version == 2 ? v2 : version == 3 ? v3 : v4;
 }
 
 // --- text helpers ------------------------------------------------------------
@@ -244,6 +263,16 @@ class JsonObject {
   JsonObject& boolean(std::string_view key, bool value) {
     this->key(key);
     out_ += value ? "true" : "false";
+    return *this;
+  }
+  JsonObject& strs(std::string_view key, const std::vector<std::string>& values) {
+    this->key(key);
+    out_ += '[';
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (i) out_ += ',';
+      append_string(out_, values[i]);
+    }
+    out_ += ']';
     return *this;
   }
   JsonObject& null(std::string_view key) {
@@ -1000,7 +1029,8 @@ std::int64_t StateStore::append_event(const std::string& kind, const std::string
   Impl& s = *impl_;
   const std::string what = "event " + quote_value(kind);
   s.check_text(what, "kind", kind);
-  for (const char* own : {"door", "hazard_added", "hazard_removed", "person_seen", "person_forgotten", "person_enrolled"})
+  for (const char* own : {"door", "hazard_added", "hazard_removed", "person_seen", "person_forgotten", "person_enrolled",
+                           "objects_mapped"})
     if (kind == own)
       s.invalid(what, "kind " + quote_value(kind) + " is written by the store itself, with its state change");
   if (!subject.empty()) s.check_text(what, "subject", subject);
@@ -1015,6 +1045,74 @@ std::int64_t StateStore::append_event(const std::string& kind, const std::string
   const auto seq = s.append_event(time, kind.c_str(), subject, detail, doing);
   t.commit(doing);
   return seq;
+}
+
+std::int64_t StateStore::replace_objects(const std::vector<ObjectRecord>& objects, const std::string& source,
+                                        double time) {
+  Impl& s = *impl_;
+  const std::string what = "object map";
+  s.check_text(what, "source", source);
+  s.check_time(what, time);
+  std::vector<std::string> ids;
+  for (const auto& o : objects) {
+    const std::string w = "object " + quote_value(o.id);
+    s.check_text(w, "id", o.id);
+    s.check_text(w, "label", o.label);
+    s.check_text(w, "room", o.room);
+    for (double v : {o.min_x, o.min_y, o.min_z, o.max_x, o.max_y, o.max_z})
+      if (!std::isfinite(v)) s.invalid(w, "a box coordinate is not a finite number");
+    if (o.min_x > o.max_x || o.min_y > o.max_y || o.min_z > o.max_z)
+      s.invalid(w, "the box's minimum is above its maximum");
+    if (o.points < 0) s.invalid(w, "the number of points is negative");
+    ids.push_back(o.id);
+  }
+  std::sort(ids.begin(), ids.end());
+  if (auto d = std::adjacent_find(ids.begin(), ids.end()); d != ids.end())
+    s.invalid(what, "object " + quote_value(*d) + " appears twice");
+  std::lock_guard lock(s.mu);
+  const std::string doing = "recording the " + what;
+  s.ensure_writable(doing);
+  Txn t(*s.conn, doing);
+  std::vector<std::string> before;
+  {
+    Stmt q(*s.conn, "SELECT id FROM object ORDER BY id", doing);
+    while (q.step()) before.push_back(q.text(0));
+  }
+  Stmt del(*s.conn, "DELETE FROM object", doing);
+  del.run();
+  for (const auto& o : objects) {
+    Stmt ins(*s.conn,
+             "INSERT INTO object(id, label, room, min_x, min_y, min_z, max_x, max_y, max_z, points, source, time) "
+             "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
+             doing);
+    ins.bind(1, o.id).bind(2, o.label).bind(3, o.room).bind(4, o.min_x).bind(5, o.min_y).bind(6, o.min_z);
+    ins.bind(7, o.max_x).bind(8, o.max_y).bind(9, o.max_z).bind(10, o.points).bind(11, source).bind(12, time).run();
+  }
+  std::vector<std::string> added, removed;
+  std::set_difference(ids.begin(), ids.end(), before.begin(), before.end(), std::back_inserter(added));
+  std::set_difference(before.begin(), before.end(), ids.begin(), ids.end(), std::back_inserter(removed));
+  auto detail = JsonObject()
+                    .integer("objects", static_cast<std::int64_t>(objects.size()))
+                    .strs("added", added)
+                    .strs("removed", removed)
+                    .str("source", source);
+  const auto seq = s.append_event(time, "objects_mapped", "", std::move(detail).done(), doing);
+  t.commit(doing);
+  return seq;
+}
+
+std::vector<ObjectRecord> StateStore::objects() const {
+  Impl& s = *impl_;
+  std::lock_guard lock(s.mu);
+  Stmt q(*s.conn,
+         "SELECT id, label, room, min_x, min_y, min_z, max_x, max_y, max_z, points, source, time FROM object "
+         "ORDER BY id",
+         "reading objects");
+  std::vector<ObjectRecord> out;
+  while (q.step())
+    out.push_back({q.text(0), q.text(1), q.text(2), q.real(3), q.real(4), q.real(5), q.real(6), q.real(7),
+                   q.real(8), q.integer(9), q.text(10), q.real(11)});
+  return out;
 }
 
 std::int64_t StateStore::forget_person(const std::string& person, double time) {

@@ -152,13 +152,13 @@ TEST_F(StateStoreTest, CreatesFileMode0600AndFolders0700) {
   EXPECT_EQ(mode_of(file.string() + "-wal"), 0600u);
 }
 
-TEST_F(StateStoreTest, NewFileIsWalVersion3AndLeavesNoTemporaryFiles) {
+TEST_F(StateStoreTest, NewFileIsWalCurrentVersionAndLeavesNoTemporaryFiles) {
   { StateStore s(db_); }
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
   EXPECT_EQ(names, std::vector<std::string>{"state.db"});
   RawDb raw(db_);
-  EXPECT_EQ(raw.integer("PRAGMA user_version"), 3);
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), StateStore::kSchemaVersion);
   EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
   EXPECT_EQ(raw.text("PRAGMA integrity_check"), "ok");
 }
@@ -171,6 +171,42 @@ TEST_F(StateStoreTest, ConnectionSettings) {
   RawDb raw(db_);
   EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
   EXPECT_GT(fs::file_size(db_.string() + "-wal"), 0u);
+}
+
+TEST_F(StateStoreTest, ObjectMapIsReplacedAsAWhole) {
+  StateStore s(db_);
+  EXPECT_TRUE(s.objects().empty());
+  s.replace_objects({{"tv_1", "tv", "living_room", 6, 4, 0.5, 7, 4.2, 1.2, 900, "", 0},
+                     {"microwave_1", "microwave", "kitchen", -3, 1, 0.9, -2.6, 1.4, 1.2, 400, "", 0}},
+                    "perception", 10.0);
+  const auto seq = s.replace_objects({{"tv_1", "tv", "living_room", 6, 4, 0.5, 7, 4.3, 1.2, 950, "", 0},
+                                      {"kettle_1", "kettle", "unknown", 20, 20, 0, 20.2, 20.2, 0.3, 50, "", 0}},
+                                     "perception", 11.0);
+  const auto objs = s.objects();
+  ASSERT_EQ(objs.size(), 2u);
+  EXPECT_EQ(objs[0].id, "kettle_1");
+  EXPECT_EQ(objs[1].id, "tv_1");
+  EXPECT_EQ(objs[1].max_y, 4.3);
+  EXPECT_EQ(objs[1].points, 950);
+  EXPECT_EQ(objs[1].source, "perception");
+  EXPECT_EQ(objs[1].time, 11.0);
+  const auto ev = s.events();
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[1].seq, seq);
+  EXPECT_EQ(ev[1].kind, "objects_mapped");
+  EXPECT_EQ(ev[1].detail, R"({"objects":2,"added":["kettle_1"],"removed":["microwave_1"],"source":"perception"})");
+
+  // Bad input writes nothing.
+  const auto bad = [&](std::vector<ObjectRecord> v) {
+    EXPECT_THROW(s.replace_objects(v, "perception", 12.0), StateError);
+  };
+  bad({{"a_1", "a", "kitchen", 1, 0, 0, 0, 1, 1, 1, "", 0}});  // min above max
+  bad({{"a_1", "a", "kitchen", 0, 0, 0, std::nan(""), 1, 1, 1, "", 0}});
+  bad({{"a_1", "a", "kitchen", 0, 0, 0, 1, 1, 1, 1, "", 0}, {"a_1", "a", "kitchen", 0, 0, 0, 1, 1, 1, 1, "", 0}});
+  bad({{"", "a", "kitchen", 0, 0, 0, 1, 1, 1, 1, "", 0}});
+  EXPECT_EQ(s.objects().size(), 2u);
+  EXPECT_EQ(s.events().size(), 2u);
+  EXPECT_THROW(s.append_event("objects_mapped", "", "{}", 13.0), StateError);
 }
 
 TEST_F(StateStoreTest, DoorRoundTripAndUpsert) {
@@ -366,7 +402,7 @@ TEST_F(StateStoreTest, MigratesVersion1File) {
   }
   {
     StateStore s(db_);
-    EXPECT_EQ(s.schema_version(), 3);
+    EXPECT_EQ(s.schema_version(), StateStore::kSchemaVersion);
     const auto doors = s.doors();
     ASSERT_EQ(doors.size(), 2u);
     EXPECT_EQ(doors[0].door, "door_one");
@@ -383,7 +419,7 @@ TEST_F(StateStoreTest, MigratesVersion1File) {
     EXPECT_EQ(s.events()[0].detail, R"({"state":"closed","previous":"open","source":"cli"})");
   }
   RawDb raw(db_);
-  EXPECT_EQ(raw.integer("PRAGMA user_version"), 3);
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), StateStore::kSchemaVersion);
   EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
   EXPECT_EQ(raw.text("PRAGMA integrity_check"), "ok");
   // Opening again is a no-op.
@@ -419,7 +455,7 @@ TEST_F(StateStoreTest, MigratesVersion2EventLogKeepingSeqs) {
         "UPDATE sqlite_sequence SET seq = 7 WHERE name = 'event';");  // 6, 7 were forgotten
   }
   StateStore s(db_);
-  EXPECT_EQ(s.schema_version(), 3);
+  EXPECT_EQ(s.schema_version(), StateStore::kSchemaVersion);
   const auto ev = s.events();
   ASSERT_EQ(ev.size(), 2u);
   EXPECT_EQ(ev[0].seq, 1);
@@ -454,13 +490,13 @@ TEST_F(StateStoreTest, NewerVersionRefusedAndUnchanged) {
     raw.exec(
         "CREATE TABLE door_state(door TEXT PRIMARY KEY, state TEXT, time REAL, source TEXT);"
         "INSERT INTO door_state VALUES ('d', 'open', 1.0, 'cli');"
-        "PRAGMA user_version = 4;");
+        "PRAGMA user_version = 5;");
   }
   const auto before = read_bytes(db_);
   const auto e = expect_state_error([&] { StateStore s(db_); }, Code::TooNew, db_);
   const std::string msg = e.what();
+  EXPECT_NE(msg.find("version 5"), std::string::npos) << msg;
   EXPECT_NE(msg.find("version 4"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("version 3"), std::string::npos) << msg;
   EXPECT_NE(msg.find("upgrade Hestia"), std::string::npos) << msg;
   EXPECT_EQ(read_bytes(db_), before);
   // Read-only too.
@@ -819,7 +855,7 @@ TEST_F(StateStoreTest, MigratesVersion2FileKeepingEventsAndSeqs) {
   }
   {
     StateStore s(db_);
-    EXPECT_EQ(s.schema_version(), 3);
+    EXPECT_EQ(s.schema_version(), StateStore::kSchemaVersion);
     const auto ev = s.events();
     ASSERT_EQ(ev.size(), 2u);
     EXPECT_EQ(ev[0].seq, 1);
@@ -832,7 +868,7 @@ TEST_F(StateStoreTest, MigratesVersion2FileKeepingEventsAndSeqs) {
     EXPECT_EQ(s.enroll_person({"ana", "Ana", 8.0}, {{"ana", "x", {1.0f, 0.0f}, "", 8.0}}, "cli"), 4);
   }
   RawDb raw(db_);
-  EXPECT_EQ(raw.integer("PRAGMA user_version"), 3);
+  EXPECT_EQ(raw.integer("PRAGMA user_version"), StateStore::kSchemaVersion);
   EXPECT_EQ(raw.text("PRAGMA integrity_check"), "ok");
   EXPECT_EQ(raw.integer("SELECT count(*) FROM sqlite_schema WHERE name = 'event_v3'"), 0);
   EXPECT_EQ(raw.integer("SELECT count(*) FROM sqlite_schema WHERE name IN ('event_by_time', 'event_by_subject')"), 2);

@@ -288,6 +288,30 @@ TEST_F(Perceive, ObjectsFromLabelledFrames) {
   EXPECT_GE(objs[0]["max"][0].get<double>(), 2.0);
   r = hestia({"perceive", "objects", (dir_ / "frames.jsonl").string(), "--optical", "--state", state_});
   EXPECT_NE(r.out.find("object(microwave_1, microwave, corridor, aabb("), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("saved as event"), std::string::npos) << r.out;
+
+  // The map is durable: a new process sees it in the rules and the state.
+  r = hestia({"query", "object(Id, microwave, Room, _)", "--json", "--state", state_});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json q = json::parse(r.out);
+  ASSERT_EQ(q.size(), 1u) << r.out;
+  EXPECT_EQ(q[0]["Id"], "microwave_1");
+  EXPECT_EQ(q[0]["Room"], "corridor");
+  r = hestia({"state", "--json", "--state", state_});
+  EXPECT_EQ(json::parse(r.out)["objects"][0]["id"], "microwave_1") << r.out;
+  r = hestia({"log", "--json", "--state", state_});
+  EXPECT_NE(r.out.find("\"objects_mapped\""), std::string::npos) << r.out;
+
+  // --dry-run leaves it; a map with the object gone removes it.
+  std::ofstream(dir_ / "empty.jsonl") << json{{"frame", 0}, {"cloud", "f0.pcd"}, {"pose", {0, 0, 1.2, 0, 0.5, 1.2}},
+                                              {"labels", json::object()}}.dump()
+                                      << "\n";
+  r = hestia({"perceive", "objects", (dir_ / "empty.jsonl").string(), "--optical", "--dry-run", "--state", state_});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(hestia({"query", "object(microwave_1, _, _, _)", "--state", state_}).code, 0);
+  r = hestia({"perceive", "objects", (dir_ / "empty.jsonl").string(), "--optical", "--state", state_});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(hestia({"query", "object(microwave_1, _, _, _)", "--state", state_}).code, 2);
 
   std::ofstream(dir_ / "bad.jsonl") << "{\"cloud\": \"f0.pcd\"}\n";
   r = hestia({"perceive", "objects", (dir_ / "bad.jsonl").string(), "--state", state_});

@@ -56,6 +56,10 @@ class KnowledgeBase {
   std::int64_t add_hazard(const HazardRecord& hazard);
   std::int64_t remove_hazard(const std::string& id, const std::string& source, double time);
   std::int64_t record_sighting(const SightingRecord& sighting);
+  // Replaces the semantic object map (issue #7): every object checked
+  // (objects:check_object/4: a known room or "unknown", a valid box), then
+  // StateStore::replace_objects, then objects:object/4 in the engine.
+  std::int64_t set_objects(const std::vector<ObjectRecord>& objects, const std::string& source, double time);
   // Enrolled people (issue #8): the store keeps their samples; the engine
   // gets person(Id, Name) for each one the facts files do not already
   // declare, so the rules (person_location/3, see_person/3) and the
@@ -81,6 +85,7 @@ class KnowledgeBase {
   StateStore& writable_store();
   void replay();
   void assert_enrolled(const PersonRecord& person);
+  static Value object_term(const ObjectRecord& o);
 
   Engine& engine_;
   std::unique_ptr<StateStore> store_;

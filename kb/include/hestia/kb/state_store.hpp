@@ -144,6 +144,19 @@ struct PersonSample {
   double time = 0.0;
 };
 
+// One object of the semantic object map (issue #7, thesis 4.2.4): an
+// instance of a label with the room it is in ("unknown" when its centre is
+// in no room's region) and its axis-aligned box, map frame, metres.
+struct ObjectRecord {
+  std::string id;     // e.g. microwave_1
+  std::string label;  // e.g. microwave
+  std::string room;
+  double min_x = 0, min_y = 0, min_z = 0, max_x = 0, max_y = 0, max_z = 0;
+  std::int64_t points = 0;  // points accumulated for it
+  std::string source;
+  double time = 0.0;  // seconds since the Unix epoch
+};
+
 // One entry of the durable log.
 //   kind              subject    detail (a JSON object)
 //   door              door       {"state","previous" (null if none),"source"}
@@ -152,6 +165,7 @@ struct PersonSample {
 //   person_seen       person     {"room","source"}
 //   person_enrolled   person id  {"name","samples","images","extractor","new","source"}
 //   person_forgotten  ""         {"sightings","events","samples"}  (counts deleted; no name)
+//   objects_mapped    ""         {"objects","added","removed","source"}  (ids added and gone)
 //   (any other kind)  as given   as given, through append_event() (e.g. the
 //                                controller's "decision" events)
 struct Event {
@@ -164,7 +178,7 @@ struct Event {
 
 class StateStore {
  public:
-  static constexpr int kSchemaVersion = 3;
+  static constexpr int kSchemaVersion = 4;
   static constexpr std::size_t kMaxNameBytes = 1024;
   static constexpr std::size_t kMaxShapeBytes = 64 * 1024;
 
@@ -225,10 +239,15 @@ class StateStore {
   std::int64_t enroll_person(const PersonRecord& person, const std::vector<PersonSample>& samples,
                              const std::string& source);
 
+  // Replaces the whole object map with `objects` (ids unique, min <= max,
+  // finite), in one transaction with one objects_mapped event.
+  std::int64_t replace_objects(const std::vector<ObjectRecord>& objects, const std::string& source, double time);
+
   // Appends one event that changes no current state: a record of what the
   // robot decided (the controller logs kind "decision"). `kind` is a name
   // (text as above) other than the kinds the store writes itself (door,
-  // hazard_added, hazard_removed, person_seen, person_forgotten); `subject`
+  // hazard_added, hazard_removed, person_seen, person_forgotten,
+  // person_enrolled, objects_mapped); `subject`
   // may be empty; `detail` is JSON object text of at most kMaxShapeBytes
   // bytes, stored as given (the caller makes it, e.g. with nlohmann-json).
   std::int64_t append_event(const std::string& kind, const std::string& subject,
@@ -239,6 +258,7 @@ class StateStore {
   std::vector<HazardRecord> hazards() const;      // sorted by id
   std::vector<SightingRecord> sightings() const;  // sorted by person
   std::vector<PersonRecord> persons() const;      // sorted by id, with sample counts
+  std::vector<ObjectRecord> objects() const;      // sorted by id
   // Samples made by `extractor` (every sample if empty), by person then in
   // the order they were stored.
   std::vector<PersonSample> person_samples(const std::string& extractor = "") const;
