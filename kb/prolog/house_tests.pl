@@ -961,6 +961,11 @@ error_text(error(domain_error(hazard_shape, S), _), Text) :-
     format(string(Text), "~q is not a hazard shape: write circle(X, Y, Radius) or \c
                           polygon([point(X, Y), ...]), in metres", [S]).
 error_text(E, Text) :-
+    E \= error(_, _),
+    !,
+    value_text(E, ET),
+    format(string(Text), "~w (thrown, not an error(Formal, Context) term)", [ET]).
+error_text(E, Text) :-
     catch(message_to_string(E, T0), _, format(string(T0), "~q", [E])),
     split_string(T0, "", "\n ", [Text]).
 
@@ -1016,8 +1021,22 @@ apply_action(seen(P, R, T0)) :-
 value_text(V, Text) :-
     copy_term(V, C),
     numbervars(C, 0, _, [singletons(true)]),
-    format(string(Text), "~W", [C, [quoted(true), numbervars(true), max_depth(25),
-                                    spacing(next_argument), portray(true)]]).
+    format(string(Text0), "~W", [C, [quoted(true), numbervars(true), max_depth(25),
+                                     spacing(next_argument), portray(true)]]),
+    shortened(Text0, Text).
+
+% A report line stays readable: a value of thousands of characters (a
+% generated atom) is cut, saying how long it was.
+shortened(Text0, Text) :-
+    max_value_chars(Max),
+    string_length(Text0, Len),
+    (   Len =< Max
+    ->  Text = Text0
+    ;   sub_string(Text0, 0, Max, _, Head),
+        format(string(Text), "~w... (~D characters)", [Head, Len])
+    ).
+
+max_value_chars(200).
 
 % Term printed with the test's variable names.
 value_text_named(T, Vars, Text) :-

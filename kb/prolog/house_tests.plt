@@ -155,6 +155,14 @@ test(unknown_predicate_with_suggestion, true(has(M, "unknown predicate rout/3; d
     unit("test(t) :- rout(kitchen, bedroom, _).", T),
     result(T, t, failed, M).
 
+test(long_values_are_shortened, true(has(M, "... (100,000 characters)"))) :-
+    unit("test(t, true(A == b)) :- length(L, 100000), maplist(=(0'a), L), atom_codes(A, L).", T),
+    result(T, t, failed, M).
+
+test(thrown_non_error_terms, true(has(M, "it raised an error: my_ball (thrown, not an error"))) :-
+    unit("test(t) :- throw(my_ball).", T),
+    result(T, t, failed, M).
+
 test(blocked_tests_do_not_run, Rs == [t-blocked-"not yet"]) :-
     unit("test(t, blocked(\"not yet\")) :- halt.", T),
     results(T, Rs).
