@@ -232,9 +232,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
                                       "beside the facts)");
   test->add_option("--facts", hta.kb.facts,
                    "facts file or folder the tests run against (repeatable; default: the folder of each "
-                   "test file, or the thesis house)");
+                   "test file, or the thesis house)")
+      ->allow_extra_args(false);  // one value each, so `--facts DIR FILE.plt` leaves FILE.plt a PATH
   test->add_flag("--json", hta.kb.json, "print one JSON document: tests, passed, failed, diagnostics");
-  test->add_option("--only", hta.only, "run only this unit, or this test as UNIT:TEST (repeatable)");
+  test->add_option("--only", hta.only, "run only this unit, or this test as UNIT:TEST (repeatable)")
+      ->allow_extra_args(false);
   test->add_option("--time-limit", hta.time_limit, "seconds each test (each case of a forall) may run")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

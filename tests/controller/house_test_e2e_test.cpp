@@ -74,6 +74,10 @@ TEST_F(HouseTest, BundledAwsHouseTestsPassAgainstTheFactsBesideThem) {
   Result f = hestia({"test", "--facts", (kSource / "examples" / "aws_small_house").string()});
   EXPECT_EQ(f.code, 0) << f.out << f.err;
   EXPECT_EQ(last_line(f.out), std::to_string(n) + " passed, 0 failed") << f.out;
+  // --facts takes one value: the file after it is the test file.
+  Result both = hestia({"test", "--facts", (kSource / "examples" / "aws_small_house").string(), plt.string()});
+  EXPECT_EQ(both.code, 0) << both.out << both.err;
+  EXPECT_EQ(last_line(both.out), std::to_string(n) + " passed, 0 failed") << both.out;
 }
 
 TEST_F(HouseTest, TheAwsTestsFailAgainstTheThesisHouse) {
@@ -151,6 +155,10 @@ TEST_F(HouseTest, OnlyRunsTheNamedUnitsAndTests) {
                        "reachability:every_room_from_the_kitchen"});
   EXPECT_EQ(one.code, 0) << one.out << one.err;
   EXPECT_EQ(last_line(one.out), "2 passed, 0 failed") << one.out;
+  // Each --only takes one value: a path after it is a PATH.
+  Result path_after = hestia({"test", "--only", "routes", (kSource / "facts" / "thesis_house.plt").string()});
+  EXPECT_EQ(path_after.code, 0) << path_after.out << path_after.err;
+  EXPECT_FALSE(has(path_after.out, "reachability:")) << path_after.out;
   Result none = hestia({"test", "--only", "no_such_unit"});
   EXPECT_EQ(none.code, 1);
   EXPECT_TRUE(has(none.err, "no test matches --only")) << none.err;
