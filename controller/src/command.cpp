@@ -17,8 +17,11 @@ namespace hestia::controller {
 using kb::Value;
 
 void add_kb_options(CLI::App* cmd, KbOptions& o) {
+  // One value per --facts, so that positionals after it stay positionals
+  // (`people identify --facts F IMAGE`); repeat it for several.
   cmd->add_option("--facts", o.facts,
-                  "facts file, or folder of .pl files; repeatable (default: the thesis house)");
+                  "facts file, or folder of .pl files; repeatable (default: the thesis house)")
+      ->allow_extra_args(false);
   cmd->add_option("--state", o.state,
                   "state file of the robot's door states, hazards and sightings "
                   "(default: $XDG_DATA_HOME/hestia/state.db)");

@@ -51,6 +51,16 @@ const std::vector<std::string> kKitchenBedroom = {
     "kitchen", "door_one", "interior_corridor_one", "corridor", "interior_corridor_two",
     "interior_corridor_three", "door_four", "bedroom"};
 
+TEST_F(Cli, FactsTakesOneValueSoPositionalsAfterItStayPositionals) {
+  // `--facts F ARG`: ARG is not a second facts path (CLI11 vectors would take it).
+  Result r = hestia({"waypoints", "--facts", (fs::path(HESTIA_SOURCE_DIR) / "facts").string(), "kitchen", "bedroom"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  Result two = hestia({"route", "kitchen", "bedroom", "--facts",
+                       (fs::path(HESTIA_SOURCE_DIR) / "facts" / "thesis_house.pl").string(), "--facts",
+                       (fs::path(HESTIA_SOURCE_DIR) / "facts").string()});
+  EXPECT_EQ(two.code, 0) << two.err;  // repeated: both paths (the same house, deduplicated)
+}
+
 TEST_F(Cli, RouteAvoidNodes) {
   // The corridor joins the two halves of the thesis house: no way round it.
   Result r = hestia({"route", "kitchen", "bedroom", "--avoid", "corridor"});
