@@ -1013,6 +1013,42 @@ TEST_F(StateStoreTest, KnowledgeBaseMakesEnrolledPeopleFacts) {
   EXPECT_TRUE(kb.warnings().empty());
 }
 
+// The object map through the knowledge base: checked against the facts
+// before anything is written, replayed on reopening, and an object whose
+// room the facts no longer have is kept in the file but skipped, with a
+// warning (nothing is lost).
+TEST_F(StateStoreTest, KnowledgeBaseObjectMapIsCheckedAndReplayed) {
+  KnowledgeBase::Options o;
+  o.state = db_;
+  {
+    KnowledgeBase kb(o);
+    EXPECT_THROW(kb.set_objects({{"box_1", "box", "kitchn", 0, 0, 0, 1, 1, 1, 5, "", 0}}, "perception", 1.0),
+                 PrologError);
+    EXPECT_TRUE(kb.store()->objects().empty());
+    EXPECT_TRUE(kb.store()->events().empty());
+    kb.set_objects({{"microwave_1", "microwave", "kitchen", -3, 1, 0.9, -2.6, 1.4, 1.2, 400, "", 0}}, "perception",
+                   2.0);
+    EXPECT_TRUE(kb.engine().first("object(microwave_1, microwave, kitchen, aabb(_, _, _, _, _, _))"));
+  }
+  {
+    KnowledgeBase kb(o);
+    EXPECT_TRUE(kb.warnings().empty());
+    EXPECT_TRUE(kb.engine().first("objects_in(kitchen, [microwave_1])"));
+  }
+  {
+    StateStore s(db_);  // written by a robot whose house had a garage
+    s.replace_objects({{"microwave_1", "microwave", "kitchen", -3, 1, 0.9, -2.6, 1.4, 1.2, 400, "", 0},
+                       {"bike_1", "bike", "garage", 9, 9, 0, 10, 10, 1, 80, "", 0}},
+                      "perception", 3.0);
+  }
+  KnowledgeBase kb(o);
+  ASSERT_EQ(kb.warnings().size(), 1u);
+  EXPECT_NE(kb.warnings()[0].message.find("bike_1"), std::string::npos) << kb.warnings()[0].message;
+  EXPECT_TRUE(kb.engine().first("object(microwave_1, _, _, _)"));
+  EXPECT_FALSE(kb.engine().first("object(bike_1, _, _, _)"));
+  EXPECT_EQ(kb.store()->objects().size(), 2u);
+}
+
 TEST_F(StateStoreTest, ManyThreadsAndTwoStoresOnOneFile) {
   StateStore a(db_);
   StateStore b(db_);
