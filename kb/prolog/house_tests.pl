@@ -332,12 +332,6 @@ singleton_warnings(Vars, Clause, What, Loc, Warnings) :-
                                  (write _~w if it is meant)", [VName, What, VName]) ),
             Warnings).
 
-functor_text(T, Text) :-
-    (   callable(T)
-    ->  functor(T, N, A), format(string(Text), "~q/~w", [N, A])
-    ;   format(string(Text), "~q", [T])
-    ).
-
 % The top-level conjuncts of a body with their layouts.
 conjuncts(Body, Pos, Goals, Poss) :-
     (   Body = (A, B)
