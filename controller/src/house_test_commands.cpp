@@ -153,14 +153,7 @@ void HouseTestRun::run_file(const fs::path& file, std::ostream& out, std::ostrea
     while (auto sol = q.next()) {
       const Value& r = (*sol)["R"];
       if (r.functor() == "diagnostic") {
-        const auto& x = r.args();
-        kb::Diagnostic d;
-        d.file = text_of(x[0]);
-        d.line = static_cast<int>(x[1].as_int());
-        d.column = static_cast<int>(x[2].as_int());
-        d.severity = x[3].text() == "error" ? kb::Diagnostic::Severity::Error : kb::Diagnostic::Severity::Warning;
-        d.code = x[4].text();
-        d.message = x[5].text();
+        const kb::Diagnostic d = kb::Diagnostic::from_term(r);
         if (d.severity == kb::Diagnostic::Severity::Error) file_errors = true;
         add_diagnostic(d, out);
         continue;

@@ -7,18 +7,6 @@ using kb::Value;
 
 namespace {
 
-kb::Diagnostic diagnostic_of(const Value& d) {
-  const auto& a = d.args();
-  kb::Diagnostic out;
-  out.file = a.at(0).is_atom() ? a[0].as_atom() : a[0].to_prolog();
-  out.line = static_cast<int>(a.at(1).as_int());
-  out.column = static_cast<int>(a.at(2).as_int());
-  out.severity = a.at(3).as_atom() == "error" ? kb::Diagnostic::Severity::Error : kb::Diagnostic::Severity::Warning;
-  out.code = a.at(4).as_atom();
-  out.message = a.at(5).text();
-  return out;
-}
-
 std::string summary(const std::vector<kb::Diagnostic>& ds) {
   std::size_t errors = 0;
   for (const auto& d : ds) errors += d.severity == kb::Diagnostic::Severity::Error;
@@ -37,7 +25,7 @@ Script load_script(kb::Engine& engine, const std::filesystem::path& file) {
   std::vector<kb::Diagnostic> diags;
   bool error = false;
   for (const Value& d : (*sol)["D"].as_list()) {
-    diags.push_back(diagnostic_of(d));
+    diags.push_back(kb::Diagnostic::from_term(d));
     error = error || diags.back().severity == kb::Diagnostic::Severity::Error;
   }
   if (error) throw ScriptError(std::move(diags));

@@ -352,18 +352,6 @@ fs::path env_or(const char* var, const fs::path& fallback) {
   return v && *v ? fs::path(v) : fallback;
 }
 
-Diagnostic to_diagnostic(const Value& d) {
-  const auto& a = d.args();
-  Diagnostic out;
-  out.file = a.at(0).kind() == Value::Kind::Atom ? a[0].as_atom() : a[0].to_prolog();
-  out.line = static_cast<int>(a.at(1).as_int());
-  out.column = static_cast<int>(a.at(2).as_int());
-  out.severity = a.at(3).as_atom() == "error" ? Diagnostic::Severity::Error : Diagnostic::Severity::Warning;
-  out.code = a.at(4).as_atom();
-  out.message = a.at(5).text();
-  return out;
-}
-
 Value files_value(const std::vector<fs::path>& files) {
   std::vector<Value> items;
   for (const auto& f : files) items.push_back(Value::atom(f.string()));
@@ -384,6 +372,18 @@ std::string PrologError::formal_name() const {
   const Value& f = formal();
   if (f.kind() == Value::Kind::Compound || f.kind() == Value::Kind::Atom) return f.text();
   return {};
+}
+
+Diagnostic Diagnostic::from_term(const Value& d) {
+  const auto& a = d.args();
+  Diagnostic out;
+  out.file = a.at(0).kind() == Value::Kind::Atom ? a[0].as_atom() : a[0].to_prolog();
+  out.line = static_cast<int>(a.at(1).as_int());
+  out.column = static_cast<int>(a.at(2).as_int());
+  out.severity = a.at(3).as_atom() == "error" ? Diagnostic::Severity::Error : Diagnostic::Severity::Warning;
+  out.code = a.at(4).as_atom();
+  out.message = a.at(5).text();
+  return out;
 }
 
 std::string Diagnostic::to_string() const {
@@ -635,7 +635,7 @@ std::vector<Diagnostic> run_facts(const char* pred, int arity, const std::vector
     if (!call_once(pred, arity, "facts", a)) throw Error(std::string("facts:") + pred + " failed");
     std::vector<Diagnostic> out;
     const Value diags = to_value(a + arity - 1);
-    for (const Value& d : diags.as_list()) out.push_back(to_diagnostic(d));
+    for (const Value& d : diags.as_list()) out.push_back(Diagnostic::from_term(d));
     return out;
   });
 }

@@ -68,6 +68,10 @@ struct Diagnostic {
 
   // file:line:col: error|warning: message [code]
   std::string to_string() const;
+  // From the Prolog term diagnostic(File, Line, Col, Severity, Code,
+  // Message) that the rule modules give (facts, task scripts, house tests);
+  // a term of another shape throws (kb::Error or std::out_of_range).
+  static Diagnostic from_term(const Value& term);
 };
 
 class FactsError : public Error {
