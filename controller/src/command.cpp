@@ -55,7 +55,7 @@ kb::KnowledgeBase& Command::kb(bool writes) {
     if (o_.json) out_ << json{{"error", "invalid_facts"}, {"diagnostics", diags}}.dump() << "\n";
     throw Reported{kInputError};
   } catch (const kb::StateError& se) {
-    fail(std::string("state_") + kb::to_string(se.code()), se.what(), kInputError);
+    fail(se);
   } catch (const kb::PrologError& pe) {
     fail(pe);
   } catch (const kb::Error& e) {
@@ -63,6 +63,10 @@ kb::KnowledgeBase& Command::kb(bool writes) {
   }
   for (const auto& d : kb_->warnings()) err_ << d.to_string() << "\n";
   return *kb_;
+}
+
+void Command::fail(const kb::StateError& e) {
+  fail(std::string("state_") + kb::to_string(e.code()), e.what(), kInputError);
 }
 
 void Command::fail(const std::string& code, const std::string& message, int exit_code) {

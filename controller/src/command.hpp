@@ -49,6 +49,8 @@ class Command {
 
   // Reports a Prolog error, as text and, with --json, as {"error": kind, ...}.
   [[noreturn]] void fail(const kb::PrologError& e);
+  // A state file that cannot be used: {"error": "state_<code>"}, exit 1.
+  [[noreturn]] void fail(const kb::StateError& e);
   [[noreturn]] void fail(const std::string& code, const std::string& message, int exit_code);
 
   std::ostream& out() { return out_; }

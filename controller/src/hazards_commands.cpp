@@ -115,7 +115,7 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
   } catch (const kb::PrologError& ex) {
     c.fail(ex);
   } catch (const kb::StateError& ex) {
-    c.fail(std::string("state_") + kb::to_string(ex.code()), ex.what(), kInputError);
+    c.fail(ex);
   }
   if (c.json_mode()) {
     out << list.dump() << "\n";

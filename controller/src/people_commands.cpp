@@ -203,7 +203,7 @@ int enroll(Command& c, const PeopleArgs& a) {
     try {
       seq = kb.enroll_person({a.person, name, now}, samples, "cli");
     } catch (const kb::StateError& e) {
-      c.fail(std::string("state_") + kb::to_string(e.code()), e.what(), kInputError);
+      c.fail(e);
     } catch (const kb::PrologError& e) {
       c.fail(e);
     }
@@ -295,7 +295,7 @@ int identify(Command& c, const PeopleArgs& a) {
       } catch (const kb::PrologError& e) {
         c.fail(e);
       } catch (const kb::StateError& e) {
-        c.fail(std::string("state_") + kb::to_string(e.code()), e.what(), kInputError);
+        c.fail(e);
       }
       if (!c.json_mode()) c.err() << "hestia: recorded " << person << " seen in " << a.room << "\n";
     }
@@ -348,7 +348,7 @@ int forget(Command& c, const PeopleArgs& a) {
   try {
     seq = kb.forget_person(a.person, now);
   } catch (const kb::StateError& e) {
-    c.fail(std::string("state_") + kb::to_string(e.code()), e.what(), kInputError);
+    c.fail(e);
   }
   json counts = json::object();
   for (const auto& ev : kb.store()->events(now))

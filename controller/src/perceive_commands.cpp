@@ -284,7 +284,7 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
   } catch (const kb::PrologError& ex) {
     c.fail(ex);
   } catch (const kb::StateError& ex) {
-    c.fail(std::string("state_") + kb::to_string(ex.code()), ex.what(), kInputError);
+    c.fail(ex);
   }
 }
 
@@ -324,7 +324,7 @@ int perceive_door(Command& c, const PerceiveArgs& a) {
   } catch (const kb::PrologError& ex) {
     c.fail(ex);
   } catch (const kb::StateError& ex) {
-    c.fail(std::string("state_") + kb::to_string(ex.code()), ex.what(), kInputError);
+    c.fail(ex);
   }
   if (c.json_mode()) {
     json j{{"door", a.door}, {"state", o.state}, {"previous", previous}, {"confidence", o.confidence},
@@ -429,7 +429,7 @@ int perceive_objects(Command& c, const PerceiveArgs& a) {
     } catch (const kb::PrologError& ex) {
       c.fail(ex);
     } catch (const kb::StateError& ex) {
-      c.fail("state_error", ex.what(), kInputError);
+      c.fail(ex);
     }
   }
   if (c.json_mode())

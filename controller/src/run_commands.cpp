@@ -87,7 +87,7 @@ void play_script(const KbOptions& kbo, const std::string& script, std::ostream& 
   } catch (const kb::PrologError& pe) {
     c.fail(pe);
   } catch (const kb::StateError& se) {
-    c.fail(std::string("state_") + kb::to_string(se.code()), se.what(), kInputError);
+    c.fail(se);
   } catch (const std::invalid_argument& ia) {
     c.fail("input", ia.what(), kInputError);
   }

@@ -34,7 +34,7 @@ int cmd_door(const DoorArgs& a, std::ostream& out, std::ostream& err) {
   } catch (const kb::PrologError& e) {
     c.fail(e);
   } catch (const kb::StateError& e) {
-    c.fail(std::string("state_") + kb::to_string(e.code()), e.what(), kInputError);
+    c.fail(e);
   }
 }
 
