@@ -20,21 +20,14 @@ namespace {
 namespace fs = std::filesystem;
 using kb::Value;
 
-// The .plt files of a folder, in name order.
-std::vector<fs::path> plt_files_in(const fs::path& dir) {
+// The files of a folder with this extension (".plt", ".pl"), in name order.
+std::vector<fs::path> files_in(const fs::path& dir, const char* extension) {
   std::vector<fs::path> out;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.is_regular_file() && e.path().extension() == ".plt") out.push_back(e.path());
+    if (e.is_regular_file() && e.path().extension() == extension) out.push_back(e.path());
   std::sort(out.begin(), out.end());
   return out;
-}
-
-bool has_facts(const fs::path& dir) {
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.is_regular_file() && e.path().extension() == ".pl") return true;
-  return false;
 }
 
 fs::path folder_of(const fs::path& p) {
@@ -60,7 +53,7 @@ std::vector<fs::path> expand_test_paths(const std::vector<std::string>& paths) {
     const fs::path p(s);
     std::error_code ec;
     if (fs::is_directory(p, ec)) {
-      auto in = plt_files_in(p);
+      auto in = files_in(p, ".plt");
       if (in.empty())
         throw BadInput{"no_tests", "no house test files (.plt) in " + s +
                                        "; write one (docs/house-tests.md shows how)"};
@@ -78,9 +71,11 @@ std::vector<fs::path> expand_test_paths(const std::vector<std::string>& paths) {
 
 std::vector<Group> groups_for(const HouseTestArgs& a) {
   std::vector<Group> groups;
-  if (!a.kb.facts.empty()) {
+  // Given facts, or with no paths the default house: one group.
+  if (!a.kb.facts.empty() || a.paths.empty()) {
     Group g;
     g.facts.assign(a.kb.facts.begin(), a.kb.facts.end());
+    if (g.facts.empty()) g.facts.push_back(kb::Engine::default_house());
     if (!a.paths.empty()) {
       g.tests = expand_test_paths(a.paths);
     } else {
@@ -92,22 +87,12 @@ std::vector<Group> groups_for(const HouseTestArgs& a) {
     groups.push_back(std::move(g));
     return groups;
   }
-  if (a.paths.empty()) {
-    const fs::path house = kb::Engine::default_house();
-    Group g;
-    g.facts = {house};
-    g.tests = plt_files_in(folder_of(house));
-    if (g.tests.empty())
-      throw BadInput{"no_tests", "no house test files (.plt) beside the default house " + house.string()};
-    groups.push_back(std::move(g));
-    return groups;
-  }
   // Each test file tests the house in its own folder, as --facts FOLDER
   // would load it. Files of one folder share one load.
   std::map<fs::path, std::size_t> by_dir;
   for (const auto& t : expand_test_paths(a.paths)) {
     const fs::path dir = folder_of(t);
-    if (!has_facts(dir))
+    if (files_in(dir, ".pl").empty())
       throw BadInput{"no_facts", "no facts (.pl files) beside " + t.string() +
                                      ": put the test file in the house's folder, or give --facts"};
     auto [it, fresh] = by_dir.emplace(dir, groups.size());
@@ -116,8 +101,6 @@ std::vector<Group> groups_for(const HouseTestArgs& a) {
   }
   return groups;
 }
-
-std::string text_of(const Value& v) { return v.is_number() ? v.to_prolog() : v.text(); }
 
 }  // namespace
 
@@ -129,7 +112,7 @@ std::vector<fs::path> house_test_files_beside(const std::vector<fs::path>& facts
   }
   std::vector<fs::path> out;
   for (const auto& d : dirs) {
-    auto in = plt_files_in(d);
+    auto in = files_in(d, ".plt");
     out.insert(out.end(), in.begin(), in.end());
   }
   return out;
@@ -160,7 +143,7 @@ void HouseTestRun::run_file(const fs::path& file, std::ostream& out, std::ostrea
       }
       // result(File, Line, Unit, Name, Status, Message, Goal)
       const auto& x = r.args();
-      const std::string f = text_of(x[0]), unit = x[2].text(), name = text_of(x[3]), status = x[4].text(),
+      const std::string f = x[0].text(), unit = x[2].text(), name = x[3].text(), status = x[4].text(),
                         message = x[5].text(), goal = x[6].text();
       const auto line = x[1].as_int();
       if (status == "passed")
