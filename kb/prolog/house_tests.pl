@@ -679,8 +679,7 @@ visible_predicate(Name/Arity) :-
 % reported with the generator's bindings.
 run_forall(Test, Mod, Gen, Limits, Status, Message) :-
     Test = house_test(_, _, _, _, _, _, Vars, _, _),
-    term_variables(Gen, GenVars),
-    include(named_var_in(GenVars), Vars, GenNamed),
+    named_vars_in(Gen, Vars, GenNamed),
     max_forall_cases(Max),
     Max1 is Max + 1,
     limited(findall(GenNamed, limit(Max1, Mod:Gen), Cases), Limits, Outcome),
@@ -716,10 +715,6 @@ run_forall(Test, Mod, Gen, Limits, Status, Message) :-
             )
         )
     ).
-
-named_var_in(Vs, _=V) :-
-    var(V),
-    memberchk_eq(V, Vs).
 
 memberchk_eq(X, [Y|Ys]) :- ( X == Y -> true ; memberchk_eq(X, Ys) ).
 
@@ -845,8 +840,18 @@ reached(K, Vars) :-
 % The names of the test's variables that occur in Term (before the run
 % binds them).
 names_in(Term, Vars, Names) :-
+    named_vars_in(Term, Vars, Pairs),
+    findall(N, member(N=_, Pairs), Names).
+
+% The Name=Var pairs of Vars whose (unbound) variable occurs in Term,
+% sharing the variables.
+named_vars_in(Term, Vars, Pairs) :-
     term_variables(Term, TVs),
-    findall(N, ( member(N=V, Vars), var(V), memberchk_eq(V, TVs) ), Names).
+    include(var_in(TVs), Vars, Pairs).
+
+var_in(Vs, _=V) :-
+    var(V),
+    memberchk_eq(V, Vs).
 
 failed_message(r(K, Snapshot), Goals, Vars, texts(Texts, _), Limits, Message) :-
     length(Goals, N),
@@ -960,7 +965,7 @@ error_text(E, Text) :-
     value_text(E, ET),
     format(string(Text), "~w (thrown, not an error(Formal, Context) term)", [ET]).
 error_text(E, Text) :-
-    catch(message_to_string(E, T0), _, format(string(T0), "~q", [E])),
+    message_text(E, T0),
     split_string(T0, "", "\n ", [Text]).
 
                  /*******************************

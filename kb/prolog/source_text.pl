@@ -4,8 +4,7 @@
             subterm_line_col/4,         % +Loc, +SubPos, -Line, -Column
             arg_line_col/5,             % +Loc, +TermPos, +N, -Line, -Column
             subterm_text/3,             % +Loc, +SubPos, -Text
-            sort_diagnostics/2,         % +Diagnostics, -Sorted
-            message_to_string/2         % +Term, -String
+            sort_diagnostics/2          % +Diagnostics, -Sorted
           ]).
 :- use_module(library(error)).
 :- use_module(library(lists)).
@@ -13,6 +12,7 @@
 :- use_module(library(pairs)).
 :- use_module(library(apply)).
 :- use_module(library(readutil)).
+:- use_module(host, [message_text/2]).
 
 /** <module> Reading text files that people write, term by term, with positions
 
@@ -73,7 +73,7 @@ read_source(File, Check, Options, Values, Diagnostics) :-
         Diagnostics = [diagnostic(File, 1, 1, error, file_too_large, M)]
     ;   catch(read_file_to_string(File, Text, [encoding(utf8)]), E, true),
         (   nonvar(E)
-        ->  message_to_string(E, M),
+        ->  message_text(E, M),
             Values = [],
             Diagnostics = [diagnostic(File, 0, 0, error, unreadable, M)]
         ;   read_text(File, Text, Limits, r(Check, Noun), Values, Diagnostics)
@@ -259,7 +259,7 @@ read_error_diagnostic(File, Text, Noun, Pos0, Pos,
     pos_line_col(Pos, Line, Col),       % as for terms (SWI's LinePos is off by one)
     syntax_message(What, Noun, Message).
 read_error_diagnostic(File, _, _, Pos, Pos, Error, diagnostic(File, 0, 0, error, syntax, M)) :-
-    message_to_string(Error, M).
+    message_text(Error, M).
 
 syntax_message(What, Noun, Message) :-
     (   syntax_hint(What, Noun, Hint)
@@ -281,12 +281,3 @@ syntax_hint(end_of_file, Noun, Hint) :-
     format(string(Hint), "the last ~w has no full stop", [Noun]).
 syntax_hint(end_of_file_in_quoted(_), _, "a quote is not closed").
 syntax_hint(illegal_number, _, "write numbers as digits, e.g. 100 or 2.5").
-
-%!  message_to_string(+Term, -String) is det.
-%
-%   String is the message SWI-Prolog prints for Term (an exception or a
-%   message term), without a prefix.
-
-message_to_string(Term, String) :-
-    '$messages':translate_message(Term, Lines, []),
-    with_output_to(string(String), print_message_lines(current_output, '', Lines)).
