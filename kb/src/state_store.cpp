@@ -629,6 +629,17 @@ struct StateStore::Impl {
   int version = 0;
   bool scrub_pending = false;
 
+  // Every row of a query with no parameters, each made into a T by `row`
+  // (a function of the stepped Stmt), under the store's lock.
+  template <class T, class Row>
+  std::vector<T> rows(const char* sql, const char* doing, Row row) const {
+    std::lock_guard lock(mu);
+    Stmt q(*conn, sql, doing);
+    std::vector<T> out;
+    while (q.step()) out.push_back(row(q));
+    return out;
+  }
+
   Impl(fs::path f, Options o) : file(std::move(f)), opt(o) {
     if (opt.busy_timeout_ms < 0)
       throw StateError(Code::InvalidArgument, file,
@@ -1102,17 +1113,13 @@ std::int64_t StateStore::replace_objects(const std::vector<ObjectRecord>& object
 }
 
 std::vector<ObjectRecord> StateStore::objects() const {
-  Impl& s = *impl_;
-  std::lock_guard lock(s.mu);
-  Stmt q(*s.conn,
-         "SELECT id, label, room, min_x, min_y, min_z, max_x, max_y, max_z, points, source, time FROM object "
-         "ORDER BY id",
-         "reading objects");
-  std::vector<ObjectRecord> out;
-  while (q.step())
-    out.push_back({q.text(0), q.text(1), q.text(2), q.real(3), q.real(4), q.real(5), q.real(6), q.real(7),
-                   q.real(8), q.integer(9), q.text(10), q.real(11)});
-  return out;
+  return impl_->rows<ObjectRecord>(
+      "SELECT id, label, room, min_x, min_y, min_z, max_x, max_y, max_z, points, source, time FROM object "
+      "ORDER BY id",
+      "reading objects", [](Stmt& q) {
+        return ObjectRecord{q.text(0), q.text(1), q.text(2), q.real(3),    q.real(4),  q.real(5),
+                            q.real(6), q.real(7), q.real(8), q.integer(9), q.text(10), q.real(11)};
+      });
 }
 
 std::int64_t StateStore::forget_person(const std::string& person, double time) {
@@ -1215,16 +1222,12 @@ std::int64_t StateStore::enroll_person(const PersonRecord& person, const std::ve
 }
 
 std::vector<PersonRecord> StateStore::persons() const {
-  Impl& s = *impl_;
-  std::lock_guard lock(s.mu);
-  Stmt q(*s.conn,
-         "SELECT p.id, p.name, p.time, (SELECT count(*) FROM person_sample m WHERE m.person = p.id) "
-         "FROM person p ORDER BY p.id",
-         "reading enrolled people");
-  std::vector<PersonRecord> out;
-  while (q.step())
-    out.push_back({q.text(0), q.text(1), q.real(2), static_cast<std::size_t>(q.integer(3))});
-  return out;
+  return impl_->rows<PersonRecord>(
+      "SELECT p.id, p.name, p.time, (SELECT count(*) FROM person_sample m WHERE m.person = p.id) "
+      "FROM person p ORDER BY p.id",
+      "reading enrolled people", [](Stmt& q) {
+        return PersonRecord{q.text(0), q.text(1), q.real(2), static_cast<std::size_t>(q.integer(3))};
+      });
 }
 
 std::vector<PersonSample> StateStore::person_samples(const std::string& extractor) const {
@@ -1251,34 +1254,22 @@ std::vector<PersonSample> StateStore::person_samples(const std::string& extracto
 }
 
 std::vector<DoorRecord> StateStore::doors() const {
-  Impl& s = *impl_;
-  std::lock_guard lock(s.mu);
-  Stmt q(*s.conn, "SELECT door, state, source, time FROM door_state ORDER BY door",
-         "reading doors");
-  std::vector<DoorRecord> out;
-  while (q.step()) out.push_back({q.text(0), q.text(1), q.text(2), q.real(3)});
-  return out;
+  return impl_->rows<DoorRecord>("SELECT door, state, source, time FROM door_state ORDER BY door", "reading doors",
+                                 [](Stmt& q) { return DoorRecord{q.text(0), q.text(1), q.text(2), q.real(3)}; });
 }
 
 std::vector<HazardRecord> StateStore::hazards() const {
-  Impl& s = *impl_;
-  std::lock_guard lock(s.mu);
-  Stmt q(*s.conn, "SELECT id, kind, room, shape, confidence, source, time FROM hazard ORDER BY id",
-         "reading hazards");
-  std::vector<HazardRecord> out;
-  while (q.step())
-    out.push_back({q.text(0), q.text(1), q.text(2), q.text(3), q.real(4), q.text(5), q.real(6)});
-  return out;
+  return impl_->rows<HazardRecord>(
+      "SELECT id, kind, room, shape, confidence, source, time FROM hazard ORDER BY id", "reading hazards",
+      [](Stmt& q) {
+        return HazardRecord{q.text(0), q.text(1), q.text(2), q.text(3), q.real(4), q.text(5), q.real(6)};
+      });
 }
 
 std::vector<SightingRecord> StateStore::sightings() const {
-  Impl& s = *impl_;
-  std::lock_guard lock(s.mu);
-  Stmt q(*s.conn, "SELECT person, room, time, source FROM person_seen ORDER BY person",
-         "reading sightings");
-  std::vector<SightingRecord> out;
-  while (q.step()) out.push_back({q.text(0), q.text(1), q.real(2), q.text(3)});
-  return out;
+  return impl_->rows<SightingRecord>(
+      "SELECT person, room, time, source FROM person_seen ORDER BY person", "reading sightings",
+      [](Stmt& q) { return SightingRecord{q.text(0), q.text(1), q.real(2), q.text(3)}; });
 }
 
 std::vector<Event> StateStore::events(double since, std::size_t limit) const {
