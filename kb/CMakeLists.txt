@@ -8,6 +8,7 @@ add_library(hestia_kb
   src/limit_scan.cpp
   src/state_store.cpp
   src/knowledge_base.cpp
+  src/api.cpp
 )
 add_library(hestia::kb ALIAS hestia_kb)
 target_include_directories(hestia_kb PUBLIC include)

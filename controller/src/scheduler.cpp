@@ -1,6 +1,8 @@
 // The controller loop (see scheduler.hpp for what it does and promises).
 #include "hestia/controller/scheduler.hpp"
 
+#include "hestia/kb/api.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -129,12 +131,11 @@ struct Controller::Impl {
   // --- where things are ----------------------------------------------------
 
   void load_geometry() {
-    for (const auto& s : e.query("waypoint(N, X, Y, _)"))
-      waypoints.push_back({s["N"].as_atom(), {s["X"].as_double(), s["Y"].as_double()}});
+    for (const auto& w : kb::api::waypoints(e)) waypoints.push_back({w.node, {w.x, w.y}});
     std::sort(waypoints.begin(), waypoints.end(), [](auto& a, auto& b) { return a.node < b.node; });
-    for (const auto& s : e.query("house:region(R, Ps)")) {
-      Region r{s["R"].as_atom(), {}};
-      for (const Value& p : s["Ps"].as_list()) r.polygon.push_back({p.args()[0].as_double(), p.args()[1].as_double()});
+    for (const auto& g : kb::api::regions(e)) {
+      Region r{g.room, {}};
+      for (const auto& [x, y] : g.polygon) r.polygon.push_back({x, y});
       regions.push_back(std::move(r));
     }
   }
@@ -166,16 +167,12 @@ struct Controller::Impl {
   // --- the rules -------------------------------------------------------------
 
   std::vector<std::string> due(double now) {
-    auto s = e.first("due_tasks(Now, Ts)", {{"Now", Value::real(now)}});
-    return s ? (*s)["Ts"].as_atoms() : std::vector<std::string>{};
+    return kb::api::due_tasks(e, now);
   }
 
   // The occurrence of `task` that has not ended at `now`: start, end.
   std::optional<std::pair<double, double>> occurrence(const std::string& task, double now) {
-    auto s = e.first("once(task_occurrence(T, Now, S)), tasks:duration(T, D), E is S + D",
-                     {{"T", Value::atom(task)}, {"Now", Value::real(now)}});
-    if (!s) return std::nullopt;
-    return std::pair{(*s)["S"].as_double(), (*s)["E"].as_double()};
+    return kb::api::task_window(e, task, now);
   }
 
   // --- the loop ----------------------------------------------------------------
@@ -184,13 +181,12 @@ struct Controller::Impl {
     load_geometry();
     if (!script.house_tasks) {
       std::vector<Value> facts = script.task_facts;
-      e.holds("install_script_tasks(Fs)", {{"Fs", Value::list(std::move(facts))}});
+      kb::api::install_script_tasks(e, Value::list(std::move(facts)));
     }
     if (script.robot_node) {
       const NodePoint* w = waypoint(*script.robot_node);
       if (!w) throw kb::Error("the script's robot node " + *script.robot_node + " has no waypoint/4");
-      auto s = e.first("waypoint(N, _, _, Yaw)", {{"N", Value::atom(*script.robot_node)}});
-      base = SimBase({w->at.x, w->at.y, (*s)["Yaw"].as_double()}, base.config());
+      base = SimBase({w->at.x, w->at.y, kb::api::waypoint(e, *script.robot_node)->yaw}, base.config());
     }
     summary.start = script.start;
     summary.end = script.end;
@@ -295,9 +291,8 @@ struct Controller::Impl {
     if (open.empty()) return;
     for (std::size_t i = 1; i < open.size(); ++i) {
       if (!explained.insert({open[0], open[i]}).second) continue;
-      auto s = e.first("task_preference(Now, A, B, Why)",
-                       {{"Now", Value::real(t)}, {"A", Value::atom(open[0])}, {"B", Value::atom(open[i])}});
-      const std::string why = s ? (*s)["Why"].text() : "it comes first in the rules' order";
+      auto s = kb::api::task_preference(e, t, open[0], open[i]);
+      const std::string why = s ? s->text() : "it comes first in the rules' order";
       decide(open[0], "conflict", open[0] + " before " + open[i] + ": " + why,
              {{"chosen", open[0]}, {"deferred", open[i]}, {"why", why}});
     }
@@ -305,12 +300,13 @@ struct Controller::Impl {
   }
 
   void start_job(const std::string& task, std::pair<double, double> occ) {
-    auto s = e.first("house:task(T, P, A, R, _)", {{"T", Value::atom(task)}});
+    auto s = kb::api::task(e, task);
+    if (!s) throw kb::Error("task " + task + " is due but has no task/5 fact");
     Job j;
     j.task = task;
-    j.person = (*s)["P"].as_atom();
-    j.activity = name_of((*s)["A"]);
-    j.room = (*s)["R"].as_atom();
+    j.person = s->person;
+    j.activity = name_of(s->activity);
+    j.room = s->room;
     j.start = occ.first;
     j.end = occ.second;
     job = j;
@@ -324,7 +320,7 @@ struct Controller::Impl {
   // Where the person is (last seen, else default room) and the leg there.
   void find_person() {
     Job& j = *job;
-    auto s = e.first("person_location(P, R, How)", {{"P", Value::atom(j.person)}});
+    auto s = kb::api::person_location(e, j.person);
     if (!s) {
       decide(j.task, "unserved", j.task + ": " + j.person + " was never seen and has no default room; cannot serve it");
       outcome(j.task, j.start, "unserved");
@@ -332,8 +328,8 @@ struct Controller::Impl {
       mode = Mode::Idle;
       return;
     }
-    j.where = (*s)["R"].as_atom();
-    const Value& how = (*s)["How"];
+    j.where = s->room;
+    const Value& how = s->how;
     const std::string how_text =
         how.is_atom() ? "default room" : "seen at " + clock_text(how.args().at(0).as_double());
     const Location l = here();
@@ -358,9 +354,9 @@ struct Controller::Impl {
   }
 
   Value leg_route(const std::string& from, const std::string& to) {
-    auto s = e.first("leg_route(F, T, Ps, L)",
-                     {{"F", Value::atom(from)}, {"T", Value::atom(to)}, {"Ps", script.policies}});
-    return (*s)["L"];
+    auto leg = kb::api::leg_route(e, from, to, script.policies);
+    if (!leg) throw kb::Error("leg_route/4 gave no leg from " + from + " to " + to);  // it is det
+    return *leg;
   }
 
   static std::string blocked_text(const Value& leg) {
@@ -431,13 +427,12 @@ struct Controller::Impl {
           {"actions", leg.args().at(1).as_atoms()},
           {"directions", leg.args().at(2).as_atoms()},
           {"cost", cost}});
-    std::vector<Value> nodes;
-    for (const auto& n : path) nodes.push_back(Value::atom(n));
-    auto s = e.first("path_poses(P, Poses)", {{"P", Value::list(std::move(nodes))}});
+    auto poses_of = kb::api::path_poses(e, path);
+    if (!poses_of) throw kb::Error("path_poses/2 gave no poses for " + join(path, " > "));
     std::vector<Target> targets;
     json poses = json::array();
     std::vector<std::string> texts;
-    for (const Value& p : (*s)["Poses"].as_list()) {
+    for (const Value& p : poses_of->as_list()) {
       const auto& a = p.args();
       Target t{a[0].as_atom(), {a[1].as_double(), a[2].as_double(), a[3].as_double()}};
       poses.push_back({{"node", t.node}, {"x", t.pose.x}, {"y", t.pose.y}, {"yaw", t.pose.yaw}});
@@ -578,8 +573,9 @@ struct Controller::Impl {
       d["room"] = room;
       emit("event", id, "hazard " + id + " (" + kind + ") in " + room, d);
       if (!job) return;
-      auto r = e.first("hazard_response(K, Ps, R)", {{"K", Value::atom(kind)}, {"Ps", script.policies}});
-      const Value resp = (*r)["R"];
+      auto r = kb::api::hazard_response(e, kind, script.policies);
+      if (!r) throw kb::Error("hazard_response/3 gave no response for " + kind);  // it is det
+      const Value resp = *r;
       const std::string rule = resp.is_atom() ? "avoid it" : "pass it at a penalty of " + cost_text(resp.args()[0].as_double());
       if (moving() && ahead(room))
         return replan("hazard " + id + " (" + kind + ") in " + room + " on the route ahead; the rules say " + rule);

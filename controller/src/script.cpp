@@ -1,6 +1,10 @@
 // Task scripts, read by task_script:read_script/3 (see script.hpp).
 #include "hestia/controller/script.hpp"
 
+#include <algorithm>
+
+#include "hestia/kb/api.hpp"
+
 namespace hestia::controller {
 
 using kb::Value;
@@ -20,17 +24,14 @@ ScriptError::ScriptError(std::vector<kb::Diagnostic> diagnostics)
     : kb::Error(summary(diagnostics)), diagnostics_(std::move(diagnostics)) {}
 
 Script load_script(kb::Engine& engine, const std::filesystem::path& file) {
-  auto sol = engine.first("read_script(F, S, D)", {{"F", Value::atom(file.string())}});
-  if (!sol) throw kb::Error("task_script:read_script/3 failed for " + file.string());
-  std::vector<kb::Diagnostic> diags;
-  bool error = false;
-  for (const Value& d : (*sol)["D"].as_list()) {
-    diags.push_back(kb::Diagnostic::from_term(d));
-    error = error || diags.back().severity == kb::Diagnostic::Severity::Error;
-  }
+  kb::api::ScriptRead read = kb::api::read_script(engine, file.string());
+  std::vector<kb::Diagnostic> diags = std::move(read.diagnostics);
+  const bool error = std::any_of(diags.begin(), diags.end(), [](const kb::Diagnostic& d) {
+    return d.severity == kb::Diagnostic::Severity::Error;
+  });
   if (error) throw ScriptError(std::move(diags));
   // script(Start, Robot, Speed, TurnRate, End, Tasks, Events, Policies, Title)
-  const auto& a = (*sol)["S"].args();
+  const auto& a = read.script.args();
   Script s;
   s.file = file;
   s.warnings = std::move(diags);

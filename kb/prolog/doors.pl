@@ -5,7 +5,10 @@
             set_door_state/4,           % +Door, +State, +Source, +Time
             door_state_value/1,         % ?State
             check_door_state/2,         % +Door, +State
-            non_open_doors/1            % -Pairs
+            non_open_doors/1,           % -Pairs
+            clear_doors_state/0,
+            doors_state_snapshot/1,     % -Snapshot
+            restore_doors_state/1       % +Snapshot
           ]).
 :- use_module(library(error)).
 :- use_module(house).
@@ -127,3 +130,42 @@ non_open_doors(Pairs) :-
     findall(D-S, ( state(D, S), S \== open ), Robot),
     findall(D-closed, ( house:closed(D), \+ state(D, _) ), Initial),
     append(Robot, Initial, Pairs).
+
+                 /*******************************
+                 *        ROBOT-SET STATE       *
+                 *******************************/
+
+% What the robot set, as robot_state.pl lists it: cleared when a
+% knowledge base starts, saved and restored around each house test.
+
+%!  clear_doors_state is det.
+%
+%   Forget every door state the robot set; doors are as the facts say.
+
+clear_doors_state :-
+    transaction(( retractall(state(_, _)),
+                  retractall(state_since(_, _, _)) )).
+
+%!  doors_state_snapshot(-Snapshot) is det.
+%
+%   Snapshot holds every door state the robot set, for
+%   restore_doors_state/1.
+
+doors_state_snapshot(doors(States, Since)) :-
+    findall(state(D, S), state(D, S), States),
+    findall(state_since(D, Src, T), state_since(D, Src, T), Since).
+
+%!  restore_doors_state(+Snapshot) is det.
+%
+%   The robot-set door states become those of Snapshot, from
+%   doors_state_snapshot/1.
+%
+%   @error type_error(doors_state_snapshot, S) for another term.
+
+restore_doors_state(Snapshot) :-
+    (   nonvar(Snapshot), Snapshot = doors(States, Since)
+    ->  transaction(( clear_doors_state,
+                      forall(member(C, States), assertz(C)),
+                      forall(member(C, Since), assertz(C)) ))
+    ;   type_error(doors_state_snapshot, Snapshot)
+    ).

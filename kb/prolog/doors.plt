@@ -1,4 +1,4 @@
-:- use_module(testing).
+:- use_module(hestia_tests(testing)).
 
 :- begin_tests(doors, [setup(thesis_house), cleanup(reset_doors)]).
 

@@ -1,4 +1,4 @@
-:- use_module(testing).
+:- use_module(hestia_tests(testing)).
 :- use_module(library(readutil)).
 
 %   check_text(+Text, -Diags): check Text as a facts file; nothing loaded.

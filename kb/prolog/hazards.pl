@@ -7,7 +7,10 @@
             hazard_shape/1,             % @Shape
             hazard_ttl/2,               % +Kind, -Seconds
             hazard_status/5,            % +Id, +Time, +Now, +Options, -Status
-            room_at/3                   % +X, +Y, -Room
+            room_at/3,                  % +X, +Y, -Room
+            clear_hazards_state/0,
+            hazards_state_snapshot/1,   % -Snapshot
+            restore_hazards_state/1     % +Snapshot
           ]).
 :- use_module(library(error)).
 :- use_module(house).
@@ -204,3 +207,34 @@ inside_edges([point(X1, Y1), point(X2, Y2)|T], X, Y, C0, C) :-
     ;   C1 = C0
     ),
     inside_edges([point(X2, Y2)|T], X, Y, C1, C).
+
+                 /*******************************
+                 *        ROBOT-SET STATE       *
+                 *******************************/
+
+%!  clear_hazards_state is det.
+%
+%   Forget every observed hazard; the marked ones (facts) stay.
+
+clear_hazards_state :-
+    retractall(observed_hazard(_, _, _, _, _)).
+
+%!  hazards_state_snapshot(-Snapshot) is det.
+%
+%   Snapshot holds every observed hazard, for restore_hazards_state/1.
+
+hazards_state_snapshot(hazards(Observed)) :-
+    findall(observed_hazard(I, K, R, S, C), observed_hazard(I, K, R, S, C), Observed).
+
+%!  restore_hazards_state(+Snapshot) is det.
+%
+%   The observed hazards become those of Snapshot.
+%
+%   @error type_error(hazards_state_snapshot, S) for another term.
+
+restore_hazards_state(Snapshot) :-
+    (   nonvar(Snapshot), Snapshot = hazards(Observed)
+    ->  transaction(( clear_hazards_state,
+                      forall(member(C, Observed), assertz(C)) ))
+    ;   type_error(hazards_state_snapshot, Snapshot)
+    ).

@@ -1,4 +1,4 @@
-:- use_module(testing).
+:- use_module(hestia_tests(testing)).
 
 :- begin_tests(hazards, [setup(thesis_house), cleanup(retractall(hazards:observed_hazard(_,_,_,_,_)))]).
 

@@ -24,6 +24,9 @@ foreign predicates that only the hestia binary registers.
 :- user:use_module(house_tests).
 :- user:use_module(facts).
 :- user:use_module(host).
+:- user:use_module(limited_call).
+:- user:use_module(robot_state).
+:- user:use_module(api).
 
 % halt/0,1 in any goal would exit the host process. The C++ engine sets
 % this flag only when it is really shutting down.

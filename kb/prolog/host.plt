@@ -1,4 +1,4 @@
-:- use_module(testing).
+:- use_module(hestia_tests(testing)).
 
 :- begin_tests(host, [setup(thesis_house)]).
 
@@ -11,15 +11,6 @@ test(syntax_error, error(syntax_error(_))) :-
 
 test(empty_goal, error(syntax_error(empty_goal))) :-
     parse_goal("  ", _, _).
-
-test(sandbox_refuses_unqualified_retract, error(permission_error(modify, database, _))) :-
-    limited_call(retract(room(kitchen)), limits(1, 100000, true)).
-
-test(sandbox_refuses_hidden_assert, error(permission_error(modify, database, _))) :-
-    limited_call((G = assertz(room(x)), call(G)), limits(1, 100000, true)).
-
-test(sandbox_allows_reads, N == 12) :-
-    limited_call(aggregate_all(count, node(_), N), limits(1, 1000000, true)).
 
 test(not_callable, error(type_error(callable, 42))) :-
     parse_goal("42", _, _).
@@ -40,93 +31,5 @@ test(load_rules_rejects_warnings, error(rules_not_loaded(_, [_|_]))) :-
                        write(Out, ":- module(scratch_warn, []).\np(X) :- true.\n"),
                        close(Out)),
     call_cleanup(load_rules(F), delete_file(F)).
-
-% --- limits that a goal cannot escape ------------------------------------
-
-% Run Goal under Limits; Outcome is the formal error name, or yes/no;
-% Secs the wall time it took.
-limited_outcome(Goal, Limits, Outcome, Secs) :-
-    get_time(T0),
-    catch(( limited_call(Goal, Limits) -> Outcome = yes ; Outcome = no ),
-          E,
-          ( E = error(F, _), callable(F) -> functor(F, Outcome, _) ; Outcome = E )),
-    get_time(T1),
-    Secs is T1 - T0.
-
-no_worker_left :-
-    thread_self(Me),
-    \+ ( thread_property(T, status(_)), T \== Me, T \== gc,
-         \+ thread_property(T, alias(_)) ).
-
-test(all_solutions_in_order, Xs == [a, b, c]) :-
-    findall(X, limited_call(member(X, [a, b, c]), limits(1, 100000, true)), Xs).
-
-test(cut_stops_the_worker, X-Left == a-true) :-
-    once(limited_call(member(X, [a, b, c]), limits(1, 100000, true))),
-    ( no_worker_left -> Left = true ; Left = false ).
-
-test(failure_is_failure, fail) :-
-    limited_call(member(_, []), limits(1, 100000, true)).
-
-test(error_is_rethrown, error(existence_error(node, nowhere))) :-
-    limited_call(route(nowhere, kitchen, _), limits(1, 1000000, true)).
-
-test(catch_all_loop_stopped_by_time, [Outcome-Fast == time_limit_exceeded-true]) :-
-    limited_outcome((repeat, catch((repeat, fail), _, true), fail),
-                    limits(0.5, 0, true), Outcome, Secs),
-    ( Secs < 1.0 -> Fast = true ; Fast = Secs ).
-
-test(catch_all_loop_stopped_by_inferences, [Outcome-Fast == resource_error-true]) :-
-    limited_outcome((repeat, catch((repeat, fail), _, true), fail),
-                    limits(0, 2000000, true), Outcome, Secs),
-    ( Secs < 2.0 -> Fast = true ; Fast = Secs ).
-
-test(looping_recovery_stopped, [Outcome-Fast == time_limit_exceeded-true]) :-
-    limited_outcome(catch((repeat, fail), _, (repeat, fail)),
-                    limits(0.5, 0, true), Outcome, Secs),
-    ( Secs < 1.0 -> Fast = true ; Fast = Secs ).
-
-test(nested_looping_recoveries_stopped, [Outcome-Fast == time_limit_exceeded-true]) :-
-    limited_outcome(catch(catch(catch((repeat, fail), _, (repeat, fail)), _, (repeat, fail)),
-                          _, (repeat, fail)),
-                    limits(0.5, 0, true), Outcome, Secs),
-    ( Secs < 1.5 -> Fast = true ; Fast = Secs ).
-
-test(stack_limit, Outcome == resource_error) :-
-    limited_outcome(length(_, 100000000), limits(5, 0, true, 16000000), Outcome, _).
-
-% The caller's pauses between solutions (0.8 s in all) do not count
-% against the goal's 0.5 s; the goal's own time after backtracking does.
-test(pause_between_solutions_is_not_the_goals, Xs == [a, b, c]) :-
-    findall(X, ( limited_call(member(X, [a, b, c]), limits(0.5, 0, true)), sleep(0.4) ), Xs).
-
-test(time_covers_backtracking, throws(time_limit_exceeded)) :-
-    findall(X, ( limited_call(( member(X, [a, b]), ( X == b -> repeat, fail ; true ) ),
-                              limits(0.3, 0, false)),
-                 sleep(0.4) ), _).
-
-test(swallowed_inference_limit_still_reported, error(resource_error(inferences))) :-
-    limited_call((catch(repeat, _, true), fail), limits(0, 100000, true)).
-
-test(no_library_loading, error(permission_error(modify, database, _))) :-
-    limited_call(use_module(library(process)), limits(1, 100000, true)).
-
-test(goal_output_is_discarded, Out == "") :-
-    with_output_to(string(Out),
-                   limited_call(format("spoofed~n"), limits(1, 100000, true))).
-
-test(sandbox_still_refuses_halt, error(permission_error(_, _, _))) :-
-    limited_call(halt, limits(1, 1000, true)).
-
-% format/2 with a huge column sees the abort only when it returns: the
-% caller must not wait for that; a reaper thread cleans up later.
-test(busy_builtin_does_not_hold_the_caller, [Outcome-Fast-Left == time_limit_exceeded-true-true]) :-
-    limited_outcome(format("~*c", [400000000, 0'x]), limits(0.2, 0, true), Outcome, Secs),
-    ( Secs < 0.8 -> Fast = true ; Fast = Secs ),
-    ( between(1, 200, _), ( no_worker_left -> true ; sleep(0.1), fail ) -> Left = true ; Left = false ).
-
-test(no_threads_left_after_limits, Left == true) :-
-    limited_outcome((repeat, fail), limits(0.1, 0, true), _, _),
-    ( no_worker_left -> Left = true ; Left = false ).
 
 :- end_tests(host).

@@ -1,4 +1,4 @@
-:- use_module(testing).
+:- use_module(hestia_tests(testing)).
 
 %   codes_of(+Text, -Codes): the diagnostic codes of Text as a facts file,
 %   in file order.

@@ -1,4 +1,4 @@
-:- use_module(testing).
+:- use_module(hestia_tests(testing)).
 :- use_module(house_tests).
 :- use_module(doors).
 

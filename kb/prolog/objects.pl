@@ -2,7 +2,10 @@
           [ object/4,                   % ?Id, ?Label, ?Room, ?Box
             check_object/4,             % +Id, +Label, +Room, +Box
             replace_objects/1,          % +Objects
-            objects_in/2                % +Room, -Ids
+            objects_in/2,               % +Room, -Ids
+            clear_objects_state/0,
+            objects_state_snapshot/1,   % -Snapshot
+            restore_objects_state/1     % +Snapshot
           ]).
 :- use_module(library(error)).
 :- use_module(library(apply)).
@@ -75,3 +78,35 @@ objects_in(Room, Ids) :-
     must_be(atom, Room),
     findall(Id, object(Id, _, Room, _), Ids0),
     sort(Ids0, Ids).
+
+                 /*******************************
+                 *        ROBOT-SET STATE       *
+                 *******************************/
+
+%!  clear_objects_state is det.
+%
+%   Forget the object map.
+
+clear_objects_state :-
+    retractall(object(_, _, _, _)).
+
+%!  objects_state_snapshot(-Snapshot) is det.
+%
+%   Snapshot holds the object map, for restore_objects_state/1.
+
+objects_state_snapshot(objects(Objects)) :-
+    findall(object(I, L, R, B), object(I, L, R, B), Objects).
+
+%!  restore_objects_state(+Snapshot) is det.
+%
+%   The object map becomes that of Snapshot (unchecked: it was checked
+%   when it was made).
+%
+%   @error type_error(objects_state_snapshot, S) for another term.
+
+restore_objects_state(Snapshot) :-
+    (   nonvar(Snapshot), Snapshot = objects(Objects)
+    ->  transaction(( clear_objects_state,
+                      forall(member(O, Objects), assertz(O)) ))
+    ;   type_error(objects_state_snapshot, Snapshot)
+    ).

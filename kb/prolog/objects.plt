@@ -1,4 +1,4 @@
-:- use_module(testing).
+:- use_module(hestia_tests(testing)).
 :- use_module(objects).
 
 :- begin_tests(objects, [setup(thesis_house), cleanup(replace_objects([]))]).

@@ -1,4 +1,4 @@
-:- use_module(testing).
+:- use_module(hestia_tests(testing)).
 :- use_module(library(random)).
 :- use_module(library(assoc)).
 :- use_module(library(apply)).

@@ -1,4 +1,4 @@
-:- use_module(testing).
+:- use_module(hestia_tests(testing)).
 
 % read_script/3 on Text written to a temporary file.
 script_text(Text, Script, Diags) :-

@@ -6,7 +6,8 @@
             next_task/4,                % +Person, +Now, -Task, -Start
             task_conflict/4,            % +Now, -Chosen, -Deferred, -Why
             task_preference/4,          % +Now, +First, +Second, -Why
-            task_plan/3                 % +Task, +RobotNode, -Plan
+            task_plan/3,                % +Task, +RobotNode, -Plan
+            task_window/4               % +Task, +Now, -Start, -End
           ]).
 :- use_module(library(error)).
 :- use_module(library(lists)).
@@ -202,3 +203,14 @@ blockers(From, To, Doors) :-
     ->  Doors = Doors0
     ;   Doors = []
     ).
+
+%!  task_window(+Task, +Now, -Start, -End) is semidet.
+%
+%   Start and End bound the first occurrence of Task that has not ended
+%   at Now (task_occurrence/3 and the task's duration, 15 minutes unless
+%   house:task_duration/2 says otherwise). Fails if it has none.
+
+task_window(Task, Now, Start, End) :-
+    once(task_occurrence(Task, Now, Start)),
+    duration(Task, D),
+    End is Start + D.

@@ -1,4 +1,4 @@
-:- use_module(testing).
+:- use_module(hestia_tests(testing)).
 
 % 2026-12-13 is a Sunday.
 at(H, M, Stamp) :-

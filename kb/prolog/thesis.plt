@@ -1,4 +1,4 @@
-:- use_module(testing).
+:- use_module(hestia_tests(testing)).
 
 % The seven Execution Results of the thesis, section 4.4.4.1, as printed
 % there (4.2 binds the cost to `D` in the print-out; its value is 400).

@@ -7,7 +7,8 @@
             edge/4,                     % ?From, ?To, ?Direction, ?Cost
             must_be_node/1,             % @Node
             must_be_door/1,             % @Door
-            closest_nodes/3             % +Name, +Max, -Nodes
+            closest_nodes/3,            % +Name, +Max, -Nodes
+            closest_names/4             % +Name, +Known, +Max, -Closest
           ]).
 :- use_module(library(error)).
 :- use_module(library(lists)).
@@ -143,6 +144,10 @@ closest_nodes(Name, Max, Nodes) :-
     must_be(nonneg, Max),
     findall(N, node(N), Known),
     closest_names(Name, Known, Max, Nodes).
+
+%!  closest_names(+Name, +Known, +Max, -Closest) is det.
+%
+%   As closest_nodes/3, among the names in the list Known.
 
 closest_names(Name, Known, Max, Closest) :-
     atom_codes(Name, Codes),

@@ -258,11 +258,19 @@ bool put_value(term_t t, const Value& v) {
 
 module_t user_module() { return PL_new_module(PL_new_atom("user")); }
 
+// The engine calls only exports of the facade module api (kb/prolog/api.pl),
+// except while it starts: host.pl is consulted first and loads the rules
+// through host:load_rules/1, and an exception raised then must still be
+// worded, so message_text/2 is called in host too (api re-exports both:
+// it is the same predicate).
+constexpr const char* kApi = "api";
+constexpr const char* kBoot = "host";
+
 std::string message_of(term_t ex) {
   fid_t f = PL_open_foreign_frame();
   term_t a = PL_new_term_refs(2);
   std::string text;
-  predicate_t p = PL_predicate("message_text", 2, "hestia_host");
+  predicate_t p = PL_predicate("message_text", 2, kBoot);
   if (PL_put_term(a, ex) && PL_call_predicate(nullptr, PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION, p, a))
     text = get_text(a + 1, CVT_STRING | CVT_ATOM);
   PL_clear_exception();
@@ -303,7 +311,7 @@ std::vector<std::pair<std::string, term_t>> parse(std::string_view text, const B
   term_t a = PL_new_term_refs(3);
   if (!PL_unify_chars(a, PL_STRING | REP_UTF8, text.size(), text.data()))
     throw Error("cannot pass goal text to Prolog");
-  if (!call_once("parse_goal", 3, "hestia_host", a) || !PL_put_term(term, a + 1))
+  if (!call_once("parse_goal", 3, kApi, a) || !PL_put_term(term, a + 1))
     throw Error("cannot parse goal text");
   std::vector<std::pair<std::string, term_t>> vars;
   term_t list = PL_copy_term_ref(a + 2), head = PL_new_term_ref();
@@ -557,7 +565,7 @@ Engine::Engine() {
     term_t a = PL_new_term_ref();
     const std::string path = main.string();
     if (!PL_unify_chars(a, PL_ATOM | REP_UTF8, path.size(), path.c_str()) ||
-        !call_once("load_rules", 1, "hestia_host", a))
+        !call_once("load_rules", 1, kBoot, a))
       throw Error("cannot load the rule modules from " + path);
     return 0;
   });
@@ -632,7 +640,7 @@ std::vector<Diagnostic> run_facts(const char* pred, int arity, const std::vector
   return in_frame([&] {
     term_t a = PL_new_term_refs(arity);
     if (!put_value(a, files_value(files))) throw Error("cannot pass file names to Prolog");
-    if (!call_once(pred, arity, "facts", a)) throw Error(std::string("facts:") + pred + " failed");
+    if (!call_once(pred, arity, kApi, a)) throw Error(std::string("api:") + pred + " failed");
     std::vector<Diagnostic> out;
     const Value diags = to_value(a + arity - 1);
     for (const Value& d : diags.as_list()) out.push_back(Diagnostic::from_term(d));
@@ -690,7 +698,7 @@ Query Engine::query(std::string_view goal, const Bindings& bindings, const Query
       throw Error("cannot build a limited query");
   }
   impl->qid = PL_open_query(user_module(), PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION | PL_Q_EXT_STATUS,
-                            limited ? PL_predicate("limited_call", 2, "hestia_host")
+                            limited ? PL_predicate("limited_call", 2, kApi)
                                     : PL_predicate("call", 1, "system"),
                             g);
   if (!impl->qid) throw Error("cannot open a Prolog query");

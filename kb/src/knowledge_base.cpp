@@ -1,7 +1,8 @@
 #include "hestia/kb/knowledge_base.hpp"
 
-#include <algorithm>
 #include <chrono>
+
+#include "hestia/kb/api.hpp"
 
 namespace hestia::kb {
 namespace fs = std::filesystem;
@@ -27,11 +28,11 @@ double KnowledgeBase::now() {
 KnowledgeBase::KnowledgeBase(const Options& options) : engine_(Engine::instance()) {
   std::vector<fs::path> paths = options.facts;
   if (paths.empty()) paths.push_back(Engine::default_house());
+  // Robot-set state from a previous run must not leak into this one. It
+  // is cleared before the facts are replaced: an enrolled person's
+  // house:person/2 belongs to the house it was enrolled in.
+  api::clear_robot_state(engine_);
   warnings_ = engine_.load_facts(Engine::expand_facts_paths(paths));
-  // Robot-set state from a previous run must not leak into this one.
-  engine_.holds("retractall(doors:state(_, _)), retractall(doors:state_since(_, _, _)), "
-                "retractall(hazards:observed_hazard(_, _, _, _, _)), "
-                "retractall(people:person_seen(_, _, _))");
   if (!options.state.empty()) {
     if (options.read_only && !fs::exists(options.state)) return;  // empty state, nothing created
     StateStore::Options so;
@@ -45,19 +46,14 @@ void KnowledgeBase::replay() {
   const fs::path& file = store_->path();
   for (const DoorRecord& d : store_->doors()) {
     try {
-      engine_.holds("set_door_state(D, S, Src, T)",
-                    {{"D", Value::atom(d.door)}, {"S", Value::atom(d.state)},
-                     {"Src", Value::atom(d.source)}, {"T", Value::real(d.time)}});
+      api::set_door_state(engine_, d);
     } catch (const PrologError& e) {
       warnings_.push_back(replay_note(file, "the state of door " + d.door, e.what()));
     }
   }
   for (const HazardRecord& h : store_->hazards()) {
     try {
-      engine_.holds("term_string(Shape, ShapeText), add_observed_hazard(Id, K, R, Shape, C)",
-                    {{"ShapeText", Value::string(h.shape)}, {"Id", Value::atom(h.id)},
-                     {"K", Value::atom(h.kind)}, {"R", Value::atom(h.room)},
-                     {"C", Value::real(h.confidence)}});
+      api::add_observed_hazard(engine_, h);
     } catch (const PrologError& e) {
       warnings_.push_back(replay_note(file, "hazard " + h.id, e.what()));
     }
@@ -65,7 +61,7 @@ void KnowledgeBase::replay() {
   // Enrolled people before sightings: a sighting needs its person.
   for (const PersonRecord& p : store_->persons()) {
     try {
-      assert_enrolled(p);
+      api::enroll_person(engine_, p.id, p.name);
     } catch (const PrologError& e) {
       warnings_.push_back(replay_note(file, "the enrolment of " + p.id, e.what()));
     }
@@ -73,51 +69,34 @@ void KnowledgeBase::replay() {
   {
     // One object at a time, so that an object whose room the facts lost is
     // skipped alone; the map as a whole goes in with replace_objects/1.
-    std::vector<Value> kept;
+    std::vector<ObjectRecord> kept;
     for (const ObjectRecord& o : store_->objects()) {
-      const Value term = object_term(o);
       try {
-        engine_.holds("O = object(I, L, R, B), check_object(I, L, R, B)", {{"O", term}});
-        kept.push_back(term);
+        api::check_object(engine_, o);
+        kept.push_back(o);
       } catch (const PrologError& e) {
         warnings_.push_back(replay_note(file, "object " + o.id, e.what()));
       }
     }
-    if (!kept.empty()) engine_.holds("replace_objects(Os)", {{"Os", Value::list(std::move(kept))}});
+    if (!kept.empty()) api::replace_objects(engine_, kept);
   }
   for (const SightingRecord& s : store_->sightings()) {
     try {
-      engine_.holds("see_person(P, R, T)", {{"P", Value::atom(s.person)},
-                                            {"R", Value::atom(s.room)},
-                                            {"T", Value::real(s.time)}});
+      api::see_person(engine_, s);
     } catch (const PrologError& e) {
       warnings_.push_back(replay_note(file, "the sighting of " + s.person, e.what()));
     }
   }
 }
 
-void KnowledgeBase::assert_enrolled(const PersonRecord& p) {
-  const Bindings b{{"P", Value::atom(p.id)}, {"N", Value::string(p.name)}};
-  const bool ours = std::find(enrolled_facts_.begin(), enrolled_facts_.end(), p.id) != enrolled_facts_.end();
-  if (ours) {
-    engine_.holds("retractall(house:person(P, _)), assertz(house:person(P, N))", b);
-  } else if (!engine_.first("house:person(P, _)", {{"P", Value::atom(p.id)}})) {
-    engine_.holds("assertz(house:person(P, N))", b);
-    enrolled_facts_.push_back(p.id);
-  }
-}
-
-bool KnowledgeBase::declared_in_facts(const std::string& id) {
-  if (std::find(enrolled_facts_.begin(), enrolled_facts_.end(), id) != enrolled_facts_.end()) return false;
-  return engine_.first("house:person(P, _)", {{"P", Value::atom(id)}}).has_value();
-}
+bool KnowledgeBase::declared_in_facts(const std::string& id) { return api::declared_person(engine_, id); }
 
 std::int64_t KnowledgeBase::enroll_person(const PersonRecord& person, const std::vector<PersonSample>& samples,
                                           const std::string& source) {
   std::lock_guard lock(write_mutex_);
   StateStore& store = writable_store();
   const std::int64_t seq = store.enroll_person(person, samples, source);
-  assert_enrolled(person);
+  api::enroll_person(engine_, person.id, person.name);
   return seq;
 }
 
@@ -125,13 +104,7 @@ std::int64_t KnowledgeBase::forget_person(const std::string& id, double time) {
   std::lock_guard lock(write_mutex_);
   StateStore& store = writable_store();
   const std::int64_t seq = store.forget_person(id, time);
-  const Bindings b{{"P", Value::atom(id)}};
-  engine_.holds("retractall(people:person_seen(P, _, _))", b);
-  auto it = std::find(enrolled_facts_.begin(), enrolled_facts_.end(), id);
-  if (it != enrolled_facts_.end()) {
-    engine_.holds("retractall(house:person(P, _))", b);
-    enrolled_facts_.erase(it);
-  }
+  api::forget_person(engine_, id);
   return seq;
 }
 
@@ -151,60 +124,45 @@ std::int64_t KnowledgeBase::set_door_state(const std::string& door, const std::s
   std::lock_guard lock(write_mutex_);
   StateStore& store = writable_store();
   // Validate against the facts first: a rejected change writes nothing.
-  engine_.holds("check_door_state(D, S)",
-                {{"D", Value::atom(door)}, {"S", Value::atom(state)}});
-  const std::int64_t seq = store.set_door({door, state, source, time});
-  engine_.holds("set_door_state(D, S, Src, T)", {{"D", Value::atom(door)}, {"S", Value::atom(state)},
-                                                 {"Src", Value::atom(source)}, {"T", Value::real(time)}});
+  api::check_door_state(engine_, door, state);
+  const DoorRecord record{door, state, source, time};
+  const std::int64_t seq = store.set_door(record);
+  api::set_door_state(engine_, record);
   return seq;
 }
 
 std::int64_t KnowledgeBase::add_hazard(const HazardRecord& h) {
   std::lock_guard lock(write_mutex_);
   StateStore& store = writable_store();
-  const Bindings b{{"ShapeText", Value::string(h.shape)}, {"Id", Value::atom(h.id)},
-                   {"K", Value::atom(h.kind)}, {"R", Value::atom(h.room)},
-                   {"C", Value::real(h.confidence)}};
-  engine_.holds("term_string(Shape, ShapeText), check_observed_hazard(Id, K, R, Shape, C)", b);
+  api::check_observed_hazard(engine_, h);
   const std::int64_t seq = store.put_hazard(h);
-  engine_.holds("term_string(Shape, ShapeText), add_observed_hazard(Id, K, R, Shape, C)", b);
+  api::add_observed_hazard(engine_, h);
   return seq;
 }
 
 std::int64_t KnowledgeBase::remove_hazard(const std::string& id, const std::string& source, double time) {
   std::lock_guard lock(write_mutex_);
   const std::int64_t seq = writable_store().remove_hazard(id, source, time);
-  engine_.holds("ignore(remove_observed_hazard(Id))", {{"Id", Value::atom(id)}});
+  api::remove_observed_hazard(engine_, id);
   return seq;
-}
-
-Value KnowledgeBase::object_term(const ObjectRecord& o) {
-  return Value::compound(
-      "object", {Value::atom(o.id), Value::atom(o.label), Value::atom(o.room),
-                 Value::compound("aabb", {Value::real(o.min_x), Value::real(o.min_y), Value::real(o.min_z),
-                                          Value::real(o.max_x), Value::real(o.max_y), Value::real(o.max_z)})});
 }
 
 std::int64_t KnowledgeBase::set_objects(const std::vector<ObjectRecord>& objects, const std::string& source,
                                         double time) {
   std::lock_guard lock(write_mutex_);
   StateStore& store = writable_store();
-  std::vector<Value> terms;
-  for (const auto& o : objects) terms.push_back(object_term(o));
-  const Value list = Value::list(std::move(terms));
-  engine_.holds("forall(member(object(I, L, R, B), Os), check_object(I, L, R, B))", {{"Os", list}});
+  for (const auto& o : objects) api::check_object(engine_, o);
   const std::int64_t seq = store.replace_objects(objects, source, time);
-  engine_.holds("replace_objects(Os)", {{"Os", list}});
+  api::replace_objects(engine_, objects);
   return seq;
 }
 
 std::int64_t KnowledgeBase::record_sighting(const SightingRecord& s) {
   std::lock_guard lock(write_mutex_);
   StateStore& store = writable_store();
-  const Bindings b{{"P", Value::atom(s.person)}, {"R", Value::atom(s.room)}, {"T", Value::real(s.time)}};
-  engine_.holds("check_sighting(P, R, T)", b);
+  api::check_sighting(engine_, s);
   const std::int64_t seq = store.record_sighting(s);
-  engine_.holds("see_person(P, R, T)", b);
+  api::see_person(engine_, s);
   return seq;
 }
 

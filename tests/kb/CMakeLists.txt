@@ -2,6 +2,7 @@
 # embedded engine (the routing rules need its foreign predicates).
 add_executable(plunit_runner plunit_runner.cpp)
 target_link_libraries(plunit_runner PRIVATE hestia::kb hestia_warnings)
+target_compile_definitions(plunit_runner PRIVATE HESTIA_TEST_PROLOG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prolog")
 foreach(plt ${HESTIA_PLUNIT_FILES})
   get_filename_component(name ${plt} NAME_WE)
   add_test(NAME plunit.${name} COMMAND plunit_runner ${plt})

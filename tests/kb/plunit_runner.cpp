@@ -18,7 +18,10 @@ int main(int argc, char** argv) {
     Engine& kb = Engine::instance();
     kb.holds("set_prolog_flag(hestia_default_house, H)",
              {{"H", Value::atom(Engine::default_house().string())}});
-    kb.holds("use_module(library(plunit)), hestia_host:load_rules(F)", {{"F", Value::atom(argv[1])}});
+    // The .plt files load their helpers (tests/kb/prolog/testing.pl) as
+    // hestia_tests(testing): test code stays out of the rules folder.
+    kb.holds("assertz(user:file_search_path(hestia_tests, D))", {{"D", Value::atom(HESTIA_TEST_PROLOG_DIR)}});
+    kb.holds("use_module(library(plunit)), api:load_rules(F)", {{"F", Value::atom(argv[1])}});
     if (!kb.holds("run_tests")) {
       std::cerr << argv[1] << ": some tests failed (see above)\n";
       return 1;

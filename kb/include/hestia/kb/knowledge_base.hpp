@@ -84,13 +84,10 @@ class KnowledgeBase {
  private:
   StateStore& writable_store();
   void replay();
-  void assert_enrolled(const PersonRecord& person);
-  static Value object_term(const ObjectRecord& o);
 
   Engine& engine_;
   std::unique_ptr<StateStore> store_;
   std::vector<Diagnostic> warnings_;
-  std::vector<std::string> enrolled_facts_;  // ids whose person/2 an enrolment asserted
   std::mutex write_mutex_;
 };
 
