@@ -1,4 +1,6 @@
 // The embedded SWI-Prolog engine that holds Hestia's knowledge base.
+// Questions to the rules go through the typed facade in api.hpp; this
+// class is the plumbing under it and runs the goals people type.
 //
 // Contract
 // - Engine::instance() initialises SWI-Prolog once per process (LC_NUMERIC=C,
@@ -203,8 +205,9 @@ class Engine {
   // As load_facts(), but changes nothing; returns errors and warnings.
   std::vector<Diagnostic> check_facts(const std::vector<std::filesystem::path>& files);
 
-  // Add a clause (Prolog text, e.g. "doors:state(door_one, closed)") at the
-  // end of its predicate, in module `module`, after binding `bindings`.
+  // Add a clause (Prolog text, e.g. "fact(a, 1)") at the end of its
+  // predicate, in module `module`, after binding `bindings`. For scratch
+  // modules and tests: the rules' own state changes through api.hpp.
   void assertz(std::string_view clause, const Bindings& bindings = {},
                std::string_view module = "user");
   // Remove the first clause that unifies; false if none did.

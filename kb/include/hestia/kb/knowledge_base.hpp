@@ -8,7 +8,8 @@
 //   against the facts (the door exists, the state is known) before anything
 //   is written: a rejected change writes nothing.
 // - On construction the engine holds the facts files plus the replayed
-//   state. A stored record the facts no longer support (a door that was
+//   state, and nothing of the robot-set state (robot_state.pl) an
+//   earlier KnowledgeBase in this process left behind. A stored record the facts no longer support (a door that was
 //   removed from the house) is kept in the store, skipped in the engine and
 //   reported in warnings(): nothing is lost.
 // - Times are seconds since the Unix epoch; sources are short names of who
