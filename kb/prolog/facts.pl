@@ -86,23 +86,95 @@ check_house(Files, Facts, Diagnostics) :-
     append(Diags0, Diags1, Diags2),
     sort_diagnostics(Diags2, Diagnostics).
 
-% Facts located as fact(Term, File, Line, Column).
+% Facts located as fact(Term, File, Line, Column). A task script (which
+% also ends in .pl, and may sit in the house's folder) is skipped with a
+% note: its terms would all be unknown predicates.
 read_file_facts(File, Located, Diags) :-
     house_limits(Limits),
-    read_source(File, fact_clause, [limits(Limits), noun(fact),
+    read_source(File, fact_clause, [limits(Limits), noun(fact), unit_hint(facts:unit_hint),
                                     too_large("split the house into several files")],
-                Located, Diags).
+                Located0, Diags0),
+    (   memberchk(diagnostic(_, _, _, error, unknown_predicate, _), Diags0),
+        task_script_file(File, Limits)
+    ->  Located = [],
+        format(string(M), "a task script, not house facts; skipped \u2014 run it with `hestia run ~w`",
+               [File]),
+        Diags = [diagnostic(File, 0, 0, note, task_script, M)]
+    ;   Located = Located0,
+        Diags = Diags0
+    ).
+
+%   task_script_file(+File, +Limits): File holds a term that only task
+%   scripts have (start/2, run_for/1, at/2, ...) and none that only house
+%   facts have (room/1, connection/4, ...). task_script:script_schema/2
+%   is called, not imported: task_script loads this module.
+task_script_file(File, Limits) :-
+    read_source(File, term_indicator, [limits(Limits)], PIs0, _),
+    sort(PIs0, PIs),
+    member(PI, PIs), script_only(PI),
+    !,
+    \+ ( member(PI2, PIs), house_only(PI2) ).
+
+term_indicator(Term, _, _, _, Result) :-
+    (   callable(Term), Term \= (_ :- _), Term \= (:- _)
+    ->  functor(Term, Name, Arity),
+        Result = ok(Name/Arity)
+    ;   Result = ok
+    ).
+
+script_only(Name/Arity) :-
+    functor(H, Name, Arity),
+    task_script:script_schema(H, _),
+    \+ fact_schema(H, _).
+
+house_only(Name/Arity) :-
+    functor(H, Name, Arity),
+    fact_schema(H, _),
+    \+ task_script:script_schema(H, _).
+
+%   unit_hint(+Name, +ArgN, -Hint): what to say about a unit written after
+%   a number in argument ArgN of Name(...) (source_text:read_source/5).
+unit_hint(Name, ArgN, Hint) :-
+    (   memberchk(Name/ArgN, [point/1, point/2, circle/1, circle/2, circle/3])
+    ->  Type = metres
+    ;   fact_schema(H, _),
+        functor(H, Name, Arity),
+        Arity >= ArgN,
+        arg(ArgN, H, Type)
+    ->  true
+    ),
+    type_unit(Type, Hint).
+
+type_unit(cost, "costs are plain numbers").
+type_unit(metres, "lengths are plain numbers in metres").
+type_unit(positive_metres, "lengths are plain numbers in metres").
+type_unit(radians, "angles are plain numbers in radians").
+type_unit(minutes, "durations are plain numbers of minutes").
+type_unit(integer, "write a plain integer").
 
 % The read_source/5 check of one clause of a facts file.
 fact_clause(Term, Vars, TermPos, Loc, Result) :-
     Loc = loc(File, _, _),
     check_clause(Term, Vars, TermPos, Loc, Result0),
-    (   Result0 = ok(Fact0)
-    ->  resolve_paths(Fact0, File, Fact),
+    located(Result0, Loc, File, Result).
+
+% A fact checked is located where its clause starts. Facts joined by a
+% comma were located on their own (fact/4 is no fact a house can have).
+located(ok(Fact0), Loc, File, ok(Located)) :-
+    !,
+    (   Fact0 = fact(_, _, _, _)
+    ->  Located = Fact0
+    ;   resolve_paths(Fact0, File, Fact),
         loc_line_col(Loc, Line, Col),
-        Result = ok(fact(Fact, File, Line, Col))
-    ;   Result = Result0
+        Located = fact(Fact, File, Line, Col)
     ).
+located(all(Results0), Loc, File, all(Results)) :-
+    !,
+    maplist(located_in(Loc, File), Results0, Results).
+located(Result, _, _, Result).
+
+located_in(Loc, File, Result0, Result) :-
+    located(Result0, Loc, File, Result).
 
 % A map/1 path is relative to the facts file that names it.
 resolve_paths(map(Path), File, map(Abs)) :-
@@ -135,6 +207,14 @@ check_clause_((:- Directive), _, _, _, File, Line, Col, Result) :-
 check_clause_((?- _), _, _, _, File, Line, Col,
              error(diagnostic(File, Line, Col, error, directive,
                    "queries are not allowed: a facts file is data and nothing in it is run; remove this line"))) :- !.
+check_clause_((A, B), Vars, term_position(_, _, CF, _, [PA, PB]), Loc, File, _, _, all(Results)) :-
+    !,
+    subterm_line_col(Loc, CF-CF, Line, Col),
+    Comma = error(diagnostic(File, Line, Col, error, syntax,
+                             "syntax error: a comma ends this fact: end each fact with a full stop")),
+    conjunct_result(A, Vars, PA, Loc, RA),
+    conjunct_result(B, Vars, PB, Loc, RB),
+    Results = [RA, Comma, RB].
 check_clause_((_ :- _), _, _, _, File, Line, Col,
              error(diagnostic(File, Line, Col, error, rule,
                    "rules are not allowed in a facts file: write facts only, such as room(kitchen)."))) :- !.
@@ -159,6 +239,15 @@ check_clause_(Term, Vars, Pos, Loc, File, Line, Col, Result) :-
         unknown_predicate_message(Name, Arity, M),
         Result = error(diagnostic(File, Line, Col, error, unknown_predicate, M))
     ).
+
+% Each fact joined by a comma is checked on its own, where it starts.
+conjunct_result(Term, Vars0, Pos, Loc0, Result) :-
+    subterm_loc(Loc0, Pos, Loc),
+    term_variables(Term, Vs),
+    include(var_in(Vs), Vars0, Vars),
+    fact_clause(Term, Vars, Pos, Loc, Result).
+
+var_in(Vs, _=V) :- member(W, Vs), W == V, !.
 
 harmless_declaration(Directive) :-
     Directive =.. [Decl, Spec],
@@ -205,8 +294,18 @@ check_args(Term, Schema, Pos, Loc, File, Result) :-
     ->  arg_line_col(Loc, Pos, N, ALine, ACol),
         type_message(Type, Name/Arity, N, Arg, M),
         Result = error(diagnostic(File, ALine, ACol, error, type, M))
+    ;   range_problem(Term, N, Code, M)
+    ->  arg_line_col(Loc, Pos, N, ALine, ACol),   % kept: no "has no waypoint" after it
+        Result = all([ok(Term), error(diagnostic(File, ALine, ACol, error, Code, M))])
     ;   Result = ok(Term)
     ).
+
+%   range_problem(+Fact, -N, -Code, -Message): argument N of a well-typed
+%   Fact is out of its range. A yaw beyond a full turn either way is
+%   almost surely in degrees.
+range_problem(waypoint(_, _, _, Yaw), 4, yaw_range, M) :-
+    abs(Yaw) > 2 * pi,
+    format(string(M), "yaw ~w is outside [-2\u03c0, 2\u03c0]: yaws are radians, not degrees", [Yaw]).
 
 valid_arg(node, X)      :- atom(X), X \== [].
 valid_arg(id, X)        :- atom(X), X \== [].

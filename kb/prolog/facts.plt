@@ -21,6 +21,10 @@ codes(Text, Codes) :-
     check_text(Text, Diags),
     findall(Code, member(d(_, _, _, Code), Diags), Codes).
 
+facts_of(Text, Facts) :-
+    setup_call_cleanup(tmp_file_stream(text, F, Out), write(Out, Text), close(Out)),
+    call_cleanup(check_house([F], Facts, _), delete_file(F)).
+
 message_of(Text, Code, Msg) :-
     setup_call_cleanup(tmp_file_stream(text, F, Out), write(Out, Text), close(Out)),
     call_cleanup(check_house([F], _, Ds), delete_file(F)),
@@ -126,6 +130,85 @@ test(long_name_refused, Codes == [name_too_long]) :-
     length(L, 5000), maplist(=(0'a), L), atom_codes(Name, L),
     format(string(T), "room(~w).~n", [Name]),
     codes(T, Codes).
+
+% Syntax hints that fit the mistake, each at its line and column.
+
+test(unit_after_cost, [Diags-M == [d(2, 28, error, syntax)]-"syntax error: no units: costs are plain numbers; write 300, not 300cm"]) :-
+    T = "room(a). room(b).\nconnection(a, b, north, 300cm).\n",
+    check_text(T, Diags), message_of(T, syntax, M).
+
+test(unit_after_length_with_space, true(sub_string(M, _, _, _, "no units: lengths are plain numbers in metres; write 0.9, not 0.9 m"))) :-
+    message_of("door(d).\ndoor_width(d, 0.9 m).\n", syntax, M).
+
+test(unit_in_region_point, true(sub_string(M, _, _, _, "lengths are plain numbers in metres"))) :-
+    message_of("room(a).\nregion(a, [point(0, 0), point(4m, 0), point(4, 3)]).\n", syntax, M).
+
+test(hash_comment, [Diags-M == [d(2, 1, error, syntax)]-"syntax error: comments start with %, not #"]) :-
+    T = "room(a).\n# the bedroom. Measured on Monday\nroom(b).\n",
+    check_text(T, Diags), message_of(T, syntax, M).
+
+test(hash_comment_skips_its_line_only, Facts == [room(a), room(b)]) :-
+    facts_of("room(a). # a note, with a full stop. And more\nroom(b).\n", Facts).
+
+test(name_with_spaces, [Diags-M == [d(1, 6, error, syntax)]-"syntax error: quote names with spaces: 'living room'"]) :-
+    T = "room(living room).\n",
+    check_text(T, Diags), message_of(T, syntax, M).
+
+test(name_with_three_words, true(sub_string(M, _, _, _, "'master bed room'"))) :-
+    message_of("room(a).\nroom(master bed room).\n", syntax, M).
+
+% A missing full stop is one error where the full stop belongs; the
+% clauses before and after it are still read.
+
+test(missing_full_stop_one_error, Diags == [d(1, 8, error, syntax)]) :-
+    check_text("room(a)\nroom(b).\nroom(c).\n", Diags).
+
+test(missing_full_stop_keeps_both_clauses, Facts == [room(a), room(b), room(c)]) :-
+    facts_of("room(a)\nroom(b).\nroom(c).\n", Facts).
+
+test(missing_full_stop_before_comment, Diags == [d(2, 27, error, syntax)]) :-
+    check_text("room(a).\nwaypoint(a, 1.0, 2.0, 0.0)\n% the hall\n\nroom(b).\n", Diags).
+
+test(missing_full_stop_message, true(sub_string(M, _, _, _, "missing full stop"))) :-
+    message_of("room(a)\nroom(b).\n", syntax, M).
+
+test(missing_full_stops_each_once, Diags == [d(1, 8, error, syntax), d(2, 8, error, syntax)]) :-
+    check_text("room(a)\nroom(b)\nroom(c).\n", Diags).
+
+test(missing_full_stop_at_end, [Diags-Facts == [d(2, 8, error, syntax)]-[room(a), room(b)]]) :-
+    T = "room(a).\nroom(b)\n% end\n",
+    check_text(T, Diags), facts_of(T, Facts).
+
+test(comma_for_full_stop_one_error, [Diags-Facts == [d(1, 8, error, syntax)]-[room(a), room(b)]]) :-
+    T = "room(a),\nroom(b).\n",
+    check_text(T, Diags), facts_of(T, Facts).
+
+test(comma_joined_facts_each_checked, Codes == [syntax, syntax, unknown_predicate]) :-
+    codes("room(a),\nroom(b),\nrom(c).\n", Codes).
+
+% Yaws are radians: outside [-2 pi, 2 pi] they are surely degrees.
+
+test(yaw_in_degrees, [Diags-M == [d(2, 19, error, yaw_range)]-"yaw 90 is outside [-2\u03c0, 2\u03c0]: yaws are radians, not degrees"]) :-
+    T = "room(a).\nwaypoint(a, 0, 0, 90).\n",
+    check_text(T, Diags), message_of(T, yaw_range, M).
+
+test(yaw_full_turn_allowed, Diags == []) :-
+    check_text("room(a). room(b).\nwaypoint(a, 0, 0, 6.283).\nwaypoint(b, 0, 1, -6.283).\n", Diags).
+
+test(yaw_negative_degrees, Codes == [yaw_range]) :-
+    codes("room(a).\nwaypoint(a, 0, 0, -180.0).\n", Codes).
+
+% A task script is recognised and skipped with a note.
+
+test(task_script_skipped, [Ds-Facts == [diagnostic(F, 0, 0, note, task_script, M)]-[]]) :-
+    setup_call_cleanup(tmp_file_stream(text, F, Out),
+                       write(Out, "start(date(2026, 12, 13), 8:50).\nrobot(kitchen).\nrun_for(30).\ntasks(house).\n"),
+                       close(Out)),
+    call_cleanup(check_house([F], Facts, Ds), delete_file(F)),
+    format(string(M), "a task script, not house facts; skipped \u2014 run it with `hestia run ~w`", [F]).
+
+test(facts_with_a_stray_script_term_are_facts, Codes == [unknown_predicate]) :-
+    codes("room(a).\nrun_for(30).\n", Codes).
 
 test(digits_in_comments_and_quotes_ignored, Codes == []) :-
     length(L, 200), maplist(=(0'9), L), atom_codes(D, L),

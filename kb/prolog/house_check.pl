@@ -14,7 +14,7 @@ The checks that need the whole house, run after each fact passed its
 schema check (facts:check_house/3): duplicates and contradictions,
 names used but never declared, steps that Table 4.1 does not allow,
 doors that join fewer than two places, rooms nobody can reach, nodes
-without a pose. Lookups go through thread-local tables indexed by
+without a pose, a connection's direction that its waypoints contradict. Lookups go through thread-local tables indexed by
 SWI-Prolog's clause indexing (hash tables in C): measured, this is
 several times faster than red-black trees for a 10 000-node house.
 
@@ -68,7 +68,9 @@ diagnostics(Located, Facts, Diags) :-
     connection_diags(Unique, ConnDiags),
     graph_diags(Unique, GraphDiags),
     pose_diags(Unique, PoseDiags),
-    append([DupDiags, TypeDiags, RefDiags, SingleDiags, ConnDiags, GraphDiags, PoseDiags],
+    bearing_diags(Unique, BearingDiags),
+    append([DupDiags, TypeDiags, RefDiags, SingleDiags, ConnDiags, GraphDiags, PoseDiags,
+            BearingDiags],
            Diags).
 
 type_fact(room(N), N, room).
@@ -351,6 +353,46 @@ pose_diags(Unique, Diags) :-
             ),
             Outside),
     append(Missing, Outside, Diags).
+
+%   A connection's direction against its waypoints: the bearing from
+%   A's waypoint to B's in the map frame (x east, y north, REP-103) more
+%   than 90 degrees off the direction written means one of them is wrong.
+%   Up to 90 degrees is tolerated: a door is often reached at a slant.
+bearing_diags(Unique, Diags) :-
+    findall(D,
+            ( member(fact(connection(A, B, Dir, _), Fi, Li, Co), Unique),
+              A \== B,
+              waypoint_at(A, XA, YA, _),
+              waypoint_at(B, XB, YB, _),
+              DX is XB - XA, DY is YB - YA,
+              hypot(DX, DY, Dist), Dist > 1.0e-6,
+              Bearing is atan2(DY, DX),
+              direction_angle(Dir, Angle),
+              angle_diff(Bearing, Angle, Off), abs(Off) > pi / 2 + 1.0e-9,
+              nearest_direction(Bearing, Says),
+              Degrees is round(Bearing * 180 / pi),
+              diag(loc(Fi, Li, Co), warning, direction_geometry,
+                   "connection from ~w to ~w says ~w, but the waypoints put ~w ~w of ~w (bearing ~w\u00b0 from east, counter-clockwise); fix the direction or a waypoint",
+                   [A, B, Dir, B, Says, A, Degrees], D)
+            ),
+            Diags).
+
+hypot(X, Y, H) :- H is sqrt(X * X + Y * Y).
+
+direction_angle(east, 0.0).
+direction_angle(north, A) :- A is pi / 2.
+direction_angle(west, A) :- A is pi.
+direction_angle(south, A) :- A is -pi / 2.
+
+% In (-pi, pi].
+angle_diff(A, B, D) :-
+    D0 is A - B,
+    D is D0 - 2 * pi * ceiling((D0 - pi) / (2 * pi)).
+
+nearest_direction(Bearing, Dir) :-
+    aggregate_all(min(E, D),
+                  ( direction_angle(D, A), angle_diff(Bearing, A, Diff), E is abs(Diff) ),
+                  min(_, Dir)).
 
 %   Even-odd rule.
 point_in_polygon(X, Y, Points) :-

@@ -25,13 +25,46 @@ with_base(Extra, Text) :-
 
 :- begin_tests(house_check).
 
+% A connection's direction against the bearing between its waypoints
+% (map frame: x east, y north).
+
+%   line(+B): a house a - i - b, both connections written east, b's
+%   waypoint at B.
+line_house(B, T) :-
+    format(string(T), "room(a). room(b). interior(i).~nconnection(a, i, east, 1). connection(i, b, east, 1).~nwaypoint(a, 0, 0, 0). waypoint(i, 1, 0, 0). waypoint(b, ~w).~n", [B]).
+
+test(direction_against_waypoints, [Line-M == 2-"connection from i to b says east, but the waypoints put b north of i (bearing 93\u00b0 from east, counter-clockwise); fix the direction or a waypoint"]) :-
+    line_house("0.9, 2, 0", T),
+    codes_of(T, Codes),
+    assertion(Codes == [direction_geometry]),
+    diag_of(T, direction_geometry, Line, M).
+
+test(direction_reversed, true(sub_string(M, _, _, _, "put b west of i (bearing 180"))) :-
+    line_house("-1, 0, 0", T),
+    diag_of(T, direction_geometry, _, M).
+
+test(direction_south, true(sub_string(M, _, _, _, "put b south of i (bearing -100"))) :-
+    line_house("0.8263518, -0.9848078, 0", T),   % 100 degrees clockwise from east
+    diag_of(T, direction_geometry, _, M).
+
+test(direction_90_degrees_off_tolerated, Codes == []) :-
+    line_house("1, 2, 0", T),
+    codes_of(T, Codes).
+
+test(direction_within_90_degrees_tolerated, Codes == []) :-
+    codes_of("room(a). room(b). door(d).\nconnection(a, d, east, 1). connection(d, b, north, 1).\nwaypoint(a, 0, 0, 0). waypoint(d, 1, 0.9, 0). waypoint(b, 0.1, 1.9, 0).\n", Codes).
+
+test(direction_same_place_not_checked, Codes == []) :-
+    codes_of("room(a). room(b). door(d).\nconnection(a, d, east, 1). connection(d, b, east, 1).\nwaypoint(a, 0, 0, 0). waypoint(d, 0, 0, 0). waypoint(b, 1, 0, 0).\n", Codes).
+
 test(base_clean, Codes == []) :-
     base(T), codes_of(T, Codes).
 
 test(reversed_duplicate_warns, Codes == [duplicate]) :-
     with_base("connection(d, a, west, 1).\n", T), codes_of(T, Codes).
 
-test(contradicting_direction, [Line-Codes == 4-[contradiction]]) :-
+% (d west of a: its waypoints contradict it too)
+test(contradicting_direction, [Line-Codes == 4-[contradiction, direction_geometry]]) :-
     with_base("connection(d, a, east, 1).\n", T),
     codes_of(T, Codes),
     diag_of(T, contradiction, Line, _).

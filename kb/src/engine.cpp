@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <mutex>
 #include <shared_mutex>
+#include <set>
 #include <vector>
 #include <sstream>
 
@@ -380,16 +381,29 @@ Diagnostic Diagnostic::from_term(const Value& d) {
   out.file = a.at(0).kind() == Value::Kind::Atom ? a[0].as_atom() : a[0].to_prolog();
   out.line = static_cast<int>(a.at(1).as_int());
   out.column = static_cast<int>(a.at(2).as_int());
-  out.severity = a.at(3).as_atom() == "error" ? Diagnostic::Severity::Error : Diagnostic::Severity::Warning;
+  const std::string severity = a.at(3).as_atom();
+  out.severity = severity == "error"  ? Diagnostic::Severity::Error
+                 : severity == "note" ? Diagnostic::Severity::Note
+                                      : Diagnostic::Severity::Warning;
   out.code = a.at(4).as_atom();
   out.message = a.at(5).text();
   return out;
 }
 
+const char* Diagnostic::severity_name(Severity s) {
+  switch (s) {
+    case Severity::Error: return "error";
+    case Severity::Warning: return "warning";
+    case Severity::Note: return "note";
+  }
+  return "error";
+}
+
 std::string Diagnostic::to_string() const {
   std::ostringstream s;
-  s << file << ':' << line << ':' << column << ": "
-    << (severity == Severity::Error ? "error" : "warning") << ": " << message << " [" << code << ']';
+  s << file;
+  if (line > 0) s << ':' << line << ':' << column;
+  s << ": " << severity_name(severity) << ": " << message << " [" << code << ']';
   return s.str();
 }
 
@@ -599,6 +613,14 @@ fs::path Engine::default_house() { return facts_dir() / "thesis_house.pl"; }
 
 std::vector<fs::path> Engine::expand_facts_paths(const std::vector<fs::path>& paths) {
   std::vector<fs::path> out;
+  // Read twice, a file's facts would all be reported as duplicates.
+  std::set<fs::path> seen;  // canonical paths: symlinks and ./ resolved
+  auto add = [&](const fs::path& f) {
+    std::error_code ec;
+    fs::path key = fs::canonical(f, ec);
+    if (ec) key = fs::absolute(f).lexically_normal();
+    if (seen.insert(key).second) out.push_back(f);
+  };
   for (const auto& p : paths) {
     std::error_code ec;
     if (fs::is_directory(p, ec)) {
@@ -607,9 +629,9 @@ std::vector<fs::path> Engine::expand_facts_paths(const std::vector<fs::path>& pa
         if (e.is_regular_file() && e.path().extension() == ".pl") found.push_back(e.path());
       std::sort(found.begin(), found.end());
       if (found.empty()) throw Error(p.string() + ": folder has no .pl facts files");
-      out.insert(out.end(), found.begin(), found.end());
+      for (const auto& f : found) add(f);
     } else if (fs::exists(p, ec)) {
-      out.push_back(p);
+      add(p);
     } else {
       throw Error(p.string() + ": no such file or folder; pass a facts file or a folder of .pl files");
     }

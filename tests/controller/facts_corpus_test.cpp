@@ -37,7 +37,7 @@ const fs::path kPwnedMarker = "/tmp/hestia_corpus_pwned";
 const std::set<std::string> kFileLocalCodes = {
     "syntax", "directive", "declaration", "rule", "not_a_fact", "variable", "unknown_predicate", "type",
     "name_too_long", "number_too_long", "clause_too_long", "file_too_large", "unreadable", "no_file",
-    "too_many_errors"};
+    "too_many_errors", "yaw_range", "task_script"};
 
 using Result = hestia::testing::Run;
 using hestia::testing::slurp;
@@ -72,7 +72,7 @@ std::vector<std::string> read_expected(const fs::path& p) {
     ADD_FAILURE() << "cannot read " << p;
     return lines;
   }
-  static const std::regex kLine(R"(([0-9]+) (error|warning) ([a-z_]+))");
+  static const std::regex kLine(R"(([0-9]+) (error|warning|note) ([a-z_]+))");
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {
@@ -110,7 +110,8 @@ json diagnostics(const Result& r) {
                     d.value("line", json()).is_number_integer() &&
                     d.value("col", json()).is_number_integer() && d.value("severity", json()).is_string() &&
                     d.value("code", json()).is_string() && d.value("message", json()).is_string() &&
-                    (d["severity"] == "error" || d["severity"] == "warning") && d["line"] >= 0 &&
+                    (d["severity"] == "error" || d["severity"] == "warning" || d["severity"] == "note") &&
+                    d["line"] >= 0 &&
                     d["col"] >= 0;
     if (!ok) {
       ADD_FAILURE() << "malformed diagnostic: " << d.dump();
@@ -173,15 +174,19 @@ TEST_P(FactsCorpus, Check) {
   }
 
   // Without --json: the same diagnostics as `file:line:col: severity:
-  // message [code]` lines, and the same exit code.
+  // message [code]` lines (`file: severity: ...` for the file as a whole,
+  // line 0), and the same exit code.
   const Result t = hestia({"check", file.string()}, dir_);
   ASSERT_TRUE(t.started && t.exited) << "hestia check (text) was killed: status " << t.code;
   EXPECT_EQ(t.code, r.code);
   std::string text;
   for (const auto& d : list)
-    text += d["file"].get<std::string>() + ":" + std::to_string(d["line"].get<long long>()) + ":" +
-            std::to_string(d["col"].get<long long>()) + ": " + d["severity"].get<std::string>() + ": " +
-            d["message"].get<std::string>() + " [" + d["code"].get<std::string>() + "]\n";
+    text += d["file"].get<std::string>() +
+            (d["line"] == 0 ? std::string()
+                            : ":" + std::to_string(d["line"].get<long long>()) + ":" +
+                                  std::to_string(d["col"].get<long long>())) +
+            ": " + d["severity"].get<std::string>() + ": " + d["message"].get<std::string>() + " [" +
+            d["code"].get<std::string>() + "]\n";
   EXPECT_EQ(t.out, text) << "the text output differs from --json";
 }
 
@@ -252,6 +257,70 @@ TEST_F(FactsCorpusFolder, FolderArgumentReportsEveryFile) {
     for (const auto& e : expected)
       if (kFileLocalCodes.count(e.substr(e.rfind(' ') + 1))) want.push_back(e);
     EXPECT_EQ(local[f], want) << s << ".pl: the diagnostics found reading it differ in the folder check";
+  }
+}
+
+// `hestia check` and the house of any command, on files a new user gives.
+class CheckFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = scratch_dir();
+    house_ = dir_ / "house";
+    fs::create_directories(house_);
+    fs::copy_file(kThesis, house_ / "thesis_house.pl");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  const fs::path kThesis = fs::path(HESTIA_SOURCE_DIR) / "facts" / "thesis_house.pl";
+  fs::path dir_, house_;
+};
+
+// The same file given twice (as is, through its folder, a symlink or
+// another relative path) is read once: no duplicate warnings.
+TEST_F(CheckFiles, SameFileTwiceIsReadOnce) {
+  const fs::path file = house_ / "thesis_house.pl";
+  const fs::path link = dir_ / "link.pl";
+  fs::create_symlink(file, link);
+  const fs::path roundabout = house_ / ".." / "house" / "." / "thesis_house.pl";
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"check", file.string(), file.string()},
+        std::vector<std::string>{"check", file.string(), house_.string()},
+        std::vector<std::string>{"check", link.string(), roundabout.string(), house_.string()}}) {
+    const Result r = hestia(args, dir_);
+    ASSERT_TRUE(r.started && r.exited) << args[1];
+    EXPECT_EQ(r.code, 0) << r.out << r.err;
+    EXPECT_EQ(r.out, "") << args[1] << " " << args[2];
+    EXPECT_EQ(r.err, "1 file checked: 0 errors, 0 warnings\n") << args[1] << " " << args[2];
+  }
+}
+
+// A task script among a house's files is skipped with a note, by check
+// and by any command that loads the house from the folder.
+TEST_F(CheckFiles, TaskScriptInFolderIsSkippedWithANote) {
+  const fs::path script = house_ / "morning.pl";
+  fs::copy_file(fs::path(HESTIA_SOURCE_DIR) / "examples" / "scripts" / "thesis_morning.pl", script);
+  const std::string note = script.string() +
+                           ": note: a task script, not house facts; skipped \u2014 run it with `hestia run " +
+                           script.string() + "` [task_script]\n";
+  const Result c = hestia({"check", house_.string()}, dir_);
+  ASSERT_TRUE(c.started && c.exited);
+  EXPECT_EQ(c.code, 0) << c.out << c.err;
+  EXPECT_EQ(c.out, note);
+
+  const Result r = hestia({"route", "kitchen", "bedroom", "--facts", house_.string()}, dir_);
+  ASSERT_TRUE(r.started && r.exited);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.err.find(note), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("bedroom"), std::string::npos) << r.out;
+}
+
+// The bundled houses hold no connection whose direction their waypoints
+// contradict (nor any other warning).
+TEST_F(CheckFiles, BundledHousesAreClean) {
+  for (const fs::path& f : {kThesis, fs::path(HESTIA_SOURCE_DIR) / "examples" / "aws_small_house" / "house.pl"}) {
+    const Result r = hestia({"check", f.string()}, dir_);
+    ASSERT_TRUE(r.started && r.exited);
+    EXPECT_EQ(r.code, 0) << f;
+    EXPECT_EQ(r.out, "") << f;
   }
 }
 

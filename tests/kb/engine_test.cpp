@@ -849,6 +849,24 @@ TEST_F(EngineTest, MissingFactsFile) {
   EXPECT_EQ(route("kitchen", "bathroom")->cost.as_int(), 400);
 }
 
+// A file named twice is read once: again, through its folder, by a
+// symlink, or by another relative path.
+TEST_F(EngineTest, ExpandFactsPathsListsAFileOnce) {
+  const fs::path dir = kData / "two_files";
+  const fs::path nodes = dir / "10_nodes.pl";
+  EXPECT_EQ(Engine::expand_facts_paths({nodes, nodes}), std::vector<fs::path>{nodes});
+  const auto with_folder = Engine::expand_facts_paths({nodes, dir});
+  ASSERT_EQ(with_folder.size(), 2U);
+  EXPECT_EQ(with_folder[0], nodes);
+  EXPECT_EQ(with_folder[1].filename(), "20_connections.pl");
+  EXPECT_EQ(Engine::expand_facts_paths({nodes, dir / "." / ".." / "two_files" / "10_nodes.pl"}).size(), 1U);
+  const fs::path link = tmp.path() / "link.pl";
+  fs::create_symlink(nodes, link);
+  EXPECT_EQ(Engine::expand_facts_paths({link, nodes}), std::vector<fs::path>{link});
+  // Read once, its facts are not duplicates of themselves.
+  EXPECT_TRUE(engine().check_facts(Engine::expand_facts_paths({dir, nodes, link})).empty());
+}
+
 TEST_F(EngineTest, ExpandFactsPaths) {
   const auto files = Engine::expand_facts_paths({kData / "two_files"});
   ASSERT_EQ(files.size(), 2U);  // README.txt is not a facts file

@@ -58,7 +58,9 @@ class PrologError : public Error {
 };
 
 struct Diagnostic {
-  enum class Severity { Error, Warning };
+  // A note says what was done and needs no fix (a task script in a facts
+  // folder, skipped); it never fails a check.
+  enum class Severity { Error, Warning, Note };
   std::string file;
   int line = 0;    // 1-based; 0 when the problem is the file as a whole
   int column = 0;  // 1-based, in characters
@@ -66,8 +68,11 @@ struct Diagnostic {
   std::string code;  // short name of the check, e.g. syntax, unknown_node
   std::string message;
 
-  // file:line:col: error|warning: message [code]
+  // file:line:col: error|warning|note: message [code]; just file: when
+  // line is 0 (the problem is the file as a whole).
   std::string to_string() const;
+  // "error", "warning" or "note".
+  static const char* severity_name(Severity s);
   // From the Prolog term diagnostic(File, Line, Col, Severity, Code,
   // Message) that the rule modules give (facts, task scripts, house tests);
   // a term of another shape throws (kb::Error or std::out_of_range).
@@ -188,7 +193,9 @@ class Engine {
   static std::filesystem::path default_house();
 
   // Files named by the paths: a file as is; a folder gives its *.pl files in
-  // name order. Throws Error naming a path that does not exist.
+  // name order. A file named twice (again, through its folder, a symlink
+  // or another relative path) is listed once, as first named. Throws Error
+  // naming a path that does not exist.
   static std::vector<std::filesystem::path> expand_facts_paths(
       const std::vector<std::filesystem::path>& paths);
 

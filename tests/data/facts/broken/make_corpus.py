@@ -41,16 +41,15 @@ def case(name, header, body, expected, raw=None):
 case("missing_full_stop",
      "waypoint of hall has no full stop, so it swallows the next line too",
      house(replace=[("waypoint(hall, 2.0, 0.0, 0.0).", "waypoint(hall, 2.0, 0.0, 0.0)")]),
-     ["3 warning no_waypoint", "5 warning no_waypoint", "13 error syntax"])
+     ["13 error syntax"])
 case("missing_full_stop_at_end",
      "the last fact of the file has no full stop",
      house(replace=[("waypoint(bedroom, 3.0, 0.0, 0.0).", "waypoint(bedroom, 3.0, 0.0, 0.0)")]),
-     ["3 warning no_waypoint", "14 error syntax"])
+     ["14 error syntax"])
 case("comma_instead_of_full_stop",
      "the first room ends with a comma instead of a full stop, joining two facts",
      house(replace=[("room(kitchen).", "room(kitchen),")]),
-     ["2 error unknown_predicate", "4 error dangling_door", "7 error unknown_node",
-      "9 error unknown_node", "11 error unknown_node", "14 error unknown_node"])
+     ["2 error syntax"])
 case("full_stop_without_space",
      "two facts on one line with no space after the full stop",
      house(replace=[("waypoint(bedroom, 3.0, 0.0, 0.0).",
@@ -310,6 +309,33 @@ case("only_comments",
      "only comments: a caretaker's notes with no facts yet",
      "% TODO: write the rooms after the visit on Monday\n/* kitchen, bedroom, hall;\n   the back door sticks */\n",
      [])
+case("hash_comment",
+     "a comment written with # as in a shell script, before the hall's waypoint",
+     house(replace=[("waypoint(hall, 2.0, 0.0, 0.0).",
+                     "# the hall: measured on Monday\nwaypoint(hall, 2.0, 0.0, 0.0).")]),
+     ["13 error syntax"])
+case("cost_with_unit",
+     "a connection's cost written with a unit (300cm)",
+     house(replace=[("connection(hall, bedroom, east, 100).", "connection(hall, bedroom, east, 300cm).")]),
+     ["3 warning unreachable", "9 error syntax"])
+case("two_missing_full_stops",
+     "two facts in a row without their full stop, and a comment between",
+     house(replace=[("room(bedroom).", "room(bedroom)"),
+                    ("door(kitchen_door).", "door(kitchen_door) % the only door")]),
+     ["3 error syntax", "4 error syntax"])
+case("direction_against_waypoints",
+     "hall to bedroom written west, but the waypoints put the bedroom east of the hall (warning only)",
+     house(replace=[("connection(hall, bedroom, east, 100).", "connection(hall, bedroom, west, 100).")]),
+     ["9 warning direction_geometry"])
+case("yaw_in_degrees",
+     "the bedroom's yaw written in degrees (90) instead of radians",
+     house(replace=[("waypoint(bedroom, 3.0, 0.0, 0.0).", "waypoint(bedroom, 3.0, 0.0, 90).")]),
+     ["14 error yaw_range"])
+case("task_script",
+     "a task script saved in the facts folder: skipped with a note, not read as facts",
+     "title(\"a morning\").\nstart(date(2026, 12, 13), 8:50).\nrobot(kitchen).\nrun_for(30).\n"
+     "tasks(house).\nat(9:01, door_closed(kitchen_door)).\n",
+     ["0 note task_script"])
 
 os.makedirs(OUT, exist_ok=True)
 for n, (name, header, body, expected, raw) in enumerate(cases, 1):
