@@ -811,6 +811,16 @@ TEST(Diagnostic, ToStringFormat) {
   d.severity = Diagnostic::Severity::Warning;
   d.code = "duplicate";
   EXPECT_EQ(d.to_string(), "house.pl:3:14: warning: unknown node x [duplicate]");
+  {
+    // A note about the file as a whole: no position.
+    Diagnostic note = d;
+    note.line = note.column = 0;
+    note.severity = Diagnostic::Severity::Note;
+    note.code = "task_script";
+    note.message = "a task script";
+    EXPECT_EQ(note.to_string(), "house.pl: note: a task script [task_script]");
+    EXPECT_STREQ(Diagnostic::severity_name(Diagnostic::Severity::Note), "note");
+  }
   FactsError one({d});
   EXPECT_EQ(std::string(one.what()), "0 errors in facts\n" + d.to_string());
   d.severity = Diagnostic::Severity::Error;
