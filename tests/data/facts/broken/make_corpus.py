@@ -331,11 +331,9 @@ case("yaw_in_degrees",
      "the bedroom's yaw written in degrees (90) instead of radians",
      house(replace=[("waypoint(bedroom, 3.0, 0.0, 0.0).", "waypoint(bedroom, 3.0, 0.0, 90).")]),
      ["14 error yaw_range"])
-case("task_script",
-     "a task script saved in the facts folder: skipped with a note, not read as facts",
-     "title(\"a morning\").\nstart(date(2026, 12, 13), 8:50).\nrobot(kitchen).\nrun_for(30).\n"
-     "tasks(house).\nat(9:01, door_closed(kitchen_door)).\n",
-     ["0 note task_script"])
+# A task script among the files is skipped with a note: tested through
+# `hestia check` in facts_corpus_test.cpp (CheckFiles), since the corpus
+# holds house facts only.
 
 os.makedirs(OUT, exist_ok=True)
 for n, (name, header, body, expected, raw) in enumerate(cases, 1):
