@@ -1036,7 +1036,9 @@ TEST_F(EngineTest, SyntaxErrorColumnInsideALine) {
   const auto ds = errors_in(engine().check_facts({f}));
   ASSERT_EQ(ds.size(), 1U);
   EXPECT_EQ(ds[0].line, 2);
-  EXPECT_TRUE(ds[0].column == 7 || ds[0].column == 8) << ds[0].to_string();  // the space or b
+  // At the name, with the fix: a name with spaces is quoted.
+  EXPECT_EQ(ds[0].column, 6) << ds[0].to_string();
+  EXPECT_NE(ds[0].message.find("quote names with spaces: 'a b'"), std::string::npos) << ds[0].to_string();
 }
 
 // Regression (fixed in 69263f0, finite/1): the cost check used to accept
