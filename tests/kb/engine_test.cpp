@@ -811,6 +811,16 @@ TEST(Diagnostic, ToStringFormat) {
   d.severity = Diagnostic::Severity::Warning;
   d.code = "duplicate";
   EXPECT_EQ(d.to_string(), "house.pl:3:14: warning: unknown node x [duplicate]");
+  {
+    // A note about the file as a whole: no position.
+    Diagnostic note = d;
+    note.line = note.column = 0;
+    note.severity = Diagnostic::Severity::Note;
+    note.code = "task_script";
+    note.message = "a task script";
+    EXPECT_EQ(note.to_string(), "house.pl: note: a task script [task_script]");
+    EXPECT_STREQ(Diagnostic::severity_name(Diagnostic::Severity::Note), "note");
+  }
   FactsError one({d});
   EXPECT_EQ(std::string(one.what()), "0 errors in facts\n" + d.to_string());
   d.severity = Diagnostic::Severity::Error;
@@ -847,6 +857,24 @@ TEST_F(EngineTest, MissingFactsFile) {
   EXPECT_EQ(ds[0].severity, Diagnostic::Severity::Error);
   EXPECT_THROW(engine().load_facts({missing}), FactsError);
   EXPECT_EQ(route("kitchen", "bathroom")->cost.as_int(), 400);
+}
+
+// A file named twice is read once: again, through its folder, by a
+// symlink, or by another relative path.
+TEST_F(EngineTest, ExpandFactsPathsListsAFileOnce) {
+  const fs::path dir = kData / "two_files";
+  const fs::path nodes = dir / "10_nodes.pl";
+  EXPECT_EQ(Engine::expand_facts_paths({nodes, nodes}), std::vector<fs::path>{nodes});
+  const auto with_folder = Engine::expand_facts_paths({nodes, dir});
+  ASSERT_EQ(with_folder.size(), 2U);
+  EXPECT_EQ(with_folder[0], nodes);
+  EXPECT_EQ(with_folder[1].filename(), "20_connections.pl");
+  EXPECT_EQ(Engine::expand_facts_paths({nodes, dir / "." / ".." / "two_files" / "10_nodes.pl"}).size(), 1U);
+  const fs::path link = tmp.path() / "link.pl";
+  fs::create_symlink(nodes, link);
+  EXPECT_EQ(Engine::expand_facts_paths({link, nodes}), std::vector<fs::path>{link});
+  // Read once, its facts are not duplicates of themselves.
+  EXPECT_TRUE(engine().check_facts(Engine::expand_facts_paths({dir, nodes, link})).empty());
 }
 
 TEST_F(EngineTest, ExpandFactsPaths) {
@@ -1008,7 +1036,9 @@ TEST_F(EngineTest, SyntaxErrorColumnInsideALine) {
   const auto ds = errors_in(engine().check_facts({f}));
   ASSERT_EQ(ds.size(), 1U);
   EXPECT_EQ(ds[0].line, 2);
-  EXPECT_TRUE(ds[0].column == 7 || ds[0].column == 8) << ds[0].to_string();  // the space or b
+  // At the name, with the fix: a name with spaces is quoted.
+  EXPECT_EQ(ds[0].column, 6) << ds[0].to_string();
+  EXPECT_NE(ds[0].message.find("quote names with spaces: 'a b'"), std::string::npos) << ds[0].to_string();
 }
 
 // Regression (fixed in 69263f0, finite/1): the cost check used to accept
