@@ -1,7 +1,8 @@
 # hestia::navigation — occupancy maps (ROS map_server YAML + PGM/PNG),
 # OMPL path planning with hazard keep-outs, pictures of the house.
 # Takes plain structs only: it does not depend on hestia::kb.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+# freetype (Debian's libopencv-contrib-dev) draws UTF-8 names in pictures.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs freetype)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # OMPL 1.5's omplConfig.cmake gives variables, no target; its pkg-config
@@ -20,7 +21,7 @@ target_include_directories(hestia_navigation PUBLIC include)
 target_include_directories(hestia_navigation SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(hestia_navigation
   PUBLIC opencv_core opencv_imgproc opencv_imgcodecs
-  PRIVATE hestia_ompl yaml-cpp Eigen3::Eigen hestia_warnings)
+  PRIVATE opencv_freetype hestia_ompl yaml-cpp Eigen3::Eigen hestia_warnings)
 
 # OctoMap from point clouds (octomap.cpp) and PCD reading (pcd_io.cpp, the
 # only file here that includes PCL: its headers are slow to compile).

@@ -11,6 +11,8 @@ PACKAGES=(
   swi-prolog-nox libsqlite3-dev sqlite3
   # perception and navigation
   libeigen3-dev libpcl-dev libopencv-dev libopencv-contrib-dev opencv-data liboctomap-dev libompl-dev
+  # the font pictures draw names in (UTF-8, through OpenCV's freetype module)
+  fonts-dejavu-core
   libboost-graph-dev
   # CLI, formats, logging, console line editing (libedit: BSD licence)
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libedit-dev

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <numbers>
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -135,6 +136,13 @@ OccupancyMap load_map_yaml(const std::filesystem::path& yaml) {
     throw MapError(yaml, "field 'mode'" + where(root["mode"]) + " must be trinary or scale, not '" + m.mode +
                              "' (raw is not supported)");
 
+  if (const YAML::Node n = root["north"]; n && !n.IsNull()) {
+    const double north = field<double>(yaml, root, "north", "radians counter-clockwise from +x, e.g. 1.5708");
+    if (!number_ok(north) || std::abs(north) > 2 * std::numbers::pi + 1e-9)
+      throw MapError(yaml, "field 'north'" + where(n) + " must be an angle in radians within [-2pi, 2pi], not " +
+                               n.Scalar() + " (degrees? 90 degrees is 1.5708)");
+    m.north = north;
+  }
   const std::filesystem::path image_path(image);
   m.image = image_path.is_absolute() ? image_path : yaml.parent_path() / image_path;
   std::error_code ec;
@@ -206,6 +214,10 @@ void save_map_yaml(const OccupancyMap& map, const std::filesystem::path& yaml) {
   std::snprintf(buf, sizeof buf, "origin: [%.6f, %.6f, %.6f]\n", map.origin().x, map.origin().y, map.origin().yaw);
   f << "image: " << pgm.filename().string() << "\nresolution: " << std::to_string(map.resolution()) << "\n"
     << buf << "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  if (map.metadata().north) {
+    std::snprintf(buf, sizeof buf, "north: %.6f\n", *map.metadata().north);
+    f << buf;
+  }
   f.close();
   if (!f) throw MapError(yaml, "cannot write the map YAML: check that the folder exists and is writable");
 }

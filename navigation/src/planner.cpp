@@ -275,6 +275,22 @@ std::vector<Point2> simplify(const ClearanceGrid& grid, std::vector<Point2> pts)
   return pts;
 }
 
+// Every pose faces the next pose of the route; the route's last keeps its
+// waypoint's yaw, and so does a pose with its next one at the same place.
+void face_next(std::vector<Segment>& segments) {
+  // The route's poses in order, each once: a segment's first pose is the
+  // previous segment's last.
+  std::vector<Pose2*> route;
+  for (auto& s : segments)
+    for (std::size_t k = route.empty() ? 0 : 1; k < s.poses.size(); ++k) route.push_back(&s.poses[k]);
+  for (std::size_t k = 0; k + 1 < route.size(); ++k) {
+    const double dx = route[k + 1]->x - route[k]->x, dy = route[k + 1]->y - route[k]->y;
+    if (dx != 0 || dy != 0) route[k]->yaw = std::atan2(dy, dx);
+  }
+  for (std::size_t i = 1; i < segments.size(); ++i)
+    segments[i].poses.front().yaw = segments[i - 1].poses.back().yaw;
+}
+
 std::vector<Point2> plan_segment(const ClearanceGrid& grid, const Waypoint& a, const Waypoint& b,
                                  const PlanOptions& options, unsigned seed) {
   const Point2 pa{a.x, a.y}, pb{b.x, b.y};
@@ -359,30 +375,38 @@ std::vector<Segment> plan_route(const ClearanceGrid& grid, const std::vector<Way
     const std::string why = grid.blocked_reason(w.x, w.y);
     if (!why.empty()) throw BlockedWaypointError(w.node, why);
   }
+  // Pass-through waypoints the straight way goes past are left out.
+  std::vector<Waypoint> kept;
+  std::vector<std::vector<std::string>> passed(1);  // passed[k]: left out before kept[k]
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const Waypoint& w = waypoints[i];
+    if (!kept.empty() && w.pass_through && i + 1 < waypoints.size() &&
+        grid.segment_free({kept.back().x, kept.back().y}, {waypoints[i + 1].x, waypoints[i + 1].y})) {
+      passed.back().push_back(w.node);
+      continue;
+    }
+    kept.push_back(w);
+    passed.emplace_back();
+  }
   std::vector<Segment> segments;
-  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
-    const Waypoint& a = waypoints[i];
-    const Waypoint& b = waypoints[i + 1];
+  for (std::size_t i = 0; i + 1 < kept.size(); ++i) {
+    const Waypoint& a = kept[i];
+    const Waypoint& b = kept[i + 1];
     const auto t0 = std::chrono::steady_clock::now();
     const unsigned seed = options.seed == 0 ? 0u : options.seed + static_cast<unsigned>(i);
     const std::vector<Point2> pts = plan_segment(grid, a, b, options, seed);
     Segment s;
     s.from = a.node;
     s.to = b.node;
-    for (std::size_t k = 0; k < pts.size(); ++k) {
-      double yaw = 0;
-      if (k == 0)
-        yaw = a.yaw;
-      else if (k + 1 == pts.size())
-        yaw = b.yaw;
-      else
-        yaw = std::atan2(pts[k + 1].y - pts[k].y, pts[k + 1].x - pts[k].x);
-      s.poses.push_back({pts[k].x, pts[k].y, yaw});
-    }
+    s.passed = std::move(passed[i + 1]);
+    for (const Point2& p : pts) s.poses.push_back({p.x, p.y, 0});
+    s.poses.front().yaw = a.yaw;
+    s.poses.back().yaw = b.yaw;
     s.length_m = polyline_length(s.poses);
     s.planning_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     segments.push_back(std::move(s));
   }
+  face_next(segments);
   return segments;
 }
 

@@ -43,15 +43,31 @@ void expect_collision_free(const ClearanceGrid& g, const Segment& s) {
   }
 }
 
+// The segment runs from a's waypoint to b's, its first pose facing its
+// second (headings: see face_next_across below).
 void expect_ends_at(const Segment& s, const Waypoint& a, const Waypoint& b) {
   EXPECT_EQ(s.from, a.node);
   EXPECT_EQ(s.to, b.node);
   EXPECT_DOUBLE_EQ(s.poses.front().x, a.x);
   EXPECT_DOUBLE_EQ(s.poses.front().y, a.y);
-  EXPECT_DOUBLE_EQ(s.poses.front().yaw, a.yaw);
+  EXPECT_NEAR(s.poses.front().yaw, std::atan2(s.poses[1].y - a.y, s.poses[1].x - a.x), 1e-12);
   EXPECT_DOUBLE_EQ(s.poses.back().x, b.x);
   EXPECT_DOUBLE_EQ(s.poses.back().y, b.y);
-  EXPECT_DOUBLE_EQ(s.poses.back().yaw, b.yaw);
+}
+
+// Every pose faces the next of the route (a segment's last faces the next
+// segment's second) and the route's last keeps its waypoint's yaw, as
+// `hestia waypoints` (kb/prolog/waypoints.pl) does.
+void expect_faces_next(const std::vector<Segment>& segs, double last_yaw) {
+  std::vector<Pose2> route;
+  for (const auto& s : segs)
+    for (std::size_t k = route.empty() ? 0 : 1; k < s.poses.size(); ++k) route.push_back(s.poses[k]);
+  for (std::size_t k = 0; k + 1 < route.size(); ++k)
+    EXPECT_NEAR(route[k].yaw, std::atan2(route[k + 1].y - route[k].y, route[k + 1].x - route[k].x), 1e-12)
+        << "pose " << k;
+  EXPECT_DOUBLE_EQ(route.back().yaw, last_yaw);
+  for (std::size_t i = 1; i < segs.size(); ++i)
+    EXPECT_DOUBLE_EQ(segs[i].poses.front().yaw, segs[i - 1].poses.back().yaw) << "segment " << i;
 }
 
 double length(const Segment& s) {
@@ -150,10 +166,62 @@ TEST(Plan, AroundTheWallCollisionFree) {
     EXPECT_GT(max_y, 2.45);
     EXPECT_LT(segs[i].length_m, 8.0);
   }
-  // Intermediate poses face the next pose.
-  const auto& p = segs[0].poses;
-  for (std::size_t k = 1; k + 1 < p.size(); ++k)
-    EXPECT_NEAR(p[k].yaw, std::atan2(p[k + 1].y - p[k].y, p[k + 1].x - p[k].x), 1e-12);
+  expect_faces_next(segs, w.back().yaw);
+}
+
+// Straight segments: the plan's poses are the route's waypoints with the
+// yaws `hestia waypoints` gives them (each facing the next, the last its
+// own; two at one place keep the first's yaw).
+TEST(Plan, HeadingsAreThoseOfWaypoints) {
+  const OccupancyMap m = walled_map();
+  const std::vector<Waypoint> w{{"a", 0.5, 0.5, 2.0}, {"b", 1.5, 0.5, 2.0}, {"c", 1.5, 1.5, 0.3},
+                                {"c2", 1.5, 1.5, 0.7}, {"d", 0.5, 2.5, -1.0}};
+  const auto segs = plan_route(m, w, {});
+  ASSERT_EQ(segs.size(), 4u);
+  EXPECT_DOUBLE_EQ(segs[0].poses.front().yaw, 0.0);                            // a faces b (east)
+  EXPECT_DOUBLE_EQ(segs[0].poses.back().yaw, std::atan2(1.0, 0.0));            // b faces c (north)
+  EXPECT_DOUBLE_EQ(segs[1].poses.front().yaw, std::atan2(1.0, 0.0));
+  EXPECT_DOUBLE_EQ(segs[1].poses.back().yaw, 0.3);                             // c is where c2 is: its own
+  EXPECT_DOUBLE_EQ(segs[3].poses.front().yaw, std::atan2(1.0, -1.0));          // c2 faces d
+  EXPECT_DOUBLE_EQ(segs[3].poses.back().yaw, -1.0);                            // the last keeps its yaw
+}
+
+// Rooms the route only crosses: left out when the straight way past them
+// is free, kept (and planned round the wall) when it is not.
+TEST(Plan, PassThroughWaypointLeftOutWhenTheWayPastIsFree) {
+  const OccupancyMap m = walled_map();
+  // door_w -> room (north, off the line) -> door_e, all west of the wall.
+  const std::vector<Waypoint> w{{"door_w", 0.5, 0.5, 0}, {"room", 1.2, 2.5, 0, true}, {"door_e", 2.0, 0.5, 0}};
+  const auto segs = plan_route(m, w, {});
+  ASSERT_EQ(segs.size(), 1u);
+  EXPECT_EQ(segs[0].from, "door_w");
+  EXPECT_EQ(segs[0].to, "door_e");
+  EXPECT_EQ(segs[0].passed, std::vector<std::string>{"room"});
+  EXPECT_EQ(segs[0].poses.size(), 2u);
+  EXPECT_NEAR(segs[0].length_m, 1.5, 1e-9);
+  // Not marked pass-through: the route goes to it.
+  auto stop = w;
+  stop[1].pass_through = false;
+  const auto via = plan_route(m, stop, {});
+  ASSERT_EQ(via.size(), 2u);
+  EXPECT_TRUE(via[0].passed.empty());
+  EXPECT_EQ(via[0].to, "room");
+}
+
+TEST(Plan, PassThroughWaypointKeptWhenTheWayPastIsBlocked) {
+  const OccupancyMap m = walled_map();
+  // The wall (x 2.4..2.6, open above y = 2.2) lies between the doors; the
+  // room is in the gap above it, so going by it is the way.
+  const std::vector<Waypoint> w{{"door_w", 1.0, 0.5, 0}, {"room", 2.5, 2.6, 0, true}, {"door_e", 4.0, 0.5, 0}};
+  const auto segs = plan_route(m, w, {});
+  ASSERT_EQ(segs.size(), 2u);
+  EXPECT_EQ(segs[0].to, "room");
+  EXPECT_TRUE(segs[0].passed.empty());
+  EXPECT_TRUE(segs[1].passed.empty());
+  // The first and last are kept even when marked.
+  auto ends = w;
+  ends.front().pass_through = ends.back().pass_through = true;
+  EXPECT_EQ(plan_route(m, ends, {}).size(), 2u);
 }
 
 TEST(Plan, SeededPlansRepeat) {

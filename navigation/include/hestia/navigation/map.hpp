@@ -12,6 +12,7 @@
 //     origin + R(yaw) * ((col + 0.5) * res, (rows - 1 - row + 0.5) * res).
 // - Cell values follow nav_msgs/OccupancyGrid: 0 free, 100 occupied, -1
 //   unknown; mode `scale` also gives 1..99 between the thresholds.
+// - `north` (optional, Hestia's): see MapMetadata::north.
 // - Image values: p = (255 - v) / 255 (negate: 0), or v / 255 (negate: 1),
 //   with v the mean of the colour channels (alpha ignored; 16-bit images are
 //   scaled to 8 bits). p > occupied_thresh: occupied; p < free_thresh: free;
@@ -66,6 +67,12 @@ struct MapMetadata {
   double occupied_thresh = 0.65;
   double free_thresh = 0.196;
   std::string mode = "trinary";  // trinary | scale
+  // Hestia's addition, optional (map_server ignores keys it does not know):
+  // `north: YAW`, the direction of geographic north in the map frame
+  // (radians, counter-clockwise from +x, within [-2pi, 2pi]; 1.5708 when
+  // +y is north, REP-103's ENU convention). Pictures draw a north arrow
+  // only when it is given.
+  std::optional<double> north;
 };
 
 class OccupancyMap {

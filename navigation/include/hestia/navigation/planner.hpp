@@ -16,8 +16,18 @@
 //   when it is valid, else `attempts` runs of OMPL RRTConnect in R^2, each
 //   shortened by repeated greedy shortcutting, keeping the shortest; all
 //   within `time_budget_s` for the segment (runs that would exceed it are
-//   skipped). Poses carry the heading of travel; the first
-//   and last pose of a segment are the waypoints themselves (their yaw).
+//   skipped). The first and last pose of a segment are the waypoints
+//   themselves.
+// - Headings, the rule of `hestia waypoints` (kb/prolog/waypoints.pl): every
+//   pose faces the next pose of the route (across segments: a segment's
+//   last pose faces the next segment's second), except the route's last
+//   pose, which keeps its waypoint's yaw; a pose whose next pose is at the
+//   same place keeps its waypoint's yaw (or the heading before it).
+// - Pass-through waypoints (Waypoint::pass_through, e.g. a room the route
+//   only crosses): when the straight piece from the previous waypoint kept
+//   to the next waypoint is free, the waypoint is left out, so the path
+//   does not detour to it; it is named in the segment's `passed`. The
+//   first and last waypoints are always kept.
 // - Determinism: with `seed` != 0 the samplers of segment i are seeded from
 //   seed + i, so the same inputs give the same paths whatever else ran in
 //   the process before (OMPL's global seed is not touched), as long as all
@@ -46,6 +56,8 @@ namespace hestia::navigation {
 struct Waypoint {
   std::string node;
   double x = 0, y = 0, yaw = 0;
+  // May be left out when the way straight past it is free (see above).
+  bool pass_through = false;
 };
 
 struct Circle {
@@ -79,6 +91,7 @@ struct PlanOptions {
 struct Segment {
   std::string from, to;
   std::vector<Pose2> poses;  // first = from's waypoint, last = to's waypoint
+  std::vector<std::string> passed;  // pass-through waypoints left out between them, in order
   double length_m = 0;
   double planning_ms = 0;
 };
