@@ -21,6 +21,7 @@ const cv::Scalar kEdge(200, 120, 40), kNode(200, 120, 40), kOpen(40, 170, 40), k
 
 // Text in pixels high (the font's em size): door and hazard names, room
 // names, the key.
+constexpr double kHazardAlpha = 0.45;  // hazards' shade over the map
 constexpr int kSmallText = 11, kRoomText = 14, kKeyText = 12;
 
 // Names drawn in UTF-8 through FreeType, or, when the font cannot be
@@ -206,7 +207,7 @@ Picture draw(const OccupancyMap& map, const Scene& scene, const RenderOptions& o
       if (pts.size() >= 3) cv::fillPoly(overlay, std::vector<std::vector<cv::Point>>{pts}, kHazard, cv::LINE_AA);
     }
   }
-  cv::addWeighted(overlay, 0.45, img, 0.55, 0, img);
+  cv::addWeighted(overlay, kHazardAlpha, img, 1 - kHazardAlpha, 0, img);
   for (const auto& h : scene.hazards) {
     cv::Point at;
     if (const auto* c = std::get_if<Circle>(&h.shape))
@@ -292,7 +293,8 @@ Picture draw(const OccupancyMap& map, const Scene& scene, const RenderOptions& o
   entry(any_occupied, "wall / obstacle", Mark::Area, kOccupied);
   entry(any_unknown, "unknown", Mark::Area, kUnknown);
   entry(any_tint, "room found (one tint each)", Mark::Area, cv::Scalar(pastel(1)[0], pastel(1)[1], pastel(1)[2]));
-  entry(!scene.hazards.empty(), "hazard", Mark::Area, kHazard);
+  // As the map shows it: blended over the white floor.
+  entry(!scene.hazards.empty(), "hazard", Mark::Area, kHazard * kHazardAlpha + kFree * (1 - kHazardAlpha));
   entry(any_edge, "connection", Mark::Line, kEdge);
   entry(door_open, "door open", Mark::Square, kOpen);
   entry(door_closed, "door closed", Mark::Square, kClosed);

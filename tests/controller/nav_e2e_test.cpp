@@ -387,4 +387,93 @@ TEST_F(Nav, MapUnwritablePng) {
   EXPECT_EQ(json::parse(r.out)["error"], "png_error");
 }
 
+
+// ---------------------------------------------------------------------------
+// Plans' headings; pictures' key, start and goal, north and UTF-8 names.
+
+const fs::path kThesis = fs::path(HESTIA_SOURCE_DIR) / "facts" / "thesis_house.pl";
+const fs::path kUnicode = fs::path(HESTIA_SOURCE_DIR) / "tests" / "data" / "unicode_house";
+
+// The thesis house has no map: a free 16 m x 13 m one with walls round it.
+fs::path thesis_map(const fs::path& dir) {
+  cv::Mat img(130, 160, CV_8UC1, cv::Scalar(254));
+  cv::rectangle(img, cv::Rect(0, 0, 160, 130), cv::Scalar(0), 1);
+  cv::imwrite((dir / "thesis.pgm").string(), img);
+  std::ofstream(dir / "thesis.yaml") << "image: thesis.pgm\nresolution: 0.1\norigin: [-5.0, -6.0, 0.0]\nnegate: 0\n"
+                                        "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  return dir / "thesis.yaml";
+}
+
+// `hestia plan` poses face the next pose as `hestia waypoints` poses do,
+// the last keeping its node's yaw: on free floor every segment is straight,
+// so the plan's poses are the waypoints'.
+TEST_F(Nav, PlanHeadingsAreThoseOfWaypoints) {
+  const std::string map = thesis_map(dir_).string();
+  Result w = hestia({"waypoints", "kitchen", "bathroom", "--format", "json", "--facts", kThesis.string()});
+  ASSERT_EQ(w.code, 0) << w.err;
+  Result p = hestia({"plan", "kitchen", "bathroom", "--json", "--facts", kThesis.string(), "--map", map});
+  ASSERT_EQ(p.code, 0) << p.err;
+  const json poses = json::parse(w.out)["poses"], segs = json::parse(p.out)["segments"];
+  ASSERT_EQ(segs.size() + 1, poses.size()) << p.out;
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    ASSERT_EQ(segs[i]["poses"].size(), 2u) << segs[i].dump();
+    EXPECT_EQ(segs[i]["from"], poses[i]["node"]);
+    EXPECT_NEAR(segs[i]["poses"][0]["yaw"].get<double>(), poses[i]["yaw"].get<double>(), 1e-9) << poses[i]["node"];
+    EXPECT_NEAR(segs[i]["poses"][1]["yaw"].get<double>(), poses[i + 1]["yaw"].get<double>(), 1e-9)
+        << poses[i + 1]["node"];
+  }
+  // The last keeps bathroom's own yaw (-1.5708); kitchen faces door_one (east).
+  EXPECT_NEAR(segs.back()["poses"][1]["yaw"].get<double>(), -1.5708, 1e-9);
+  EXPECT_NEAR(segs[0]["poses"][0]["yaw"].get<double>(), 0.0, 1e-9);
+}
+
+int pixels_like(const cv::Mat& img, const cv::Rect& box, const cv::Vec3b& colour, int tolerance) {
+  int n = 0;
+  const cv::Rect in = box & cv::Rect(0, 0, img.cols, img.rows);
+  for (int r = in.y; r < in.y + in.height; ++r)
+    for (int c = in.x; c < in.x + in.width; ++c) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(r, c);
+      if (std::abs(p[0] - colour[0]) <= tolerance && std::abs(p[1] - colour[1]) <= tolerance &&
+          std::abs(p[2] - colour[2]) <= tolerance)
+        ++n;
+    }
+  return n;
+}
+
+// The picture of a plan: start and goal marked at their waypoints, a key
+// below the map with a scale bar of a round length and (the map YAML has
+// `north`) a north arrow; the names are UTF-8 and drawn without warnings.
+TEST_F(Nav, PlanPictureHasAKeyMarkersAndNorth) {
+  const fs::path png = dir_ / "plan.png";
+  Result r = hestia({"plan", "cocina", "baño", "--png", png.string(), "--facts", (kUnicode / "house.pl").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("font"), std::string::npos) << r.err;
+  const cv::Mat img = cv::imread(png.string());
+  ASSERT_FALSE(img.empty());
+  const nav::OccupancyMap map = nav::load_map_yaml(kUnicode / "map.yaml");
+  const int scale = 2, map_rows = map.rows() * scale;  // all known: no crop
+  ASSERT_GT(img.rows, map_rows + 30) << "no key below the map";
+  auto box = [&](double x, double y) {
+    const cv::Point2d p = map.world_to_image(x, y);
+    return cv::Rect(static_cast<int>(p.x * scale) - 6, static_cast<int>(p.y * scale) - 6, 13, 13);
+  };
+  EXPECT_GT(pixels_like(img, box(1.0, 1.5), {160, 160, 0}, 12), 40);  // start: cocina
+  EXPECT_GT(pixels_like(img, box(7.0, 1.5), {0, 0, 0}, 2), 40);       // goal: baño
+  const cv::Rect key(0, map_rows + 1, img.cols, img.rows - map_rows - 1);
+  // The scale bar: 2 m at 0.05 m a cell and 2 px a cell is 80 px of black.
+  int longest = 0;
+  for (int y = key.y; y < key.y + key.height; ++y)
+    for (int x = key.x, run = 0; x < key.x + key.width; ++x) {
+      run = img.at<cv::Vec3b>(y, x) == cv::Vec3b(0, 0, 0) ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+  EXPECT_EQ(longest, 80);
+  EXPECT_GT(pixels_like(img, key, {60, 20, 20}, 4), 20) << "no north arrow";
+  // The thesis house drawn on a blank canvas has no north.
+  const fs::path blank = dir_ / "thesis.png";
+  ASSERT_EQ(hestia({"map", "--png", blank.string()}).code, 0);
+  const cv::Mat t = cv::imread(blank.string());
+  EXPECT_EQ(pixels_like(t, cv::Rect(0, 0, t.cols, t.rows), {60, 20, 20}, 4), 0);
+}
+
 }  // namespace
