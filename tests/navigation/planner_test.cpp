@@ -1,6 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
 #include <opencv2/imgproc.hpp>
 
 #include "hestia/navigation/map.hpp"
@@ -324,6 +329,83 @@ TEST(PlanAws, AcrossTheRealHouse) {
     expect_collision_free(g, segs[i]);
     EXPECT_LT(segs[i].planning_ms, 1000.0);
   }
+}
+
+
+// The bundled houses' own waypoints, read from their facts files
+// (`waypoint(Node, X, Y, Yaw).` lines), so the tests follow the facts.
+std::map<std::string, Waypoint> waypoints_of(const std::filesystem::path& facts) {
+  std::ifstream in(facts);
+  const std::regex line(R"(^waypoint\(\s*'?([^,']+)'?\s*,\s*(-?[0-9.]+)\s*,\s*(-?[0-9.]+)\s*,\s*(-?[0-9.]+)\s*\)\.)");
+  std::map<std::string, Waypoint> out;
+  std::smatch m;
+  for (std::string l; std::getline(in, l);)
+    if (std::regex_search(l, m, line)) out[m[1]] = {m[1], std::stod(m[2]), std::stod(m[3]), std::stod(m[4])};
+  return out;
+}
+
+std::vector<Waypoint> route_of(const std::map<std::string, Waypoint>& w, const std::vector<std::string>& nodes,
+                               const std::set<std::string>& through) {
+  std::vector<Waypoint> out;
+  for (const auto& n : nodes) {
+    out.push_back(w.at(n));
+    out.back().pass_through = through.count(n) != 0;
+  }
+  return out;
+}
+
+// The thesis house (no map of its own: free floor round its waypoints):
+// kitchen -> living_room crosses the corridor, a room; the straight way
+// from interior_corridor_one to interior_corridor_two is free, so the
+// corridor's centre is no stop. A hazard on that way keeps it.
+TEST(PlanHouses, ThesisCorridorIsPassedWhenTheWayIsFree) {
+  const auto w = waypoints_of(std::filesystem::path(HESTIA_SOURCE_DIR) / "facts" / "thesis_house.pl");
+  ASSERT_EQ(w.size(), 12u);
+  cv::Mat v(130, 160, CV_8SC1, cv::Scalar(0));
+  MapMetadata meta;
+  meta.resolution = 0.1;
+  meta.origin = {-5.0, -6.0, 0};
+  const OccupancyMap m(v, meta);
+  const auto route = route_of(w, {"kitchen", "door_one", "interior_corridor_one", "corridor", "interior_corridor_two",
+                                  "door_two", "living_room"},
+                              {"corridor"});
+  const auto free_way = plan_route(m, route, {});
+  ASSERT_EQ(free_way.size(), 5u);
+  EXPECT_EQ(free_way[2].from, "interior_corridor_one");
+  EXPECT_EQ(free_way[2].to, "interior_corridor_two");
+  EXPECT_EQ(free_way[2].passed, std::vector<std::string>{"corridor"});
+  EXPECT_EQ(free_way[2].poses.size(), 2u);
+  // A box on the corridor between interior_corridor_one and the corridor's centre.
+  const std::vector<Hazard> box{{"box", "clutter", Circle{2.6, 0.0, 0.3}}};
+  const auto blocked = plan_route(m, route, box);
+  ASSERT_EQ(blocked.size(), 6u);
+  EXPECT_EQ(blocked[2].to, "corridor");
+  for (const auto& s : blocked) EXPECT_TRUE(s.passed.empty()) << s.from << " -> " << s.to;
+}
+
+// The AWS small house on its real map: from folding_door_01_001 to
+// folding_door_02_001 the route crosses the living room, and the straight
+// way between the doors is clear of its furniture: the living room's centre
+// is no stop. A hazard halfway along that way keeps it.
+TEST(PlanHouses, AwsLivingRoomIsPassedWhenTheWayIsFree) {
+  const std::filesystem::path house = std::filesystem::path(HESTIA_SOURCE_DIR) / "examples" / "aws_small_house";
+  const OccupancyMap m = load_map_yaml(house / "map.yaml");
+  const auto w = waypoints_of(house / "house.pl");
+  ASSERT_EQ(w.size(), 8u);
+  const auto route = route_of(w, {"folding_door_01_001", "living_room", "folding_door_02_001"}, {"living_room"});
+  const auto free_way = plan_route(m, route, {});
+  ASSERT_EQ(free_way.size(), 1u);
+  EXPECT_EQ(free_way[0].passed, std::vector<std::string>{"living_room"});
+  EXPECT_EQ(free_way[0].poses.size(), 2u);
+  const std::vector<Hazard> spill{
+      {"spill", "liquid", Circle{(route[0].x + route[2].x) / 2, (route[0].y + route[2].y) / 2, 0.3}}};
+  const ClearanceGrid g(m, spill, PlanOptions{});
+  ASSERT_FALSE(g.segment_free({route[0].x, route[0].y}, {route[2].x, route[2].y}));
+  const auto blocked = plan_route(g, route, {});
+  ASSERT_EQ(blocked.size(), 2u);
+  EXPECT_EQ(blocked[0].to, "living_room");
+  EXPECT_TRUE(blocked[0].passed.empty());
+  for (const auto& s : blocked) expect_collision_free(g, s);
 }
 
 }  // namespace
