@@ -198,6 +198,17 @@ struct Session::Impl {
       fail(command, "unknown_" + kind, msg, json{{kind, name}, {"suggestions", s}});
       return;
     }
+    if (formal == "existence_error" && f.args().size() == 2 && f.args()[0].is_atom() &&
+        f.args()[0].as_atom() == "procedure") {
+      // The house tests' wording and suggestions ("did you mean route/3?").
+      std::string msg = e.what();
+      try {
+        if (auto s = engine().first("unknown_predicate_text(PI, T)", {{"PI", f.args()[1]}})) msg = (*s)["T"].text();
+      } catch (const kb::Error&) {
+      }
+      fail(command, "unknown_predicate", msg, json{{"predicate", f.args()[1].to_prolog()}});
+      return;
+    }
     if (formal == "time_limit_exceeded" || formal == "resource_error") {
       fail(command, formal,
            std::string(e.what()) + " (the goal was stopped by its limits; see --time-limit and --inferences)");
@@ -214,6 +225,32 @@ struct Session::Impl {
 
   // --- commands ---------------------------------------------------------------
 
+  // The examples of `help` (and of usage errors) in the names of the house in
+  // force: routes from its first room to its last and to its third, `why`
+  // from the last but one to the first, its first door. Without rooms (or
+  // doors) the example stays as written for the bundled house.
+  std::string example_of(const CommandInfo& c) {
+    const std::string name = c.name;
+    if (name != "route" && name != "why" && name != "open" && name != "close" && name != "GOAL.") return c.example;
+    try {
+      if (name == "open" || name == "close") {
+        auto d = engine().first("house:door(D)");
+        return d && (*d)["D"].is_atom() ? name + " " + (*d)["D"].as_atom() : c.example;
+      }
+      std::vector<std::string> rooms;
+      for (const auto& r : engine().query("house:room(R)"))
+        if (r["R"].is_atom()) rooms.push_back(r["R"].as_atom());
+      const std::size_t n = rooms.size();
+      if (n < 2) return c.example;
+      if (name == "route") return "route " + rooms[0] + " " + rooms[n - 1];
+      if (name == "why") return "why " + rooms[n >= 3 ? n - 2 : 1] + " " + rooms[0];
+      const std::string to = rooms[std::min<std::size_t>(2, n - 1)];
+      return "route(" + Value::atom(rooms[0]).to_prolog() + ", " + Value::atom(to).to_prolog() + ", R).";
+    } catch (const kb::Error&) {
+      return c.example;
+    }
+  }
+
   void help() {
     json list = json::array();
     std::size_t w = 0;
@@ -223,20 +260,20 @@ struct Session::Impl {
       for (const auto& c : commands()) {
         out << "  " << std::left << std::setw(static_cast<int>(w)) << c.usage << std::right << "  " << c.summary
             << "\n"
-            << "  " << std::string(w, ' ') << "  e.g. " << paint(c.example, "1") << "\n";
+            << "  " << std::string(w, ' ') << "  e.g. " << paint(example_of(c), "1") << "\n";
       }
       out << "Goals run read-only, under a time limit of " << a.time_limit << " s and " << a.inferences
           << " inferences.\n";
     }
     for (const auto& c : commands())
-      list.push_back({{"name", c.name}, {"usage", c.usage}, {"summary", c.summary}, {"example", c.example}});
+      list.push_back({{"name", c.name}, {"usage", c.usage}, {"summary", c.summary}, {"example", example_of(c)}});
     ok({{"command", "help"}, {"ok", true}, {"commands", list}});
   }
 
   bool args_ok(const std::string& cmd, const std::vector<std::string>& w, std::size_t n) {
     if (w.size() == n + 1) return true;
     const CommandInfo* c = find_command(cmd);
-    fail(cmd, "usage", std::string("usage: ") + c->usage + "   e.g. " + c->example);
+    fail(cmd, "usage", std::string("usage: ") + c->usage + "   e.g. " + example_of(*c));
     return false;
   }
 
@@ -558,7 +595,26 @@ struct Session::Impl {
     return false;
   }
 
-  void run_goal(std::string text, const std::function<bool()>& want_more) {
+  // Ctrl-C (interactive): the goal was interrupted.
+  struct Interrupted {};
+
+  // The goal's next solution; with an interrupter, Ctrl-C meanwhile stops
+  // the goal (throwing Interrupted), even if a solution came back first.
+  static std::optional<kb::Solution> step(kb::Query& q, Interrupter* intr) {
+    if (!intr) return q.next();
+    intr->arm();
+    std::optional<kb::Solution> s;
+    try {
+      s = q.next();
+    } catch (...) {
+      if (intr->disarm()) throw Interrupted{};
+      throw;
+    }
+    if (intr->disarm()) throw Interrupted{};
+    return s;
+  }
+
+  void run_goal(std::string text, const std::function<bool()>& want_more, Interrupter* intr) {
     text = trim(text);
     if (!text.empty() && text.back() == '.') text.pop_back();
     if (text.size() > kMaxGoalText) {
@@ -580,7 +636,7 @@ struct Session::Impl {
       }
       if (!oq) oq.emplace(engine().query(text, {}, limits));  // the user's own syntax error, if any
       kb::Query& q = *oq;
-      std::optional<kb::Solution> cur = q.next();
+      std::optional<kb::Solution> cur = step(q, intr);
       if (!cur && !json_mode()) out << "false.\n";
       while (cur) {
         ++count;
@@ -599,14 +655,14 @@ struct Session::Impl {
             break;
           }
           out << ";\n" << std::flush;
-          cur = q.next();
+          cur = step(q, intr);
           if (!cur) out << "false.\n";
           continue;
         }
         std::optional<kb::Solution> nxt;
         if (count < a.max_solutions) {
           try {
-            nxt = q.next();
+            nxt = step(q, intr);
           } catch (...) {
             if (!json_mode()) out << answer_text(*cur) << " ;\n";
             throw;
@@ -617,6 +673,11 @@ struct Session::Impl {
         if (!json_mode()) out << answer_text(*cur) << (nxt || truncated ? " ;" : ".") << "\n";
         cur = std::move(nxt);
       }
+    } catch (const Interrupted&) {
+      // After the echoed ^C, on a line of its own.
+      out << "\n" << std::flush;
+      fail("query", "interrupted", "interrupted: the goal was stopped (Ctrl-C)");
+      return;
     } catch (const kb::PrologError& e) {
       out << std::flush;
       prolog_fail("query", e);
@@ -694,7 +755,7 @@ bool Session::command(const std::string& line) {
 void Session::goal(const std::string& text) {
   impl_->started = std::chrono::steady_clock::now();
   try {
-    impl_->run_goal(text, want_more);
+    impl_->run_goal(text, want_more, interrupter);
   } catch (const std::exception& e) {
     impl_->fail("query", "internal", e.what());
   }
@@ -731,6 +792,18 @@ std::vector<std::string> Session::names() {
     for (const char* g : {"node(X)", "house:door(X)", "house:person(X, _)"})
       for (const auto& s : impl_->engine().query(g))
         if (s["X"].is_atom()) out.push_back(s["X"].as_atom());
+  } catch (const kb::Error&) {
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::vector<std::string> Session::predicates() {
+  std::vector<std::string> out;
+  try {
+    for (const auto& s : impl_->engine().query("visible_predicate(N/A)"))
+      if (s["N"].is_atom()) out.push_back(s["N"].as_atom() + (s["A"].as_int() > 0 ? "(" : ""));
   } catch (const kb::Error&) {
   }
   std::sort(out.begin(), out.end());

@@ -21,9 +21,16 @@
 //   goal without solutions or a missing route is an answer, not a failure.
 // - Interactive (stdin and stdout terminals): libedit line editing with the
 //   prompt `hestia> ` (`|    ` for goal continuation lines), persistent
-//   history (history_file, default $XDG_DATA_HOME/hestia/console_history),
-//   tab completion of commands and of node, door and person names, `;` for
-//   the next solution and Enter to stop, colour unless NO_COLOR is set.
+//   history (history_file, default $XDG_DATA_HOME/hestia/console_history; a
+//   goal typed over several lines is one entry), tab completion of commands,
+//   of the predicates a goal can call (`name(`) and of node, door and person
+//   names, `;` for the next solution and Enter to stop, colour unless
+//   NO_COLOR is set. Ctrl-C stops a running goal ("interrupted", the prompt
+//   comes back), clears the line at the prompt and never ends the session;
+//   `quit` or end of input (Ctrl-D) leaves with exit code 0, whatever
+//   failed before (each error was shown as it came).
+// - `help` shows its examples in the loaded house's names; an unknown
+//   predicate in a goal gets the house tests' "did you mean route/3?".
 // - `open D` / `close D` go through KnowledgeBase::set_door_state (store
 //   first, engine second) with source "console"; the state file is created
 //   if absent. `reload` re-reads the facts files: a bad edit is reported

@@ -1,19 +1,26 @@
 // The interactive front end of `hestia console`: libedit (BSD licence)
 // through its readline-compatible API.
 #include <editline/readline.h>
+#include <pthread.h>
+#include <semaphore.h>
 #include <signal.h>
 #include <termios.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 #include "console_internal.hpp"
+#include "hestia/kb/engine.hpp"
 
 namespace hestia::controller::console {
 namespace {
@@ -21,9 +28,14 @@ namespace {
 namespace fs = std::filesystem;
 
 // Completion candidates: set before each readline() call; libedit's
-// callbacks are plain functions.
-std::vector<std::string> g_commands;
+// callbacks are plain functions. The first word of a line completes to a
+// command or a predicate (`rou` -> `route` and `route(`); later words of a
+// command to node, door and person names; later words of a goal (and goal
+// continuation lines) to predicates and names.
+std::vector<std::string> g_commands;  // commands, then predicates
 std::vector<std::string> g_names;
+std::vector<std::string> g_goal_words;  // predicates, then names
+bool g_continuing = false;              // reading a goal's continuation line
 const std::vector<std::string>* g_candidates = nullptr;
 
 char* next_candidate(const char* text, int state) {
@@ -39,12 +51,21 @@ char* next_candidate(const char* text, int state) {
 
 char** complete(const char* text, int start, int /*end*/) {
   rl_attempted_completion_over = 1;  // never fall back to file names
-  bool first_word = true;
-  for (int i = 0; i < start && rl_line_buffer && rl_line_buffer[i]; ++i)
-    if (rl_line_buffer[i] != ' ' && rl_line_buffer[i] != '\t') first_word = false;
-  g_candidates = first_word ? &g_commands : &g_names;
-  return rl_completion_matches(text, next_candidate);
+  const std::string before(rl_line_buffer ? rl_line_buffer : "", static_cast<std::size_t>(std::max(start, 0)));
+  const bool first_word = !g_continuing && trim(before).empty();
+  if (first_word)
+    g_candidates = &g_commands;
+  else
+    g_candidates = !g_continuing && classify(before + "x") == LineKind::Command ? &g_names : &g_goal_words;
+  char** m = rl_completion_matches(text, next_candidate);
+  // `route(` is followed by its arguments, not by a blank. (m[0] is what
+  // replaces the word: the one match, or the matches' common prefix.)
+  rl_completion_append_character = m && m[0] && *m[0] && m[0][std::strlen(m[0]) - 1] == '(' ? '\0' : ' ';
+  return m;
 }
+
+// Names inside goals are words of letters, digits and `_`.
+char g_word_breaks[] = " \t\n\"\\'`@$><=;|&{}()[],+-*/^:";
 
 fs::path history_path(const ConsoleArgs& a) {
   if (!a.history_file.empty()) return a.history_file;
@@ -70,15 +91,125 @@ int read_key() {
 }
 
 volatile sig_atomic_t g_interrupted = 0;
-void on_sigint(int) { g_interrupted = 1; }
+void on_sigint(int) {
+  g_interrupted = 1;
+  Interrupter::notify();
+}
+
+// One history entry for a goal typed over several lines: joined by blanks,
+// so that Up recalls it as one editable line, unless a line break matters
+// in it (a `%` comment, or a quoted text that may span lines).
+std::string history_text(const std::vector<std::string>& lines) {
+  std::string joined;
+  bool keep_breaks = false;
+  for (const auto& l : lines)
+    if (l.find_first_of("%'\"`") != std::string::npos) keep_breaks = true;
+  for (const auto& l : lines) {
+    const std::string t = keep_breaks ? l : trim(l);
+    if (t.empty()) continue;
+    joined += (joined.empty() ? "" : keep_breaks ? "\n" : " ") + t;
+  }
+  return joined;
+}
+
+// The interrupter's state is process-wide: notify() runs in a signal
+// handler and finds it through these.
+sem_t g_wake;
+std::atomic<bool> g_armed{false};
 
 }  // namespace
 
+struct Interrupter::Impl {
+  kb::Value goal_thread;  // the Prolog thread that runs goals
+  std::mutex mutex;       // armed state and sends, between the two threads
+  bool armed = false, sent = false;
+  std::atomic<bool> stopping{false};
+  std::thread watcher;
+
+  void watch() {
+    while (!stopping) {
+      if (sem_wait(&g_wake) != 0) continue;  // EINTR
+      if (stopping) break;
+      std::lock_guard lock(mutex);
+      if (!armed || sent) continue;
+      try {
+        kb::Engine::instance().holds("thread_signal(T, throw(hestia_console_interrupt))", {{"T", goal_thread}});
+        sent = true;
+      } catch (const kb::Error&) {  // the thread is gone: nothing to stop
+      }
+    }
+  }
+};
+
+Interrupter::Interrupter() : impl_(std::make_unique<Impl>()) {
+  kb::Engine& e = kb::Engine::instance();
+  impl_->goal_thread = (*e.first("thread_self(T)"))["T"];
+  sem_init(&g_wake, 0, 0);
+  // The watcher never takes SIGINT itself (the handler must run where it can
+  // interrupt a read at the prompt): it starts with SIGINT blocked.
+  sigset_t block, old;
+  sigemptyset(&block);
+  sigaddset(&block, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &block, &old);
+  impl_->watcher = std::thread([this] { impl_->watch(); });
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
+}
+
+Interrupter::~Interrupter() {
+  g_armed = false;
+  impl_->stopping = true;
+  sem_post(&g_wake);
+  impl_->watcher.join();
+  sem_destroy(&g_wake);
+}
+
+void Interrupter::arm() {
+  std::lock_guard lock(impl_->mutex);
+  impl_->armed = true;
+  impl_->sent = false;
+  // A Ctrl-C pressed before this goal started counts for nothing.
+  while (sem_trywait(&g_wake) == 0) {
+  }
+  g_armed = true;
+}
+
+bool Interrupter::disarm() {
+  bool sent;
+  {
+    std::lock_guard lock(impl_->mutex);
+    g_armed = false;
+    impl_->armed = false;
+    sent = impl_->sent;
+    impl_->sent = false;
+  }
+  // The throw may still wait for this thread's next Prolog call: take it
+  // now, where it is expected.
+  if (sent) try {
+      kb::Engine::instance().holds("true");
+    } catch (const kb::Error&) {
+    }
+  return sent;
+}
+
+void Interrupter::notify() {
+  if (g_armed) sem_post(&g_wake);
+}
+
 int run_interactive(Session& s, const ConsoleArgs& a, std::ostream& out) {
-  g_commands.clear();
-  for (const auto& c : commands())
-    if (std::string(c.name) != "GOAL.") g_commands.push_back(c.name);
-  g_names = s.names();
+  std::vector<std::string> predicates;
+  auto refresh_words = [&](bool facts_changed) {
+    if (facts_changed) predicates = s.predicates();
+    g_names = s.names();
+    g_commands.clear();
+    for (const auto& c : commands())
+      if (std::string(c.name) != "GOAL.") g_commands.push_back(c.name);
+    g_commands.insert(g_commands.end(), predicates.begin(), predicates.end());
+    g_goal_words = predicates;
+    g_goal_words.insert(g_goal_words.end(), g_names.begin(), g_names.end());
+  };
+  refresh_words(true);
+  Interrupter interrupter;
+  s.interrupter = &interrupter;
 
   const fs::path hist = history_path(a);
   std::error_code ec;
@@ -86,6 +217,7 @@ int run_interactive(Session& s, const ConsoleArgs& a, std::ostream& out) {
   const std::string hist_s = hist.string();
   rl_readline_name = "hestia";
   rl_attempted_completion_function = complete;
+  rl_basic_word_break_characters = g_word_breaks;
   using_history();
   stifle_history(1000);
   read_history(hist_s.c_str());
@@ -99,57 +231,74 @@ int run_interactive(Session& s, const ConsoleArgs& a, std::ostream& out) {
     }
   };
 
-  // Ctrl-C would end the process (and its Prolog engine) mid-goal: it only
-  // abandons the line being typed; goals are stopped by their limits, and
-  // Ctrl-D or `quit` leaves.
+  // Ctrl-C never ends the session (as in psql): at the prompt it abandons
+  // the line being typed (and a goal being continued); during a goal it
+  // stops the goal (Interrupter); while an answer waits for `;` it is
+  // Enter. Ctrl-D or `quit` leaves, with exit code 0.
   struct sigaction sa {};
   sa.sa_handler = on_sigint;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   out << "Hestia console. `help` lists the commands; Prolog goals end with `.`; Ctrl-D leaves.\n" << std::flush;
   std::string pending;
+  std::vector<std::string> pending_lines;  // the goal's lines, for its history entry
+  int ctrl_c_in_a_row = 0;
+  auto remember = [&](const std::string& text) {
+    if (trim(text).empty()) return;
+    add_history(text.c_str());
+    write_history(hist_s.c_str());
+  };
   for (;;) {
     out << std::flush;
     g_interrupted = 0;
+    g_continuing = !pending.empty();
     char* raw = readline(pending.empty() ? "hestia> " : "|    ");
     if (!raw && g_interrupted) {  // Ctrl-C: drop the line (and a goal being typed)
       out << "\n";
+      // The second Ctrl-C in a row (nothing typed is left to drop) says
+      // how to leave instead of leaving.
+      if (++ctrl_c_in_a_row >= 2) out << "(`quit` or Ctrl-D leaves the console)\n";
       pending.clear();
+      pending_lines.clear();
       continue;
     }
     if (!raw) {
       out << "\n";
       break;
     }
+    ctrl_c_in_a_row = 0;
     std::string line(raw);
     std::free(raw);
-    if (!trim(line).empty()) {
-      add_history(line.c_str());
-      write_history(hist_s.c_str());
-    }
     if (!pending.empty()) {
       pending += "\n" + line;
+      pending_lines.push_back(line);
       if (goal_complete(pending)) {
+        remember(history_text(pending_lines));
+        pending_lines.clear();
         s.goal(pending);
         pending.clear();
       }
       continue;
     }
+    const LineKind kind = classify(line);
+    if (kind != LineKind::Goal || goal_complete(line)) remember(line);
     bool go_on = true;
-    switch (classify(line)) {
+    switch (kind) {
       case LineKind::Blank:
         break;
       case LineKind::Command: {
         const std::string first = trim(line).substr(0, trim(line).find_first_of(" \t"));
         go_on = s.command(line);
-        if (first == "reload" || first == "open" || first == "close") g_names = s.names();
+        if (first == "reload" || first == "open" || first == "close") refresh_words(first == "reload");
         break;
       }
       case LineKind::Goal:
-        if (goal_complete(line))
+        if (goal_complete(line)) {
           s.goal(line);
-        else
+        } else {
           pending = line;
+          pending_lines = {line};
+        }
         break;
       case LineKind::Unknown: {
         const std::string t = trim(line);
@@ -161,7 +310,10 @@ int run_interactive(Session& s, const ConsoleArgs& a, std::ostream& out) {
     if (!go_on) break;
   }
   write_history(hist_s.c_str());
-  return s.any_failed() ? kInputError : kOk;
+  s.interrupter = nullptr;
+  // A person at a terminal saw each error as it came; leaving is a success
+  // (scripts, on a pipe, get exit code 1 for a failed command instead).
+  return kOk;
 }
 
 }  // namespace hestia::controller::console

@@ -30,6 +30,38 @@ LineKind classify(const std::string& line);
 bool goal_complete(const std::string& text);
 std::string trim(const std::string& s);
 
+// Ctrl-C during a goal (interactive mode). The goal runs in a worker
+// thread under hestia_host:limited_call/2 while this (the main) thread
+// waits for it inside Prolog; a signal handler can do nothing there, so a
+// watcher thread (SIGINT blocked) waits for notify() and then throws
+// hestia_console_interrupt into the main thread with thread_signal/2. The
+// main thread's limited_call then stops the worker as it does on a time
+// limit (abort, reaped in the background), and the goal ends with that
+// exception. Only the main thread's waiting is interrupted, never the
+// worker, so no catch/3 in the goal can swallow it.
+// Thread safety: arm/disarm on the thread that runs goals; notify() is
+// async-signal-safe.
+class Interrupter {
+ public:
+  Interrupter();  // starts the watcher; the caller is the goal thread
+  ~Interrupter();
+  Interrupter(const Interrupter&) = delete;
+  Interrupter& operator=(const Interrupter&) = delete;
+
+  // Between arm() and disarm(), notify() interrupts the goal thread's
+  // Prolog work once.
+  void arm();
+  // True if an interrupt was sent since arm(); one still pending in Prolog
+  // is taken there, so it cannot hit a later query.
+  bool disarm();
+  // From a SIGINT handler.
+  static void notify();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 class Session {
  public:
   Session(const ConsoleArgs& a, std::ostream& out, std::ostream& err, bool interactive, bool colour);
@@ -50,10 +82,15 @@ class Session {
   bool any_failed() const { return failed_; }
   // Node, door and person names, for completion.
   std::vector<std::string> names();
+  // Predicates a goal can call by name, as `name(` (`name` for arity 0),
+  // for completion.
+  std::vector<std::string> predicates();
 
   // Interactive mode: asked after each solution of a goal while more may
   // come; true for the next solution.
   std::function<bool()> want_more;
+  // Interactive mode: lets Ctrl-C stop a running goal ("interrupted").
+  Interrupter* interrupter = nullptr;
 
  private:
   struct Impl;

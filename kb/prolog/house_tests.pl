@@ -4,7 +4,9 @@
             house_test_results/3,       % +File, +Limits, -Result
             house_test_results/4,       % +File, +Limits, +Only, -Result
             house_test_option/2,        % ?Option, ?Doc
-            now/1                       % -Time
+            now/1,                      % -Time
+            unknown_predicate_text/2,   % +PI, -Text
+            visible_predicate/1         % ?Name/Arity
           ]).
 :- use_module(library(error)).
 :- use_module(library(lists)).
@@ -641,6 +643,14 @@ goal_pi_text(G, Text) :-
     ;   format(string(Text), "~q", [P])
     ).
 
+%!  unknown_predicate_text(+PI, -Text) is det.
+%
+%   Text says that the predicate PI (Name/Arity, possibly module
+%   qualified, or a goal) is unknown and suggests the closest visible
+%   predicates by name ("unknown predicate rout/3; did you mean
+%   route/3?"), or the same name with another arity. Shared by the house
+%   tests and the console.
+
 unknown_predicate_text(PI0, Text) :-
     strip_module(PI0, _, PI1),
     (   PI1 = _/_ -> PI = PI1
@@ -669,8 +679,12 @@ unknown_predicate_text(PI0, Text) :-
     ;   format(string(Text), "unknown predicate ~q", [PI])
     ).
 
-% Predicates a test body can call by name: the knowledge base's exports
-% (they are imported into user) and user's own.
+%!  visible_predicate(?PI) is nondet.
+%
+%   PI is Name/Arity of a predicate that a test body or a console goal
+%   can call by name: the knowledge base's exports (they are imported
+%   into user) and user's own, without system ($) names.
+
 visible_predicate(Name/Arity) :-
     current_predicate(user:Name/Arity),
     \+ sub_atom(Name, 0, _, _, $).

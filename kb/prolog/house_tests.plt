@@ -155,6 +155,12 @@ test(unknown_predicate_with_suggestion, true(has(M, "unknown predicate rout/3; d
     unit("test(t) :- rout(kitchen, bedroom, _).", T),
     result(T, t, failed, M).
 
+test(unknown_predicate_text_is_exported, true(has(Text, "unknown predicate rout/3; did you mean route/3"))) :-
+    unknown_predicate_text(user:rout/3, Text).
+
+test(visible_predicates_are_the_exports, true(( memberchk(route/3, Ps), \+ ( member(N/_, Ps), sub_atom(N, 0, _, _, $) )))) :-
+    findall(P, visible_predicate(P), Ps).
+
 test(long_values_are_shortened, true(has(M, "... (100,000 characters)"))) :-
     unit("test(t, true(A == b)) :- length(L, 100000), maplist(=(0'a), L), atom_codes(A, L).", T),
     result(T, t, failed, M).

@@ -227,6 +227,44 @@ TEST_F(Console, UnknownNamesGetSuggestions) {
   EXPECT_EQ(o[1]["suggestions"][0], "door_one");
 }
 
+TEST_F(Console, UnknownPredicateGetsTheHouseTestsSuggestion) {
+  ConsoleRun r = console("rout(kitchen, bedroom, R).\n");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("hestia: error: unknown predicate rout/3; did you mean route/3?"), std::string::npos) << r.err;
+  ConsoleRun j = console("rout(kitchen, bedroom, R).\nroute(kitchen, bedroom).\n", {"--json"});
+  auto o = j.objects();
+  ASSERT_EQ(o.size(), 2u) << j.out;
+  EXPECT_EQ(o[0]["error"], "unknown_predicate") << o[0];
+  EXPECT_NE(o[0]["message"].get<std::string>().find("did you mean route/3?"), std::string::npos) << o[0];
+  EXPECT_NE(o[1]["message"].get<std::string>().find("but route/3 exists: check the number of arguments"),
+            std::string::npos)
+      << o[1];
+}
+
+TEST_F(Console, HelpExamplesUseTheLoadedHousesNames) {
+  const std::string aws = (fs::path(HESTIA_SOURCE_DIR) / "examples" / "aws_small_house").string();
+  ConsoleRun r = console("help\nroute kitchen\n", {"--facts", aws});
+  EXPECT_EQ(r.code, 1) << r.err;  // the usage error
+  for (const char* e : {"e.g. route bedroom kitchen", "e.g. why living_room bedroom", "e.g. open folding_door_01_001",
+                        "e.g. close folding_door_01_001", "e.g. route(bedroom, kitchen, R)."})
+    EXPECT_NE(r.out.find(e), std::string::npos) << e << "\n" << r.out;
+  for (const char* thesis : {"door_one", "bathroom", "corridor"})
+    EXPECT_EQ(r.out.find(thesis), std::string::npos) << thesis << "\n" << r.out;
+  EXPECT_NE(r.err.find("usage: route FROM TO   e.g. route bedroom kitchen"), std::string::npos) << r.err;
+  // Each example of the house's names runs there.
+  ConsoleRun x = console("route bedroom kitchen\nwhy living_room bedroom\nroute(bedroom, kitchen, R).\n",
+                         {"--json", "--facts", aws});
+  ASSERT_EQ(x.code, 0) << x.err;
+  for (const auto& o : x.objects()) EXPECT_TRUE(o["ok"].get<bool>()) << o;
+  ConsoleRun j = console("help\n", {"--json", "--facts", aws});
+  bool found = false;
+  const auto objs = j.objects();
+  ASSERT_EQ(objs.size(), 1u) << j.out;
+  for (const auto& c : objs[0]["commands"])
+    if (c["name"] == "open") found = c["example"] == "open folding_door_01_001";
+  EXPECT_TRUE(found) << j.out;
+}
+
 TEST_F(Console, ReloadKeepsTheOldFactsWhenAnEditIsBad) {
   const fs::path house = dir_ / "house.pl";
   fs::copy_file(fs::path(HESTIA_SOURCE_DIR) / "facts" / "thesis_house.pl", house);
@@ -454,6 +492,11 @@ class Pty {
     }
     return -1;
   }
+  // Types `keys`, then waits for `answer` (if any) and for the next prompt.
+  bool answers(const std::string& keys, const std::string& answer = {}, double seconds = 10) {
+    send(keys);
+    return (answer.empty() || wait_for(answer, seconds)) && wait_for("hestia> ", seconds);
+  }
   const std::string& seen() const { return seen_; }
 
  private:
@@ -462,6 +505,20 @@ class Pty {
   std::string seen_;
   std::size_t mark_ = 0;
 };
+
+// The entries of a libedit history file (blanks are written as \\040,
+// line breaks inside an entry as \\012).
+std::vector<std::string> history_entries(const fs::path& file) {
+  std::vector<std::string> v;
+  std::istringstream in(slurp(file));
+  for (std::string line; std::getline(in, line);) {
+    if (line.starts_with("_HiStOrY_V2_")) continue;
+    for (const auto& [code, c] : {std::pair<const char*, const char*>{"\\040", " "}, {"\\012", "\n"}})
+      for (std::size_t p; (p = line.find(code)) != std::string::npos;) line.replace(p, 4, c);
+    v.push_back(line);
+  }
+  return v;
+}
 
 TEST_F(Console, TerminalCompletesCommandsAndNamesAndKeepsHistory) {
   const fs::path hist = dir_ / "history";
@@ -520,6 +577,105 @@ TEST_F(Console, TerminalColoursOnlyWithoutNoColor) {
   ASSERT_TRUE(t.wait_for("hestia> ")) << t.seen();
   t.send("\004");  // Ctrl-D
   EXPECT_EQ(t.wait_exit(), 0) << t.seen();
+}
+
+TEST_F(Console, TerminalCompletesPredicateNames) {
+  Pty t(base_args({"--history", (dir_ / "h").string()}), env_for(dir_, true));
+  ASSERT_TRUE(t.wait_for("hestia> ")) << t.seen();
+  // The first word: route_bl -> route_blockers( (no blank after the bracket).
+  ASSERT_TRUE(t.answers("route_bl\tkitchen, bedroom, B).\r", "B = [].")) << t.seen();
+  // Inside a goal, after `(` and `,`: reacha -> reachable(, then a node name.
+  ASSERT_TRUE(t.answers("X = 1,reacha\tkitch\t, Ts), length(Ts, N).\r", "N = 12.")) << t.seen();
+  // rou is route(, route_blockers(, route_poses(: it completes to route.
+  ASSERT_TRUE(t.answers("findall(C,rou\t(kitchen, bathroom, route(_, _, _, C)), Cs).\r", "Cs = [400]")) << t.seen();
+  // On a goal's continuation line too.
+  t.send("findall(D,\r");
+  ASSERT_TRUE(t.wait_for("|    ")) << t.seen();
+  ASSERT_TRUE(t.answers("house:door(D), Ds), reacha\tkitch\t, Ns).\r", "Ns = [bathroom,")) << t.seen();
+  t.send("quit\r");
+  EXPECT_EQ(t.wait_exit(), 0) << t.seen();
+}
+
+TEST_F(Console, TerminalMultiLineGoalIsOneHistoryEntry) {
+  const fs::path hist = dir_ / "history";
+  {
+    Pty t(base_args({"--history", hist.string()}), env_for(dir_, true));
+    ASSERT_TRUE(t.wait_for("hestia> ")) << t.seen();
+    t.send("member(X,\r");
+    ASSERT_TRUE(t.wait_for("|    ")) << t.seen();
+    t.send("  [a, b]\r");
+    ASSERT_TRUE(t.wait_for("|    ")) << t.seen();
+    t.send(").\r");
+    ASSERT_TRUE(t.wait_for("X = a ")) << t.seen();
+    ASSERT_TRUE(t.answers("\r")) << t.seen();
+    t.send("atom_length('a\r");  // a line break inside quotes is kept
+    ASSERT_TRUE(t.wait_for("|    ")) << t.seen();
+    ASSERT_TRUE(t.answers("b', N).\r", "N = 3.")) << t.seen();
+    ASSERT_TRUE(t.answers("doors\r", "door_two")) << t.seen();
+    t.send("\004");
+    EXPECT_EQ(t.wait_exit(), 0) << t.seen();
+  }
+  EXPECT_EQ(history_entries(hist), (std::vector<std::string>{"member(X, [a, b] ).", "atom_length('a\nb', N).",
+                                                              "doors"}));
+  // Up three times recalls the whole first goal as one line, run at once
+  // (no continuation prompt).
+  Pty u(base_args({"--history", hist.string()}), env_for(dir_, true));
+  ASSERT_TRUE(u.wait_for("hestia> ")) << u.seen();
+  u.send("\033[A\033[A\033[A\r");
+  ASSERT_TRUE(u.wait_for("X = a ")) << u.seen();
+  EXPECT_EQ(u.seen().find("|    "), std::string::npos) << u.seen();
+  ASSERT_TRUE(u.answers("\r")) << u.seen();
+  u.send("quit\r");
+  EXPECT_EQ(u.wait_exit(), 0) << u.seen();
+}
+
+TEST_F(Console, TerminalCtrlCInterruptsTheGoalAndReturnsToThePrompt) {
+  // Limits far away: only Ctrl-C stops these goals.
+  Pty t(base_args({"--history", (dir_ / "h").string(), "--time-limit", "120", "--inferences", "1000000000000"}),
+        env_for(dir_, true));
+  ASSERT_TRUE(t.wait_for("hestia> ")) << t.seen();
+  for (const char* goal : {"repeat, fail.", "catch((repeat, fail), _, (repeat, fail)).",
+                           "between(1, inf, X), X < 0."}) {
+    SCOPED_TRACE(goal);
+    t.send(std::string(goal) + "\r");
+    usleep(500000);  // the goal is running
+    const auto t0 = Clock::now();
+    t.send("\003");
+    ASSERT_TRUE(t.wait_for("interrupted", 5)) << t.seen();
+    ASSERT_TRUE(t.wait_for("hestia> ", 5)) << t.seen();
+    // 0.15 s of the send's own pause, then the stop itself.
+    EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 1.5);
+    // The session goes on, unchanged.
+    ASSERT_TRUE(t.answers("route kitchen bedroom\r", "kitchen -> bedroom: cost 700")) << t.seen();
+  }
+  // Ctrl-C while an answer waits for `;` stops there, as Enter does.
+  t.send("member(X, [a, b]).\r");
+  ASSERT_TRUE(t.wait_for("X = a ")) << t.seen();
+  ASSERT_TRUE(t.answers("\003")) << t.seen();
+  EXPECT_EQ(t.seen().find("X = b"), std::string::npos) << t.seen();
+  // Ctrl-C at the prompt drops the line; a second one says how to leave.
+  ASSERT_TRUE(t.answers("rout\003")) << t.seen();
+  ASSERT_TRUE(t.answers("\003", "`quit` or Ctrl-D leaves the console")) << t.seen();
+  t.send("member(X, [a, b]).\r");  // goals run as before
+  ASSERT_TRUE(t.wait_for("X = a ")) << t.seen();
+  ASSERT_TRUE(t.answers(";", "X = b.")) << t.seen();
+  t.send("quit\r");
+  EXPECT_EQ(t.wait_exit(), 0) << t.seen();  // an interrupted goal is no failure of the session
+}
+
+TEST_F(Console, TerminalSessionExitsZeroAfterErrors) {
+  for (const char* leave : {"quit\r", "\004"}) {
+    SCOPED_TRACE(leave);
+    Pty t(base_args({"--history", (dir_ / "h").string(), "--time-limit", "0.5"}), env_for(dir_, true));
+    ASSERT_TRUE(t.wait_for("hestia> ")) << t.seen();
+    ASSERT_TRUE(t.answers("frobnicate\r", "unknown command 'frobnicate'")) << t.seen();
+    ASSERT_TRUE(t.answers("repeat, fail.\r", "hestia: error: ")) << t.seen();  // a limit
+    ASSERT_TRUE(t.answers("route kitchn bedroom\r", "did you mean kitchen?")) << t.seen();
+    t.send(leave);
+    EXPECT_EQ(t.wait_exit(), 0) << t.seen();
+  }
+  // On a pipe the same lines still end with exit code 1 (scripts see failures).
+  EXPECT_EQ(console("frobnicate\nquit\n").code, 1);
 }
 
 }  // namespace
