@@ -203,10 +203,10 @@ struct Session::Impl {
       // The house tests' wording and suggestions ("did you mean route/3?").
       std::string msg = e.what();
       try {
-        if (auto s = engine().first("unknown_predicate_text(PI, T)", {{"PI", f.args()[1]}})) msg = (*s)["T"].text();
+        if (auto s = engine().first("api:unknown_predicate_text(PI, T)", {{"PI", f.args()[1]}})) msg = (*s)["T"].text();
       } catch (const kb::Error&) {
       }
-      fail(command, "unknown_predicate", msg, json{{"predicate", f.args()[1].to_prolog()}});
+      fail(command, "unknown_predicate", msg);
       return;
     }
     if (formal == "time_limit_exceeded" || formal == "resource_error") {
@@ -802,7 +802,7 @@ std::vector<std::string> Session::names() {
 std::vector<std::string> Session::predicates() {
   std::vector<std::string> out;
   try {
-    for (const auto& s : impl_->engine().query("visible_predicate(N/A)"))
+    for (const auto& s : impl_->engine().query("api:visible_predicate(N/A)"))
       if (s["N"].is_atom()) out.push_back(s["N"].as_atom() + (s["A"].as_int() > 0 ? "(" : ""));
   } catch (const kb::Error&) {
   }

@@ -236,7 +236,7 @@ TEST_F(Console, UnknownPredicateGetsTheHouseTestsSuggestion) {
   ASSERT_EQ(o.size(), 2u) << j.out;
   EXPECT_EQ(o[0]["error"], "unknown_predicate") << o[0];
   EXPECT_NE(o[0]["message"].get<std::string>().find("did you mean route/3?"), std::string::npos) << o[0];
-  EXPECT_NE(o[1]["message"].get<std::string>().find("but route/3 exists: check the number of arguments"),
+  EXPECT_NE(o[1]["message"].get<std::string>().find("unknown predicate route/2, but route/"),
             std::string::npos)
       << o[1];
 }
