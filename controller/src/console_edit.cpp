@@ -51,7 +51,8 @@ char* next_candidate(const char* text, int state) {
 
 char** complete(const char* text, int start, int /*end*/) {
   rl_attempted_completion_over = 1;  // never fall back to file names
-  const std::string before(rl_line_buffer ? rl_line_buffer : "", static_cast<std::size_t>(std::max(start, 0)));
+  const std::string before =
+      std::string(rl_line_buffer ? rl_line_buffer : "").substr(0, start > 0 ? static_cast<std::size_t>(start) : 0);
   const bool first_word = !g_continuing && trim(before).empty();
   if (first_word)
     g_candidates = &g_commands;
