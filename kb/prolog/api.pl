@@ -67,7 +67,10 @@
             leg_route/4,                % +From, +To, +Policies, -Leg
             path_poses/2,               % +Path, -Poses
             % house tests
-            house_test_results/4        % +File, +Limits, +Only, -Result
+            house_test_results/4,       % +File, +Limits, +Only, -Result
+            % the console
+            unknown_predicate_text/2,   % +PI, -Text
+            visible_predicate/1         % ?Name/Arity
           ]).
 :- use_module(library(error)).
 :- reexport(host, [parse_goal/3, message_text/2, load_rules/1]).
@@ -93,6 +96,7 @@
 :- reexport(task_script, [read_script/3, install_script_tasks/1, hazard_response/3,
                           leg_route/4, path_poses/2]).
 :- reexport(house_tests, [house_test_results/4]).
+:- reexport(house_test_messages, [unknown_predicate_text/2, visible_predicate/1]).
 
 /** <module> The knowledge base as C++ sees it
 

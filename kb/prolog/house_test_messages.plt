@@ -18,6 +18,13 @@ test(database_change_not_allowed, [true(sub_string(M, _, _, _, "assertz/1 change
 test(unknown_predicate_suggestion, [true(sub_string(M, _, _, _, "did you mean route/"))]) :-
     unsafe_message(error(existence_error(procedure, rout/3), _), M).
 
+test(unknown_predicate_text, [true(sub_string(T, _, _, _, "unknown predicate rout/3; did you mean route/3"))]) :-
+    unknown_predicate_text(user:rout/3, T).
+
+test(visible_predicates_are_the_exports,
+     [true(( memberchk(route/3, Ps), \+ ( member(N/_, Ps), sub_atom(N, 0, _, _, $) ) ))]) :-
+    findall(P, visible_predicate(P), Ps).
+
 test(long_values_shortened, [true(sub_string(T, _, _, _, "characters)"))]) :-
     length(Cs, 1000), maplist(=(0'a), Cs), atom_codes(A, Cs),
     value_text(A, T).
