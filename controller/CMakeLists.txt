@@ -9,7 +9,7 @@ add_library(hestia_controller
   src/map_rooms_cli.cpp src/map_octomap_cli.cpp
   # the controller loop (issue #5): scheduler, simulated base, localization,
   # task scripts, hestia run
-  src/sim_base.cpp src/localization.cpp src/script.cpp src/scheduler.cpp
+  src/sim_base.cpp src/localization.cpp src/script.cpp src/scheduler.cpp src/route.cpp
   src/run_cli.cpp src/run_commands.cpp)
 add_library(hestia::controller ALIAS hestia_controller)
 # The option registrations all include CLI11 (header-only, seconds per

@@ -1,6 +1,8 @@
 // The controller loop (see scheduler.hpp for what it does and promises).
 #include "hestia/controller/scheduler.hpp"
 
+#include "hestia/controller/route.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -408,29 +410,27 @@ struct Controller::Impl {
              {{"from", from}, {"to", to}, {"blocked", leg_json(leg)}});
       return;
     }
-    const auto path = leg.args().at(0).as_atoms();
-    const double cost = leg.args().at(3).as_double();
-    for (const Value& p : leg.args().at(4).as_list()) {
-      const auto& a = p.args();
-      const double pen = a[3].as_double();
-      decide(name_of(a[0]), "pass_hazard",
-             "hazard " + name_of(a[0]) + " (" + name_of(a[1]) + ") in " + name_of(a[2]) +
+    const auto& la = leg.args();
+    const Route route = Route::from_terms(from, to, Value::compound("route", {la.at(0), la.at(1), la.at(2), la.at(3)}),
+                                          la.at(4));
+    const auto& path = route.path;
+    for (const RoutePenalty& p : route.penalties) {
+      if (p.kind != "hazard") continue;
+      const double pen = p.cost.as_double();
+      decide(p.hazard, "pass_hazard",
+             "hazard " + p.hazard + " (" + p.hazard_kind + ") in " + p.node +
                  (pen > 0 ? ": the rules say pass it, at a penalty of " + cost_text(pen)
                           : ": the robot is in that room already, so it leaves it by the route"),
-             {{"hazard", name_of(a[0])}, {"kind", name_of(a[1])}, {"room", name_of(a[2])},
-              {"penalty", a[3].as_double()}});
+             {{"hazard", p.hazard}, {"kind", p.hazard_kind}, {"room", p.node}, {"penalty", pen}});
     }
     j.path = path;
+    json detail{{"leg", phase == Phase::ToPerson ? "to_person" : "guide"}};
+    const json route_json = route.to_json();
+    for (const auto& [k, v] : route_json.items()) detail[k] = v;
     emit("route", j.task,
          std::string(phase == Phase::ToPerson ? "to " + j.person : "guide " + j.person) + ": " + join(path, " > ") +
-             " (cost " + cost_text(cost) + ", " + std::to_string(path.size() - 1) + " steps)",
-         {{"leg", phase == Phase::ToPerson ? "to_person" : "guide"},
-          {"from", from},
-          {"to", to},
-          {"path", path},
-          {"actions", leg.args().at(1).as_atoms()},
-          {"directions", leg.args().at(2).as_atoms()},
-          {"cost", cost}});
+             " (cost " + cost_text(route.cost.as_double()) + ", " + std::to_string(path.size() - 1) + " steps)",
+         std::move(detail));
     std::vector<Value> nodes;
     for (const auto& n : path) nodes.push_back(Value::atom(n));
     auto s = e.first("path_poses(P, Poses)", {{"P", Value::list(std::move(nodes))}});

@@ -6,6 +6,7 @@
             observed_hazard/5,          % ?Id, ?Kind, ?Room, ?Shape, ?Confidence
             hazard_shape/1,             % @Shape
             hazard_ttl/2,               % +Kind, -Seconds
+            hazard_response/3,          % +Kind, +Policies, -Response
             hazard_status/5,            % +Id, +Time, +Now, +Options, -Status
             room_at/3                   % +X, +Y, -Room
           ]).
@@ -130,6 +131,27 @@ hazard_ttl(Kind, Seconds) :-
     (   Kind == obstacle
     ->  Seconds = 900
     ;   Seconds = 1800
+    ).
+
+%!  hazard_response(+Kind, +Policies, -Response) is det.
+%
+%   What the robot does about an observed hazard of Kind on its route:
+%   `avoid` (never enter its node) or pass(Penalty) (go through, the
+%   route costing Penalty more). A hazard_policy(Kind, R) in Policies
+%   (from a task script, or route/4's hazard_policies/1 option) wins;
+%   else hazards that could hurt someone walking beside the robot (fire,
+%   smoke, water, spill, glass, broken_glass, stairs) are avoided and
+%   anything else (an obstacle, a bag, clutter) is passed at a penalty
+%   of 200, two thesis edges. routing:route/4 applies it.
+
+hazard_response(Kind, Policies, Response) :-
+    must_be(atom, Kind),
+    must_be(list, Policies),
+    (   memberchk(hazard_policy(Kind, R), Policies)
+    ->  Response = R
+    ;   memberchk(Kind, [fire, smoke, water, spill, glass, broken_glass, stairs])
+    ->  Response = avoid
+    ;   Response = pass(200)
     ).
 
 %!  hazard_status(+Id, +Time, +Now, +Options, -Status) is det.

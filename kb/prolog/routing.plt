@@ -125,6 +125,105 @@ test(direct_assert_seen, [C0-C1 == 300-100, cleanup(thesis_house)]) :-
 
 :- end_tests(routing).
 
+% Penalties: the breakdown of a route's cost, and the observed hazards
+% route/4 applies (hazards:hazard_response/3).
+no_hazards :- retractall(hazards:observed_hazard(_, _, _, _, _)).
+
+:- begin_tests(routing_penalties, [setup(thesis_house), cleanup((reset_doors, no_hazards))]).
+
+test(none, Ps-D-C == []-700-700) :-
+    route(kitchen, bedroom, route(_, _, _, C), [penalties(Ps), distance(D)]).
+
+test(unknown_door, [Ps-D-C == [unknown_door(door_four, 100)]-700-800, cleanup(reset_doors)]) :-
+    set_door_state(door_four, unknown),
+    route(kitchen, bedroom, route(_, _, _, C), [penalties(Ps), distance(D)]).
+
+test(answer_shape_unchanged, [R == route([kitchen, door_one, interior_corridor_one, corridor,
+                                          interior_corridor_two, interior_corridor_three,
+                                          door_four, bedroom],
+                                         [cd, cd, fc, fc, fc, cd, cd],
+                                         [east, east, east, east, east, south, south], 800),
+                              cleanup(reset_doors)]) :-
+    set_door_state(door_four, unknown),
+    route(kitchen, bedroom, R).
+
+test(bound_penalties_must_match, [fail, cleanup(reset_doors)]) :-
+    set_door_state(door_four, unknown),
+    route(kitchen, bedroom, _, [penalties([])]).
+
+test(hazard_passed_at_its_penalty,
+     [Ps-C == [hazard(basket, obstacle, corridor, 200)]-900, cleanup(no_hazards)]) :-
+    add_observed_hazard(basket, obstacle, corridor, circle(3.0, 0.0, 0.3), 1.0),
+    route(kitchen, bedroom, route(_, _, _, C), [penalties(Ps)]).
+
+test(hazard_and_door_in_path_order,
+     [Ps == [hazard(basket, obstacle, corridor, 200), unknown_door(door_four, 100)],
+      cleanup((reset_doors, no_hazards))]) :-
+    set_door_state(door_four, unknown),
+    add_observed_hazard(basket, obstacle, corridor, circle(3.0, 0.0, 0.3), 1.0),
+    route(kitchen, bedroom, _, [penalties(Ps)]).
+
+test(two_hazards_in_one_room, [C == 950, cleanup(no_hazards)]) :-
+    add_observed_hazard(basket, obstacle, corridor, circle(3.0, 0.0, 0.3), 1.0),
+    add_observed_hazard(cable, cable, corridor, circle(3.5, 0.0, 0.3), 1.0),
+    route(kitchen, bedroom, route(_, _, _, C),
+          [hazard_policies([hazard_policy(cable, pass(50))])]).
+
+test(hazard_policy_overrides, [Ps-C == [hazard(basket, obstacle, corridor, 50)]-750, cleanup(no_hazards)]) :-
+    add_observed_hazard(basket, obstacle, corridor, circle(3.0, 0.0, 0.3), 1.0),
+    route(kitchen, bedroom, route(_, _, _, C),
+          [penalties(Ps), hazard_policies([hazard_policy(obstacle, pass(50))])]).
+
+test(hazard_to_avoid_blocks, [fail, cleanup(no_hazards)]) :-
+    add_observed_hazard(wet, spill, corridor, circle(3.0, 0.0, 0.3), 1.0),
+    route(kitchen, bedroom, _).
+
+test(hazard_to_avoid_at_the_goal, [fail, cleanup(no_hazards)]) :-
+    add_observed_hazard(wet, spill, bathroom, circle(1.5, -3.0, 0.3), 1.0),
+    route(kitchen, bathroom, _).
+
+test(hazard_to_avoid_at_the_start_is_left, [Ps-C == [hazard(wet, spill, corridor, 0)]-300, cleanup(no_hazards)]) :-
+    add_observed_hazard(wet, spill, corridor, circle(3.0, 0.0, 0.3), 1.0),
+    route(corridor, kitchen, route(_, _, _, C), [penalties(Ps)]).
+
+test(hazards_ignored, [Ps-C == []-700, cleanup(no_hazards)]) :-
+    add_observed_hazard(wet, spill, corridor, circle(3.0, 0.0, 0.3), 1.0),
+    route(kitchen, bedroom, route(_, _, _, C), [hazards(ignore), penalties(Ps)]).
+
+test(hazard_off_the_route, [C == 400, cleanup(no_hazards)]) :-
+    add_observed_hazard(wet, spill, bedroom, circle(8.0, -3.0, 0.3), 1.0),
+    route(kitchen, bathroom, route(_, _, _, C)).
+
+test(hazard_blockers, [Ids == [wet], cleanup(no_hazards)]) :-
+    add_observed_hazard(wet, spill, corridor, circle(3.0, 0.0, 0.3), 1.0),
+    add_observed_hazard(bag, obstacle, bedroom, circle(8.0, -3.0, 0.3), 1.0),
+    route_hazard_blockers(kitchen, bedroom, Ids).
+
+test(no_hazard_blockers_when_route, [fail, cleanup(no_hazards)]) :-
+    add_observed_hazard(bag, obstacle, corridor, circle(3.0, 0.0, 0.3), 1.0),
+    route_hazard_blockers(kitchen, bedroom, _).
+
+test(no_hazard_blockers_when_a_door_blocks, [fail, cleanup((reset_doors, no_hazards))]) :-
+    set_door_state(door_one, closed),
+    add_observed_hazard(wet, spill, corridor, circle(3.0, 0.0, 0.3), 1.0),
+    route_hazard_blockers(kitchen, bedroom, _).
+
+test(reachable_keeps_out_of_hazards, [Nodes == [corridor, interior_corridor_one, interior_corridor_two],
+                                      cleanup(no_hazards)]) :-
+    add_observed_hazard(wet, spill, door_one, circle(0.0, 0.0, 0.3), 1.0),
+    add_observed_hazard(fire, fire, door_two, circle(0.0, 0.0, 0.3), 1.0),
+    add_observed_hazard(smoke, smoke, interior_corridor_three, circle(0.0, 0.0, 0.3), 1.0),
+    add_observed_hazard(glass, glass, door_three, circle(0.0, 0.0, 0.3), 1.0),
+    reachable(corridor, Nodes).
+
+test(bad_hazards_policy, error(domain_error(hazards_policy, maybe))) :-
+    route(kitchen, bedroom, _, [hazards(maybe)]).
+
+test(bad_hazard_policy, error(domain_error(hazard_policy, hazard_policy(bag, pass(-1))))) :-
+    route(kitchen, bedroom, _, [hazard_policies([hazard_policy(bag, pass(-1))])]).
+
+:- end_tests(routing_penalties).
+
 :- begin_tests(routing_ties, [setup(tie_house), cleanup(thesis_house)]).
 
 test(tie_first_name_wins, Path == [a, d1, i1, b]) :-

@@ -2,7 +2,6 @@
           [ read_script/3,              % +File, -Script, -Diagnostics
             script_schema/2,            % ?Head, ?Doc
             install_script_tasks/1,     % +TaskFacts
-            hazard_response/3,          % +Kind, +Policies, -Response
             leg_route/4,                % +From, +To, +Policies, -Leg
             path_poses/2                % +Path, -Poses
           ]).
@@ -392,89 +391,34 @@ install_script_tasks(Facts) :-
                   retractall(house:task_reminder(_, _)),
                   forall(member(F, Facts), assertz(house:F)) )).
 
-%!  hazard_response(+Kind, +Policies, -Response) is det.
-%
-%   What the robot does about a hazard of Kind on its route: `avoid`
-%   (never enter its room) or pass(Penalty) (go through, the route
-%   costing Penalty more). A hazard_policy(Kind, R) in Policies (from a
-%   script) wins; else hazards that could hurt someone walking beside
-%   the robot (fire, smoke, water, spill, glass, broken_glass, stairs) are
-%   avoided and anything else (an obstacle, a bag, clutter) is passed at
-%   a penalty of 200, two thesis edges.
-
-hazard_response(Kind, Policies, Response) :-
-    must_be(atom, Kind),
-    must_be(list, Policies),
-    (   memberchk(hazard_policy(Kind, R), Policies)
-    ->  Response = R
-    ;   memberchk(Kind, [fire, smoke, water, spill, glass, broken_glass, stairs])
-    ->  Response = avoid
-    ;   Response = pass(200)
-    ).
-
 %!  leg_route(+From, +To, +Policies, -Leg) is det.
 %
 %   Leg is how the robot gets from From to To under the current door
-%   states and the observed hazards (hazards:observed_hazard/5; marked
-%   hazards are fixed features the metric planner keeps out of):
+%   states and the observed hazards, as routing:route/4 applies them with
+%   the script's hazard_policy/2 terms (Policies; see
+%   hazards:hazard_response/3):
 %
-%     - route(Path, Actions, Directions, Cost, Passed)
-%       Cost includes a penalty for each hazard passed; Passed lists
-%       passed(Id, Kind, Room, Penalty);
+%     - route(Path, Actions, Directions, Cost, Penalties)
+%       Penalties is route/4's breakdown of Cost: unknown_door(Door, C)
+%       and hazard(Id, Kind, Room, C) for each hazard passed (a hazard to
+%       avoid in From's room is passed at 0: the robot is there already);
 %     - blocked(Doors)
 %       no route: opening Doors (a smallest set) would give one;
 %     - hazard_blocked(Ids)
-%       every route crosses a room with a hazard to avoid (Ids);
+%       every route crosses a room with a hazard to avoid (Ids, those on
+%       the route there would be without hazards), or To holds one;
 %     - disconnected
 %       not connected even with every door open.
-%
-%   A hazard to avoid in From's room is passed (penalty 0): the robot is
-%   there already and the route leads out of it. A room with a hazard to
-%   avoid is kept off the route with the route option avoid(Rooms); when
-%   every way goes through one (the thesis corridor joins the two halves
-%   of the house), or it is To itself, the leg is hazard_blocked.
 
 leg_route(From, To, Policies, Leg) :-
-    (   route(From, To, route(P0, A0, D0, C0))
-    ->  hazards_on(P0, Policies, Avoid0, Pass0),
-        (   Avoid0 == []
-        ->  penalised(P0, A0, D0, C0, Pass0, Leg)
-        ;   avoid_rooms(From, To, Policies, Avoid0, Leg)
-        )
-    ;   route_blockers(From, To, Doors)
+    Options = [hazard_policies(Policies)],
+    (   route(From, To, route(P, A, D, C), [penalties(Pens)|Options])
+    ->  Leg = route(P, A, D, C, Pens)
+    ;   route_hazard_blockers(From, To, Ids, Options)
+    ->  Leg = hazard_blocked(Ids)
+    ;   route_blockers(From, To, Doors, [hazards(ignore)])
     ->  Leg = blocked(Doors)
     ;   Leg = disconnected
-    ).
-
-penalised(P, A, D, C0, Pass, route(P, A, D, C, Pass)) :-
-    foldl(add_penalty, Pass, C0, C).
-
-add_penalty(passed(_, _, _, Pen), C0, C) :- C is C0 + Pen.
-
-% Observed hazards in rooms on Path: those to avoid (ids) and to pass.
-% A hazard to avoid in the first node's room is passed at no penalty:
-% the robot is there already, and leaves.
-hazards_on([From|Path], Policies, Avoid, Pass) :-
-    findall(H-R, ( observed_hazard(Id, Kind, Room, _, _),
-                   memberchk(Room, [From|Path]),
-                   hazard_response(Kind, Policies, R0),
-                   (   R0 == avoid, Room == From -> R = pass(0) ; R = R0 ),
-                   H = h(Id, Kind, Room) ),
-            HRs0),
-    sort(HRs0, HRs),
-    findall(h(Id, K, Room), member(h(Id, K, Room)-avoid, HRs), Avoid),
-    findall(passed(Id, K, Room, Pen), member(h(Id, K, Room)-pass(Pen), HRs), Pass).
-
-avoid_rooms(From, To, Policies, Avoid, Leg) :-
-    findall(Room, member(h(_, _, Room), Avoid), Rooms0),
-    sort(Rooms0, Rooms),
-    findall(Id, member(h(Id, _, _), Avoid), Ids),
-    (   memberchk(To, Rooms)
-    ->  Leg = hazard_blocked(Ids)
-    ;   route(From, To, route(P, A, Dir, C0), [avoid(Rooms)]),
-        hazards_on(P, Policies, [], Pass)
-    ->  penalised(P, A, Dir, C0, Pass, Leg)
-    ;   Leg = hazard_blocked(Ids)
     ).
 
 %!  path_poses(+Path, -Poses) is det.

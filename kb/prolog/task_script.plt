@@ -103,7 +103,7 @@ test(leg_blocked_by_door, [Leg == blocked([door_one]), cleanup(reset_doors)]) :-
     leg_route(kitchen, bedroom, [], Leg).
 
 test(leg_passes_obstacle_with_penalty,
-     [Cost-Passed == 900-[passed(box, obstacle, corridor, 200)],
+     [Cost-Passed == 900-[hazard(box, obstacle, corridor, 200)],
       cleanup(retractall(hazards:observed_hazard(_,_,_,_,_)))]) :-
     add_observed_hazard(box, obstacle, corridor, circle(3.0, 0.0, 0.3), 1.0),
     leg_route(kitchen, bedroom, [], route(_, _, _, Cost, Passed)).
@@ -137,6 +137,13 @@ test(avoids_the_room_through_its_doors, Path-Cost == [a, d3, n, d4, b]-600) :-
     add_observed_hazard(wet, spill, m, circle(0, 0, 1), 1.0),
     leg_route(a, b, [], route(Path, _, _, Cost, [])).
 
+% The search weighs a hazard's penalty against a detour: through m costs
+% 400 + 300, round by n 600.
+test(detours_around_a_costly_hazard, Path-Cost-Ps == [a, d3, n, d4, b]-600-[]) :-
+    retractall(hazards:observed_hazard(_, _, _, _, _)),
+    add_observed_hazard(box, obstacle, m, circle(0, 0, 1), 1.0),
+    leg_route(a, b, [hazard_policy(obstacle, pass(300))], route(Path, _, _, Cost, Ps)).
+
 test(avoids_a_room_reached_through_interiors, Path == [a, d, b]) :-
     load_test_house("room(a). room(b). room(hall). door(d). interior(i1). interior(i2).
                      connection(a, i1, east, 100). connection(i1, hall, east, 100).
@@ -159,7 +166,7 @@ test(install_refuses_other_facts, error(domain_error(task_fact, room(x)))) :-
 
 :- begin_tests(task_script_leave, [setup(thesis_house), cleanup(retractall(hazards:observed_hazard(_,_,_,_,_)))]).
 
-test(leaves_the_room_it_is_in, Passed == [passed(wet, spill, corridor, 0)]) :-
+test(leaves_the_room_it_is_in, Passed == [hazard(wet, spill, corridor, 0)]) :-
     add_observed_hazard(wet, spill, corridor, circle(3.0, 0.0, 0.3), 1.0),
     leg_route(corridor, kitchen, [], route(_, _, _, 300, Passed)).
 

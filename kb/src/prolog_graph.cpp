@@ -222,11 +222,31 @@ struct Query {
   Snapshot snap;
   std::uint32_t from = 0, to = 0;
   std::vector<std::uint32_t> closed, open, forbidden, avoid;
+  std::vector<NodeCost> node_costs;
   SearchOptions opt;
   bool integral_penalty = true;
 };
 
-// Parses From, To and opts(Unknown, Penalty, Closed, Open, Avoid). False: the
+// [cost(Node, Cost, Tag), ...] with Tag an atom (routing.pl gives the
+// hazard's id). Nodes the graph does not have are skipped, as node_list
+// does. False on a malformed list or a cost that is not finite and >= 0.
+bool node_cost_list(term_t t, const AtomGraph& g, std::vector<NodeCost>& out, bool* integral) {
+  term_t head = PL_new_term_ref(), list = PL_copy_term_ref(t), arg = PL_new_term_ref();
+  while (PL_get_list(list, head, list)) {
+    atom_t node = 0, tag = 0;
+    double cost = 0;
+    if (!get_atom_arg(head, 1, arg, &node) || !PL_get_arg(2, head, arg) || !PL_get_float(arg, &cost) ||
+        !get_atom_arg(head, 3, arg, &tag) || !(cost >= 0.0) || !std::isfinite(cost))
+      return false;
+    if (cost != std::floor(cost)) *integral = false;
+    if (auto it = g.index.find(node); it != g.index.end()) out.push_back({it->second, cost, tag});
+  }
+  return PL_get_nil(list);
+}
+
+// Parses From, To and opts(Unknown, Penalty, Closed, Open, Avoid, NodeCosts).
+// The tags of NodeCosts are atoms that routing.pl holds while it searches,
+// so they need no registration here. False: the
 // graph does not know a node (routing validated names, so the facts
 // changed under us); a Prolog exception is pending only for bad types.
 bool parse_query(term_t from, term_t to, term_t opts, Query& q, bool* type_error) {
@@ -246,12 +266,14 @@ bool parse_query(term_t from, term_t to, term_t opts, Query& q, bool* type_error
   }
   static const atom_t forbid = PL_new_atom("forbid");
   atom_t policy = 0;
-  term_t pen = PL_new_term_ref(), cl = PL_new_term_ref(), op = PL_new_term_ref(), av = PL_new_term_ref();
+  term_t pen = PL_new_term_ref(), cl = PL_new_term_ref(), op = PL_new_term_ref(), av = PL_new_term_ref(),
+         nc = PL_new_term_ref();
   double penalty = 0;
   if (!get_atom_arg(opts, 1, cl, &policy) || !PL_get_arg(2, opts, pen) ||
       !PL_get_float(pen, &penalty) || !PL_get_arg(3, opts, cl) || !PL_get_arg(4, opts, op) ||
-      !PL_get_arg(5, opts, av) || !node_list(cl, g, q.closed) || !node_list(op, g, q.open) ||
-      !node_list(av, g, q.avoid)) {
+      !PL_get_arg(5, opts, av) || !PL_get_arg(6, opts, nc) || !node_list(cl, g, q.closed) ||
+      !node_list(op, g, q.open) || !node_list(av, g, q.avoid) ||
+      !node_cost_list(nc, g, q.node_costs, &q.integral_penalty)) {
     *type_error = true;
     return PL_type_error("route_options", opts);
   }
@@ -260,7 +282,8 @@ bool parse_query(term_t from, term_t to, term_t opts, Query& q, bool* type_error
   q.opt.avoid = q.avoid;
   q.opt.unknown_doors_allowed = policy != forbid;
   q.opt.unknown_door_penalty = penalty;
-  q.integral_penalty = penalty == std::floor(penalty);
+  q.integral_penalty = q.integral_penalty && penalty == std::floor(penalty);
+  q.opt.node_costs = q.node_costs;
   q.opt.extra_closed = q.closed;
   q.opt.extra_open = q.open;
   return true;
@@ -286,21 +309,48 @@ bool unify_nodes(term_t t, const RouteGraph& g, const std::vector<std::uint32_t>
   return unify_atoms(t, labels);
 }
 
-// '$route'(+From, +To, +Opts, -Path, -Actions, -Directions, -Cost)
+// A cost as the rules print it: an integer when the sum is whole by
+// construction (every term integral) and fits in 64 bits, else a float.
+bool unify_cost(term_t t, double cost, bool integral) {
+  return integral && std::fabs(cost) < 9.0e18 ? PL_unify_int64(t, static_cast<std::int64_t>(std::llround(cost)))
+                                              : PL_unify_float(t, cost);
+}
+
+// Penalties as [unknown_door(Door, Cost) | node_cost(Node, Tag, Cost)].
+bool unify_penalties(term_t t, const RouteGraph& g, const std::vector<Penalty>& ps, bool integral) {
+  static const functor_t unknown_door = PL_new_functor(PL_new_atom("unknown_door"), 2),
+                         node_cost = PL_new_functor(PL_new_atom("node_cost"), 3);
+  term_t list = PL_copy_term_ref(t), head = PL_new_term_ref(), c = PL_new_term_ref();
+  for (const Penalty& p : ps) {
+    const atom_t node = static_cast<atom_t>(g.node(p.node).label);
+    if (!PL_unify_list(list, head, list) || !PL_put_variable(c) || !unify_cost(c, p.cost, integral)) return false;
+    const bool ok = p.kind == Penalty::Kind::UnknownDoor
+                        ? PL_unify_term(head, PL_FUNCTOR, unknown_door, PL_ATOM, node, PL_TERM, c)
+                        : PL_unify_term(head, PL_FUNCTOR, node_cost, PL_ATOM, node, PL_ATOM,
+                                        static_cast<atom_t>(p.tag), PL_TERM, c);
+    if (!ok) return false;
+  }
+  return PL_unify_nil(list);
+}
+
+// '$route'(+From, +To, +Opts, -Path, -Actions, -Directions, -Cost,
+//          -breakdown(Distance, Penalties))
 foreign_t pl_route(term_t from, term_t to, term_t opts, term_t path, term_t actions,
-                   term_t directions, term_t cost) {
+                   term_t directions, term_t cost, term_t breakdown) {
   Query q;
   bool type_error = false;
   if (!parse_query(from, to, opts, q, &type_error)) return false;
   const RouteGraph& g = *q.snap.graph->graph;
   auto r = g.route(q.from, q.to, door_span(q.snap), q.opt);
   if (!r) return false;
-  // Whole sums come back as integers while they fit in 64 bits.
-  const bool integral = g.integral_costs() && q.integral_penalty && std::fabs(r->cost) < 9.0e18;
+  // Whole sums come back as integers (the thesis prints Cost = 700).
+  const bool integral = g.integral_costs() && q.integral_penalty;
+  static const functor_t breakdown_f = PL_new_functor(PL_new_atom("breakdown"), 2);
+  term_t dist = PL_new_term_ref(), pens = PL_new_term_ref();
   return unify_nodes(path, g, r->path) && unify_atoms(actions, r->actions) &&
-         unify_atoms(directions, r->directions) &&
-         (integral ? PL_unify_int64(cost, static_cast<std::int64_t>(std::llround(r->cost)))
-                   : PL_unify_float(cost, r->cost));
+         unify_atoms(directions, r->directions) && unify_cost(cost, r->cost, integral) &&
+         unify_cost(dist, r->distance, g.integral_costs()) && unify_penalties(pens, g, r->penalties, integral) &&
+         PL_unify_term(breakdown, PL_FUNCTOR, breakdown_f, PL_TERM, dist, PL_TERM, pens);
 }
 
 // '$blockers'(+From, +To, +Opts, +Forbidden, -Doors)
@@ -331,7 +381,7 @@ void register_graph_predicates() {
   PL_register_foreign_in_module(m, "$generations", 2, reinterpret_cast<pl_function_t>(pl_generations), 0);
   PL_register_foreign_in_module(m, "$set_topology", 5, reinterpret_cast<pl_function_t>(pl_set_topology), 0);
   PL_register_foreign_in_module(m, "$set_doors", 2, reinterpret_cast<pl_function_t>(pl_set_doors), 0);
-  PL_register_foreign_in_module(m, "$route", 7, reinterpret_cast<pl_function_t>(pl_route), 0);
+  PL_register_foreign_in_module(m, "$route", 8, reinterpret_cast<pl_function_t>(pl_route), 0);
   PL_register_foreign_in_module(m, "$blockers", 5, reinterpret_cast<pl_function_t>(pl_blockers), 0);
   PL_register_foreign_in_module(m, "$reachable", 3, reinterpret_cast<pl_function_t>(pl_reachable), 0);
 }

@@ -154,6 +154,13 @@ RouteGraph::Pass RouteGraph::passage(std::uint32_t v, std::span<const DoorState>
   return Pass::Blocking;
 }
 
+double RouteGraph::node_cost(std::uint32_t v, const SearchOptions& opt) {
+  double c = 0.0;
+  for (const NodeCost& nc : opt.node_costs)
+    if (nc.node == v) c += nc.cost;
+  return c;
+}
+
 template <bool CountBlocking>
 bool RouteGraph::search(std::uint32_t from, std::uint32_t to, std::span<const DoorState> doors,
                         const SearchOptions& opt) const {
@@ -165,7 +172,7 @@ bool RouteGraph::search(std::uint32_t from, std::uint32_t to, std::span<const Do
 
   const std::uint32_t cur = s.stamp;
   s.seen[from] = cur;
-  s.key[from] = Key{CountBlocking && source_pass == Pass::Blocking ? 1U : 0U, 0.0, 0};
+  s.key[from] = Key{CountBlocking && source_pass == Pass::Blocking ? 1U : 0U, node_cost(from, opt), 0};
   s.pred[from] = kNone;
   s.heap.push_back({s.key[from], from});
   while (!s.heap.empty()) {
@@ -183,7 +190,8 @@ bool RouteGraph::search(std::uint32_t from, std::uint32_t to, std::span<const Do
       const Pass p = passage(v, doors, opt);
       if (p == Pass::Never || (p == Pass::Blocking && !CountBlocking)) continue;
       Key kv{ku.blocked + (p == Pass::Blocking ? 1U : 0U),
-             ku.cost + costs_[a] + (p == Pass::Penalised ? opt.unknown_door_penalty : 0.0),
+             ku.cost + costs_[a] + (p == Pass::Penalised ? opt.unknown_door_penalty : 0.0) +
+                 node_cost(v, opt),
              ku.hops + 1};
       int c = s.seen[v] == cur ? compare(kv, s.key[v]) : -1;
       if (c < 0) {
@@ -220,6 +228,17 @@ std::optional<RouteResult> RouteGraph::route(std::uint32_t from, std::uint32_t t
   std::reverse(r.path.begin(), r.path.end());
   std::reverse(r.actions.begin(), r.actions.end());
   std::reverse(r.directions.begin(), r.directions.end());
+  // The breakdown, charged as search() charged it, so that it adds up.
+  for (std::size_t i = 0; i < r.path.size(); ++i) {
+    const std::uint32_t v = r.path[i];
+    if (i > 0) {
+      r.distance += costs_[s.pred_arc[v]];
+      if (passage(v, doors, opt) == Pass::Penalised)
+        r.penalties.push_back({Penalty::Kind::UnknownDoor, v, opt.unknown_door_penalty});
+    }
+    for (const NodeCost& nc : opt.node_costs)
+      if (nc.node == v) r.penalties.push_back({Penalty::Kind::Node, v, nc.cost, nc.tag});
+  }
   return r;
 }
 

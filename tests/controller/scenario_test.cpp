@@ -147,6 +147,31 @@ TEST_P(Golden, JsonLinesParseAndMatchTheText) {
   EXPECT_TRUE(kinds.count("decision"));
 }
 
+// A route entry is the one route object (controller::Route::to_json): the
+// basket the thesis morning passes is in its penalties, and the cost adds up.
+TEST_F(Dir, RunJsonRouteEntriesBreakTheCostDown) {
+  const Result r = hestia({"run", (fs::path(HESTIA_SOURCE_DIR) / "examples/scripts/thesis_morning.pl").string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  int with_basket = 0, routes = 0;
+  for (const auto& line : lines_of(r.out)) {
+    const json j = json::parse(line);
+    if (j["kind"] != "route") continue;
+    ++routes;
+    for (const char* key : {"leg", "from", "to", "path", "actions", "directions", "cost", "distance", "penalties"})
+      EXPECT_TRUE(j.contains(key)) << key << " missing: " << line;
+    double sum = j["distance"].get<double>();
+    for (const auto& p : j["penalties"]) sum += p["cost"].get<double>();
+    EXPECT_EQ(sum, j["cost"].get<double>()) << line;
+    for (const auto& p : j["penalties"])
+      if (p["kind"] == "hazard" && p["hazard"] == "basket") {
+        ++with_basket;
+        EXPECT_EQ(p, json::parse(R"({"kind":"hazard","node":"corridor","hazard":"basket","hazard_kind":"obstacle","cost":200})"));
+      }
+  }
+  EXPECT_GE(routes, 2);
+  EXPECT_GE(with_basket, 1);
+}
+
 INSTANTIATE_TEST_SUITE_P(Scripts, Golden, ::testing::ValuesIn(scenarios()),
                          [](const auto& p) { return p.param.name; });
 

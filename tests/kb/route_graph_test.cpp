@@ -437,6 +437,79 @@ TEST_F(DoorGraph, UnknownDoorPenaltyAndForbid) {
   EXPECT_EQ(names(*g, r->path), (V{"kitchen", "door_one", "hall", "back_corridor", "bedroom"}));
 }
 
+TEST_F(DoorGraph, PenaltiesBreakTheCostDown) {
+  doors[d2] = DoorState::Unknown;
+  SearchOptions o;
+  o.unknown_door_penalty = 10;
+  const std::vector<NodeCost> hazards{{hall, 20, 77}, {hall, 5, 78}};
+  o.node_costs = hazards;
+  auto r = route(kitchen, bedroom, o);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(names(*g, r->path), (V{"kitchen", "door_one", "hall", "door_two", "bedroom"}));
+  EXPECT_EQ(r->distance, 400.0);
+  EXPECT_EQ(r->cost, 435.0);
+  ASSERT_EQ(r->penalties.size(), 3U);  // path order: hall's two, then door_two
+  EXPECT_EQ(r->penalties[0].kind, Penalty::Kind::Node);
+  EXPECT_EQ(r->penalties[0].node, hall);
+  EXPECT_EQ(r->penalties[0].cost, 20.0);
+  EXPECT_EQ(r->penalties[0].tag, 77U);
+  EXPECT_EQ(r->penalties[1].tag, 78U);
+  EXPECT_EQ(r->penalties[2].kind, Penalty::Kind::UnknownDoor);
+  EXPECT_EQ(r->penalties[2].node, d2);
+  EXPECT_EQ(r->penalties[2].cost, 10.0);
+  double sum = r->distance;
+  for (const auto& p : r->penalties) sum += p.cost;
+  EXPECT_EQ(sum, r->cost);
+
+  // No penalties: an empty breakdown, distance == cost.
+  r = route(kitchen, hall);
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(r->penalties.empty());
+  EXPECT_EQ(r->distance, r->cost);
+}
+
+TEST_F(DoorGraph, NodeCostsSteerTheSearch) {
+  // A cost on door_two (400 + 60) makes the 450 detour cheaper ...
+  const std::vector<NodeCost> on_d2{{d2, 60, 1}};
+  SearchOptions o;
+  o.node_costs = on_d2;
+  auto r = route(kitchen, bedroom, o);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(names(*g, r->path), (V{"kitchen", "door_one", "hall", "back_corridor", "bedroom"}));
+  EXPECT_EQ(r->cost, 450.0);
+  EXPECT_TRUE(r->penalties.empty());
+  // ... and one of 40 does not.
+  const std::vector<NodeCost> cheap{{d2, 40, 1}};
+  o.node_costs = cheap;
+  r = route(kitchen, bedroom, o);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->cost, 440.0);
+  ASSERT_EQ(r->penalties.size(), 1U);
+  // The ends are charged too: a route that starts or ends at a cost pays it.
+  const std::vector<NodeCost> ends{{kitchen, 7, 1}, {hall, 3, 2}};
+  o.node_costs = ends;
+  r = route(kitchen, hall, o);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->cost, 210.0);
+  EXPECT_EQ(r->distance, 200.0);
+  ASSERT_EQ(r->penalties.size(), 2U);
+  EXPECT_EQ(r->penalties[0].node, kitchen);
+  EXPECT_EQ(r->penalties[1].node, hall);
+}
+
+TEST_F(DoorGraph, TheStartingUnknownDoorIsNotCharged) {
+  doors[d1] = DoorState::Unknown;
+  auto r = route(d1, bedroom);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->cost, 300.0);
+  EXPECT_TRUE(r->penalties.empty());
+  r = route(kitchen, hall);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->cost, 300.0);
+  ASSERT_EQ(r->penalties.size(), 1U);
+  EXPECT_EQ(r->penalties[0].node, d1);
+}
+
 TEST_F(DoorGraph, PerQueryOverrides) {
   const std::vector<std::uint32_t> one{d1}, two{d2};
   SearchOptions o;

@@ -47,6 +47,16 @@ struct ArcSpec {
   Label action;
 };
 
+// An extra cost for being at a node on the route, e.g. an observed hazard
+// there that the rules say to pass at a penalty. Several for one node add
+// up; each is reported on its own in RouteResult::penalties. `tag` is the
+// caller's (the Prolog glue uses the hazard's atom).
+struct NodeCost {
+  std::uint32_t node;
+  double cost;  // finite, >= 0, in the edge costs' unit
+  Label tag;
+};
+
 struct SearchOptions {
   bool unknown_doors_allowed = true;
   double unknown_door_penalty = 100.0;
@@ -56,13 +66,34 @@ struct SearchOptions {
   // Nodes of any type never entered (a room with a hazard to keep out of);
   // callers leave the query's own From and To out of it.
   std::span<const std::uint32_t> avoid;
+  // Charged for every node of the route, From and To included (a route
+  // that starts at a hazard still passes it), and for every blocker set's
+  // route. Linear in its size per relaxed arc: meant for a few entries.
+  std::span<const NodeCost> node_costs;
+};
+
+// One part of a route's cost that is not distance.
+struct Penalty {
+  enum class Kind : std::uint8_t {
+    UnknownDoor,  // an `unknown` door passed at SearchOptions::unknown_door_penalty
+    Node,         // a SearchOptions::node_costs entry (tag says which)
+  };
+  Kind kind;
+  std::uint32_t node;
+  double cost;
+  Label tag = 0;  // NodeCost::tag for Kind::Node, else 0
 };
 
 struct RouteResult {
   std::vector<std::uint32_t> path;  // node indices, source first
   std::vector<Label> actions;       // one per step
   std::vector<Label> directions;    // one per step
-  double cost = 0.0;
+  double cost = 0.0;                // distance plus every penalty
+  double distance = 0.0;            // the sum of the arc costs alone
+  // In path order; at one node the unknown door's first, then the node
+  // costs in the order SearchOptions::node_costs gave them. The unknown
+  // door a route starts on is not charged (the robot is through it).
+  std::vector<Penalty> penalties;
 };
 
 class RouteGraph {
@@ -99,6 +130,7 @@ class RouteGraph {
   enum class Pass : std::uint8_t { Free, Penalised, Blocking, Never };
   Pass passage(std::uint32_t v, std::span<const DoorState> doors,
                const SearchOptions& opt) const;
+  static double node_cost(std::uint32_t v, const SearchOptions& opt);
   template <bool CountBlocking>
   bool search(std::uint32_t from, std::uint32_t to,
               std::span<const DoorState> doors, const SearchOptions& opt) const;
