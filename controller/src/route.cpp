@@ -1,13 +1,13 @@
-// A route and its one JSON form (see route.hpp).
+// A route's one JSON form (see route.hpp).
 #include "hestia/controller/route.hpp"
 
 #include <cmath>
 #include <sstream>
-#include <stdexcept>
 
 namespace hestia::controller {
 
 using kb::Value;
+using kb::api::RoutePenalty;
 using json = nlohmann::ordered_json;
 
 namespace {
@@ -16,15 +16,6 @@ json number_json(const Value& v) {
   if (v.kind() == Value::Kind::Integer) return v.as_int();
   const double d = v.as_double();
   return std::isfinite(d) ? json(d) : json(nullptr);
-}
-
-RoutePenalty penalty_of(const Value& t) {
-  const auto& a = t.args();
-  if (t.kind() == Value::Kind::Compound && t.functor() == "unknown_door" && a.size() == 2 && a[1].is_number())
-    return {"unknown_door", a[0].text(), a[1], "", ""};
-  if (t.kind() == Value::Kind::Compound && t.functor() == "hazard" && a.size() == 4 && a[3].is_number())
-    return {"hazard", a[2].text(), a[3], a[0].text(), a[1].text()};
-  throw std::invalid_argument("not a route penalty: " + t.to_prolog());
 }
 
 }  // namespace
@@ -36,75 +27,43 @@ std::string cost_number_text(const Value& v) {
   return s.str();
 }
 
-json RoutePenalty::to_json() const {
-  json j{{"kind", kind}, {"node", node}};
-  if (kind == "hazard") {
-    j["hazard"] = hazard;
-    j["hazard_kind"] = hazard_kind;
+json penalty_json(const RoutePenalty& p) {
+  const bool hazard = p.kind == RoutePenalty::Kind::Hazard;
+  json j{{"kind", hazard ? "hazard" : "unknown_door"}, {"node", p.node}};
+  if (hazard) {
+    j["hazard"] = p.hazard;
+    j["hazard_kind"] = p.hazard_kind;
   }
-  j["cost"] = number_json(cost);
+  j["cost"] = number_json(p.cost);
   return j;
 }
 
-std::string RoutePenalty::text(bool at_start) const {
-  if (kind == "unknown_door") return cost_number_text(cost) + " for " + node + ", whose state is unknown";
-  return cost_number_text(cost) + " for the hazard " + hazard + " (" + hazard_kind + ") in " + node +
-         (at_start ? ", where the route starts" : "");
-}
-
-Route Route::from_terms(std::string from, std::string to, const Value& route, const Value& penalties) {
-  if (route.kind() != Value::Kind::Compound || route.functor() != "route" || route.args().size() != 4)
-    throw std::invalid_argument("not a route/4 answer: " + route.to_prolog());
-  Route r;
-  r.from = std::move(from);
-  r.to = std::move(to);
-  r.path = route.args()[0].as_atoms();
-  r.actions = route.args()[1].as_atoms();
-  r.directions = route.args()[2].as_atoms();
-  r.cost = route.args()[3];
-  for (const Value& p : penalties.as_list()) r.penalties.push_back(penalty_of(p));
-  return r;
-}
-
-Value Route::distance() const {
-  bool integral = cost.kind() == Value::Kind::Integer;
-  double d = cost.as_double();
-  std::int64_t i = integral ? cost.as_int() : 0;
-  for (const auto& p : penalties) {
-    integral = integral && p.cost.kind() == Value::Kind::Integer;
-    d -= p.cost.as_double();
-    if (integral) i -= p.cost.as_int();
-  }
-  return integral ? Value::integer(i) : Value::real(d);
-}
-
-json Route::to_json() const {
+json route_json(const std::string& from, const std::string& to, const kb::api::Route& r) {
   json pens = json::array();
-  for (const auto& p : penalties) pens.push_back(p.to_json());
+  for (const auto& p : r.penalties) pens.push_back(penalty_json(p));
   return {{"from", from},
           {"to", to},
-          {"path", path},
-          {"actions", actions},
-          {"directions", directions},
-          {"cost", number_json(cost)},
-          {"distance", number_json(distance())},
+          {"path", r.path},
+          {"actions", r.actions},
+          {"directions", r.directions},
+          {"cost", number_json(r.cost)},
+          {"distance", number_json(r.distance())},
           {"penalties", std::move(pens)}};
 }
 
-std::string Route::cost_text() const {
-  std::string s = "cost " + cost_number_text(cost);
-  if (penalties.empty()) return s;
-  s += ": " + cost_number_text(distance()) + " distance";
-  for (const auto& p : penalties) s += " + " + p.text(p.node == from);
-  return s;
+std::string penalty_text(const RoutePenalty& p, bool at_start) {
+  if (p.kind == RoutePenalty::Kind::UnknownDoor)
+    return cost_number_text(p.cost) + " for " + p.node + ", whose state is unknown";
+  return cost_number_text(p.cost) + " for the hazard " + p.hazard + " (" + p.hazard_kind + ") in " + p.node +
+         (at_start ? ", where the route starts" : "");
 }
 
-std::optional<Route> ask_route(kb::Engine& e, const std::string& from, const std::string& to,
-                                const Value& options) {
-  auto sol = e.first("route(F, T, R, [penalties(Ps)|O])",
-                     {{"F", Value::atom(from)}, {"T", Value::atom(to)}, {"O", options}});
-  if (!sol) return std::nullopt;
-  return Route::from_terms(from, to, (*sol)["R"], (*sol)["Ps"]);
+std::string route_cost_text(const std::string& from, const kb::api::Route& r) {
+  std::string s = "cost " + cost_number_text(r.cost);
+  if (r.penalties.empty()) return s;
+  s += ": " + cost_number_text(r.distance()) + " distance";
+  for (const auto& p : r.penalties) s += " + " + penalty_text(p, p.node == from);
+  return s;
 }
 
 }  // namespace hestia::controller
