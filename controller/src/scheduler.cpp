@@ -1,6 +1,7 @@
 // The controller loop (see scheduler.hpp for what it does and promises).
 #include "hestia/controller/scheduler.hpp"
 
+#include "hestia/controller/route.hpp"
 #include "hestia/kb/api.hpp"
 
 #include <algorithm>
@@ -404,29 +405,25 @@ struct Controller::Impl {
              {{"from", from}, {"to", to}, {"blocked", leg_json(leg)}});
       return;
     }
-    const auto path = leg.args().at(0).as_atoms();
-    const double cost = leg.args().at(3).as_double();
-    for (const Value& p : leg.args().at(4).as_list()) {
-      const auto& a = p.args();
-      const double pen = a[3].as_double();
-      decide(name_of(a[0]), "pass_hazard",
-             "hazard " + name_of(a[0]) + " (" + name_of(a[1]) + ") in " + name_of(a[2]) +
+    const kb::api::Route route = kb::api::Route::from_leg(leg);
+    const auto& path = route.path;
+    for (const kb::api::RoutePenalty& p : route.penalties) {
+      if (p.kind != kb::api::RoutePenalty::Kind::Hazard) continue;
+      const double pen = p.cost.as_double();
+      decide(p.hazard, "pass_hazard",
+             "hazard " + p.hazard + " (" + p.hazard_kind + ") in " + p.node +
                  (pen > 0 ? ": the rules say pass it, at a penalty of " + cost_text(pen)
                           : ": the robot is in that room already, so it leaves it by the route"),
-             {{"hazard", name_of(a[0])}, {"kind", name_of(a[1])}, {"room", name_of(a[2])},
-              {"penalty", a[3].as_double()}});
+             {{"hazard", p.hazard}, {"kind", p.hazard_kind}, {"room", p.node}, {"penalty", pen}});
     }
     j.path = path;
+    json detail{{"leg", phase == Phase::ToPerson ? "to_person" : "guide"}};
+    const json whole = route_json(from, to, route);
+    for (const auto& [k, v] : whole.items()) detail[k] = v;
     emit("route", j.task,
          std::string(phase == Phase::ToPerson ? "to " + j.person : "guide " + j.person) + ": " + join(path, " > ") +
-             " (cost " + cost_text(cost) + ", " + std::to_string(path.size() - 1) + " steps)",
-         {{"leg", phase == Phase::ToPerson ? "to_person" : "guide"},
-          {"from", from},
-          {"to", to},
-          {"path", path},
-          {"actions", leg.args().at(1).as_atoms()},
-          {"directions", leg.args().at(2).as_atoms()},
-          {"cost", cost}});
+             " (cost " + cost_text(route.cost.as_double()) + ", " + std::to_string(path.size() - 1) + " steps)",
+         std::move(detail));
     auto poses_of = kb::api::path_poses(e, path);
     if (!poses_of) throw kb::Error("path_poses/2 gave no poses for " + join(path, " > "));
     std::vector<Target> targets;

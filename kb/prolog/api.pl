@@ -54,6 +54,7 @@
             route/4,                    % +From, +To, -Route, +Options
             route_blockers/3,           % +From, +To, -Doors
             route_blockers/4,           % +From, +To, -Doors, +Options
+            route_hazard_blockers/4,    % +From, +To, -Hazards, +Options
             reachable/2,                % +From, -Nodes
             reachable/3,                % +From, -Nodes, +Options
             route_poses/3,              % +From, +To, -Poses
@@ -84,17 +85,16 @@
 :- reexport(doors, [door_state/2, door_state/4, check_door_state/2, set_door_state/4]).
 :- reexport(hazards, [hazard_zone/5, observed_hazard/5, check_observed_hazard/5,
                       add_observed_hazard/5, remove_observed_hazard/1, hazard_status/5,
-                      room_at/3]).
+                      room_at/3, hazard_response/3]).
 :- reexport(people, [person_seen/3, check_sighting/3, see_person/3, person_location/3,
                      enroll_person/2, forget_person/1]).
 :- use_module(people, [enrolled_person/2]).
 :- reexport(objects, [object/4, check_object/4, replace_objects/1]).
 :- reexport(routing, [route/3, route/4, route_blockers/3, route_blockers/4,
-                      reachable/2, reachable/3]).
+                      route_hazard_blockers/4, reachable/2, reachable/3]).
 :- reexport(waypoints, [route_poses/3]).
 :- reexport(tasks, [due_tasks/2, task_window/4, task_preference/4]).
-:- reexport(task_script, [read_script/3, install_script_tasks/1, hazard_response/3,
-                          leg_route/4, path_poses/2]).
+:- reexport(task_script, [read_script/3, install_script_tasks/1, leg_route/4, path_poses/2]).
 :- reexport(house_tests, [house_test_results/4]).
 :- reexport(house_test_messages, [unknown_predicate_text/2, visible_predicate/1]).
 

@@ -266,10 +266,60 @@ void replace_objects(Engine& e, const std::vector<ObjectRecord>& objects) {
 
 // --- routes ------------------------------------------------------------------
 
+namespace {
+
+RoutePenalty penalty_of(const Value& t) {
+  if (t.kind() == Value::Kind::Compound) {
+    const auto& a = t.args();
+    if (t.functor() == "unknown_door" && a.size() == 2 && a[1].is_number())
+      return {RoutePenalty::Kind::UnknownDoor, a[0].text(), a[1], "", ""};
+    if (t.functor() == "hazard" && a.size() == 4 && a[3].is_number())
+      return {RoutePenalty::Kind::Hazard, a[2].text(), a[3], a[0].text(), a[1].text()};
+  }
+  throw Error("route/4 gave a penalty of an unknown shape: " + t.to_prolog());
+}
+
+Route route_of(const Value& path, const Value& actions, const Value& directions, const Value& cost,
+               const Value& penalties) {
+  Route r{path.as_atoms(), actions.as_atoms(), directions.as_atoms(), cost, {}};
+  for (const Value& p : penalties.as_list()) r.penalties.push_back(penalty_of(p));
+  return r;
+}
+
+}  // namespace
+
+Value Route::distance() const {
+  bool integral = cost.kind() == Value::Kind::Integer;
+  double d = cost.as_double();
+  std::int64_t i = integral ? cost.as_int() : 0;
+  for (const auto& p : penalties) {
+    integral = integral && p.cost.kind() == Value::Kind::Integer;
+    d -= p.cost.as_double();
+    if (integral) i -= p.cost.as_int();
+  }
+  return integral ? Value::integer(i) : Value::real(d);
+}
+
+Route Route::from_leg(const Value& leg) {
+  if (leg.kind() != Value::Kind::Compound || leg.functor() != "route" || leg.args().size() != 5)
+    throw Error("not a route leg of leg_route/4: " + leg.to_prolog());
+  const auto& a = leg.args();
+  return route_of(a[0], a[1], a[2], a[3], a[4]);
+}
+
 std::optional<Route> route(Engine& e, const std::string& from, const std::string& to, const Value& options) {
-  auto s = e.first("api:route(F, T, route(P, A, D, C), O)", {{"F", atom(from)}, {"T", atom(to)}, {"O", options}});
+  auto s = e.first("api:route(F, T, route(P, A, D, C), [penalties(Ps)|O])",
+                   {{"F", atom(from)}, {"T", atom(to)}, {"O", options}});
   if (!s) return std::nullopt;
-  return Route{(*s)["P"].as_atoms(), (*s)["A"].as_atoms(), (*s)["D"].as_atoms(), (*s)["C"]};
+  return route_of((*s)["P"], (*s)["A"], (*s)["D"], (*s)["C"], (*s)["Ps"]);
+}
+
+std::optional<std::vector<std::string>> route_hazard_blockers(Engine& e, const std::string& from,
+                                                              const std::string& to, const Value& options) {
+  if (auto h = first_of(e, "api:route_hazard_blockers(F, T, Hs, O)",
+                        {{"F", atom(from)}, {"T", atom(to)}, {"O", options}}, "Hs"))
+    return h->as_atoms();
+  return std::nullopt;
 }
 
 std::optional<std::vector<std::string>> route_blockers(Engine& e, const std::string& from, const std::string& to,

@@ -14,6 +14,7 @@
 
 #include "hestia/controller/clock.hpp"
 #include "hestia/controller/localization.hpp"
+#include "hestia/controller/route.hpp"
 #include "hestia/controller/scheduler.hpp"
 #include "hestia/controller/script.hpp"
 #include "hestia/controller/sim_base.hpp"
@@ -180,6 +181,44 @@ class Loop : public ::testing::Test {
   }
   fs::path dir_;
 };
+
+// The one route object: the rules' breakdown, as every command prints it.
+TEST_F(Loop, RouteJsonBreaksTheCostDown) {
+  kb::KnowledgeBase kb({{}, dir_ / "state.db", false});
+  auto plain = kb::api::route(kb.engine(), "kitchen", "bedroom");
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(route_json("kitchen", "bedroom", *plain).dump(),
+            R"({"from":"kitchen","to":"bedroom","path":["kitchen","door_one","interior_corridor_one","corridor",)"
+            R"("interior_corridor_two","interior_corridor_three","door_four","bedroom"],"actions":["cd","cd","fc","fc",)"
+            R"("fc","cd","cd"],"directions":["east","east","east","east","east","south","south"],"cost":700,)"
+            R"("distance":700,"penalties":[]})");
+  EXPECT_EQ(route_cost_text("kitchen", *plain), "cost 700");
+
+  kb.set_door_state("door_four", "unknown", "test", 1.0);
+  kb.add_hazard({"basket", "obstacle", "corridor", "circle(3.0,0.0,0.3)", 1.0, "test", 1.0});
+  auto r = kb::api::route(kb.engine(), "kitchen", "bedroom");
+  ASSERT_TRUE(r);
+  const auto j = route_json("kitchen", "bedroom", *r);
+  EXPECT_EQ(j["cost"], 1000);
+  EXPECT_EQ(j["distance"], 700);
+  EXPECT_EQ(j["penalties"].dump(),
+            R"([{"kind":"hazard","node":"corridor","hazard":"basket","hazard_kind":"obstacle","cost":200},)"
+            R"({"kind":"unknown_door","node":"door_four","cost":100}])");
+  EXPECT_EQ(route_cost_text("kitchen", *r),
+            "cost 1000: 700 distance + 200 for the hazard basket (obstacle) in corridor + 100 for door_four, "
+            "whose state is unknown");
+  // hazards(ignore): the same house, as if nothing had been seen.
+  auto ignored = kb::api::route(kb.engine(), "kitchen", "bedroom",
+                                kb::Value::list({kb::Value::compound("hazards", {kb::Value::atom("ignore")})}));
+  ASSERT_TRUE(ignored);
+  EXPECT_EQ(ignored->cost.as_int(), 800);
+  ASSERT_EQ(ignored->penalties.size(), 1u);
+
+  // A hazard to avoid: no route, and the rules say which hazard is why.
+  kb.add_hazard({"wet", "spill", "corridor", "circle(3.0,0.0,0.3)", 1.0, "test", 1.0});
+  EXPECT_FALSE(kb::api::route(kb.engine(), "kitchen", "bedroom"));
+  EXPECT_EQ(kb::api::route_hazard_blockers(kb.engine(), "kitchen", "bedroom"), std::vector<std::string>{"wet"});
+}
 
 TEST_F(Loop, ServesATaskAndLogsEveryDecision) {
   kb::KnowledgeBase kb({{}, dir_ / "state.db", false});

@@ -158,17 +158,38 @@ void replace_objects(Engine& e, const std::vector<ObjectRecord>& objects);  // a
 
 // --- routes ------------------------------------------------------------------
 
+// One part of a route's cost that is not distance (route/4's penalties/1).
+struct RoutePenalty {
+  enum class Kind { UnknownDoor, Hazard };
+  Kind kind;
+  std::string node;         // the door, or the node the hazard is at
+  Value cost;               // a number, as the rules gave it
+  std::string hazard;       // Kind::Hazard: its id
+  std::string hazard_kind;  // Kind::Hazard: e.g. obstacle
+};
 struct Route {
   std::vector<std::string> path;        // nodes, From to To
   std::vector<std::string> actions;     // one per step (Table 4.1)
   std::vector<std::string> directions;  // one per step
   Value cost;                           // edge costs plus penalties
+  std::vector<RoutePenalty> penalties;  // in path order; [] when none
+  // The cost less the penalties: an integer when every part is one.
+  Value distance() const;
+  // From route(Path, Actions, Directions, Cost, Penalties), the route leg
+  // of api:leg_route/4. Throws Error for a term of another shape.
+  static Route from_leg(const Value& leg);
 };
-// The cheapest route (api:route/4) under `options`, a Prolog list such as
-// [closed([door_one]), unknown_doors(forbid)]; none if there is none.
-// Throws PrologError for an unknown node or a bad option.
+// The cheapest route (api:route/4, with its penalties) under `options`, a
+// Prolog list such as [closed([door_one]), unknown_doors(forbid)]; none if
+// there is none. Observed hazards count as the rules say (route/4's
+// hazards/1 option). Throws PrologError for an unknown node or a bad option.
 std::optional<Route> route(Engine& e, const std::string& from, const std::string& to,
                            const Value& options = Value::list({}));
+// Ids of the hazards to avoid that alone stop a route
+// (api:route_hazard_blockers/4); none if they are not why there is none.
+std::optional<std::vector<std::string>> route_hazard_blockers(Engine& e, const std::string& from,
+                                                              const std::string& to,
+                                                              const Value& options = Value::list({}));
 // The smallest set of doors whose opening would give a route
 // (api:route_blockers/4): [] if a route exists, none if From and To are
 // not connected even with every door open. `all`: every alternative set,
