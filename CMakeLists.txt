@@ -51,6 +51,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
+include(GNUInstallDirs)
 enable_testing()
 
 add_subdirectory(kb)
@@ -61,3 +62,4 @@ add_subdirectory(tests)
 if(HESTIA_BENCH)
   add_subdirectory(bench)
 endif()
+include(cmake/install.cmake)  # cmake --install, find_package(Hestia), cpack -G DEB

@@ -32,8 +32,6 @@ target_link_libraries(hestia_controller PRIVATE PkgConfig::LIBEDIT)
 add_library(hestia_controller_heavy OBJECT src/nav_commands.cpp src/people_commands.cpp
   src/perceive_commands.cpp src/map_rooms_commands.cpp src/map_octomap_commands.cpp
   src/demo_commands.cpp)
-set_source_files_properties(src/demo_commands.cpp PROPERTIES
-  COMPILE_DEFINITIONS HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(hestia_controller_heavy PRIVATE src)
 find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
 target_link_libraries(hestia_controller_heavy

@@ -8,12 +8,13 @@ add_library(hestia_kb
   src/limit_scan.cpp
   src/state_store.cpp
   src/knowledge_base.cpp
+  src/resources.cpp
 )
 add_library(hestia::kb ALIAS hestia_kb)
-target_include_directories(hestia_kb PUBLIC include)
+target_include_directories(hestia_kb PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(SQLite3 REQUIRED)
-target_link_libraries(hestia_kb PUBLIC PkgConfig::SWIPL PRIVATE SQLite::SQLite3 hestia_warnings)
-target_compile_definitions(hestia_kb PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(hestia_kb PUBLIC PkgConfig::SWIPL PRIVATE SQLite::SQLite3 $<BUILD_INTERFACE:hestia_warnings>)
 
 # Each rule module's plunit file is its own ctest entry (see tests/kb).
 file(GLOB HESTIA_PLUNIT_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/prolog/*.plt)
@@ -33,4 +34,15 @@ add_custom_command(OUTPUT ${HESTIA_RULES_STATE_FILE}
   DEPENDS hestia-rules-state ${HESTIA_RULE_SOURCES}
   COMMENT "Saving the rule modules as a SWI-Prolog state")
 add_custom_target(hestia_rules_state ALL DEPENDS ${HESTIA_RULES_STATE_FILE})
-target_compile_definitions(hestia_kb PRIVATE HESTIA_RULES_STATE_FILE="${HESTIA_RULES_STATE_FILE}")
+
+# How binaries in this build tree find the rules, their state, the houses
+# and the examples (hestia/kb/resources.hpp): a file next to them, not a
+# path compiled in, so the same binaries work when installed.
+file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/hestia-resources.txt CONTENT [[
+# Written by CMake (kb/CMakeLists.txt): where the binaries of this build
+# tree find their data files. See kb/include/hestia/kb/resources.hpp.
+rules=${CMAKE_CURRENT_SOURCE_DIR}/prolog
+rules_state=${HESTIA_RULES_STATE_FILE}
+facts=${PROJECT_SOURCE_DIR}/facts
+examples=${PROJECT_SOURCE_DIR}/examples
+]])

@@ -4,23 +4,16 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-# OMPL 1.5's omplConfig.cmake gives variables, no target; its pkg-config
-# file adds -std=c++14, so wrap the variables in an imported target (only
-# OMPL's own include folder, as a system include: no warnings from it).
-find_package(ompl REQUIRED)
-if(NOT TARGET hestia_ompl)
-  add_library(hestia_ompl INTERFACE IMPORTED GLOBAL)
-  target_include_directories(hestia_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIR})
-  target_link_libraries(hestia_ompl INTERFACE ${OMPL_LIBRARIES} Eigen3::Eigen)
-endif()
+include(${PROJECT_SOURCE_DIR}/cmake/HestiaOmpl.cmake)  # the target hestia_ompl
 
 add_library(hestia_navigation src/map.cpp src/planner.cpp src/render.cpp src/rooms.cpp)
 add_library(hestia::navigation ALIAS hestia_navigation)
-target_include_directories(hestia_navigation PUBLIC include)
+target_include_directories(hestia_navigation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(hestia_navigation SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(hestia_navigation
   PUBLIC opencv_core opencv_imgproc opencv_imgcodecs
-  PRIVATE hestia_ompl yaml-cpp Eigen3::Eigen hestia_warnings)
+  PRIVATE hestia_ompl yaml-cpp Eigen3::Eigen $<BUILD_INTERFACE:hestia_warnings>)
 
 # OctoMap from point clouds (octomap.cpp) and PCD reading (pcd_io.cpp, the
 # only file here that includes PCL: its headers are slow to compile).

@@ -16,6 +16,8 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libedit-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the .deb smoke test (scripts/deb-smoke.sh): a fresh Debian 12 root
+  debootstrap
 )
 
 SUDO=""

@@ -8,13 +8,10 @@
 #include <iostream>
 #include <thread>
 
+#include "hestia/kb/resources.hpp"
 #include "nav_commands.hpp"
 #include "run_cli.hpp"
 #include "run_internal.hpp"
-
-#ifndef HESTIA_SOURCE_DIR
-#define HESTIA_SOURCE_DIR "."
-#endif
 
 namespace hestia::controller {
 
@@ -66,7 +63,7 @@ class ProgressTimeline : public TextTimeline {
 
 fs::path default_script() {
   const char* dir = std::getenv("HESTIA_SCRIPTS_DIR");
-  return (dir && *dir ? fs::path(dir) : fs::path(HESTIA_SOURCE_DIR) / "examples" / "scripts") / "thesis_morning.pl";
+  return (dir && *dir ? fs::path(dir) : kb::resources().examples / "scripts") / "thesis_morning.pl";
 }
 
 }  // namespace

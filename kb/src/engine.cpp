@@ -11,10 +11,7 @@
 #include <sstream>
 
 #include "foreign.hpp"
-
-#ifndef HESTIA_SOURCE_DIR
-#define HESTIA_SOURCE_DIR "."
-#endif
+#include "hestia/kb/resources.hpp"
 
 namespace hestia::kb {
 namespace fs = std::filesystem;
@@ -347,9 +344,11 @@ auto in_frame(F&& body) {
   }
 }
 
-fs::path env_or(const char* var, const fs::path& fallback) {
+// $var as a path, when set and not empty.
+std::optional<fs::path> env_path(const char* var) {
   const char* v = std::getenv(var);
-  return v && *v ? fs::path(v) : fallback;
+  if (v && *v) return fs::path(v);
+  return std::nullopt;
 }
 
 Value files_value(const std::vector<fs::path>& files) {
@@ -584,17 +583,21 @@ Engine& Engine::instance() {
   return engine;
 }
 
-fs::path Engine::rules_dir() { return env_or("HESTIA_RULES_DIR", fs::path(HESTIA_SOURCE_DIR) / "kb" / "prolog"); }
+// The fallbacks are looked up only when no override is set, so the
+// overrides work for a binary that has no data files of its own.
+fs::path Engine::rules_dir() {
+  if (auto p = env_path("HESTIA_RULES_DIR")) return *p;
+  return resources().rules;
+}
 fs::path Engine::rules_state() {
   if (const char* v = std::getenv("HESTIA_RULES_STATE")) return v;  // empty: never use one
   if (std::getenv("HESTIA_RULES_DIR")) return {};
-#ifdef HESTIA_RULES_STATE_FILE
-  return HESTIA_RULES_STATE_FILE;
-#else
-  return {};
-#endif
+  return resources().rules_state;
 }
-fs::path Engine::facts_dir() { return env_or("HESTIA_FACTS_DIR", fs::path(HESTIA_SOURCE_DIR) / "facts"); }
+fs::path Engine::facts_dir() {
+  if (auto p = env_path("HESTIA_FACTS_DIR")) return *p;
+  return resources().facts;
+}
 fs::path Engine::default_house() { return facts_dir() / "thesis_house.pl"; }
 
 std::vector<fs::path> Engine::expand_facts_paths(const std::vector<fs::path>& paths) {

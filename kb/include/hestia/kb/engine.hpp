@@ -170,19 +170,22 @@ class Engine {
   static Engine& instance();
 
   // Where the rule modules (hestia.pl and the modules it loads) are read
-  // from: $HESTIA_RULES_DIR if set, else the source tree's kb/prolog.
+  // from: $HESTIA_RULES_DIR if set, else resources().rules (resources.hpp:
+  // installed beside the binary, or the build tree's source folder).
   static std::filesystem::path rules_dir();
   // A saved state (qsave_program/2) of the engine with every rule module
   // loaded, made at build time: starting from it skips compiling the rules
   // and library(sandbox) (about 150 ms of start-up, docs/benchmarks.md). It
   // is used only if it is newer than every .pl in rules_dir(), so an edited
   // rule always wins. $HESTIA_RULES_STATE names it (empty: none); setting
-  // $HESTIA_RULES_DIR alone disables it; else the build's own, if any.
+  // $HESTIA_RULES_DIR alone disables it; else resources().rules_state (the
+  // installed one, or the build's own).
   static std::filesystem::path rules_state();
   // Write that saved state (what the build does through hestia-rules-state).
   // Throws Error if SWI-Prolog cannot write it.
   void save_rules_state(const std::filesystem::path& file);
-  // The bundled facts folder: $HESTIA_FACTS_DIR if set, else facts/.
+  // The bundled facts folder: $HESTIA_FACTS_DIR if set, else
+  // resources().facts.
   static std::filesystem::path facts_dir();
   // The default house: thesis_house.pl in facts_dir().
   static std::filesystem::path default_house();

@@ -1,0 +1,6 @@
+# cmake --install, find_package(Hestia) from another project, and the
+# installed binaries away from the build and source trees (install_test.sh).
+add_test(NAME install.prefix
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+# It installs what the build made: everything the default target builds.
+set_tests_properties(install.prefix PROPERTIES TIMEOUT 300 LABELS install)
