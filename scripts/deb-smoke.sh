@@ -23,7 +23,7 @@ fi
 
 start=$(date +%s)
 log "building and packaging $build"
-cmake --build "$build"
+cmake --build "$build" --target hestia hestia-full hestia_rules_state  # what the package holds
 rm -f "$build"/package/hestia_*.deb
 (cd "$build" && cpack -G DEB >/dev/null)
 deb=$(ls "$build"/package/hestia_*.deb)
