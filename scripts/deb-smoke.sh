@@ -35,6 +35,7 @@ mirror=$(grep -rhoE '^(URIs:[[:space:]]*|deb[[:space:]]+)https?://[^[:space:]]+/
 mirror=${mirror:-http://deb.debian.org/debian}
 security=${mirror%/debian*}/debian-security
 root=$(mktemp -d /var/tmp/hestia-deb-smoke.XXXXXX)
+chmod 755 "$root"  # a root folder as debootstrap expects (apt drops to user _apt in it)
 cleanup() {
   umount "$root/proc" 2>/dev/null || true
   if [ "${HESTIA_SMOKE_KEEP:-}" = 1 ]; then log "root kept in $root"; else rm -rf "$root"; fi

@@ -488,8 +488,17 @@ TEST_F(StartUp, MissingHestiaFullIsAClearError) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("cannot start " + (dir_ / "bin" / "hestia-full").string()), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("target hestia-full"), std::string::npos) << r.err;
-  // Commands over the knowledge base alone still work without it.
-  Result ok = hestia::testing::run_program(alone.string(), {"route", "kitchen", "bedroom"}, dir_);
+  // Commands over the knowledge base alone still work without it, given
+  // the data files: a lone copy of the binary has none of its own (no path
+  // is compiled in; kb/resources.hpp), and says so.
+  Result bare = hestia::testing::run_program(alone.string(), {"route", "kitchen", "bedroom"}, dir_);
+  EXPECT_NE(bare.code, 0);
+  EXPECT_NE(bare.err.find("data files (rule modules, houses) not found"), std::string::npos) << bare.err;
+  EXPECT_NE(bare.err.find("set HESTIA_DATA_DIR"), std::string::npos) << bare.err;
+  const fs::path source = HESTIA_SOURCE_DIR;
+  Result ok = hestia::testing::run_program(
+      alone.string(), {"route", "kitchen", "bedroom"}, dir_, "/dev/null",
+      {"HESTIA_RULES_DIR=" + (source / "kb" / "prolog").string(), "HESTIA_FACTS_DIR=" + (source / "facts").string()});
   EXPECT_EQ(ok.code, 0) << ok.err;
 }
 

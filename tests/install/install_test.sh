@@ -14,10 +14,11 @@
 #      find_package(Hestia), builds, and gets the route and the map, run
 #      from its build folder (HESTIA_DATA_DIR) and installed into the
 #      prefix (no variable).
-# Usage: install_test.sh SOURCE_DIR BUILD_DIR
+# Usage: install_test.sh SOURCE_DIR BUILD_DIR [CONSUMER_CXX_FLAGS]
 set -euo pipefail
 src=$(realpath "$1")
 build=$(realpath "$2")
+consumer_flags=${3:-}
 tmp=$(mktemp -d /tmp/hestia_install_test.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 prefix=$tmp/prefix
@@ -63,7 +64,8 @@ fi
 
 # 3. Another project, built against the prefix.
 cmake -S "$src/tests/install/consumer" -B "$tmp/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_INSTALL_PREFIX="$prefix" >"$tmp/consumer.log" 2>&1 \
+  -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_CXX_FLAGS="$consumer_flags" \
+  >"$tmp/consumer.log" 2>&1 \
   || { cat "$tmp/consumer.log"; fail "configuring the consumer project"; }
 grep -q "Hestia 0.1.0, data in $prefix/share/hestia" "$tmp/consumer.log" || { cat "$tmp/consumer.log"; fail "Hestia_DATA_DIR"; }
 cmake --build "$tmp/consumer" >>"$tmp/consumer.log" 2>&1 || { cat "$tmp/consumer.log"; fail "building the consumer"; }

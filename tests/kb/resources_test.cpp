@@ -18,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Resources : public ::testing::Test {
+class ResourcesTest : public ::testing::Test {
  protected:
   void SetUp() override {
     std::string tmpl = (fs::temp_directory_path() / "hestia_resources_XXXXXX").string();
@@ -51,7 +51,7 @@ class Resources : public ::testing::Test {
   fs::path root_;
 };
 
-TEST_F(Resources, DataDirOverrideIsTheInstalledLayout) {
+TEST_F(ResourcesTest, DataDirOverrideIsTheInstalledLayout) {
   put("data/prolog/hestia.pl");
   const auto r = find_resources("/nowhere/bin/hestia", (root_ / "data").string());
   EXPECT_EQ(r.rules, root_ / "data" / "prolog");
@@ -61,7 +61,7 @@ TEST_F(Resources, DataDirOverrideIsTheInstalledLayout) {
   EXPECT_EQ(r.origin, "$HESTIA_DATA_DIR");
 }
 
-TEST_F(Resources, DataDirWithoutRulesIsAnErrorNotAFallThrough) {
+TEST_F(ResourcesTest, DataDirWithoutRulesIsAnErrorNotAFallThrough) {
   put("usr/share/hestia/prolog/hestia.pl");  // installed beside the binary, but the override is wrong
   const std::string e = error_of(root_ / "usr" / "bin" / "hestia", (root_ / "empty").string());
   EXPECT_NE(e.find("HESTIA_DATA_DIR=" + (root_ / "empty").string() + " has no prolog/hestia.pl"), std::string::npos)
@@ -69,7 +69,7 @@ TEST_F(Resources, DataDirWithoutRulesIsAnErrorNotAFallThrough) {
   EXPECT_NE(e.find("or unset it"), std::string::npos) << e;
 }
 
-TEST_F(Resources, InstalledLayoutBesideTheExecutable) {
+TEST_F(ResourcesTest, InstalledLayoutBesideTheExecutable) {
   put("usr/share/hestia/prolog/hestia.pl");
   put("usr/bin/hestia-resources.txt", marker("rules=/s/kb/prolog"));  // the installed layout comes first
   const auto r = find_resources(root_ / "usr" / "bin" / "hestia", "");
@@ -79,7 +79,7 @@ TEST_F(Resources, InstalledLayoutBesideTheExecutable) {
   EXPECT_NE(r.origin.find("installed beside"), std::string::npos) << r.origin;
 }
 
-TEST_F(Resources, BuildTreeMarkerInAFolderAboveTheExecutable) {
+TEST_F(ResourcesTest, BuildTreeMarkerInAFolderAboveTheExecutable) {
   const fs::path m = put("build/hestia-resources.txt", marker("rules=/s/kb/prolog"));
   const auto r = find_resources(root_ / "build" / "tests" / "kb" / "kb_tests", "");
   EXPECT_EQ(r.rules, "/s/kb/prolog");
@@ -89,7 +89,7 @@ TEST_F(Resources, BuildTreeMarkerInAFolderAboveTheExecutable) {
   EXPECT_NE(r.origin.find(m.string()), std::string::npos) << r.origin;
 }
 
-TEST_F(Resources, BrokenMarkerNamesItsLineAndTheFix) {
+TEST_F(ResourcesTest, BrokenMarkerNamesItsLineAndTheFix) {
   const fs::path m = put("build/hestia-resources.txt", marker("rules=kb/prolog"));
   std::string e = error_of(root_ / "build" / "hestia");
   EXPECT_NE(e.find(m.string() + ":2: expected key=/absolute/path, found 'rules=kb/prolog'"), std::string::npos) << e;
@@ -99,7 +99,7 @@ TEST_F(Resources, BrokenMarkerNamesItsLineAndTheFix) {
   EXPECT_NE(e.find(m.string() + ": no 'rules_state=' line"), std::string::npos) << e;
 }
 
-TEST_F(Resources, NothingFoundSaysWhereItLookedAndWhatToDo) {
+TEST_F(ResourcesTest, NothingFoundSaysWhereItLookedAndWhatToDo) {
   const std::string e = error_of(root_ / "opt" / "bin" / "hestia");
   EXPECT_NE(e.find("not found for " + (root_ / "opt" / "bin" / "hestia").string()), std::string::npos) << e;
   EXPECT_NE(e.find((root_ / "opt" / "share" / "hestia").string() + "/prolog/hestia.pl"), std::string::npos) << e;
@@ -112,7 +112,7 @@ TEST_F(Resources, NothingFoundSaysWhereItLookedAndWhatToDo) {
 // This test binary lives in the build tree: it finds the source tree's
 // rules and houses and the build's saved state through the marker CMake
 // wrote, and the engine's defaults follow.
-TEST_F(Resources, ThisBuildTreeUsesTheSourceTreeThroughItsMarker) {
+TEST_F(ResourcesTest, ThisBuildTreeUsesTheSourceTreeThroughItsMarker) {
   if (std::getenv("HESTIA_DATA_DIR")) GTEST_SKIP() << "HESTIA_DATA_DIR is set";
   const auto& r = resources();
   EXPECT_EQ(fs::weakly_canonical(r.rules), fs::weakly_canonical(fs::path(HESTIA_SOURCE_DIR) / "kb" / "prolog"));
@@ -120,7 +120,9 @@ TEST_F(Resources, ThisBuildTreeUsesTheSourceTreeThroughItsMarker) {
   EXPECT_TRUE(fs::exists(r.examples / "scripts" / "thesis_morning.pl"));
   EXPECT_EQ(r.rules_state.filename(), "hestia-rules.prc");
   EXPECT_NE(r.origin.find("hestia-resources.txt"), std::string::npos) << r.origin;
-  if (!std::getenv("HESTIA_FACTS_DIR")) EXPECT_EQ(Engine::default_house(), r.facts / "thesis_house.pl");
+  if (!std::getenv("HESTIA_FACTS_DIR")) {
+    EXPECT_EQ(Engine::default_house(), r.facts / "thesis_house.pl");
+  }
 }
 
 }  // namespace
