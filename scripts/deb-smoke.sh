@@ -13,7 +13,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
-log() { echo "deb-smoke: $*"; }
+t0=$(date +%s)
+log() { echo "deb-smoke: [+$(( $(date +%s) - t0 ))s] $*"; }
 [ "$(id -u)" -eq 0 ] || { echo "deb-smoke: needs root (debootstrap, chroot); run it with sudo" >&2; exit 2; }
 [ -f "$build/CMakeCache.txt" ] || { echo "deb-smoke: $build is not a configured build folder (see README)" >&2; exit 2; }
 if ! command -v debootstrap >/dev/null; then
@@ -21,7 +22,6 @@ if ! command -v debootstrap >/dev/null; then
   DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends debootstrap
 fi
 
-start=$(date +%s)
 log "building and packaging $build"
 cmake --build "$build" --target hestia hestia-full hestia_rules_state  # what the package holds
 rm -f "$build"/package/hestia_*.deb
@@ -62,7 +62,7 @@ log "apt-get install ./$(basename "$deb") in the fresh root"
 in_root apt-get update -q >/dev/null
 in_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
   "/tmp/$(basename "$deb")" >"$root/tmp/apt.log" 2>&1 || { tail -30 "$root/tmp/apt.log"; exit 1; }
-log "installed: $(in_root dpkg-query -W -f='${Package} ${Version}' hestia); root $(du -sh "$root" | cut -f1)"
+log "installed: $(in_root dpkg-query -W -f='${Package} ${Version}' hestia); root $(du -sxh "$root" | cut -f1)"
 
 log "hestia demo in the fresh root"
 set +e
@@ -76,4 +76,4 @@ grep -q '^summary: medication done at 09:03:00; video_call done at 09:08:00' <<<
 in_root test -s /tmp/hestia-demo.png || { echo "deb-smoke: FAIL: hestia demo drew no picture" >&2; exit 1; }
 in_root sh -c 'cd /tmp && hestia query "current_prolog_flag(saved_program, true)"' >/dev/null \
   || { echo "deb-smoke: FAIL: the installed hestia did not start from its saved rules state" >&2; exit 1; }
-log "ok in $(( $(date +%s) - start )) s"
+log "ok"
