@@ -1,0 +1,58 @@
+// hestia check: the diagnostics of facts files (schema, names, contradictions, reachability).
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "subcommand.hpp"
+
+namespace hestia::controller::commands::check {
+namespace {
+
+struct CheckArgs {
+  std::vector<std::string> paths;
+  bool json = false;
+};
+
+int cmd_check(const CheckArgs& a, std::ostream& out, std::ostream& err) {
+  std::vector<std::filesystem::path> paths(a.paths.begin(), a.paths.end());
+  if (paths.empty()) paths.push_back(kb::Engine::default_house());
+  std::vector<std::filesystem::path> files;
+  try {
+    files = kb::Engine::expand_facts_paths(paths);
+  } catch (const kb::Error& e) {
+    err << "hestia: error: " << e.what() << "\n";
+    if (a.json) out << json{{"error", "no_such_path"}, {"message", e.what()}}.dump() << "\n";
+    return kInputError;
+  }
+  const auto diags = kb::Engine::instance().check_facts(files);
+  std::size_t errors = 0;
+  json list = json::array();
+  for (const auto& d : diags) {
+    if (d.severity == kb::Diagnostic::Severity::Error) ++errors;
+    if (a.json)
+      list.push_back(diagnostic_json(d));
+    else
+      out << d.to_string() << "\n";
+  }
+  if (a.json) out << list.dump() << "\n";
+  const std::size_t warnings = diags.size() - errors;
+  err << files.size() << (files.size() == 1 ? " file" : " files") << " checked: " << errors
+      << (errors == 1 ? " error" : " errors") << ", " << warnings << (warnings == 1 ? " warning" : " warnings")
+      << "\n";
+  return errors ? kInputError : kOk;
+}
+
+}  // namespace
+
+Registered add(CLI::App& cmd) {
+  auto a = std::make_shared<CheckArgs>();
+  cmd.add_option("PATH", a->paths, "facts files or folders of .pl files (default: the thesis house)");
+  cmd.add_flag("--json", a->json, "print the diagnostics as a JSON list");
+  cmd.footer("Exit code 0: clean or warnings only; 1: errors.\nExample: hestia check facts/ --json");
+  return {[a](std::ostream& out, std::ostream& err) { return cmd_check(*a, out, err); }, {}, a};
+}
+
+}  // namespace hestia::controller::commands::check

@@ -1,0 +1,491 @@
+// hestia people: faces (or bodies) found and described by
+// hestia::perception::people, what is learned kept by the knowledge base's
+// state store (samples) and rules (person/2, person_seen/3).
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "subcommand.hpp"
+
+#if HESTIA_FULL_BINARY
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <optional>
+#include <regex>
+#include <set>
+
+#include "hestia/perception/people/detect.hpp"
+#include "hestia/perception/people/features.hpp"
+#include "hestia/perception/people/recognizer.hpp"
+#include "time_text.hpp"
+#endif
+
+namespace hestia::controller::commands::people {
+namespace {
+
+struct PeopleArgs {
+  KbOptions kb;
+  std::string action;               // enroll | identify | list | forget
+  std::string person;               // enroll, forget: the person's id
+  std::string name;                 // enroll --name: the name people read (default: the id)
+  std::vector<std::string> images;  // enroll, identify
+  std::string video;                // enroll --video
+  int frameskip = 10;               // enroll --frameskip: use 1 frame in N
+  int max_frames = 3000;            // enroll --max-frames: frames read at most
+  bool aligned = false;             // --aligned: each image is one face (or body) crop, no detection
+  bool body = false;                // --body: full bodies (HOG) instead of faces
+  std::string model;                // --model: an ONNX embedding model instead of LBP
+  std::string cascade;              // --cascade: face cascade XML (default: Debian's opencv-data)
+  std::string c1 = "cluster-ratio"; // --c1: cluster-ratio | cluster | lof | distance
+  std::string room;                 // identify --room: record person_seen(Person, Room, Time)
+  bool keep_images = false;         // enroll --keep-images: store the aligned crops too
+};
+
+// The options every subcommand that looks at images shares.
+void add_vision_options(CLI::App* cmd, PeopleArgs& a) {
+  cmd->add_flag("--aligned", a.aligned,
+                "each image is already one face crop (e.g. the AT&T/ORL faces): use it whole, detect nothing");
+  cmd->add_flag("--body", a.body, "full bodies (OpenCV HOG people detector) instead of faces");
+  cmd->add_option("--model", a.model,
+                  "an ONNX embedding model (OpenCV DNN, CPU) instead of the built-in LBP features");
+  cmd->add_option("--cascade", a.cascade,
+                  "face cascade XML (default: /usr/share/opencv4/haarcascades/"
+                  "haarcascade_frontalface_default.xml from opencv-data)");
+}
+
+}  // namespace
+
+#if HESTIA_FULL_BINARY
+namespace pp = hestia::perception::people;
+using kb::Value;
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The pieces of the pipeline a command needs, built from its options.
+struct Pipeline {
+  pp::Target target = pp::Target::Face;
+  bool aligned = false;
+  std::optional<pp::FaceDetector> faces;
+  std::optional<pp::BodyDetector> bodies;
+  std::unique_ptr<pp::FeatureExtractor> extractor;
+
+  Pipeline(Command& c, const PeopleArgs& a) : target(a.body ? pp::Target::Body : pp::Target::Face), aligned(a.aligned) {
+    try {
+      if (!aligned) {
+        if (target == pp::Target::Face)
+          faces.emplace(a.cascade.empty() ? pp::FaceDetector::default_cascade() : std::filesystem::path(a.cascade));
+        else
+          bodies.emplace();
+      }
+      extractor = pp::make_extractor(a.model, target);
+    } catch (const pp::PeopleError& e) {
+      c.fail(a.model.empty() ? "detector_error" : "model_error", e.what(), kInputError);
+    }
+  }
+
+  // Boxes and crops of every face (body) in the image, largest first; the
+  // whole image with --aligned.
+  std::vector<std::pair<pp::Box, cv::Mat>> crops(const cv::Mat& image) const {
+    std::vector<std::pair<pp::Box, cv::Mat>> out;
+    if (aligned) {
+      out.emplace_back(pp::Box{0, 0, image.cols, image.rows}, pp::aligned_crop(image, target));
+      return out;
+    }
+    const std::vector<pp::Box> boxes = faces ? faces->detect(image) : bodies->detect(image);
+    for (const auto& b : boxes) out.emplace_back(b, pp::align_crop(image, b, target));
+    return out;
+  }
+};
+
+cv::Mat read_image(Command& c, const std::string& file) {
+  try {
+    return pp::read_image(file);
+  } catch (const pp::PeopleError& e) {
+    c.fail("bad_image", e.what(), kInputError);
+  }
+}
+
+const char* what_kind(const Pipeline& p) { return p.target == pp::Target::Face ? "face" : "body"; }
+
+// The person's id must be an atom the facts can name.
+void check_id(Command& c, const std::string& id) {
+  static const std::regex kId("[a-z][a-z0-9_]{0,63}");
+  if (!std::regex_match(id, kId))
+    c.fail("bad_name",
+           "'" + id + "' is not a person id: use lower-case letters, digits and _, starting with a letter "
+           "(e.g. ana or ana_garcia), and give the full name with --name",
+           kInputError);
+}
+
+pp::Recognizer load_model(Command& c, const kb::StateStore* store, const pp::FeatureExtractor& ex,
+                          const pp::RecognizerOptions& opt, std::size_t* other_samples = nullptr) {
+  pp::Recognizer r(opt);
+  if (!store) return r;
+  std::map<std::string, std::vector<pp::Feature>> by_person;
+  for (auto& s : store->person_samples(ex.id())) by_person[s.person].push_back(std::move(s.feature));
+  try {
+    for (const auto& [p, fs] : by_person) r.add(p, fs);
+  } catch (const pp::PeopleError& e) {
+    c.fail("state_invalid", std::string("the stored samples do not fit together: ") + e.what(), kInputError);
+  }
+  if (other_samples) *other_samples = store->person_samples().size() - r.samples();
+  return r;
+}
+
+int enroll(Command& c, const PeopleArgs& a) {
+  check_id(c, a.person);
+  if (a.images.empty() && a.video.empty())
+    c.fail("usage", "give images of the person, or --video FILE", kInputError);
+  kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
+  const Pipeline p(c, a);
+  const double now = kb::KnowledgeBase::now();
+  std::vector<kb::PersonSample> samples;
+  std::vector<pp::Feature> features;
+  double extract_ms = 0;
+  auto add_crop = [&](const cv::Mat& crop) {
+    const auto t0 = std::chrono::steady_clock::now();
+    pp::Feature f = p.extractor->extract(crop);
+    extract_ms += ms_since(t0);
+    kb::PersonSample s;
+    s.person = a.person;
+    s.extractor = p.extractor->id();
+    s.feature = f;
+    s.time = now;
+    if (a.keep_images) {
+      std::vector<unsigned char> png;
+      cv::imencode(".png", crop, png);
+      s.image.assign(png.begin(), png.end());
+    }
+    samples.push_back(std::move(s));
+    features.push_back(std::move(f));
+  };
+  std::size_t skipped_images = 0;
+  for (const auto& file : a.images) {
+    const cv::Mat image = read_image(c, file);
+    const auto crops = p.crops(image);
+    if (crops.empty()) {
+      c.err() << "hestia: warning: no " << what_kind(p) << " found in image '" << file << "'; skipped"
+              << (p.target == pp::Target::Face ? " (if it is already a face crop, pass --aligned)" : "") << "\n";
+      ++skipped_images;
+      continue;
+    }
+    if (crops.size() > 1)
+      c.err() << "hestia: warning: " << crops.size() << " " << what_kind(p) << (p.target == pp::Target::Face ? "s" : "ies")
+              << " in image '" << file << "'; the largest is used\n";
+    add_crop(crops.front().second);
+  }
+  std::size_t frames_read = 0, frames_used = 0;
+  if (!a.video.empty()) {
+    if (!std::filesystem::is_regular_file(a.video))
+      c.fail("bad_video", "video '" + a.video + "' does not exist", kInputError);
+    cv::VideoCapture cap;
+    try {
+      cap.open(a.video);
+    } catch (const cv::Exception&) {
+    }
+    if (!cap.isOpened())
+      c.fail("bad_video", "video '" + a.video + "' cannot be read (OpenCV videoio: AVI/MJPEG, or what FFmpeg reads)",
+             kInputError);
+    cv::Mat frame;
+    while (frames_read < static_cast<std::size_t>(a.max_frames) && cap.read(frame)) {
+      if (frames_read++ % static_cast<std::size_t>(a.frameskip) != 0) continue;
+      const auto crops = p.crops(frame);
+      if (crops.empty()) continue;
+      ++frames_used;
+      add_crop(crops.front().second);
+    }
+    if (frames_used == 0 && samples.empty())
+      c.fail("no_face",
+             "no " + std::string(what_kind(p)) + " found in the " + std::to_string(frames_read) +
+                 " frames read of video '" + a.video + "'",
+             kInputError);
+  }
+  if (samples.empty())
+    c.fail("no_face",
+           "no " + std::string(what_kind(p)) + " found in " +
+               (a.images.size() == 1 ? "image '" + a.images[0] + "'" : "any of the " + std::to_string(a.images.size()) + " images") +
+               (p.target == pp::Target::Face ? "; if they are already face crops, pass --aligned" : ""),
+           kInputError);
+  // Near-duplicates of stored samples or of each other add nothing.
+  std::vector<pp::Feature> existing;
+  if (const kb::StateStore* store = kb.store())
+    for (auto& s : store->person_samples(p.extractor->id()))
+      if (s.person == a.person) existing.push_back(std::move(s.feature));
+  const std::size_t candidates = samples.size();
+  {
+    const auto keep = pp::novel_samples(features, existing);
+    std::vector<kb::PersonSample> ks;
+    std::vector<pp::Feature> kf;
+    for (std::size_t i : keep) {
+      ks.push_back(std::move(samples[i]));
+      kf.push_back(std::move(features[i]));
+    }
+    samples = std::move(ks);
+    features = std::move(kf);
+  }
+  const std::size_t duplicates = candidates - samples.size();
+  // The model update an enrolment costs: the stored people, then these
+  // samples added to them (online, no refit from scratch).
+  pp::Recognizer model = load_model(c, kb.store(), *p.extractor, {});
+  const auto t0 = std::chrono::steady_clock::now();
+  model.add(a.person, features);
+  const double update_ms = ms_since(t0);
+  const std::string name = a.name.empty() ? a.person : a.name;
+  std::int64_t seq = 0;
+  if (!samples.empty()) {
+    try {
+      seq = kb.enroll_person({a.person, name, now}, samples, "cli");
+    } catch (const kb::StateError& e) {
+      c.fail(e);
+    } catch (const kb::PrologError& e) {
+      c.fail(e);
+    }
+  }
+  const std::size_t total = model.samples(a.person);
+  if (c.json_mode()) {
+    json j{{"person", a.person},     {"name", name},
+           {"samples", samples.size()}, {"duplicates_skipped", duplicates}, {"images_skipped", skipped_images}, {"total_samples", total},
+           {"images_kept", a.keep_images}, {"extractor", p.extractor->id()},
+           {"extract_ms", extract_ms},   {"update_ms", update_ms},
+           {"seq", seq}};
+    if (!a.video.empty()) j["video"] = {{"frames_read", frames_read}, {"frames_used", frames_used}};
+    c.out() << j.dump() << "\n";
+  } else {
+    c.out() << "enrolled " << a.person << (name != a.person ? " (" + name + ")" : "") << ": " << samples.size()
+            << (samples.size() == 1 ? " sample" : " samples");
+    if (!a.video.empty()) c.out() << " (" << frames_used << " of " << frames_read << " video frames)";
+    if (duplicates) c.out() << ", " << duplicates << " near-duplicates skipped";
+    c.out() << ", " << total << " in all; model updated in " << std::fixed << std::setprecision(2) << update_ms
+            << " ms" << (a.keep_images ? "; crops kept" : "; no images kept") << "\n";
+  }
+  return kOk;
+}
+
+int identify(Command& c, const PeopleArgs& a) {
+  kb::KnowledgeBase& kb = c.kb(/*writes=*/!a.room.empty());
+  if (!a.room.empty()) {
+    try {
+      kb.engine().holds("topology:must_be_node(R)", {{"R", Value::atom(a.room)}});
+    } catch (const kb::PrologError& e) {
+      c.fail(e);
+    }
+  }
+  const Pipeline p(c, a);
+  pp::RecognizerOptions opt;
+  try {
+    opt.c1 = pp::outlier_method_from_string(a.c1);
+  } catch (const pp::PeopleError& e) {
+    c.fail("usage", e.what(), kInputError);
+  }
+  std::size_t other = 0;
+  const pp::Recognizer model = load_model(c, kb.store(), *p.extractor, opt, &other);
+  if (model.samples() == 0) {
+    std::string m = "nobody is enrolled with these features (" + p.extractor->id() + ")";
+    m += other ? "; " + std::to_string(other) +
+                     " samples were made with other options (--model, --body) or an older feature extractor:" +
+                     " enrol the people again to use them"
+               : "; enrol people first: hestia people enroll NAME IMAGE...";
+    c.fail("nobody_enrolled", m, kNoAnswer);
+  }
+  std::map<std::string, std::string> names;
+  for (const auto& pr : kb.store()->persons()) names[pr.id] = pr.name;
+  std::set<std::string> seen;
+  std::size_t faces = 0;
+  for (const auto& file : a.images) {
+    const cv::Mat image = read_image(c, file);
+    const auto crops = p.crops(image);
+    if (crops.empty()) c.err() << "hestia: no " << what_kind(p) << " found in image '" << file << "'\n";
+    for (const auto& [box, crop] : crops) {
+      ++faces;
+      const pp::Identity id = model.identify(p.extractor->extract(crop));
+      if (id.known) seen.insert(*id.person);
+      if (c.json_mode()) {
+        json j{{"image", file},
+               {"person", id.known ? json(*id.person) : json(nullptr)},
+               {"name", id.known ? json(names[*id.person]) : json(nullptr)},
+               {"known", id.known},
+               {"score", std::isfinite(id.score) ? json(id.score) : json(nullptr)},
+               {"distance", id.distance},
+               {"box", {box.x, box.y, box.w, box.h}}};
+        c.out() << j.dump() << "\n";
+      } else {
+        std::ostringstream who;
+        if (id.known)
+          who << *id.person << (names[*id.person] != *id.person ? " (" + names[*id.person] + ")" : "");
+        else
+          who << "unknown (nearest: " << id.nearest << ")";
+        c.out() << file << "  [" << box.x << "," << box.y << "," << box.w << "," << box.h << "]  " << std::left
+                << std::setw(28) << who.str() << std::right << " score " << std::fixed << std::setprecision(2)
+                << id.score << "\n";
+      }
+    }
+  }
+  if (!a.room.empty()) {
+    const double now = kb::KnowledgeBase::now();
+    for (const auto& person : seen) {
+      try {
+        kb.record_sighting({person, a.room, now, "perception"});
+      } catch (const kb::PrologError& e) {
+        c.fail(e);
+      } catch (const kb::StateError& e) {
+        c.fail(e);
+      }
+      if (!c.json_mode()) c.err() << "hestia: recorded " << person << " seen in " << a.room << "\n";
+    }
+  }
+  if (faces == 0) return kNoAnswer;
+  return seen.empty() ? kNoAnswer : kOk;
+}
+
+int list(Command& c) {
+  kb::KnowledgeBase& kb = c.kb();
+  json people = json::array();
+  if (const kb::StateStore* store = kb.store()) {
+    std::map<std::string, std::set<std::string>> extractors;
+    for (const auto& s : store->person_samples()) extractors[s.person].insert(s.extractor);
+    for (const auto& p : store->persons()) {
+      json where = nullptr;
+      if (auto l = kb.engine().first("person_location(P, R, H)", {{"P", Value::atom(p.id)}}))
+        where = (*l)["R"].as_atom();
+      people.push_back({{"person", p.id},
+                        {"name", p.name},
+                        {"samples", p.samples},
+                        {"extractors", extractors[p.id]},
+                        {"enrolled", p.time},
+                        {"room", where}});
+    }
+  }
+  if (c.json_mode()) {
+    c.out() << people.dump() << "\n";
+    return kOk;
+  }
+  if (people.empty()) {
+    c.out() << "nobody is enrolled\n";
+    return kOk;
+  }
+  c.out() << std::left << std::setw(20) << "person" << std::setw(24) << "name" << std::setw(9) << "samples"
+          << std::setw(22) << "enrolled" << "room\n";
+  for (const auto& p : people)
+    c.out() << std::setw(20) << p["person"].get<std::string>() << std::setw(24) << p["name"].get<std::string>()
+            << std::setw(9) << p["samples"].get<std::size_t>() << std::setw(22) << iso_time(p["enrolled"].get<double>())
+            << (p["room"].is_null() ? "-" : p["room"].get<std::string>()) << "\n";
+  c.out() << std::right;
+  return kOk;
+}
+
+int forget(Command& c, const PeopleArgs& a) {
+  check_id(c, a.person);
+  kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
+  const double now = kb::KnowledgeBase::now();
+  std::int64_t seq = 0;
+  try {
+    seq = kb.forget_person(a.person, now);
+  } catch (const kb::StateError& e) {
+    c.fail(e);
+  }
+  json counts = json::object();
+  for (const auto& ev : kb.store()->events(now))
+    if (ev.seq == seq) counts = json::parse(ev.detail, nullptr, false);
+  const bool in_facts = kb.declared_in_facts(a.person);
+  if (c.json_mode()) {
+    json j{{"forgotten", true}, {"seq", seq}, {"declared_in_facts", in_facts}};
+    for (auto& [k, v] : counts.items()) j[k] = v;
+    c.out() << j.dump() << "\n";
+  } else {
+    c.out() << "forgot " << a.person << ": " << counts.value("samples", 0) << " samples, "
+            << counts.value("sightings", 0) << " sighting(s), " << counts.value("events", 0)
+            << " log entries erased; the state file was scrubbed (secure_delete, WAL checkpoint)\n";
+  }
+  if (in_facts)
+    c.err() << "hestia: warning: the facts files still declare person(" << a.person
+            << ", ...); remove it there to forget them fully\n";
+  return kOk;
+}
+
+}  // namespace
+
+int cmd_people(const PeopleArgs& a, std::ostream& out, std::ostream& err) {
+  Command c(a.kb, out, err);
+  try {
+    if (a.action == "enroll") return enroll(c, a);
+    if (a.action == "identify") return identify(c, a);
+    if (a.action == "list") return list(c);
+    if (a.action == "forget") return forget(c, a);
+  } catch (const pp::PeopleError& e) {
+    c.fail("people_error", e.what(), kInputError);
+  } catch (const cv::Exception& e) {
+    c.fail("opencv_error", std::string("OpenCV: ") + e.err, kInputError);
+  }
+  c.fail("usage", "give a subcommand: enroll, identify, list or forget", kInputError);
+}
+#endif
+
+Registered add(CLI::App& cmd) {
+  auto a = std::make_shared<PeopleArgs>();
+
+  cmd.require_subcommand(1);
+  cmd.footer(
+      "Everything learned is kept in the state file (--state); images only with --keep-images.\n"
+      "Example: hestia people enroll ana photos/ana_*.jpg && hestia people identify door.jpg --room hall");
+
+  auto* enroll = cmd.add_subcommand("enroll", "Learn a person from images or a video (no retraining)");
+  enroll->add_option("NAME", a->person, "the person's id as the facts name them: lower-case letters, digits, _ "
+                                       "(e.g. ana)")
+      ->required();
+  enroll->add_option("IMAGE", a->images, "images of the person (one face each, or one crop with --aligned)");
+  enroll->add_option("--name", a->name, "the name people read, e.g. \"Ana García\" (default: NAME)");
+  enroll->add_option("--video", a->video, "a video of the person (every --frameskip-th frame is used)");
+  enroll->add_option("--frameskip", a->frameskip, "use one frame in N of the video")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  enroll->add_option("--max-frames", a->max_frames, "read at most this many frames of the video")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  enroll->add_flag("--keep-images", a->keep_images, "also store the aligned crops (PNG) in the state file");
+  add_vision_options(enroll, *a);
+  add_kb_options(enroll, a->kb);
+  enroll->callback([a] { a->action = "enroll"; });
+  enroll->footer("Example: hestia people enroll s01 faces/s01/{1..7}.pgm --aligned --state /tmp/state.db");
+
+  auto* identify = cmd.add_subcommand("identify", "Who is in the image: one result per face found");
+  identify->add_option("IMAGE", a->images, "images to look at")->required();
+  identify->add_option("--room", a->room, "also record that each known person was seen in this room, now");
+  identify->add_option("--c1", a->c1, "the known/unknown detector: cluster-ratio (default), cluster, lof, distance")
+      ->check(CLI::IsMember({"cluster-ratio", "cluster", "lof", "distance"}))
+      ->capture_default_str();
+  add_vision_options(identify, *a);
+  add_kb_options(identify, a->kb);
+  identify->callback([a] { a->action = "identify"; });
+  identify->footer(
+      "--json: one object per face and line: {\"image\",\"person\" (null if unknown),\"name\",\"known\",\n"
+      "\"score\" (<= 1 known, > 1 unknown),\"distance\",\"box\":[x,y,w,h]}.\n"
+      "Exit code 0: someone known was found; 2: no face, or only unknown people.");
+
+  auto* list = cmd.add_subcommand("list", "The people the robot has enrolled");
+  add_kb_options(list, a->kb);
+  list->callback([a] { a->action = "list"; });
+
+  auto* forget = cmd.add_subcommand("forget", "Erase every trace of a person (samples, facts, sightings, log)");
+  forget->add_option("NAME", a->person, "the person's id")->required();
+  add_kb_options(forget, a->kb);
+  forget->callback([a] { a->action = "forget"; });
+  forget->footer("Only a record that someone was forgotten stays, with no name.");
+#if HESTIA_FULL_BINARY
+  return {[a](std::ostream& out, std::ostream& err) { return cmd_people(*a, out, err); }, {}, a};
+#else
+  return {{}, {}, a};  // runs in hestia-full (subcommand.hpp)
+#endif
+}
+
+}  // namespace hestia::controller::commands::people

@@ -1,0 +1,562 @@
+// hestia perceive hazards | door | objects: point clouds through
+// hestia::perception, results into the knowledge base through the state
+// store (kb::KnowledgeBase: commit first, assert second).
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "subcommand.hpp"
+
+#if HESTIA_FULL_BINARY
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <iomanip>
+#include <iostream>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "hazard_shapes.hpp"
+#include "hestia/perception/cloud.hpp"
+#include "hestia/perception/doors.hpp"
+#include "hestia/perception/object_map.hpp"
+#include "hestia/perception/obstacles.hpp"
+#include "hestia/perception/superficial.hpp"
+#endif
+
+namespace hestia::controller::commands::perceive {
+namespace {
+
+// Options of the OGT and SOD (defaults as hestia::perception::OgtParams / SodParams).
+struct PerceiveTuning {
+  double floor_threshold = 0.03, floor_max_offset = 0.10, floor_max_tilt_deg = 10.0;
+  double cluster_tolerance = 0.05, max_height = 2.0, max_range = 8.0;
+  std::size_t min_cluster_points = 200;
+  int stride = 0;
+  double sod_scale = 1.2;
+};
+
+struct PerceiveArgs {
+  KbOptions kb;
+  std::string which;  // hazards | door | objects (set by the parser)
+  std::string cloud;
+  std::string pose;  // x,y,z,roll,pitch,yaw; empty: the PCD's VIEWPOINT
+  bool optical = false;
+  bool dry_run = false;
+  std::string detections;  // hazards: SOD detections, a JSON file
+  bool baseline = false;   // hazards: the plain PCL pipeline
+  double ttl = -1;         // hazards: seconds; < 0: hazard_ttl/2
+  std::string door;        // door
+  std::string frames;      // objects: JSONL
+  PerceiveTuning tuning;
+};
+
+void add_pose_options(CLI::App* c, PerceiveArgs& a) {
+  c->add_option("--pose", a.pose,
+                "sensor pose in the map frame: x,y,z,roll,pitch,yaw (metres, radians; default: the PCD's VIEWPOINT)");
+  c->add_flag("--optical", a.optical,
+              "the cloud is in a camera optical frame (x right, y down, z forward) and --pose is the camera body's");
+  c->add_flag("--dry-run", a.dry_run, "only print: change nothing in the state file");
+}
+
+}  // namespace
+
+#if HESTIA_FULL_BINARY
+namespace hp = hestia::perception;
+using kb::Value;
+
+namespace {
+
+constexpr const char* kSource = "perception";
+
+hp::SensorPose pose_of(Command& c, const PerceiveArgs& a, const std::string& cloud) {
+  hp::SensorPose p;
+  if (a.pose.empty()) {
+    try {
+      p = hp::pcd_viewpoint(cloud);
+    } catch (const hp::CloudError& e) {
+      c.fail("cloud_error", e.what(), kInputError);
+    }
+  } else {
+    const auto n = parse_number_list(a.pose, 6);
+    if (!n)
+      c.fail("bad_pose",
+             "--pose '" + a.pose + "': expected six numbers x,y,z,roll,pitch,yaw (metres, radians), e.g. 1,0,1.2,0,0.7,0",
+             kInputError);
+    const auto& v = *n;
+    p = {v[0], v[1], v[2], v[3], v[4], v[5], false};
+  }
+  p.optical = a.optical;
+  return p;
+}
+
+hp::Cloud cloud_of(Command& c, const std::string& file) {
+  try {
+    return hp::load_pcd(file);
+  } catch (const hp::CloudError& e) {
+    c.fail("cloud_error", e.what(), kInputError);
+  }
+}
+
+std::string num(double v) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(4) << (std::abs(v) < 5e-5 ? 0.0 : v);
+  return o.str();
+}
+
+std::string shape_term(const hp::Zone& z) {
+  if (z.shape == hp::Zone::Shape::Sphere)
+    return "sphere(" + num(z.cx) + "," + num(z.cy) + "," + num(z.cz) + "," + num(z.radius) + ")";
+  return "box(" + num(z.cx) + "," + num(z.cy) + "," + num(z.cz) + "," + num(z.sx) + "," + num(z.sy) + "," +
+         num(z.sz) + "," + num(z.yaw) + ")";
+}
+
+std::optional<hp::Zone> zone_of(const Value& s) {
+  try {
+    if (s.kind() != Value::Kind::Compound) return std::nullopt;
+    const auto& a = s.args();
+    hp::Zone z;
+    if (s.functor() == "box" && a.size() == 7) {
+      z.shape = hp::Zone::Shape::Box;
+      z.cx = a[0].as_double(), z.cy = a[1].as_double(), z.cz = a[2].as_double();
+      z.sx = a[3].as_double(), z.sy = a[4].as_double(), z.sz = a[5].as_double(), z.yaw = a[6].as_double();
+      return z;
+    }
+    if (s.functor() == "sphere" && a.size() == 4) {
+      z.shape = hp::Zone::Shape::Sphere;
+      z.cx = a[0].as_double(), z.cy = a[1].as_double(), z.cz = a[2].as_double(), z.radius = a[3].as_double();
+      return z;
+    }
+  } catch (const kb::Error&) {
+  }
+  return std::nullopt;
+}
+
+// The id's name part: an atom-safe version of the kind.
+std::string id_stem(const std::string& kind) {
+  std::string s;
+  for (char ch : kind) s += std::isalnum(static_cast<unsigned char>(ch)) ? static_cast<char>(std::tolower(ch)) : '_';
+  if (s.empty() || !std::islower(static_cast<unsigned char>(s[0]))) s = "hazard_" + s;
+  return s;
+}
+
+std::vector<hp::Detection> load_detections(Command& c, const std::string& file) {
+  std::ifstream in(file);
+  if (!in) c.fail("detections_error", "detections '" + file + "': cannot be opened; give a JSON file", kInputError);
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    c.fail("detections_error", "detections '" + file + "': not valid JSON (" + e.what() + ")", kInputError);
+  }
+  if (j.is_object() && j.contains("detections")) j = j["detections"];
+  if (!j.is_array())
+    c.fail("detections_error",
+           "detections '" + file + "': expected a list of {\"label\",\"score\",\"box\":[x0,y0,x1,y1]}", kInputError);
+  std::vector<hp::Detection> out;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const json& d = j[i];
+    const std::string where = "detections '" + file + "': item " + std::to_string(i) + ": ";
+    if (!d.is_object() || !d.contains("label") || !d["label"].is_string() || d["label"].get<std::string>().empty() ||
+        !d.contains("box") || !d["box"].is_array() || d["box"].size() != 4)
+      c.fail("detections_error", where + "needs a \"label\" (text) and a \"box\" [x0, y0, x1, y1] in pixels",
+             kInputError);
+    hp::Detection det;
+    det.label = d["label"].get<std::string>();
+    for (const auto& v : d["box"])
+      if (!v.is_number()) c.fail("detections_error", where + "box values must be numbers (pixels)", kInputError);
+    det.x0 = static_cast<int>(std::floor(d["box"][0].get<double>()));
+    det.y0 = static_cast<int>(std::floor(d["box"][1].get<double>()));
+    det.x1 = static_cast<int>(std::ceil(d["box"][2].get<double>()));
+    det.y1 = static_cast<int>(std::ceil(d["box"][3].get<double>()));
+    if (d.contains("score")) {
+      if (!d["score"].is_number() || d["score"].get<double>() < 0 || d["score"].get<double>() > 1)
+        c.fail("detections_error", where + "score must be a number in [0, 1]", kInputError);
+      det.score = d["score"].get<double>();
+    }
+    out.push_back(det);
+  }
+  return out;
+}
+
+json zone_json(const hp::Zone& z, const std::string& room, const std::string& status) {
+  json j{{"id", z.id}, {"kind", z.kind}, {"room", room}, {"source", kSource}};
+  if (z.shape == hp::Zone::Shape::Box) {
+    j["shape"] = "box";
+    j["center"] = {z.cx, z.cy, z.cz};
+    j["size"] = {z.sx, z.sy, z.sz};
+    j["yaw"] = z.yaw;
+  } else {
+    j["shape"] = "sphere";
+    j["center"] = {z.cx, z.cy, z.cz};
+    j["radius"] = z.radius;
+  }
+  j["confidence"] = z.confidence;
+  j["points"] = z.points;
+  j["status"] = status;
+  return j;
+}
+
+int perceive_hazards(Command& c, const PerceiveArgs& a) {
+  const hp::SensorPose pose = pose_of(c, a, a.cloud);
+  const hp::Cloud cloud = cloud_of(c, a.cloud);
+  hp::OgtParams p;
+  const auto& t = a.tuning;
+  p.floor_threshold = t.floor_threshold;
+  p.floor_max_offset = t.floor_max_offset;
+  p.floor_max_tilt = t.floor_max_tilt_deg * std::numbers::pi / 180.0;
+  p.cluster_tolerance = t.cluster_tolerance;
+  p.min_cluster_points = t.min_cluster_points;
+  p.max_height = t.max_height;
+  p.max_range = t.max_range;
+  p.stride = t.stride;
+  hp::OgtResult ogt;
+  try {
+    ogt = a.baseline ? hp::detect_obstacles_baseline(cloud, pose, p) : hp::detect_obstacles(cloud, pose, p);
+  } catch (const std::invalid_argument& e) {
+    c.fail("bad_option", e.what(), kInputError);
+  }
+  std::vector<hp::Zone> fresh = ogt.zones;
+  std::vector<std::string> notes;
+  if (!ogt.floor_found || ogt.zones.empty()) notes.push_back(a.cloud + ": " + ogt.message);
+  if (!a.detections.empty()) {
+    const auto dets = load_detections(c, a.detections);
+    hp::SodParams sp;
+    sp.scale = t.sod_scale;
+    try {
+      hp::SodResult sod = hp::detect_superficial(cloud, pose, dets, sp);
+      for (auto& z : sod.zones) fresh.push_back(std::move(z));
+      for (auto& s : sod.skipped) notes.push_back(a.detections + ": " + s);
+    } catch (const std::invalid_argument& e) {
+      c.fail("bad_cloud", a.cloud + ": " + e.what(), kInputError);
+    }
+  }
+
+  kb::KnowledgeBase& kb = c.kb(/*writes=*/!a.dry_run);
+  kb::Engine& e = kb.engine();
+  const double now = kb::KnowledgeBase::now();
+  const Value opts = a.ttl >= 0 ? Value::list({Value::compound("ttl", {Value::real(a.ttl)})}) : Value::list({});
+  std::vector<std::string> expired;
+  std::vector<hp::Zone> known;
+  try {
+    // Expired hazards go first, so that nothing merges with them.
+    if (const kb::StateStore* store = kb.store()) {
+      for (const kb::HazardRecord& h : store->hazards()) {
+        auto st = e.first("catch(hazard_status(Id, T, Now, O, S), error(existence_error(hazard, _), _), fail)",
+                          {{"Id", Value::atom(h.id)}, {"T", Value::real(h.time)}, {"Now", Value::real(now)}, {"O", opts}});
+        if (st && (*st)["S"].is_atom() && (*st)["S"].as_atom() == "expired") {
+          expired.push_back(h.id);
+          if (!a.dry_run) kb.remove_hazard(h.id, "expiry", now);
+          continue;
+        }
+        if (h.source != kSource || !st) continue;
+        auto shape = parse_shape(e, h.shape);
+        if (!shape) continue;
+        if (auto z = zone_of(*shape)) {
+          z->id = h.id;
+          z->kind = h.kind;
+          z->confidence = h.confidence;
+          known.push_back(*z);
+        }
+      }
+    }
+    const hp::MergeResult m = hp::merge_zones(known, fresh);
+    std::set<std::string> ids;
+    for (const auto& s : e.query("hazard_zone(Id, _, _, _, _)")) ids.insert(s["Id"].to_prolog());
+    if (const kb::StateStore* store = kb.store())
+      for (const auto& h : store->hazards()) ids.insert(h.id);
+    const std::set<std::string> changed(m.changed.begin(), m.changed.end());
+    json list = json::array();
+    std::vector<std::pair<hp::Zone, std::string>> shown;  // zone, room
+    std::vector<std::string> statuses;
+    for (hp::Zone z : m.zones) {
+      std::string status;
+      if (z.id.empty()) {
+        const std::string stem = id_stem(z.kind);
+        for (int k = 1;; ++k)
+          if (!ids.count(stem + "_" + std::to_string(k))) {
+            z.id = stem + "_" + std::to_string(k);
+            break;
+          }
+        ids.insert(z.id);
+        status = "new";
+      } else if (changed.count(z.id)) {
+        status = "updated";
+      } else {
+        continue;  // known, not seen in this frame
+      }
+      auto r = e.first("room_at(X, Y, R)", {{"X", Value::real(z.cx)}, {"Y", Value::real(z.cy)}});
+      if (!r)
+        c.fail("no_room", "no room for the zone at " + num(z.cx) + ", " + num(z.cy) +
+                              ": the house has neither regions nor waypoints", kInputError);
+      const std::string room = (*r)["R"].as_atom();
+      if (!a.dry_run)
+        kb.add_hazard({z.id, z.kind, room, shape_term(z),
+                       std::clamp(z.confidence, 0.0, 1.0), kSource, now});
+      list.push_back(zone_json(z, room, status));
+      shown.emplace_back(z, room);
+      statuses.push_back(status);
+    }
+    for (const auto& id : m.removed)
+      if (!a.dry_run) kb.remove_hazard(id, kSource, now);
+
+    for (const auto& n : notes) c.err() << "hestia: note: " << n << "\n";
+    const bool nothing = !ogt.floor_found && list.empty();
+    if (c.json_mode()) {
+      c.out() << list.dump() << "\n";
+    } else {
+      c.out() << list.size() << " zone" << (list.size() == 1 ? "" : "s") << " from " << a.cloud;
+      if (ogt.floor_found)
+        c.out() << " (floor " << num(ogt.plane[0]) << " x + " << num(ogt.plane[1]) << " y + " << num(ogt.plane[2])
+                << " z + " << num(ogt.plane[3]) << " = 0; " << ogt.obstacle_points << " of " << ogt.finite_points
+                << " points above it)";
+      c.out() << (a.dry_run ? ", not saved (--dry-run)" : "") << "\n";
+      for (std::size_t i = 0; i < shown.size(); ++i) {
+        const auto& [z, room] = shown[i];
+        c.out() << "  " << std::left << std::setw(14) << z.id << std::setw(10) << z.kind << std::setw(14) << room
+                << std::setw(8) << statuses[i] << std::right << shape_term(z) << "  confidence " << std::fixed
+                << std::setprecision(2) << z.confidence << "\n";
+      }
+      for (const auto& id : m.removed) c.out() << "  " << id << " merged into another zone\n";
+      for (const auto& id : expired) c.out() << "  " << id << " expired" << (a.dry_run ? " (would be removed)" : ", removed") << "\n";
+    }
+    return nothing ? kNoAnswer : kOk;
+  } catch (const kb::PrologError& ex) {
+    c.fail(ex);
+  } catch (const kb::StateError& ex) {
+    c.fail(ex);
+  }
+}
+
+int perceive_door(Command& c, const PerceiveArgs& a) {
+  kb::KnowledgeBase& kb = c.kb(/*writes=*/!a.dry_run);
+  kb::Engine& e = kb.engine();
+  const kb::Bindings b{{"D", Value::atom(a.door)}};
+  try {
+    e.holds("door_state(D, _)", b);  // existence_error(door, D) with suggestions
+  } catch (const kb::PrologError& ex) {
+    c.fail(ex);
+  }
+  auto wp = e.first("house:waypoint(D, X, Y, Yaw)", b);
+  if (!wp)
+    c.fail("no_waypoint", "door '" + a.door + "' has no waypoint/4: its doorway pose is unknown; add one to the facts",
+           kInputError);
+  hp::Doorway d;
+  d.x = (*wp)["X"].as_double();
+  d.y = (*wp)["Y"].as_double();
+  d.yaw = (*wp)["Yaw"].as_double();
+  if (auto w = e.first("house:door_width(D, W)", b)) d.width = (*w)["W"].as_double();
+  else c.err() << "hestia: note: door " << a.door << " has no door_width/2; assuming " << d.width << " m\n";
+  const hp::SensorPose pose = pose_of(c, a, a.cloud);
+  const hp::Cloud cloud = cloud_of(c, a.cloud);
+  hp::DoorObservation o;
+  try {
+    o = hp::observe_door(cloud, pose, d);
+  } catch (const std::invalid_argument& ex) {
+    c.fail("bad_door", "door '" + a.door + "': " + ex.what(), kInputError);
+  }
+  std::string previous;
+  if (auto s = e.first("door_state(D, S)", b)) previous = (*s)["S"].as_atom();
+  std::int64_t seq = 0;
+  const double now = kb::KnowledgeBase::now();
+  try {
+    if (!a.dry_run) seq = kb.set_door_state(a.door, o.state, kSource, now);
+  } catch (const kb::PrologError& ex) {
+    c.fail(ex);
+  } catch (const kb::StateError& ex) {
+    c.fail(ex);
+  }
+  if (c.json_mode()) {
+    json j{{"door", a.door}, {"state", o.state}, {"previous", previous}, {"confidence", o.confidence},
+           {"closed_rays", o.closed_rays}, {"open_rays", o.open_rays}, {"occluded_rays", o.occluded_rays},
+           {"reason", o.reason}, {"source", kSource}, {"saved", !a.dry_run}};
+    if (!a.dry_run) j["seq"] = seq;
+    c.out() << j.dump() << "\n";
+  } else {
+    c.out() << a.door << ": " << o.state << " (confidence " << std::fixed << std::setprecision(2) << o.confidence
+            << "; " << o.reason << "; rays: " << o.closed_rays << " stop in the doorway, " << o.open_rays
+            << " pass, " << o.occluded_rays << " hidden)" << (a.dry_run ? ", not saved (--dry-run)" : "") << "\n";
+    if (!a.dry_run) c.out() << "  was " << previous << "; saved as event " << seq << "\n";
+  }
+  return kOk;
+}
+
+int perceive_objects(Command& c, const PerceiveArgs& a);
+
+}  // namespace
+
+int cmd_perceive(const PerceiveArgs& a, std::ostream& out, std::ostream& err) {
+  Command c(a.kb, out, err);
+  if (a.which == "hazards") return perceive_hazards(c, a);
+  if (a.which == "door") return perceive_door(c, a);
+  return perceive_objects(c, a);
+}
+
+namespace {
+
+int perceive_objects(Command& c, const PerceiveArgs& a) {
+  std::ifstream in(a.frames);
+  if (!in) c.fail("frames_error", "frames '" + a.frames + "': cannot be opened; give a JSONL file", kInputError);
+  const std::filesystem::path base = std::filesystem::path(a.frames).parent_path();
+  hp::ObjectMap map;
+  std::string line;
+  int n = 0, frames = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = a.frames + ":" + std::to_string(n) + ":1: ";
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const json::parse_error& e) {
+      c.fail("frames_error", a.frames + ":" + std::to_string(n) + ":" + std::to_string(e.byte) + ": not valid JSON",
+             kInputError);
+    }
+    if (!j.is_object() || !j.contains("cloud") || !j["cloud"].is_string() || !j.contains("pose") ||
+        !j["pose"].is_array() || j["pose"].size() != 6 || !j.contains("labels") || !j["labels"].is_object())
+      c.fail("frames_error",
+             where + "a frame is {\"frame\": N, \"cloud\": \"file.pcd\", \"pose\": [x,y,z,roll,pitch,yaw], "
+                     "\"labels\": {\"label\": probability, ...}}",
+             kInputError);
+    hp::SensorPose pose;
+    double v[6];
+    for (int i = 0; i < 6; ++i) {
+      if (!j["pose"][static_cast<std::size_t>(i)].is_number()) c.fail("frames_error", where + "pose values must be numbers", kInputError);
+      v[i] = j["pose"][static_cast<std::size_t>(i)].get<double>();
+    }
+    pose = {v[0], v[1], v[2], v[3], v[4], v[5], a.optical};
+    std::map<std::string, double> labels;
+    for (auto& [k, p] : j["labels"].items()) {
+      if (!p.is_number() || p.get<double>() < 0 || p.get<double>() > 1)
+        c.fail("frames_error", where + "the probability of '" + k + "' must be a number in [0, 1]", kInputError);
+      labels[k] = p.get<double>();
+    }
+    std::filesystem::path cloud = j["cloud"].get<std::string>();
+    if (cloud.is_relative()) cloud = base / cloud;
+    map.add_frame(cloud_of(c, cloud.string()), pose, labels);
+    ++frames;
+  }
+  kb::KnowledgeBase& kbase = c.kb(/*writes=*/!a.dry_run);
+  kb::Engine& e = kbase.engine();
+  json list = json::array();
+  std::ostringstream facts;
+  std::vector<kb::ObjectRecord> records;
+  const double now = kb::KnowledgeBase::now();
+  for (const auto& o : map.objects()) {
+    const std::string id = id_stem(o.label) + "_" + std::to_string(o.instance);
+    const double cx = (o.min.x + o.max.x) / 2.0, cy = (o.min.y + o.max.y) / 2.0;
+    std::string room = "unknown";
+    try {
+      if (auto r = e.first("room_at(X, Y, R)", {{"X", Value::real(cx)}, {"Y", Value::real(cy)}}))
+        room = (*r)["R"].as_atom();
+    } catch (const kb::PrologError& ex) {
+      c.fail(ex);
+    }
+    list.push_back({{"id", id}, {"label", o.label}, {"room", room}, {"min", {o.min.x, o.min.y, o.min.z}},
+                    {"max", {o.max.x, o.max.y, o.max.z}}, {"points", o.points}});
+    records.push_back({id, o.label, room, o.min.x, o.min.y, o.min.z, o.max.x, o.max.y, o.max.z,
+                       static_cast<std::int64_t>(o.points), kSource, now});
+    facts << "object(" << Value::atom(id).to_prolog() << ", " << Value::atom(o.label).to_prolog() << ", "
+          << Value::atom(room).to_prolog() << ", aabb(" << num(o.min.x) << ", " << num(o.min.y) << ", "
+          << num(o.min.z) << ", " << num(o.max.x) << ", " << num(o.max.y) << ", " << num(o.max.z) << ")).\n";
+  }
+  // The new map replaces the stored one (also when it is empty: the
+  // objects are no longer there).
+  std::int64_t seq = 0;
+  if (!a.dry_run) {
+    try {
+      seq = kbase.set_objects(records, kSource, now);
+    } catch (const kb::PrologError& ex) {
+      c.fail(ex);
+    } catch (const kb::StateError& ex) {
+      c.fail(ex);
+    }
+  }
+  if (c.json_mode())
+    c.out() << list.dump() << "\n";
+  else
+    c.out() << "% " << list.size() << " objects from " << frames << " frames of " << a.frames
+            << (a.dry_run ? ", not saved (--dry-run)" : "; saved as event " + std::to_string(seq)) << "\n"
+            << facts.str();
+  return list.empty() ? kNoAnswer : kOk;
+}
+
+}  // namespace
+#endif
+
+Registered add(CLI::App& cmd) {
+  auto a = std::make_shared<PerceiveArgs>();
+
+  cmd.require_subcommand(1);
+
+  auto* hz = cmd.add_subcommand("hazards", "Obstacles on the floor (OGT) and detected objects (SOD) as hazard zones");
+  hz->add_option("CLOUD", a->cloud, "a PCD point cloud (organized or not)")->required();
+  add_pose_options(hz, *a);
+  hz->add_option("--detections", a->detections,
+                 "SOD: a JSON file of 2D detections in the registered image: "
+                 "[{\"label\":\"knife\",\"score\":0.9,\"box\":[x0,y0,x1,y1]}, ...]");
+  hz->add_flag("--baseline", a->baseline, "use the plain PCL pipeline (RANSAC, KdTree clustering) instead of the fast one");
+  hz->add_option("--ttl", a->ttl, "seconds an observed hazard lives unless seen again (default: hazard_ttl/2)")
+      ->check(CLI::NonNegativeNumber);
+  auto& t = a->tuning;
+  hz->add_option("--floor-threshold", t.floor_threshold, "m: points this close above the floor are floor")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  hz->add_option("--floor-max-offset", t.floor_max_offset, "m: the floor must be this close to z = 0")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  hz->add_option("--floor-max-tilt", t.floor_max_tilt_deg, "degrees: the floor's allowed tilt")
+      ->check(CLI::Range(0.0, 89.0))->capture_default_str();
+  hz->add_option("--cluster-tolerance", t.cluster_tolerance, "m: points closer than this join a cluster")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  hz->add_option("--min-cluster-points", t.min_cluster_points, "smaller clusters are noise")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  hz->add_option("--max-height", t.max_height, "m above the floor: higher points are ignored")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  hz->add_option("--max-range", t.max_range, "m from the sensor: farther points are ignored")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  hz->add_option("--stride", t.stride, "use every Nth row and column (0: automatic)")
+      ->check(CLI::Range(0, 16))->capture_default_str();
+  hz->add_option("--sod-scale", t.sod_scale, "SOD sphere radius = largest extent / 2 x this")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  add_kb_options(hz, a->kb);
+  hz->footer("Zones are merged with the observed hazards they overlap and written to the state file\n"
+             "(expired ones are removed first). --json: a list of zones, e.g.\n"
+             "  {\"id\",\"kind\",\"room\",\"source\",\"shape\":\"box\",\"center\":[x,y,z],\"size\":[sx,sy,sz],\"yaw\"}\n"
+             "Exit code 2 when no floor was found and nothing was detected.\n"
+             "Example: hestia perceive hazards scan.pcd --pose 1,0,1.2,0,0.7,0 --optical --json");
+  hz->callback([a] { a->which = "hazards"; });
+
+  auto* door = cmd.add_subcommand("door", "Whether a door is open, closed or unknown, from the points in its doorway");
+  door->add_option("DOOR", a->door, "the door, e.g. door_one (its waypoint and door_width/2 give the doorway)")
+      ->required();
+  door->add_option("CLOUD", a->cloud, "a PCD point cloud")->required();
+  add_pose_options(door, *a);
+  add_kb_options(door, a->kb);
+  door->footer("The state is set with source perception (unless --dry-run); routing honours it.\n"
+               "Example: hestia perceive door door_one scan.pcd --pose -1.5,0,1.2,0,0.2,0 --optical");
+  door->callback([a] { a->which = "door"; });
+
+  auto* obj = cmd.add_subcommand("objects", "A semantic object map from per-frame labels (thesis Algorithms 2-4)");
+  obj->add_option("FRAMES", a->frames,
+                  "a JSONL file, one frame per line: {\"cloud\":\"f.pcd\",\"pose\":[x,y,z,roll,pitch,yaw],"
+                  "\"labels\":{\"microwave\":0.8,...}}")
+      ->required();
+  obj->add_flag("--optical", a->optical, "the clouds are in a camera optical frame");
+  obj->add_flag("--dry-run", a->dry_run, "only print: leave the stored object map as it is");
+  add_kb_options(obj, a->kb);
+  obj->footer("The map replaces the stored object map (unless --dry-run): objects:object/4 for the rules and the\n"
+              "console. Prints object(Id, Label, Room, aabb(MinX,MinY,MinZ,MaxX,MaxY,MaxZ)) facts, map frame, metres\n"
+              "(--json: a list of {\"id\",\"label\",\"room\",\"min\",\"max\",\"points\"}). Exit code 2: no object found.");
+  obj->callback([a] { a->which = "objects"; });
+#if HESTIA_FULL_BINARY
+  return {[a](std::ostream& out, std::ostream& err) { return cmd_perceive(*a, out, err); }, {}, a};
+#else
+  return {{}, {}, a};  // runs in hestia-full (subcommand.hpp)
+#endif
+}
+
+}  // namespace hestia::controller::commands::perceive

@@ -1,0 +1,103 @@
+// hestia waypoints: a route as the metric poses a robot base drives to, in
+// the YAML that Nav2 waypoint-follower users know, or JSON.
+#include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "command.hpp"
+#include "subcommand.hpp"
+
+namespace hestia::controller::commands::waypoints {
+namespace {
+
+using kb::Value;
+
+struct WaypointArgs {
+  KbOptions kb;
+  std::string from, to;
+  std::string format = "yaml";
+};
+
+int cmd_waypoints(const WaypointArgs& a, std::ostream& out, std::ostream& err) {
+  Command c(a.kb, out, err);
+  kb::Engine& e = c.kb().engine();
+  const kb::Bindings b{{"F", Value::atom(a.from)}, {"T", Value::atom(a.to)}};
+  std::optional<kb::Solution> sol;
+  try {
+    sol = e.first("route_poses(F, T, Poses)", b);
+  } catch (const kb::PrologError& pe) {
+    if (pe.formal_name() == "existence_error" && pe.formal().args().size() == 2 &&
+        pe.formal().args()[0].is_atom() && pe.formal().args()[0].as_atom() == "waypoint")
+      c.fail("no_waypoint",
+             "node '" + pe.formal().args()[1].to_prolog() +
+                 "' has no waypoint(Node, X, Y, Yaw) fact; add one to the house's facts",
+             kInputError);
+    c.fail(pe);
+  }
+  if (!sol) {
+    err << "hestia: no route from " << a.from << " to " << a.to << "; `hestia route " << a.from << " "
+        << a.to << "` tells which doors block it\n";
+    if (a.format == "json" || c.json_mode())
+      out << json{{"error", "no_route"}, {"from", a.from}, {"to", a.to}}.dump() << "\n";
+    return kNoAnswer;
+  }
+  struct Pose {
+    std::string node;
+    double x, y, yaw;
+  };
+  std::vector<Pose> poses;
+  for (const Value& p : (*sol)["Poses"].as_list()) {
+    const auto& args = p.args();
+    poses.push_back({args.at(0).as_atom(), args.at(1).as_double(), args.at(2).as_double(), args.at(3).as_double()});
+  }
+  if (a.format == "json" || c.json_mode()) {
+    json list = json::array();
+    for (const auto& p : poses)
+      list.push_back({{"node", p.node},
+                      {"x", p.x},
+                      {"y", p.y},
+                      {"yaw", p.yaw},
+                      {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(p.yaw / 2)}, {"w", std::cos(p.yaw / 2)}}}});
+    out << json{{"from", a.from}, {"to", a.to}, {"frame_id", "map"}, {"poses", list}}.dump() << "\n";
+    return kOk;
+  }
+  YAML::Emitter y;
+  y.SetDoublePrecision(7);  // sub-millimetre, without 17-digit noise
+  y << YAML::BeginMap << YAML::Key << "frame_id" << YAML::Value << "map";
+  y << YAML::Key << "waypoints" << YAML::Value << YAML::BeginSeq;
+  for (const auto& p : poses) {
+    y << YAML::BeginMap;
+    y << YAML::Key << "node" << YAML::Value << p.node;
+    y << YAML::Key << "header" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "frame_id"
+      << YAML::Value << "map" << YAML::EndMap;
+    y << YAML::Key << "pose" << YAML::Value << YAML::BeginMap;
+    y << YAML::Key << "position" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "x" << YAML::Value
+      << p.x << YAML::Key << "y" << YAML::Value << p.y << YAML::Key << "z" << YAML::Value << 0.0 << YAML::EndMap;
+    y << YAML::Key << "orientation" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "x"
+      << YAML::Value << 0.0 << YAML::Key << "y" << YAML::Value << 0.0 << YAML::Key << "z" << YAML::Value
+      << std::sin(p.yaw / 2) << YAML::Key << "w" << YAML::Value << std::cos(p.yaw / 2) << YAML::EndMap;
+    y << YAML::EndMap << YAML::EndMap;
+  }
+  y << YAML::EndSeq << YAML::EndMap;
+  out << y.c_str() << "\n";
+  return kOk;
+}
+
+}  // namespace
+
+Registered add(CLI::App& cmd) {
+  auto a = std::make_shared<WaypointArgs>();
+  cmd.add_option("FROM", a->from, "start node")->required();
+  cmd.add_option("TO", a->to, "goal node")->required();
+  cmd.add_option("--format", a->format, "yaml (Nav2 waypoint-follower style) or json")
+      ->check(CLI::IsMember({"yaml", "json"}))
+      ->capture_default_str();
+  add_kb_options(&cmd, a->kb);
+  cmd.footer("Each pose faces the next; the last keeps its node's yaw. Units: metres, radians, frame map.\n"
+             "Example: hestia waypoints kitchen bedroom --format json");
+  return {[a](std::ostream& out, std::ostream& err) { return cmd_waypoints(*a, out, err); }, {}, a};
+}
+
+}  // namespace hestia::controller::commands::waypoints

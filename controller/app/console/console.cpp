@@ -1,0 +1,794 @@
+#include "console.hpp"
+#include "house_test_run.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "console_internal.hpp"
+#include "hestia/kb/engine.hpp"
+#include "hestia/kb/knowledge_base.hpp"
+#include "json_value.hpp"
+#include "route_answer.hpp"
+#include "time_text.hpp"
+
+namespace hestia::controller {
+namespace console {
+
+using kb::Value;
+
+namespace {
+
+// Goal text larger than this is refused before it reaches Prolog (whose
+// reader caps goals at 64 KiB anyway).
+constexpr std::size_t kMaxGoalText = 65536;
+
+std::vector<std::string> words(const std::string& line) {
+  std::istringstream s(line);
+  std::vector<std::string> w;
+  for (std::string x; s >> x;) w.push_back(x);
+  return w;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t prev = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cur = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      prev = cur;
+    }
+  }
+  return row[b.size()];
+}
+
+const CommandInfo* find_command(const std::string& name) {
+  for (const auto& c : commands())
+    if (name == c.name) return &c;
+  return nullptr;
+}
+
+}  // namespace
+
+const std::vector<CommandInfo>& commands() {
+  static const std::vector<CommandInfo> list = {
+      {"help", "help", "list the commands, with an example of each", "help"},
+      {"route", "route FROM TO", "the minimum-cost route between two nodes", "route kitchen bedroom"},
+      {"why", "why FROM TO", "why a node cannot be reached: the closed doors that block it, and which to open",
+       "why living_room kitchen"},
+      {"doors", "doors", "every door with its state, who set it and when", "doors"},
+      {"open", "open DOOR", "open a door (written to the state file first)", "open door_one"},
+      {"close", "close DOOR", "close a door (written to the state file first)", "close door_one"},
+      {"hazards", "hazards", "hazards marked by caretakers and observed by the robot", "hazards"},
+      {"people", "people", "the people the robot serves and where they are thought to be", "people"},
+      {"check", "check", "check the facts files (syntax, names, contradictions, reachability)", "check"},
+      {"reload", "reload", "re-read the facts files; a bad edit is reported and the old facts stay", "reload"},
+      {"test", "test [FILE.plt...]", "run the house's rule tests (the .plt files beside the facts) on the facts in force",
+       "test"},
+      {"quit", "quit", "leave the console (also: end of input, Ctrl-D)", "quit"},
+      {"GOAL.", "GOAL.", "a read-only Prolog goal ending with `.`, possibly over several lines",
+       "route(kitchen, bathroom, R)."},
+  };
+  return list;
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n\f\v");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r\n\f\v");
+  return s.substr(b, e - b + 1);
+}
+
+bool goal_complete(const std::string& text) {
+  const std::string t = trim(text);
+  return !t.empty() && t.back() == '.';
+}
+
+LineKind classify(const std::string& line) {
+  const std::string t = trim(line);
+  if (t.empty() || t[0] == '%') return LineKind::Blank;
+  const auto w = words(t);
+  std::string first = w[0];
+  if (first != "GOAL." && find_command(first)) return LineKind::Command;
+  if (w.size() == 1 && !first.empty() && first.back() == '.' &&
+      find_command(first.substr(0, first.size() - 1)) &&
+      (first == "quit." || first == "help."))
+    return LineKind::Command;
+  if (t.back() == '.' || t.find_first_of("()[]{},=:;|\\'\"<>") != std::string::npos) return LineKind::Goal;
+  return LineKind::Unknown;
+}
+
+// --- the session --------------------------------------------------------------
+
+struct Session::Impl {
+  const ConsoleArgs& a;
+  std::ostream& out;
+  std::ostream& err;
+  bool interactive;
+  bool colour;
+  std::unique_ptr<kb::KnowledgeBase> kb;
+
+  Impl(const ConsoleArgs& args, std::ostream& o, std::ostream& e, bool i, bool c)
+      : a(args), out(o), err(e), interactive(i), colour(c) {}
+
+  bool json_mode() const { return a.kb.json; }
+  kb::Engine& engine() { return kb->engine(); }
+
+  std::string paint(const std::string& text, const char* code) const {
+    if (!colour) return text;
+    return std::string("\033[") + code + "m" + text + "\033[0m";
+  }
+  std::string state_text(const std::string& s) const {
+    return paint(s, s == "open" ? "32" : s == "closed" ? "31" : "33");
+  }
+
+  kb::KnowledgeBase::Options options() const {
+    kb::KnowledgeBase::Options opt;
+    opt.facts.assign(a.kb.facts.begin(), a.kb.facts.end());
+    opt.state = a.kb.state.empty() ? kb::StateStore::default_path() : std::filesystem::path(a.kb.state);
+    opt.read_only = false;
+    return opt;
+  }
+
+  std::vector<std::filesystem::path> facts_files() const {
+    std::vector<std::filesystem::path> paths(a.kb.facts.begin(), a.kb.facts.end());
+    if (paths.empty()) paths.push_back(kb::Engine::default_house());
+    return kb::Engine::expand_facts_paths(paths);
+  }
+
+  // Reporting. Every command ends with exactly one of ok() / fail(); with
+  // --json each object also gets "seconds", the time the command took.
+  bool* failed = nullptr;
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  }
+  void ok(json j) {
+    j["seconds"] = seconds();
+    if (json_mode()) out << j.dump() << "\n" << std::flush;
+  }
+  void fail(const std::string& command, const std::string& code, const std::string& message, json extra = {}) {
+    *failed = true;
+    err << "hestia: error: " << message << "\n" << std::flush;
+    if (json_mode()) {
+      json j{{"command", command}, {"ok", false}, {"error", code}, {"message", message}};
+      if (extra.is_object())
+        for (auto& [k, v] : extra.items()) j[k] = v;
+      j["seconds"] = seconds();
+      out << j.dump() << "\n" << std::flush;
+    }
+  }
+
+  std::vector<std::string> closest(const std::string& kind, const std::string& name) {
+    const char* goal = kind == "door"     ? "findall(D, house:door(D), Ds), topology:closest_names(N, Ds, 3, C)"
+                       : kind == "node"   ? "closest_nodes(N, 3, C)"
+                       : kind == "person" ? "findall(P, house:person(P, _), Ps), topology:closest_names(N, Ps, 3, C)"
+                                          : nullptr;
+    if (!goal) return {};
+    try {
+      if (auto sol = engine().first(goal, {{"N", Value::atom(name)}})) return (*sol)["C"].as_atoms();
+    } catch (const kb::Error&) {
+    }
+    return {};
+  }
+
+  void prolog_fail(const std::string& command, const kb::PrologError& e) {
+    const std::string formal = e.formal_name();
+    const Value& f = e.formal();
+    if (formal == "existence_error" && f.args().size() == 2 && f.args()[0].is_atom() &&
+        (f.args()[0].as_atom() == "node" || f.args()[0].as_atom() == "door" ||
+         f.args()[0].as_atom() == "person")) {
+      const std::string& kind = f.args()[0].as_atom();
+      const std::string name = f.args()[1].is_atom() ? f.args()[1].as_atom() : f.args()[1].to_prolog();
+      const auto s = closest(kind, name);
+      std::string msg = "unknown " + kind + " '" + name + "'";
+      if (!s.empty()) {
+        msg += "; did you mean ";
+        for (std::size_t i = 0; i < s.size(); ++i) msg += (i ? ", " : "") + s[i];
+        msg += "?";
+      }
+      fail(command, "unknown_" + kind, msg, json{{kind, name}, {"suggestions", s}});
+      return;
+    }
+    if (formal == "time_limit_exceeded" || formal == "resource_error") {
+      fail(command, formal,
+           std::string(e.what()) + " (the goal was stopped by its limits; see --time-limit and --inferences)");
+      return;
+    }
+    if (formal == "permission_error") {
+      fail(command, formal,
+           std::string(e.what()) +
+               " (goals may only read the knowledge base; change doors through `open` and `close`)");
+      return;
+    }
+    fail(command, formal.empty() ? "prolog_error" : formal, e.what());
+  }
+
+  // --- commands ---------------------------------------------------------------
+
+  void help() {
+    json list = json::array();
+    std::size_t w = 0;
+    for (const auto& c : commands()) w = std::max(w, std::string(c.usage).size());
+    if (!json_mode()) {
+      out << "Commands (a line starting with one of these words):\n";
+      for (const auto& c : commands()) {
+        out << "  " << std::left << std::setw(static_cast<int>(w)) << c.usage << std::right << "  " << c.summary
+            << "\n"
+            << "  " << std::string(w, ' ') << "  e.g. " << paint(c.example, "1") << "\n";
+      }
+      out << "Goals run read-only, under a time limit of " << a.time_limit << " s and " << a.inferences
+          << " inferences.\n";
+    }
+    for (const auto& c : commands())
+      list.push_back({{"name", c.name}, {"usage", c.usage}, {"summary", c.summary}, {"example", c.example}});
+    ok({{"command", "help"}, {"ok", true}, {"commands", list}});
+  }
+
+  bool args_ok(const std::string& cmd, const std::vector<std::string>& w, std::size_t n) {
+    if (w.size() == n + 1) return true;
+    const CommandInfo* c = find_command(cmd);
+    fail(cmd, "usage", std::string("usage: ") + c->usage + "   e.g. " + c->example);
+    return false;
+  }
+
+  void route(const std::vector<std::string>& w) {
+    if (!args_ok("route", w, 2)) return;
+    try {
+      const RouteAnswer r = find_route(engine(), w[1], w[2]);
+      if (!r.found) {
+        if (!json_mode())
+          out << r.no_route_message(" (`why " + w[1] + " " + w[2] + "` explains)") << "\n";
+        ok({{"command", "route"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"found", false},
+            {"blocked_by", r.blocked_by}});
+        return;
+      }
+      if (!json_mode()) r.print_steps(out);
+      ok({{"command", "route"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"found", true}, {"path", r.path},
+          {"actions", r.actions}, {"directions", r.directions}, {"cost", to_json(r.cost)}});
+    } catch (const kb::PrologError& e) {
+      prolog_fail("route", e);
+    }
+  }
+
+  void why(const std::vector<std::string>& w) {
+    if (!args_ok("why", w, 2)) return;
+    const kb::Bindings b{{"F", Value::atom(w[1])}, {"T", Value::atom(w[2])}};
+    try {
+      if (auto sol = engine().first("route(F, T, route(_, _, _, C))", b)) {
+        if (!json_mode())
+          out << w[2] << " can be reached from " << w[1] << " (cost " << number_text((*sol)["C"])
+              << "): nothing blocks it\n";
+        ok({{"command", "why"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"reachable", true},
+            {"blocking", json::array()}, {"fixes", json::array()}});
+        return;
+      }
+      std::vector<std::vector<std::string>> sets;
+      for (const auto& s : engine().query("route_blockers(F, T, B)", b)) {
+        sets.push_back(s["B"].as_atoms());
+        if (sets.size() >= 5) break;
+      }
+      if (sets.empty()) {
+        if (!json_mode())
+          out << w[2] << " cannot be reached from " << w[1]
+              << ": they are not connected, even with every door open (check the connection facts)\n";
+        ok({{"command", "why"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"reachable", false},
+            {"connected", false}, {"blocking", json::array()}, {"fixes", json::array()}});
+        return;
+      }
+      // The doors of every set, with their state.
+      std::vector<std::string> doors;
+      for (const auto& s : sets) doors.insert(doors.end(), s.begin(), s.end());
+      std::sort(doors.begin(), doors.end());
+      doors.erase(std::unique(doors.begin(), doors.end()), doors.end());
+      json blocking = json::array();
+      if (!json_mode()) out << w[2] << " cannot be reached from " << w[1] << ". Blocking doors:\n";
+      std::size_t dw = 4;
+      for (const auto& d : doors) dw = std::max(dw, d.size());
+      for (const auto& d : doors) {
+        auto st = engine().first("door_state(D, S, Src, Tm)", {{"D", Value::atom(d)}});
+        const std::string state = st ? (*st)["S"].text() : "?";
+        const std::string source = st ? (*st)["Src"].text() : "?";
+        const double t = st ? (*st)["Tm"].as_double() : 0;
+        if (!json_mode())
+          out << "  " << std::left << std::setw(static_cast<int>(dw)) << d << std::right << "  "
+              << state_text(state) << " (set by " << source << (t > 0 ? ", " + iso_time(t) : std::string())
+              << ")\n";
+        blocking.push_back({{"door", d}, {"state", state}, {"source", source}, {"time", t}});
+      }
+      json fixes = json::array();
+      for (const auto& s : sets) {
+        std::vector<Value> open;
+        for (const auto& d : s) open.push_back(Value::atom(d));
+        auto r = engine().first("route(F, T, route(P, _, _, C), [open(O)])",
+                                {b[0], b[1], {"O", Value::list(open)}});
+        std::string list;
+        for (std::size_t i = 0; i < s.size(); ++i) list += (i ? (i + 1 == s.size() ? " and " : ", ") : "") + s[i];
+        if (!json_mode()) {
+          out << "  fix: open " << paint(list, "1");
+          if (r) out << " -> a route of cost " << number_text((*r)["C"]);
+          out << "   (e.g. `open " << s[0] << "`)\n";
+        }
+        json fx{{"open", s}};
+        if (r) {
+          fx["cost"] = to_json((*r)["C"]);
+          fx["path"] = (*r)["P"].as_atoms();
+        }
+        fixes.push_back(fx);
+      }
+      ok({{"command", "why"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"reachable", false},
+          {"connected", true}, {"blocking", blocking}, {"fixes", fixes}});
+    } catch (const kb::PrologError& e) {
+      prolog_fail("why", e);
+    }
+  }
+
+  void doors(const std::vector<std::string>& w) {
+    if (!args_ok("doors", w, 0)) return;
+    try {
+      struct Row {
+        std::string door, state, source;
+        double time;
+      };
+      std::vector<Row> rows;
+      for (const auto& s : engine().query("door_state(D, S, Src, T)"))
+        rows.push_back({s["D"].text(), s["S"].text(), s["Src"].text(), s["T"].as_double()});
+      std::size_t dw = 4, sw = 6;
+      for (const auto& r : rows) {
+        dw = std::max(dw, r.door.size());
+        sw = std::max(sw, r.source.size());
+      }
+      json list = json::array();
+      if (!json_mode()) {
+        out << std::left << std::setw(static_cast<int>(dw)) << "door" << "  " << std::setw(7) << "state" << "  "
+            << std::setw(static_cast<int>(sw)) << "source" << "  since" << std::right << "\n";
+      }
+      for (const auto& r : rows) {
+        if (!json_mode()) {
+          std::string st = state_text(r.state);
+          st += std::string(7 > r.state.size() ? 7 - r.state.size() : 0, ' ');
+          out << std::left << std::setw(static_cast<int>(dw)) << r.door << "  " << st << "  "
+              << std::setw(static_cast<int>(sw)) << r.source << "  " << (r.time > 0 ? iso_time(r.time) : "-")
+              << std::right << "\n";
+        }
+        list.push_back({{"door", r.door}, {"state", r.state}, {"source", r.source}, {"time", r.time}});
+      }
+      ok({{"command", "doors"}, {"ok", true}, {"doors", list}});
+    } catch (const kb::PrologError& e) {
+      prolog_fail("doors", e);
+    }
+  }
+
+  void set_door(const std::vector<std::string>& w, const std::string& cmd, const std::string& state) {
+    if (!args_ok(cmd, w, 1)) return;
+    try {
+      const auto seq = kb->set_door_state(w[1], state, "console", kb::KnowledgeBase::now());
+      if (!json_mode()) out << w[1] << " is now " << state_text(state) << "\n";
+      ok({{"command", cmd}, {"ok", true}, {"door", w[1]}, {"state", state}, {"seq", seq}});
+    } catch (const kb::PrologError& e) {
+      prolog_fail(cmd, e);
+    } catch (const kb::StateError& e) {
+      fail(cmd, std::string("state_") + kb::to_string(e.code()), e.what());
+    }
+  }
+
+  void hazards(const std::vector<std::string>& w) {
+    if (!args_ok("hazards", w, 0)) return;
+    try {
+      std::vector<std::vector<std::string>> rows;
+      json list = json::array();
+      for (const auto& s : engine().query("hazard_zone(Id, Kind, Room, Shape, Origin)")) {
+        rows.push_back({s["Id"].to_prolog(), s["Kind"].to_prolog(), s["Room"].to_prolog(), s["Origin"].text(),
+                        s["Shape"].to_prolog()});
+        list.push_back({{"id", to_json(s["Id"])}, {"kind", to_json(s["Kind"])}, {"room", to_json(s["Room"])},
+                        {"shape", to_json(s["Shape"])}, {"origin", s["Origin"].text()}});
+      }
+      if (!json_mode()) table({"id", "kind", "room", "origin", "shape"}, rows, "no hazards");
+      ok({{"command", "hazards"}, {"ok", true}, {"hazards", list}});
+    } catch (const kb::PrologError& e) {
+      prolog_fail("hazards", e);
+    }
+  }
+
+  void people(const std::vector<std::string>& w) {
+    if (!args_ok("people", w, 0)) return;
+    try {
+      std::vector<std::vector<std::string>> rows;
+      json list = json::array();
+      std::vector<std::pair<std::string, std::string>> ps;
+      for (const auto& s : engine().query("house:person(P, N)")) ps.emplace_back(s["P"].text(), s["N"].text());
+      for (const auto& [p, name] : ps) {
+        std::string room = "-", how = "unknown";
+        json jh = nullptr;
+        if (auto l = engine().first("person_location(P, R, H)", {{"P", Value::atom(p)}})) {
+          room = (*l)["R"].text();
+          const Value& h = (*l)["H"];
+          if (h.kind() == Value::Kind::Compound && !h.args().empty()) {
+            how = "seen " + iso_time(h.args()[0].as_double());
+            jh = {{"seen", to_json(h.args()[0])}};
+          } else {
+            how = h.text();
+            jh = how;
+          }
+        }
+        rows.push_back({p, name, room, how});
+        list.push_back({{"person", p}, {"name", name}, {"room", room == "-" ? json(nullptr) : json(room)},
+                        {"how", jh}});
+      }
+      if (!json_mode()) table({"person", "name", "room", "how"}, rows, "no people");
+      ok({{"command", "people"}, {"ok", true}, {"people", list}});
+    } catch (const kb::PrologError& e) {
+      prolog_fail("people", e);
+    }
+  }
+
+  void table(const std::vector<std::string>& head, const std::vector<std::vector<std::string>>& rows,
+             const char* none) {
+    if (rows.empty()) {
+      out << none << "\n";
+      return;
+    }
+    std::vector<std::size_t> w(head.size());
+    for (std::size_t i = 0; i < head.size(); ++i) w[i] = head[i].size();
+    for (const auto& r : rows)
+      for (std::size_t i = 0; i < r.size(); ++i) w[i] = std::max(w[i], r[i].size());
+    auto line = [&](const std::vector<std::string>& r) {
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        out << r[i];
+        if (i + 1 < r.size()) out << std::string(w[i] - r[i].size() + 2, ' ');
+      }
+      out << "\n";
+    };
+    line(head);
+    for (const auto& r : rows) line(r);
+  }
+
+  void check(const std::vector<std::string>& w) {
+    if (!args_ok("check", w, 0)) return;
+    std::vector<std::filesystem::path> files;
+    try {
+      files = facts_files();
+    } catch (const kb::Error& e) {
+      fail("check", "no_such_path", e.what());
+      return;
+    }
+    const auto diags = engine().check_facts(files);
+    std::size_t errors = 0;
+    json list = json::array();
+    for (const auto& d : diags) {
+      if (d.severity == kb::Diagnostic::Severity::Error) ++errors;
+      list.push_back(diagnostic_json(d));
+      if (!json_mode()) out << d.to_string() << "\n";
+    }
+    const std::size_t warnings = diags.size() - errors;
+    if (!json_mode())
+      out << files.size() << (files.size() == 1 ? " file" : " files") << " checked: " << errors
+          << (errors == 1 ? " error" : " errors") << ", " << warnings << (warnings == 1 ? " warning" : " warnings")
+          << "\n";
+    if (errors) {
+      fail("check", "invalid_facts", std::to_string(errors) + " errors in the facts files",
+           json{{"diagnostics", list}});
+      return;
+    }
+    ok({{"command", "check"}, {"ok", true}, {"diagnostics", list}});
+  }
+
+  // The house's own tests, on the facts in force (after an edit: reload,
+  // then test). Each test undoes its set-up, so the console's door states
+  // and sightings are as before.
+  void test(const std::vector<std::string>& w) {
+    std::vector<std::filesystem::path> files(w.begin() + 1, w.end());
+    if (files.empty()) {
+      std::vector<std::filesystem::path> paths(a.kb.facts.begin(), a.kb.facts.end());
+      if (paths.empty()) paths.push_back(kb::Engine::default_house());
+      files = house_test_files_beside(paths);
+    }
+    if (files.empty()) {
+      fail("test", "no_tests", "no house test files (.plt) beside the facts; write one (docs/house-tests.md)");
+      return;
+    }
+    for (const auto& f : files) {
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(f, ec)) {
+        fail("test", "no_such_file", f.string() + ": no such file");
+        return;
+      }
+    }
+    HouseTestRun run(engine(), HouseTestArgs{}.time_limit, a.inferences, {}, json_mode());
+    for (const auto& f : files) run.run_file(f, out, err);
+    if (!json_mode()) run.print_summary(out);
+    json j = run.to_json();
+    if (run.failed || run.unloadable) {
+      fail("test", "tests_failed",
+           std::to_string(run.failed) + " failed, " + std::to_string(run.unloadable) + " files not loaded", j);
+      return;
+    }
+    j["command"] = "test";
+    j["ok"] = true;
+    ok(j);
+  }
+
+  void reload(const std::vector<std::string>& w) {
+    if (!args_ok("reload", w, 0)) return;
+    try {
+      auto fresh = std::make_unique<kb::KnowledgeBase>(options());
+      kb = std::move(fresh);
+      for (const auto& d : kb->warnings()) err << d.to_string() << "\n";
+      if (!json_mode()) out << "reloaded the facts and the state\n";
+      ok({{"command", "reload"}, {"ok", true}, {"warnings", kb->warnings().size()}});
+    } catch (const kb::FactsError& fe) {
+      json diags = json::array();
+      for (const auto& d : fe.diagnostics()) {
+        err << d.to_string() << "\n";
+        diags.push_back(diagnostic_json(d));
+      }
+      fail("reload", "invalid_facts", "the facts have errors; the old facts stay in force",
+           json{{"diagnostics", diags}});
+    } catch (const kb::StateError& e) {
+      fail("reload", std::string("state_") + kb::to_string(e.code()), e.what());
+    } catch (const kb::Error& e) {
+      fail("reload", "input", std::string(e.what()) + "; the old facts stay in force");
+    }
+  }
+
+  // --- goals ------------------------------------------------------------------
+
+  // Interactive goals are wrapped as call_cleanup((G), HestiaLast__ = true)
+  // so that the last solution is known (as the swipl toplevel knows it)
+  // without computing the next one; this variable is not shown.
+  static constexpr const char* kLastVar = "HestiaLast__";
+
+  static std::string answer_text(const kb::Solution& s) {
+    std::string line;
+    for (const auto& [name, value] : s.bindings())
+      if (name != kLastVar) line += (line.empty() ? "" : ",\n") + name + " = " + value.to_prolog();
+    return line.empty() ? "true" : line;
+  }
+  static bool is_last(const kb::Solution& s) {
+    for (const auto& [name, value] : s.bindings())
+      if (name == kLastVar) return value.is_atom() && value.as_atom() == "true";
+    return false;
+  }
+
+  void run_goal(std::string text, const std::function<bool()>& want_more) {
+    text = trim(text);
+    if (!text.empty() && text.back() == '.') text.pop_back();
+    if (text.size() > kMaxGoalText) {
+      fail("query", "resource_error", "the goal is longer than 64 KiB");
+      return;
+    }
+    const kb::QueryLimits limits{a.time_limit, a.inferences, true};
+    json answers = json::array();
+    bool truncated = false;
+    std::size_t count = 0;
+    try {
+      std::optional<kb::Query> oq;
+      if (want_more) {
+        try {
+          oq.emplace(engine().query("call_cleanup((" + text + "\n), " + kLastVar + " = true)", {}, limits));
+        } catch (const kb::PrologError& e) {
+          if (e.formal_name() != "syntax_error") throw;
+        }
+      }
+      if (!oq) oq.emplace(engine().query(text, {}, limits));  // the user's own syntax error, if any
+      kb::Query& q = *oq;
+      std::optional<kb::Solution> cur = q.next();
+      if (!cur && !json_mode()) out << "false.\n";
+      while (cur) {
+        ++count;
+        json obj = json::object();
+        for (const auto& [name, value] : cur->bindings())
+          if (name != kLastVar) obj[name] = to_json(value);
+        answers.push_back(std::move(obj));
+        if (want_more) {  // interactive: ask before computing the next one
+          if (is_last(*cur)) {
+            out << answer_text(*cur) << ".\n";
+            break;
+          }
+          out << answer_text(*cur) << " " << std::flush;
+          if (!want_more()) {
+            out << ".\n";
+            break;
+          }
+          out << ";\n" << std::flush;
+          cur = q.next();
+          if (!cur) out << "false.\n";
+          continue;
+        }
+        std::optional<kb::Solution> nxt;
+        if (count < a.max_solutions) {
+          try {
+            nxt = q.next();
+          } catch (...) {
+            if (!json_mode()) out << answer_text(*cur) << " ;\n";
+            throw;
+          }
+        } else {
+          truncated = true;
+        }
+        if (!json_mode()) out << answer_text(*cur) << (nxt || truncated ? " ;" : ".") << "\n";
+        cur = std::move(nxt);
+      }
+    } catch (const kb::PrologError& e) {
+      out << std::flush;
+      prolog_fail("query", e);
+      return;
+    } catch (const kb::Error& e) {
+      fail("query", "error", e.what());
+      return;
+    }
+    if (truncated) err << "hestia: stopped after " << a.max_solutions << " solutions\n";
+    ok({{"command", "query"}, {"ok", true}, {"goal", text}, {"solutions", answers}, {"truncated", truncated}});
+    (void)count;
+  }
+};
+
+Session::Session(const ConsoleArgs& a, std::ostream& out, std::ostream& err, bool interactive, bool colour)
+    : impl_(std::make_unique<Impl>(a, out, err, interactive, colour)) {
+  impl_->failed = &failed_;
+}
+Session::~Session() = default;
+
+bool Session::start() {
+  Impl& m = *impl_;
+  try {
+    m.kb = std::make_unique<kb::KnowledgeBase>(m.options());
+    for (const auto& d : m.kb->warnings()) m.err << d.to_string() << "\n";
+    return true;
+  } catch (const kb::FactsError& fe) {
+    json diags = json::array();
+    for (const auto& d : fe.diagnostics()) {
+      m.err << d.to_string() << "\n";
+      diags.push_back(diagnostic_json(d));
+    }
+    m.fail("start", "invalid_facts", "the facts have errors; fix them and run again (`hestia check` lists them)",
+           json{{"diagnostics", diags}});
+  } catch (const kb::StateError& se) {
+    m.fail("start", std::string("state_") + kb::to_string(se.code()), se.what());
+  } catch (const kb::Error& e) {
+    m.fail("start", "input", e.what());
+  }
+  return false;
+}
+
+bool Session::command(const std::string& line) {
+  Impl& m = *impl_;
+  m.started = std::chrono::steady_clock::now();
+  auto w = words(line);
+  if (w.empty()) return true;
+  if (w[0] == "quit." || w[0] == "help.") w[0].pop_back();
+  const std::string& c = w[0];
+  try {
+    if (c == "quit") {
+      m.ok({{"command", "quit"}, {"ok", true}});
+      return false;
+    }
+    if (c == "help") m.help();
+    else if (c == "route") m.route(w);
+    else if (c == "why") m.why(w);
+    else if (c == "doors") m.doors(w);
+    else if (c == "open") m.set_door(w, "open", "open");
+    else if (c == "close") m.set_door(w, "close", "closed");
+    else if (c == "hazards") m.hazards(w);
+    else if (c == "people") m.people(w);
+    else if (c == "check") m.check(w);
+    else if (c == "reload") m.reload(w);
+    else if (c == "test") m.test(w);
+    else input_error("unknown_command", "unknown command '" + c + "'; `help` lists the commands");
+  } catch (const kb::Error& e) {
+    m.fail(c, "error", e.what());
+  } catch (const std::exception& e) {
+    m.fail(c, "internal", e.what());
+  }
+  return true;
+}
+
+void Session::goal(const std::string& text) {
+  impl_->started = std::chrono::steady_clock::now();
+  try {
+    impl_->run_goal(text, want_more);
+  } catch (const std::exception& e) {
+    impl_->fail("query", "internal", e.what());
+  }
+}
+
+void Session::input_error(const std::string& code, const std::string& message) {
+  impl_->started = std::chrono::steady_clock::now();
+  std::string msg = message;
+  if (code == "unknown_command") {
+    const auto w = words(message);
+    std::string best;
+    std::size_t bd = 3;
+    const auto q1 = message.find('\''), q2 = message.find('\'', q1 + 1);
+    const std::string name = q1 != std::string::npos && q2 != std::string::npos ? message.substr(q1 + 1, q2 - q1 - 1)
+                                                                                : std::string();
+    for (const auto& c : commands()) {
+      if (std::string(c.name) == "GOAL.") continue;
+      const std::size_t d = edit_distance(name, c.name);
+      if (d < bd) {
+        bd = d;
+        best = c.name;
+      }
+    }
+    if (!best.empty()) msg += "; did you mean " + best + "?";
+    msg += " (Prolog goals end with `.`)";
+    (void)w;
+  }
+  impl_->fail("input", code, msg);
+}
+
+std::vector<std::string> Session::names() {
+  std::vector<std::string> out;
+  try {
+    for (const char* g : {"node(X)", "house:door(X)", "house:person(X, _)"})
+      for (const auto& s : impl_->engine().query(g))
+        if (s["X"].is_atom()) out.push_back(s["X"].as_atom());
+  } catch (const kb::Error&) {
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// Reads commands from a stream: no prompt, no banner.
+int run_stream(Session& s, std::istream& in) {
+  std::string pending;  // a goal being read over several lines
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!pending.empty()) {
+      pending += "\n" + line;
+      if (goal_complete(pending)) {
+        s.goal(pending);
+        pending.clear();
+      } else if (pending.size() > kMaxGoalText) {
+        s.input_error("resource_error", "the goal is longer than 64 KiB without its closing `.`");
+        pending.clear();
+      }
+      continue;
+    }
+    switch (classify(line)) {
+      case LineKind::Blank:
+        break;
+      case LineKind::Command:
+        if (!s.command(line)) return s.any_failed() ? kInputError : kOk;
+        break;
+      case LineKind::Goal:
+        if (goal_complete(line))
+          s.goal(line);
+        else
+          pending = line;
+        break;
+      case LineKind::Unknown:
+        s.input_error("unknown_command", "unknown command '" + words(line)[0] + "'; `help` lists the commands");
+        break;
+    }
+  }
+  if (!pending.empty())
+    s.input_error("syntax_error", "the input ended inside a goal; a goal ends with `.`");
+  return s.any_failed() ? kInputError : kOk;
+}
+
+}  // namespace console
+
+int cmd_console(const ConsoleArgs& a, std::istream& in, std::ostream& out, std::ostream& err) {
+  const bool interactive = &in == &std::cin && &out == &std::cout && isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
+  const char* no_colour = std::getenv("NO_COLOR");
+  const bool colour = &out == &std::cout && isatty(STDOUT_FILENO) && !(no_colour && *no_colour);
+  console::Session s(a, out, err, interactive, colour);
+  if (!s.start()) return kInputError;
+  if (interactive) return console::run_interactive(s, a, out);
+  return console::run_stream(s, in);
+}
+
+}  // namespace hestia::controller

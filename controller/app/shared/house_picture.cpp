@@ -1,0 +1,151 @@
+// The house as pictures show it and plans avoid it: see house_picture.hpp.
+// Compiled into hestia-full only (OpenCV, OMPL through hestia::navigation).
+#include "house_picture.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <optional>
+#include <stdexcept>
+
+namespace hestia::controller {
+
+namespace nav = hestia::navigation;
+using kb::Value;
+
+void report(Command& c, const std::string& code, const std::string& message, json extra, int exit_code) {
+  c.err() << "hestia: error: " << message << "\n";
+  if (c.json_mode()) {
+    json j{{"error", code}};
+    for (auto& [k, v] : extra.items()) j[k] = v;
+    j["message"] = message;
+    c.out() << j.dump() << "\n";
+  }
+  throw Reported{exit_code};
+}
+
+nav::OccupancyMap load_map(Command& c, const std::string& path) {
+  try {
+    return nav::load_map_yaml(path);
+  } catch (const nav::MapError& e) {
+    report(c, "map_error", e.what(), {{"file", e.file().string()}});
+  }
+}
+
+std::string map_path(kb::Engine& e, const std::string& option) {
+  if (!option.empty()) return option;
+  if (auto s = e.first("house:map(F)")) return s->get<std::string>("F");
+  return "";
+}
+
+std::optional<nav::Waypoint> waypoint_of(kb::Engine& e, const std::string& node) {
+  auto s = e.first("waypoint(N, X, Y, Yaw)", {{"N", Value::atom(node)}});
+  if (!s) return std::nullopt;
+  return nav::Waypoint{node, (*s)["X"].as_double(), (*s)["Y"].as_double(), (*s)["Yaw"].as_double()};
+}
+
+namespace {
+
+std::optional<nav::Hazard> hazard_of(const std::string& id, const std::string& kind, const Value& shape) {
+  try {
+    if (shape.kind() == Value::Kind::Compound && shape.functor() == "circle" && shape.args().size() == 3)
+      return nav::Hazard{id, kind,
+                         nav::Circle{shape.args()[0].as_double(), shape.args()[1].as_double(),
+                                     shape.args()[2].as_double()}};
+    // Perception's shapes: a sphere keeps out its circle on the floor, a box
+    // its footprint rectangle (whatever their heights: the robot is tall).
+    if (shape.kind() == Value::Kind::Compound && shape.functor() == "sphere" && shape.args().size() == 4)
+      return nav::Hazard{id, kind,
+                         nav::Circle{shape.args()[0].as_double(), shape.args()[1].as_double(),
+                                     shape.args()[3].as_double()}};
+    if (shape.kind() == Value::Kind::Compound && shape.functor() == "box" && shape.args().size() == 7) {
+      const auto& a = shape.args();
+      const double cx = a[0].as_double(), cy = a[1].as_double(), hx = a[3].as_double() / 2,
+                   hy = a[4].as_double() / 2, c = std::cos(a[6].as_double()), s = std::sin(a[6].as_double());
+      nav::Polygon p;
+      for (const auto& [u, v] : {std::pair{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}})
+        p.points.push_back({cx + c * u - s * v, cy + s * u + c * v});
+      return nav::Hazard{id, kind, p};
+    }
+    if (shape.kind() == Value::Kind::Compound && shape.functor() == "polygon" && shape.args().size() == 1) {
+      nav::Polygon p;
+      for (const Value& pt : shape.args()[0].as_list()) {
+        if (pt.kind() != Value::Kind::Compound || pt.functor() != "point" || pt.args().size() != 2)
+          return std::nullopt;
+        p.points.push_back({pt.args()[0].as_double(), pt.args()[1].as_double()});
+      }
+      if (p.points.size() < 3) return std::nullopt;
+      return nav::Hazard{id, kind, p};
+    }
+  } catch (const kb::Error&) {
+  }
+  return std::nullopt;
+}
+
+std::vector<nav::Hazard> hazards_of(Command& c, kb::Engine& e) {
+  std::vector<nav::Hazard> out;
+  for (const auto& s : e.query("hazard_zone(Id, K, _R, Shape, _O)")) {
+    const std::string id = s["Id"].is_atom() ? s["Id"].as_atom() : s["Id"].to_prolog();
+    const std::string kind = s["K"].is_atom() ? s["K"].as_atom() : s["K"].to_prolog();
+    if (auto h = hazard_of(id, kind, s["Shape"]))
+      out.push_back(std::move(*h));
+    else
+      c.err() << "hestia: warning: hazard " << id << " has a shape that is not circle/3, polygon/1, box/7 or sphere/4: "
+              << s["Shape"].to_prolog() << "; ignored\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+nav::Scene scene_of(Command& c, kb::Engine& e) {
+  nav::Scene sc;
+  for (const auto& s : e.query("waypoint(N, X, Y, _Yaw)")) {
+    nav::SceneNode n;
+    n.name = s["N"].as_atom();
+    n.x = s["X"].as_double();
+    n.y = s["Y"].as_double();
+    const kb::Bindings b{{"N", Value::atom(n.name)}};
+    if (e.holds("house:room(N)", b)) {
+      n.kind = nav::SceneNode::Kind::Room;
+    } else if (e.holds("house:door(N)", b)) {
+      n.kind = nav::SceneNode::Kind::Door;
+      if (auto st = e.first("door_state(N, S)", b)) n.door_state = (*st)["S"].as_atom();
+    }
+    sc.nodes.push_back(std::move(n));
+  }
+  for (const auto& s : e.query("house:connection(A, B, _D, _C)"))
+    sc.edges.push_back({s["A"].as_atom(), s["B"].as_atom()});
+  sc.hazards = hazards_of(c, e);
+  return sc;
+}
+
+void write_picture(Command& c, const nav::OccupancyMap& map, const nav::Scene& scene, const std::string& png,
+                   int& width, int& height) {
+  const cv::Mat img = nav::render(map, scene);
+  try {
+    nav::write_png(png, img);
+  } catch (const nav::MapError& e) {
+    report(c, "png_error", e.what(), {{"file", png}});
+  }
+  width = img.cols;
+  height = img.rows;
+}
+
+std::pair<int, int> draw_house(Command& c, const std::vector<DrivenPath>& paths, const std::string& png) {
+  kb::Engine& e = c.kb().engine();
+  nav::Scene scene = scene_of(c, e);
+  for (const auto& p : paths) {
+    nav::Segment seg;
+    seg.from = p.from;
+    seg.to = p.to;
+    for (const auto& q : p.poses) seg.poses.push_back({q[0], q[1], q[2]});
+    scene.segments.push_back(std::move(seg));
+  }
+  const std::string map_file = map_path(e, "");
+  const nav::OccupancyMap map = map_file.empty() ? nav::blank_map_for(scene) : load_map(c, map_file);
+  int w = 0, h = 0;
+  write_picture(c, map, scene, png, w, h);
+  return {w, h};
+}
+
+}  // namespace hestia::controller

@@ -1,0 +1,51 @@
+// The house for pictures and metric plans (internal to the `hestia`
+// application; hestia-full only: it needs hestia::navigation, so OpenCV and
+// OMPL). The knowledge base is read here and handed to hestia::navigation
+// as plain structs. plan, map, demo and run --png share it.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "command.hpp"
+#include "hestia/navigation/map.hpp"
+#include "hestia/navigation/planner.hpp"
+#include "hestia/navigation/render.hpp"
+
+namespace hestia::controller {
+
+// An error of these commands: text on stderr, `extra` plus error and
+// message as JSON on stdout with --json; throws Reported.
+[[noreturn]] void report(Command& c, const std::string& code, const std::string& message,
+                         json extra = json::object(), int exit_code = kInputError);
+
+// The occupancy map of a map_server YAML; a bad file is reported.
+navigation::OccupancyMap load_map(Command& c, const std::string& path);
+// --map, else the house's map/1 fact (a path already resolved against the
+// facts file that names it), else empty.
+std::string map_path(kb::Engine& e, const std::string& option);
+std::optional<navigation::Waypoint> waypoint_of(kb::Engine& e, const std::string& node);
+// Every node with a waypoint, its type and (doors) state; every connection;
+// the hazards (shapes that are not circle, polygon, box or sphere are
+// ignored with a warning).
+navigation::Scene scene_of(Command& c, kb::Engine& e);
+// Renders and writes the picture; its size in pixels into width, height.
+void write_picture(Command& c, const navigation::OccupancyMap& map, const navigation::Scene& scene,
+                   const std::string& png, int& width, int& height);
+
+// A path the robot drove, for pictures: poses (x, y, yaw) in metres and
+// radians, map frame.
+struct DrivenPath {
+  std::string from, to;
+  std::vector<std::array<double, 3>> poses;
+};
+
+// Draws the house (the facts' map/1, else a blank canvas) with doors by
+// state, hazards and `paths` into `png`, as `hestia map` does. Returns the
+// picture's width and height in pixels; errors are reported through `c`.
+std::pair<int, int> draw_house(Command& c, const std::vector<DrivenPath>& paths, const std::string& png);
+
+}  // namespace hestia::controller

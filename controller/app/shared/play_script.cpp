@@ -1,0 +1,97 @@
+// Playing a task script on the simulated base: see play_script.hpp.
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+
+#include "hestia/controller/script.hpp"
+#include "play_script.hpp"
+#include "time_text.hpp"
+
+namespace hestia::controller {
+
+namespace fs = std::filesystem;
+
+void TextTimeline::entry(const TimelineEntry& e) {
+  out_ << clock_text(e.time) << "  " << std::left << std::setw(9) << e.kind << std::right << "  " << e.message
+       << "\n";
+}
+
+json entry_json(const TimelineEntry& e) {
+  json j{{"time", iso_time(e.time)}, {"t", e.time}, {"kind", e.kind}, {"subject", e.subject}, {"message", e.message}};
+  for (auto& [k, v] : e.detail.items())
+    if (!j.contains(k)) j[k] = v;
+  return j;
+}
+
+void JsonTimeline::entry(const TimelineEntry& e) { out_ << entry_json(e).dump() << "\n"; }
+
+namespace {
+
+// A folder of our own under the system's temporary folder, removed when done.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "hestia-run-XXXXXX").string();
+    if (!mkdtemp(pattern.data())) throw kb::Error("cannot make a temporary folder for the run's state file in " +
+                                                  fs::temp_directory_path().string() + "; pass --state FILE");
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+}  // namespace
+
+void play_script(const KbOptions& kbo, const std::string& script, std::ostream& out, std::ostream& err,
+                 TimelineSink& sink, const std::function<void(Command&, const RunSummary&)>& after) {
+  std::optional<TempDir> tmp;
+  KbOptions o = kbo;
+  if (o.state.empty()) {
+    tmp.emplace();
+    o.state = (tmp->path() / "state.db").string();
+  }
+  Command c(o, out, err);
+  kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
+  Script s;
+  try {
+    s = load_script(kb.engine(), script);
+  } catch (const ScriptError& se) {
+    json diags = json::array();
+    for (const auto& d : se.diagnostics()) {
+      err << d.to_string() << "\n";
+      diags.push_back(diagnostic_json(d));
+    }
+    err << "hestia: the task script has errors; fix them and run again (format: docs/controller.md)\n";
+    if (o.json) out << json{{"error", "invalid_script"}, {"diagnostics", diags}}.dump() << "\n";
+    throw Reported{kInputError};
+  } catch (const kb::PrologError& pe) {
+    c.fail(pe);
+  }
+  for (const auto& w : s.warnings) err << w.to_string() << "\n";
+  SimClock clock(s.start);
+  RunSummary summary;
+  try {
+    Controller ctl(kb, clock, std::move(s), sink);
+    summary = ctl.run();
+  } catch (const kb::PrologError& pe) {
+    c.fail(pe);
+  } catch (const kb::StateError& se) {
+    c.fail(se);
+  } catch (const std::invalid_argument& ia) {
+    c.fail("input", ia.what(), kInputError);
+  }
+  after(c, summary);
+}
+
+}  // namespace hestia::controller

@@ -1,0 +1,43 @@
+// Shared by hestia run and hestia demo (internal to the `hestia` application):
+// the timeline printers and playing a script with a temporary state file.
+#pragma once
+
+#include <functional>
+#include <iosfwd>
+#include <string>
+
+#include "command.hpp"
+#include "hestia/controller/scheduler.hpp"
+
+namespace hestia::controller {
+
+// "HH:MM:SS  kind       message", one line per entry.
+class TextTimeline : public TimelineSink {
+ public:
+  explicit TextTimeline(std::ostream& out) : out_(out) {}
+  void entry(const TimelineEntry& e) override;
+
+ protected:
+  std::ostream& out_;
+};
+
+// One JSON object per line: {"time","t","kind","subject","message",...detail}.
+class JsonTimeline : public TimelineSink {
+ public:
+  explicit JsonTimeline(std::ostream& out) : out_(out) {}
+  void entry(const TimelineEntry& e) override;
+
+ private:
+  std::ostream& out_;
+};
+
+json entry_json(const TimelineEntry& e);
+
+// Opens the knowledge base (a temporary state file, removed afterwards,
+// unless --state is given), reads `script` and plays it into `sink` on a
+// simulated clock. `after` runs with the knowledge base still open. Errors
+// are reported (stderr; JSON on stdout with --json) and thrown as Reported.
+void play_script(const KbOptions& kb, const std::string& script, std::ostream& out, std::ostream& err,
+                 TimelineSink& sink, const std::function<void(Command&, const RunSummary&)>& after);
+
+}  // namespace hestia::controller

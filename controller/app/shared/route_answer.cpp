@@ -1,0 +1,70 @@
+// A route as the knowledge base answers it: see route_answer.hpp.
+#include "route_answer.hpp"
+
+#include <algorithm>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+#include "json_value.hpp"
+
+namespace hestia::controller {
+
+using kb::Value;
+
+std::string number_text(const Value& v) {
+  if (v.kind() == Value::Kind::Integer) return std::to_string(v.as_int());
+  std::ostringstream s;
+  s << v.as_double();
+  return s.str();
+}
+
+std::string action_phrase(const std::string& a) {
+  if (a == "cd") return "cross the door";
+  if (a == "fc") return "follow the corridor";
+  return a;
+}
+
+RouteAnswer find_route(kb::Engine& e, const std::string& from, const std::string& to, const Value& options) {
+  RouteAnswer r;
+  r.from = from;
+  r.to = to;
+  const kb::Bindings b{{"F", Value::atom(from)}, {"T", Value::atom(to)}, {"O", options}};
+  if (auto sol = e.first("route(F, T, route(P, A, D, C), O)", b)) {
+    r.found = true;
+    r.path = (*sol)["P"].as_atoms();
+    r.actions = (*sol)["A"].as_atoms();
+    r.directions = (*sol)["D"].as_atoms();
+    r.cost = (*sol)["C"];
+  } else if (auto bl = e.first("route_blockers(F, T, B, O)", b)) {
+    r.blocked_by = (*bl)["B"].as_atoms();
+  }
+  return r;
+}
+
+json RouteAnswer::to_json() const {
+  if (!found) return {{"error", "no_route"}, {"from", from}, {"to", to}, {"blocked_by", blocked_by}};
+  return {{"from", from},       {"to", to},           {"path", path},
+          {"actions", actions}, {"directions", directions}, {"cost", controller::to_json(cost)}};
+}
+
+std::string RouteAnswer::no_route_message(const std::string& advice) const {
+  std::string m = "no route from " + from + " to " + to;
+  if (blocked_by.empty()) return m + ": they are not connected, even with every door open";
+  m += blocked_by.size() > 1 ? ": blocked by doors " : ": blocked by door ";
+  for (std::size_t i = 0; i < blocked_by.size(); ++i) m += (i ? ", " : "") + blocked_by[i];
+  return m + advice;
+}
+
+void RouteAnswer::print_steps(std::ostream& out) const {
+  out << from << " -> " << to << ": cost " << number_text(cost) << ", " << actions.size()
+      << (actions.size() == 1 ? " step" : " steps") << "\n";
+  std::size_t w = 4;
+  for (const auto& n : path) w = std::max(w, n.size());
+  for (std::size_t i = 0; i < actions.size(); ++i)
+    out << "  " << std::setw(2) << i + 1 << ". " << std::left << std::setw(static_cast<int>(w)) << path[i] << "  "
+        << std::setw(5) << directions[i] << "  " << std::setw(19) << action_phrase(actions[i]) << "  -> "
+        << path[i + 1] << std::right << "\n";
+}
+
+}  // namespace hestia::controller

@@ -1,0 +1,47 @@
+// A route as the knowledge base answers it (internal to the `hestia`
+// application): route, plan, the console and run share it.
+#pragma once
+
+#include <iosfwd>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "hestia/kb/engine.hpp"
+#include "hestia/kb/value.hpp"
+
+namespace hestia::controller {
+
+using json = nlohmann::ordered_json;
+
+// The knowledge base's answer to "a route from `from` to `to`": the route,
+// or, when there is none, the smallest set of doors whose opening would
+// give one. One piece serves `hestia route`, `hestia plan` and the console.
+struct RouteAnswer {
+  std::string from, to;
+  bool found = false;
+  std::vector<std::string> path, actions, directions;  // when found
+  kb::Value cost;                                      // when found
+  std::vector<std::string> blocked_by;                 // when not found
+
+  // {"from","to","path","actions","directions","cost"} (what `hestia route
+  // --json` prints), or {"error":"no_route","from","to","blocked_by"}.
+  json to_json() const;
+  // "no route from A to B: blocked by door D" or "...: they are not
+  // connected, even with every door open". `advice` follows a list of doors.
+  std::string no_route_message(const std::string& advice) const;
+  // "A -> B: cost C, N steps" and one numbered line per step.
+  void print_steps(std::ostream& out) const;
+};
+
+// Asks route/4 (and route_blockers/4 when there is no route) with Options,
+// a list of route options as Values. Throws kb::PrologError (unknown names).
+RouteAnswer find_route(kb::Engine& engine, const std::string& from, const std::string& to,
+                       const kb::Value& options = kb::Value::list({}));
+
+// A cost as people read it: 700, or 700.5.
+std::string number_text(const kb::Value& v);
+// What the robot does for a Table 4.1 action: cd, fc.
+std::string action_phrase(const std::string& action);
+
+}  // namespace hestia::controller
