@@ -6,13 +6,16 @@ add_library(hestia_kb
   src/route_graph.cpp
   src/prolog_graph.cpp
   src/limit_scan.cpp
+  src/sqlite.cpp
+  src/state_schema.cpp
   src/state_store.cpp
+  src/hazard_shape.cpp
   src/knowledge_base.cpp
 )
 add_library(hestia::kb ALIAS hestia_kb)
 target_include_directories(hestia_kb PUBLIC include)
 find_package(SQLite3 REQUIRED)
-target_link_libraries(hestia_kb PUBLIC PkgConfig::SWIPL PRIVATE SQLite::SQLite3 hestia_warnings)
+target_link_libraries(hestia_kb PUBLIC PkgConfig::SWIPL PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json hestia_warnings)
 target_compile_definitions(hestia_kb PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Each rule module's plunit file is its own ctest entry (see tests/kb).

@@ -43,7 +43,8 @@ kb::KnowledgeBase& Command::kb(bool writes) {
   opt.facts.assign(o_.facts.begin(), o_.facts.end());
   opt.read_only = !writes;
   try {
-    opt.state = o_.state.empty() ? kb::StateStore::default_path() : std::filesystem::path(o_.state);
+    opt.state = o_.state;
+    opt.default_state = true;  // without --state: the house's own state file
     kb_ = std::make_unique<kb::KnowledgeBase>(opt);
   } catch (const kb::FactsError& fe) {
     json diags = json::array();

@@ -133,7 +133,8 @@ struct Session::Impl {
   kb::KnowledgeBase::Options options() const {
     kb::KnowledgeBase::Options opt;
     opt.facts.assign(a.kb.facts.begin(), a.kb.facts.end());
-    opt.state = a.kb.state.empty() ? kb::StateStore::default_path() : std::filesystem::path(a.kb.state);
+    opt.state = a.kb.state;
+    opt.default_state = true;  // without --state: the house's own state file
     opt.read_only = false;
     return opt;
   }

@@ -7,43 +7,18 @@
 #include <iostream>
 
 #include "hazards_cli.hpp"
+#include "hestia/kb/hazard_shape_json.hpp"
 
 namespace hestia::controller {
 
 using kb::Value;
 
 json shape_json(const Value& s) {
-  auto num = [](const Value& v) { return v.as_double(); };
   try {
-    if (s.kind() == Value::Kind::Compound) {
-      const auto& a = s.args();
-      if (s.functor() == "box" && a.size() == 7)
-        return {{"shape", "box"},
-                {"center", {num(a[0]), num(a[1]), num(a[2])}},
-                {"size", {num(a[3]), num(a[4]), num(a[5])}},
-                {"yaw", num(a[6])}};
-      if (s.functor() == "sphere" && a.size() == 4)
-        return {{"shape", "sphere"}, {"center", {num(a[0]), num(a[1]), num(a[2])}}, {"radius", num(a[3])}};
-      if (s.functor() == "circle" && a.size() == 3)
-        return {{"shape", "circle"}, {"center", {num(a[0]), num(a[1])}}, {"radius", num(a[2])}};
-      if (s.functor() == "polygon" && a.size() == 1) {
-        json pts = json::array();
-        for (const Value& p : a[0].as_list()) pts.push_back({num(p.args().at(0)), num(p.args().at(1))});
-        return {{"shape", "polygon"}, {"points", pts}};
-      }
-    }
-  } catch (const std::exception&) {
+    return kb::shape_to_json(kb::shape_from_term(s));
+  } catch (const kb::ShapeError&) {
+    return {{"shape", "other"}, {"term", s.to_prolog()}};
   }
-  return {{"shape", "other"}, {"term", s.to_prolog()}};
-}
-
-std::optional<Value> parse_shape(kb::Engine& e, const std::string& text) {
-  try {
-    if (auto s = e.first("catch(term_string(S, T), _, fail), ground(S)", {{"T", Value::string(text)}}))
-      return (*s)["S"];
-  } catch (const kb::Error&) {
-  }
-  return std::nullopt;
 }
 
 std::string age_text(double s) {
@@ -83,10 +58,7 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
     if (const kb::StateStore* store = kb.store()) {
       for (const kb::HazardRecord& h : store->hazards()) {
         json j{{"id", h.id}, {"kind", h.kind}, {"room", h.room}, {"origin", "observed"}, {"source", h.source}};
-        if (auto shape = parse_shape(e, h.shape))
-          j.update(shape_json(*shape));
-        else
-          j.update(json{{"shape", "other"}, {"term", h.shape}});
+        j.update(kb::shape_to_json(h.shape));
         j["confidence"] = h.confidence;
         j["time"] = h.time;
         j["age_s"] = now - h.time;

@@ -10,14 +10,9 @@
 
 namespace hestia::controller {
 
-// JSON of a shape term: {"shape":"box","center":[x,y,z],"size":[sx,sy,sz],"yaw"},
-// {"shape":"sphere","center","radius"}, {"shape":"circle","center":[x,y],"radius"},
-// {"shape":"polygon","points":[[x,y],...]}; anything else {"shape":"other","term"}.
+// JSON of a shape term: kb::shape_to_json (hazard_shape_json.hpp) of a valid
+// shape; anything else {"shape":"other","term"}.
 json shape_json(const kb::Value& shape);
-
-// Parses stored shape text into a term (through the engine's reader); nullopt
-// if it does not parse.
-std::optional<kb::Value> parse_shape(kb::Engine& e, const std::string& text);
 
 // "12 s", "5 min", "3 h", "2 d".
 std::string age_text(double seconds);

@@ -71,23 +71,25 @@ std::string shape_term(const hp::Zone& z) {
          num(z.sz) + "," + num(z.yaw) + ")";
 }
 
-std::optional<hp::Zone> zone_of(const Value& s) {
-  try {
-    if (s.kind() != Value::Kind::Compound) return std::nullopt;
-    const auto& a = s.args();
-    hp::Zone z;
-    if (s.functor() == "box" && a.size() == 7) {
-      z.shape = hp::Zone::Shape::Box;
-      z.cx = a[0].as_double(), z.cy = a[1].as_double(), z.cz = a[2].as_double();
-      z.sx = a[3].as_double(), z.sy = a[4].as_double(), z.sz = a[5].as_double(), z.yaw = a[6].as_double();
-      return z;
-    }
-    if (s.functor() == "sphere" && a.size() == 4) {
-      z.shape = hp::Zone::Shape::Sphere;
-      z.cx = a[0].as_double(), z.cy = a[1].as_double(), z.cz = a[2].as_double(), z.radius = a[3].as_double();
-      return z;
-    }
-  } catch (const kb::Error&) {
+// The stored shape of a zone, rounded as shape_term() prints it (0.1 mm).
+kb::HazardShape shape_of(const hp::Zone& z) {
+  auto r = [](double v) { return std::abs(v) < 5e-5 ? 0.0 : std::round(v * 1e4) / 1e4; };
+  if (z.shape == hp::Zone::Shape::Sphere) return kb::hazard::Sphere{{r(z.cx), r(z.cy), r(z.cz)}, r(z.radius)};
+  return kb::hazard::Box{{r(z.cx), r(z.cy), r(z.cz)}, {r(z.sx), r(z.sy), r(z.sz)}, r(z.yaw)};
+}
+
+std::optional<hp::Zone> zone_of(const kb::HazardShape& s) {
+  hp::Zone z;
+  if (const auto* b = std::get_if<kb::hazard::Box>(&s)) {
+    z.shape = hp::Zone::Shape::Box;
+    z.cx = b->center[0], z.cy = b->center[1], z.cz = b->center[2];
+    z.sx = b->size[0], z.sy = b->size[1], z.sz = b->size[2], z.yaw = b->yaw;
+    return z;
+  }
+  if (const auto* sp = std::get_if<kb::hazard::Sphere>(&s)) {
+    z.shape = hp::Zone::Shape::Sphere;
+    z.cx = sp->center[0], z.cy = sp->center[1], z.cz = sp->center[2], z.radius = sp->radius;
+    return z;
   }
   return std::nullopt;
 }
@@ -210,9 +212,7 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
           continue;
         }
         if (h.source != kSource || !st) continue;
-        auto shape = parse_shape(e, h.shape);
-        if (!shape) continue;
-        if (auto z = zone_of(*shape)) {
+        if (auto z = zone_of(h.shape)) {
           z->id = h.id;
           z->kind = h.kind;
           z->confidence = h.confidence;
@@ -251,7 +251,7 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
                               ": the house has neither regions nor waypoints", kInputError);
       const std::string room = (*r)["R"].as_atom();
       if (!a.dry_run)
-        kb.add_hazard({z.id, z.kind, room, shape_term(z),
+        kb.add_hazard({z.id, z.kind, room, shape_of(z),
                        std::clamp(z.confidence, 0.0, 1.0), kSource, now});
       list.push_back(zone_json(z, room, status));
       shown.emplace_back(z, room);

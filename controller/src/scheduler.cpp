@@ -572,7 +572,8 @@ struct Controller::Impl {
     }
     if (ev.kind == "hazard") {
       const std::string id = name_of(a.at(0)), kind = name_of(a.at(1)), room = a.at(2).as_atom();
-      kb.add_hazard({id, kind, room, a.at(3).to_prolog(), 1.0, src, t});
+      // The script checked the shape when it was read (task_script.pl).
+      kb.add_hazard({id, kind, room, kb::shape_from_term(a.at(3)), 1.0, src, t});
       d["hazard"] = id;
       d["kind"] = kind;
       d["room"] = room;

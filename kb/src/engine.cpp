@@ -388,8 +388,11 @@ Diagnostic Diagnostic::from_term(const Value& d) {
 
 std::string Diagnostic::to_string() const {
   std::ostringstream s;
-  s << file << ':' << line << ':' << column << ": "
-    << (severity == Severity::Error ? "error" : "warning") << ": " << message << " [" << code << ']';
+  // No position for a problem with the file as a whole (a state file, a
+  // missing script): "file: warning: ...", as compilers write it.
+  s << file;
+  if (line > 0) s << ':' << line << ':' << column;
+  s << ": " << (severity == Severity::Error ? "error" : "warning") << ": " << message << " [" << code << ']';
   return s.str();
 }
 

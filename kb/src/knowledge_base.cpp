@@ -2,19 +2,31 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
+#include <utility>
 
 namespace hestia::kb {
 namespace fs = std::filesystem;
 
 namespace {
 
-Diagnostic replay_note(const fs::path& state, const std::string& what, const std::string& why) {
+Diagnostic state_note(const fs::path& state, const char* code, std::string message) {
   Diagnostic d;
   d.file = state.string();
   d.severity = Diagnostic::Severity::Warning;
-  d.code = "not_replayed";
-  d.message = what + " is kept in the state file but not used: " + why;
+  d.code = code;
+  d.message = std::move(message);
   return d;
+}
+
+Diagnostic replay_note(const fs::path& state, const std::string& what, const std::string& why) {
+  return state_note(state, "not_replayed", what + " is kept in the state file but not used: " + why);
+}
+
+// The house's name as people know it: its folder's name.
+std::string house_name(const std::string& house) {
+  const std::string first = house.substr(0, house.find('\n'));
+  return fs::path(first).filename().string();
 }
 
 }  // namespace
@@ -32,17 +44,142 @@ KnowledgeBase::KnowledgeBase(const Options& options) : engine_(Engine::instance(
   engine_.holds("retractall(doors:state(_, _)), retractall(doors:state_since(_, _, _)), "
                 "retractall(hazards:observed_hazard(_, _, _, _, _)), "
                 "retractall(people:person_seen(_, _, _))");
-  if (!options.state.empty()) {
-    if (options.read_only && !fs::exists(options.state)) return;  // empty state, nothing created
-    StateStore::Options so;
-    so.read_only = options.read_only;
-    store_ = std::make_unique<StateStore>(options.state, so);
-    replay();
-  }
+  house_ = house_of(options.facts);
+  open_state(options);
 }
 
-void KnowledgeBase::replay() {
+std::string KnowledgeBase::house_of(const std::vector<fs::path>& facts) {
+  std::vector<fs::path> paths = facts;
+  if (paths.empty()) paths.push_back(Engine::default_house());
+  std::string out;
+  std::vector<std::string> seen;
+  for (const auto& p : paths) {
+    std::error_code ec;
+    fs::path c = fs::weakly_canonical(fs::absolute(p), ec);
+    const std::string s = (ec ? fs::absolute(p) : c).lexically_normal().string();
+    if (std::find(seen.begin(), seen.end(), s) != seen.end()) continue;
+    seen.push_back(s);
+    if (!out.empty()) out += '\n';
+    out += s;
+  }
+  return out;
+}
+
+void KnowledgeBase::open_state(const Options& options) {
+  fs::path file = options.state;
+  if (file.empty()) {
+    if (!options.default_state) return;  // facts only
+    file = StateStore::default_path(house_);
+    const fs::path legacy = StateStore::legacy_default_path();
+    if (fs::exists(legacy)) {
+      // Even a read-only command adopts (the one time it creates a file):
+      // otherwise the first command after an upgrade would show none of
+      // the house's state.
+      StateStore own(file);
+      if (own.house().empty()) own.set_house(house_);
+      if (own.house() == house_ && own.meta("adopted_from").empty()) adopt_legacy(legacy, own);
+    }
+  }
+  if (options.read_only && !fs::exists(file)) return;  // empty state, nothing created
+  StateStore::Options so;
+  so.read_only = options.read_only;
+  store_ = std::make_unique<StateStore>(file, so);
+  const std::string owner = store_->house();
+  if (owner.empty() && !options.read_only) store_->set_house(house_);
+  if (!owner.empty() && owner != house_) {
+    other_house_ = owner;
+    warnings_.push_back(state_note(
+        file, "other_house",
+        "this state file belongs to the house '" + house_name(owner) + "' (" + owner +
+            "), not to this one (" + house_ + "): its door states, hazards, sightings and objects are not "
+            "used, and changes to them are refused; use this house's own state (leave out --state) or "
+            "give another file with --state"));
+  }
+  replay(other_house_.empty());
+}
+
+void KnowledgeBase::adopt_legacy(const fs::path& legacy, StateStore& own) {
+  std::optional<StateStore> opened;
+  try {
+    opened.emplace(legacy);  // read-write: migrates an older file, keeping every record
+  } catch (const StateError& e) {
+    warnings_.push_back(state_note(legacy, "state_not_adopted",
+                                   std::string("the records of this older default state file could not be "
+                                               "moved to this house's own file, so they are not used: ") +
+                                       e.what()));
+    return;
+  }
+  StateStore& old = *opened;
+  const bool log_taken = !old.meta("log_adopted_by").empty();
+  Adoption a;
+  a.from = legacy;
+  auto supported = [&](const char* goal, const Bindings& b) {
+    try {
+      engine_.holds(goal, b);
+      return true;
+    } catch (const PrologError&) {
+      return false;
+    }
+  };
+  std::vector<std::string> doors, hazards, sightings;
+  for (const DoorRecord& d : old.doors())
+    if (supported("check_door_state(D, S)", {{"D", Value::atom(d.door)}, {"S", Value::atom(d.state)}})) {
+      a.doors.push_back(d);
+      doors.push_back(d.door);
+    }
+  for (const HazardRecord& h : old.hazards())
+    if (supported("check_observed_hazard(Id, K, R, Shape, C)",
+                  {{"Shape", to_term(h.shape)}, {"Id", Value::atom(h.id)}, {"K", Value::atom(h.kind)},
+                   {"R", Value::atom(h.room)}, {"C", Value::real(h.confidence)}})) {
+      a.hazards.push_back(h);
+      hazards.push_back(h.id);
+    }
+  for (const SightingRecord& s : old.sightings())
+    if (supported("check_sighting(P, R, T)",
+                  {{"P", Value::atom(s.person)}, {"R", Value::atom(s.room)}, {"T", Value::real(s.time)}}) ||
+        // A sighting of an enrolled person the facts do not declare: the
+        // person is asserted at replay, so only the room decides.
+        supported("check_sighting(_, R, _)", {{"R", Value::atom(s.room)}})) {
+      a.sightings.push_back(s);
+      sightings.push_back(s.person);
+    }
+  for (const ObjectRecord& o : old.objects())
+    if (supported("O = object(I, L, R, B), check_object(I, L, R, B)", {{"O", object_term(o)}}))
+      a.objects.push_back(o);
+  a.persons = old.persons();
+  a.samples = old.person_samples();
+  if (!log_taken) a.events = old.events();
+  const double t = now();
+  own.adopt(a, t);  // committed here first ...
+  // ... and only then handed over by the old file.
+  old.release(doors, hazards, sightings, !log_taken, own.path().string(), t);
+  warnings_.push_back(state_note(
+      legacy, "state_adopted",
+      "moved the records of this house (" + std::to_string(a.doors.size()) + " door states, " +
+          std::to_string(a.hazards.size()) + " hazards, " + std::to_string(a.sightings.size()) + " sightings, " +
+          std::to_string(a.objects.size()) + " objects" +
+          (log_taken ? std::string() : ", " + std::to_string(a.events.size()) + " log entries") + ") to '" +
+          own.path().string() + "', this house's own state file; copied " + std::to_string(a.persons.size()) +
+          " enrolled people. Records of other houses stay in this file until those houses are used"));
+}
+
+void KnowledgeBase::replay(bool house_records) {
   const fs::path& file = store_->path();
+  for (const UnreadableHazardRecord& h : store_->unreadable_hazards())
+    warnings_.push_back(replay_note(file, "hazard " + h.id,
+                                    "its shape '" + h.shape_text +
+                                        "' (written by an older Hestia) is not a shape Hestia knows; it is "
+                                        "kept in the table hazard_unreadable"));
+  // Enrolled people first: they are not house specific, and a sighting
+  // needs its person.
+  for (const PersonRecord& p : store_->persons()) {
+    try {
+      assert_enrolled(p);
+    } catch (const PrologError& e) {
+      warnings_.push_back(replay_note(file, "the enrolment of " + p.id, e.what()));
+    }
+  }
+  if (!house_records) return;
   for (const DoorRecord& d : store_->doors()) {
     try {
       engine_.holds("set_door_state(D, S, Src, T)",
@@ -50,24 +187,18 @@ void KnowledgeBase::replay() {
                      {"Src", Value::atom(d.source)}, {"T", Value::real(d.time)}});
     } catch (const PrologError& e) {
       warnings_.push_back(replay_note(file, "the state of door " + d.door, e.what()));
+      unsupported_.push_back({"door", d.door, e.what()});
     }
   }
   for (const HazardRecord& h : store_->hazards()) {
     try {
-      engine_.holds("term_string(Shape, ShapeText), add_observed_hazard(Id, K, R, Shape, C)",
-                    {{"ShapeText", Value::string(h.shape)}, {"Id", Value::atom(h.id)},
+      engine_.holds("add_observed_hazard(Id, K, R, Shape, C)",
+                    {{"Shape", to_term(h.shape)}, {"Id", Value::atom(h.id)},
                      {"K", Value::atom(h.kind)}, {"R", Value::atom(h.room)},
                      {"C", Value::real(h.confidence)}});
     } catch (const PrologError& e) {
       warnings_.push_back(replay_note(file, "hazard " + h.id, e.what()));
-    }
-  }
-  // Enrolled people before sightings: a sighting needs its person.
-  for (const PersonRecord& p : store_->persons()) {
-    try {
-      assert_enrolled(p);
-    } catch (const PrologError& e) {
-      warnings_.push_back(replay_note(file, "the enrolment of " + p.id, e.what()));
+      unsupported_.push_back({"hazard", h.id, e.what()});
     }
   }
   {
@@ -115,7 +246,7 @@ bool KnowledgeBase::declared_in_facts(const std::string& id) {
 std::int64_t KnowledgeBase::enroll_person(const PersonRecord& person, const std::vector<PersonSample>& samples,
                                           const std::string& source) {
   std::lock_guard lock(write_mutex_);
-  StateStore& store = writable_store();
+  StateStore& store = writable_store(/*house_record=*/false);
   const std::int64_t seq = store.enroll_person(person, samples, source);
   assert_enrolled(person);
   return seq;
@@ -123,7 +254,7 @@ std::int64_t KnowledgeBase::enroll_person(const PersonRecord& person, const std:
 
 std::int64_t KnowledgeBase::forget_person(const std::string& id, double time) {
   std::lock_guard lock(write_mutex_);
-  StateStore& store = writable_store();
+  StateStore& store = writable_store(/*house_record=*/false);
   const std::int64_t seq = store.forget_person(id, time);
   const Bindings b{{"P", Value::atom(id)}};
   engine_.holds("retractall(people:person_seen(P, _, _))", b);
@@ -135,15 +266,33 @@ std::int64_t KnowledgeBase::forget_person(const std::string& id, double time) {
   return seq;
 }
 
-StateStore& KnowledgeBase::writable_store() {
+StateStore& KnowledgeBase::writable_store(bool house_record) {
   if (!store_) throw Error("no state file is open, so the change cannot be made durable; pass --state FILE");
+  if (house_record && !other_house_.empty())
+    throw StateError(StateError::Code::OtherHouse, store_->path(),
+                     "it belongs to the house '" + house_name(other_house_) + "' (" + other_house_ +
+                         "), so this house's door states, hazards, sightings and objects are not written to it",
+                     "use this house's own state (leave out --state) or give another file with --state");
   return *store_;
+}
+
+std::vector<KnowledgeBase::Pruned> KnowledgeBase::prune(bool dry_run, const std::string& source, double time) {
+  std::lock_guard lock(write_mutex_);
+  if (dry_run) return unsupported_;
+  StateStore& store = writable_store();
+  for (const Pruned& p : unsupported_) {
+    if (p.kind == "door")
+      store.remove_door(p.id, source, time);
+    else
+      store.remove_hazard(p.id, source, time);
+  }
+  return std::exchange(unsupported_, {});
 }
 
 std::int64_t KnowledgeBase::log_event(const std::string& kind, const std::string& subject,
                                       const std::string& detail_json, double time) {
   std::lock_guard lock(write_mutex_);
-  return writable_store().append_event(kind, subject, detail_json, time);
+  return writable_store(/*house_record=*/false).append_event(kind, subject, detail_json, time);
 }
 
 std::int64_t KnowledgeBase::set_door_state(const std::string& door, const std::string& state,
@@ -162,12 +311,12 @@ std::int64_t KnowledgeBase::set_door_state(const std::string& door, const std::s
 std::int64_t KnowledgeBase::add_hazard(const HazardRecord& h) {
   std::lock_guard lock(write_mutex_);
   StateStore& store = writable_store();
-  const Bindings b{{"ShapeText", Value::string(h.shape)}, {"Id", Value::atom(h.id)},
+  const Bindings b{{"Shape", to_term(h.shape)}, {"Id", Value::atom(h.id)},
                    {"K", Value::atom(h.kind)}, {"R", Value::atom(h.room)},
                    {"C", Value::real(h.confidence)}};
-  engine_.holds("term_string(Shape, ShapeText), check_observed_hazard(Id, K, R, Shape, C)", b);
+  engine_.holds("check_observed_hazard(Id, K, R, Shape, C)", b);
   const std::int64_t seq = store.put_hazard(h);
-  engine_.holds("term_string(Shape, ShapeText), add_observed_hazard(Id, K, R, Shape, C)", b);
+  engine_.holds("add_observed_hazard(Id, K, R, Shape, C)", b);
   return seq;
 }
 

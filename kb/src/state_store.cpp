@@ -1,28 +1,31 @@
 #include "hestia/kb/state_store.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <fcntl.h>
 #include <pwd.h>
-#include <sqlite3.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
-#include <charconv>
 #include <iterator>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cctype>
+#include <cerrno>
 #include <cstring>
+#include <random>
 #include <mutex>
 #include <optional>
-#include <random>
 #include <string_view>
 #include <system_error>
-#include <thread>
 #include <utility>
+
+#include "hestia/kb/hazard_shape_json.hpp"
+#include "sqlite.hpp"
+#include "state_schema.hpp"
 
 namespace hestia::kb {
 namespace fs = std::filesystem;
@@ -57,129 +60,21 @@ const char* to_string(StateError::Code code) {
       return "needs_migration";
     case Code::Io:
       return "io";
+    case Code::OtherHouse:
+      return "other_house";
   }
   return "unknown";
 }
 
 namespace {
 
-constexpr const char* kLeftAsIs =
-    "it was left as it is: move it aside (keep it for inspection) to start with an empty "
-    "state, or restore a backup";
-
-// --- schema ------------------------------------------------------------------
-
-// Migration steps in order: step i takes a file from version to-1 to `to`.
-// A released step is never edited; a change is a new step.
-struct Migration {
-  int to;
-  const char* sql;
-};
-
-constexpr Migration kMigrations[] = {
-    {1, R"sql(
-CREATE TABLE door_state(
-  door TEXT PRIMARY KEY,
-  state TEXT CHECK(state IN ('open','closed','unknown')),
-  time REAL);
-)sql"},
-    {2, R"sql(
-ALTER TABLE door_state ADD COLUMN source TEXT NOT NULL DEFAULT 'unknown';
-CREATE TABLE hazard(
-  id TEXT PRIMARY KEY NOT NULL,
-  kind TEXT NOT NULL,
-  room TEXT NOT NULL,
-  shape TEXT NOT NULL,
-  confidence REAL NOT NULL CHECK(confidence >= 0 AND confidence <= 1),
-  source TEXT NOT NULL,
-  time REAL NOT NULL);
-CREATE TABLE person_seen(
-  person TEXT PRIMARY KEY NOT NULL,
-  room TEXT NOT NULL,
-  time REAL NOT NULL,
-  source TEXT NOT NULL);
-CREATE TABLE event(
-  seq INTEGER PRIMARY KEY AUTOINCREMENT,
-  time REAL NOT NULL,
-  kind TEXT NOT NULL CHECK(kind IN
-    ('door','hazard_added','hazard_removed','person_seen','person_forgotten')),
-  subject TEXT NOT NULL,
-  detail TEXT NOT NULL);
-CREATE INDEX event_by_time ON event(time);
-CREATE INDEX event_by_subject ON event(subject);
-)sql"},
-    // 3: enrolled people and their samples (issue #8), and an event log
-    // that also takes kinds the store does not write itself (append_event(),
-    // e.g. the controller's decisions, issue #5): the CHECK on kind becomes
-    // "not empty". SQLite cannot change a CHECK in place, so the table is
-    // rebuilt, keeping every seq and the AUTOINCREMENT high mark (seqs are
-    // never reused).
-    {3, R"sql(
-CREATE TABLE person(
-  id TEXT PRIMARY KEY NOT NULL,
-  name TEXT NOT NULL,
-  time REAL NOT NULL);
-CREATE TABLE person_sample(
-  id INTEGER PRIMARY KEY,
-  person TEXT NOT NULL REFERENCES person(id) ON DELETE CASCADE,
-  extractor TEXT NOT NULL,
-  feature BLOB NOT NULL,
-  image BLOB,
-  time REAL NOT NULL);
-CREATE INDEX person_sample_by_person ON person_sample(person, extractor);
-CREATE TABLE event_v3(
-  seq INTEGER PRIMARY KEY AUTOINCREMENT,
-  time REAL NOT NULL,
-  kind TEXT NOT NULL CHECK(length(kind) > 0),
-  subject TEXT NOT NULL,
-  detail TEXT NOT NULL);
-INSERT INTO event_v3(seq, time, kind, subject, detail)
-  SELECT seq, time, kind, subject, detail FROM event ORDER BY seq;
-DELETE FROM sqlite_sequence WHERE name = 'event_v3';
-INSERT INTO sqlite_sequence(name, seq) SELECT 'event_v3', seq FROM sqlite_sequence WHERE name = 'event';
-DROP TABLE event;
-ALTER TABLE event_v3 RENAME TO event;
-CREATE INDEX event_by_time ON event(time);
-CREATE INDEX event_by_subject ON event(subject);
-)sql"},
-    // 4: the semantic object map (issue #7): the current objects; each
-    // replacement of the map is one objects_mapped event.
-    {4, R"sql(
-CREATE TABLE object(
-  id TEXT PRIMARY KEY NOT NULL,
-  label TEXT NOT NULL,
-  room TEXT NOT NULL,
-  min_x REAL NOT NULL, min_y REAL NOT NULL, min_z REAL NOT NULL,
-  max_x REAL NOT NULL, max_y REAL NOT NULL, max_z REAL NOT NULL,
-  points INTEGER NOT NULL,
-  source TEXT NOT NULL,
-  time REAL NOT NULL);
-)sql"},
-};
-static_assert(std::size(kMigrations) == StateStore::kSchemaVersion);
-
-// Statements that compile only against a file of that version: the check
-// that a file with a plausible user_version really is a Hestia state file.
-const std::vector<const char*>& schema_probes(int version) {
-  static const std::vector<const char*> v1 = {"SELECT door, state, time FROM door_state"};
-  static const std::vector<const char*> v2 = {
-      "SELECT door, state, source, time FROM door_state",
-      "SELECT id, kind, room, shape, confidence, source, time FROM hazard",
-      "SELECT person, room, time, source FROM person_seen",
-      "SELECT seq, time, kind, subject, detail FROM event", "SELECT seq FROM sqlite_sequence"};
-  static const std::vector<const char*> v3 = [] {
-    std::vector<const char*> v = v2;
-    v.push_back("SELECT id, name, time FROM person");
-    v.push_back("SELECT id, person, extractor, feature, image, time FROM person_sample");
-    return v;
-  }();
-  static const std::vector<const char*> v4 = [] {
-    std::vector<const char*> v = v3;
-    v.push_back("SELECT id, label, room, min_x, min_y, min_z, max_x, max_y, max_z, points, source, time FROM object");
-    return v;
-  }();
-  return version == 1 ? v1 : version == 2 ? v2 : version == 3 ? v3 : v4;
-}
+using sqlite::Conn;
+using sqlite::kLeftAsIs;
+using sqlite::Stmt;
+using sqlite::throw_errno;
+using sqlite::Txn;
+// Insertion-ordered, so an event's detail reads in the order it is written.
+using Json = nlohmann::ordered_json;
 
 // --- text helpers ------------------------------------------------------------
 
@@ -241,336 +136,7 @@ bool valid_utf8(std::string_view s) {
   return true;
 }
 
-class JsonObject {
- public:
-  JsonObject& str(std::string_view key, std::string_view value) {
-    this->key(key);
-    append_string(out_, value);
-    return *this;
-  }
-  JsonObject& num(std::string_view key, double value) {
-    this->key(key);
-    char buf[32];
-    auto r = std::to_chars(buf, buf + sizeof buf, value);
-    out_.append(buf, r.ptr);
-    return *this;
-  }
-  JsonObject& integer(std::string_view key, std::int64_t value) {
-    this->key(key);
-    out_ += std::to_string(value);
-    return *this;
-  }
-  JsonObject& boolean(std::string_view key, bool value) {
-    this->key(key);
-    out_ += value ? "true" : "false";
-    return *this;
-  }
-  JsonObject& strs(std::string_view key, const std::vector<std::string>& values) {
-    this->key(key);
-    out_ += '[';
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      if (i) out_ += ',';
-      append_string(out_, values[i]);
-    }
-    out_ += ']';
-    return *this;
-  }
-  JsonObject& null(std::string_view key) {
-    this->key(key);
-    out_ += "null";
-    return *this;
-  }
-  std::string done() && { return std::move(out_) + "}"; }
-
-  static void append_string(std::string& out, std::string_view s) {
-    out += '"';
-    for (char ch : s) {
-      auto c = static_cast<unsigned char>(ch);
-      switch (c) {
-        case '"':
-          out += "\\\"";
-          break;
-        case '\\':
-          out += "\\\\";
-          break;
-        case '\n':
-          out += "\\n";
-          break;
-        case '\r':
-          out += "\\r";
-          break;
-        case '\t':
-          out += "\\t";
-          break;
-        default:
-          if (c < 0x20 || c == 0x7f) {
-            char buf[8];
-            std::snprintf(buf, sizeof buf, "\\u%04x", c);
-            out += buf;
-          } else {
-            out += ch;
-          }
-      }
-    }
-    out += '"';
-  }
-
- private:
-  void key(std::string_view k) {
-    if (out_.size() > 1) out_ += ',';
-    append_string(out_, k);
-    out_ += ':';
-  }
-  std::string out_ = "{";
-};
-
-std::string number(double v) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return {buf, r.ptr};
-}
-
-std::string json_quoted(std::string_view s) {
-  std::string out;
-  JsonObject::append_string(out, s);
-  return out;
-}
-
-// --- errors from the OS and SQLite ------------------------------------------
-
-[[noreturn]] void throw_errno(const fs::path& file, int err, const std::string& doing) {
-  const std::string problem = doing + ": " + std::strerror(err);
-  switch (err) {
-    case EACCES:
-    case EPERM:
-    case EROFS:
-      throw StateError(Code::Permission, file, problem,
-                       "check the permissions of the file and its folder, or choose another "
-                       "state file");
-    case ENOSPC:
-    case EDQUOT:
-      throw StateError(Code::Io, file, problem, "free some disk space and try again");
-    case ENOTDIR:
-      throw StateError(Code::NotAFile, file, problem,
-                       "a part of the path that should be a folder is a file: choose another path");
-    default:
-      throw StateError(Code::Io, file, problem, "check the path and the disk");
-  }
-}
-
-[[noreturn]] void throw_sqlite(const fs::path& file, int rc, const std::string& message,
-                               const std::string& doing, int busy_ms) {
-  const std::string what = doing + " failed (sqlite: " + message + ")";
-  switch (rc & 0xff) {
-    case SQLITE_BUSY:
-    case SQLITE_LOCKED:
-      throw StateError(Code::Locked, file,
-                       doing + ": another connection held the file locked for longer than " +
-                           std::to_string(busy_ms) + " ms",
-                       "another Hestia process (or an sqlite3 shell) may be using it: stop it, "
-                       "or try again");
-    case SQLITE_READONLY:
-      throw StateError(Code::ReadOnly, file, what,
-                       "make the file, its -wal and -shm files and its folder writable, or "
-                       "open it read-only");
-    case SQLITE_CORRUPT:
-    case SQLITE_NOTADB:
-      throw StateError(
-          Code::Corrupt, file,
-          doing + ": the file is damaged or not a Hestia state file (sqlite: " + message + ")",
-          kLeftAsIs);
-    case SQLITE_FULL:
-      throw StateError(Code::Io, file, what + ": the disk is full",
-                       "free some disk space and try again");
-    case SQLITE_CANTOPEN:
-    case SQLITE_PERM:
-    case SQLITE_AUTH:
-      throw StateError(Code::Permission, file, what,
-                       "check that the file and its folder exist and that this user may read "
-                       "and write them");
-    case SQLITE_IOERR:
-      throw StateError(Code::Io, file, what, "check the disk (dmesg) and the free space");
-    default:
-      throw StateError(Code::Io, file, what, "report this to the Hestia developers");
-  }
-}
-
-// --- small RAII wrappers over the sqlite3 C API ---------------------------
-
-struct DbClose {
-  void operator()(sqlite3* db) const noexcept { sqlite3_close_v2(db); }
-};
-using DbPtr = std::unique_ptr<sqlite3, DbClose>;
-
-// SQLite's own busy timeout sleeps in growing steps (up to 100 ms), so a
-// writer waiting for another that commits continuously can miss every gap
-// and time out. This one polls every 0.25-1.25 ms (random, so two waiters
-// do not move in step) until the timeout.
-class BusyWait {
- public:
-  explicit BusyWait(int timeout_ms) : timeout_(std::chrono::milliseconds(timeout_ms)) {}
-
-  static int callback(void* self, int count) {
-    auto& w = *static_cast<BusyWait*>(self);
-    const auto now = std::chrono::steady_clock::now();
-    if (count == 0) w.start_ = now;
-    if (now - w.start_ >= w.timeout_) return 0;  // give up: SQLITE_BUSY
-    thread_local std::minstd_rand rng(std::random_device{}());
-    const auto pause = std::chrono::microseconds(250 + rng() % 1000);
-    std::this_thread::sleep_for(
-        std::min<std::chrono::steady_clock::duration>(pause, w.timeout_ - (now - w.start_)));
-    return 1;  // try again
-  }
-
- private:
-  std::chrono::steady_clock::duration timeout_;
-  std::chrono::steady_clock::time_point start_{};
-};
-
-class Conn;
-
-class Stmt {
- public:
-  Stmt(const Conn& conn, const char* sql, const std::string& doing);
-  Stmt(const Stmt&) = delete;
-  Stmt& operator=(const Stmt&) = delete;
-  ~Stmt() { sqlite3_finalize(stmt_); }
-
-  Stmt& bind(int i, std::string_view v) {
-    return check(
-        sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
-  }
-  Stmt& bind(int i, double v) { return check(sqlite3_bind_double(stmt_, i, v)); }
-  Stmt& bind(int i, std::int64_t v) { return check(sqlite3_bind_int64(stmt_, i, v)); }
-  Stmt& bind_blob(int i, const void* p, std::size_t n) {
-    return check(sqlite3_bind_blob64(stmt_, i, p, n, SQLITE_TRANSIENT));
-  }
-  Stmt& bind_null(int i) { return check(sqlite3_bind_null(stmt_, i)); }
-
-  // True if there is a row; false when done. Throws StateError.
-  bool step();
-  // Runs a statement that returns no rows; the number of rows changed.
-  std::int64_t run();
-
-  std::string text(int col) const {
-    auto p = sqlite3_column_text(stmt_, col);
-    if (!p) return {};
-    return {reinterpret_cast<const char*>(p),
-            static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col))};
-  }
-  double real(int col) const { return sqlite3_column_double(stmt_, col); }
-  std::string blob(int col) const {
-    auto p = static_cast<const char*>(sqlite3_column_blob(stmt_, col));
-    if (!p) return {};
-    return {p, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col))};
-  }
-  std::int64_t integer(int col) const { return sqlite3_column_int64(stmt_, col); }
-
- private:
-  Stmt& check(int rc);
-  const Conn& conn_;
-  sqlite3_stmt* stmt_ = nullptr;
-  std::string doing_;
-};
-
-// One connection, with the path used in messages (a new file is built under
-// a temporary name but reported under its real one).
-class Conn {
- public:
-  Conn(const fs::path& open_path, fs::path shown, bool read_only, int busy_ms)
-      : shown_(std::move(shown)), busy_ms_(busy_ms), busy_(std::make_unique<BusyWait>(busy_ms)) {
-    const int flags = (read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE) |
-                      SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_EXRESCODE;
-    sqlite3* raw = nullptr;
-    const int rc = sqlite3_open_v2(open_path.c_str(), &raw, flags, nullptr);
-    db_.reset(raw);
-    if (rc != SQLITE_OK) fail(rc, "opening it");
-    sqlite3_extended_result_codes(db_.get(), 1);
-    sqlite3_busy_handler(db_.get(), &BusyWait::callback, busy_.get());
-    sqlite3_db_config(db_.get(), SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
-    sqlite3_db_config(db_.get(), SQLITE_DBCONFIG_TRUSTED_SCHEMA, 0, nullptr);
-  }
-
-  sqlite3* get() const { return db_.get(); }
-  const fs::path& shown() const { return shown_; }
-  int busy_ms() const { return busy_ms_; }
-  void close() { db_.reset(); }
-
-  // While set, closing does not checkpoint the WAL into the file, so a file
-  // that is refused keeps its bytes.
-  void set_checkpoint_on_close(bool on) {
-    sqlite3_db_config(db_.get(), SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, on ? 0 : 1, nullptr);
-  }
-
-  [[noreturn]] void fail(int rc, const std::string& doing) const {
-    const char* msg = db_ ? sqlite3_errmsg(db_.get()) : sqlite3_errstr(rc);
-    throw_sqlite(shown_, rc, msg ? msg : "?", doing, busy_ms_);
-  }
-
-  void exec(const char* sql, const std::string& doing) {
-    const int rc = sqlite3_exec(db_.get(), sql, nullptr, nullptr, nullptr);
-    if (rc != SQLITE_OK) fail(rc, doing);
-  }
-
-  std::int64_t scalar_int(const char* sql, const std::string& doing) const {
-    Stmt s(*this, sql, doing);
-    return s.step() ? s.integer(0) : 0;
-  }
-  std::string scalar_text(const char* sql, const std::string& doing) const {
-    Stmt s(*this, sql, doing);
-    return s.step() ? s.text(0) : std::string();
-  }
-
- private:
-  fs::path shown_;
-  int busy_ms_;
-  std::unique_ptr<BusyWait> busy_;  // before db_: outlives the connection
-  DbPtr db_;
-};
-
-Stmt::Stmt(const Conn& conn, const char* sql, const std::string& doing)
-    : conn_(conn), doing_(doing) {
-  const int rc = sqlite3_prepare_v2(conn.get(), sql, -1, &stmt_, nullptr);
-  if (rc != SQLITE_OK) conn.fail(rc, doing_);
-}
-
-Stmt& Stmt::check(int rc) {
-  if (rc != SQLITE_OK) conn_.fail(rc, doing_);
-  return *this;
-}
-
-bool Stmt::step() {
-  const int rc = sqlite3_step(stmt_);
-  if (rc == SQLITE_ROW) return true;
-  if (rc == SQLITE_DONE) return false;
-  conn_.fail(rc, doing_);
-}
-
-std::int64_t Stmt::run() {
-  while (step()) {
-  }
-  return sqlite3_changes64(conn_.get());
-}
-
-// BEGIN IMMEDIATE ... COMMIT; rolled back unless committed.
-class Txn {
- public:
-  Txn(Conn& conn, const std::string& doing) : conn_(conn) { conn_.exec("BEGIN IMMEDIATE", doing); }
-  Txn(const Txn&) = delete;
-  Txn& operator=(const Txn&) = delete;
-  void commit(const std::string& doing) {
-    conn_.exec("COMMIT", doing);
-    done_ = true;
-  }
-  ~Txn() {
-    if (!done_ && conn_.get() && !sqlite3_get_autocommit(conn_.get()))
-      sqlite3_exec(conn_.get(), "ROLLBACK", nullptr, nullptr, nullptr);
-  }
-
- private:
-  Conn& conn_;
-  bool done_ = false;
-};
+std::string number(double v) { return Json(v).dump(); }
 
 // --- files and folders -------------------------------------------------------
 
@@ -629,12 +195,13 @@ struct StateStore::Impl {
   int version = 0;
   bool scrub_pending = false;
 
-  // Every row of a query with no parameters, each made into a T by `row`
-  // (a function of the stepped Stmt), under the store's lock.
-  template <class T, class Row>
-  std::vector<T> rows(const char* sql, const char* doing, Row row) const {
+  // Every row of a query, each made into a T by `row` (a function of the
+  // stepped Stmt), under the store's lock; `bind` binds the parameters.
+  template <class T, class Row, class Bind = void (*)(Stmt&)>
+  std::vector<T> rows(const char* sql, const char* doing, Row row, Bind bind = [](Stmt&) {}) const {
     std::lock_guard lock(mu);
     Stmt q(*conn, sql, doing);
+    bind(q);
     std::vector<T> out;
     while (q.step()) out.push_back(row(q));
     return out;
@@ -690,7 +257,7 @@ struct StateStore::Impl {
       migrate(*conn, /*fresh=*/false);
       conn->set_checkpoint_on_close(true);
     }
-    for (const char* probe : schema_probes(kSchemaVersion)) {
+    for (const char* probe : schema::probes(kSchemaVersion)) {
       Stmt check(*conn, probe, "checking its tables");
     }
   }
@@ -728,7 +295,7 @@ struct StateStore::Impl {
                        kLeftAsIs);
     version = static_cast<int>(v);
     if (v > 0) {
-      for (const char* probe : schema_probes(version)) {
+      for (const char* probe : schema::probes(version)) {
         try {
           Stmt check(c, probe, "checking its tables");
         } catch (const StateError& e) {
@@ -775,13 +342,7 @@ struct StateStore::Impl {
     Txn t(c, "opening it for writing");
     const auto v = c.scalar_int("PRAGMA user_version", "reading its schema version");
     if (v != version) validate(c, fresh);  // changed by another process meanwhile
-    for (const auto& m : kMigrations) {
-      if (m.to <= v) continue;
-      const std::string doing = "migrating it to schema version " + std::to_string(m.to);
-      c.exec(m.sql, doing);
-      const std::string set = "PRAGMA user_version = " + std::to_string(m.to);
-      c.exec(set.c_str(), doing);
-    }
+    schema::migrate(c, static_cast<int>(v));
     t.commit("opening it for writing");
     version = kSchemaVersion;
   }
@@ -865,17 +426,64 @@ struct StateStore::Impl {
       invalid(what, "the time " + number(t) + " is not a finite number of seconds");
   }
 
-  std::int64_t append_event(double time, const char* kind, const std::string& subject,
-                            const std::string& detail, const std::string& doing) {
-    Stmt s(*conn, "INSERT INTO event(time, kind, subject, detail) VALUES (?1, ?2, ?3, ?4)", doing);
-    s.bind(1, time).bind(2, std::string_view(kind)).bind(3, subject).bind(4, detail).run();
-    return sqlite3_last_insert_rowid(conn->get());
+  // The event a change appends to the log.
+  struct Logged {
+    std::string kind;
+    std::string subject;
+    std::string detail;  // JSON object text
+    double time;
+  };
+
+  // The one write path of every mutator: under the lock, refuse a
+  // read-only store, BEGIN IMMEDIATE, let `change` write the current rows
+  // and say what to log (nullopt: nothing to change, rolled back, returns
+  // 0; an empty kind: a change of the file's own meta data, which is not
+  // an event of the robot's, committed without one), append that event,
+  // COMMIT. Returns the event's seq once committed
+  // (WAL, synchronous=FULL: durable before it is acknowledged).
+  template <class Change>
+  std::int64_t write(const std::string& doing, Change change) {
+    std::lock_guard lock(mu);
+    ensure_writable(doing);
+    Txn t(*conn, doing);
+    const std::optional<Logged> ev = change(*conn);
+    if (!ev) return 0;
+    std::int64_t seq = 0;
+    if (!ev->kind.empty()) {
+      Stmt s(*conn, "INSERT INTO event(time, kind, subject, detail) VALUES (?1, ?2, ?3, ?4)", doing);
+      s.bind(1, ev->time).bind(2, ev->kind).bind(3, ev->subject).bind(4, ev->detail).run();
+      seq = conn->last_insert_rowid();
+    }
+    t.commit(doing);
+    return seq;
+  }
+
+  // Deletes the current row of `key` (a door, a hazard) through write(),
+  // logging `kind` with the detail `from_row` makes of the old row (the
+  // stepped `select`) plus the source; 0 and nothing written if there is
+  // no row.
+  template <class FromRow>
+  std::int64_t remove_row(const char* noun, const char* field, const std::string& key, const std::string& source,
+                          double time, const char* select, const char* del, const char* kind, FromRow from_row) {
+    const std::string what = std::string("removal of ") + noun + " " + quote_value(key);
+    check_text(what, field, key);
+    check_text(what, "source", source);
+    check_time(what, time);
+    const std::string doing = "recording the " + what;
+    return write(doing, [&](Conn& c) -> std::optional<Logged> {
+      Stmt prev(c, select, doing);
+      if (!prev.bind(1, key).step()) return std::nullopt;  // rolled back: nothing written
+      Json detail = from_row(prev);
+      detail["source"] = source;
+      Stmt d(c, del, doing);
+      d.bind(1, key).run();
+      return Logged{kind, key, detail.dump(), time};
+    });
   }
 
   void checkpoint_truncate() {
     int log = 0, done = 0;
-    const int rc =
-        sqlite3_wal_checkpoint_v2(conn->get(), "main", SQLITE_CHECKPOINT_TRUNCATE, &log, &done);
+    const int rc = sqlite3_wal_checkpoint_v2(conn->get(), "main", SQLITE_CHECKPOINT_TRUNCATE, &log, &done);
     scrub_pending = rc != SQLITE_OK;
   }
 };
@@ -887,9 +495,9 @@ StateStore::StateStore(StateStore&&) noexcept = default;
 StateStore& StateStore::operator=(StateStore&&) noexcept = default;
 StateStore::~StateStore() = default;
 
-fs::path StateStore::default_path() {
+fs::path StateStore::data_folder() {
   const char* xdg = std::getenv("XDG_DATA_HOME");
-  if (xdg && *xdg && fs::path(xdg).is_absolute()) return fs::path(xdg) / "hestia" / "state.db";
+  if (xdg && *xdg && fs::path(xdg).is_absolute()) return fs::path(xdg) / "hestia";
   std::string home;
   if (const char* h = std::getenv("HOME"); h && *h) {
     home = h;
@@ -901,10 +509,38 @@ fs::path StateStore::default_path() {
       home = found->pw_dir;
   }
   if (home.empty())
-    throw StateError(Code::NotFound, "~/.local/share/hestia/state.db",
+    throw StateError(Code::NotFound, "~/.local/share/hestia",
                      "there is no home folder (HOME is unset and the user has none)",
                      "set HOME or XDG_DATA_HOME, or give the state file's path");
-  return fs::path(home) / ".local" / "share" / "hestia" / "state.db";
+  return fs::path(home) / ".local" / "share" / "hestia";
+}
+
+fs::path StateStore::legacy_default_path() { return data_folder() / "state.db"; }
+
+std::string StateStore::house_folder_name(const std::string& house) {
+  // FNV-1a, 64 bits: stable across builds and platforms (std::hash is not),
+  // so a house keeps its folder. 48 bits shown: collisions between one
+  // user's houses are not a concern.
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : house) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char hex[13];
+  std::snprintf(hex, sizeof hex, "%012llx", static_cast<unsigned long long>(h >> 16));
+  // Named after the first facts path (a folder, or a file without its .pl).
+  const fs::path first = house.substr(0, house.find('\n'));
+  std::string name = (first.extension() == ".pl" ? first.stem() : first.filename()).string();
+  if (name.empty()) name = "house";
+  // Only characters that are safe in any file system and shell.
+  for (char& ch : name)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.')) ch = '_';
+  if (name.size() > 64) name.resize(64);
+  return name + "-" + hex;
+}
+
+fs::path StateStore::default_path(const std::string& house) {
+  return data_folder() / "houses" / house_folder_name(house) / "state.db";
 }
 
 const fs::path& StateStore::path() const { return impl_->file; }
@@ -919,30 +555,25 @@ std::int64_t StateStore::set_door(const DoorRecord& r) {
     s.invalid(what, "the state " + quote_value(r.state) + " is not one of open, closed, unknown");
   s.check_text(what, "source", r.source);
   s.check_time(what, r.time);
-  std::lock_guard lock(s.mu);
   const std::string doing = "recording " + what;
-  s.ensure_writable(doing);
-  Txn t(*s.conn, doing);
-  JsonObject detail;
-  detail.str("state", r.state);
-  {
-    Stmt prev(*s.conn, "SELECT state FROM door_state WHERE door = ?1", doing);
-    prev.bind(1, r.door);
-    if (prev.step())
-      detail.str("previous", prev.text(0));
-    else
-      detail.null("previous");
-  }
-  detail.str("source", r.source);
-  Stmt up(*s.conn,
-          "INSERT INTO door_state(door, state, source, time) VALUES (?1, ?2, ?3, ?4) "
-          "ON CONFLICT(door) DO UPDATE SET state = excluded.state, source = excluded.source, "
-          "time = excluded.time",
-          doing);
-  up.bind(1, r.door).bind(2, r.state).bind(3, r.source).bind(4, r.time).run();
-  const auto seq = s.append_event(r.time, "door", r.door, std::move(detail).done(), doing);
-  t.commit(doing);
-  return seq;
+  return s.write(doing, [&](Conn& c) {
+    Json detail{{"state", r.state}, {"previous", nullptr}, {"source", r.source}};
+    Stmt prev(c, "SELECT state FROM door_state WHERE door = ?1", doing);
+    if (prev.bind(1, r.door).step()) detail["previous"] = prev.text(0);
+    Stmt up(c,
+            "INSERT INTO door_state(door, state, source, time) VALUES (?1, ?2, ?3, ?4) "
+            "ON CONFLICT(door) DO UPDATE SET state = excluded.state, source = excluded.source, "
+            "time = excluded.time",
+            doing);
+    up.bind(1, r.door).bind(2, r.state).bind(3, r.source).bind(4, r.time).run();
+    return Impl::Logged{"door", r.door, detail.dump(), r.time};
+  });
+}
+
+std::int64_t StateStore::remove_door(const std::string& door, const std::string& source, double time) {
+  return impl_->remove_row("door", "door name", door, source, time, "SELECT state FROM door_state WHERE door = ?1",
+                           "DELETE FROM door_state WHERE door = ?1", "door_removed",
+                           [](Stmt& prev) { return Json{{"state", prev.text(0)}}; });
 }
 
 std::int64_t StateStore::put_hazard(const HazardRecord& r) {
@@ -951,65 +582,34 @@ std::int64_t StateStore::put_hazard(const HazardRecord& r) {
   s.check_text(what, "id", r.id);
   s.check_text(what, "kind", r.kind);
   s.check_text(what, "room", r.room);
-  s.check_text(what, "shape", r.shape, /*shape=*/true);
+  if (auto problem = shape_problem(r.shape)) s.invalid(what, "its " + std::string(shape_name(r.shape)) + ": " + *problem);
   if (!(r.confidence >= 0.0 && r.confidence <= 1.0))
     s.invalid(what, "the confidence " + number(r.confidence) + " is not in [0, 1]");
   s.check_text(what, "source", r.source);
   s.check_time(what, r.time);
-  std::lock_guard lock(s.mu);
+  const Json shape = shape_to_json<Json>(r.shape);
   const std::string doing = "recording " + what;
-  s.ensure_writable(doing);
-  Txn t(*s.conn, doing);
-  bool replaced;
-  {
-    Stmt prev(*s.conn, "SELECT 1 FROM hazard WHERE id = ?1", doing);
-    prev.bind(1, r.id);
-    replaced = prev.step();
-  }
-  Stmt up(*s.conn,
-          "INSERT INTO hazard(id, kind, room, shape, confidence, source, time) "
-          "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7) ON CONFLICT(id) DO UPDATE SET kind = excluded.kind, "
-          "room = excluded.room, shape = excluded.shape, confidence = excluded.confidence, "
-          "source = excluded.source, time = excluded.time",
-          doing);
-  up.bind(1, r.id).bind(2, r.kind).bind(3, r.room).bind(4, r.shape).bind(5, r.confidence);
-  up.bind(6, r.source).bind(7, r.time).run();
-  auto detail = JsonObject()
-                    .str("kind", r.kind)
-                    .str("room", r.room)
-                    .str("shape", r.shape)
-                    .num("confidence", r.confidence)
-                    .str("source", r.source)
-                    .boolean("replaced", replaced);
-  const auto seq = s.append_event(r.time, "hazard_added", r.id, std::move(detail).done(), doing);
-  t.commit(doing);
-  return seq;
+  return s.write(doing, [&](Conn& c) {
+    Stmt prev(c, "SELECT 1 FROM hazard WHERE id = ?1", doing);
+    const bool replaced = prev.bind(1, r.id).step();
+    Stmt up(c,
+            "INSERT INTO hazard(id, kind, room, shape, confidence, source, time) "
+            "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7) ON CONFLICT(id) DO UPDATE SET kind = excluded.kind, "
+            "room = excluded.room, shape = excluded.shape, confidence = excluded.confidence, "
+            "source = excluded.source, time = excluded.time",
+            doing);
+    up.bind(1, r.id).bind(2, r.kind).bind(3, r.room).bind(4, shape.dump()).bind(5, r.confidence);
+    up.bind(6, r.source).bind(7, r.time).run();
+    const Json detail{{"kind", r.kind},         {"room", r.room},     {"shape", shape},
+                      {"confidence", r.confidence}, {"source", r.source}, {"replaced", replaced}};
+    return Impl::Logged{"hazard_added", r.id, detail.dump(), r.time};
+  });
 }
 
-std::int64_t StateStore::remove_hazard(const std::string& id, const std::string& source,
-                                       double time) {
-  Impl& s = *impl_;
-  const std::string what = "removal of hazard " + quote_value(id);
-  s.check_text(what, "id", id);
-  s.check_text(what, "source", source);
-  s.check_time(what, time);
-  std::lock_guard lock(s.mu);
-  const std::string doing = "recording the " + what;
-  s.ensure_writable(doing);
-  Txn t(*s.conn, doing);
-  JsonObject detail;
-  {
-    Stmt prev(*s.conn, "SELECT kind, room FROM hazard WHERE id = ?1", doing);
-    prev.bind(1, id);
-    if (!prev.step()) return 0;  // rolled back: nothing written
-    detail.str("kind", prev.text(0)).str("room", prev.text(1));
-  }
-  detail.str("source", source);
-  Stmt del(*s.conn, "DELETE FROM hazard WHERE id = ?1", doing);
-  del.bind(1, id).run();
-  const auto seq = s.append_event(time, "hazard_removed", id, std::move(detail).done(), doing);
-  t.commit(doing);
-  return seq;
+std::int64_t StateStore::remove_hazard(const std::string& id, const std::string& source, double time) {
+  return impl_->remove_row("hazard", "id", id, source, time, "SELECT kind, room FROM hazard WHERE id = ?1",
+                           "DELETE FROM hazard WHERE id = ?1", "hazard_removed",
+                           [](Stmt& prev) { return Json{{"kind", prev.text(0)}, {"room", prev.text(1)}}; });
 }
 
 std::int64_t StateStore::record_sighting(const SightingRecord& r) {
@@ -1019,29 +619,33 @@ std::int64_t StateStore::record_sighting(const SightingRecord& r) {
   s.check_text(what, "room", r.room);
   s.check_text(what, "source", r.source);
   s.check_time(what, r.time);
-  std::lock_guard lock(s.mu);
   const std::string doing = "recording a sighting";  // no name: messages end up in logs
-  s.ensure_writable(doing);
-  Txn t(*s.conn, doing);
-  Stmt up(*s.conn,
-          "INSERT INTO person_seen(person, room, time, source) VALUES (?1, ?2, ?3, ?4) "
-          "ON CONFLICT(person) DO UPDATE SET room = excluded.room, time = excluded.time, "
-          "source = excluded.source",
-          doing);
-  up.bind(1, r.person).bind(2, r.room).bind(3, r.time).bind(4, r.source).run();
-  auto detail = JsonObject().str("room", r.room).str("source", r.source);
-  const auto seq = s.append_event(r.time, "person_seen", r.person, std::move(detail).done(), doing);
-  t.commit(doing);
-  return seq;
+  return s.write(doing, [&](Conn& c) {
+    Stmt up(c,
+            "INSERT INTO person_seen(person, room, time, source) VALUES (?1, ?2, ?3, ?4) "
+            "ON CONFLICT(person) DO UPDATE SET room = excluded.room, time = excluded.time, "
+            "source = excluded.source",
+            doing);
+    up.bind(1, r.person).bind(2, r.room).bind(3, r.time).bind(4, r.source).run();
+    const Json detail{{"room", r.room}, {"source", r.source}};
+    return Impl::Logged{"person_seen", r.person, detail.dump(), r.time};
+  });
 }
+
+namespace {
+// The kinds the store writes with their own state change: append_event()
+// refuses them.
+constexpr const char* kOwnKinds[] = {"door",           "door_removed",   "hazard_added", "hazard_removed",
+                                     "person_seen",    "person_forgotten", "person_enrolled",
+                                     "objects_mapped", "state_adopted",  "state_released"};
+}  // namespace
 
 std::int64_t StateStore::append_event(const std::string& kind, const std::string& subject,
                                       const std::string& detail, double time) {
   Impl& s = *impl_;
   const std::string what = "event " + quote_value(kind);
   s.check_text(what, "kind", kind);
-  for (const char* own : {"door", "hazard_added", "hazard_removed", "person_seen", "person_forgotten", "person_enrolled",
-                           "objects_mapped"})
+  for (const char* own : kOwnKinds)
     if (kind == own)
       s.invalid(what, "kind " + quote_value(kind) + " is written by the store itself, with its state change");
   if (!subject.empty()) s.check_text(what, "subject", subject);
@@ -1049,17 +653,11 @@ std::int64_t StateStore::append_event(const std::string& kind, const std::string
   if (detail.front() != '{' || detail.back() != '}')
     s.invalid(what, "the detail is not a JSON object (it must start with { and end with })");
   s.check_time(what, time);
-  std::lock_guard lock(s.mu);
-  const std::string doing = "recording " + what;
-  s.ensure_writable(doing);
-  Txn t(*s.conn, doing);
-  const auto seq = s.append_event(time, kind.c_str(), subject, detail, doing);
-  t.commit(doing);
-  return seq;
+  return s.write("recording " + what, [&](Conn&) { return Impl::Logged{kind, subject, detail, time}; });
 }
 
 std::int64_t StateStore::replace_objects(const std::vector<ObjectRecord>& objects, const std::string& source,
-                                        double time) {
+                                         double time) {
   Impl& s = *impl_;
   const std::string what = "object map";
   s.check_text(what, "source", source);
@@ -1080,36 +678,29 @@ std::int64_t StateStore::replace_objects(const std::vector<ObjectRecord>& object
   std::sort(ids.begin(), ids.end());
   if (auto d = std::adjacent_find(ids.begin(), ids.end()); d != ids.end())
     s.invalid(what, "object " + quote_value(*d) + " appears twice");
-  std::lock_guard lock(s.mu);
   const std::string doing = "recording the " + what;
-  s.ensure_writable(doing);
-  Txn t(*s.conn, doing);
-  std::vector<std::string> before;
-  {
-    Stmt q(*s.conn, "SELECT id FROM object ORDER BY id", doing);
-    while (q.step()) before.push_back(q.text(0));
-  }
-  Stmt del(*s.conn, "DELETE FROM object", doing);
-  del.run();
-  for (const auto& o : objects) {
-    Stmt ins(*s.conn,
-             "INSERT INTO object(id, label, room, min_x, min_y, min_z, max_x, max_y, max_z, points, source, time) "
-             "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
-             doing);
-    ins.bind(1, o.id).bind(2, o.label).bind(3, o.room).bind(4, o.min_x).bind(5, o.min_y).bind(6, o.min_z);
-    ins.bind(7, o.max_x).bind(8, o.max_y).bind(9, o.max_z).bind(10, o.points).bind(11, source).bind(12, time).run();
-  }
-  std::vector<std::string> added, removed;
-  std::set_difference(ids.begin(), ids.end(), before.begin(), before.end(), std::back_inserter(added));
-  std::set_difference(before.begin(), before.end(), ids.begin(), ids.end(), std::back_inserter(removed));
-  auto detail = JsonObject()
-                    .integer("objects", static_cast<std::int64_t>(objects.size()))
-                    .strs("added", added)
-                    .strs("removed", removed)
-                    .str("source", source);
-  const auto seq = s.append_event(time, "objects_mapped", "", std::move(detail).done(), doing);
-  t.commit(doing);
-  return seq;
+  return s.write(doing, [&](Conn& c) {
+    std::vector<std::string> before;
+    {
+      Stmt q(c, "SELECT id FROM object ORDER BY id", doing);
+      while (q.step()) before.push_back(q.text(0));
+    }
+    Stmt del(c, "DELETE FROM object", doing);
+    del.run();
+    for (const auto& o : objects) {
+      Stmt ins(c,
+               "INSERT INTO object(id, label, room, min_x, min_y, min_z, max_x, max_y, max_z, points, source, time) "
+               "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
+               doing);
+      ins.bind(1, o.id).bind(2, o.label).bind(3, o.room).bind(4, o.min_x).bind(5, o.min_y).bind(6, o.min_z);
+      ins.bind(7, o.max_x).bind(8, o.max_y).bind(9, o.max_z).bind(10, o.points).bind(11, source).bind(12, time).run();
+    }
+    std::vector<std::string> added, removed;
+    std::set_difference(ids.begin(), ids.end(), before.begin(), before.end(), std::back_inserter(added));
+    std::set_difference(before.begin(), before.end(), ids.begin(), ids.end(), std::back_inserter(removed));
+    const Json detail{{"objects", objects.size()}, {"added", added}, {"removed", removed}, {"source", source}};
+    return Impl::Logged{"objects_mapped", "", detail.dump(), time};
+  });
 }
 
 std::vector<ObjectRecord> StateStore::objects() const {
@@ -1127,38 +718,33 @@ std::int64_t StateStore::forget_person(const std::string& person, double time) {
   const std::string what = "forgetting a person";
   s.check_text(what, "person", person);
   s.check_time(what, time);
-  std::lock_guard lock(s.mu);
-  s.ensure_writable(what);
-  std::int64_t seq;
-  {
-    Txn t(*s.conn, what);
+  const std::int64_t seq = s.write(what, [&](Conn& c) {
     std::string name;
     {
-      Stmt q(*s.conn, "SELECT name FROM person WHERE id = ?1", what);
-      q.bind(1, person);
-      if (q.step()) name = q.text(0);
+      Stmt q(c, "SELECT name FROM person WHERE id = ?1", what);
+      if (q.bind(1, person).step()) name = q.text(0);
     }
-    Stmt del_samples(*s.conn, "DELETE FROM person_sample WHERE person = ?1", what);
+    Stmt del_samples(c, "DELETE FROM person_sample WHERE person = ?1", what);
     const auto samples = del_samples.bind(1, person).run();
-    Stmt del_person(*s.conn, "DELETE FROM person WHERE id = ?1", what);
+    Stmt del_person(c, "DELETE FROM person WHERE id = ?1", what);
     del_person.bind(1, person).run();
-    Stmt del_seen(*s.conn, "DELETE FROM person_seen WHERE person = ?1", what);
+    Stmt del_seen(c, "DELETE FROM person_seen WHERE person = ?1", what);
     const auto sightings = del_seen.bind(1, person).run();
     // Events that name the person by id, or by the name they were enrolled
-    // under.
-    Stmt del_events(*s.conn,
+    // under, as a JSON string anywhere in the detail.
+    Stmt del_events(c,
                     "DELETE FROM event WHERE subject = ?1 OR instr(detail, ?2) > 0 OR "
                     "(?3 <> '' AND (subject = ?3 OR instr(detail, ?4) > 0))",
                     what);
-    del_events.bind(1, person).bind(2, json_quoted(person));
-    del_events.bind(3, name).bind(4, name.empty() ? std::string() : json_quoted(name));
+    del_events.bind(1, person).bind(2, Json(person).dump());
+    del_events.bind(3, name).bind(4, name.empty() ? std::string() : Json(name).dump());
     const auto events = del_events.run();
-    auto detail = JsonObject().integer("sightings", sightings).integer("events", events).integer("samples", samples);
-    seq = s.append_event(time, "person_forgotten", "", std::move(detail).done(), what);
-    t.commit(what);
-  }
+    const Json detail{{"sightings", sightings}, {"events", events}, {"samples", samples}};
+    return Impl::Logged{"person_forgotten", "", detail.dump(), time};
+  });
   // Committed. Now move the zeroed pages into the file and empty the WAL,
   // whose older frames still hold the name.
+  std::lock_guard lock(s.mu);
   s.checkpoint_truncate();
   return seq;
 }
@@ -1180,45 +766,155 @@ std::int64_t StateStore::enroll_person(const PersonRecord& person, const std::ve
     s.check_time(what, sm.time);
     if (extractor.empty()) extractor = sm.extractor;
   }
-  std::lock_guard lock(s.mu);
   const std::string doing = "recording an enrolment";
-  s.ensure_writable(doing);
-  Txn t(*s.conn, doing);
-  bool fresh;
-  {
-    Stmt prev(*s.conn, "SELECT 1 FROM person WHERE id = ?1", doing);
-    prev.bind(1, person.id);
-    fresh = !prev.step();
-  }
-  Stmt up(*s.conn,
-          "INSERT INTO person(id, name, time) VALUES (?1, ?2, ?3) "
-          "ON CONFLICT(id) DO UPDATE SET name = excluded.name",
-          doing);
-  up.bind(1, person.id).bind(2, person.name).bind(3, person.time).run();
-  std::int64_t images = 0;
-  for (const auto& sm : samples) {
-    Stmt ins(*s.conn,
-             "INSERT INTO person_sample(person, extractor, feature, image, time) VALUES (?1, ?2, ?3, ?4, ?5)",
+  return s.write(doing, [&](Conn& c) {
+    Stmt prev(c, "SELECT 1 FROM person WHERE id = ?1", doing);
+    const bool fresh = !prev.bind(1, person.id).step();
+    Stmt up(c,
+            "INSERT INTO person(id, name, time) VALUES (?1, ?2, ?3) "
+            "ON CONFLICT(id) DO UPDATE SET name = excluded.name",
+            doing);
+    up.bind(1, person.id).bind(2, person.name).bind(3, person.time).run();
+    std::int64_t images = 0;
+    for (const auto& sm : samples) {
+      Stmt ins(c, "INSERT INTO person_sample(person, extractor, feature, image, time) VALUES (?1, ?2, ?3, ?4, ?5)",
+               doing);
+      ins.bind(1, person.id).bind(2, sm.extractor);
+      ins.bind_blob(3, sm.feature.data(), sm.feature.size() * sizeof(float));
+      if (sm.image.empty())
+        ins.bind_null(4);
+      else
+        ins.bind_blob(4, sm.image.data(), sm.image.size());
+      ins.bind(5, sm.time).run();
+      images += !sm.image.empty();
+    }
+    const Json detail{{"name", person.name},
+                      {"samples", samples.size()},
+                      {"images", images},
+                      {"extractor", extractor.empty() ? std::string("none") : extractor},
+                      {"new", fresh},
+                      {"source", source}};
+    return Impl::Logged{"person_enrolled", person.id, detail.dump(), person.time};
+  });
+}
+
+std::string StateStore::house() const { return meta("house"); }
+
+std::string StateStore::meta(const std::string& key) const {
+  const auto v = impl_->rows<std::string>(
+      "SELECT value FROM meta WHERE key = ?1", "reading its meta table", [](Stmt& q) { return q.text(0); },
+      [&](Stmt& q) { q.bind(1, key); });
+  return v.empty() ? std::string() : v.front();
+}
+
+std::int64_t StateStore::adopt(const Adoption& a, double time) {
+  Impl& s = *impl_;
+  const std::string from = a.from.string();
+  s.check_text("adoption", "file", from);
+  s.check_time("adoption", time);
+  for (const auto& h : a.hazards)
+    if (auto problem = shape_problem(h.shape)) s.invalid("adoption of hazard " + quote_value(h.id), *problem);
+  const std::string doing = "taking over the records of '" + from + "'";
+  return s.write(doing, [&](Conn& c) {
+    for (const auto& d : a.doors) {
+      Stmt q(c,
+             "INSERT INTO door_state(door, state, source, time) VALUES (?1, ?2, ?3, ?4) ON CONFLICT(door) "
+             "DO UPDATE SET state = excluded.state, source = excluded.source, time = excluded.time",
              doing);
-    ins.bind(1, person.id).bind(2, sm.extractor);
-    ins.bind_blob(3, sm.feature.data(), sm.feature.size() * sizeof(float));
-    if (sm.image.empty())
-      ins.bind_null(4);
-    else
-      ins.bind_blob(4, sm.image.data(), sm.image.size());
-    ins.bind(5, sm.time).run();
-    images += !sm.image.empty();
-  }
-  auto detail = JsonObject()
-                    .str("name", person.name)
-                    .integer("samples", static_cast<std::int64_t>(samples.size()))
-                    .integer("images", images)
-                    .str("extractor", extractor.empty() ? std::string("none") : extractor)
-                    .boolean("new", fresh)
-                    .str("source", source);
-  const auto seq = s.append_event(person.time, "person_enrolled", person.id, std::move(detail).done(), doing);
-  t.commit(doing);
-  return seq;
+      q.bind(1, d.door).bind(2, d.state).bind(3, d.source).bind(4, d.time).run();
+    }
+    for (const auto& h : a.hazards) {
+      Stmt q(c,
+             "INSERT OR REPLACE INTO hazard(id, kind, room, shape, confidence, source, time) "
+             "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
+             doing);
+      q.bind(1, h.id).bind(2, h.kind).bind(3, h.room).bind(4, shape_to_json<Json>(h.shape).dump());
+      q.bind(5, h.confidence).bind(6, h.source).bind(7, h.time).run();
+    }
+    for (const auto& r : a.sightings) {
+      Stmt q(c, "INSERT OR REPLACE INTO person_seen(person, room, time, source) VALUES (?1, ?2, ?3, ?4)", doing);
+      q.bind(1, r.person).bind(2, r.room).bind(3, r.time).bind(4, r.source).run();
+    }
+    std::int64_t persons = 0, samples = 0;
+    for (const auto& p : a.persons) {
+      Stmt q(c, "INSERT INTO person(id, name, time) VALUES (?1, ?2, ?3) ON CONFLICT(id) DO NOTHING", doing);
+      if (q.bind(1, p.id).bind(2, p.name).bind(3, p.time).run() == 0) continue;  // enrolled here already
+      ++persons;
+      for (const auto& sm : a.samples) {
+        if (sm.person != p.id) continue;
+        Stmt ins(c, "INSERT INTO person_sample(person, extractor, feature, image, time) VALUES (?1, ?2, ?3, ?4, ?5)",
+                 doing);
+        ins.bind(1, p.id).bind(2, sm.extractor).bind_blob(3, sm.feature.data(), sm.feature.size() * sizeof(float));
+        if (sm.image.empty())
+          ins.bind_null(4);
+        else
+          ins.bind_blob(4, sm.image.data(), sm.image.size());
+        ins.bind(5, sm.time).run();
+        ++samples;
+      }
+    }
+    for (const auto& o : a.objects) {
+      Stmt ins(c,
+               "INSERT OR REPLACE INTO object(id, label, room, min_x, min_y, min_z, max_x, max_y, max_z, points, "
+               "source, time) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
+               doing);
+      ins.bind(1, o.id).bind(2, o.label).bind(3, o.room).bind(4, o.min_x).bind(5, o.min_y).bind(6, o.min_z);
+      ins.bind(7, o.max_x).bind(8, o.max_y).bind(9, o.max_z).bind(10, o.points).bind(11, o.source).bind(12, o.time);
+      ins.run();
+    }
+    for (const auto& e : a.events) {
+      Stmt ins(c, "INSERT INTO event(time, kind, subject, detail) VALUES (?1, ?2, ?3, ?4)", doing);
+      ins.bind(1, e.time).bind(2, e.kind).bind(3, e.subject).bind(4, e.detail).run();
+    }
+    Stmt m(c, "INSERT OR REPLACE INTO meta(key, value) VALUES ('adopted_from', ?1)", doing);
+    m.bind(1, from).run();
+    const Json detail{{"from", from},       {"doors", a.doors.size()},     {"hazards", a.hazards.size()},
+                      {"sightings", a.sightings.size()}, {"persons", persons}, {"samples", samples},
+                      {"objects", a.objects.size()}, {"events", a.events.size()}};
+    return Impl::Logged{"state_adopted", "", detail.dump(), time};
+  });
+}
+
+std::int64_t StateStore::release(const std::vector<std::string>& doors, const std::vector<std::string>& hazards,
+                                 const std::vector<std::string>& sightings, bool events, const std::string& to,
+                                 double time) {
+  Impl& s = *impl_;
+  s.check_text("release", "file", to);
+  s.check_time("release", time);
+  const std::string doing = "handing records over to '" + to + "'";
+  return s.write(doing, [&](Conn& c) {
+    auto del = [&](const char* sql, const std::vector<std::string>& keys) {
+      std::int64_t n = 0;
+      for (const auto& k : keys) {
+        Stmt q(c, sql, doing);
+        n += q.bind(1, k).run();
+      }
+      return n;
+    };
+    const auto d = del("DELETE FROM door_state WHERE door = ?1", doors);
+    const auto h = del("DELETE FROM hazard WHERE id = ?1", hazards);
+    const auto p = del("DELETE FROM person_seen WHERE person = ?1", sightings);
+    std::int64_t e = 0;
+    if (events) {
+      Stmt q(c, "DELETE FROM event", doing);
+      e = q.run();
+      Stmt m(c, "INSERT OR REPLACE INTO meta(key, value) VALUES ('log_adopted_by', ?1)", doing);
+      m.bind(1, to).run();
+    }
+    const Json detail{{"to", to}, {"doors", d}, {"hazards", h}, {"sightings", p}, {"events", e}};
+    return Impl::Logged{"state_released", "", detail.dump(), time};
+  });
+}
+
+void StateStore::set_house(const std::string& house) {
+  Impl& s = *impl_;
+  const std::string what = "the house it belongs to";
+  s.check_text(what, "house", house);
+  s.write("recording " + what, [&](Conn& c) {
+    Stmt up(c, "INSERT INTO meta(key, value) VALUES ('house', ?1) ON CONFLICT(key) DO UPDATE SET value = ?1", what);
+    up.bind(1, house).run();
+    return Impl::Logged{"", "", "", 0.0};  // the file's own meta data: no event
+  });
 }
 
 std::vector<PersonRecord> StateStore::persons() const {
@@ -1231,26 +927,22 @@ std::vector<PersonRecord> StateStore::persons() const {
 }
 
 std::vector<PersonSample> StateStore::person_samples(const std::string& extractor) const {
-  Impl& s = *impl_;
-  std::lock_guard lock(s.mu);
-  Stmt q(*s.conn,
-         "SELECT person, extractor, feature, image, time FROM person_sample "
-         "WHERE ?1 = '' OR extractor = ?1 ORDER BY person, id",
-         "reading enrolled samples");
-  q.bind(1, extractor);
-  std::vector<PersonSample> out;
-  while (q.step()) {
-    PersonSample sm;
-    sm.person = q.text(0);
-    sm.extractor = q.text(1);
-    const std::string f = q.blob(2);
-    sm.feature.resize(f.size() / sizeof(float));
-    std::memcpy(sm.feature.data(), f.data(), sm.feature.size() * sizeof(float));
-    sm.image = q.blob(3);
-    sm.time = q.real(4);
-    out.push_back(std::move(sm));
-  }
-  return out;
+  return impl_->rows<PersonSample>(
+      "SELECT person, extractor, feature, image, time FROM person_sample "
+      "WHERE ?1 = '' OR extractor = ?1 ORDER BY person, id",
+      "reading enrolled samples",
+      [](Stmt& q) {
+        PersonSample sm;
+        sm.person = q.text(0);
+        sm.extractor = q.text(1);
+        const std::string f = q.blob(2);
+        sm.feature.resize(f.size() / sizeof(float));
+        std::memcpy(sm.feature.data(), f.data(), sm.feature.size() * sizeof(float));
+        sm.image = q.blob(3);
+        sm.time = q.real(4);
+        return sm;
+      },
+      [&](Stmt& q) { q.bind(1, extractor); });
 }
 
 std::vector<DoorRecord> StateStore::doors() const {
@@ -1259,10 +951,25 @@ std::vector<DoorRecord> StateStore::doors() const {
 }
 
 std::vector<HazardRecord> StateStore::hazards() const {
+  const fs::path& file = impl_->file;
   return impl_->rows<HazardRecord>(
       "SELECT id, kind, room, shape, confidence, source, time FROM hazard ORDER BY id", "reading hazards",
-      [](Stmt& q) {
-        return HazardRecord{q.text(0), q.text(1), q.text(2), q.text(3), q.real(4), q.text(5), q.real(6)};
+      [&](Stmt& q) {
+        HazardShape shape;
+        try {
+          shape = shape_from_json(Json::parse(q.text(3)));
+        } catch (const std::exception& e) {  // only another writer than StateStore could have stored it
+          throw StateError(Code::Corrupt, file, "hazard " + quote_value(q.text(0)) + ": " + e.what(), kLeftAsIs);
+        }
+        return HazardRecord{q.text(0), q.text(1), q.text(2), std::move(shape), q.real(4), q.text(5), q.real(6)};
+      });
+}
+
+std::vector<UnreadableHazardRecord> StateStore::unreadable_hazards() const {
+  return impl_->rows<UnreadableHazardRecord>(
+      "SELECT id, kind, room, shape_text, confidence, source, time FROM hazard_unreadable ORDER BY id",
+      "reading hazards kept from an older file", [](Stmt& q) {
+        return UnreadableHazardRecord{q.text(0), q.text(1), q.text(2), q.text(3), q.real(4), q.text(5), q.real(6)};
       });
 }
 
@@ -1273,25 +980,18 @@ std::vector<SightingRecord> StateStore::sightings() const {
 }
 
 std::vector<Event> StateStore::events(double since, std::size_t limit) const {
-  Impl& s = *impl_;
-  if (std::isnan(since)) s.invalid("reading events", "since is NaN");
-  std::lock_guard lock(s.mu);
-  Stmt q(
-      *s.conn,
-      "SELECT seq, time, kind, subject, detail FROM event WHERE time >= ?1 ORDER BY seq LIMIT ?2",
-      "reading events");
+  if (std::isnan(since)) impl_->invalid("reading events", "since is NaN");
   const auto max = static_cast<std::size_t>(std::numeric_limits<std::int64_t>::max());
-  q.bind(1, since).bind(2, static_cast<std::int64_t>(limit > max ? max : limit));
-  std::vector<Event> out;
-  while (q.step()) out.push_back({q.integer(0), q.real(1), q.text(2), q.text(3), q.text(4)});
-  return out;
+  return impl_->rows<Event>(
+      "SELECT seq, time, kind, subject, detail FROM event WHERE time >= ?1 ORDER BY seq LIMIT ?2", "reading events",
+      [](Stmt& q) { return Event{q.integer(0), q.real(1), q.text(2), q.text(3), q.text(4)}; },
+      [&](Stmt& q) { q.bind(1, since).bind(2, static_cast<std::int64_t>(limit > max ? max : limit)); });
 }
 
 std::int64_t StateStore::last_seq() const {
   Impl& s = *impl_;
   std::lock_guard lock(s.mu);
-  return s.conn->scalar_int("SELECT seq FROM sqlite_sequence WHERE name = 'event'",
-                            "reading the last event number");
+  return s.conn->scalar_int("SELECT seq FROM sqlite_sequence WHERE name = 'event'", "reading the last event number");
 }
 
 }  // namespace hestia::kb

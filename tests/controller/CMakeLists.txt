@@ -1,6 +1,8 @@
 # End-to-end tests of the real `hestia` binary: exit codes, text, --json.
-add_executable(cli_e2e_tests cli_e2e_test.cpp house_test_e2e_test.cpp)
-target_link_libraries(cli_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json hestia_warnings)
+find_package(SQLite3 REQUIRED)  # state_house_e2e_test.cpp builds an old state file by SQL
+add_executable(cli_e2e_tests cli_e2e_test.cpp house_test_e2e_test.cpp state_house_e2e_test.cpp)
+target_link_libraries(cli_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json SQLite::SQLite3
+  hestia_warnings)
 target_compile_definitions(cli_e2e_tests PRIVATE
   HESTIA_BIN="$<TARGET_FILE:hestia>"
   HESTIA_RULES_STATE_FILE="${HESTIA_RULES_STATE_FILE}"

@@ -252,7 +252,13 @@ TEST_F(Cli, DoorCloseIsDurableAndRouteHonoursIt) {
 
 TEST_F(Cli, DoorDefaultStateFileUnderXdgDataHome) {
   ASSERT_EQ(hestia({"door", "unknown", "door_two"}).code, 0);
-  EXPECT_TRUE(fs::exists(dir_ / "xdg" / "hestia" / "state.db"));
+  // The default house's own file: houses/thesis_house-<hash>/state.db.
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir_ / "xdg" / "hestia" / "houses")) files.push_back(e.path());
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_EQ(files[0].filename().string().rfind("thesis_house-", 0), 0u) << files[0];
+  EXPECT_TRUE(fs::exists(files[0] / "state.db"));
+  EXPECT_FALSE(fs::exists(dir_ / "xdg" / "hestia" / "state.db"));
   Result s = hestia({"state", "--json"});
   ASSERT_EQ(s.code, 0) << s.err;
   bool found = false;
@@ -269,7 +275,7 @@ TEST_F(Cli, DoorDefaultStateFileUnderXdgDataHome) {
 TEST_F(Cli, ReadOnlyCommandsDoNotCreateTheStateFile) {
   EXPECT_EQ(hestia({"route", "kitchen", "bedroom"}).code, 0);
   EXPECT_EQ(hestia({"state"}).code, 0);
-  EXPECT_FALSE(fs::exists(dir_ / "xdg" / "hestia" / "state.db"));
+  EXPECT_FALSE(fs::exists(dir_ / "xdg" / "hestia"));
 }
 
 TEST_F(Cli, DoorUnknownNameWritesNothing) {

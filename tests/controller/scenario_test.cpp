@@ -271,7 +271,7 @@ TEST_F(RunCmd, DecisionsAreInTheStateLog) {
 TEST_F(RunCmd, MissingScriptFileIsAnInputError) {
   const Result r = hestia({"run", (dir_ / "nope.pl").string()});
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("nope.pl:0:0: error: cannot read the script: it does not exist [no_file]"), std::string::npos)
+  EXPECT_NE(r.err.find("nope.pl: error: cannot read the script: it does not exist [no_file]"), std::string::npos)
       << r.err;
 }
 

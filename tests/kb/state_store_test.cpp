@@ -6,6 +6,7 @@
 #include "hestia/kb/state_store.hpp"
 
 #include "hestia/kb/knowledge_base.hpp"
+#include "env_guard.hpp"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -239,11 +240,11 @@ TEST_F(StateStoreTest, DoorRoundTripAndUpsert) {
 
 TEST_F(StateStoreTest, HazardRoundTripUpsertAndRemove) {
   StateStore s(db_);
-  HazardRecord h{"h1", "spill", "kitchen", "circle(1.0,2.0,0.5)", 0.5, "perception", 10.0};
+  HazardRecord h{"h1", "spill", "kitchen", hazard::Circle{1.0, 2.0, 0.5}, 0.5, "perception", 10.0};
   const auto a = s.put_hazard(h);
-  s.put_hazard({"h0", "box", "hall", "box(0,0,1,1)", 1.0, "cli", 11.0});
+  s.put_hazard({"h0", "box", "hall", hazard::Box{{0, 0, 0.5}, {1, 1, 1}, 0.25}, 1.0, "cli", 11.0});
   h.confidence = 0.75;
-  h.shape = "circle(1.5,2.0,0.5)";
+  h.shape = hazard::Circle{1.5, 2.0, 0.5};
   const auto b = s.put_hazard(h);
   EXPECT_LT(a, b);
   auto hz = s.hazards();
@@ -252,7 +253,8 @@ TEST_F(StateStoreTest, HazardRoundTripUpsertAndRemove) {
   EXPECT_EQ(hz[1].id, "h1");
   EXPECT_EQ(hz[1].kind, "spill");
   EXPECT_EQ(hz[1].room, "kitchen");
-  EXPECT_EQ(hz[1].shape, "circle(1.5,2.0,0.5)");
+  EXPECT_EQ(hz[1].shape, (HazardShape{hazard::Circle{1.5, 2.0, 0.5}}));
+  EXPECT_EQ(hz[0].shape, (HazardShape{hazard::Box{{0, 0, 0.5}, {1, 1, 1}, 0.25}}));
   EXPECT_EQ(hz[1].confidence, 0.75);
   EXPECT_EQ(hz[1].source, "perception");
   EXPECT_EQ(hz[1].time, 10.0);
@@ -261,7 +263,8 @@ TEST_F(StateStoreTest, HazardRoundTripUpsertAndRemove) {
   ASSERT_EQ(ev.size(), 3u);
   EXPECT_EQ(ev[0].kind, "hazard_added");
   EXPECT_EQ(ev[0].detail,
-            R"j({"kind":"spill","room":"kitchen","shape":"circle(1.0,2.0,0.5)","confidence":0.5,)j"
+            R"j({"kind":"spill","room":"kitchen","shape":{"shape":"circle","center":[1.0,2.0],"radius":0.5},)j"
+            R"j("confidence":0.5,)j"
             R"j("source":"perception","replaced":false})j");
   EXPECT_NE(ev[2].detail.find(R"("replaced":true)"), std::string::npos);
 
@@ -301,7 +304,7 @@ TEST_F(StateStoreTest, EveryMutationAppendsExactlyOneEvent) {
   StateStore s(db_);
   std::vector<std::int64_t> seqs;
   seqs.push_back(s.set_door({"d1", "open", "cli", 1.0}));
-  seqs.push_back(s.put_hazard({"h", "spill", "kitchen", "circle(0,0,1)", 0.9, "perception", 2.0}));
+  seqs.push_back(s.put_hazard({"h", "spill", "kitchen", hazard::Circle{0, 0, 1}, 0.9, "perception", 2.0}));
   seqs.push_back(s.record_sighting({"p", "hall", 3.0, "perception"}));
   seqs.push_back(s.remove_hazard("h", "cli", 4.0));
   seqs.push_back(s.forget_person("p", 5.0));
@@ -379,14 +382,14 @@ TEST_F(StateStoreTest, ReopenPersists) {
   {
     StateStore s(db_);
     s.set_door({"door_one", "closed", "cli", 1.0});
-    s.put_hazard({"h1", "spill", "kitchen", "circle(1.0,2.0,0.5)", 0.5, "perception", 2.0});
+    s.put_hazard({"h1", "spill", "kitchen", hazard::Sphere{{1.0, 2.0, 0.3}, 0.5}, 0.5, "perception", 2.0});
     s.record_sighting({"maria", "kitchen", 3.0, "perception"});
   }
   StateStore s(db_);
   ASSERT_EQ(s.doors().size(), 1u);
   EXPECT_EQ(s.doors()[0].state, "closed");
   ASSERT_EQ(s.hazards().size(), 1u);
-  EXPECT_EQ(s.hazards()[0].shape, "circle(1.0,2.0,0.5)");
+  EXPECT_EQ(s.hazards()[0].shape, (HazardShape{hazard::Sphere{{1.0, 2.0, 0.3}, 0.5}}));
   ASSERT_EQ(s.sightings().size(), 1u);
   EXPECT_EQ(s.sightings()[0].room, "kitchen");
   EXPECT_EQ(s.events().size(), 3u);
@@ -490,13 +493,13 @@ TEST_F(StateStoreTest, NewerVersionRefusedAndUnchanged) {
     raw.exec(
         "CREATE TABLE door_state(door TEXT PRIMARY KEY, state TEXT, time REAL, source TEXT);"
         "INSERT INTO door_state VALUES ('d', 'open', 1.0, 'cli');"
-        "PRAGMA user_version = 5;");
+        "PRAGMA user_version = " + std::to_string(StateStore::kSchemaVersion + 1) + ";");
   }
   const auto before = read_bytes(db_);
   const auto e = expect_state_error([&] { StateStore s(db_); }, Code::TooNew, db_);
   const std::string msg = e.what();
-  EXPECT_NE(msg.find("version 5"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("version 4"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("version " + std::to_string(StateStore::kSchemaVersion + 1)), std::string::npos) << msg;
+  EXPECT_NE(msg.find("version " + std::to_string(StateStore::kSchemaVersion)), std::string::npos) << msg;
   EXPECT_NE(msg.find("upgrade Hestia"), std::string::npos) << msg;
   EXPECT_EQ(read_bytes(db_), before);
   // Read-only too.
@@ -624,7 +627,7 @@ TEST_F(StateStoreTest, ReadOnlyOptionRefusesWrites) {
   EXPECT_NE(std::string(e.what()).find("read-only"), std::string::npos) << e.what();
   expect_state_error(
       [&] {
-        ro.put_hazard({"h", "k", "r", "s", 1.0, "cli", 1.0});
+        ro.put_hazard({"h", "k", "r", hazard::Circle{0, 0, 1}, 1.0, "cli", 1.0});
       },
       Code::ReadOnly, db_);
   expect_state_error([&] { ro.remove_hazard("h", "cli", 1.0); }, Code::ReadOnly, db_);
@@ -710,23 +713,29 @@ TEST_F(StateStoreTest, InvalidInputsRejectedNamingTheValue) {
   msg([&] { s.set_door({"two\nlines", "open", "cli", 1.0}); });
   msg([&] { s.set_door({std::string(StateStore::kMaxNameBytes + 1, 'd'), "open", "cli", 1.0}); });
   EXPECT_NE(msg([&] {
-              s.put_hazard({"h", "spill", "kitchen", "circle(0,0,1)", 1.5, "cli", 1.0});
+              s.put_hazard({"h", "spill", "kitchen", hazard::Circle{0, 0, 1}, 1.5, "cli", 1.0});
             }).find("confidence"),
             std::string::npos);
-  msg([&] { s.put_hazard({"h", "spill", "kitchen", "circle(0,0,1)", std::nan(""), "cli", 1.0}); });
-  msg([&] { s.put_hazard({"h", "spill", "kitchen", "", 0.5, "cli", 1.0}); });
+  msg([&] { s.put_hazard({"h", "spill", "kitchen", hazard::Circle{0, 0, 1}, std::nan(""), "cli", 1.0}); });
+  // Shapes are checked as the rules check them.
+  EXPECT_NE(msg([&] { s.put_hazard({"h", "spill", "kitchen", hazard::Circle{0, 0, 0}, 0.5, "cli", 1.0}); })
+                .find("radius must be > 0"),
+            std::string::npos);
+  msg([&] { s.put_hazard({"h", "spill", "kitchen", hazard::Polygon{{{0, 0}, {1, 1}}}, 0.5, "cli", 1.0}); });
   msg([&] {
-    s.put_hazard({"h", "spill", "kitchen", std::string(StateStore::kMaxShapeBytes + 1, 'x'), 0.5,
-                  "cli", 1.0});
+    s.put_hazard({"h", "spill", "kitchen", hazard::Box{{0, 0, 0}, {1, 1, 1}, std::nan("")}, 0.5, "cli", 1.0});
+  });
+  msg([&] {
+    s.put_hazard({"h", "spill", "kitchen", hazard::Sphere{{0, 0, 0}, -1}, 0.5, "cli", 1.0});
   });
   msg([&] { s.record_sighting({"", "hall", 1.0, "cli"}); });
   msg([&] { s.remove_hazard("", "cli", 1.0); });
   msg([&] { s.forget_person("", 1.0); });
   msg([&] { s.events(std::nan("")); });
   EXPECT_TRUE(s.events().empty());
-  // A shape may span lines; names may be any UTF-8.
-  EXPECT_GT(
-      s.put_hazard({"h", "spill", "cocina_ñ", "polygon([p(0,0),\n  p(1,1)])", 0.5, "cli", 1.0}), 0);
+  // Names may be any UTF-8.
+  EXPECT_GT(s.put_hazard({"h", "spill", "cocina_ñ", hazard::Polygon{{{0, 0}, {1, 1}, {0, 1}}}, 0.5, "cli", 1.0}),
+            0);
   EXPECT_EQ(s.hazards()[0].room, "cocina_ñ");
   expect_state_error([&] { StateStore t(dir_ / "x.db", {.busy_timeout_ms = -1}); },
                      Code::InvalidArgument, dir_ / "x.db");
@@ -737,9 +746,10 @@ TEST_F(StateStoreTest, JsonDetailIsEscaped) {
   s.set_door({"d", "open", "cli \"quoted\" \\ back", 1.0});
   EXPECT_EQ(s.events()[0].detail,
             R"({"state":"open","previous":null,"source":"cli \"quoted\" \\ back"})");
-  s.put_hazard({"h", "spill", "kitchen", "a\tb\nc", 0.25, "cli", 1.0});
-  EXPECT_NE(s.events()[1].detail.find(R"("shape":"a\tb\nc")"), std::string::npos)
-      << s.events()[1].detail;
+  s.put_hazard({"h", "spill \"wet\"", "kitchen", hazard::Circle{0, 0, 1}, 0.25, "cli", 1.0});
+  EXPECT_NE(s.events()[1].detail.find(R"("kind":"spill \"wet\"")"), std::string::npos) << s.events()[1].detail;
+  s.append_event("decision", "", "{\"why\":\"a\\tb\"}", 1.0);  // stored as given
+  EXPECT_EQ(s.events()[2].detail, "{\"why\":\"a\\tb\"}");
 }
 
 TEST_F(StateStoreTest, EventsSinceAndLimit) {
@@ -776,7 +786,7 @@ TEST_F(StateStoreTest, ForgetPersonRemovesTheNameFromTheFileBytes) {
     s.record_sighting({name, "room_" + std::to_string(i % 5), 10.0 + i, "perception"});
     s.record_sighting({other, "room_" + std::to_string(i % 3), 10.5 + i, "perception"});
     if (i % 20 == 0)
-      s.put_hazard({"h" + std::to_string(i), "spill", "kitchen", "circle(0,0,1)", 0.5, "perception",
+      s.put_hazard({"h" + std::to_string(i), "spill", "kitchen", hazard::Circle{0, 0, 1}, 0.5, "perception",
                     11.0 + i});
   }
   ASSERT_NE(read_bytes(db_).find(name) + read_bytes(db_.string() + "-wal").find(name),
@@ -823,7 +833,7 @@ TEST_F(StateStoreTest, ForgetMatchesWholeNamesOnly) {
   s.record_sighting({"ann", "hall", 1.0, "perception"});
   s.record_sighting({"joanna", "hall", 2.0, "perception"});
   s.put_hazard(
-      {"h", "spill", "kitchen", "circle(0,0,1)", 0.5, "ann", 3.0});  // a source that is the name
+      {"h", "spill", "kitchen", hazard::Circle{0, 0, 1}, 0.5, "ann", 3.0});  // a source that is the name
   s.forget_person("ann", 4.0);
   const auto seen = s.sightings();
   ASSERT_EQ(seen.size(), 1u);
@@ -943,7 +953,7 @@ TEST_F(StateStoreTest, ForgetEnrolledPersonRemovesSamplesImagesAndBothNamesFromT
   s.record_sighting({id, "kitchen", 3.0, "perception"});
   // The name in some other event's detail: a hazard they reported, since
   // removed (a current hazard row is not changed by forgetting).
-  s.put_hazard({"h1", "spill", "kitchen", "circle(0,0,1)", 0.5, name, 4.0});
+  s.put_hazard({"h1", "spill", "kitchen", hazard::Circle{0, 0, 1}, 0.5, name, 4.0});
   s.remove_hazard("h1", "cli", 4.5);
   EXPECT_EQ(mode_of(db_), 0600u);
   EXPECT_EQ(mode_of(db_.string() + "-wal"), 0600u);
@@ -1097,37 +1107,19 @@ TEST_F(StateStoreTest, MovedStoreKeepsWorking) {
   EXPECT_EQ(b.path(), db_);
 }
 
-class EnvGuard {
- public:
-  explicit EnvGuard(const char* name) : name_(name) {
-    if (const char* v = std::getenv(name)) old_ = v;
-  }
-  EnvGuard(const EnvGuard&) = delete;
-  EnvGuard& operator=(const EnvGuard&) = delete;
-  ~EnvGuard() {
-    if (old_)
-      ::setenv(name_, old_->c_str(), 1);
-    else
-      ::unsetenv(name_);
-  }
-
- private:
-  const char* name_;
-  std::optional<std::string> old_;
-};
-
-TEST(StateStorePath, DefaultPathFollowsXdg) {
+TEST(StateStorePath, DataFolderFollowsXdg) {
   EnvGuard xdg("XDG_DATA_HOME");
   EnvGuard home("HOME");
   ::setenv("XDG_DATA_HOME", "/data/xdg", 1);
-  EXPECT_EQ(StateStore::default_path(), fs::path("/data/xdg/hestia/state.db"));
+  EXPECT_EQ(StateStore::legacy_default_path(), fs::path("/data/xdg/hestia/state.db"));
+  EXPECT_EQ(StateStore::default_path("/h/flat").parent_path().parent_path(), fs::path("/data/xdg/hestia/houses"));
   ::setenv("XDG_DATA_HOME", "relative/ignored", 1);
   ::setenv("HOME", "/home/robot", 1);
-  EXPECT_EQ(StateStore::default_path(), fs::path("/home/robot/.local/share/hestia/state.db"));
+  EXPECT_EQ(StateStore::legacy_default_path(), fs::path("/home/robot/.local/share/hestia/state.db"));
   ::unsetenv("XDG_DATA_HOME");
-  EXPECT_EQ(StateStore::default_path(), fs::path("/home/robot/.local/share/hestia/state.db"));
+  EXPECT_EQ(StateStore::data_folder(), fs::path("/home/robot/.local/share/hestia"));
   ::unsetenv("HOME");
-  EXPECT_TRUE(StateStore::default_path().is_absolute());  // from the password database
+  EXPECT_TRUE(StateStore::data_folder().is_absolute());  // from the password database
 }
 
 }  // namespace

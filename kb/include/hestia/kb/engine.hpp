@@ -66,7 +66,8 @@ struct Diagnostic {
   std::string code;  // short name of the check, e.g. syntax, unknown_node
   std::string message;
 
-  // file:line:col: error|warning: message [code]
+  // file:line:col: error|warning: message [code], or file: error|warning:
+  // message [code] when line is 0 (no position).
   std::string to_string() const;
   // From the Prolog term diagnostic(File, Line, Col, Severity, Code,
   // Message) that the rule modules give (facts, task scripts, house tests);

@@ -10,7 +10,28 @@
 // - On construction the engine holds the facts files plus the replayed
 //   state. A stored record the facts no longer support (a door that was
 //   removed from the house) is kept in the store, skipped in the engine and
-//   reported in warnings(): nothing is lost.
+//   reported in warnings(): nothing is lost. prune() removes such records.
+// - A state file belongs to one house (StateStore::house(), set to
+//   house_of(facts) the first time a house opens the file read-write). A
+//   file of another house is opened, but its door states, hazards,
+//   sightings and objects are not replayed (a warning names the file, the
+//   house it belongs to and what to do) and changing them is refused
+//   (StateError, Code::OtherHouse). Enrolled people are not house
+//   specific: they are replayed from any file.
+// - Default state (Options::default_state): each house has its own file,
+//   StateStore::default_path(house_of(facts)). On the first use of a
+//   house's default file, the records of the one default file of older
+//   Hestia versions (StateStore::legacy_default_path()) that this house's
+//   facts support (doors it has, hazards, sightings and objects in its
+//   rooms) move into it, with a warning (code state_adopted) saying so:
+//   they are committed in the house's file first, and only then deleted
+//   from the old one (a crash in between leaves them in both, never in
+//   neither). Enrolled people and their samples are copied, not moved,
+//   so every house that adopts the old file knows them (forget a person
+//   in each house's state). The log moves to the first house that adopts
+//   the old file. Records no house has taken stay in the old file. A
+//   read-only open adopts too: the one time it creates a file. An old file
+//   that cannot be opened is reported in warnings() and left as it is.
 // - Times are seconds since the Unix epoch; sources are short names of who
 //   said so ("cli", "perception", "console").
 // - Thread safety: as Engine and StateStore: calls may come from any
@@ -40,15 +61,39 @@ class KnowledgeBase {
     // Open the state for reading only: an absent file is then an empty
     // state (nothing is created) and mutators throw StateError.
     bool read_only = false;
+    // With `state` empty: use the house's default state file (see above)
+    // instead of none.
+    bool default_state = false;
   };
+
+  // A record prune() removed (or would remove, in a dry run).
+  struct Pruned {
+    std::string kind;  // door | hazard
+    std::string id;    // the door or hazard
+    std::string why;   // what the facts say, e.g. the door does not exist
+  };
+
+  // The identity of the house that `facts` (files or folders, empty: the
+  // default house) describe: their canonical paths, one a line.
+  static std::string house_of(const std::vector<std::filesystem::path>& facts);
 
   explicit KnowledgeBase(const Options& options);
 
   Engine& engine() { return engine_; }
   // Null when opened without a state file, or read-only with none there.
   const StateStore* store() const { return store_.get(); }
-  // Facts warnings, then notes on stored records that could not be replayed.
+  // Facts warnings, then notes on the state file: records adopted from the
+  // legacy default file, a file of another house, stored records that could
+  // not be replayed.
   const std::vector<Diagnostic>& warnings() const { return warnings_; }
+  // house_of(Options::facts).
+  const std::string& house() const { return house_; }
+
+  // Removes the door states and hazards the facts no longer support (the
+  // ones skipped at replay), each with its own logged event (door_removed,
+  // hazard_removed, source `source`), and returns them; with dry_run,
+  // returns them and changes nothing.
+  std::vector<Pruned> prune(bool dry_run, const std::string& source, double time);
 
   // Commit, then assert. Return the state store's event seq.
   std::int64_t set_door_state(const std::string& door, const std::string& state,
@@ -82,8 +127,10 @@ class KnowledgeBase {
   static double now();  // seconds since the Unix epoch
 
  private:
-  StateStore& writable_store();
-  void replay();
+  StateStore& writable_store(bool house_record = true);
+  void open_state(const Options& options);
+  void adopt_legacy(const std::filesystem::path& legacy, StateStore& own);
+  void replay(bool house_records);
   void assert_enrolled(const PersonRecord& person);
   static Value object_term(const ObjectRecord& o);
 
@@ -91,6 +138,9 @@ class KnowledgeBase {
   std::unique_ptr<StateStore> store_;
   std::vector<Diagnostic> warnings_;
   std::vector<std::string> enrolled_facts_;  // ids whose person/2 an enrolment asserted
+  std::string house_;
+  std::string other_house_;      // the house the open file belongs to, if not this one
+  std::vector<Pruned> unsupported_;  // records replay skipped
   std::mutex write_mutex_;
 };
 

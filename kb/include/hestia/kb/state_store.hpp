@@ -1,6 +1,7 @@
 // The state store: Hestia's durable log and current dynamic state (door
 // states, hazards, where people were last seen, the people the robot has
-// learned to recognise) in one SQLite file.
+// learned to recognise, the object map) in one SQLite file, which belongs
+// to one house (house()).
 //
 // The data flow is "commit first, assert second": the layer above writes a
 // change here, and only after the mutator has returned tells the Prolog
@@ -9,13 +10,14 @@
 // Contract
 // - Units: every time is seconds since the Unix epoch (UTC), as given by
 //   the caller (the observation's time, not the commit's); it must be
-//   finite. Confidence is in [0, 1]. A hazard's shape is opaque text here
-//   (Prolog term text such as "circle(1.0,2.0,0.5)"); it is stored and
-//   returned as given.
-// - Text fields must be non-empty, valid UTF-8 without control characters
-//   (a shape may contain tab and newline), at most kMaxNameBytes bytes
-//   (kMaxShapeBytes for a shape). A door state is one of open, closed,
-//   unknown.
+//   finite. Confidence is in [0, 1]. A hazard's shape is a HazardShape
+//   (hazard_shape.hpp: metres and radians, map frame), stored
+//   structurally in its one JSON form (hazard_shape_json.hpp) and checked
+//   (shape_problem()) before it is written.
+// - Text fields must be non-empty, valid UTF-8 without control characters,
+//   at most kMaxNameBytes bytes (an append_event() detail may contain tab
+//   and newline and have kMaxShapeBytes). A door state is one of open,
+//   closed, unknown.
 // - Durability: the file is in WAL mode with synchronous=FULL. Every
 //   mutator is one transaction that changes the current state and appends
 //   one Event; it returns only after COMMIT, so once it has returned the
@@ -66,6 +68,7 @@
 #include <vector>
 
 #include "hestia/kb/engine.hpp"
+#include "hestia/kb/hazard_shape.hpp"
 
 namespace hestia::kb {
 
@@ -82,6 +85,7 @@ class StateError : public Error {
     TooNew,           // written by a newer Hestia (schema version too high)
     NeedsMigration,   // older schema, but opened read-only so not migrated
     Io,               // disk full, I/O error, or another SQLite failure
+    OtherHouse,       // the file belongs to another house (KnowledgeBase)
   };
 
   // what() is "state file 'FILE': PROBLEM; ADVICE".
@@ -110,10 +114,22 @@ struct HazardRecord {
   std::string id;
   std::string kind;
   std::string room;
-  std::string shape;        // Prolog term text, opaque here, e.g. "circle(1.0,2.0,0.5)"
+  HazardShape shape;        // metres and radians, map frame
   double confidence = 1.0;  // [0, 1]
   std::string source;
   double time = 0.0;  // seconds since the Unix epoch
+};
+
+// A hazard of a file older than schema version 5 whose shape text is not a
+// shape hazard_shape.hpp knows: kept by the migration, never replayed.
+struct UnreadableHazardRecord {
+  std::string id;
+  std::string kind;
+  std::string room;
+  std::string shape_text;  // as the old file stored it (Prolog term text)
+  double confidence = 1.0;
+  std::string source;
+  double time = 0.0;
 };
 
 struct SightingRecord {
@@ -160,12 +176,17 @@ struct ObjectRecord {
 // One entry of the durable log.
 //   kind              subject    detail (a JSON object)
 //   door              door       {"state","previous" (null if none),"source"}
+//   door_removed      door       {"state","source"}  (source: who removed it)
 //   hazard_added      hazard id  {"kind","room","shape","confidence","source","replaced"}
+//                                (shape: the JSON object of hazard_shape_json.hpp;
+//                                Prolog text in events written before schema 5)
 //   hazard_removed    hazard id  {"kind","room","source"}  (source: who removed it)
 //   person_seen       person     {"room","source"}
 //   person_enrolled   person id  {"name","samples","images","extractor","new","source"}
 //   person_forgotten  ""         {"sightings","events","samples"}  (counts deleted; no name)
 //   objects_mapped    ""         {"objects","added","removed","source"}  (ids added and gone)
+//   state_adopted     ""         see adopt()
+//   state_released    ""         see release()
 //   (any other kind)  as given   as given, through append_event() (e.g. the
 //                                controller's "decision" events)
 struct Event {
@@ -176,9 +197,22 @@ struct Event {
   std::string detail;  // JSON text
 };
 
+// Records one state file takes over from another (KnowledgeBase's adoption
+// of the legacy default file, see knowledge_base.hpp).
+struct Adoption {
+  std::filesystem::path from;  // the file they come from
+  std::vector<DoorRecord> doors;
+  std::vector<HazardRecord> hazards;
+  std::vector<SightingRecord> sightings;
+  std::vector<PersonRecord> persons;
+  std::vector<PersonSample> samples;
+  std::vector<ObjectRecord> objects;
+  std::vector<Event> events;  // appended in seq order, with this file's new seqs
+};
+
 class StateStore {
  public:
-  static constexpr int kSchemaVersion = 4;
+  static constexpr int kSchemaVersion = 6;
   static constexpr std::size_t kMaxNameBytes = 1024;
   static constexpr std::size_t kMaxShapeBytes = 64 * 1024;
 
@@ -206,10 +240,23 @@ class StateStore {
   StateStore& operator=(const StateStore&) = delete;
   ~StateStore();  // a moved-from StateStore may only be destroyed or assigned
 
-  // $XDG_DATA_HOME/hestia/state.db if XDG_DATA_HOME is an absolute path,
-  // else $HOME/.local/share/hestia/state.db (HOME from the password
+  // Hestia's data folder: $XDG_DATA_HOME/hestia if XDG_DATA_HOME is an
+  // absolute path, else $HOME/.local/share/hestia (HOME from the password
   // database if unset). Throws StateError if there is no home folder.
-  static std::filesystem::path default_path();
+  static std::filesystem::path data_folder();
+  // The default state file of a house, named by its identity (the text
+  // KnowledgeBase::house_of() makes, in practice the canonical path of its
+  // facts folder): data_folder()/houses/<house_folder_name(house)>/state.db.
+  static std::filesystem::path default_path(const std::string& house);
+  // "<name>-<12 hex digits of the FNV-1a hash of `house`>", e.g.
+  // "flat-3f2a9c01b7e4", where name is the last part of the first path in
+  // `house` (without .pl for a file): readable, and distinct for two houses
+  // whose folders have the same name. Characters other than letters, digits,
+  // '-', '_' and '.' become '_'.
+  static std::string house_folder_name(const std::string& house);
+  // The one default state file of Hestia before state files were per house
+  // (data_folder()/state.db); KnowledgeBase adopts its records.
+  static std::filesystem::path legacy_default_path();
 
   const std::filesystem::path& path() const;
   int schema_version() const;  // kSchemaVersion once opened
@@ -220,7 +267,9 @@ class StateStore {
 
   // Upsert: one current row per door.
   std::int64_t set_door(const DoorRecord& record);
-  // Upsert by id.
+  // Deletes the door's state; returns 0 (and writes nothing) if there is none.
+  std::int64_t remove_door(const std::string& door, const std::string& source, double time);
+  // Upsert by id. The shape must be valid (shape_problem()).
   std::int64_t put_hazard(const HazardRecord& record);
   // Deletes the hazard; returns 0 (and writes nothing) if there is none.
   std::int64_t remove_hazard(const std::string& id, const std::string& source, double time);
@@ -246,12 +295,39 @@ class StateStore {
   // Appends one event that changes no current state: a record of what the
   // robot decided (the controller logs kind "decision"). `kind` is a name
   // (text as above) other than the kinds the store writes itself (door,
-  // hazard_added, hazard_removed, person_seen, person_forgotten,
-  // person_enrolled, objects_mapped); `subject`
+  // door_removed, hazard_added, hazard_removed, person_seen,
+  // person_forgotten, person_enrolled, objects_mapped, state_adopted,
+  // state_released); `subject`
   // may be empty; `detail` is JSON object text of at most kMaxShapeBytes
   // bytes, stored as given (the caller makes it, e.g. with nlohmann-json).
   std::int64_t append_event(const std::string& kind, const std::string& subject,
                             const std::string& detail, double time);
+
+  // Records the house this file belongs to (the "house" row of its meta
+  // table; no event: it is not something the robot observed). `house` is
+  // the house's identity text (KnowledgeBase::house_of()).
+  void set_house(const std::string& house);
+  // The house this file belongs to, or "" if none was recorded (a file made
+  // before schema version 6, or by a caller that never set it).
+  std::string house() const;
+
+  // Writes every record of `a` (upserting current rows; samples of a
+  // person already enrolled here are not added twice), appends its events,
+  // sets the meta row "adopted_from" to a.from and appends one
+  // state_adopted event {"from","doors","hazards","sightings","persons",
+  // "samples","objects","events"} (counts): one transaction.
+  std::int64_t adopt(const Adoption& a, double time);
+  // Deletes the named doors, hazards and sightings (records another file
+  // took over), and every event if `events` is true (then setting the
+  // meta row "log_adopted_by" to `to`), with one
+  // state_released event {"to","doors","hazards","sightings","events"}:
+  // one transaction.
+  std::int64_t release(const std::vector<std::string>& doors, const std::vector<std::string>& hazards,
+                       const std::vector<std::string>& sightings, bool events, const std::string& to,
+                       double time);
+  // A row of the meta table ("" if absent): "house", "adopted_from",
+  // "log_adopted_by".
+  std::string meta(const std::string& key) const;
 
   // Current state.
   std::vector<DoorRecord> doors() const;          // sorted by door (bytewise)
@@ -259,6 +335,8 @@ class StateStore {
   std::vector<SightingRecord> sightings() const;  // sorted by person
   std::vector<PersonRecord> persons() const;      // sorted by id, with sample counts
   std::vector<ObjectRecord> objects() const;      // sorted by id
+  // Hazards an older file stored with a shape that could not be read.
+  std::vector<UnreadableHazardRecord> unreadable_hazards() const;  // sorted by id
   // Samples made by `extractor` (every sample if empty), by person then in
   // the order they were stored.
   std::vector<PersonSample> person_samples(const std::string& extractor = "") const;
