@@ -24,7 +24,7 @@ void add_kb_options(CLI::App* cmd, KbOptions& o) {
       ->allow_extra_args(false);
   cmd->add_option("--state", o.state,
                   "state file of the robot's door states, hazards and sightings "
-                  "(default: $XDG_DATA_HOME/hestia/state.db)");
+                  "(default: the house's own, $XDG_DATA_HOME/hestia/houses/<folder>-<hash>/state.db)");
   cmd->add_flag("--json", o.json, "print the answer as one JSON value");
 }
 

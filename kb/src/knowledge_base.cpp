@@ -212,6 +212,7 @@ void KnowledgeBase::replay(bool house_records) {
         kept.push_back(term);
       } catch (const PrologError& e) {
         warnings_.push_back(replay_note(file, "object " + o.id, e.what()));
+        unsupported_.push_back({"object", o.id, e.what()});
       }
     }
     if (!kept.empty()) engine_.holds("replace_objects(Os)", {{"Os", Value::list(std::move(kept))}});
@@ -223,6 +224,7 @@ void KnowledgeBase::replay(bool house_records) {
                                             {"T", Value::real(s.time)}});
     } catch (const PrologError& e) {
       warnings_.push_back(replay_note(file, "the sighting of " + s.person, e.what()));
+      unsupported_.push_back({"sighting", s.person, e.what()});
     }
   }
 }
@@ -280,11 +282,24 @@ std::vector<KnowledgeBase::Pruned> KnowledgeBase::prune(bool dry_run, const std:
   std::lock_guard lock(write_mutex_);
   if (dry_run) return unsupported_;
   StateStore& store = writable_store();
+  std::vector<std::string> gone_objects;
   for (const Pruned& p : unsupported_) {
     if (p.kind == "door")
       store.remove_door(p.id, source, time);
-    else
+    else if (p.kind == "hazard")
       store.remove_hazard(p.id, source, time);
+    else if (p.kind == "sighting")
+      store.remove_sighting(p.id, source, time);
+    else
+      gone_objects.push_back(p.id);
+  }
+  if (!gone_objects.empty()) {
+    // The object map is replaced as a whole: one objects_mapped event.
+    std::vector<ObjectRecord> kept = store.objects();
+    std::erase_if(kept, [&](const ObjectRecord& o) {
+      return std::find(gone_objects.begin(), gone_objects.end(), o.id) != gone_objects.end();
+    });
+    store.replace_objects(kept, source, time);
   }
   return std::exchange(unsupported_, {});
 }

@@ -612,6 +612,12 @@ std::int64_t StateStore::remove_hazard(const std::string& id, const std::string&
                            [](Stmt& prev) { return Json{{"kind", prev.text(0)}, {"room", prev.text(1)}}; });
 }
 
+std::int64_t StateStore::remove_sighting(const std::string& person, const std::string& source, double time) {
+  return impl_->remove_row("a sighting", "person", person, source, time,
+                           "SELECT room FROM person_seen WHERE person = ?1", "DELETE FROM person_seen WHERE person = ?1",
+                           "sighting_removed", [](Stmt& prev) { return Json{{"room", prev.text(0)}}; });
+}
+
 std::int64_t StateStore::record_sighting(const SightingRecord& r) {
   Impl& s = *impl_;
   const std::string what = "sighting of " + quote_value(r.person);
@@ -636,7 +642,7 @@ namespace {
 // The kinds the store writes with their own state change: append_event()
 // refuses them.
 constexpr const char* kOwnKinds[] = {"door",           "door_removed",   "hazard_added", "hazard_removed",
-                                     "person_seen",    "person_forgotten", "person_enrolled",
+                                     "person_seen",    "sighting_removed", "person_forgotten", "person_enrolled",
                                      "objects_mapped", "state_adopted",  "state_released"};
 }  // namespace
 

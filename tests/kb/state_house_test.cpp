@@ -364,34 +364,43 @@ TEST_F(StateHouseTest, PruneRemovesWhatTheFactsNoLongerSupport) {
     s.set_door({"door_one", "closed", "cli", 1.0});
     s.set_door({"door_nine", "open", "cli", 2.0});  // the house lost this door
     s.put_hazard({"oil", "spill", "garage", hazard::Circle{9, 9, 1}, 1.0, "cli", 3.0});  // and this room
+    s.record_sighting({"ana", "garage", 4.0, "perception"});
+    s.replace_objects({{"microwave_1", "microwave", "kitchen", -3, 1, 0.9, -2.6, 1.4, 1.2, 400, "", 0},
+                       {"bike_1", "bike", "garage", 9, 9, 0, 10, 10, 1, 80, "", 0}},
+                      "perception", 5.0);
   }
   KnowledgeBase::Options o;
   o.state = db;
   {
     KnowledgeBase kb(o);
-    EXPECT_EQ(kb.warnings().size(), 2u);
+    EXPECT_EQ(kb.warnings().size(), 4u);
     const auto preview = kb.prune(/*dry_run=*/true, "cli", 10.0);
-    ASSERT_EQ(preview.size(), 2u);
-    EXPECT_EQ(preview[0].kind, "door");
-    EXPECT_EQ(preview[0].id, "door_nine");
-    EXPECT_EQ(preview[1].kind, "hazard");
-    EXPECT_EQ(preview[1].id, "oil");
+    std::vector<std::string> names;
+    for (const auto& p : preview) names.push_back(p.kind + " " + p.id);
+    EXPECT_EQ(names, (std::vector<std::string>{"door door_nine", "hazard oil", "object bike_1", "sighting ana"}));
     EXPECT_FALSE(preview[1].why.empty());
     EXPECT_EQ(kb.store()->doors().size(), 2u);  // a dry run changes nothing
+    const auto before = kb.store()->events().size();
     const auto pruned = kb.prune(false, "cli", 10.0);
-    EXPECT_EQ(pruned.size(), 2u);
+    EXPECT_EQ(pruned.size(), 4u);
     EXPECT_EQ(kb.store()->doors().size(), 1u);
     EXPECT_TRUE(kb.store()->hazards().empty());
+    EXPECT_TRUE(kb.store()->sightings().empty());
+    ASSERT_EQ(kb.store()->objects().size(), 1u);
+    EXPECT_EQ(kb.store()->objects()[0].id, "microwave_1");
     const auto ev = kb.store()->events();
-    ASSERT_GE(ev.size(), 2u);
-    EXPECT_EQ(ev[ev.size() - 2].kind, "door_removed");
-    EXPECT_EQ(ev[ev.size() - 2].subject, "door_nine");
-    EXPECT_EQ(ev.back().kind, "hazard_removed");
+    ASSERT_EQ(ev.size(), before + 4);  // one logged event each (the objects: one map)
+    EXPECT_EQ(ev[before].kind, "door_removed");
+    EXPECT_EQ(ev[before].subject, "door_nine");
+    EXPECT_EQ(ev[before + 1].kind, "hazard_removed");
+    EXPECT_EQ(ev[before + 2].kind, "sighting_removed");
+    EXPECT_EQ(ev[before + 3].kind, "objects_mapped");
     EXPECT_TRUE(kb.prune(false, "cli", 11.0).empty());
   }
   KnowledgeBase kb(o);
   EXPECT_TRUE(kb.warnings().empty());
   EXPECT_TRUE(kb.engine().first("doors:state(door_one, closed)"));
+  EXPECT_TRUE(kb.engine().first("object(microwave_1, _, _, _)"));
 }
 
 TEST(Diagnostic, NoPositionMeansNoZeros) {

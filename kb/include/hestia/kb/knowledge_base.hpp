@@ -68,8 +68,8 @@ class KnowledgeBase {
 
   // A record prune() removed (or would remove, in a dry run).
   struct Pruned {
-    std::string kind;  // door | hazard
-    std::string id;    // the door or hazard
+    std::string kind;  // door | hazard | sighting | object
+    std::string id;    // the door, hazard, person or object
     std::string why;   // what the facts say, e.g. the door does not exist
   };
 
@@ -89,10 +89,13 @@ class KnowledgeBase {
   // house_of(Options::facts).
   const std::string& house() const { return house_; }
 
-  // Removes the door states and hazards the facts no longer support (the
-  // ones skipped at replay), each with its own logged event (door_removed,
-  // hazard_removed, source `source`), and returns them; with dry_run,
-  // returns them and changes nothing.
+  // Removes the door states, hazards, sightings and objects the facts no
+  // longer support (the ones skipped at replay: a door or room that no
+  // longer exists), each door, hazard and sighting with its own logged
+  // event (door_removed, hazard_removed, sighting_removed; source
+  // `source`), the objects with one objects_mapped event, and returns
+  // them in the order replay met them; with dry_run, returns them and changes nothing.
+  // Nothing is pruned from a file of another house (it is not replayed).
   std::vector<Pruned> prune(bool dry_run, const std::string& source, double time);
 
   // Commit, then assert. Return the state store's event seq.

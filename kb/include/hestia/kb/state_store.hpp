@@ -182,6 +182,7 @@ struct ObjectRecord {
 //                                Prolog text in events written before schema 5)
 //   hazard_removed    hazard id  {"kind","room","source"}  (source: who removed it)
 //   person_seen       person     {"room","source"}
+//   sighting_removed  person     {"room","source"}  (source: who removed it)
 //   person_enrolled   person id  {"name","samples","images","extractor","new","source"}
 //   person_forgotten  ""         {"sightings","events","samples"}  (counts deleted; no name)
 //   objects_mapped    ""         {"objects","added","removed","source"}  (ids added and gone)
@@ -275,6 +276,9 @@ class StateStore {
   std::int64_t remove_hazard(const std::string& id, const std::string& source, double time);
   // The current row per person is where they were last recorded.
   std::int64_t record_sighting(const SightingRecord& record);
+  // Deletes the person's sighting (not their enrolment); returns 0 (and
+  // writes nothing) if there is none.
+  std::int64_t remove_sighting(const std::string& person, const std::string& source, double time);
   // Deletes the person's enrolment (person row, every sample and image),
   // sighting, and every event whose subject is the person (id or enrolled
   // name) or whose detail has a JSON string equal to either, appends a
@@ -296,7 +300,7 @@ class StateStore {
   // robot decided (the controller logs kind "decision"). `kind` is a name
   // (text as above) other than the kinds the store writes itself (door,
   // door_removed, hazard_added, hazard_removed, person_seen,
-  // person_forgotten, person_enrolled, objects_mapped, state_adopted,
+  // sighting_removed, person_forgotten, person_enrolled, objects_mapped, state_adopted,
   // state_released); `subject`
   // may be empty; `detail` is JSON object text of at most kMaxShapeBytes
   // bytes, stored as given (the caller makes it, e.g. with nlohmann-json).
