@@ -11,6 +11,7 @@ add_library(hestia_kb
   src/state_store.cpp
   src/hazard_shape.cpp
   src/knowledge_base.cpp
+  src/api.cpp
 )
 add_library(hestia::kb ALIAS hestia_kb)
 target_include_directories(hestia_kb PUBLIC include)

@@ -134,13 +134,10 @@ class KnowledgeBase {
   void open_state(const Options& options);
   void adopt_legacy(const std::filesystem::path& legacy, StateStore& own);
   void replay(bool house_records);
-  void assert_enrolled(const PersonRecord& person);
-  static Value object_term(const ObjectRecord& o);
 
   Engine& engine_;
   std::unique_ptr<StateStore> store_;
   std::vector<Diagnostic> warnings_;
-  std::vector<std::string> enrolled_facts_;  // ids whose person/2 an enrolment asserted
   std::string house_;
   std::string other_house_;      // the house the open file belongs to, if not this one
   std::vector<Pruned> unsupported_;  // records replay skipped
