@@ -10,7 +10,7 @@ namespace {
 Value atom(const std::string& s) { return Value::atom(s); }
 
 Bindings hazard_bindings(const HazardRecord& h) {
-  return {{"ShapeText", Value::string(h.shape)}, {"Id", atom(h.id)}, {"K", atom(h.kind)},
+  return {{"Shape", to_term(h.shape)}, {"Id", atom(h.id)}, {"K", atom(h.kind)},
           {"R", atom(h.room)}, {"C", Value::real(h.confidence)}};
 }
 
@@ -159,7 +159,7 @@ std::vector<HazardRecord> observed_hazards(Engine& e) {
     h.id = s["Id"].text();
     h.kind = s["K"].text();
     h.room = s["R"].text();
-    h.shape = s["Shape"].to_prolog();
+    h.shape = shape_from_term(s["Shape"]);  // the rules accepted it (hazard_shape/1)
     h.confidence = s["C"].as_double();
     out.push_back(std::move(h));
   }
@@ -171,11 +171,11 @@ Value shape_term(Engine& e, const std::string& text) {
 }
 
 void check_observed_hazard(Engine& e, const HazardRecord& h) {
-  e.holds("api:shape_term(ShapeText, Shape), api:check_observed_hazard(Id, K, R, Shape, C)", hazard_bindings(h));
+  e.holds("api:check_observed_hazard(Id, K, R, Shape, C)", hazard_bindings(h));
 }
 
 void add_observed_hazard(Engine& e, const HazardRecord& h) {
-  e.holds("api:shape_term(ShapeText, Shape), api:add_observed_hazard(Id, K, R, Shape, C)", hazard_bindings(h));
+  e.holds("api:add_observed_hazard(Id, K, R, Shape, C)", hazard_bindings(h));
 }
 
 void remove_observed_hazard(Engine& e, const std::string& id) {

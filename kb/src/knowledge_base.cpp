@@ -1,6 +1,9 @@
 #include "hestia/kb/knowledge_base.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
+#include <utility>
 
 #include "hestia/kb/api.hpp"
 
@@ -9,13 +12,23 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Diagnostic replay_note(const fs::path& state, const std::string& what, const std::string& why) {
+Diagnostic state_note(const fs::path& state, const char* code, std::string message) {
   Diagnostic d;
   d.file = state.string();
   d.severity = Diagnostic::Severity::Warning;
-  d.code = "not_replayed";
-  d.message = what + " is kept in the state file but not used: " + why;
+  d.code = code;
+  d.message = std::move(message);
   return d;
+}
+
+Diagnostic replay_note(const fs::path& state, const std::string& what, const std::string& why) {
+  return state_note(state, "not_replayed", what + " is kept in the state file but not used: " + why);
+}
+
+// The house's name as people know it: its folder's name.
+std::string house_name(const std::string& house) {
+  const std::string first = house.substr(0, house.find('\n'));
+  return fs::path(first).filename().string();
 }
 
 }  // namespace
@@ -33,22 +46,145 @@ KnowledgeBase::KnowledgeBase(const Options& options) : engine_(Engine::instance(
   // house:person/2 belongs to the house it was enrolled in.
   api::clear_robot_state(engine_);
   warnings_ = engine_.load_facts(Engine::expand_facts_paths(paths));
-  if (!options.state.empty()) {
-    if (options.read_only && !fs::exists(options.state)) return;  // empty state, nothing created
-    StateStore::Options so;
-    so.read_only = options.read_only;
-    store_ = std::make_unique<StateStore>(options.state, so);
-    replay();
-  }
+  house_ = house_of(options.facts);
+  open_state(options);
 }
 
-void KnowledgeBase::replay() {
+std::string KnowledgeBase::house_of(const std::vector<fs::path>& facts) {
+  std::vector<fs::path> paths = facts;
+  if (paths.empty()) paths.push_back(Engine::default_house());
+  std::string out;
+  std::vector<std::string> seen;
+  for (const auto& p : paths) {
+    std::error_code ec;
+    fs::path c = fs::weakly_canonical(fs::absolute(p), ec);
+    const std::string s = (ec ? fs::absolute(p) : c).lexically_normal().string();
+    if (std::find(seen.begin(), seen.end(), s) != seen.end()) continue;
+    seen.push_back(s);
+    if (!out.empty()) out += '\n';
+    out += s;
+  }
+  return out;
+}
+
+void KnowledgeBase::open_state(const Options& options) {
+  fs::path file = options.state;
+  if (file.empty()) {
+    if (!options.default_state) return;  // facts only
+    file = StateStore::default_path(house_);
+    const fs::path legacy = StateStore::legacy_default_path();
+    if (fs::exists(legacy)) {
+      // Even a read-only command adopts (the one time it creates a file):
+      // otherwise the first command after an upgrade would show none of
+      // the house's state.
+      StateStore own(file);
+      if (own.house().empty()) own.set_house(house_);
+      if (own.house() == house_ && own.meta("adopted_from").empty()) adopt_legacy(legacy, own);
+    }
+  }
+  if (options.read_only && !fs::exists(file)) return;  // empty state, nothing created
+  StateStore::Options so;
+  so.read_only = options.read_only;
+  store_ = std::make_unique<StateStore>(file, so);
+  const std::string owner = store_->house();
+  if (owner.empty() && !options.read_only) store_->set_house(house_);
+  if (!owner.empty() && owner != house_) {
+    other_house_ = owner;
+    warnings_.push_back(state_note(
+        file, "other_house",
+        "this state file belongs to the house '" + house_name(owner) + "' (" + owner +
+            "), not to this one (" + house_ + "): its door states, hazards, sightings and objects are not "
+            "used, and changes to them are refused; use this house's own state (leave out --state) or "
+            "give another file with --state"));
+  }
+  replay(other_house_.empty());
+}
+
+void KnowledgeBase::adopt_legacy(const fs::path& legacy, StateStore& own) {
+  std::optional<StateStore> opened;
+  try {
+    opened.emplace(legacy);  // read-write: migrates an older file, keeping every record
+  } catch (const StateError& e) {
+    warnings_.push_back(state_note(legacy, "state_not_adopted",
+                                   std::string("the records of this older default state file could not be "
+                                               "moved to this house's own file, so they are not used: ") +
+                                       e.what()));
+    return;
+  }
+  StateStore& old = *opened;
+  const bool log_taken = !old.meta("log_adopted_by").empty();
+  Adoption a;
+  a.from = legacy;
+  // Supported: the check the knowledge base makes before a change passes.
+  auto supported = [](auto check) {
+    try {
+      check();
+      return true;
+    } catch (const PrologError&) {
+      return false;
+    }
+  };
+  std::vector<std::string> doors, hazards, sightings;
+  for (const DoorRecord& d : old.doors())
+    if (supported([&] { api::check_door_state(engine_, d.door, d.state); })) {
+      a.doors.push_back(d);
+      doors.push_back(d.door);
+    }
+  for (const HazardRecord& h : old.hazards())
+    if (supported([&] { api::check_observed_hazard(engine_, h); })) {
+      a.hazards.push_back(h);
+      hazards.push_back(h.id);
+    }
+  // A sighting needs its person: the old file's enrolled people first
+  // (replay makes them again from this house's file).
+  for (const PersonRecord& p : old.persons()) supported([&] { api::enroll_person(engine_, p.id, p.name); });
+  for (const SightingRecord& s : old.sightings())
+    if (supported([&] { api::check_sighting(engine_, s); })) {
+      a.sightings.push_back(s);
+      sightings.push_back(s.person);
+    }
+  for (const ObjectRecord& o : old.objects())
+    if (supported([&] { api::check_object(engine_, o); })) a.objects.push_back(o);
+  a.persons = old.persons();
+  a.samples = old.person_samples();
+  if (!log_taken) a.events = old.events();
+  const double t = now();
+  own.adopt(a, t);  // committed here first ...
+  // ... and only then handed over by the old file.
+  old.release(doors, hazards, sightings, !log_taken, own.path().string(), t);
+  warnings_.push_back(state_note(
+      legacy, "state_adopted",
+      "moved the records of this house (" + std::to_string(a.doors.size()) + " door states, " +
+          std::to_string(a.hazards.size()) + " hazards, " + std::to_string(a.sightings.size()) + " sightings, " +
+          std::to_string(a.objects.size()) + " objects" +
+          (log_taken ? std::string() : ", " + std::to_string(a.events.size()) + " log entries") + ") to '" +
+          own.path().string() + "', this house's own state file; copied " + std::to_string(a.persons.size()) +
+          " enrolled people. Records of other houses stay in this file until those houses are used"));
+}
+
+void KnowledgeBase::replay(bool house_records) {
   const fs::path& file = store_->path();
+  for (const UnreadableHazardRecord& h : store_->unreadable_hazards())
+    warnings_.push_back(replay_note(file, "hazard " + h.id,
+                                    "its shape '" + h.shape_text +
+                                        "' (written by an older Hestia) is not a shape Hestia knows; it is "
+                                        "kept in the table hazard_unreadable"));
+  // Enrolled people first: they are not house specific, and a sighting
+  // needs its person.
+  for (const PersonRecord& p : store_->persons()) {
+    try {
+      api::enroll_person(engine_, p.id, p.name);
+    } catch (const PrologError& e) {
+      warnings_.push_back(replay_note(file, "the enrolment of " + p.id, e.what()));
+    }
+  }
+  if (!house_records) return;
   for (const DoorRecord& d : store_->doors()) {
     try {
       api::set_door_state(engine_, d);
     } catch (const PrologError& e) {
       warnings_.push_back(replay_note(file, "the state of door " + d.door, e.what()));
+      unsupported_.push_back({"door", d.door, e.what()});
     }
   }
   for (const HazardRecord& h : store_->hazards()) {
@@ -56,14 +192,7 @@ void KnowledgeBase::replay() {
       api::add_observed_hazard(engine_, h);
     } catch (const PrologError& e) {
       warnings_.push_back(replay_note(file, "hazard " + h.id, e.what()));
-    }
-  }
-  // Enrolled people before sightings: a sighting needs its person.
-  for (const PersonRecord& p : store_->persons()) {
-    try {
-      api::enroll_person(engine_, p.id, p.name);
-    } catch (const PrologError& e) {
-      warnings_.push_back(replay_note(file, "the enrolment of " + p.id, e.what()));
+      unsupported_.push_back({"hazard", h.id, e.what()});
     }
   }
   {
@@ -76,6 +205,7 @@ void KnowledgeBase::replay() {
         kept.push_back(o);
       } catch (const PrologError& e) {
         warnings_.push_back(replay_note(file, "object " + o.id, e.what()));
+        unsupported_.push_back({"object", o.id, e.what()});
       }
     }
     if (!kept.empty()) api::replace_objects(engine_, kept);
@@ -85,6 +215,7 @@ void KnowledgeBase::replay() {
       api::see_person(engine_, s);
     } catch (const PrologError& e) {
       warnings_.push_back(replay_note(file, "the sighting of " + s.person, e.what()));
+      unsupported_.push_back({"sighting", s.person, e.what()});
     }
   }
 }
@@ -94,7 +225,7 @@ bool KnowledgeBase::declared_in_facts(const std::string& id) { return api::decla
 std::int64_t KnowledgeBase::enroll_person(const PersonRecord& person, const std::vector<PersonSample>& samples,
                                           const std::string& source) {
   std::lock_guard lock(write_mutex_);
-  StateStore& store = writable_store();
+  StateStore& store = writable_store(/*house_record=*/false);
   const std::int64_t seq = store.enroll_person(person, samples, source);
   api::enroll_person(engine_, person.id, person.name);
   return seq;
@@ -102,21 +233,52 @@ std::int64_t KnowledgeBase::enroll_person(const PersonRecord& person, const std:
 
 std::int64_t KnowledgeBase::forget_person(const std::string& id, double time) {
   std::lock_guard lock(write_mutex_);
-  StateStore& store = writable_store();
+  StateStore& store = writable_store(/*house_record=*/false);
   const std::int64_t seq = store.forget_person(id, time);
   api::forget_person(engine_, id);
   return seq;
 }
 
-StateStore& KnowledgeBase::writable_store() {
+StateStore& KnowledgeBase::writable_store(bool house_record) {
   if (!store_) throw Error("no state file is open, so the change cannot be made durable; pass --state FILE");
+  if (house_record && !other_house_.empty())
+    throw StateError(StateError::Code::OtherHouse, store_->path(),
+                     "it belongs to the house '" + house_name(other_house_) + "' (" + other_house_ +
+                         "), so this house's door states, hazards, sightings and objects are not written to it",
+                     "use this house's own state (leave out --state) or give another file with --state");
   return *store_;
+}
+
+std::vector<KnowledgeBase::Pruned> KnowledgeBase::prune(bool dry_run, const std::string& source, double time) {
+  std::lock_guard lock(write_mutex_);
+  if (dry_run) return unsupported_;
+  StateStore& store = writable_store();
+  std::vector<std::string> gone_objects;
+  for (const Pruned& p : unsupported_) {
+    if (p.kind == "door")
+      store.remove_door(p.id, source, time);
+    else if (p.kind == "hazard")
+      store.remove_hazard(p.id, source, time);
+    else if (p.kind == "sighting")
+      store.remove_sighting(p.id, source, time);
+    else
+      gone_objects.push_back(p.id);
+  }
+  if (!gone_objects.empty()) {
+    // The object map is replaced as a whole: one objects_mapped event.
+    std::vector<ObjectRecord> kept = store.objects();
+    std::erase_if(kept, [&](const ObjectRecord& o) {
+      return std::find(gone_objects.begin(), gone_objects.end(), o.id) != gone_objects.end();
+    });
+    store.replace_objects(kept, source, time);
+  }
+  return std::exchange(unsupported_, {});
 }
 
 std::int64_t KnowledgeBase::log_event(const std::string& kind, const std::string& subject,
                                       const std::string& detail_json, double time) {
   std::lock_guard lock(write_mutex_);
-  return writable_store().append_event(kind, subject, detail_json, time);
+  return writable_store(/*house_record=*/false).append_event(kind, subject, detail_json, time);
 }
 
 std::int64_t KnowledgeBase::set_door_state(const std::string& door, const std::string& state,

@@ -24,7 +24,7 @@ void add_kb_options(CLI::App* cmd, KbOptions& o) {
       ->allow_extra_args(false);
   cmd->add_option("--state", o.state,
                   "state file of the robot's door states, hazards and sightings "
-                  "(default: $XDG_DATA_HOME/hestia/state.db)");
+                  "(default: the house's own, $XDG_DATA_HOME/hestia/houses/<folder>-<hash>/state.db)");
   cmd->add_flag("--json", o.json, "print the answer as one JSON value");
 }
 
@@ -51,7 +51,8 @@ kb::KnowledgeBase& Command::kb(bool writes) {
   opt.facts.assign(o_.facts.begin(), o_.facts.end());
   opt.read_only = !writes;
   try {
-    opt.state = o_.state.empty() ? kb::StateStore::default_path() : std::filesystem::path(o_.state);
+    opt.state = o_.state;
+    opt.default_state = true;  // without --state: the house's own state file
     kb_ = std::make_unique<kb::KnowledgeBase>(opt);
   } catch (const kb::FactsError& fe) {
     json diags = json::array();
