@@ -305,6 +305,16 @@ TEST_F(CheckFiles, TaskScriptInFolderIsSkippedWithANote) {
   ASSERT_TRUE(c.started && c.exited);
   EXPECT_EQ(c.code, 0) << c.out << c.err;
   EXPECT_EQ(c.out, note);
+  EXPECT_NE(c.err.find("0 errors, 0 warnings, 1 note"), std::string::npos) << c.err;
+
+  // A note is a note in --json too, not a warning.
+  const Result j = hestia({"check", house_.string(), "--json"}, dir_);
+  ASSERT_TRUE(j.started && j.exited);
+  EXPECT_EQ(j.code, 0) << j.out << j.err;
+  const auto list = nlohmann::json::parse(j.out);
+  ASSERT_EQ(list.size(), 1u) << j.out;
+  EXPECT_EQ(list[0]["severity"], "note");
+  EXPECT_EQ(list[0]["code"], "task_script");
 
   const Result r = hestia({"route", "kitchen", "bedroom", "--facts", house_.string()}, dir_);
   ASSERT_TRUE(r.started && r.exited);

@@ -28,20 +28,22 @@ int cmd_check(const CheckArgs& a, std::ostream& out, std::ostream& err) {
     return kInputError;
   }
   const auto diags = kb::Engine::instance().check_facts(files);
-  std::size_t errors = 0;
+  std::size_t errors = 0, notes = 0;
   json list = json::array();
   for (const auto& d : diags) {
     if (d.severity == kb::Diagnostic::Severity::Error) ++errors;
+    if (d.severity == kb::Diagnostic::Severity::Note) ++notes;
     if (a.json)
       list.push_back(diagnostic_json(d));
     else
       out << d.to_string() << "\n";
   }
   if (a.json) out << list.dump() << "\n";
-  const std::size_t warnings = diags.size() - errors;
+  const std::size_t warnings = diags.size() - errors - notes;
   err << files.size() << (files.size() == 1 ? " file" : " files") << " checked: " << errors
-      << (errors == 1 ? " error" : " errors") << ", " << warnings << (warnings == 1 ? " warning" : " warnings")
-      << "\n";
+      << (errors == 1 ? " error" : " errors") << ", " << warnings << (warnings == 1 ? " warning" : " warnings");
+  if (notes) err << ", " << notes << (notes == 1 ? " note" : " notes");
+  err << "\n";
   return errors ? kInputError : kOk;
 }
 

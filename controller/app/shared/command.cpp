@@ -40,7 +40,7 @@ json diagnostic_json(const kb::Diagnostic& d) {
   return {{"file", d.file},
           {"line", d.line},
           {"col", d.column},
-          {"severity", d.severity == kb::Diagnostic::Severity::Error ? "error" : "warning"},
+          {"severity", kb::Diagnostic::severity_name(d.severity)},
           {"code", d.code},
           {"message", d.message}};
 }
