@@ -1278,7 +1278,9 @@ std::vector<Event> StateStore::events(double since, std::size_t limit) const {
   std::lock_guard lock(s.mu);
   Stmt q(
       *s.conn,
-      "SELECT seq, time, kind, subject, detail FROM event WHERE time >= ?1 ORDER BY seq LIMIT ?2",
+      // The newest `limit` (seq DESC), handed back oldest first.
+      "SELECT seq, time, kind, subject, detail FROM (SELECT * FROM event WHERE time >= ?1 "
+      "ORDER BY seq DESC LIMIT ?2) ORDER BY seq",
       "reading events");
   const auto max = static_cast<std::size_t>(std::numeric_limits<std::int64_t>::max());
   q.bind(1, since).bind(2, static_cast<std::int64_t>(limit > max ? max : limit));

@@ -301,6 +301,19 @@ TEST_F(Cli, LogListsEveryChangeInOrder) {
   EXPECT_NE(text.out.find("door_three"), std::string::npos);
 }
 
+TEST_F(Cli, LogLimitShowsTheNewestEntriesOldestFirst) {
+  const std::string db = (dir_ / "state.db").string();
+  for (const char* action : {"close", "open", "unknown"})
+    ASSERT_EQ(hestia({"door", action, "door_three", "--state", db}).code, 0);
+  Result r = hestia({"log", "--state", db, "--limit", "2", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[0]["seq"], 2);
+  EXPECT_EQ(j[1]["seq"], 3);
+  EXPECT_EQ(j[1]["detail"]["state"], "unknown");
+}
+
 TEST_F(Cli, CorruptStateFileIsAnErrorNotAReset) {
   fs::path db = write("state.db", std::string(8192, 'x'));
   Result r = hestia({"route", "kitchen", "bedroom", "--state", db.string()});

@@ -263,7 +263,8 @@ class StateStore {
   // the order they were stored.
   std::vector<PersonSample> person_samples(const std::string& extractor = "") const;
 
-  // Events with time >= since, in seq order, at most `limit` of them.
+  // Events with time >= since, in seq order; if more than `limit` match,
+  // only the newest `limit` of them (still in seq order).
   std::vector<Event> events(double since = -std::numeric_limits<double>::infinity(),
                             std::size_t limit = std::numeric_limits<std::size_t>::max()) const;
   // The highest seq ever assigned (0 for a new file), even if that event
