@@ -13,11 +13,13 @@ namespace {
 
 struct CheckArgs {
   std::vector<std::string> paths;
+  std::vector<std::string> facts;  // --facts, as every command that reads a house takes it
   bool json = false;
 };
 
 int cmd_check(const CheckArgs& a, std::ostream& out, std::ostream& err) {
   std::vector<std::filesystem::path> paths(a.paths.begin(), a.paths.end());
+  paths.insert(paths.end(), a.facts.begin(), a.facts.end());
   if (paths.empty()) paths.push_back(kb::Engine::default_house());
   std::vector<std::filesystem::path> files;
   try {
@@ -50,6 +52,9 @@ int cmd_check(const CheckArgs& a, std::ostream& out, std::ostream& err) {
 Registered add(CLI::App& cmd) {
   auto a = std::make_shared<CheckArgs>();
   cmd.add_option("PATH", a->paths, "facts files or folders of .pl files (default: the thesis house)");
+  // One value per --facts, as in add_kb_options, so a PATH after it stays a PATH.
+  cmd.add_option("--facts", a->facts, "facts file or folder to check, as PATH; repeatable")
+      ->allow_extra_args(false);
   cmd.add_flag("--json", a->json, "print the diagnostics as a JSON list");
   cmd.footer("Exit code 0: clean or warnings only; 1: errors.\nExample: hestia check facts/ --json");
   return {[a](std::ostream& out, std::ostream& err) { return cmd_check(*a, out, err); }, {}, a};
