@@ -17,11 +17,15 @@ using kb::Value;
 struct WaypointArgs {
   KbOptions kb;
   std::string from, to;
-  std::string format = "yaml";
+  std::string format;  // empty: not given (yaml, or json with --json)
 };
 
 int cmd_waypoints(const WaypointArgs& a, std::ostream& out, std::ostream& err) {
   Command c(a.kb, out, err);
+  // --json is short for --format json; asking for both with different formats is no silent choice.
+  if (c.json_mode() && a.format == "yaml")
+    c.fail("usage", "--json and --format yaml disagree; use one", kInputError);
+  const bool as_json = c.json_mode() || a.format == "json";
   kb::Engine& e = c.kb().engine();
   const kb::Bindings b{{"F", Value::atom(a.from)}, {"T", Value::atom(a.to)}};
   std::optional<kb::Solution> sol;
@@ -39,7 +43,7 @@ int cmd_waypoints(const WaypointArgs& a, std::ostream& out, std::ostream& err) {
   if (!sol) {
     err << "hestia: no route from " << a.from << " to " << a.to << "; `hestia route " << a.from << " "
         << a.to << "` tells which doors block it\n";
-    if (a.format == "json" || c.json_mode())
+    if (as_json)
       out << json{{"error", "no_route"}, {"from", a.from}, {"to", a.to}}.dump() << "\n";
     return kNoAnswer;
   }
@@ -52,7 +56,7 @@ int cmd_waypoints(const WaypointArgs& a, std::ostream& out, std::ostream& err) {
     const auto& args = p.args();
     poses.push_back({args.at(0).as_atom(), args.at(1).as_double(), args.at(2).as_double(), args.at(3).as_double()});
   }
-  if (a.format == "json" || c.json_mode()) {
+  if (as_json) {
     json list = json::array();
     for (const auto& p : poses)
       list.push_back({{"node", p.node},
@@ -91,9 +95,9 @@ Registered add(CLI::App& cmd) {
   auto a = std::make_shared<WaypointArgs>();
   cmd.add_option("FROM", a->from, "start node")->required();
   cmd.add_option("TO", a->to, "goal node")->required();
-  cmd.add_option("--format", a->format, "yaml (Nav2 waypoint-follower style) or json")
-      ->check(CLI::IsMember({"yaml", "json"}))
-      ->capture_default_str();
+  cmd.add_option("--format", a->format,
+                 "yaml (Nav2 waypoint-follower style, the default) or json; --json is --format json")
+      ->check(CLI::IsMember({"yaml", "json"}));
   add_kb_options(&cmd, a->kb);
   cmd.footer("Each pose faces the next; the last keeps its node's yaw. Units: metres, radians, frame map.\n"
              "Example: hestia waypoints kitchen bedroom --format json");
