@@ -3,10 +3,13 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -77,6 +80,35 @@ int run_in_full_binary(const char* const* argv, int argc, std::ostream& out, std
   return kInputError;
 }
 
+// CLI11 takes the next word as an option's value even when it is another
+// option, so `--closed --state x` would close a door named `--state`. This
+// walks argv as CLI11 will (into subcommands, up to `--`) and names the
+// option left without a value. Negative numbers (`--pose -1,0,0,0,0,0`) are
+// values; `--closed=--odd` says the value is meant.
+std::optional<std::string> option_missing_value(const CLI::App& app, int argc, const char* const* argv) {
+  const auto looks_like_option = [](const std::string& w) {
+    return w.size() > 1 && w[0] == '-' && !std::isdigit(static_cast<unsigned char>(w[1])) && w[1] != '.';
+  };
+  const CLI::App* cur = &app;
+  for (int i = 1; i < argc; ++i) {
+    const std::string w = argv[i];
+    if (w == "--") break;
+    if (!looks_like_option(w)) {
+      const auto subs = cur->get_subcommands([&](const CLI::App* s) { return s->check_name(w); });
+      if (!subs.empty()) cur = subs.front();
+      continue;
+    }
+    if (w.find('=') != std::string::npos) continue;
+    const CLI::Option* opt = cur->get_option_no_throw(w);
+    if (!opt || std::min(opt->get_type_size_min(), opt->get_items_expected_min()) <= 0) continue;
+    if (i + 1 >= argc) return w + " needs a value";
+    const std::string next = argv[i + 1];
+    if (next == "--" || looks_like_option(next)) return w + " needs a value (got the option " + next + ")";
+    ++i;  // the value, whatever it looks like
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err, Binary binary) {
@@ -98,6 +130,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     entries.push_back({&s, cmd, s.add(*cmd)});
   }
 
+  if (const auto missing = option_missing_value(app, argc, argv)) {
+    err << "hestia: error: " << *missing << "\n";
+    return kInputError;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

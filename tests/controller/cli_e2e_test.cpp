@@ -140,6 +140,28 @@ TEST_F(Cli, UnknownNodeJson) {
   EXPECT_EQ(j["suggestions"][0], "bedroom");
 }
 
+TEST_F(Cli, OptionMissingItsValueIsAnErrorNamingIt) {
+  const std::string db = (dir_ / "x.db").string();
+  Result r = hestia({"route", "kitchen", "bedroom", "--closed", "--state", db});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("hestia: error: --closed needs a value (got the option --state)"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(db));  // nothing ran
+  Result last = hestia({"route", "kitchen", "bedroom", "--closed"});
+  EXPECT_EQ(last.code, 1);
+  EXPECT_NE(last.err.find("hestia: error: --closed needs a value"), std::string::npos) << last.err;
+  // Flags take no value, so a flag before another option is fine.
+  EXPECT_EQ(hestia({"route", "kitchen", "bedroom", "--json", "--closed", "door_two"}).code, 0);
+  // Nested subcommands are walked too; a negative number is a value.
+  Result nested = hestia({"map", "octomap", "--pose", "-1,0,0,0,0,0", "--out", "--json"});
+  EXPECT_EQ(nested.code, 1);
+  EXPECT_NE(nested.err.find("hestia: error: --out needs a value (got the option --json)"), std::string::npos)
+      << nested.err;
+  // After `--` nothing is an option.
+  Result dashdash = hestia({"route", "--closed", "door_two", "--", "kitchen", "bedroom"});
+  EXPECT_EQ(dashdash.code, 0) << dashdash.err;
+}
+
 TEST_F(Cli, UnknownDoorInClosed) {
   Result r = hestia({"route", "kitchen", "bedroom", "--closed", "dor_one"});
   EXPECT_EQ(r.code, 1);
@@ -171,6 +193,23 @@ TEST_F(Cli, FactsFileWithSyntaxErrorGivesPosition) {
   Result r = hestia({"route", "a", "b", "--facts", f.string()});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find(f.string() + ":2:8: error: syntax error"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, CheckTakesFactsAsEveryHouseCommandDoes) {
+  fs::path bad = write("bad.pl", "room(a).\nroom(b) room(c).\n");
+  fs::path bad2 = write("bad2.pl", "room(d) room(e).\n");
+  Result opt = hestia({"check", "--facts", bad.string()});
+  Result pos = hestia({"check", bad.string()});
+  EXPECT_EQ(opt.code, 1);
+  EXPECT_EQ(opt.out, pos.out);
+  EXPECT_NE(opt.out.find(bad.string() + ":2:8: error: syntax error"), std::string::npos) << opt.out;
+  EXPECT_NE(opt.err.find("1 file checked"), std::string::npos) << opt.err;
+  // Both together: both are read.
+  Result both = hestia({"check", bad.string(), "--facts", bad2.string()});
+  EXPECT_EQ(both.code, 1);
+  EXPECT_NE(both.out.find(bad.string() + ":2:8:"), std::string::npos) << both.out;
+  EXPECT_NE(both.out.find(bad2.string() + ":1:"), std::string::npos) << both.out;
+  EXPECT_NE(both.err.find("2 files checked"), std::string::npos) << both.err;
 }
 
 TEST_F(Cli, FactsErrorsAllReportedInJson) {
@@ -352,6 +391,19 @@ TEST_F(Cli, WaypointsJsonFacesTheNextPose) {
   const double z = p[2]["orientation"]["z"].get<double>(), w = p[2]["orientation"]["w"].get<double>();
   EXPECT_NEAR(z * z + w * w, 1.0, 1e-12);
   EXPECT_NEAR(2 * std::atan2(z, w), -1.5707963267948966, 1e-12);
+}
+
+TEST_F(Cli, WaypointsJsonFlagMeansFormatJsonAndDisagreementIsAnError) {
+  Result flag = hestia({"waypoints", "kitchen", "bathroom", "--json"});
+  Result format = hestia({"waypoints", "kitchen", "bathroom", "--format", "json"});
+  ASSERT_EQ(flag.code, 0) << flag.err;
+  EXPECT_EQ(flag.out, format.out);
+  EXPECT_EQ(json::parse(flag.out)["poses"].size(), 5u);
+  EXPECT_EQ(hestia({"waypoints", "kitchen", "bathroom", "--json", "--format", "json"}).out, format.out);
+  Result clash = hestia({"waypoints", "kitchen", "bathroom", "--json", "--format", "yaml"});
+  EXPECT_EQ(clash.code, 1);
+  EXPECT_NE(clash.err.find("hestia: error: --json and --format yaml disagree; use one"), std::string::npos)
+      << clash.err;
 }
 
 TEST_F(Cli, WaypointsYamlIsNav2Style) {
