@@ -751,10 +751,10 @@ TEST_F(StateStoreTest, EventsSinceAndLimit) {
   ASSERT_EQ(ev.size(), 5u);
   EXPECT_EQ(ev.front().time, 105.0);  // inclusive
   EXPECT_EQ(ev.front().seq, 6);
-  ev = s.events(105.5, 2);
+  ev = s.events(105.5, 2);  // the newest 2 of seq 7..10, still in seq order (issue #14)
   ASSERT_EQ(ev.size(), 2u);
-  EXPECT_EQ(ev[0].seq, 7);
-  EXPECT_EQ(ev[1].seq, 8);
+  EXPECT_EQ(ev[0].seq, 9);
+  EXPECT_EQ(ev[1].seq, 10);
   EXPECT_TRUE(s.events(1000.0).empty());
   EXPECT_TRUE(s.events(-1.0, 0).empty());
   EXPECT_EQ(s.events(std::numeric_limits<double>::lowest()).size(), 10u);
