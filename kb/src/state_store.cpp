@@ -989,7 +989,10 @@ std::vector<Event> StateStore::events(double since, std::size_t limit) const {
   if (std::isnan(since)) impl_->invalid("reading events", "since is NaN");
   const auto max = static_cast<std::size_t>(std::numeric_limits<std::int64_t>::max());
   return impl_->rows<Event>(
-      "SELECT seq, time, kind, subject, detail FROM event WHERE time >= ?1 ORDER BY seq LIMIT ?2", "reading events",
+      // The newest `limit` (seq DESC), handed back oldest first.
+      "SELECT seq, time, kind, subject, detail FROM (SELECT * FROM event WHERE time >= ?1 "
+      "ORDER BY seq DESC LIMIT ?2) ORDER BY seq",
+      "reading events",
       [](Stmt& q) { return Event{q.integer(0), q.real(1), q.text(2), q.text(3), q.text(4)}; },
       [&](Stmt& q) { q.bind(1, since).bind(2, static_cast<std::int64_t>(limit > max ? max : limit)); });
 }
