@@ -195,7 +195,7 @@ TEST_F(Loop, RouteJsonBreaksTheCostDown) {
   EXPECT_EQ(route_cost_text("kitchen", *plain), "cost 700");
 
   kb.set_door_state("door_four", "unknown", "test", 1.0);
-  kb.add_hazard({"basket", "obstacle", "corridor", "circle(3.0,0.0,0.3)", 1.0, "test", 1.0});
+  kb.add_hazard({"basket", "obstacle", "corridor", kb::hazard::Circle{3.0, 0.0, 0.3}, 1.0, "test", 1.0});
   auto r = kb::api::route(kb.engine(), "kitchen", "bedroom");
   ASSERT_TRUE(r);
   const auto j = route_json("kitchen", "bedroom", *r);
@@ -215,7 +215,7 @@ TEST_F(Loop, RouteJsonBreaksTheCostDown) {
   ASSERT_EQ(ignored->penalties.size(), 1u);
 
   // A hazard to avoid: no route, and the rules say which hazard is why.
-  kb.add_hazard({"wet", "spill", "corridor", "circle(3.0,0.0,0.3)", 1.0, "test", 1.0});
+  kb.add_hazard({"wet", "spill", "corridor", kb::hazard::Circle{3.0, 0.0, 0.3}, 1.0, "test", 1.0});
   EXPECT_FALSE(kb::api::route(kb.engine(), "kitchen", "bedroom"));
   EXPECT_EQ(kb::api::route_hazard_blockers(kb.engine(), "kitchen", "bedroom"), std::vector<std::string>{"wet"});
 }

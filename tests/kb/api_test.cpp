@@ -87,7 +87,7 @@ TEST_F(ApiTest, DoorsAndRoutes) {
 TEST_F(ApiTest, HazardsPeopleObjects) {
   EXPECT_EQ(api::shape_term(e(), "circle(4.0, 0.2, 0.3)").to_prolog(), "circle(4.0,0.2,0.3)");
   EXPECT_THROW(api::shape_term(e(), "circle(X, 0.2, 0.3)"), PrologError);
-  HazardRecord h{"bag1", "obstacle", "corridor", "circle(4.0, 0.2, 0.3)", 0.9, "test", 1.0};
+  HazardRecord h{"bag1", "obstacle", "corridor", hazard::Circle{4.0, 0.2, 0.3}, 0.9, "test", 1.0};
   EXPECT_NO_THROW(api::check_observed_hazard(e(), h));
   api::add_observed_hazard(e(), h);
   const auto observed = api::observed_hazards(e());
@@ -121,7 +121,7 @@ TEST_F(ApiTest, HazardsPeopleObjects) {
 // back exactly that.
 TEST_F(ApiTest, RobotStateSnapshotRestore) {
   api::set_door_state(e(), {"door_one", "closed", "test", 1.0});
-  api::add_observed_hazard(e(), {"bag1", "obstacle", "corridor", "circle(4.0, 0.2, 0.3)", 0.9, "test", 1.0});
+  api::add_observed_hazard(e(), {"bag1", "obstacle", "corridor", hazard::Circle{4.0, 0.2, 0.3}, 0.9, "test", 1.0});
   api::enroll_person(e(), "zoe", "Zoe");
   api::see_person(e(), {"zoe", "kitchen", 7.0, "test"});
   api::replace_objects(e(), {{"b", "box", "kitchen", 0, 0, 0, 1, 1, 1, 0, "", 0}});
