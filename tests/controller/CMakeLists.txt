@@ -1,6 +1,7 @@
 # End-to-end tests of the real `hestia` binary: exit codes, text, --json.
 add_executable(cli_e2e_tests cli_e2e_test.cpp house_test_e2e_test.cpp)
-target_link_libraries(cli_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json hestia_warnings)
+# hestia::kb: to write an observed hazard into a state file as perception would.
+target_link_libraries(cli_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json hestia::kb hestia_warnings)
 target_compile_definitions(cli_e2e_tests PRIVATE
   HESTIA_BIN="$<TARGET_FILE:hestia>"
   HESTIA_RULES_STATE_FILE="${HESTIA_RULES_STATE_FILE}"

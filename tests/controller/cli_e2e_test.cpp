@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "hestia/kb/state_store.hpp"
 #include "run_hestia.hpp"
 
 namespace {
@@ -116,6 +117,27 @@ TEST_F(Cli, NoRouteExitsTwoWithBlockers) {
   json j = json::parse(r.out);
   EXPECT_EQ(j, json::parse(R"({"error":"no_route","from":"living_room","to":"kitchen","blocked_by":["door_one"]})"));
   EXPECT_NE(r.err.find("blocked by door door_one"), std::string::npos) << r.err;
+}
+
+// A spill (a hazard kind routes keep out of) in the corridor, the only way
+// from the kitchen to the bedroom: the answer names it, not "not connected".
+TEST_F(Cli, NoRouteBecauseOfAnObservedHazardNamesIt) {
+  const fs::path db = dir_ / "state.db";
+  {
+    hestia::kb::StateStore store(db);
+    const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    store.put_hazard({"wet", "spill", "corridor", "circle(3.0,0.0,0.3)", 1.0, "test", now});
+  }
+  Result r = hestia({"route", "kitchen", "bedroom", "--state", db.string(), "--json"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(json::parse(r.out), json::parse(R"({"error":"no_route","from":"kitchen","to":"bedroom","blocked_by":[],
+      "hazards":[{"id":"wet","kind":"spill","room":"corridor"}]})"));
+  Result t = hestia({"route", "kitchen", "bedroom", "--state", db.string()});
+  EXPECT_EQ(t.code, 2);
+  EXPECT_NE(t.err.find("no route from kitchen to bedroom: blocked by the hazard wet (spill) in corridor"),
+            std::string::npos)
+      << t.err;
+  EXPECT_EQ(t.err.find("not connected"), std::string::npos) << t.err;
 }
 
 TEST_F(Cli, ClosedListTakesCommas) {

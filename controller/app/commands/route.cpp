@@ -38,7 +38,7 @@ int cmd_route(const RouteArgs& a, std::ostream& out, std::ostream& err) {
     const RouteAnswer r = find_route(e, a.from, a.to, Value::list(opts));
     if (c.json_mode()) out << r.to_json().dump() << "\n";
     if (!r.found) {
-      if (r.blocked_by.empty() && !a.avoid.empty() &&
+      if (r.blocked_by.empty() && r.hazards.empty() && !a.avoid.empty() &&
           e.holds("once(route(F, T, _, [closed(C)]))",
                   {{"F", Value::atom(a.from)}, {"T", Value::atom(a.to)}, {"C", atom_list(a.closed)}})) {
         std::string nodes;

@@ -286,8 +286,10 @@ struct Session::Impl {
       if (!r.found) {
         if (!json_mode())
           out << r.no_route_message(" (`why " + w[1] + " " + w[2] + "` explains)") << "\n";
-        ok({{"command", "route"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"found", false},
-            {"blocked_by", r.blocked_by}});
+        json j{{"command", "route"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"found", false},
+               {"blocked_by", r.blocked_by}};
+        if (!r.hazards.empty()) j["hazards"] = r.to_json()["hazards"];
+        ok(std::move(j));
         return;
       }
       if (!json_mode()) r.print_steps(out);

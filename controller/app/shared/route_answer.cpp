@@ -36,20 +36,39 @@ RouteAnswer find_route(kb::Engine& e, const std::string& from, const std::string
     r.actions = (*sol)["A"].as_atoms();
     r.directions = (*sol)["D"].as_atoms();
     r.cost = (*sol)["C"];
-  } else if (auto bl = e.first("route_blockers(F, T, B, O)", b)) {
-    r.blocked_by = (*bl)["B"].as_atoms();
+  } else if (auto ids = kb::api::route_hazard_blockers(e, from, to, options)) {
+    // Hazards first: route_blockers/4 keeps them out, so it would call
+    // the nodes "not connected" when a hazard is all that is in the way.
+    for (const kb::HazardRecord& h : kb::api::observed_hazards(e))
+      if (std::find(ids->begin(), ids->end(), h.id) != ids->end()) r.hazards.push_back(h);
+  } else if (auto bl = kb::api::route_blockers(e, from, to, options)) {
+    r.blocked_by = *bl;
   }
   return r;
 }
 
 json RouteAnswer::to_json() const {
-  if (!found) return {{"error", "no_route"}, {"from", from}, {"to", to}, {"blocked_by", blocked_by}};
+  if (!found) {
+    json j{{"error", "no_route"}, {"from", from}, {"to", to}, {"blocked_by", blocked_by}};
+    if (!hazards.empty()) {
+      json hs = json::array();
+      for (const auto& h : hazards) hs.push_back({{"id", h.id}, {"kind", h.kind}, {"room", h.room}});
+      j["hazards"] = std::move(hs);
+    }
+    return j;
+  }
   return {{"from", from},       {"to", to},           {"path", path},
           {"actions", actions}, {"directions", directions}, {"cost", controller::to_json(cost)}};
 }
 
 std::string RouteAnswer::no_route_message(const std::string& advice) const {
   std::string m = "no route from " + from + " to " + to;
+  if (!hazards.empty()) {
+    m += hazards.size() > 1 ? ": blocked by the hazards " : ": blocked by the hazard ";
+    for (std::size_t i = 0; i < hazards.size(); ++i)
+      m += (i ? ", " : "") + hazards[i].id + " (" + hazards[i].kind + ") in " + hazards[i].room;
+    return m + ", which routes keep out of";
+  }
   if (blocked_by.empty()) return m + ": they are not connected, even with every door open";
   m += blocked_by.size() > 1 ? ": blocked by doors " : ": blocked by door ";
   for (std::size_t i = 0; i < blocked_by.size(); ++i) m += (i ? ", " : "") + blocked_by[i];

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "hestia/kb/api.hpp"
 #include "hestia/kb/engine.hpp"
 #include "hestia/kb/value.hpp"
 
@@ -23,11 +24,16 @@ struct RouteAnswer {
   std::vector<std::string> path, actions, directions;  // when found
   kb::Value cost;                                      // when found
   std::vector<std::string> blocked_by;                 // when not found
+  // When not found only because of observed hazards to avoid on the way
+  // (route_hazard_blockers/4): those hazards, blocked_by then [].
+  std::vector<kb::HazardRecord> hazards;
 
   // {"from","to","path","actions","directions","cost"} (what `hestia route
-  // --json` prints), or {"error":"no_route","from","to","blocked_by"}.
+  // --json` prints), or {"error":"no_route","from","to","blocked_by"},
+  // with "hazards":[{"id","kind","room"}] when hazards are why.
   json to_json() const;
-  // "no route from A to B: blocked by door D" or "...: they are not
+  // "no route from A to B: blocked by door D", "...: blocked by the hazard
+  // H (spill) in corridor, which routes avoid" or "...: they are not
   // connected, even with every door open". `advice` follows a list of doors.
   std::string no_route_message(const std::string& advice) const;
   // "A -> B: cost C, N steps" and one numbered line per step.
