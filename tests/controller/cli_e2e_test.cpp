@@ -91,7 +91,9 @@ TEST_F(Cli, RouteJsonIsExactlyOneObject) {
   Result r = hestia({"route", "kitchen", "bedroom", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   json j = json::parse(r.out);  // throws (fails the test) on trailing text
-  EXPECT_EQ(j.size(), 6u);
+  EXPECT_EQ(j.size(), 8u);  // route_json(): distance and penalties too
+  EXPECT_EQ(j["distance"], 700);
+  EXPECT_EQ(j["penalties"], json::array());
   EXPECT_EQ(j["from"], "kitchen");
   EXPECT_EQ(j["to"], "bedroom");
   EXPECT_EQ(j["path"].get<std::vector<std::string>>(), kKitchenBedroom);
@@ -138,6 +140,30 @@ TEST_F(Cli, NoRouteBecauseOfAnObservedHazardNamesIt) {
             std::string::npos)
       << t.err;
   EXPECT_EQ(t.err.find("not connected"), std::string::npos) << t.err;
+}
+
+// An obstacle (passed at a penalty) in the corridor: --json gives the
+// breakdown as route_json(), the text says what the extra cost is for.
+TEST_F(Cli, RoutePastAnObservedHazardShowsItsPenalty) {
+  const fs::path db = dir_ / "state.db";
+  {
+    hestia::kb::StateStore store(db);
+    const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    store.put_hazard({"basket", "obstacle", "corridor", "circle(3.0,0.0,0.3)", 1.0, "test", now});
+  }
+  Result r = hestia({"route", "kitchen", "bedroom", "--state", db.string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_EQ(j["cost"], 900);
+  EXPECT_EQ(j["distance"], 700);
+  EXPECT_EQ(j["penalties"], json::parse(R"([{"kind":"hazard","node":"corridor","hazard":"basket",
+      "hazard_kind":"obstacle","cost":200}])"));
+  Result t = hestia({"route", "kitchen", "bedroom", "--state", db.string()});
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("kitchen -> bedroom: cost 900, 7 steps"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("cost 900: 700 distance + 200 for the hazard basket (obstacle) in corridor"),
+            std::string::npos)
+      << t.out;
 }
 
 TEST_F(Cli, ClosedListTakesCommas) {

@@ -145,6 +145,8 @@ TEST_F(Console, OneJsonObjectPerCommand) {
   ASSERT_EQ(o.size(), 7u) << r.out;
   EXPECT_EQ(o[0]["command"], "route");
   EXPECT_EQ(o[0]["cost"], 700);
+  EXPECT_EQ(o[0]["distance"], 700);  // route_json(), as `hestia route --json`
+  EXPECT_EQ(o[0]["penalties"], nlohmann::json::array());
   EXPECT_EQ(o[0]["path"].size(), 8u);
   EXPECT_EQ(o[1]["doors"].size(), 4u);
   EXPECT_EQ(o[1]["doors"][0]["door"], "door_four");

@@ -51,7 +51,7 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
       if (c.json_mode()) out << r.to_json().dump() << "\n";
       return kNoAnswer;
     }
-    path = r.path;
+    path = r.route.path;
     route = r.to_json();
   } catch (const kb::PrologError& pe) {
     c.fail(pe);

@@ -293,8 +293,9 @@ struct Session::Impl {
         return;
       }
       if (!json_mode()) r.print_steps(out);
-      ok({{"command", "route"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"found", true}, {"path", r.path},
-          {"actions", r.actions}, {"directions", r.directions}, {"cost", to_json(r.cost)}});
+      json j{{"command", "route"}, {"ok", true}, {"found", true}};
+      j.update(r.to_json());  // route_json(): the same route object as `hestia route --json`
+      ok(std::move(j));
     } catch (const kb::PrologError& e) {
       prolog_fail("route", e);
     }
@@ -306,7 +307,7 @@ struct Session::Impl {
     try {
       if (auto sol = engine().first("route(F, T, route(_, _, _, C))", b)) {
         if (!json_mode())
-          out << w[2] << " can be reached from " << w[1] << " (cost " << number_text((*sol)["C"])
+          out << w[2] << " can be reached from " << w[1] << " (cost " << cost_number_text((*sol)["C"])
               << "): nothing blocks it\n";
         ok({{"command", "why"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"reachable", true},
             {"blocking", json::array()}, {"fixes", json::array()}});
@@ -355,7 +356,7 @@ struct Session::Impl {
         for (std::size_t i = 0; i < s.size(); ++i) list += (i ? (i + 1 == s.size() ? " and " : ", ") : "") + s[i];
         if (!json_mode()) {
           out << "  fix: open " << paint(list, "1");
-          if (r) out << " -> a route of cost " << number_text((*r)["C"]);
+          if (r) out << " -> a route of cost " << cost_number_text((*r)["C"]);
           out << "   (e.g. `open " << s[0] << "`)\n";
         }
         json fx{{"open", s}};

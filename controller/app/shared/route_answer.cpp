@@ -4,20 +4,10 @@
 #include <algorithm>
 #include <iomanip>
 #include <ostream>
-#include <sstream>
-
-#include "json_value.hpp"
 
 namespace hestia::controller {
 
 using kb::Value;
-
-std::string number_text(const Value& v) {
-  if (v.kind() == Value::Kind::Integer) return std::to_string(v.as_int());
-  std::ostringstream s;
-  s << v.as_double();
-  return s.str();
-}
 
 std::string action_phrase(const std::string& a) {
   if (a == "cd") return "cross the door";
@@ -29,13 +19,9 @@ RouteAnswer find_route(kb::Engine& e, const std::string& from, const std::string
   RouteAnswer r;
   r.from = from;
   r.to = to;
-  const kb::Bindings b{{"F", Value::atom(from)}, {"T", Value::atom(to)}, {"O", options}};
-  if (auto sol = e.first("route(F, T, route(P, A, D, C), O)", b)) {
+  if (auto route = kb::api::route(e, from, to, options)) {
     r.found = true;
-    r.path = (*sol)["P"].as_atoms();
-    r.actions = (*sol)["A"].as_atoms();
-    r.directions = (*sol)["D"].as_atoms();
-    r.cost = (*sol)["C"];
+    r.route = std::move(*route);
   } else if (auto ids = kb::api::route_hazard_blockers(e, from, to, options)) {
     // Hazards first: route_blockers/4 keeps them out, so it would call
     // the nodes "not connected" when a hazard is all that is in the way.
@@ -57,8 +43,7 @@ json RouteAnswer::to_json() const {
     }
     return j;
   }
-  return {{"from", from},       {"to", to},           {"path", path},
-          {"actions", actions}, {"directions", directions}, {"cost", controller::to_json(cost)}};
+  return route_json(from, to, route);
 }
 
 std::string RouteAnswer::no_route_message(const std::string& advice) const {
@@ -76,7 +61,8 @@ std::string RouteAnswer::no_route_message(const std::string& advice) const {
 }
 
 void RouteAnswer::print_steps(std::ostream& out) const {
-  out << from << " -> " << to << ": cost " << number_text(cost) << ", " << actions.size()
+  const auto& [path, actions, directions, cost, penalties] = route;
+  out << from << " -> " << to << ": cost " << cost_number_text(cost) << ", " << actions.size()
       << (actions.size() == 1 ? " step" : " steps") << "\n";
   std::size_t w = 4;
   for (const auto& n : path) w = std::max(w, n.size());
@@ -84,6 +70,7 @@ void RouteAnswer::print_steps(std::ostream& out) const {
     out << "  " << std::setw(2) << i + 1 << ". " << std::left << std::setw(static_cast<int>(w)) << path[i] << "  "
         << std::setw(5) << directions[i] << "  " << std::setw(19) << action_phrase(actions[i]) << "  -> "
         << path[i + 1] << std::right << "\n";
+  if (!penalties.empty()) out << "  " << route_cost_text(from, route) << "\n";
 }
 
 }  // namespace hestia::controller

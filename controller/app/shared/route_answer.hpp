@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "hestia/controller/route.hpp"
 #include "hestia/kb/api.hpp"
 #include "hestia/kb/engine.hpp"
 #include "hestia/kb/value.hpp"
@@ -21,22 +22,22 @@ using json = nlohmann::ordered_json;
 struct RouteAnswer {
   std::string from, to;
   bool found = false;
-  std::vector<std::string> path, actions, directions;  // when found
-  kb::Value cost;                                      // when found
-  std::vector<std::string> blocked_by;                 // when not found
+  kb::api::Route route;                 // when found, with its cost's breakdown
+  std::vector<std::string> blocked_by;  // when not found
   // When not found only because of observed hazards to avoid on the way
   // (route_hazard_blockers/4): those hazards, blocked_by then [].
   std::vector<kb::HazardRecord> hazards;
 
-  // {"from","to","path","actions","directions","cost"} (what `hestia route
-  // --json` prints), or {"error":"no_route","from","to","blocked_by"},
+  // route_json() (what `hestia route --json` prints), or
+  // {"error":"no_route","from","to","blocked_by"},
   // with "hazards":[{"id","kind","room"}] when hazards are why.
   json to_json() const;
   // "no route from A to B: blocked by door D", "...: blocked by the hazard
   // H (spill) in corridor, which routes avoid" or "...: they are not
   // connected, even with every door open". `advice` follows a list of doors.
   std::string no_route_message(const std::string& advice) const;
-  // "A -> B: cost C, N steps" and one numbered line per step.
+  // "A -> B: cost C, N steps", one numbered line per step and, when the
+  // cost has penalties, its breakdown (route_cost_text()).
   void print_steps(std::ostream& out) const;
 };
 
@@ -45,8 +46,6 @@ struct RouteAnswer {
 RouteAnswer find_route(kb::Engine& engine, const std::string& from, const std::string& to,
                        const kb::Value& options = kb::Value::list({}));
 
-// A cost as people read it: 700, or 700.5.
-std::string number_text(const kb::Value& v);
 // What the robot does for a Table 4.1 action: cd, fc.
 std::string action_phrase(const std::string& action);
 
