@@ -45,6 +45,16 @@ class Cli : public ::testing::Test {
     return p;
   }
 
+  // A state file holding one hazard observed just now in the corridor, as
+  // perception writes it.
+  fs::path state_with_corridor_hazard(const std::string& id, const std::string& kind) {
+    const fs::path db = dir_ / "state.db";
+    hestia::kb::StateStore store(db);
+    const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    store.put_hazard({id, kind, "corridor", "circle(3.0,0.0,0.3)", 1.0, "test", now});
+    return db;
+  }
+
   fs::path dir_;
 };
 
@@ -124,12 +134,7 @@ TEST_F(Cli, NoRouteExitsTwoWithBlockers) {
 // A spill (a hazard kind routes keep out of) in the corridor, the only way
 // from the kitchen to the bedroom: the answer names it, not "not connected".
 TEST_F(Cli, NoRouteBecauseOfAnObservedHazardNamesIt) {
-  const fs::path db = dir_ / "state.db";
-  {
-    hestia::kb::StateStore store(db);
-    const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-    store.put_hazard({"wet", "spill", "corridor", "circle(3.0,0.0,0.3)", 1.0, "test", now});
-  }
+  const fs::path db = state_with_corridor_hazard("wet", "spill");
   Result r = hestia({"route", "kitchen", "bedroom", "--state", db.string(), "--json"});
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(json::parse(r.out), json::parse(R"({"error":"no_route","from":"kitchen","to":"bedroom","blocked_by":[],
@@ -145,12 +150,7 @@ TEST_F(Cli, NoRouteBecauseOfAnObservedHazardNamesIt) {
 // An obstacle (passed at a penalty) in the corridor: --json gives the
 // breakdown as route_json(), the text says what the extra cost is for.
 TEST_F(Cli, RoutePastAnObservedHazardShowsItsPenalty) {
-  const fs::path db = dir_ / "state.db";
-  {
-    hestia::kb::StateStore store(db);
-    const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-    store.put_hazard({"basket", "obstacle", "corridor", "circle(3.0,0.0,0.3)", 1.0, "test", now});
-  }
+  const fs::path db = state_with_corridor_hazard("basket", "obstacle");
   Result r = hestia({"route", "kitchen", "bedroom", "--state", db.string(), "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   json j = json::parse(r.out);
