@@ -16,6 +16,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "hestia/kb/state_store.hpp"
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -156,6 +158,51 @@ TEST_F(Console, OneJsonObjectPerCommand) {
   EXPECT_EQ(o[5]["solutions"][0]["C"], 400);
   EXPECT_EQ(o[6]["command"], "quit");
   for (const auto& j : o) EXPECT_TRUE(j["ok"].get<bool>()) << j;
+}
+
+// door_four, on the only way to the bedroom, in state unknown: the route
+// costs more, and `why` says what for and what to do.
+TEST_F(Console, WhyExplainsTheCostOfAnUnknownDoor) {
+  const auto set = hestia::testing::run_program(
+      HESTIA_BIN, {"door", "unknown", "door_four", "--state", (dir_ / "state.db").string()}, dir_);
+  ASSERT_EQ(set.code, 0) << set.err;
+  ConsoleRun t = console("why kitchen bedroom\n");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("bedroom can be reached from kitchen: cost 800: 700 distance + 100 for door_four, whose "
+                       "state is unknown; `open door_four` if it is open"),
+            std::string::npos)
+      << t.out;
+  ConsoleRun j = console("why kitchen bedroom\n", {"--json"});
+  ASSERT_EQ(j.code, 0) << j.err;
+  auto o = j.objects();
+  ASSERT_EQ(o.size(), 1u) << j.out;
+  EXPECT_EQ(o[0]["cost"], 800);
+  EXPECT_EQ(o[0]["distance"], 700);
+  EXPECT_EQ(o[0]["penalties"], json::parse(R"([{"kind":"unknown_door","node":"door_four","cost":100}])"));
+}
+
+// A spill (routes keep out of it) in the corridor: `why` names the hazard,
+// not doors, and does not call the rooms unconnected.
+TEST_F(Console, WhyNamesTheHazardInTheWay) {
+  {
+    hestia::kb::StateStore store(dir_ / "state.db");
+    const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    store.put_hazard({"wet", "spill", "corridor", "circle(3.0,0.0,0.3)", 1.0, "test", now});
+  }
+  ConsoleRun t = console("why kitchen bedroom\n");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("no route from kitchen to bedroom: blocked by the hazard wet (spill) in corridor"),
+            std::string::npos)
+      << t.out;
+  EXPECT_EQ(t.out.find("not connected"), std::string::npos) << t.out;
+  ConsoleRun j = console("why kitchen bedroom\nroute kitchen bedroom\n", {"--json"});
+  ASSERT_EQ(j.code, 0) << j.err;
+  auto o = j.objects();
+  ASSERT_EQ(o.size(), 2u) << j.out;
+  EXPECT_EQ(o[0]["reachable"], false);
+  EXPECT_EQ(o[0]["hazards"], json::parse(R"([{"id":"wet","kind":"spill","room":"corridor"}])"));
+  EXPECT_EQ(o[1]["found"], false);
+  EXPECT_EQ(o[1]["hazards"][0]["id"], "wet");
 }
 
 TEST_F(Console, CloseWhyOpenPersistThroughTheStateStore) {

@@ -305,12 +305,31 @@ struct Session::Impl {
     if (!args_ok("why", w, 2)) return;
     const kb::Bindings b{{"F", Value::atom(w[1])}, {"T", Value::atom(w[2])}};
     try {
-      if (auto sol = engine().first("route(F, T, route(_, _, _, C))", b)) {
-        if (!json_mode())
-          out << w[2] << " can be reached from " << w[1] << " (cost " << cost_number_text((*sol)["C"])
+      if (auto route = kb::api::route(engine(), w[1], w[2])) {
+        // A route that costs more than its distance: say what for, and how
+        // an unknown door's penalty goes away.
+        if (!json_mode() && route->penalties.empty())
+          out << w[2] << " can be reached from " << w[1] << " (cost " << cost_number_text(route->cost)
               << "): nothing blocks it\n";
+        if (!json_mode() && !route->penalties.empty()) {
+          out << w[2] << " can be reached from " << w[1] << ": " << route_cost_text(w[1], *route);
+          for (const auto& p : route->penalties)
+            if (p.kind == kb::api::RoutePenalty::Kind::UnknownDoor)
+              out << "; `open " << p.node << "` if it is open";
+          out << "\n";
+        }
+        const json rj = route_json(w[1], w[2], *route);
         ok({{"command", "why"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"reachable", true},
+            {"cost", rj["cost"]}, {"distance", rj["distance"]}, {"penalties", rj["penalties"]},
             {"blocking", json::array()}, {"fixes", json::array()}});
+        return;
+      }
+      if (const RouteAnswer r = find_route(engine(), w[1], w[2]); !r.hazards.empty()) {
+        // No door would help: observed hazards to avoid are in the way.
+        if (!json_mode()) out << r.no_route_message("") << "\n";
+        ok({{"command", "why"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"reachable", false},
+            {"connected", true}, {"hazards", r.to_json()["hazards"]}, {"blocking", json::array()},
+            {"fixes", json::array()}});
         return;
       }
       std::vector<std::vector<std::string>> sets;
