@@ -51,7 +51,7 @@ class Cli : public ::testing::Test {
     const fs::path db = dir_ / "state.db";
     hestia::kb::StateStore store(db);
     const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-    store.put_hazard({id, kind, "corridor", "circle(3.0,0.0,0.3)", 1.0, "test", now});
+    store.put_hazard({id, kind, "corridor", hestia::kb::hazard::Circle{3.0, 0.0, 0.3}, 1.0, "test", now});
     return db;
   }
 
@@ -300,7 +300,13 @@ TEST_F(Cli, DoorCloseIsDurableAndRouteHonoursIt) {
 
 TEST_F(Cli, DoorDefaultStateFileUnderXdgDataHome) {
   ASSERT_EQ(hestia({"door", "unknown", "door_two"}).code, 0);
-  EXPECT_TRUE(fs::exists(dir_ / "xdg" / "hestia" / "state.db"));
+  // The default house's own file: houses/thesis_house-<hash>/state.db.
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir_ / "xdg" / "hestia" / "houses")) files.push_back(e.path());
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_EQ(files[0].filename().string().rfind("thesis_house-", 0), 0u) << files[0];
+  EXPECT_TRUE(fs::exists(files[0] / "state.db"));
+  EXPECT_FALSE(fs::exists(dir_ / "xdg" / "hestia" / "state.db"));
   Result s = hestia({"state", "--json"});
   ASSERT_EQ(s.code, 0) << s.err;
   bool found = false;
@@ -317,7 +323,7 @@ TEST_F(Cli, DoorDefaultStateFileUnderXdgDataHome) {
 TEST_F(Cli, ReadOnlyCommandsDoNotCreateTheStateFile) {
   EXPECT_EQ(hestia({"route", "kitchen", "bedroom"}).code, 0);
   EXPECT_EQ(hestia({"state"}).code, 0);
-  EXPECT_FALSE(fs::exists(dir_ / "xdg" / "hestia" / "state.db"));
+  EXPECT_FALSE(fs::exists(dir_ / "xdg" / "hestia"));
 }
 
 TEST_F(Cli, DoorUnknownNameWritesNothing) {

@@ -187,7 +187,7 @@ TEST_F(Console, WhyNamesTheHazardInTheWay) {
   {
     hestia::kb::StateStore store(dir_ / "state.db");
     const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-    store.put_hazard({"wet", "spill", "corridor", "circle(3.0,0.0,0.3)", 1.0, "test", now});
+    store.put_hazard({"wet", "spill", "corridor", hestia::kb::hazard::Circle{3.0, 0.0, 0.3}, 1.0, "test", now});
   }
   ConsoleRun t = console("why kitchen bedroom\n");
   ASSERT_EQ(t.code, 0) << t.err;

@@ -8,6 +8,7 @@
 #include "command.hpp"
 #include "subcommand.hpp"
 #include "hazard_shapes.hpp"
+#include "hestia/kb/hazard_shape_json.hpp"
 #include "time_text.hpp"
 
 #include <cmath>
@@ -49,10 +50,7 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
     if (const kb::StateStore* store = kb.store()) {
       for (const kb::HazardRecord& h : store->hazards()) {
         json j{{"id", h.id}, {"kind", h.kind}, {"room", h.room}, {"origin", "observed"}, {"source", h.source}};
-        if (auto shape = parse_shape(e, h.shape))
-          j.update(shape_json(*shape));
-        else
-          j.update(json{{"shape", "other"}, {"term", h.shape}});
+        j.update(kb::shape_to_json(h.shape));
         j["confidence"] = h.confidence;
         j["time"] = h.time;
         j["age_s"] = now - h.time;

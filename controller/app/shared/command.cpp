@@ -24,7 +24,7 @@ void add_kb_options(CLI::App* cmd, KbOptions& o) {
       ->allow_extra_args(false);
   cmd->add_option("--state", o.state,
                   "state file of the robot's door states, hazards and sightings "
-                  "(default: $XDG_DATA_HOME/hestia/state.db)");
+                  "(default: the house's own, $XDG_DATA_HOME/hestia/houses/<folder>-<hash>/state.db)");
   cmd->add_flag("--json", o.json, "print the answer as one JSON value");
 }
 
@@ -40,7 +40,7 @@ json diagnostic_json(const kb::Diagnostic& d) {
   return {{"file", d.file},
           {"line", d.line},
           {"col", d.column},
-          {"severity", d.severity == kb::Diagnostic::Severity::Error ? "error" : "warning"},
+          {"severity", kb::Diagnostic::severity_name(d.severity)},
           {"code", d.code},
           {"message", d.message}};
 }
@@ -51,7 +51,8 @@ kb::KnowledgeBase& Command::kb(bool writes) {
   opt.facts.assign(o_.facts.begin(), o_.facts.end());
   opt.read_only = !writes;
   try {
-    opt.state = o_.state.empty() ? kb::StateStore::default_path() : std::filesystem::path(o_.state);
+    opt.state = o_.state;
+    opt.default_state = true;  // without --state: the house's own state file
     kb_ = std::make_unique<kb::KnowledgeBase>(opt);
   } catch (const kb::FactsError& fe) {
     json diags = json::array();

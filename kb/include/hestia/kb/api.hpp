@@ -104,17 +104,17 @@ void set_door_state(Engine& e, const DoorRecord& d);  // api:set_door_state/4
 
 struct HazardZone {
   std::string id, kind, room;
-  Value shape;         // circle(X, Y, R) or polygon([point(X, Y), ...]), metres
+  Value shape;         // the term; shape_from_term() (hazard_shape.hpp) makes it a HazardShape
   std::string origin;  // marked (facts) or observed (robot)
 };
 std::vector<HazardZone> hazard_zones(Engine& e);     // api:hazard_zone/5
 std::vector<HazardZone> marked_hazards(Engine& e);   // api:hazard/4 (origin "marked")
-std::vector<HazardRecord> observed_hazards(Engine& e);  // api:observed_hazard/5 (shape as Prolog text)
+std::vector<HazardRecord> observed_hazards(Engine& e);  // api:observed_hazard/5 (source and time empty)
 // The shape term written in `text` (api:shape_term/2). Throws PrologError
 // syntax_error or instantiation_error.
 Value shape_term(Engine& e, const std::string& text);
 // Throws what add_observed_hazard would, changing nothing:
-// api:check_observed_hazard/5 (the shape is read with shape_term()).
+// api:check_observed_hazard/5 (the shape as to_term(), hazard_shape.hpp).
 void check_observed_hazard(Engine& e, const HazardRecord& h);
 void add_observed_hazard(Engine& e, const HazardRecord& h);  // api:add_observed_hazard/5
 // Removes the observed hazard `id`; nothing if there is none:
