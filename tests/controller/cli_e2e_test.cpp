@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "hestia/kb/state_store.hpp"
 #include "run_hestia.hpp"
 
 namespace {
@@ -42,6 +43,16 @@ class Cli : public ::testing::Test {
     fs::path p = dir_ / name;
     std::ofstream(p) << text;
     return p;
+  }
+
+  // A state file holding one hazard observed just now in the corridor, as
+  // perception writes it.
+  fs::path state_with_corridor_hazard(const std::string& id, const std::string& kind) {
+    const fs::path db = dir_ / "state.db";
+    hestia::kb::StateStore store(db);
+    const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    store.put_hazard({id, kind, "corridor", hestia::kb::hazard::Circle{3.0, 0.0, 0.3}, 1.0, "test", now});
+    return db;
   }
 
   fs::path dir_;
@@ -90,7 +101,9 @@ TEST_F(Cli, RouteJsonIsExactlyOneObject) {
   Result r = hestia({"route", "kitchen", "bedroom", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   json j = json::parse(r.out);  // throws (fails the test) on trailing text
-  EXPECT_EQ(j.size(), 6u);
+  EXPECT_EQ(j.size(), 8u);  // route_json(): distance and penalties too
+  EXPECT_EQ(j["distance"], 700);
+  EXPECT_EQ(j["penalties"], json::array());
   EXPECT_EQ(j["from"], "kitchen");
   EXPECT_EQ(j["to"], "bedroom");
   EXPECT_EQ(j["path"].get<std::vector<std::string>>(), kKitchenBedroom);
@@ -116,6 +129,41 @@ TEST_F(Cli, NoRouteExitsTwoWithBlockers) {
   json j = json::parse(r.out);
   EXPECT_EQ(j, json::parse(R"({"error":"no_route","from":"living_room","to":"kitchen","blocked_by":["door_one"]})"));
   EXPECT_NE(r.err.find("blocked by door door_one"), std::string::npos) << r.err;
+}
+
+// A spill (a hazard kind routes keep out of) in the corridor, the only way
+// from the kitchen to the bedroom: the answer names it, not "not connected".
+TEST_F(Cli, NoRouteBecauseOfAnObservedHazardNamesIt) {
+  const fs::path db = state_with_corridor_hazard("wet", "spill");
+  Result r = hestia({"route", "kitchen", "bedroom", "--state", db.string(), "--json"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(json::parse(r.out), json::parse(R"({"error":"no_route","from":"kitchen","to":"bedroom","blocked_by":[],
+      "hazards":[{"id":"wet","kind":"spill","room":"corridor"}]})"));
+  Result t = hestia({"route", "kitchen", "bedroom", "--state", db.string()});
+  EXPECT_EQ(t.code, 2);
+  EXPECT_NE(t.err.find("no route from kitchen to bedroom: blocked by the hazard wet (spill) in corridor"),
+            std::string::npos)
+      << t.err;
+  EXPECT_EQ(t.err.find("not connected"), std::string::npos) << t.err;
+}
+
+// An obstacle (passed at a penalty) in the corridor: --json gives the
+// breakdown as route_json(), the text says what the extra cost is for.
+TEST_F(Cli, RoutePastAnObservedHazardShowsItsPenalty) {
+  const fs::path db = state_with_corridor_hazard("basket", "obstacle");
+  Result r = hestia({"route", "kitchen", "bedroom", "--state", db.string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_EQ(j["cost"], 900);
+  EXPECT_EQ(j["distance"], 700);
+  EXPECT_EQ(j["penalties"], json::parse(R"([{"kind":"hazard","node":"corridor","hazard":"basket",
+      "hazard_kind":"obstacle","cost":200}])"));
+  Result t = hestia({"route", "kitchen", "bedroom", "--state", db.string()});
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("kitchen -> bedroom: cost 900, 7 steps"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("cost 900: 700 distance + 200 for the hazard basket (obstacle) in corridor"),
+            std::string::npos)
+      << t.out;
 }
 
 TEST_F(Cli, ClosedListTakesCommas) {

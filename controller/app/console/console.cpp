@@ -287,13 +287,16 @@ struct Session::Impl {
       if (!r.found) {
         if (!json_mode())
           out << r.no_route_message(" (`why " + w[1] + " " + w[2] + "` explains)") << "\n";
-        ok({{"command", "route"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"found", false},
-            {"blocked_by", r.blocked_by}});
+        json j{{"command", "route"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"found", false},
+               {"blocked_by", r.blocked_by}};
+        if (!r.hazards.empty()) j["hazards"] = r.to_json()["hazards"];
+        ok(std::move(j));
         return;
       }
       if (!json_mode()) r.print_steps(out);
-      ok({{"command", "route"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"found", true}, {"path", r.path},
-          {"actions", r.actions}, {"directions", r.directions}, {"cost", to_json(r.cost)}});
+      json j{{"command", "route"}, {"ok", true}, {"found", true}};
+      j.update(r.to_json());  // route_json(): the same route object as `hestia route --json`
+      ok(std::move(j));
     } catch (const kb::PrologError& e) {
       prolog_fail("route", e);
     }
@@ -303,12 +306,31 @@ struct Session::Impl {
     if (!args_ok("why", w, 2)) return;
     const kb::Bindings b{{"F", Value::atom(w[1])}, {"T", Value::atom(w[2])}};
     try {
-      if (auto sol = engine().first("route(F, T, route(_, _, _, C))", b)) {
-        if (!json_mode())
-          out << w[2] << " can be reached from " << w[1] << " (cost " << number_text((*sol)["C"])
+      if (auto route = kb::api::route(engine(), w[1], w[2])) {
+        // A route that costs more than its distance: say what for, and how
+        // an unknown door's penalty goes away.
+        if (!json_mode() && route->penalties.empty())
+          out << w[2] << " can be reached from " << w[1] << " (cost " << cost_number_text(route->cost)
               << "): nothing blocks it\n";
+        if (!json_mode() && !route->penalties.empty()) {
+          out << w[2] << " can be reached from " << w[1] << ": " << route_cost_text(w[1], *route);
+          for (const auto& p : route->penalties)
+            if (p.kind == kb::api::RoutePenalty::Kind::UnknownDoor)
+              out << "; `open " << p.node << "` if it is open";
+          out << "\n";
+        }
+        const json rj = route_json(w[1], w[2], *route);
         ok({{"command", "why"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"reachable", true},
+            {"cost", rj["cost"]}, {"distance", rj["distance"]}, {"penalties", rj["penalties"]},
             {"blocking", json::array()}, {"fixes", json::array()}});
+        return;
+      }
+      if (const RouteAnswer r = find_route(engine(), w[1], w[2]); !r.hazards.empty()) {
+        // No door would help: observed hazards to avoid are in the way.
+        if (!json_mode()) out << r.no_route_message("") << "\n";
+        ok({{"command", "why"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"reachable", false},
+            {"connected", true}, {"hazards", r.to_json()["hazards"]}, {"blocking", json::array()},
+            {"fixes", json::array()}});
         return;
       }
       std::vector<std::vector<std::string>> sets;
@@ -354,7 +376,7 @@ struct Session::Impl {
         for (std::size_t i = 0; i < s.size(); ++i) list += (i ? (i + 1 == s.size() ? " and " : ", ") : "") + s[i];
         if (!json_mode()) {
           out << "  fix: open " << paint(list, "1");
-          if (r) out << " -> a route of cost " << number_text((*r)["C"]);
+          if (r) out << " -> a route of cost " << cost_number_text((*r)["C"]);
           out << "   (e.g. `open " << s[0] << "`)\n";
         }
         json fx{{"open", s}};

@@ -4,20 +4,10 @@
 #include <algorithm>
 #include <iomanip>
 #include <ostream>
-#include <sstream>
-
-#include "json_value.hpp"
 
 namespace hestia::controller {
 
 using kb::Value;
-
-std::string number_text(const Value& v) {
-  if (v.kind() == Value::Kind::Integer) return std::to_string(v.as_int());
-  std::ostringstream s;
-  s << v.as_double();
-  return s.str();
-}
 
 std::string action_phrase(const std::string& a) {
   if (a == "cd") return "cross the door";
@@ -29,27 +19,41 @@ RouteAnswer find_route(kb::Engine& e, const std::string& from, const std::string
   RouteAnswer r;
   r.from = from;
   r.to = to;
-  const kb::Bindings b{{"F", Value::atom(from)}, {"T", Value::atom(to)}, {"O", options}};
-  if (auto sol = e.first("route(F, T, route(P, A, D, C), O)", b)) {
+  if (auto route = kb::api::route(e, from, to, options)) {
     r.found = true;
-    r.path = (*sol)["P"].as_atoms();
-    r.actions = (*sol)["A"].as_atoms();
-    r.directions = (*sol)["D"].as_atoms();
-    r.cost = (*sol)["C"];
-  } else if (auto bl = e.first("route_blockers(F, T, B, O)", b)) {
-    r.blocked_by = (*bl)["B"].as_atoms();
+    r.route = std::move(*route);
+  } else if (auto ids = kb::api::route_hazard_blockers(e, from, to, options)) {
+    // Hazards first: route_blockers/4 keeps them out, so it would call
+    // the nodes "not connected" when a hazard is all that is in the way.
+    for (const kb::HazardRecord& h : kb::api::observed_hazards(e))
+      if (std::find(ids->begin(), ids->end(), h.id) != ids->end()) r.hazards.push_back(h);
+  } else if (auto bl = kb::api::route_blockers(e, from, to, options)) {
+    r.blocked_by = *bl;
   }
   return r;
 }
 
 json RouteAnswer::to_json() const {
-  if (!found) return {{"error", "no_route"}, {"from", from}, {"to", to}, {"blocked_by", blocked_by}};
-  return {{"from", from},       {"to", to},           {"path", path},
-          {"actions", actions}, {"directions", directions}, {"cost", controller::to_json(cost)}};
+  if (!found) {
+    json j{{"error", "no_route"}, {"from", from}, {"to", to}, {"blocked_by", blocked_by}};
+    if (!hazards.empty()) {
+      json hs = json::array();
+      for (const auto& h : hazards) hs.push_back({{"id", h.id}, {"kind", h.kind}, {"room", h.room}});
+      j["hazards"] = std::move(hs);
+    }
+    return j;
+  }
+  return route_json(from, to, route);
 }
 
 std::string RouteAnswer::no_route_message(const std::string& advice) const {
   std::string m = "no route from " + from + " to " + to;
+  if (!hazards.empty()) {
+    m += hazards.size() > 1 ? ": blocked by the hazards " : ": blocked by the hazard ";
+    for (std::size_t i = 0; i < hazards.size(); ++i)
+      m += (i ? ", " : "") + hazards[i].id + " (" + hazards[i].kind + ") in " + hazards[i].room;
+    return m + ", which routes keep out of";
+  }
   if (blocked_by.empty()) return m + ": they are not connected, even with every door open";
   m += blocked_by.size() > 1 ? ": blocked by doors " : ": blocked by door ";
   for (std::size_t i = 0; i < blocked_by.size(); ++i) m += (i ? ", " : "") + blocked_by[i];
@@ -57,7 +61,8 @@ std::string RouteAnswer::no_route_message(const std::string& advice) const {
 }
 
 void RouteAnswer::print_steps(std::ostream& out) const {
-  out << from << " -> " << to << ": cost " << number_text(cost) << ", " << actions.size()
+  const auto& [path, actions, directions, cost, penalties] = route;
+  out << from << " -> " << to << ": cost " << cost_number_text(cost) << ", " << actions.size()
       << (actions.size() == 1 ? " step" : " steps") << "\n";
   std::size_t w = 4;
   for (const auto& n : path) w = std::max(w, n.size());
@@ -65,6 +70,7 @@ void RouteAnswer::print_steps(std::ostream& out) const {
     out << "  " << std::setw(2) << i + 1 << ". " << std::left << std::setw(static_cast<int>(w)) << path[i] << "  "
         << std::setw(5) << directions[i] << "  " << std::setw(19) << action_phrase(actions[i]) << "  -> "
         << path[i + 1] << std::right << "\n";
+  if (!penalties.empty()) out << "  " << route_cost_text(from, route) << "\n";
 }
 
 }  // namespace hestia::controller
