@@ -419,10 +419,15 @@ TEST_F(Cli, CorruptStateFileIsAnErrorNotAReset) {
 }
 
 TEST_F(Cli, StoredStateForRemovedDoorIsKeptAndReported) {
+  // The state belongs to this house (one file per house); then the
+  // caretaker removes door_y from the facts.
   const std::string db = (dir_ / "state.db").string();
-  ASSERT_EQ(hestia({"door", "close", "door_four", "--state", db}).code, 0);
-  fs::path house = write("small.pl", "room(a). room(b). door(door_x). connection(a, door_x, east, 1).\n"
-                                     "connection(door_x, b, east, 1).\n");
+  fs::path house = write("small.pl", "room(a). room(b). door(door_x). door(door_y). connection(a, door_x, east, 1).\n"
+                                     "connection(door_x, b, east, 1). connection(a, door_y, north, 1).\n"
+                                     "connection(door_y, b, north, 1).\n");
+  ASSERT_EQ(hestia({"door", "close", "door_y", "--facts", house.string(), "--state", db}).code, 0);
+  write("small.pl", "room(a). room(b). door(door_x). connection(a, door_x, east, 1).\n"
+                    "connection(door_x, b, east, 1).\n");
   Result r = hestia({"route", "a", "b", "--facts", house.string(), "--state", db});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("[not_replayed]"), std::string::npos) << r.err;

@@ -94,7 +94,11 @@ TEST_F(HouseTest, TestsIgnoreAndNeverTouchTheRobotsState) {
   // and the state file is not changed by tests that close doors.
   Result close = hestia({"door", "close", "door_one"});
   ASSERT_EQ(close.code, 0) << close.err;
-  const fs::path state = dir_ / "xdg" / "hestia" / "state.db";
+  // The default state is the house's own: one folder per house under
+  // $XDG_DATA_HOME/hestia/houses (kb::StateStore::default_path).
+  fs::path state;
+  for (const auto& e : fs::directory_iterator(dir_ / "xdg" / "hestia" / "houses"))
+    if (fs::exists(e.path() / "state.db")) state = e.path() / "state.db";
   ASSERT_TRUE(fs::exists(state));
   const std::string before = hestia::testing::slurp(state);
   const auto wal = fs::path(state.string() + "-wal");
