@@ -33,10 +33,16 @@ for f in bin/hestia bin/hestia-full share/hestia/prolog/hestia.pl share/hestia/h
   [ -e "$prefix/$f" ] || fail "cmake --install did not install $f"
 done
 
-# 1. Paths compiled in: read from copies without debug info.
+# 1. Paths compiled in: read from copies without debug info. A sanitizer
+# build also keeps the name of every instrumented source file as data (the
+# file:line of its reports), which is not a path the program looks in: there
+# source-file names (.cpp, .hpp, .h) are let through, and any other path of
+# the trees (a folder, a rule file, the saved state) still fails.
+sanitizer_files='^$'
+case "$consumer_flags" in *-fsanitize*) sanitizer_files='\.(cpp|hpp|h|cc)$' ;; esac
 for b in hestia hestia-full; do
   objcopy --strip-debug "$prefix/bin/$b" "$tmp/$b.stripped"
-  if strings "$tmp/$b.stripped" | grep -F -e "$src" -e "$build" >"$tmp/paths.txt"; then
+  if strings "$tmp/$b.stripped" | grep -F -e "$src" -e "$build" | grep -Ev "$sanitizer_files" >"$tmp/paths.txt"; then
     fail "bin/$b has paths of the source or build tree compiled in: $(head -3 "$tmp/paths.txt")"
   fi
 done
