@@ -17,6 +17,7 @@
 
 #include "hestia/navigation/map.hpp"
 #include "hestia/navigation/planner.hpp"
+#include "../navigation/test_util.hpp"
 #include "run_hestia.hpp"
 
 namespace {
@@ -427,18 +428,7 @@ TEST_F(Nav, PlanHeadingsAreThoseOfWaypoints) {
   EXPECT_NEAR(segs[0]["poses"][0]["yaw"].get<double>(), 0.0, 1e-9);
 }
 
-int pixels_like(const cv::Mat& img, const cv::Rect& box, const cv::Vec3b& colour, int tolerance) {
-  int n = 0;
-  const cv::Rect in = box & cv::Rect(0, 0, img.cols, img.rows);
-  for (int r = in.y; r < in.y + in.height; ++r)
-    for (int c = in.x; c < in.x + in.width; ++c) {
-      const cv::Vec3b p = img.at<cv::Vec3b>(r, c);
-      if (std::abs(p[0] - colour[0]) <= tolerance && std::abs(p[1] - colour[1]) <= tolerance &&
-          std::abs(p[2] - colour[2]) <= tolerance)
-        ++n;
-    }
-  return n;
-}
+using hestia::navigation::test::pixels_near;
 
 // The picture of a plan: start and goal marked at their waypoints, a key
 // below the map with a scale bar of a round length and (the map YAML has
@@ -457,8 +447,8 @@ TEST_F(Nav, PlanPictureHasAKeyMarkersAndNorth) {
     const cv::Point2d p = map.world_to_image(x, y);
     return cv::Rect(static_cast<int>(p.x * scale) - 6, static_cast<int>(p.y * scale) - 6, 13, 13);
   };
-  EXPECT_GT(pixels_like(img, box(1.0, 1.5), {160, 160, 0}, 12), 40);  // start: cocina
-  EXPECT_GT(pixels_like(img, box(7.0, 1.5), {0, 0, 0}, 2), 40);       // goal: baño
+  EXPECT_GT(pixels_near(img, box(1.0, 1.5), {160, 160, 0}, 12), 40);  // start: cocina
+  EXPECT_GT(pixels_near(img, box(7.0, 1.5), {0, 0, 0}, 2), 40);       // goal: baño
   const cv::Rect key(0, map_rows + 1, img.cols, img.rows - map_rows - 1);
   // The scale bar: 2 m at 0.05 m a cell and 2 px a cell is 80 px of black.
   int longest = 0;
@@ -468,12 +458,12 @@ TEST_F(Nav, PlanPictureHasAKeyMarkersAndNorth) {
       longest = std::max(longest, run);
     }
   EXPECT_EQ(longest, 80);
-  EXPECT_GT(pixels_like(img, key, {60, 20, 20}, 4), 20) << "no north arrow";
+  EXPECT_GT(pixels_near(img, key, {60, 20, 20}, 4), 20) << "no north arrow";
   // The thesis house drawn on a blank canvas has no north.
   const fs::path blank = dir_ / "thesis.png";
   ASSERT_EQ(hestia({"map", "--png", blank.string()}).code, 0);
   const cv::Mat t = cv::imread(blank.string());
-  EXPECT_EQ(pixels_like(t, cv::Rect(0, 0, t.cols, t.rows), {60, 20, 20}, 4), 0);
+  EXPECT_EQ(pixels_near(t, cv::Rect(0, 0, t.cols, t.rows), {60, 20, 20}, 4), 0);
 }
 
 }  // namespace

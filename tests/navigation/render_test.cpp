@@ -13,6 +13,7 @@ namespace {
 
 class Render : public test::TempDir {};
 namespace fs = std::filesystem;
+using test::pixels_near;
 
 OccupancyMap free_map() {
   cv::Mat v(40, 60, CV_8SC1, cv::Scalar(0));
@@ -168,19 +169,6 @@ const LegendEntry* entry(const Picture& p, const std::string& label) {
 }
 
 cv::Vec3b centre(const cv::Mat& img, const cv::Rect& r) { return img.at<cv::Vec3b>(r.y + r.height / 2, r.x + r.width / 2); }
-
-int pixels_near(const cv::Mat& img, const cv::Rect& box, const cv::Vec3b& colour, int tolerance = 12) {
-  int n = 0;
-  const cv::Rect in = box & cv::Rect(0, 0, img.cols, img.rows);
-  for (int r = in.y; r < in.y + in.height; ++r)
-    for (int c = in.x; c < in.x + in.width; ++c) {
-      const cv::Vec3b p = img.at<cv::Vec3b>(r, c);
-      if (std::abs(p[0] - colour[0]) <= tolerance && std::abs(p[1] - colour[1]) <= tolerance &&
-          std::abs(p[2] - colour[2]) <= tolerance)
-        ++n;
-    }
-  return n;
-}
 
 cv::Rect around(const OccupancyMap& m, double x, double y, int scale, int half) {
   const cv::Point2d p = m.world_to_image(x, y);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
@@ -45,5 +46,21 @@ class TempDir : public ::testing::Test {
 
   fs::path dir_;
 };
+
+// How many pixels of `box` (clipped to the image) are within `tolerance` of
+// `colour` in every channel (BGR): the render and plan-picture tests use it
+// to tell that a mark was drawn.
+inline int pixels_near(const cv::Mat& img, const cv::Rect& box, const cv::Vec3b& colour, int tolerance = 12) {
+  int n = 0;
+  const cv::Rect in = box & cv::Rect(0, 0, img.cols, img.rows);
+  for (int r = in.y; r < in.y + in.height; ++r)
+    for (int c = in.x; c < in.x + in.width; ++c) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(r, c);
+      if (std::abs(p[0] - colour[0]) <= tolerance && std::abs(p[1] - colour[1]) <= tolerance &&
+          std::abs(p[2] - colour[2]) <= tolerance)
+        ++n;
+    }
+  return n;
+}
 
 }  // namespace hestia::navigation::test
