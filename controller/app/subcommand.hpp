@@ -41,6 +41,20 @@ struct Registered {
   std::shared_ptr<const void> options;
 };
 
+// What a heavy command's `add` returns: `run(const Args&, out, err)` runs it
+// in hestia-full; in hestia the run is left empty (the command's run code is
+// not compiled there) and the dispatcher forwards the command. A macro, since
+// `run` is only declared in hestia-full's compilation of the file.
+#if HESTIA_FULL_BINARY
+#define HESTIA_HEAVY_REGISTERED(args, run)                                                                  \
+  ::hestia::controller::Registered {                                                                        \
+    [args](std::ostream& out, std::ostream& err) { return run(*args, out, err); }, {}, args                 \
+  }
+#else
+#define HESTIA_HEAVY_REGISTERED(args, run) \
+  ::hestia::controller::Registered { {}, {}, args }
+#endif
+
 // Declares the options of one subcommand on `cmd` (created by the
 // dispatcher with the table's name and summary), bound to storage the
 // returned functions own.

@@ -153,11 +153,7 @@ Registered add(CLI::App& cmd) {
       "A medication reminder at 09:00 for Ana, who is in the bedroom; door_one closes while the robot is\n"
       "on its way, and a hazard appears in the corridor. Ends with a summary and the picture's path.\n"
       "Example: hestia demo --png /tmp/demo.png");
-#if HESTIA_FULL_BINARY
-  return {[a](std::ostream& out, std::ostream& err) { return cmd_demo(*a, out, err); }, {}, a};
-#else
-  return {{}, {}, a};  // runs in hestia-full (subcommand.hpp)
-#endif
+  return HESTIA_HEAVY_REGISTERED(a, cmd_demo);
 }
 
 }  // namespace hestia::controller::commands::demo

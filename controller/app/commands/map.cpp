@@ -75,11 +75,7 @@ Registered add(CLI::App& cmd) {
   cmd.footer("Example: hestia map --png house.png --facts examples/aws_small_house/house.pl\n"
               "         hestia map rooms MAP.yaml --out draft.pl --png rooms.png\n"
               "         hestia map octomap scan.pcd --pose 0,0,1.1,-1.5708,0,-1.5708 --project map.yaml");
-#if HESTIA_FULL_BINARY
-  return {[a](std::ostream& out, std::ostream& err) { return cmd_map(*a, out, err); }, {}, a};
-#else
-  return {{}, {}, a};  // runs in hestia-full (subcommand.hpp)
-#endif
+  return HESTIA_HEAVY_REGISTERED(a, cmd_map);
 }
 
 }  // namespace hestia::controller::commands::map

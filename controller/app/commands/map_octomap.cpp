@@ -205,11 +205,7 @@ Registered add(CLI::App& cmd) {
       "Example: hestia map octomap scan.pcd --pose 0,0,1.1,-1.5708,0,-1.5708 --out house.bt \\\n"
       "           --project house.yaml --band 0.1,1.2\n"
       "         hestia map octomap --in house.bt --project house.yaml");
-#if HESTIA_FULL_BINARY
-  return {[a](std::ostream& out, std::ostream& err) { return cmd_map_octomap(*a, out, err); }, {}, a};
-#else
-  return {{}, {}, a};  // runs in hestia-full (subcommand.hpp)
-#endif
+  return HESTIA_HEAVY_REGISTERED(a, cmd_map_octomap);
 }
 
 }  // namespace hestia::controller::commands::map_octomap

@@ -202,11 +202,7 @@ Registered add(CLI::App& cmd) {
       "The draft passes `hestia check`; rename room_1, door_1, ... to the household's names.\n"
       "Exit code 1 for a bad map or an unwritable file, 2 when no room is found.\n"
       "Example: hestia map rooms examples/aws_small_house/map.yaml --out draft.pl --png rooms.png");
-#if HESTIA_FULL_BINARY
-  return {[a](std::ostream& out, std::ostream& err) { return cmd_map_rooms(*a, out, err); }, {}, a};
-#else
-  return {{}, {}, a};  // runs in hestia-full (subcommand.hpp)
-#endif
+  return HESTIA_HEAVY_REGISTERED(a, cmd_map_rooms);
 }
 
 }  // namespace hestia::controller::commands::map_rooms

@@ -481,11 +481,7 @@ Registered add(CLI::App& cmd) {
   add_kb_options(forget, a->kb);
   forget->callback([a] { a->action = "forget"; });
   forget->footer("Only a record that someone was forgotten stays, with no name.");
-#if HESTIA_FULL_BINARY
-  return {[a](std::ostream& out, std::ostream& err) { return cmd_people(*a, out, err); }, {}, a};
-#else
-  return {{}, {}, a};  // runs in hestia-full (subcommand.hpp)
-#endif
+  return HESTIA_HEAVY_REGISTERED(a, cmd_people);
 }
 
 }  // namespace hestia::controller::commands::people

@@ -552,11 +552,7 @@ Registered add(CLI::App& cmd) {
               "console. Prints object(Id, Label, Room, aabb(MinX,MinY,MinZ,MaxX,MaxY,MaxZ)) facts, map frame, metres\n"
               "(--json: a list of {\"id\",\"label\",\"room\",\"min\",\"max\",\"points\"}). Exit code 2: no object found.");
   obj->callback([a] { a->which = "objects"; });
-#if HESTIA_FULL_BINARY
-  return {[a](std::ostream& out, std::ostream& err) { return cmd_perceive(*a, out, err); }, {}, a};
-#else
-  return {{}, {}, a};  // runs in hestia-full (subcommand.hpp)
-#endif
+  return HESTIA_HEAVY_REGISTERED(a, cmd_perceive);
 }
 
 }  // namespace hestia::controller::commands::perceive

@@ -148,11 +148,7 @@ Registered add(CLI::App& cmd) {
       "Exit code 1 also for a waypoint on an obstacle or hazard (naming the node) and a segment without a\n"
       "path (naming it); 2 when there is no route.\n"
       "Example: hestia plan bedroom kitchen --facts examples/aws_small_house/house.pl --png plan.png --json");
-#if HESTIA_FULL_BINARY
-  return {[a](std::ostream& out, std::ostream& err) { return cmd_plan(*a, out, err); }, {}, a};
-#else
-  return {{}, {}, a};  // runs in hestia-full (subcommand.hpp)
-#endif
+  return HESTIA_HEAVY_REGISTERED(a, cmd_plan);
 }
 
 }  // namespace hestia::controller::commands::plan
