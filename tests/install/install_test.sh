@@ -36,10 +36,10 @@ done
 # 1. Paths compiled in: read from copies without debug info. A sanitizer
 # build also keeps the name of every instrumented source file as data (the
 # file:line of its reports), which is not a path the program looks in: there
-# source-file names (.cpp, .hpp, .h) are let through, and any other path of
+# source-file names (.cpp, .hpp, .h, .cc, and the unity build's .cxx) are let through, and any other path of
 # the trees (a folder, a rule file, the saved state) still fails.
 sanitizer_files='^$'
-case "$consumer_flags" in *-fsanitize*) sanitizer_files='\.(cpp|hpp|h|cc)$' ;; esac
+case "$consumer_flags" in *-fsanitize*) sanitizer_files='\.(cpp|hpp|h|cc|cxx)$' ;; esac
 for b in hestia hestia-full; do
   objcopy --strip-debug "$prefix/bin/$b" "$tmp/$b.stripped"
   if strings "$tmp/$b.stripped" | grep -F -e "$src" -e "$build" | grep -Ev "$sanitizer_files" >"$tmp/paths.txt"; then
