@@ -9,18 +9,19 @@
 #                         the shared parts they need, for `hestia-full`
 set(HESTIA_LIGHT_COMMANDS
   commands/route.cpp commands/query.cpp commands/check.cpp commands/test.cpp commands/door.cpp
-  commands/state.cpp commands/log.cpp commands/waypoints.cpp commands/console.cpp commands/hazards.cpp
-  commands/run.cpp)
+  commands/state.cpp commands/log.cpp commands/waypoints.cpp commands/console.cpp commands/hazards.cpp)
+# `run` is heavy only with --png (Weight::HeavyWithOptions): compiled twice
+# like the heavy commands, its light run is in both binaries.
 set(HESTIA_HEAVY_COMMANDS
   commands/plan.cpp commands/map.cpp commands/map_rooms.cpp commands/map_octomap.cpp commands/people.cpp
-  commands/perceive.cpp commands/demo.cpp)
+  commands/perceive.cpp commands/demo.cpp commands/run.cpp)
 set(HESTIA_APP_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/shared
   ${CMAKE_CURRENT_SOURCE_DIR}/console)
 
 add_library(hestia_app STATIC
   dispatch.cpp ${HESTIA_LIGHT_COMMANDS}
   shared/command.cpp shared/route_answer.cpp shared/time_text.cpp shared/json_value.cpp
-  shared/house_test_run.cpp shared/play_script.cpp shared/hazard_shapes.cpp
+  shared/house_test_run.cpp shared/play_script.cpp shared/hazard_shapes.cpp shared/text_width.cpp
   console/console.cpp console/console_edit.cpp)
 target_include_directories(hestia_app PUBLIC ${HESTIA_APP_INCLUDES})
 target_link_libraries(hestia_app

@@ -48,7 +48,7 @@ const std::vector<Subcommand>& subcommands() {
        c::hazards::add},
       {"run",
        "Play a task script on the simulated robot: a timeline of every event, decision, route and waypoint",
-       W::Light, c::run::add},
+       W::HeavyWithOptions, c::run::add},
       {"demo", "The main job: a morning routine in the thesis house, with a picture of the route", W::Heavy,
        c::demo::add},
   };

@@ -386,10 +386,14 @@ Picture draw(const OccupancyMap& map, const Scene& scene, const RenderOptions& o
   return pic;
 }
 
-cv::Mat render(const OccupancyMap& map, const Scene& scene, const RenderOptions& options) {
+cv::Mat render(const OccupancyMap& map, const Scene& scene, const RenderOptions& options, std::ostream& warnings) {
   Picture p = draw(map, scene, options);
-  for (const auto& w : p.warnings) std::cerr << "hestia: warning: " << w << "\n";
+  for (const auto& w : p.warnings) warnings << "hestia: warning: " << w << "\n";
   return p.image;
+}
+
+cv::Mat render(const OccupancyMap& map, const Scene& scene, const RenderOptions& options) {
+  return render(map, scene, options, std::cerr);
 }
 
 void write_png(const std::filesystem::path& file, const cv::Mat& image) {

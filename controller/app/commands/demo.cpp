@@ -98,14 +98,7 @@ int cmd_demo(const DemoArgs& a, std::ostream& out, std::ostream& err) {
   const std::string script = a.script.empty() ? default_script().string() : a.script;
   play_script(a.kb, script, out, err, sink, [&](Command& c, const RunSummary& s) {
     text.clear();
-    std::vector<DrivenPath> paths;
-    for (const auto& t : s.trails) {
-      if (t.poses.size() < 2) continue;
-      DrivenPath p{t.from, t.to, {}};
-      for (const auto& q : t.poses) p.poses.push_back({q.x, q.y, q.yaw});
-      paths.push_back(std::move(p));
-    }
-    const auto [w, h] = draw_house(c, paths, a.png);
+    const auto [w, h] = draw_run(c, s, a.png);
     json tasks = json::array();
     std::string done_text;
     for (const auto& o : s.tasks) {

@@ -9,6 +9,7 @@
 #include "subcommand.hpp"
 #include "hazard_shapes.hpp"
 #include "hestia/kb/hazard_shape_json.hpp"
+#include "text_width.hpp"
 #include "time_text.hpp"
 
 #include <cmath>
@@ -89,9 +90,8 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
     out << "no hazards\n";
     return kOk;
   }
-  out << std::left << std::setw(16) << "id" << std::setw(12) << "kind" << std::setw(14) << "room" << std::setw(10)
-      << "origin" << std::setw(12) << "source" << std::setw(8) << "age" << std::setw(18) << "status"
-      << "shape\n";
+  out << pad("id", 16) << pad("kind", 12) << pad("room", 14) << pad("origin", 10) << pad("source", 12)
+      << pad("age", 8) << pad("status", 18) << "shape\n";
   for (const auto& j : list) {
     std::string status = j["status"].get<std::string>();
     if (status == "live") status += " (" + age_text(j["expires_in_s"].get<double>()) + " left)";
@@ -101,10 +101,10 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
       shape << " at";
       for (const auto& v : j["center"]) shape << " " << std::fixed << std::setprecision(2) << v.get<double>();
     }
-    out << std::setw(16) << j["id"].get<std::string>() << std::setw(12) << j["kind"].get<std::string>()
-        << std::setw(14) << j["room"].get<std::string>() << std::setw(10) << j["origin"].get<std::string>()
-        << std::setw(12) << j["source"].get<std::string>() << std::setw(8)
-        << (j["age_s"].is_null() ? std::string("-") : age_text(j["age_s"].get<double>())) << std::setw(18) << status
+    out << pad(j["id"].get<std::string>(), 16) << pad(j["kind"].get<std::string>(), 12)
+        << pad(j["room"].get<std::string>(), 14) << pad(j["origin"].get<std::string>(), 10)
+        << pad(j["source"].get<std::string>(), 12)
+        << pad(j["age_s"].is_null() ? std::string("-") : age_text(j["age_s"].get<double>()), 8) << pad(status, 18)
         << shape.str() << "\n";
   }
   return kOk;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "command.hpp"
+#include "text_width.hpp"
 #include "time_text.hpp"
 #include "subcommand.hpp"
 
@@ -37,8 +38,8 @@ int cmd_log(const LogArgs& a, std::ostream& out, std::ostream& err) {
         list.push_back({{"seq", ev.seq}, {"time", ev.time}, {"kind", ev.kind}, {"subject", ev.subject},
                         {"detail", detail.is_discarded() ? json(ev.detail) : detail}});
       } else {
-        out << iso_time(ev.time) << "  #" << std::left << std::setw(5) << ev.seq << std::setw(16) << ev.kind
-            << std::setw(20) << ev.subject << std::right << ev.detail << "\n";
+        out << iso_time(ev.time) << "  #" << pad(std::to_string(ev.seq), 5) << pad(ev.kind, 16) << pad(ev.subject, 20)
+            << ev.detail << "\n";
       }
     }
   }

@@ -19,6 +19,7 @@
 #include "hestia/navigation/map.hpp"
 #include "hestia/navigation/render.hpp"
 #include "hestia/navigation/rooms.hpp"
+#include "text_width.hpp"
 #endif
 
 namespace hestia::controller::commands::map_rooms {
@@ -119,7 +120,7 @@ int cmd_map_rooms(const MapRoomsArgs& a, std::ostream& out, std::ostream& err) {
       scene.edges.push_back({d.a, d.name});
       scene.edges.push_back({d.name, d.b});
     }
-    const cv::Mat img = nav::render(map, scene);
+    const cv::Mat img = nav::render(map, scene, {}, err);
     try {
       nav::write_png(a.png, img);
     } catch (const nav::MapError& e) {
@@ -160,12 +161,11 @@ int cmd_map_rooms(const MapRoomsArgs& a, std::ostream& out, std::ostream& err) {
       << a.door_width << " m)\n";
   sum << "  room        area m2   waypoint x, y\n";
   for (const auto& r : seg.rooms)
-    sum << "  " << std::left << std::setw(10) << r.name << std::right << std::setw(9) << r.area_m2 << "   "
+    sum << "  " << pad(r.name, 10) << std::setw(9) << r.area_m2 << "   "
         << std::setw(6) << r.waypoint.x << ", " << std::setw(6) << r.waypoint.y << "\n";
   if (!seg.doors.empty()) sum << "  door        joins               width m   pose x, y, yaw\n";
   for (const auto& d : seg.doors)
-    sum << "  " << std::left << std::setw(10) << d.name << "  " << std::setw(18) << (d.a + " - " + d.b) << std::right
-        << std::setw(8) << d.width_m << "   " << std::setw(6) << d.pose.x << ", " << std::setw(6) << d.pose.y << ", "
+    sum << "  " << pad(d.name, 10) << "  " << pad(d.a + " - " + d.b, 18) << std::setw(8) << d.width_m << "   " << std::setw(6) << d.pose.x << ", " << std::setw(6) << d.pose.y << ", "
         << std::setw(5) << d.pose.yaw << "\n";
   if (!a.out.empty()) sum << "draft: " << a.out << " (check it with `hestia check " << a.out << "`)\n";
   if (!a.png.empty()) sum << "picture: " << a.png << " (" << w << " x " << h << " px)\n";

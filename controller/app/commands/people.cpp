@@ -23,7 +23,9 @@
 
 #include "hestia/perception/people/detect.hpp"
 #include "hestia/perception/people/features.hpp"
+#include "hestia/kb/api.hpp"
 #include "hestia/perception/people/recognizer.hpp"
+#include "text_width.hpp"
 #include "time_text.hpp"
 #endif
 
@@ -67,6 +69,22 @@ namespace pp = hestia::perception::people;
 using kb::Value;
 
 namespace {
+
+// Each known person's display name: as the facts declare it
+// (person(maria, "María")), else as enrolled (--name), else the id.
+std::map<std::string, std::string> display_names(Command& c) {
+  std::map<std::string, std::string> names;
+  kb::KnowledgeBase& kb = c.kb();
+  if (const kb::StateStore* store = kb.store())
+    for (const auto& pr : store->persons()) names[pr.id] = pr.name;
+  for (const auto& [id, name] : kb::api::people(kb.engine())) names[id] = name;
+  return names;
+}
+
+// "María (maria)", or the id alone when the name is the id.
+std::string person_text(const std::string& id, const std::string& name) {
+  return name.empty() || name == id ? id : name + " (" + id + ")";
+}
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -298,8 +316,7 @@ int identify(Command& c, const PeopleArgs& a) {
                : "; enrol people first: hestia people enroll NAME IMAGE...";
     c.fail("nobody_enrolled", m, kNoAnswer);
   }
-  std::map<std::string, std::string> names;
-  for (const auto& pr : kb.store()->persons()) names[pr.id] = pr.name;
+  std::map<std::string, std::string> names = display_names(c);
   std::set<std::string> seen;
   std::size_t faces = 0;
   for (const auto& file : a.images) {
@@ -322,12 +339,11 @@ int identify(Command& c, const PeopleArgs& a) {
       } else {
         std::ostringstream who;
         if (id.known)
-          who << *id.person << (names[*id.person] != *id.person ? " (" + names[*id.person] + ")" : "");
+          who << person_text(*id.person, names[*id.person]);
         else
           who << "unknown (nearest: " << id.nearest << ")";
-        c.out() << file << "  [" << box.x << "," << box.y << "," << box.w << "," << box.h << "]  " << std::left
-                << std::setw(28) << who.str() << std::right << " score " << std::fixed << std::setprecision(2)
-                << id.score << "\n";
+        c.out() << file << "  [" << box.x << "," << box.y << "," << box.w << "," << box.h << "]  "
+                << pad(who.str(), 28) << " score " << std::fixed << std::setprecision(2) << id.score << "\n";
       }
     }
   }
@@ -352,6 +368,7 @@ int list(Command& c) {
   kb::KnowledgeBase& kb = c.kb();
   json people = json::array();
   if (const kb::StateStore* store = kb.store()) {
+    const std::map<std::string, std::string> names = display_names(c);
     std::map<std::string, std::set<std::string>> extractors;
     for (const auto& s : store->person_samples()) extractors[s.person].insert(s.extractor);
     for (const auto& p : store->persons()) {
@@ -359,7 +376,7 @@ int list(Command& c) {
       if (auto l = kb.engine().first("person_location(P, R, H)", {{"P", Value::atom(p.id)}}))
         where = (*l)["R"].as_atom();
       people.push_back({{"person", p.id},
-                        {"name", p.name},
+                        {"name", names.at(p.id)},
                         {"samples", p.samples},
                         {"extractors", extractors[p.id]},
                         {"enrolled", p.time},
@@ -374,13 +391,19 @@ int list(Command& c) {
     c.out() << "nobody is enrolled\n";
     return kOk;
   }
-  c.out() << std::left << std::setw(20) << "person" << std::setw(24) << "name" << std::setw(9) << "samples"
-          << std::setw(22) << "enrolled" << "room\n";
-  for (const auto& p : people)
-    c.out() << std::setw(20) << p["person"].get<std::string>() << std::setw(24) << p["name"].get<std::string>()
-            << std::setw(9) << p["samples"].get<std::size_t>() << std::setw(22) << iso_time(p["enrolled"].get<double>())
+  std::vector<std::string> who;
+  std::size_t width = 22;
+  for (const auto& p : people) {
+    who.push_back(person_text(p["person"].get<std::string>(), p["name"].get<std::string>()));
+    width = std::max(width, display_width(who.back()) + 2);
+  }
+  c.out() << pad("person", width) << pad("samples", 9) << pad("enrolled", 22) << "room\n";
+  for (std::size_t i = 0; i < people.size(); ++i) {
+    const json& p = people[i];
+    c.out() << pad(who[i], width) << pad(std::to_string(p["samples"].get<std::size_t>()), 9)
+            << pad(iso_time(p["enrolled"].get<double>()), 22)
             << (p["room"].is_null() ? "-" : p["room"].get<std::string>()) << "\n";
-  c.out() << std::right;
+  }
   return kOk;
 }
 

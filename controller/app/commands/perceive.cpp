@@ -27,6 +27,7 @@
 #include "hestia/perception/object_map.hpp"
 #include "hestia/perception/obstacles.hpp"
 #include "hestia/perception/superficial.hpp"
+#include "text_width.hpp"
 #endif
 
 namespace hestia::controller::commands::perceive {
@@ -318,8 +319,8 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
       c.out() << (a.dry_run ? ", not saved (--dry-run)" : "") << "\n";
       for (std::size_t i = 0; i < shown.size(); ++i) {
         const auto& [z, room] = shown[i];
-        c.out() << "  " << std::left << std::setw(14) << z.id << std::setw(10) << z.kind << std::setw(14) << room
-                << std::setw(8) << statuses[i] << std::right << shape_term(z) << "  confidence " << std::fixed
+        c.out() << "  " << pad(z.id, 14) << pad(z.kind, 10) << pad(room, 14) << pad(statuses[i], 8)
+                << shape_term(z) << "  confidence " << std::fixed
                 << std::setprecision(2) << z.confidence << "\n";
       }
       for (const auto& id : m.removed) c.out() << "  " << id << " merged into another zone\n";

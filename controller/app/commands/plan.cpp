@@ -15,6 +15,7 @@
 
 #include "house_picture.hpp"
 #include "route_answer.hpp"
+#include "text_width.hpp"
 #endif
 
 namespace hestia::controller::commands::plan {
@@ -72,6 +73,12 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
   }
   const nav::OccupancyMap map = load_map(c, map_file);
   nav::Scene scene = scene_of(c, e);
+  // A room the route only crosses (not its start or goal) is a way through,
+  // not a place to visit: the path goes straight from door to door when
+  // that is free, instead of detouring to the room's centre waypoint.
+  for (std::size_t i = 1; i + 1 < waypoints.size(); ++i)
+    for (const auto& n : scene.nodes)
+      if (n.name == waypoints[i].node && n.kind == nav::SceneNode::Kind::Room) waypoints[i].pass_through = true;
   nav::PlanOptions opt;
   opt.robot_radius = a.robot_radius;
   opt.unknown_is_free = a.unknown_free;
@@ -95,8 +102,8 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
     ms += s.planning_ms;
     json poses = json::array();
     for (const auto& p : s.poses) poses.push_back({{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}});
-    segs.push_back({{"from", s.from}, {"to", s.to}, {"poses", poses}, {"length_m", s.length_m},
-                    {"planning_ms", s.planning_ms}});
+    segs.push_back({{"from", s.from}, {"to", s.to}, {"passed", s.passed}, {"poses", poses},
+                    {"length_m", s.length_m}, {"planning_ms", s.planning_ms}});
   }
   int w = 0, h = 0;
   if (!a.png.empty()) {
@@ -110,13 +117,18 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
   out << a.from << " -> " << a.to << ": " << segments.size() << (segments.size() == 1 ? " segment, " : " segments, ")
       << std::fixed << std::setprecision(2) << length << " m (route cost " << route["cost"].dump() << "), planned in "
       << std::setprecision(1) << ms << " ms\n";
+  // "from -> to", or "from -> to (past a, b)" when rooms were crossed.
+  const auto step = [](const nav::Segment& s) {
+    std::string t = s.from + " -> " + s.to;
+    for (std::size_t k = 0; k < s.passed.size(); ++k) t += (k ? ", " : " (past ") + s.passed[k];
+    return s.passed.empty() ? t : t + ")";
+  };
   std::size_t width = 4;
-  for (const auto& s : segments) width = std::max(width, s.from.size() + s.to.size() + 4);
+  for (const auto& s : segments) width = std::max(width, display_width(step(s)));
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const auto& s = segments[i];
-    out << "  " << std::setw(2) << i + 1 << ". " << std::left << std::setw(static_cast<int>(width))
-        << (s.from + " -> " + s.to) << std::right << std::setw(8) << std::setprecision(2) << s.length_m << " m  "
-        << std::setw(3) << s.poses.size() << " poses\n";
+    out << "  " << std::setw(2) << i + 1 << ". " << pad(step(s), width) << std::setw(8) << std::setprecision(2)
+        << s.length_m << " m  " << std::setw(3) << s.poses.size() << " poses\n";
   }
   if (!a.png.empty()) out << "picture: " << a.png << " (" << w << " x " << h << " px)\n";
   return kOk;

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "text_width.hpp"
 #include "time_text.hpp"
 #include "subcommand.hpp"
 
@@ -38,9 +39,8 @@ int cmd_state(const KbOptions& a, std::ostream& out, std::ostream& err) {
   };
   out << "doors:\n";
   for (const auto& d : doors)
-    out << "  " << std::left << std::setw(24) << d["door"].get<std::string>() << std::setw(8)
-        << d["state"].get<std::string>() << std::setw(12) << d["source"].get<std::string>() << when(d)
-        << std::right << "\n";
+    out << "  " << pad(d["door"].get<std::string>(), 24) << pad(d["state"].get<std::string>(), 8)
+        << pad(d["source"].get<std::string>(), 12) << when(d) << "\n";
   out << "observed hazards:" << (hazards.empty() ? " none" : "") << "\n";
   for (const auto& h : hazards)
     out << "  " << h["id"].get<std::string>() << " (" << h["kind"].get<std::string>() << ") in "

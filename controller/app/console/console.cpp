@@ -17,6 +17,7 @@
 #include "hestia/kb/knowledge_base.hpp"
 #include "json_value.hpp"
 #include "route_answer.hpp"
+#include "text_width.hpp"
 #include "time_text.hpp"
 
 namespace hestia::controller {
@@ -257,12 +258,11 @@ struct Session::Impl {
   void help() {
     json list = json::array();
     std::size_t w = 0;
-    for (const auto& c : commands()) w = std::max(w, std::string(c.usage).size());
+    for (const auto& c : commands()) w = std::max(w, display_width(c.usage));
     if (!json_mode()) {
       out << "Commands (a line starting with one of these words):\n";
       for (const auto& c : commands()) {
-        out << "  " << std::left << std::setw(static_cast<int>(w)) << c.usage << std::right << "  " << c.summary
-            << "\n"
+        out << "  " << pad(c.usage, w) << "  " << c.summary << "\n"
             << "  " << std::string(w, ' ') << "  e.g. " << paint(example_of(c), "1") << "\n";
       }
       out << "Goals run read-only, under a time limit of " << a.time_limit << " s and " << a.inferences
@@ -354,15 +354,14 @@ struct Session::Impl {
       json blocking = json::array();
       if (!json_mode()) out << w[2] << " cannot be reached from " << w[1] << ". Blocking doors:\n";
       std::size_t dw = 4;
-      for (const auto& d : doors) dw = std::max(dw, d.size());
+      for (const auto& d : doors) dw = std::max(dw, display_width(d));
       for (const auto& d : doors) {
         auto st = engine().first("door_state(D, S, Src, Tm)", {{"D", Value::atom(d)}});
         const std::string state = st ? (*st)["S"].text() : "?";
         const std::string source = st ? (*st)["Src"].text() : "?";
         const double t = st ? (*st)["Tm"].as_double() : 0;
         if (!json_mode())
-          out << "  " << std::left << std::setw(static_cast<int>(dw)) << d << std::right << "  "
-              << state_text(state) << " (set by " << source << (t > 0 ? ", " + iso_time(t) : std::string())
+          out << "  " << pad(d, dw) << "  " << state_text(state) << " (set by " << source << (t > 0 ? ", " + iso_time(t) : std::string())
               << ")\n";
         blocking.push_back({{"door", d}, {"state", state}, {"source", source}, {"time", t}});
       }
@@ -405,21 +404,19 @@ struct Session::Impl {
         rows.push_back({s["D"].text(), s["S"].text(), s["Src"].text(), s["T"].as_double()});
       std::size_t dw = 4, sw = 6;
       for (const auto& r : rows) {
-        dw = std::max(dw, r.door.size());
-        sw = std::max(sw, r.source.size());
+        dw = std::max(dw, display_width(r.door));
+        sw = std::max(sw, display_width(r.source));
       }
       json list = json::array();
       if (!json_mode()) {
-        out << std::left << std::setw(static_cast<int>(dw)) << "door" << "  " << std::setw(7) << "state" << "  "
-            << std::setw(static_cast<int>(sw)) << "source" << "  since" << std::right << "\n";
+        out << pad("door", dw) << "  " << pad("state", 7) << "  " << pad("source", sw) << "  since\n";
       }
       for (const auto& r : rows) {
         if (!json_mode()) {
           std::string st = state_text(r.state);
           st += std::string(7 > r.state.size() ? 7 - r.state.size() : 0, ' ');
-          out << std::left << std::setw(static_cast<int>(dw)) << r.door << "  " << st << "  "
-              << std::setw(static_cast<int>(sw)) << r.source << "  " << (r.time > 0 ? iso_time(r.time) : "-")
-              << std::right << "\n";
+          out << pad(r.door, dw) << "  " << st << "  " << pad(r.source, sw) << "  "
+              << (r.time > 0 ? iso_time(r.time) : "-") << "\n";
         }
         list.push_back({{"door", r.door}, {"state", r.state}, {"source", r.source}, {"time", r.time}});
       }
@@ -499,14 +496,11 @@ struct Session::Impl {
       return;
     }
     std::vector<std::size_t> w(head.size());
-    for (std::size_t i = 0; i < head.size(); ++i) w[i] = head[i].size();
+    for (std::size_t i = 0; i < head.size(); ++i) w[i] = display_width(head[i]);
     for (const auto& r : rows)
-      for (std::size_t i = 0; i < r.size(); ++i) w[i] = std::max(w[i], r[i].size());
+      for (std::size_t i = 0; i < r.size(); ++i) w[i] = std::max(w[i], display_width(r[i]));
     auto line = [&](const std::vector<std::string>& r) {
-      for (std::size_t i = 0; i < r.size(); ++i) {
-        out << r[i];
-        if (i + 1 < r.size()) out << std::string(w[i] - r[i].size() + 2, ' ');
-      }
+      for (std::size_t i = 0; i < r.size(); ++i) out << (i + 1 < r.size() ? pad(r[i], w[i] + 2) : r[i]);
       out << "\n";
     };
     line(head);

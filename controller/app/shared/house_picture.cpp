@@ -121,7 +121,7 @@ nav::Scene scene_of(Command& c, kb::Engine& e) {
 
 void write_picture(Command& c, const nav::OccupancyMap& map, const nav::Scene& scene, const std::string& png,
                    int& width, int& height) {
-  const cv::Mat img = nav::render(map, scene);
+  const cv::Mat img = nav::render(map, scene, {}, c.err());
   try {
     nav::write_png(png, img);
   } catch (const nav::MapError& e) {
@@ -146,6 +146,17 @@ std::pair<int, int> draw_house(Command& c, const std::vector<DrivenPath>& paths,
   int w = 0, h = 0;
   write_picture(c, map, scene, png, w, h);
   return {w, h};
+}
+
+std::pair<int, int> draw_run(Command& c, const RunSummary& run, const std::string& png) {
+  std::vector<DrivenPath> paths;
+  for (const auto& t : run.trails) {
+    if (t.poses.size() < 2) continue;
+    DrivenPath p{t.from, t.to, {}};
+    for (const auto& q : t.poses) p.poses.push_back({q.x, q.y, q.yaw});
+    paths.push_back(std::move(p));
+  }
+  return draw_house(c, paths, png);
 }
 
 }  // namespace hestia::controller

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "hestia/controller/scheduler.hpp"
 #include "hestia/navigation/map.hpp"
 #include "hestia/navigation/planner.hpp"
 #include "hestia/navigation/render.hpp"
@@ -47,5 +48,7 @@ struct DrivenPath {
 // state, hazards and `paths` into `png`, as `hestia map` does. Returns the
 // picture's width and height in pixels; errors are reported through `c`.
 std::pair<int, int> draw_house(Command& c, const std::vector<DrivenPath>& paths, const std::string& png);
+// draw_house() with the legs a played script drove (`run --png`, `demo`).
+std::pair<int, int> draw_run(Command& c, const RunSummary& run, const std::string& png);
 
 }  // namespace hestia::controller

@@ -8,6 +8,7 @@
 
 #include "hestia/controller/script.hpp"
 #include "play_script.hpp"
+#include "text_width.hpp"
 #include "time_text.hpp"
 
 namespace hestia::controller {
@@ -15,8 +16,7 @@ namespace hestia::controller {
 namespace fs = std::filesystem;
 
 void TextTimeline::entry(const TimelineEntry& e) {
-  out_ << clock_text(e.time) << "  " << std::left << std::setw(9) << e.kind << std::right << "  " << e.message
-       << "\n";
+  out_ << clock_text(e.time) << "  " << pad(e.kind, 9) << "  " << e.message << "\n";
 }
 
 json entry_json(const TimelineEntry& e) {

@@ -5,6 +5,8 @@
 #include <iomanip>
 #include <ostream>
 
+#include "text_width.hpp"
+
 namespace hestia::controller {
 
 using kb::Value;
@@ -65,11 +67,10 @@ void RouteAnswer::print_steps(std::ostream& out) const {
   out << from << " -> " << to << ": cost " << cost_number_text(cost) << ", " << actions.size()
       << (actions.size() == 1 ? " step" : " steps") << "\n";
   std::size_t w = 4;
-  for (const auto& n : path) w = std::max(w, n.size());
+  for (const auto& n : path) w = std::max(w, display_width(n));
   for (std::size_t i = 0; i < actions.size(); ++i)
-    out << "  " << std::setw(2) << i + 1 << ". " << std::left << std::setw(static_cast<int>(w)) << path[i] << "  "
-        << std::setw(5) << directions[i] << "  " << std::setw(19) << action_phrase(actions[i]) << "  -> "
-        << path[i + 1] << std::right << "\n";
+    out << "  " << std::setw(2) << i + 1 << ". " << pad(path[i], w) << "  " << pad(directions[i], 5) << "  "
+        << pad(action_phrase(actions[i]), 19) << "  -> " << path[i + 1] << "\n";
   if (!penalties.empty()) out << "  " << route_cost_text(from, route) << "\n";
 }
 

@@ -36,6 +36,7 @@
 #pragma once
 
 #include <filesystem>
+#include <iosfwd>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -107,7 +108,10 @@ struct Picture {
 // The scene over the map, with its key and where each part was drawn.
 Picture draw(const OccupancyMap& map, const Scene& scene, const RenderOptions& options = {});
 
-// draw()'s image alone; its warnings go to std::cerr as "hestia: warning: ...".
+// draw()'s image alone; its warnings are written to `warnings` (a command's
+// error stream), one line each, as "hestia: warning: ...".
+cv::Mat render(const OccupancyMap& map, const Scene& scene, const RenderOptions& options, std::ostream& warnings);
+// The same with the warnings on std::cerr (tools and tests).
 cv::Mat render(const OccupancyMap& map, const Scene& scene, const RenderOptions& options = {});
 
 // A blank (all free) map covering the scene's nodes and hazards with a
