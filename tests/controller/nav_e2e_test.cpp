@@ -97,34 +97,43 @@ std::vector<std::string> operator+(std::vector<std::string> a, const std::vector
 }
 
 // Checks a --json plan: the route, segments joining consecutive path nodes
-// that have waypoints, every pose and piece on free cells of the grid.
+// that have waypoints (a segment may go straight past rooms the route only
+// crosses, named in its `passed`), every pose and piece on free cells of
+// the grid.
 void check_plan(const json& j, const nav::ClearanceGrid& grid, const std::string& from, const std::string& to) {
   ASSERT_EQ(j.size(), 4u) << j.dump();
   EXPECT_EQ(j["route"]["from"], from);
   EXPECT_EQ(j["route"]["to"], to);
   const auto path = j["route"]["path"].get<std::vector<std::string>>();
-  ASSERT_EQ(j["segments"].size(), path.size() - 1);
+  ASSERT_LE(j["segments"].size(), path.size() - 1);
   double total = 0;
+  std::size_t node = 0;  // the segment's `from` in path
   for (std::size_t i = 0; i < j["segments"].size(); ++i) {
     const json& s = j["segments"][i];
-    EXPECT_EQ(s.size(), 5u);
-    EXPECT_EQ(s["from"], path[i]);
-    EXPECT_EQ(s["to"], path[i + 1]);
+    EXPECT_EQ(s.size(), s.contains("passed") ? 6u : 5u);
+    ASSERT_LT(node + 1, path.size()) << j.dump();
+    EXPECT_EQ(s["from"], path[node]);
+    for (const auto& p : s.value("passed", json::array())) {
+      ASSERT_LT(++node + 1, path.size()) << j.dump();
+      EXPECT_EQ(p, path[node]) << "passed in the route's order";
+    }
+    EXPECT_EQ(s["to"], path[++node]);
+    const std::string seg = s["from"].get<std::string>() + "->" + s["to"].get<std::string>();
     const json& poses = s["poses"];
     ASSERT_GE(poses.size(), 2u);
     double len = 0;
     for (std::size_t k = 0; k < poses.size(); ++k) {
       const double x = poses[k]["x"], y = poses[k]["y"];
       EXPECT_TRUE(poses[k]["yaw"].is_number());
-      EXPECT_TRUE(grid.free(x, y)) << path[i] << "->" << path[i + 1] << " pose " << k;
+      EXPECT_TRUE(grid.free(x, y)) << seg << " pose " << k;
       if (k == 0) continue;
       const double px = poses[k - 1]["x"], py = poses[k - 1]["y"];
-      EXPECT_TRUE(grid.segment_free({px, py}, {x, y})) << path[i] << "->" << path[i + 1] << " piece " << k;
+      EXPECT_TRUE(grid.segment_free({px, py}, {x, y})) << seg << " piece " << k;
       const double l = std::hypot(x - px, y - py);
       const int n = std::max(1, static_cast<int>(std::ceil(l / 0.005)));
       for (int m = 0; m <= n; ++m) {
         const double t = static_cast<double>(m) / n;
-        ASSERT_TRUE(grid.free(px + t * (x - px), py + t * (y - py))) << path[i] << "->" << path[i + 1];
+        ASSERT_TRUE(grid.free(px + t * (x - px), py + t * (y - py))) << seg;
       }
       len += l;
     }
@@ -132,6 +141,7 @@ void check_plan(const json& j, const nav::ClearanceGrid& grid, const std::string
     EXPECT_GE(s["planning_ms"].get<double>(), 0.0);
     total += len;
   }
+  EXPECT_EQ(node + 1, path.size()) << "the segments end at the goal";
   EXPECT_NEAR(j["length_m"].get<double>(), total, 1e-6);
 }
 
@@ -464,6 +474,80 @@ TEST_F(Nav, PlanPictureHasAKeyMarkersAndNorth) {
   ASSERT_EQ(hestia({"map", "--png", blank.string()}).code, 0);
   const cv::Mat t = cv::imread(blank.string());
   EXPECT_EQ(pixels_near(t, cv::Rect(0, 0, t.cols, t.rows), {60, 20, 20}, 4), 0);
+}
+
+// A route that only crosses a room goes straight from door to door when
+// that is free, not by the room's centre: salón's waypoint (4.0, 2.2) is
+// off the line from puerta_ñ (2.5, 1.5) to puerta_b (5.5, 1.5). The
+// segment names the room it went past; start and goal rooms are visited.
+TEST_F(Nav, PlanGoesStraightPastARoomItOnlyCrosses) {
+  const std::string facts = (kUnicode / "house.pl").string();
+  Result r = hestia({"plan", "cocina", "baño", "--json", "--facts", facts});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j["route"]["path"], json::array({"cocina", "puerta_ñ", "salón", "puerta_b", "baño"})) << r.out;
+  ASSERT_EQ(j["segments"].size(), 3u) << r.out;
+  EXPECT_EQ(j["segments"][1]["from"], "puerta_ñ");
+  EXPECT_EQ(j["segments"][1]["to"], "puerta_b");
+  EXPECT_EQ(j["segments"][1]["passed"], json::array({"salón"}));
+  EXPECT_EQ(j["segments"][0]["passed"], json::array());
+  for (const auto& s : j["segments"])
+    for (const auto& p : s["poses"])
+      EXPECT_GT(std::hypot(p["x"].get<double>() - 4.0, p["y"].get<double>() - 2.2), 0.3) << s.dump();
+  EXPECT_NEAR(j["length_m"].get<double>(), 6.0, 1e-9);
+  const nav::OccupancyMap map = nav::load_map_yaml(kUnicode / "map.yaml");
+  const nav::ClearanceGrid grid(map, {}, nav::PlanOptions{});
+  check_plan(j, grid, "cocina", "baño");
+  // salón as the goal is visited: the plan ends at its waypoint.
+  Result g = hestia({"plan", "cocina", "salón", "--json", "--facts", facts});
+  ASSERT_EQ(g.code, 0) << g.err;
+  const json last = json::parse(g.out)["segments"].back()["poses"].back();
+  EXPECT_NEAR(last["x"].get<double>(), 4.0, 1e-9);
+  EXPECT_NEAR(last["y"].get<double>(), 2.2, 1e-9);
+}
+
+// The text of a plan names what it passed, and its table lines up by
+// display width: the lengths end in the same column whatever the accents.
+TEST_F(Nav, PlanTableAlignsByDisplayWidth) {
+  Result r = hestia({"plan", "cocina", "baño", "--facts", (kUnicode / "house.pl").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("2. puerta_ñ -> puerta_b (past salón)"), std::string::npos) << r.out;
+  const auto rows = ::hestia::testing::lines_with(r.out, " poses");
+  ASSERT_EQ(rows.size(), 3u) << r.out;
+  for (const auto& row : rows)
+    EXPECT_EQ(::hestia::testing::display_column(row, row.find(" m  ")),
+              ::hestia::testing::display_column(rows[0], rows[0].find(" m  ")))
+        << r.out;
+}
+
+// `hestia run --png` draws the house with the route driven, as `hestia
+// demo` does: the path (magenta) and its entry in the key, which the same
+// house drawn by `hestia map` (no route) lacks.
+TEST_F(Nav, RunDrawsTheRouteDrivenWithPng) {
+  const fs::path script = fs::path(HESTIA_SOURCE_DIR) / "examples" / "scripts" / "thesis_morning.pl";
+  const fs::path png = dir_ / "run.png", plain = dir_ / "map.png";
+  Result r = hestia({"run", script.string(), "--png", png.string()}, false);  // its own temporary state
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("  end  "), std::string::npos) << "the timeline is printed first: " << r.out;
+  EXPECT_NE(r.out.find("picture: " + png.string()), std::string::npos) << r.out;
+  ASSERT_EQ(hestia({"map", "--png", plain.string()}).code, 0);
+  const cv::Mat img = cv::imread(png.string()), base = cv::imread(plain.string());
+  ASSERT_FALSE(img.empty());
+  ASSERT_FALSE(base.empty());
+  const cv::Vec3b path(200, 0, 200);
+  EXPECT_GT(pixels_near(img, cv::Rect(0, 0, img.cols, img.rows), path, 12), 300);
+  EXPECT_EQ(pixels_near(base, cv::Rect(0, 0, base.cols, base.rows), path, 12), 0);
+  // --json: the timeline's lines, then the picture's.
+  Result j = hestia({"run", script.string(), "--png", png.string(), "--json"}, false);
+  ASSERT_EQ(j.code, 0) << j.err;
+  const auto lines = ::hestia::testing::lines_with(j.out, "{");
+  ASSERT_GE(lines.size(), 3u);
+  for (const auto& l : lines) EXPECT_TRUE(json::accept(l)) << l;
+  EXPECT_EQ(json::parse(lines.back()), json({{"png", png.string()}, {"width", img.cols}, {"height", img.rows}}));
+  // A PNG that cannot be written is an error naming it.
+  Result bad = hestia({"run", script.string(), "--png", (dir_ / "no" / "dir" / "r.png").string()}, false);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("r.png"), std::string::npos) << bad.err;
 }
 
 }  // namespace

@@ -76,4 +76,25 @@ inline Run run_program(const std::string& bin, std::vector<std::string> args, co
   return r;
 }
 
+// The terminal column (from 0) at which byte `pos` of the UTF-8 `line`
+// is shown, for the tests of tables aligned by display width: every code
+// point counts 1, which holds for the precomposed Latin letters of the
+// test houses (salón, María, puerta_ñ). npos stays npos.
+inline std::size_t display_column(const std::string& line, std::size_t pos) {
+  if (pos == std::string::npos) return pos;
+  std::size_t col = 0;
+  for (std::size_t i = 0; i < pos && i < line.size(); ++i)
+    if ((static_cast<unsigned char>(line[i]) & 0xC0) != 0x80) ++col;
+  return col;
+}
+
+// The lines of `text` that contain `needle`.
+inline std::vector<std::string> lines_with(const std::string& text, const std::string& needle) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);)
+    if (l.find(needle) != std::string::npos) out.push_back(l);
+  return out;
+}
+
 }  // namespace hestia::testing
