@@ -10,6 +10,11 @@ target_compile_definitions(cli_e2e_tests PRIVATE
   HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_e2e_tests hestia)
 gtest_discover_tests(cli_e2e_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+# The display width tables pad by: the one source file, no binary needed.
+add_executable(text_width_tests text_width_test.cpp ${PROJECT_SOURCE_DIR}/controller/app/shared/text_width.cpp)
+target_include_directories(text_width_tests PRIVATE ${PROJECT_SOURCE_DIR}/controller/app/shared)
+target_link_libraries(text_width_tests PRIVATE GTest::gtest GTest::gtest_main hestia_warnings)
+gtest_discover_tests(text_width_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60)
 include(${CMAKE_CURRENT_SOURCE_DIR}/corpus.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/nav.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/console.cmake)

@@ -407,6 +407,48 @@ TEST_F(Cli, LogLimitShowsTheNewestEntriesOldestFirst) {
   EXPECT_EQ(j[1]["detail"]["state"], "unknown");
 }
 
+// Tables line up by what a terminal shows, not by bytes: in the house of
+// accented names (salón, puerta_ñ, a source "técnico") every row's next
+// column starts at the same display column (std::setw would put it one
+// column early per accented letter).
+TEST_F(Cli, TablesAlignByDisplayWidth) {
+  using hestia::testing::display_column;
+  using hestia::testing::lines_with;
+  const std::string facts = (fs::path(HESTIA_SOURCE_DIR) / "tests" / "data" / "unicode_house" / "house.pl").string();
+  const std::string db = (dir_ / "state.db").string();
+  const auto same_column = [](const std::vector<std::string>& rows, const std::vector<std::string>& cells) {
+    ASSERT_EQ(rows.size(), cells.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      ASSERT_NE(rows[i].find(cells[i]), std::string::npos) << cells[i] << " in " << rows[i];
+      EXPECT_EQ(display_column(rows[i], rows[i].find(cells[i])), display_column(rows[0], rows[0].find(cells[0])))
+          << rows[i] << "\n" << rows[0];
+    }
+  };
+
+  Result route = hestia({"route", "cocina", "baño", "--facts", facts, "--state", db});
+  ASSERT_EQ(route.code, 0) << route.err;
+  const auto steps = lines_with(route.out, " -> ");
+  ASSERT_EQ(steps.size(), 5u) << route.out;  // the heading and four steps
+  const std::vector<std::string> rows(steps.begin() + 1, steps.end());
+  same_column(rows, {"east", "east", "east", "east"});
+  same_column(rows, {"-> puerta_ñ", "-> salón", "-> puerta_b", "-> baño"});
+
+  ASSERT_EQ(hestia({"door", "close", "puerta_ñ", "--source", "técnico", "--facts", facts, "--state", db}).code, 0);
+  ASSERT_EQ(hestia({"door", "close", "puerta_b", "--source", "e2e", "--facts", facts, "--state", db}).code, 0);
+  Result state = hestia({"state", "--facts", facts, "--state", db});
+  ASSERT_EQ(state.code, 0) << state.err;
+  const auto doors = lines_with(state.out, " closed ");
+  ASSERT_EQ(doors.size(), 2u) << state.out;
+  same_column(doors, {"closed", "closed"});
+  same_column(doors, {"Z", "Z"});  // the time after the source column
+
+  Result log = hestia({"log", "--facts", facts, "--state", db});
+  ASSERT_EQ(log.code, 0) << log.err;
+  const auto events = lines_with(log.out, "#");
+  ASSERT_EQ(events.size(), 2u) << log.out;
+  same_column(events, {"{", "{"});  // the detail after the subject column
+}
+
 TEST_F(Cli, CorruptStateFileIsAnErrorNotAReset) {
   fs::path db = write("state.db", std::string(8192, 'x'));
   Result r = hestia({"route", "kitchen", "bedroom", "--state", db.string()});
@@ -624,6 +666,27 @@ TEST_F(StartUp, MissingHestiaFullIsAClearError) {
       alone.string(), {"route", "kitchen", "bedroom"}, dir_, "/dev/null",
       {"HESTIA_RULES_DIR=" + (source / "kb" / "prolog").string(), "HESTIA_FACTS_DIR=" + (source / "facts").string()});
   EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
+// `run` is heavy only with --png (the picture needs OpenCV): without it the
+// light binary plays the script itself, so a lone copy of `hestia` runs
+// it; with --png it is handed to hestia-full.
+TEST_F(StartUp, RunNeedsHestiaFullOnlyForPng) {
+  const fs::path alone = dir_ / "bin" / "hestia";
+  fs::create_directories(alone.parent_path());
+  fs::copy_file(HESTIA_BIN, alone);
+  const fs::path source = HESTIA_SOURCE_DIR;
+  const std::vector<std::string> env{"HESTIA_RULES_DIR=" + (source / "kb" / "prolog").string(),
+                                     "HESTIA_FACTS_DIR=" + (source / "facts").string()};
+  const std::string script = (source / "examples" / "scripts" / "thesis_morning.pl").string();
+  Result run = hestia::testing::run_program(alone.string(), {"run", script}, dir_, "/dev/null", env);
+  EXPECT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.out.find("end: medication done"), std::string::npos) << run.out;
+  Result png = hestia::testing::run_program(alone.string(), {"run", script, "--png", (dir_ / "r.png").string()}, dir_,
+                                            "/dev/null", env);
+  EXPECT_EQ(png.code, 1);
+  EXPECT_NE(png.err.find("cannot start " + (dir_ / "bin" / "hestia-full").string()), std::string::npos) << png.err;
+  EXPECT_FALSE(fs::exists(dir_ / "r.png"));
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
 #include <opencv2/imgproc.hpp>
 
 #include "hestia/navigation/render.hpp"
@@ -375,6 +376,22 @@ TEST_F(Render, WithoutTheFontNamesFallBackToAsciiWithAWarning) {
   // One '?' per letter it cannot draw, not one per UTF-8 byte.
   EXPECT_EQ(difference(a.image, room_named("sal?n", o).image).area(), 0);
   EXPECT_GT(difference(a.image, room_named("sal??n", o).image).area(), 0);
+}
+
+// render()'s warnings go to the stream it is given (a command's error
+// stream, so tests and the console can capture them), not to std::cerr.
+TEST_F(Render, WarningsGoToTheGivenStream) {
+  Scene s;
+  s.nodes = {{"salón", SceneNode::Kind::Room, 1.0, 1.0, ""}};
+  const RenderOptions o{.scale = 2, .crop = false, .font_file = dir_ / "no-such-font.ttf"};
+  std::ostringstream warnings;
+  ::testing::internal::CaptureStderr();
+  const cv::Mat img = render(free_map(), s, o, warnings);
+  const std::string on_stderr = ::testing::internal::GetCapturedStderr();
+  EXPECT_FALSE(img.empty());
+  EXPECT_EQ(on_stderr, "");
+  EXPECT_EQ(warnings.str().rfind("hestia: warning: cannot load the font ", 0), 0u) << warnings.str();
+  EXPECT_NE(warnings.str().find("no-such-font.ttf"), std::string::npos) << warnings.str();
 }
 
 }  // namespace

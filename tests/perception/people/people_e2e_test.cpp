@@ -330,4 +330,59 @@ TEST_F(PeopleCli, SamplesOfAnOlderExtractorAreKeptApart) {
   EXPECT_NE(r.out.find("5x6+3x3+1x1"), std::string::npos) << r.out;
 }
 
+// `people list` and `identify` show the display name the facts give
+// (person(maria, "María")), not the one given at enrolment, and the list
+// lines up by display width. Any 92 x 112 crop can be enrolled --aligned,
+// so noise images stand in for faces: the ORL set is not needed.
+TEST_F(PeopleCli, ListAndIdentifyShowTheFactsDisplayName) {
+  const std::string facts = (fs::path(HESTIA_SOURCE_DIR) / "tests" / "data" / "unicode_house" / "house.pl").string();
+  cv::RNG rng(14);
+  std::vector<std::string> crops;
+  for (int k = 0; k < 3; ++k) {
+    cv::Mat img(112, 92, CV_8UC1);
+    rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+    crops.push_back((dir_ / ("crop" + std::to_string(k) + ".pgm")).string());
+    ASSERT_TRUE(cv::imwrite(crops.back(), img));
+  }
+  auto r = hestia({"people", "enroll", "maria", crops[0], crops[1], "--aligned", "--name", "Maria Enrolled", "--facts",
+                   facts});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(hestia({"people", "enroll", "jose", crops[2], "--aligned", "--facts", facts}).code, 0);
+
+  r = hestia({"people", "list", "--json", "--facts", facts});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  ASSERT_EQ(j.size(), 2u) << r.out;
+  EXPECT_EQ(j[0]["person"], "jose");
+  EXPECT_EQ(j[0]["name"], "José Núñez");
+  EXPECT_EQ(j[1]["person"], "maria");
+  EXPECT_EQ(j[1]["name"], "María");
+
+  r = hestia({"people", "list", "--facts", facts});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("María (maria)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("Maria Enrolled"), std::string::npos) << r.out;
+  const auto head = hestia::testing::lines_with(r.out, "samples");
+  const auto jose = hestia::testing::lines_with(r.out, "(jose)"), maria = hestia::testing::lines_with(r.out, "(maria)");
+  ASSERT_EQ(head.size(), 1u);
+  ASSERT_EQ(jose.size(), 1u);
+  ASSERT_EQ(maria.size(), 1u);
+  const auto samples_column = [](const std::string& row) {
+    return hestia::testing::display_column(row, row.find_first_not_of(' ', row.find(')') + 1));
+  };
+  const std::size_t col = hestia::testing::display_column(head[0], head[0].find("samples"));
+  EXPECT_EQ(samples_column(jose[0]), col) << r.out;
+  EXPECT_EQ(samples_column(maria[0]), col) << r.out;
+
+  r = hestia({"people", "identify", crops[0], "--aligned", "--facts", facts});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("María (maria)"), std::string::npos) << r.out;
+  r = hestia({"people", "identify", crops[0], "--aligned", "--json", "--facts", facts});
+  EXPECT_EQ(r.code, 0) << r.err;
+  const auto lines = json_lines(r.out);
+  ASSERT_EQ(lines.size(), 1u) << r.out;
+  EXPECT_EQ(lines[0]["person"], "maria");
+  EXPECT_EQ(lines[0]["name"], "María");
+}
+
 }  // namespace
