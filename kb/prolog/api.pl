@@ -23,6 +23,7 @@
             task/5,                     % ?Id, ?Person, ?Activity, ?Room, ?Schedule
             must_be_node/1,             % @Node
             suggestions/3,              % +Kind, +Name, -Names
+            node/1,                     % ?Node
             % doors
             door_state/2,               % ?Door, ?State
             door_state/4,               % ?Door, ?State, ?Source, ?Time
@@ -80,7 +81,7 @@
 :- reexport(robot_state, [clear_robot_state/0, robot_state_snapshot/1, restore_robot_state/1]).
 :- reexport(house, [room/1, door/1, connection/4, waypoint/4, region/2, door_width/2,
                     hazard/4, person/2, map/1, task/5]).
-:- reexport(topology, [must_be_node/1]).
+:- reexport(topology, [must_be_node/1, node/1]).
 :- use_module(topology, [closest_nodes/3, closest_names/4]).
 :- reexport(doors, [door_state/2, door_state/4, check_door_state/2, set_door_state/4]).
 :- reexport(hazards, [hazard_zone/5, observed_hazard/5, check_observed_hazard/5,

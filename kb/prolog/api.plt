@@ -107,3 +107,92 @@ test(task_window, [true(E - S =:= 15 * 60)]) :-
     task_window(medication, Now, S, E).
 
 :- end_tests(api).
+
+% --- goal text lives in kb/src/api.cpp alone ----------------------------------
+%
+% No other C++ of kb/src or controller/ spells a goal of the rules: no
+% string literal holds a module-qualified call, and no Engine
+% first/query/holds/assertz/retract is called (its argument could be
+% built from a literal anywhere), except on the lines of the allow-list
+% below. The reader is tests/kb/prolog/cpp_goals.pl.
+
+:- use_module(hestia_tests(cpp_goals)).
+
+% allowed(File, LineText, Why): calls on a line of File (relative to the
+% source root) that has LineText (literals emptied) are not goal text of
+% the rules. Keep this list short; every entry must still match a line.
+allowed('controller/app/console/console.cpp', "engine().query(text, {}, limits)",
+        "the goal a person typed at the console, run as typed (api.hpp: typed goals go through Engine::query)").
+allowed('controller/app/commands/query.cpp', "e.query(a.goal, {}, limits)",
+        "`hestia query GOAL`: the goal a person typed, run as typed").
+% Transitional: helper vocab (issue 14) moves state.cpp's listing goals
+% into api.hpp's "state listing" section. When that lands this entry
+% matches nothing and the stale check below fails: delete it then.
+allowed('controller/app/commands/state.cpp', "",
+        "the robot-set state listing, moving to kb::api (issue 14)").
+
+:- begin_tests(api_goal_text).
+
+test(no_goal_text_outside_api_cpp, Found == []) :-
+    source_root(Root),
+    findall(Site, ( goal_site(Root, File, Site),
+                    \+ site_allowed(File, Site, _) ),
+            Found0),
+    maplist(site_text, Found0, Found).
+
+test(allow_list_not_stale, Stale == []) :-
+    source_root(Root),
+    findall(File-Text, ( allowed(File, Text, _),
+                         \+ ( goal_site(Root, File, Site), site_allowed(File, Site, Text) ) ),
+            Stale).
+
+% The reader finds what it is for (a plant in a string, not in a file).
+test(plant_found, [true(Sites = [literal(2, "findall(D, house:door(D), Ds)"), call(2, first, _)])]) :-
+    cpp_goal_sites("// e.first(\"house:door(D)\") in a comment\nauto s = e.first(\"findall(D, house:door(D), Ds)\");",
+                   Sites).
+
+test(plant_in_variable_found, [true(Sites = [call(2, holds, _)])]) :-
+    cpp_goal_sites("const char* g = \"door(D)\";\nkb.engine() -> holds (g, b);", Sites).
+
+test(not_goal_text, Sites == []) :-
+    cpp_goal_sites("/* e.first(\"a:b(c)\") */ kb::api::door_state(e, d); int n = 10'000; char q = '\"';\nstd::string u = \"http://x\"; auto p = x.first;",
+                   Sites).
+
+test(raw_literal, Sites == [literal(1, "api:route(F)")]) :-
+    cpp_goal_sites("auto g = R\"x(api:route(F))x\";", Sites).
+
+:- end_tests(api_goal_text).
+
+% The source tree: api.pl is kb/prolog/api.pl in it.
+source_root(Root) :-
+    module_property(api, file(File)),
+    file_directory_name(File, Rules),
+    directory_file_path(Rules, '../..', Root0),
+    absolute_file_name(Root0, Root, [file_type(directory)]).
+
+% Site is a goal site in File (relative to Root), a file of kb/src other
+% than api.cpp or any of controller/.
+goal_site(Root, File, Site) :-
+    member(Dir, ['kb/src', controller]),
+    directory_file_path(Root, Dir, Abs),
+    cpp_files(Abs, Paths),
+    member(Path, Paths),
+    atom_concat(Root, '/', Prefix),
+    atom_concat(Prefix, File, Path),
+    File \== 'kb/src/api.cpp',
+    read_file_to_string(Path, Text, []),
+    cpp_goal_sites(Text, Sites),
+    member(Site0, Sites),
+    Site = File-Site0.
+
+site_allowed(File, File-Site, Text) :-
+    allowed(File, Text, _),
+    (   Site = call(_, _, Line) ; Site = literal(_, Line) ),
+    sub_string(Line, _, _, _, Text),
+    !.
+
+site_text(File-literal(L, S), T) :-
+    format(string(T), "~w:~w: goal text in a string literal (put it in kb/src/api.cpp): ~w", [File, L, S]).
+site_text(File-call(L, M, Line), T) :-
+    split_string(Line, "", " \t", [Code]),
+    format(string(T), "~w:~w: Engine::~w called outside kb/src/api.cpp (use kb::api): ~w", [File, L, M, Code]).

@@ -331,10 +331,13 @@ std::optional<std::vector<std::string>> route_blockers(Engine& e, const std::str
 }
 
 std::vector<std::vector<std::string>> all_route_blockers(Engine& e, const std::string& from, const std::string& to,
-                                                         const Value& options) {
+                                                         const Value& options, std::size_t max) {
   std::vector<std::vector<std::string>> out;
-  for (const auto& s : e.query("api:route_blockers(F, T, B, O)", {{"F", atom(from)}, {"T", atom(to)}, {"O", options}}))
+  if (max == 0) return out;
+  for (const auto& s : e.query("api:route_blockers(F, T, B, O)", {{"F", atom(from)}, {"T", atom(to)}, {"O", options}})) {
     out.push_back(s["B"].as_atoms());
+    if (out.size() >= max) break;
+  }
   return out;
 }
 
@@ -395,6 +398,32 @@ std::optional<Value> path_poses(Engine& e, const std::vector<std::string>& path)
 
 Query house_test_results(Engine& e, const std::string& file, const Value& limits, const Value& only) {
   return e.query("api:house_test_results(F, L, O, R)", {{"F", atom(file)}, {"L", limits}, {"O", only}});
+}
+
+// --- names and predicates the CLI application shows (controller/app) -------
+
+namespace {
+std::vector<std::string> atoms_of(Engine& e, std::string_view goal) {
+  std::vector<std::string> out;
+  for (const auto& s : e.query(goal)) out.push_back(s["X"].as_atom());
+  return out;
+}
+}  // namespace
+
+std::vector<std::string> rooms(Engine& e) { return atoms_of(e, "api:room(X)"); }
+std::vector<std::string> nodes(Engine& e) { return atoms_of(e, "api:node(X)"); }
+
+std::string unknown_predicate_text(Engine& e, const Value& pi) {
+  auto t = first_of(e, "api:unknown_predicate_text(PI, T)", {{"PI", pi}}, "T");
+  if (!t) throw Error("unknown_predicate_text/2 gave no text for " + pi.to_prolog());  // it is det
+  return t->text();
+}
+
+std::vector<PredicateName> visible_predicates(Engine& e) {
+  std::vector<PredicateName> out;
+  for (const auto& s : e.query("api:visible_predicate(N/A)"))
+    out.push_back({s["N"].as_atom(), static_cast<int>(s["A"].as_int())});
+  return out;
 }
 
 }  // namespace hestia::kb::api

@@ -519,6 +519,7 @@ std::optional<Solution> Query::next() {
   for (const auto& [name, t] : impl_->vars)
     if (!name.starts_with('_')) s.bindings_.emplace_back(name, to_value(t));
   if (rc == PL_S_LAST) {
+    s.last_ = true;
     impl_->done = true;
     impl_->close();
   }
@@ -737,6 +738,41 @@ std::optional<Solution> Engine::first(std::string_view goal, const Bindings& bin
 
 bool Engine::holds(std::string_view goal, const Bindings& bindings) {
   return first(goal, bindings).has_value();
+}
+
+// --- interrupts --------------------------------------------------------------
+
+int Engine::thread_id() {
+  EngineLease lease;
+  return PL_thread_self();
+}
+
+void Engine::interrupt(int thread) {
+  in_frame([&] {
+    // thread_signal(Thread, throw(interrupted)): the goal runs in the
+    // target thread at its next signal check, and throws there.
+    term_t a = PL_new_term_refs(2);
+    term_t thrown = PL_new_term_ref();
+    if (!PL_put_integer(a, thread) || !PL_put_atom_chars(thrown, "interrupted") ||
+        !PL_cons_functor(a + 1, PL_new_functor(PL_new_atom("throw"), 1), thrown))
+      throw Error("cannot build an interrupt");
+    try {
+      call_once("thread_signal", 2, "system", a);
+    } catch (const PrologError& e) {
+      throw Error("cannot interrupt Prolog thread " + std::to_string(thread) + ": " + e.what());
+    }
+    return 0;
+  });
+}
+
+bool Engine::take_interrupt() {
+  return in_frame([&] {
+    // A pending thread_signal/2 goal runs here; the throw it makes is the
+    // interrupt, and goes no further.
+    const bool thrown = PL_handle_signals() < 0 || PL_exception(0);
+    PL_clear_exception();
+    return thrown;
+  });
 }
 
 }  // namespace hestia::kb

@@ -181,5 +181,37 @@ TEST_F(ApiTest, TasksAndScripts) {
   EXPECT_EQ(read.diagnostics[0].severity, Diagnostic::Severity::Error);
 }
 
+// What the CLI application asks (controller/app): names to complete and
+// suggest, the wording of an unknown predicate, and a bounded list of
+// blocking door sets.
+TEST_F(ApiTest, NamesAndPredicatesTheCliShows) {
+  const auto rooms = api::rooms(e());
+  ASSERT_FALSE(rooms.empty());
+  EXPECT_EQ(rooms.front(), "kitchen");  // fact order: the first room of the thesis house
+  for (const auto& r : rooms) EXPECT_TRUE(api::is_room(e(), r)) << r;
+  const auto nodes = api::nodes(e());
+  EXPECT_TRUE(std::is_sorted(nodes.begin(), nodes.end()));
+  EXPECT_NE(std::find(nodes.begin(), nodes.end(), "door_one"), nodes.end());
+  EXPECT_NE(std::find(nodes.begin(), nodes.end(), "kitchen"), nodes.end());
+  EXPECT_GE(nodes.size(), rooms.size() + api::doors(e()).size());
+
+  const Value pi = Value::compound("/", {Value::atom("rout"), Value::integer(3)});
+  const std::string text = api::unknown_predicate_text(e(), pi);
+  EXPECT_NE(text.find("route/3"), std::string::npos) << text;
+  const auto preds = api::visible_predicates(e());
+  EXPECT_NE(std::find_if(preds.begin(), preds.end(), [](const auto& p) { return p.name == "route" && p.arity == 3; }),
+            preds.end());
+  EXPECT_EQ(std::find_if(preds.begin(), preds.end(), [](const auto& p) { return p.name.starts_with("$"); }),
+            preds.end());
+
+  api::set_door_state(e(), {"door_four", "closed", "test", 5.0});
+  const auto every = api::all_route_blockers(e(), "kitchen", "bedroom");
+  ASSERT_FALSE(every.empty());
+  const auto one = api::all_route_blockers(e(), "kitchen", "bedroom", Value::list({}), 1);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one.front(), every.front());
+  EXPECT_TRUE(api::all_route_blockers(e(), "kitchen", "bedroom", Value::list({}), 0).empty());
+}
+
 }  // namespace
 }  // namespace hestia::kb

@@ -705,6 +705,67 @@ TEST_F(EngineTest, LimitsStopAGoalThatCatchesEverything) {
   EXPECT_EQ(limited_formal(goal, {0, 2000000, true}), "resource_error");
 }
 
+// --- the last solution, and interrupts ----------------------------------------
+
+// last() is what lets the console print `X = 2.` without waiting for `;`.
+TEST_F(EngineTest, LastSolutionIsKnownWithoutAskingForTheNext) {
+  for (const QueryLimits& limits : {QueryLimits{}, QueryLimits{2.0, 1000000, true}}) {
+    Query q = engine().query("member(X, [1, 2])", {}, limits);
+    auto a = q.next();
+    ASSERT_TRUE(a);
+    EXPECT_FALSE(a->last()) << "limits " << limits.seconds;
+    auto b = q.next();
+    ASSERT_TRUE(b);
+    EXPECT_TRUE(b->last()) << "member/2 leaves no choice point on the last element";
+    EXPECT_FALSE(q.next());
+    auto det = engine().query("X = 1", {}, limits).next();
+    ASSERT_TRUE(det);
+    EXPECT_TRUE(det->last());
+    // Not last, yet no more solutions: the next next() says so.
+    Query nd = engine().query("(X = 1 ; fail)", {}, limits);
+    auto c = nd.next();
+    ASSERT_TRUE(c);
+    EXPECT_FALSE(c->last());
+    EXPECT_FALSE(nd.next());
+  }
+}
+
+TEST_F(EngineTest, InterruptStopsALimitedGoalFromAnotherThread) {
+  const int me = engine().thread_id();
+  EXPECT_GT(me, 0);
+  std::atomic<bool> started{false};
+  std::thread stopper([&] {
+    while (!started) std::this_thread::yield();
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    Engine::instance().interrupt(me);
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  started = true;
+  // The goal catches everything: the interrupt still stops it (it reaches
+  // the waiting caller, not the worker that runs the goal).
+  Query q = engine().query("repeat, catch((repeat, fail), _, true), fail", {}, {20.0, 0, true});
+  try {
+    q.next();
+    ADD_FAILURE() << "the goal was not interrupted";
+  } catch (const PrologError& e) {
+    EXPECT_EQ(e.formal_name(), "interrupted");
+  }
+  stopper.join();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
+  EXPECT_FALSE(engine().take_interrupt());  // nothing left over
+  EXPECT_TRUE(engine().holds("true"));
+}
+
+TEST_F(EngineTest, AnInterruptAfterTheGoalEndedIsTakenNotLeftForTheNext) {
+  const int me = engine().thread_id();
+  // As if Ctrl-C came just after a goal ended: this thread is in C++.
+  std::thread([me] { Engine::instance().interrupt(me); }).join();
+  EXPECT_TRUE(engine().take_interrupt());
+  EXPECT_FALSE(engine().take_interrupt());
+  EXPECT_TRUE(engine().holds("true"));  // the next goal is not hit
+  EXPECT_THROW(engine().interrupt(999999), Error);
+}
+
 // --- assertz / retract -------------------------------------------------------
 
 TEST_F(EngineTest, AssertzRetractRoundTripInAScratchModule) {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "hestia/kb/api.hpp"
 #include "subcommand.hpp"
 
 namespace hestia::controller::commands::door {
@@ -23,8 +24,7 @@ int cmd_door(const DoorArgs& a, std::ostream& out, std::ostream& err) {
   const std::string state = a.action == "close" ? "closed" : a.action;
   std::string previous;
   try {
-    if (auto s = kb.engine().first("door_state(D, S)", {{"D", Value::atom(a.door)}}))
-      previous = (*s)["S"].as_atom();
+    previous = kb::api::door_state(kb.engine(), a.door).state;
     const double now = kb::KnowledgeBase::now();
     const std::int64_t seq = kb.set_door_state(a.door, state, a.source, now);
     if (c.json_mode()) {

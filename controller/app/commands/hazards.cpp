@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "hestia/kb/api.hpp"
 #include "subcommand.hpp"
 #include "hazard_shapes.hpp"
 #include "hestia/kb/hazard_shape_json.hpp"
@@ -36,10 +37,9 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
   const Value opts = a.ttl >= 0 ? Value::list({Value::compound("ttl", {Value::real(a.ttl)})}) : Value::list({});
   json list = json::array();
   try {
-    for (const auto& s : e.query("house:hazard(Id, K, R, Shape)")) {
-      json j{{"id", s["Id"].as_atom()}, {"kind", s["K"].as_atom()}, {"room", s["R"].as_atom()},
-             {"origin", "marked"}, {"source", "facts"}};
-      j.update(shape_json(s["Shape"]));
+    for (const auto& z : kb::api::marked_hazards(e)) {
+      json j{{"id", z.id}, {"kind", z.kind}, {"room", z.room}, {"origin", "marked"}, {"source", "facts"}};
+      j.update(shape_json(z.shape));
       j["confidence"] = 1.0;
       j["time"] = nullptr;
       j["age_s"] = nullptr;
@@ -56,10 +56,8 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
         j["age_s"] = now - h.time;
         std::string status = "not_loaded";  // kept in the store, refused by the facts (see warnings)
         json left = nullptr;
-        if (auto st = e.first("catch(hazard_status(Id, T, Now, O, S), error(existence_error(hazard, _), _), fail)",
-                              {{"Id", Value::atom(h.id)}, {"T", Value::real(h.time)}, {"Now", Value::real(now)},
-                               {"O", opts}})) {
-          const Value& v = (*st)["S"];
+        if (const auto st = kb::api::hazard_status(e, h.id, h.time, now, opts)) {
+          const Value& v = *st;
           if (v.is_atom()) {
             status = v.as_atom();
           } else {

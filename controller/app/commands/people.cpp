@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "hestia/kb/api.hpp"
 #include "subcommand.hpp"
 
 #if HESTIA_FULL_BINARY
@@ -276,7 +277,7 @@ int identify(Command& c, const PeopleArgs& a) {
   kb::KnowledgeBase& kb = c.kb(/*writes=*/!a.room.empty());
   if (!a.room.empty()) {
     try {
-      kb.engine().holds("topology:must_be_node(R)", {{"R", Value::atom(a.room)}});
+      kb::api::must_be_node(kb.engine(), a.room);
     } catch (const kb::PrologError& e) {
       c.fail(e);
     }
@@ -356,8 +357,7 @@ int list(Command& c) {
     for (const auto& s : store->person_samples()) extractors[s.person].insert(s.extractor);
     for (const auto& p : store->persons()) {
       json where = nullptr;
-      if (auto l = kb.engine().first("person_location(P, R, H)", {{"P", Value::atom(p.id)}}))
-        where = (*l)["R"].as_atom();
+      if (auto l = kb::api::person_location(kb.engine(), p.id)) where = l->room;
       people.push_back({{"person", p.id},
                         {"name", p.name},
                         {"samples", p.samples},

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "hestia/kb/api.hpp"
 #include "subcommand.hpp"
 
 #if HESTIA_FULL_BINARY
@@ -249,9 +250,8 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
     // Expired hazards go first, so that nothing merges with them.
     if (const kb::StateStore* store = kb.store()) {
       for (const kb::HazardRecord& h : store->hazards()) {
-        auto st = e.first("catch(hazard_status(Id, T, Now, O, S), error(existence_error(hazard, _), _), fail)",
-                          {{"Id", Value::atom(h.id)}, {"T", Value::real(h.time)}, {"Now", Value::real(now)}, {"O", opts}});
-        if (st && (*st)["S"].is_atom() && (*st)["S"].as_atom() == "expired") {
+        const auto st = kb::api::hazard_status(e, h.id, h.time, now, opts);
+        if (st && st->is_atom() && st->as_atom() == "expired") {
           expired.push_back(h.id);
           if (!a.dry_run) kb.remove_hazard(h.id, "expiry", now);
           continue;
@@ -267,7 +267,7 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
     }
     const hp::MergeResult m = hp::merge_zones(known, fresh);
     std::set<std::string> ids;
-    for (const auto& s : e.query("hazard_zone(Id, _, _, _, _)")) ids.insert(s["Id"].to_prolog());
+    for (const auto& z : kb::api::hazard_zones(e)) ids.insert(z.id);
     if (const kb::StateStore* store = kb.store())
       for (const auto& h : store->hazards()) ids.insert(h.id);
     const std::set<std::string> changed(m.changed.begin(), m.changed.end());
@@ -290,11 +290,11 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
       } else {
         continue;  // known, not seen in this frame
       }
-      auto r = e.first("room_at(X, Y, R)", {{"X", Value::real(z.cx)}, {"Y", Value::real(z.cy)}});
+      const auto r = kb::api::room_at(e, z.cx, z.cy);
       if (!r)
         c.fail("no_room", "no room for the zone at " + num(z.cx) + ", " + num(z.cy) +
                               ": the house has neither regions nor waypoints", kInputError);
-      const std::string room = (*r)["R"].as_atom();
+      const std::string room = *r;
       if (!a.dry_run)
         kb.add_hazard({z.id, z.kind, room, shape_of(z),
                        std::clamp(z.confidence, 0.0, 1.0), kSource, now});
@@ -336,21 +336,21 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
 int perceive_door(Command& c, const PerceiveArgs& a) {
   kb::KnowledgeBase& kb = c.kb(/*writes=*/!a.dry_run);
   kb::Engine& e = kb.engine();
-  const kb::Bindings b{{"D", Value::atom(a.door)}};
+  std::string previous;
   try {
-    e.holds("door_state(D, _)", b);  // existence_error(door, D) with suggestions
+    previous = kb::api::door_state(e, a.door).state;  // existence_error(door, D) with suggestions
   } catch (const kb::PrologError& ex) {
     c.fail(ex);
   }
-  auto wp = e.first("house:waypoint(D, X, Y, Yaw)", b);
+  const auto wp = kb::api::waypoint(e, a.door);
   if (!wp)
     c.fail("no_waypoint", "door '" + a.door + "' has no waypoint/4: its doorway pose is unknown; add one to the facts",
            kInputError);
   hp::Doorway d;
-  d.x = (*wp)["X"].as_double();
-  d.y = (*wp)["Y"].as_double();
-  d.yaw = (*wp)["Yaw"].as_double();
-  if (auto w = e.first("house:door_width(D, W)", b)) d.width = (*w)["W"].as_double();
+  d.x = wp->x;
+  d.y = wp->y;
+  d.yaw = wp->yaw;
+  if (auto w = kb::api::door_width(e, a.door)) d.width = *w;
   else c.err() << "hestia: note: door " << a.door << " has no door_width/2; assuming " << d.width << " m\n";
   const hp::SensorPose pose = pose_of(c, a, a.cloud);
   const hp::Cloud cloud = cloud_of(c, a.cloud);
@@ -360,8 +360,6 @@ int perceive_door(Command& c, const PerceiveArgs& a) {
   } catch (const std::invalid_argument& ex) {
     c.fail("bad_door", "door '" + a.door + "': " + ex.what(), kInputError);
   }
-  std::string previous;
-  if (auto s = e.first("door_state(D, S)", b)) previous = (*s)["S"].as_atom();
   std::int64_t seq = 0;
   const double now = kb::KnowledgeBase::now();
   try {
@@ -452,8 +450,7 @@ int perceive_objects(Command& c, const PerceiveArgs& a) {
     const double cx = (o.min.x + o.max.x) / 2.0, cy = (o.min.y + o.max.y) / 2.0;
     std::string room = "unknown";
     try {
-      if (auto r = e.first("room_at(X, Y, R)", {{"X", Value::real(cx)}, {"Y", Value::real(cy)}}))
-        room = (*r)["R"].as_atom();
+      if (auto r = kb::api::room_at(e, cx, cy)) room = *r;
     } catch (const kb::PrologError& ex) {
       c.fail(ex);
     }

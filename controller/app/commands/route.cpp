@@ -39,8 +39,7 @@ int cmd_route(const RouteArgs& a, std::ostream& out, std::ostream& err) {
     if (c.json_mode()) out << r.to_json().dump() << "\n";
     if (!r.found) {
       if (r.blocked_by.empty() && r.hazards.empty() && !a.avoid.empty() &&
-          e.holds("once(route(F, T, _, [closed(C)]))",
-                  {{"F", Value::atom(a.from)}, {"T", Value::atom(a.to)}, {"C", atom_list(a.closed)}})) {
+          kb::api::route(e, a.from, a.to, Value::list({Value::compound("closed", {atom_list(a.closed)})}))) {
         std::string nodes;
         for (const auto& n : a.avoid) nodes += (nodes.empty() ? "" : ", ") + n;
         err << "hestia: no route from " << a.from << " to " << a.to << " avoids " << nodes

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "hestia/kb/api.hpp"
 #include "subcommand.hpp"
 
 namespace hestia::controller::commands::waypoints {
@@ -27,10 +28,9 @@ int cmd_waypoints(const WaypointArgs& a, std::ostream& out, std::ostream& err) {
     c.fail("usage", "--json and --format yaml disagree; use one", kInputError);
   const bool as_json = c.json_mode() || a.format == "json";
   kb::Engine& e = c.kb().engine();
-  const kb::Bindings b{{"F", Value::atom(a.from)}, {"T", Value::atom(a.to)}};
-  std::optional<kb::Solution> sol;
+  std::optional<Value> sol;
   try {
-    sol = e.first("route_poses(F, T, Poses)", b);
+    sol = kb::api::route_poses(e, a.from, a.to);
   } catch (const kb::PrologError& pe) {
     if (pe.formal_name() == "existence_error" && pe.formal().args().size() == 2 &&
         pe.formal().args()[0].is_atom() && pe.formal().args()[0].as_atom() == "waypoint")
@@ -52,7 +52,7 @@ int cmd_waypoints(const WaypointArgs& a, std::ostream& out, std::ostream& err) {
     double x, y, yaw;
   };
   std::vector<Pose> poses;
-  for (const Value& p : (*sol)["Poses"].as_list()) {
+  for (const Value& p : sol->as_list()) {
     const auto& args = p.args();
     poses.push_back({args.at(0).as_atom(), args.at(1).as_double(), args.at(2).as_double(), args.at(3).as_double()});
   }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "console_internal.hpp"
+#include "hestia/kb/api.hpp"
 #include "hestia/kb/engine.hpp"
 #include "hestia/kb/knowledge_base.hpp"
 #include "json_value.hpp"
@@ -170,19 +171,6 @@ struct Session::Impl {
     }
   }
 
-  std::vector<std::string> closest(const std::string& kind, const std::string& name) {
-    const char* goal = kind == "door"     ? "findall(D, house:door(D), Ds), topology:closest_names(N, Ds, 3, C)"
-                       : kind == "node"   ? "closest_nodes(N, 3, C)"
-                       : kind == "person" ? "findall(P, house:person(P, _), Ps), topology:closest_names(N, Ps, 3, C)"
-                                          : nullptr;
-    if (!goal) return {};
-    try {
-      if (auto sol = engine().first(goal, {{"N", Value::atom(name)}})) return (*sol)["C"].as_atoms();
-    } catch (const kb::Error&) {
-    }
-    return {};
-  }
-
   void prolog_fail(const std::string& command, const kb::PrologError& e) {
     const std::string formal = e.formal_name();
     const Value& f = e.formal();
@@ -191,7 +179,7 @@ struct Session::Impl {
          f.args()[0].as_atom() == "person")) {
       const std::string& kind = f.args()[0].as_atom();
       const std::string name = f.args()[1].is_atom() ? f.args()[1].as_atom() : f.args()[1].to_prolog();
-      const auto s = closest(kind, name);
+      const auto s = kb::api::suggestions(engine(), kind, name);
       std::string msg = "unknown " + kind + " '" + name + "'";
       if (!s.empty()) {
         msg += "; did you mean ";
@@ -206,7 +194,7 @@ struct Session::Impl {
       // The house tests' wording and suggestions ("did you mean route/3?").
       std::string msg = e.what();
       try {
-        if (auto s = engine().first("api:unknown_predicate_text(PI, T)", {{"PI", f.args()[1]}})) msg = (*s)["T"].text();
+        msg = kb::api::unknown_predicate_text(engine(), f.args()[1]);
       } catch (const kb::Error&) {
       }
       fail(command, "unknown_predicate", msg);
@@ -237,12 +225,10 @@ struct Session::Impl {
     if (name != "route" && name != "why" && name != "open" && name != "close" && name != "GOAL.") return c.example;
     try {
       if (name == "open" || name == "close") {
-        auto d = engine().first("house:door(D)");
-        return d && (*d)["D"].is_atom() ? name + " " + (*d)["D"].as_atom() : c.example;
+        const auto doors = kb::api::doors(engine());
+        return doors.empty() ? c.example : name + " " + doors.front();
       }
-      std::vector<std::string> rooms;
-      for (const auto& r : engine().query("house:room(R)"))
-        if (r["R"].is_atom()) rooms.push_back(r["R"].as_atom());
+      const std::vector<std::string> rooms = kb::api::rooms(engine());
       const std::size_t n = rooms.size();
       if (n < 2) return c.example;
       if (name == "route") return "route " + rooms[0] + " " + rooms[n - 1];
@@ -304,7 +290,6 @@ struct Session::Impl {
 
   void why(const std::vector<std::string>& w) {
     if (!args_ok("why", w, 2)) return;
-    const kb::Bindings b{{"F", Value::atom(w[1])}, {"T", Value::atom(w[2])}};
     try {
       if (auto route = kb::api::route(engine(), w[1], w[2])) {
         // A route that costs more than its distance: say what for, and how
@@ -333,11 +318,7 @@ struct Session::Impl {
             {"fixes", json::array()}});
         return;
       }
-      std::vector<std::vector<std::string>> sets;
-      for (const auto& s : engine().query("route_blockers(F, T, B)", b)) {
-        sets.push_back(s["B"].as_atoms());
-        if (sets.size() >= 5) break;
-      }
+      const auto sets = kb::api::all_route_blockers(engine(), w[1], w[2], Value::list({}), 5);
       if (sets.empty()) {
         if (!json_mode())
           out << w[2] << " cannot be reached from " << w[1]
@@ -356,10 +337,10 @@ struct Session::Impl {
       std::size_t dw = 4;
       for (const auto& d : doors) dw = std::max(dw, d.size());
       for (const auto& d : doors) {
-        auto st = engine().first("door_state(D, S, Src, Tm)", {{"D", Value::atom(d)}});
-        const std::string state = st ? (*st)["S"].text() : "?";
-        const std::string source = st ? (*st)["Src"].text() : "?";
-        const double t = st ? (*st)["Tm"].as_double() : 0;
+        const kb::api::DoorStatus st = kb::api::door_state(engine(), d);
+        const std::string& state = st.state;
+        const std::string& source = st.source;
+        const double t = st.time;
         if (!json_mode())
           out << "  " << std::left << std::setw(static_cast<int>(dw)) << d << std::right << "  "
               << state_text(state) << " (set by " << source << (t > 0 ? ", " + iso_time(t) : std::string())
@@ -370,19 +351,18 @@ struct Session::Impl {
       for (const auto& s : sets) {
         std::vector<Value> open;
         for (const auto& d : s) open.push_back(Value::atom(d));
-        auto r = engine().first("route(F, T, route(P, _, _, C), [open(O)])",
-                                {b[0], b[1], {"O", Value::list(open)}});
+        const auto r = kb::api::route(engine(), w[1], w[2], Value::list({Value::compound("open", {Value::list(open)})}));
         std::string list;
         for (std::size_t i = 0; i < s.size(); ++i) list += (i ? (i + 1 == s.size() ? " and " : ", ") : "") + s[i];
         if (!json_mode()) {
           out << "  fix: open " << paint(list, "1");
-          if (r) out << " -> a route of cost " << cost_number_text((*r)["C"]);
+          if (r) out << " -> a route of cost " << cost_number_text(r->cost);
           out << "   (e.g. `open " << s[0] << "`)\n";
         }
         json fx{{"open", s}};
         if (r) {
-          fx["cost"] = to_json((*r)["C"]);
-          fx["path"] = (*r)["P"].as_atoms();
+          fx["cost"] = to_json(r->cost);
+          fx["path"] = r->path;
         }
         fixes.push_back(fx);
       }
@@ -401,8 +381,7 @@ struct Session::Impl {
         double time;
       };
       std::vector<Row> rows;
-      for (const auto& s : engine().query("door_state(D, S, Src, T)"))
-        rows.push_back({s["D"].text(), s["S"].text(), s["Src"].text(), s["T"].as_double()});
+      for (const auto& d : kb::api::door_states(engine())) rows.push_back({d.door, d.state, d.source, d.time});
       std::size_t dw = 4, sw = 6;
       for (const auto& r : rows) {
         dw = std::max(dw, r.door.size());
@@ -447,11 +426,11 @@ struct Session::Impl {
     try {
       std::vector<std::vector<std::string>> rows;
       json list = json::array();
-      for (const auto& s : engine().query("hazard_zone(Id, Kind, Room, Shape, Origin)")) {
-        rows.push_back({s["Id"].to_prolog(), s["Kind"].to_prolog(), s["Room"].to_prolog(), s["Origin"].text(),
-                        s["Shape"].to_prolog()});
-        list.push_back({{"id", to_json(s["Id"])}, {"kind", to_json(s["Kind"])}, {"room", to_json(s["Room"])},
-                        {"shape", to_json(s["Shape"])}, {"origin", s["Origin"].text()}});
+      for (const auto& z : kb::api::hazard_zones(engine())) {
+        rows.push_back({Value::atom(z.id).to_prolog(), Value::atom(z.kind).to_prolog(), Value::atom(z.room).to_prolog(),
+                        z.origin, z.shape.to_prolog()});
+        list.push_back({{"id", z.id}, {"kind", z.kind}, {"room", z.room}, {"shape", to_json(z.shape)},
+                        {"origin", z.origin}});
       }
       if (!json_mode()) table({"id", "kind", "room", "origin", "shape"}, rows, "no hazards");
       ok({{"command", "hazards"}, {"ok", true}, {"hazards", list}});
@@ -465,14 +444,12 @@ struct Session::Impl {
     try {
       std::vector<std::vector<std::string>> rows;
       json list = json::array();
-      std::vector<std::pair<std::string, std::string>> ps;
-      for (const auto& s : engine().query("house:person(P, N)")) ps.emplace_back(s["P"].text(), s["N"].text());
-      for (const auto& [p, name] : ps) {
+      for (const auto& [p, name] : kb::api::people(engine())) {
         std::string room = "-", how = "unknown";
         json jh = nullptr;
-        if (auto l = engine().first("person_location(P, R, H)", {{"P", Value::atom(p)}})) {
-          room = (*l)["R"].text();
-          const Value& h = (*l)["H"];
+        if (auto l = kb::api::person_location(engine(), p)) {
+          room = l->room;
+          const Value& h = l->how;
           if (h.kind() == Value::Kind::Compound && !h.args().empty()) {
             how = "seen " + iso_time(h.args()[0].as_double());
             jh = {{"seen", to_json(h.args()[0])}};
@@ -603,21 +580,10 @@ struct Session::Impl {
 
   // --- goals ------------------------------------------------------------------
 
-  // Interactive goals are wrapped as call_cleanup((G), HestiaLast__ = true)
-  // so that the last solution is known (as the swipl toplevel knows it)
-  // without computing the next one; this variable is not shown.
-  static constexpr const char* kLastVar = "HestiaLast__";
-
   static std::string answer_text(const kb::Solution& s) {
     std::string line;
-    for (const auto& [name, value] : s.bindings())
-      if (name != kLastVar) line += (line.empty() ? "" : ",\n") + name + " = " + value.to_prolog();
+    for (const auto& [name, value] : s.bindings()) line += (line.empty() ? "" : ",\n") + name + " = " + value.to_prolog();
     return line.empty() ? "true" : line;
-  }
-  static bool is_last(const kb::Solution& s) {
-    for (const auto& [name, value] : s.bindings())
-      if (name == kLastVar) return value.is_atom() && value.as_atom() == "true";
-    return false;
   }
 
   // Ctrl-C (interactive): the goal was interrupted.
@@ -651,26 +617,18 @@ struct Session::Impl {
     bool truncated = false;
     std::size_t count = 0;
     try {
-      std::optional<kb::Query> oq;
-      if (want_more) {
-        try {
-          oq.emplace(engine().query("call_cleanup((" + text + "\n), " + kLastVar + " = true)", {}, limits));
-        } catch (const kb::PrologError& e) {
-          if (e.formal_name() != "syntax_error") throw;
-        }
-      }
-      if (!oq) oq.emplace(engine().query(text, {}, limits));  // the user's own syntax error, if any
-      kb::Query& q = *oq;
+      // The goal as typed: a goal from a person, not one of the rules'
+      // questions (kb::api), so it is text (api.hpp).
+      kb::Query q = engine().query(text, {}, limits);
       std::optional<kb::Solution> cur = step(q, intr);
       if (!cur && !json_mode()) out << "false.\n";
       while (cur) {
         ++count;
         json obj = json::object();
-        for (const auto& [name, value] : cur->bindings())
-          if (name != kLastVar) obj[name] = to_json(value);
+        for (const auto& [name, value] : cur->bindings()) obj[name] = to_json(value);
         answers.push_back(std::move(obj));
         if (want_more) {  // interactive: ask before computing the next one
-          if (is_last(*cur)) {
+          if (cur->last()) {  // known without asking for the next (as swipl's toplevel)
             out << answer_text(*cur) << ".\n";
             break;
           }
@@ -814,9 +772,10 @@ void Session::input_error(const std::string& code, const std::string& message) {
 std::vector<std::string> Session::names() {
   std::vector<std::string> out;
   try {
-    for (const char* g : {"node(X)", "house:door(X)", "house:person(X, _)"})
-      for (const auto& s : impl_->engine().query(g))
-        if (s["X"].is_atom()) out.push_back(s["X"].as_atom());
+    kb::Engine& e = impl_->engine();
+    out = kb::api::nodes(e);
+    for (const auto& d : kb::api::doors(e)) out.push_back(d);
+    for (const auto& p : kb::api::people(e)) out.push_back(p.first);
   } catch (const kb::Error&) {
   }
   std::sort(out.begin(), out.end());
@@ -827,8 +786,7 @@ std::vector<std::string> Session::names() {
 std::vector<std::string> Session::predicates() {
   std::vector<std::string> out;
   try {
-    for (const auto& s : impl_->engine().query("api:visible_predicate(N/A)"))
-      if (s["N"].is_atom()) out.push_back(s["N"].as_atom() + (s["A"].as_int() > 0 ? "(" : ""));
+    for (const auto& p : kb::api::visible_predicates(impl_->engine())) out.push_back(p.name + (p.arity > 0 ? "(" : ""));
   } catch (const kb::Error&) {
   }
   std::sort(out.begin(), out.end());

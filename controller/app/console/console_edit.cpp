@@ -121,7 +121,7 @@ std::atomic<bool> g_armed{false};
 }  // namespace
 
 struct Interrupter::Impl {
-  kb::Value goal_thread;  // the Prolog thread that runs goals
+  int goal_thread = 0;  // the Prolog thread that runs goals
   std::mutex mutex;       // armed state and sends, between the two threads
   bool armed = false, sent = false;
   std::atomic<bool> stopping{false};
@@ -134,7 +134,7 @@ struct Interrupter::Impl {
       std::lock_guard lock(mutex);
       if (!armed || sent) continue;
       try {
-        kb::Engine::instance().holds("thread_signal(T, throw(hestia_console_interrupt))", {{"T", goal_thread}});
+        kb::Engine::instance().interrupt(goal_thread);
         sent = true;
       } catch (const kb::Error&) {  // the thread is gone: nothing to stop
       }
@@ -143,8 +143,7 @@ struct Interrupter::Impl {
 };
 
 Interrupter::Interrupter() : impl_(std::make_unique<Impl>()) {
-  kb::Engine& e = kb::Engine::instance();
-  impl_->goal_thread = (*e.first("thread_self(T)"))["T"];
+  impl_->goal_thread = kb::Engine::instance().thread_id();
   sem_init(&g_wake, 0, 0);
   // The watcher never takes SIGINT itself (the handler must run where it can
   // interrupt a read at the prompt): it starts with SIGINT blocked.
@@ -185,10 +184,7 @@ bool Interrupter::disarm() {
   }
   // The throw may still wait for this thread's next Prolog call: take it
   // now, where it is expected.
-  if (sent) try {
-      kb::Engine::instance().holds("true");
-    } catch (const kb::Error&) {
-    }
+  if (sent) kb::Engine::instance().take_interrupt();
   return sent;
 }
 

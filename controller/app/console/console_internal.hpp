@@ -34,7 +34,7 @@ std::string trim(const std::string& s);
 // thread under hestia_host:limited_call/2 while this (the main) thread
 // waits for it inside Prolog; a signal handler can do nothing there, so a
 // watcher thread (SIGINT blocked) waits for notify() and then throws
-// hestia_console_interrupt into the main thread with thread_signal/2. The
+// an interrupt into the main thread (kb::Engine::interrupt()). The
 // main thread's limited_call then stops the worker as it does on a time
 // limit (abort, reaped in the background), and the goal ends with that
 // exception. Only the main thread's waiting is interrupted, never the

@@ -1,5 +1,6 @@
 #include <CLI/CLI.hpp>
 #include "command.hpp"
+#include "hestia/kb/api.hpp"
 
 #include "json_value.hpp"
 
@@ -112,15 +113,7 @@ void Command::fail(const kb::PrologError& e) {
 
 json Command::suggestions(const std::string& kind, const std::string& name) {
   json s = json::array();
-  const char* goal = kind == "door" ? "findall(D, house:door(D), Ds), topology:closest_names(N, Ds, 3, C)"
-                     : kind == "node" ? "closest_nodes(N, 3, C)"
-                                      : nullptr;
-  if (!goal) return s;
-  try {
-    if (auto sol = kb::Engine::instance().first(goal, {{"N", Value::atom(name)}}))
-      for (const auto& c : (*sol)["C"].as_atoms()) s.push_back(c);
-  } catch (const kb::Error&) {
-  }
+  for (const auto& c : kb::api::suggestions(kb::Engine::instance(), kind, name)) s.push_back(c);
   return s;
 }
 

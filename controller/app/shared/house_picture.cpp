@@ -2,6 +2,8 @@
 // Compiled into hestia-full only (OpenCV, OMPL through hestia::navigation).
 #include "house_picture.hpp"
 
+#include "hestia/kb/api.hpp"
+
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -33,14 +35,13 @@ nav::OccupancyMap load_map(Command& c, const std::string& path) {
 
 std::string map_path(kb::Engine& e, const std::string& option) {
   if (!option.empty()) return option;
-  if (auto s = e.first("house:map(F)")) return s->get<std::string>("F");
-  return "";
+  return kb::api::map_file(e).value_or("");
 }
 
 std::optional<nav::Waypoint> waypoint_of(kb::Engine& e, const std::string& node) {
-  auto s = e.first("waypoint(N, X, Y, Yaw)", {{"N", Value::atom(node)}});
-  if (!s) return std::nullopt;
-  return nav::Waypoint{node, (*s)["X"].as_double(), (*s)["Y"].as_double(), (*s)["Yaw"].as_double()};
+  auto w = kb::api::waypoint(e, node);
+  if (!w) return std::nullopt;
+  return nav::Waypoint{node, w->x, w->y, w->yaw};
 }
 
 namespace {
@@ -83,14 +84,12 @@ std::optional<nav::Hazard> hazard_of(const std::string& id, const std::string& k
 
 std::vector<nav::Hazard> hazards_of(Command& c, kb::Engine& e) {
   std::vector<nav::Hazard> out;
-  for (const auto& s : e.query("hazard_zone(Id, K, _R, Shape, _O)")) {
-    const std::string id = s["Id"].is_atom() ? s["Id"].as_atom() : s["Id"].to_prolog();
-    const std::string kind = s["K"].is_atom() ? s["K"].as_atom() : s["K"].to_prolog();
-    if (auto h = hazard_of(id, kind, s["Shape"]))
+  for (const auto& z : kb::api::hazard_zones(e)) {
+    if (auto h = hazard_of(z.id, z.kind, z.shape))
       out.push_back(std::move(*h));
     else
-      c.err() << "hestia: warning: hazard " << id << " has a shape that is not circle/3, polygon/1, box/7 or sphere/4: "
-              << s["Shape"].to_prolog() << "; ignored\n";
+      c.err() << "hestia: warning: hazard " << z.id << " has a shape that is not circle/3, polygon/1, box/7 or sphere/4: "
+              << z.shape.to_prolog() << "; ignored\n";
   }
   return out;
 }
@@ -99,22 +98,20 @@ std::vector<nav::Hazard> hazards_of(Command& c, kb::Engine& e) {
 
 nav::Scene scene_of(Command& c, kb::Engine& e) {
   nav::Scene sc;
-  for (const auto& s : e.query("waypoint(N, X, Y, _Yaw)")) {
+  for (const auto& w : kb::api::waypoints(e)) {
     nav::SceneNode n;
-    n.name = s["N"].as_atom();
-    n.x = s["X"].as_double();
-    n.y = s["Y"].as_double();
-    const kb::Bindings b{{"N", Value::atom(n.name)}};
-    if (e.holds("house:room(N)", b)) {
+    n.name = w.node;
+    n.x = w.x;
+    n.y = w.y;
+    if (kb::api::is_room(e, n.name)) {
       n.kind = nav::SceneNode::Kind::Room;
-    } else if (e.holds("house:door(N)", b)) {
+    } else if (kb::api::is_door(e, n.name)) {
       n.kind = nav::SceneNode::Kind::Door;
-      if (auto st = e.first("door_state(N, S)", b)) n.door_state = (*st)["S"].as_atom();
+      n.door_state = kb::api::door_state(e, n.name).state;
     }
     sc.nodes.push_back(std::move(n));
   }
-  for (const auto& s : e.query("house:connection(A, B, _D, _C)"))
-    sc.edges.push_back({s["A"].as_atom(), s["B"].as_atom()});
+  for (const auto& k : kb::api::connections(e)) sc.edges.push_back({k.from, k.to});
   sc.hazards = hazards_of(c, e);
   return sc;
 }

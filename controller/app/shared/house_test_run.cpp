@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "hestia/kb/api.hpp"
 #include "hestia/kb/engine.hpp"
 
 namespace hestia::controller {
@@ -56,8 +57,7 @@ HouseTestRun::HouseTestRun(kb::Engine& engine, double seconds, std::int64_t infe
 void HouseTestRun::run_file(const fs::path& file, std::ostream& out, std::ostream& err) {
   bool file_errors = false;
   try {
-    kb::Query q = engine_.query("house_tests:house_test_results(F, L, O, R)",
-                                {{"F", Value::atom(file.string())}, {"L", limits_}, {"O", only_}});
+    kb::Query q = kb::api::house_test_results(engine_, file.string(), limits_, only_);
     while (auto sol = q.next()) {
       const Value& r = (*sol)["R"];
       if (r.functor() == "diagnostic") {

@@ -23,6 +23,7 @@
 //   engine).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -196,9 +197,12 @@ std::optional<std::vector<std::string>> route_hazard_blockers(Engine& e, const s
 // in the rules' order, instead of the first.
 std::optional<std::vector<std::string>> route_blockers(Engine& e, const std::string& from, const std::string& to,
                                                        const Value& options = Value::list({}));
+// At most `max` of them (the rules find them one by one, so a small max
+// saves the search for the rest).
 std::vector<std::vector<std::string>> all_route_blockers(Engine& e, const std::string& from,
                                                          const std::string& to,
-                                                         const Value& options = Value::list({}));
+                                                         const Value& options = Value::list({}),
+                                                         std::size_t max = SIZE_MAX);
 // The nodes with a route from `from`, sorted, `from` included: api:reachable/3.
 std::vector<std::string> reachable(Engine& e, const std::string& from, const Value& options = Value::list({}));
 // The poses of the route from `from` to `to` (api:route_poses/3), as the
@@ -235,5 +239,22 @@ std::optional<Value> path_poses(Engine& e, const std::vector<std::string>& path)
 // is limits(Seconds, Inferences); `only` a list of "Unit" or
 // "Unit:Test" strings ([]: every test).
 Query house_test_results(Engine& e, const std::string& file, const Value& limits, const Value& only);
+
+// --- names and predicates the CLI application shows (controller/app) -------
+
+std::vector<std::string> rooms(Engine& e);  // api:room/1, in fact order
+std::vector<std::string> nodes(Engine& e);  // api:node/1, in standard order
+// "unknown predicate rout/3; did you mean route/3?" for `pi`, a term
+// Name/Arity (possibly module-qualified) or a goal, as the house tests word
+// it: api:unknown_predicate_text/2. Throws PrologError if the rules cannot
+// word it.
+std::string unknown_predicate_text(Engine& e, const Value& pi);
+struct PredicateName {
+  std::string name;
+  int arity = 0;
+};
+// The predicates a typed goal can call by name, in no set order (the
+// console completes them): api:visible_predicate/1.
+std::vector<PredicateName> visible_predicates(Engine& e);
 
 }  // namespace hestia::kb::api

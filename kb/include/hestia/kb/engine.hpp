@@ -103,10 +103,16 @@ class Solution {
   const std::vector<std::pair<std::string, Value>>& bindings() const { return bindings_; }
   template <typename T>
   T get(std::string_view name) const;
+  // True when the goal left no choice point: no other solution can come,
+  // known without looking for one (as swipl's toplevel knows it, and says
+  // `.` instead of waiting for `;`). False promises nothing: the next
+  // next() may still find no solution.
+  bool last() const { return last_; }
 
  private:
   friend class Query;
   std::vector<std::pair<std::string, Value>> bindings_;
+  bool last_ = false;
 };
 
 template <>
@@ -235,6 +241,22 @@ class Engine {
   std::optional<Solution> first(std::string_view goal, const Bindings& bindings = {});
   // True if the goal succeeds.
   bool holds(std::string_view goal, const Bindings& bindings = {});
+
+  // Interrupting a goal from another thread (the console's Ctrl-C): the
+  // thread that runs goals gives its thread_id() to the one that waits for
+  // the key; interrupt() then makes the Prolog work of the goal thread throw
+  // PrologError with the term `interrupted` (formal_name() "interrupted"),
+  // in whatever next() it is running. A goal run under QueryLimits is
+  // stopped as on a time limit: it runs in a worker thread that is aborted,
+  // so no catch/3 in the goal can swallow the interrupt.
+  // The calling thread's Prolog thread id (it gets an engine if it has none).
+  int thread_id();
+  // Throws Error if there is no such thread (it has ended). An interrupt
+  // sent while the thread runs no goal waits for its next call into Prolog.
+  void interrupt(int thread);
+  // Takes an interrupt() that reached the calling thread after its goal had
+  // ended, so that it cannot hit the next one; true if there was one.
+  bool take_interrupt();
 
  private:
   Engine();
