@@ -4,9 +4,12 @@
 // Contract
 // - Every function calls one exported predicate of the Prolog facade
 //   kb/prolog/api.pl (module api), named in its comment; this header and
-//   kb/src/api.cpp are the only C++ that spells a goal of the rules. Goals
-//   a person types (the console, `hestia query`) still go through
-//   Engine::query as text.
+//   kb/src/api.cpp are the only C++ that spells a goal of the rules, in
+//   kb/ and in controller/ (the controller library and the CLI
+//   application) alike. Goals a person types (the console, `hestia
+//   query`) still go through Engine::query as text. kb/prolog/api.plt
+//   (unit api_goal_text) fails on goal text or an Engine goal call
+//   anywhere else, but for its short allow-list.
 // - Names (nodes, doors, people, hazard ids) are Prolog atoms as the facts
 //   write them; they are passed as bindings, never pasted into goal text.
 // - Units: metres and radians in the map frame (REP-103), times in seconds
