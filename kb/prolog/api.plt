@@ -86,6 +86,11 @@ test(suggestions_person, Names == [ana]) :-
 test(suggestions_bad_kind, error(domain_error(name_kind, planet))) :-
     suggestions(planet, x, _).
 
+% node/1 is the console's list of names to complete.
+test(node_reexported, [true(memberchk(door_one, Nodes))]) :-
+    findall(N, api:node(N), Nodes),
+    \+ api:node(nowhere).
+
 test(shape_term, Shape == circle(4.0, 0.2, 0.3)) :-
     shape_term("circle(4.0, 0.2, 0.3)", Shape).
 

@@ -31,7 +31,7 @@ bool goal_complete(const std::string& text);
 std::string trim(const std::string& s);
 
 // Ctrl-C during a goal (interactive mode). The goal runs in a worker
-// thread under hestia_host:limited_call/2 while this (the main) thread
+// thread under limited_call/2 (QueryLimits) while this (the main) thread
 // waits for it inside Prolog; a signal handler can do nothing there, so a
 // watcher thread (SIGINT blocked) waits for notify() and then throws
 // an interrupt into the main thread (kb::Engine::interrupt()). The
