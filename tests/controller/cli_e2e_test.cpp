@@ -216,6 +216,17 @@ TEST_F(Cli, UnknownDoorInClosed) {
   EXPECT_NE(r.err.find("unknown door 'dor_one'; did you mean door_one"), std::string::npos) << r.err;
 }
 
+// The CLI and the console share one "did you mean" (kb::api::suggestions):
+// people's names are suggested too, not only doors and nodes.
+TEST_F(Cli, UnknownPersonGetsASuggestion) {
+  Result r = hestia({"query", "person_location(anna, R, H)", "--json"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("unknown person 'anna'; did you mean ana?"), std::string::npos) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["error"], "unknown_person");
+  EXPECT_EQ(j["suggestions"], json::array({"ana"}));
+}
+
 TEST_F(Cli, UsageErrorExitsOne) {
   EXPECT_EQ(hestia({"route", "kitchen"}).code, 1);
   EXPECT_EQ(hestia({"frobnicate"}).code, 1);
