@@ -4,9 +4,12 @@
 // Contract
 // - Every function calls one exported predicate of the Prolog facade
 //   kb/prolog/api.pl (module api), named in its comment; this header and
-//   kb/src/api.cpp are the only C++ that spells a goal of the rules. Goals
-//   a person types (the console, `hestia query`) still go through
-//   Engine::query as text.
+//   kb/src/api.cpp are the only C++ that spells a goal of the rules, in
+//   kb/ and in controller/ (the controller library and the CLI
+//   application) alike. Goals a person types (the console, `hestia
+//   query`) still go through Engine::query as text. kb/prolog/api.plt
+//   (unit api_goal_text) fails on goal text or an Engine goal call
+//   anywhere else, but for its short allow-list.
 // - Names (nodes, doors, people, hazard ids) are Prolog atoms as the facts
 //   write them; they are passed as bindings, never pasted into goal text.
 // - Units: metres and radians in the map frame (REP-103), times in seconds
@@ -23,6 +26,7 @@
 //   engine).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -196,9 +200,12 @@ std::optional<std::vector<std::string>> route_hazard_blockers(Engine& e, const s
 // in the rules' order, instead of the first.
 std::optional<std::vector<std::string>> route_blockers(Engine& e, const std::string& from, const std::string& to,
                                                        const Value& options = Value::list({}));
+// At most `max` of them (the rules find them one by one, so a small max
+// saves the search for the rest).
 std::vector<std::vector<std::string>> all_route_blockers(Engine& e, const std::string& from,
                                                          const std::string& to,
-                                                         const Value& options = Value::list({}));
+                                                         const Value& options = Value::list({}),
+                                                         std::size_t max = SIZE_MAX);
 // The nodes with a route from `from`, sorted, `from` included: api:reachable/3.
 std::vector<std::string> reachable(Engine& e, const std::string& from, const Value& options = Value::list({}));
 // The poses of the route from `from` to `to` (api:route_poses/3), as the
@@ -235,5 +242,22 @@ std::optional<Value> path_poses(Engine& e, const std::vector<std::string>& path)
 // is limits(Seconds, Inferences); `only` a list of "Unit" or
 // "Unit:Test" strings ([]: every test).
 Query house_test_results(Engine& e, const std::string& file, const Value& limits, const Value& only);
+
+// --- names and predicates the CLI application shows (controller/app) -------
+
+std::vector<std::string> rooms(Engine& e);  // api:room/1, in fact order
+std::vector<std::string> nodes(Engine& e);  // api:node/1, in standard order
+// "unknown predicate rout/3; did you mean route/3?" for `pi`, a term
+// Name/Arity (possibly module-qualified) or a goal, as the house tests word
+// it: api:unknown_predicate_text/2. Throws PrologError if the rules cannot
+// word it.
+std::string unknown_predicate_text(Engine& e, const Value& pi);
+struct PredicateName {
+  std::string name;
+  int arity = 0;
+};
+// The predicates a typed goal can call by name, in no set order (the
+// console completes them): api:visible_predicate/1.
+std::vector<PredicateName> visible_predicates(Engine& e);
 
 }  // namespace hestia::kb::api
