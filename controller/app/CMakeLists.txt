@@ -19,7 +19,7 @@ set(HESTIA_APP_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/
 
 add_library(hestia_app STATIC
   dispatch.cpp ${HESTIA_LIGHT_COMMANDS}
-  shared/command.cpp shared/route_answer.cpp shared/time_text.cpp shared/json_value.cpp
+  shared/command.cpp shared/errors.cpp shared/route_answer.cpp shared/time_text.cpp shared/json_value.cpp
   shared/house_test_run.cpp shared/play_script.cpp shared/hazard_shapes.cpp
   console/console.cpp console/console_edit.cpp)
 target_include_directories(hestia_app PUBLIC ${HESTIA_APP_INCLUDES})

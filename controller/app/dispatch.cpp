@@ -10,12 +10,14 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli.hpp"
 #include "command.hpp"
+#include "errors.hpp"
 #include "heavy.hpp"
 #include "subcommand.hpp"
 
@@ -80,33 +82,231 @@ int run_in_full_binary(const char* const* argv, int argc, std::ostream& out, std
   return kInputError;
 }
 
+// Where in the command line an error is: the deepest subcommand named in
+// argv (walked as CLI11 will, into subcommands, skipping option values, up
+// to `--`), and the first option left without a value, if any.
+struct ArgvWalk {
+  const CLI::App* command;
+  std::optional<std::string> missing_value;  // "--closed needs a value ..."
+  std::string option;                         // the option missing its value
+};
+
+bool looks_like_option(const std::string& w) {
+  return w.size() > 1 && w[0] == '-' && !std::isdigit(static_cast<unsigned char>(w[1])) && w[1] != '.';
+}
+
 // CLI11 takes the next word as an option's value even when it is another
-// option, so `--closed --state x` would close a door named `--state`. This
-// walks argv as CLI11 will (into subcommands, up to `--`) and names the
-// option left without a value. Negative numbers (`--pose -1,0,0,0,0,0`) are
-// values; `--closed=--odd` says the value is meant.
-std::optional<std::string> option_missing_value(const CLI::App& app, int argc, const char* const* argv) {
-  const auto looks_like_option = [](const std::string& w) {
-    return w.size() > 1 && w[0] == '-' && !std::isdigit(static_cast<unsigned char>(w[1])) && w[1] != '.';
-  };
-  const CLI::App* cur = &app;
+// option, so `--closed --state x` would close a door named `--state`. The
+// walk names the option left without a value. Negative numbers (`--pose
+// -1,0,0,0,0,0`) are values; `--closed=--odd` says the value is meant.
+ArgvWalk walk_argv(const CLI::App& app, int argc, const char* const* argv) {
+  ArgvWalk r{&app, std::nullopt, {}};
   for (int i = 1; i < argc; ++i) {
     const std::string w = argv[i];
     if (w == "--") break;
     if (!looks_like_option(w)) {
-      const auto subs = cur->get_subcommands([&](const CLI::App* s) { return s->check_name(w); });
-      if (!subs.empty()) cur = subs.front();
+      const auto subs = r.command->get_subcommands([&](const CLI::App* s) { return s->check_name(w); });
+      if (!subs.empty()) r.command = subs.front();
       continue;
     }
     if (w.find('=') != std::string::npos) continue;
-    const CLI::Option* opt = cur->get_option_no_throw(w);
+    const CLI::Option* opt = r.command->get_option_no_throw(w);
     if (!opt || std::min(opt->get_type_size_min(), opt->get_items_expected_min()) <= 0) continue;
-    if (i + 1 >= argc) return w + " needs a value";
+    if (r.missing_value) continue;
+    if (i + 1 >= argc) {
+      r.missing_value = w + " needs a value";
+      r.option = w;
+      continue;
+    }
     const std::string next = argv[i + 1];
-    if (next == "--" || looks_like_option(next)) return w + " needs a value (got the option " + next + ")";
+    if (next == "--" || looks_like_option(next)) {
+      r.missing_value = w + " needs a value (got the option " + next + ")";
+      r.option = w;
+      continue;
+    }
     ++i;  // the value, whatever it looks like
   }
-  return std::nullopt;
+  return r;
+}
+
+// --json given to the command (before `--`): how a parse error knows to
+// answer in JSON too, since the options were not parsed.
+bool argv_asks_json(int argc, const char* const* argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string w = argv[i];
+    if (w == "--") break;
+    if (w == "--json") return true;
+  }
+  return false;
+}
+
+// "hestia map rooms" for the `rooms` subcommand of `map`.
+std::string command_path(const CLI::App* cmd) {
+  std::string path;
+  for (; cmd; cmd = cmd->get_parent()) path = cmd->get_name() + (path.empty() ? "" : " " + path);
+  return path;
+}
+
+std::string help_hint(const CLI::App* cmd) {
+  if (!cmd->get_parent()) return "`hestia --help` lists the commands";
+  return "`" + command_path(cmd) + " --help` shows the options";
+}
+
+// The closest of `names` to `word`, if close enough to be what was meant.
+std::optional<std::string> closest_name(const std::string& word, const std::vector<std::string>& names) {
+  // One edit per four letters: `rout` is route, `qeury` query, `foo` nothing.
+  std::optional<std::string> best;
+  std::size_t best_d = 2 + word.size() / 4;
+  for (const auto& n : names) {
+    const std::size_t d = edit_distance(word, n);
+    if (d < best_d) {
+      best_d = d;
+      best = n;
+    }
+  }
+  return best;
+}
+
+std::vector<std::string> subcommand_names(const CLI::App* cmd) {
+  std::vector<std::string> names;
+  for (const CLI::App* s : cmd->get_subcommands([](const CLI::App*) { return true; })) names.push_back(s->get_name());
+  return names;
+}
+
+UsageError unknown_command(const CLI::App* parent, const std::string& word) {
+  // "map roms" for a word under `hestia map`
+  const std::string where = parent->get_parent() ? command_path(parent).substr(std::string("hestia ").size()) + " " : "";
+  std::string message = "unknown command '" + where + word + "'";
+  json extra{{"command", where + word}};
+  if (const auto best = closest_name(word, subcommand_names(parent))) {
+    message += "; did you mean '" + where + *best + "'?";
+    extra["suggestions"] = json::array({where + *best});
+  } else {
+    extra["suggestions"] = json::array();
+  }
+  return UsageError(message, help_hint(parent), "unknown_command", extra);
+}
+
+// `hestia foo`: the first word names no command.
+std::optional<UsageError> unknown_top_command(const CLI::App& app, int argc, const char* const* argv) {
+  if (argc < 2) return std::nullopt;
+  const std::string w = argv[1];
+  if (w.empty() || w[0] == '-') return std::nullopt;
+  if (!app.get_subcommands([&](const CLI::App* s) { return s->check_name(w); }).empty()) return std::nullopt;
+  return unknown_command(&app, w);
+}
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::stringstream s(text);
+  for (std::string item; std::getline(s, item, sep);) parts.push_back(item);
+  return parts;
+}
+
+std::string join(const std::vector<std::string>& xs, const std::string& sep) {
+  std::string out;
+  for (const auto& x : xs) out += (out.empty() ? "" : sep) + x;
+  return out;
+}
+
+bool is_number(const std::string& text, double* value = nullptr) {
+  std::size_t used = 0;
+  try {
+    const double x = std::stod(text, &used);
+    if (value) *value = x;
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == text.size();
+}
+
+// CLI11's ParseError in our words. CLI11 gives no structured data, only its
+// message: the messages of CLI11 2.1 are read here, and one that does not
+// match keeps CLI11's text (still in the `hestia: error:` form).
+UsageError reworded(const CLI::ParseError& e, const ArgvWalk& where) {
+  const std::string what = e.what();
+  const CLI::App* cmd = where.command;
+  const std::string hint = help_hint(cmd);
+  std::smatch m;
+  if (dynamic_cast<const CLI::ValidationError*>(&e)) {
+    // "NAME: VALUE not in {a,b,c}" (IsMember, CheckedTransformer)
+    static const std::regex choice(R"(^([^:]+): (.*) not in \{(.*)\}$)");
+    // "NAME: Value VALUE not in range LO to HI" (Range, PositiveNumber, NonNegativeNumber)
+    static const std::regex range(R"(^([^:]+): Value (.*) not in range (\S+) to (\S+)$)");
+    if (std::regex_match(what, m, choice)) {
+      const auto choices = split(m[3].str(), ',');
+      return UsageError(m[1].str() + ": '" + m[2].str() + "' is not one of: " + join(choices, ", "), hint,
+                        "invalid_choice", {{"option", m[1].str()}, {"value", m[2].str()}, {"choices", choices}});
+    }
+    if (std::regex_match(what, m, range)) {
+      const std::string name = m[1].str(), value = m[2].str();
+      double v = 0, lo = 0, hi = 0;
+      if (!is_number(value, &v))
+        return UsageError(name + ": '" + value + "' is not a number", hint, "not_a_number",
+                          {{"option", name}, {"value", value}});
+      is_number(m[3].str(), &lo);
+      is_number(m[4].str(), &hi);
+      std::string rule;
+      std::ostringstream b;
+      if (hi > 1e300) {
+        rule = v < 0 ? "must not be negative" : "must be greater than 0";
+      } else {
+        b << "must be from " << lo << " to " << hi;
+        rule = b.str();
+      }
+      return UsageError(name + ": '" + value + "' is out of range: it " + rule, hint, "out_of_range",
+                        {{"option", name}, {"value", value}});
+    }
+  }
+  if (dynamic_cast<const CLI::ConversionError*>(&e)) {
+    static const std::regex convert(R"(^Could not convert: (\S+) = (.*)$)");
+    static const std::regex allowed(R"(^The value (.*) is not an allowed value for (\S+)$)");
+    if (std::regex_match(what, m, convert)) {
+      const std::string name = m[1].str(), value = m[2].str();
+      const std::string problem = is_number(value) ? "is not a whole number" : "is not a number";
+      return UsageError(name + ": '" + value + "' " + problem, hint, "not_a_number",
+                        {{"option", name}, {"value", value}});
+    }
+    if (std::regex_match(what, m, allowed))
+      return UsageError(m[2].str() + ": '" + m[1].str() + "' is not an allowed value", hint, "invalid_choice",
+                        {{"option", m[2].str()}, {"value", m[1].str()}});
+  }
+  if (dynamic_cast<const CLI::RequiredError*>(&e)) {
+    static const std::regex required(R"(^(\S+) is required$)");
+    if (std::regex_match(what, m, required)) {
+      const std::string name = m[1].str();
+      std::string message = command_path(cmd) + " needs " + name;
+      if (const CLI::Option* o = cmd->get_option_no_throw(name); o && !o->get_description().empty())
+        message += " (" + o->get_description() + ")";
+      return UsageError(message, hint, "missing_argument", {{"option", name}});
+    }
+    if (what.rfind("A subcommand is required", 0) == 0 || what.find("subcommand") != std::string::npos) {
+      if (!cmd->get_parent())
+        return UsageError("give a command, e.g. `hestia route kitchen bedroom`", hint, "missing_command");
+      return UsageError(command_path(cmd) + " needs a subcommand: " + join(subcommand_names(cmd), ", "), hint,
+                        "missing_command", {{"choices", subcommand_names(cmd)}});
+    }
+  }
+  if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+    static const std::regex extras(R"(^The following arguments? (?:was|were) not expected: (.*)$)");
+    if (std::regex_match(what, m, extras)) {
+      auto words = split(m[1].str(), ' ');
+      std::reverse(words.begin(), words.end());  // CLI11 lists them last first
+      const std::string& first = words.front();
+      if (looks_like_option(first)) {
+        return UsageError("unknown option '" + first + "' for " + command_path(cmd), hint, "unknown_option",
+                          {{"option", first}});
+      }
+      const auto subs = subcommand_names(cmd);
+      if (!subs.empty() && closest_name(first, subs)) return unknown_command(cmd, first);
+      std::string quoted;
+      for (const auto& w : words) quoted += (quoted.empty() ? "'" : ", '") + w + "'";
+      return UsageError(std::string("unexpected argument") + (words.size() > 1 ? "s " : " ") + quoted + " for " +
+                            command_path(cmd),
+                        hint, "extra_arguments", {{"arguments", words}});
+    }
+  }
+  return UsageError(what, hint);
 }
 
 }  // namespace
@@ -130,20 +330,45 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     entries.push_back({&s, cmd, s.add(*cmd)});
   }
 
-  if (const auto missing = option_missing_value(app, argc, argv)) {
-    err << "hestia: error: " << *missing << "\n";
-    return kInputError;
-  }
+  // Errors before the command runs: the command line itself.
+  const ArgvWalk where = walk_argv(app, argc, argv);
+  const bool json_asked = argv_asks_json(argc, argv);
+  const auto usage_failed = [&](const UsageError& u) {
+    return print_error(report_error(std::make_exception_ptr(u)), json_asked, out, err);
+  };
+  if (auto unknown = unknown_top_command(app, argc, argv)) return usage_failed(*unknown);
+  if (where.missing_value)
+    return usage_failed(UsageError(*where.missing_value, help_hint(where.command), "missing_value",
+                                   {{"option", where.option}}));
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::Success& e) {  // --help, --version
     std::ostringstream o, r;
-    int rc = app.exit(e, o, r);
+    app.exit(e, o, r);
     out << o.str();
     err << r.str();
-    return rc == 0 ? kOk : kInputError;
+    return kOk;
+  } catch (const CLI::ParseError& e) {
+    return usage_failed(reworded(e, where));
   }
 
+  // Whether the parsed command answers in JSON, so its error does too: what
+  // its registration says, else its (deepest parsed subcommand's) --json.
+  const auto answers_in_json = [](const Entry& e) {
+    if (e.reg.json) return e.reg.json();
+    const CLI::App* cmd = e.cmd;
+    for (bool deeper = true; deeper;) {
+      deeper = false;
+      for (const CLI::App* s : cmd->get_subcommands())
+        if (s->parsed()) {
+          cmd = s;
+          deeper = true;
+          break;
+        }
+    }
+    const CLI::Option* j = cmd->get_option_no_throw("--json");
+    return j && j->count() > 0;
+  };
   for (const Entry& e : entries) {
     if (!e.cmd->parsed()) continue;
     const bool light_binary = binary == Binary::Light;
@@ -152,19 +377,12 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
                                            e.reg.needs_full()));
     if (forward) return run_in_full_binary(argv, argc, out, err);
     try {
-      if (!e.reg.run) {
-        err << "hestia: internal error: " << e.sub->name << " has no run code in this binary\n";
-        return kInputError;
-      }
+      if (!e.reg.run) throw std::logic_error(std::string(e.sub->name) + " has no run code in this binary");
       return e.reg.run(out, err);
-    } catch (const Reported& r) {
-      return r.code;
-    } catch (const kb::Error& ke) {
-      err << "hestia: error: " << ke.what() << "\n";
-      return kInputError;
-    } catch (const std::exception& se) {
-      err << "hestia: internal error: " << se.what() << "\n";
-      return kInputError;
+    } catch (...) {
+      // The one place a command's error is shown (errors.hpp).
+      return print_error(report_error(std::current_exception(), engine_error_context(Surface::Cli)),
+                         answers_in_json(e), out, err);
     }
   }
   return kInputError;

@@ -39,6 +39,9 @@ struct Registered {
   // The options' storage, which CLI11 writes into while parsing: kept alive
   // by the dispatcher even when `run` is empty.
   std::shared_ptr<const void> options;
+  // Whether the parsed command answers in JSON, and so reports its error as
+  // JSON too. Empty: when its (deepest parsed subcommand's) --json is given.
+  std::function<bool()> json = nullptr;
 };
 
 // What a heavy command's `add` returns: `run(const Args&, out, err)` runs it

@@ -25,9 +25,7 @@ int cmd_check(const CheckArgs& a, std::ostream& out, std::ostream& err) {
   try {
     files = kb::Engine::expand_facts_paths(paths);
   } catch (const kb::Error& e) {
-    err << "hestia: error: " << e.what() << "\n";
-    if (a.json) out << json{{"error", "no_such_path"}, {"message", e.what()}}.dump() << "\n";
-    return kInputError;
+    throw InputError("no_such_path", e.what(), {}, nullptr, 404);
   }
   const auto diags = kb::Engine::instance().check_facts(files);
   std::size_t errors = 0, notes = 0;

@@ -22,26 +22,20 @@ int cmd_door(const DoorArgs& a, std::ostream& out, std::ostream& err) {
   kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
   const std::string state = a.action == "close" ? "closed" : a.action;
   std::string previous;
-  try {
-    if (auto s = kb.engine().first("door_state(D, S)", {{"D", Value::atom(a.door)}}))
-      previous = (*s)["S"].as_atom();
-    const double now = kb::KnowledgeBase::now();
-    const std::int64_t seq = kb.set_door_state(a.door, state, a.source, now);
-    if (c.json_mode()) {
-      out << json{{"door", a.door}, {"state", state}, {"previous", previous}, {"source", a.source},
-                  {"time", now}, {"seq", seq}}
-                 .dump()
-          << "\n";
-    } else {
-      out << a.door << ": " << previous << " -> " << state << " (event " << seq << ", saved in "
-          << kb.store()->path().string() << ")\n";
-    }
-    return kOk;
-  } catch (const kb::PrologError& e) {
-    c.fail(e);
-  } catch (const kb::StateError& e) {
-    c.fail(e);
+  if (auto s = kb.engine().first("door_state(D, S)", {{"D", Value::atom(a.door)}}))
+    previous = (*s)["S"].as_atom();
+  const double now = kb::KnowledgeBase::now();
+  const std::int64_t seq = kb.set_door_state(a.door, state, a.source, now);
+  if (c.json_mode()) {
+    out << json{{"door", a.door}, {"state", state}, {"previous", previous}, {"source", a.source},
+                {"time", now}, {"seq", seq}}
+               .dump()
+        << "\n";
+  } else {
+    out << a.door << ": " << previous << " -> " << state << " (event " << seq << ", saved in "
+        << kb.store()->path().string() << ")\n";
   }
+  return kOk;
 }
 
 }  // namespace

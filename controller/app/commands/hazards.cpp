@@ -35,51 +35,45 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
   const double now = kb::KnowledgeBase::now();
   const Value opts = a.ttl >= 0 ? Value::list({Value::compound("ttl", {Value::real(a.ttl)})}) : Value::list({});
   json list = json::array();
-  try {
-    for (const auto& s : e.query("house:hazard(Id, K, R, Shape)")) {
-      json j{{"id", s["Id"].as_atom()}, {"kind", s["K"].as_atom()}, {"room", s["R"].as_atom()},
-             {"origin", "marked"}, {"source", "facts"}};
-      j.update(shape_json(s["Shape"]));
-      j["confidence"] = 1.0;
-      j["time"] = nullptr;
-      j["age_s"] = nullptr;
-      j["status"] = "marked";
-      j["expires_in_s"] = nullptr;
+  for (const auto& s : e.query("house:hazard(Id, K, R, Shape)")) {
+    json j{{"id", s["Id"].as_atom()}, {"kind", s["K"].as_atom()}, {"room", s["R"].as_atom()},
+           {"origin", "marked"}, {"source", "facts"}};
+    j.update(shape_json(s["Shape"]));
+    j["confidence"] = 1.0;
+    j["time"] = nullptr;
+    j["age_s"] = nullptr;
+    j["status"] = "marked";
+    j["expires_in_s"] = nullptr;
+    list.push_back(j);
+  }
+  if (const kb::StateStore* store = kb.store()) {
+    for (const kb::HazardRecord& h : store->hazards()) {
+      json j{{"id", h.id}, {"kind", h.kind}, {"room", h.room}, {"origin", "observed"}, {"source", h.source}};
+      j.update(kb::shape_to_json(h.shape));
+      j["confidence"] = h.confidence;
+      j["time"] = h.time;
+      j["age_s"] = now - h.time;
+      std::string status = "not_loaded";  // kept in the store, refused by the facts (see warnings)
+      json left = nullptr;
+      if (auto st = e.first("catch(hazard_status(Id, T, Now, O, S), error(existence_error(hazard, _), _), fail)",
+                            {{"Id", Value::atom(h.id)}, {"T", Value::real(h.time)}, {"Now", Value::real(now)},
+                             {"O", opts}})) {
+        const Value& v = (*st)["S"];
+        if (v.is_atom()) {
+          status = v.as_atom();
+        } else {
+          status = "live";
+          left = v.args().at(0).as_double();
+        }
+      }
+      if (status == "expired" && a.expire) {
+        kb.remove_hazard(h.id, "expiry", now);
+        status = "removed";
+      }
+      j["status"] = status;
+      j["expires_in_s"] = left;
       list.push_back(j);
     }
-    if (const kb::StateStore* store = kb.store()) {
-      for (const kb::HazardRecord& h : store->hazards()) {
-        json j{{"id", h.id}, {"kind", h.kind}, {"room", h.room}, {"origin", "observed"}, {"source", h.source}};
-        j.update(kb::shape_to_json(h.shape));
-        j["confidence"] = h.confidence;
-        j["time"] = h.time;
-        j["age_s"] = now - h.time;
-        std::string status = "not_loaded";  // kept in the store, refused by the facts (see warnings)
-        json left = nullptr;
-        if (auto st = e.first("catch(hazard_status(Id, T, Now, O, S), error(existence_error(hazard, _), _), fail)",
-                              {{"Id", Value::atom(h.id)}, {"T", Value::real(h.time)}, {"Now", Value::real(now)},
-                               {"O", opts}})) {
-          const Value& v = (*st)["S"];
-          if (v.is_atom()) {
-            status = v.as_atom();
-          } else {
-            status = "live";
-            left = v.args().at(0).as_double();
-          }
-        }
-        if (status == "expired" && a.expire) {
-          kb.remove_hazard(h.id, "expiry", now);
-          status = "removed";
-        }
-        j["status"] = status;
-        j["expires_in_s"] = left;
-        list.push_back(j);
-      }
-    }
-  } catch (const kb::PrologError& ex) {
-    c.fail(ex);
-  } catch (const kb::StateError& ex) {
-    c.fail(ex);
   }
   if (c.json_mode()) {
     out << list.dump() << "\n";

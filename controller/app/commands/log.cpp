@@ -25,7 +25,7 @@ int cmd_log(const LogArgs& a, std::ostream& out, std::ostream& err) {
     try {
       since = parse_time(a.since, kb::KnowledgeBase::now());
     } catch (const std::invalid_argument& e) {
-      c.fail("usage", e.what(), kInputError);
+      throw UsageError(e.what(), "`hestia log --help` shows the forms of a time");
     }
   }
   const kb::StateStore* store = c.kb().store();

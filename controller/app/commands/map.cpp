@@ -36,14 +36,14 @@ int cmd_map(const MapArgs& a, std::ostream& out, std::ostream& err) {
   if (a.octomap_cmd->parsed()) return a.octomap.run(out, err);
   Command c(a.kb, out, err);
   if (a.png.empty())
-    c.fail("usage", "hestia map needs --png FILE (draw the house) or a subcommand: rooms, octomap; see hestia map --help",
-           kInputError);
+    throw UsageError("hestia map needs --png FILE (draw the house) or a subcommand: rooms, octomap",
+                     "`hestia map --help` shows the options");
   kb::Engine& e = c.kb().engine();
   const nav::Scene scene = scene_of(c, e);
   const std::string map_file = map_path(e, a.map);
-  const nav::OccupancyMap map = map_file.empty() ? nav::blank_map_for(scene) : load_map(c, map_file);
+  const nav::OccupancyMap map = map_file.empty() ? nav::blank_map_for(scene) : load_map(map_file);
   int w = 0, h = 0;
-  write_picture(c, map, scene, a.png, w, h);
+  write_picture(map, scene, a.png, w, h);
   if (c.json_mode()) {
     out << json{{"png", a.png}, {"width", w}, {"height", h}, {"nodes", scene.nodes.size()},
                 {"edges", scene.edges.size()}, {"hazards", scene.hazards.size()}}

@@ -42,41 +42,35 @@ namespace nav = hestia::navigation;
 
 namespace {
 
-struct Failed {
-  std::string code, message;
-  json extra = json::object();
-};
-
 nav::SensorPose pose_of(const std::string& text) {
   const auto v = parse_number_list(text, 6);
   if (!v)
-    throw Failed{"usage",
-                 "--pose '" + text + "' is not six numbers x,y,z,roll,pitch,yaw (metres, radians), e.g. 0,0,1.1,0,0,0"};
+    throw UsageError("--pose '" + text + "' is not six numbers x,y,z,roll,pitch,yaw (metres, radians), e.g. 0,0,1.1,0,0,0");
   return {(*v)[0], (*v)[1], (*v)[2], (*v)[3], (*v)[4], (*v)[5]};
 }
 
 int run(const MapOctomapArgs& a, std::ostream& out, std::ostream& err) {
   if (a.clouds.empty() && a.in.empty())
-    throw Failed{"usage", "hestia map octomap needs point clouds (CLOUD.pcd ...) or --in MAP.bt"};
+    throw UsageError("hestia map octomap needs point clouds (CLOUD.pcd ...) or --in MAP.bt");
   if (!a.clouds.empty() && a.poses.empty())
-    throw Failed{"usage", "give the sensor pose of the clouds: --pose x,y,z,roll,pitch,yaw (metres, radians)"};
+    throw UsageError("give the sensor pose of the clouds: --pose x,y,z,roll,pitch,yaw (metres, radians)");
   if (a.poses.size() > 1 && a.poses.size() != a.clouds.size())
-    throw Failed{"usage", std::to_string(a.poses.size()) + " poses for " + std::to_string(a.clouds.size()) +
-                              " clouds: give one --pose for all clouds, or one per cloud"};
+    throw UsageError(std::to_string(a.poses.size()) + " poses for " + std::to_string(a.clouds.size()) +
+                              " clouds: give one --pose for all clouds, or one per cloud");
   std::vector<nav::SensorPose> poses;
   for (const auto& p : a.poses) poses.push_back(pose_of(p));
   std::optional<std::vector<double>> band;
   if (!a.project.empty()) {
     band = parse_number_list(a.band, 2);
     if (!band || !((*band)[0] < (*band)[1]))
-      throw Failed{"usage", "--band '" + a.band + "' must be z_min,z_max in metres with z_min < z_max, e.g. 0.1,1.2"};
+      throw UsageError("--band '" + a.band + "' must be z_min,z_max in metres with z_min < z_max, e.g. 0.1,1.2");
   }
 
   std::optional<nav::OctoMap3D> map;
   try {
     map.emplace(a.in.empty() ? nav::OctoMap3D(a.resolution) : nav::OctoMap3D::load(a.in));
   } catch (const nav::MapError& e) {
-    throw Failed{"map_error", e.what(), {{"file", e.file().string()}}};
+    throw InputError("map_error", e.what(), {}, {{"file", e.file().string()}});
   }
   if (!a.in.empty() && a.resolution != 0.05 && std::abs(a.resolution - map->resolution()) > 1e-9)
     err << "hestia: warning: --resolution ignored: " << a.in << " has its own (" << map->resolution() << " m)\n";
@@ -91,7 +85,7 @@ int run(const MapOctomapArgs& a, std::ostream& out, std::ostream& err) {
     try {
       pts = nav::read_pcd(a.clouds[i]);
     } catch (const nav::MapError& e) {
-      throw Failed{"cloud_error", e.what(), {{"file", e.file().string()}}};
+      throw InputError("cloud_error", e.what(), {}, {{"file", e.file().string()}});
     }
     const nav::SensorPose& pose = poses.size() == 1 ? poses[0] : poses[i];
     const nav::InsertStats st = map->insert(pts, pose, opt);
@@ -104,7 +98,7 @@ int run(const MapOctomapArgs& a, std::ostream& out, std::ostream& err) {
     try {
       map->save(a.out);
     } catch (const nav::MapError& e) {
-      throw Failed{"write_error", e.what(), {{"file", e.file().string()}}};
+      throw InputError("write_error", e.what(), {}, {{"file", e.file().string()}});
     }
   }
   json projection = nullptr;
@@ -120,7 +114,7 @@ int run(const MapOctomapArgs& a, std::ostream& out, std::ostream& err) {
     try {
       nav::save_map_yaml(grid, a.project);
     } catch (const nav::MapError& e) {
-      throw Failed{"write_error", e.what(), {{"file", e.file().string()}}};
+      throw InputError("write_error", e.what(), {}, {{"file", e.file().string()}});
     }
     projection = {{"yaml", a.project}, {"rows", grid.rows()}, {"cols", grid.cols()},
                   {"resolution", grid.resolution()}, {"origin", {grid.origin().x, grid.origin().y, 0.0}},
@@ -161,19 +155,8 @@ int run(const MapOctomapArgs& a, std::ostream& out, std::ostream& err) {
 int cmd_map_octomap(const MapOctomapArgs& a, std::ostream& out, std::ostream& err) {
   try {
     return run(a, out, err);
-  } catch (const Failed& f) {
-    err << "hestia: error: " << f.message << "\n";
-    if (a.json) {
-      json j{{"error", f.code}};
-      for (auto& [k, v] : f.extra.items()) j[k] = v;
-      j["message"] = f.message;
-      out << j.dump() << "\n";
-    }
-    return kInputError;
   } catch (const std::invalid_argument& e) {
-    err << "hestia: error: " << e.what() << "\n";
-    if (a.json) out << json{{"error", "usage"}, {"message", e.what()}}.dump() << "\n";
-    return kInputError;
+    throw UsageError(e.what());
   }
 }
 #endif

@@ -44,18 +44,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int error(const MapRoomsArgs& a, std::ostream& out, std::ostream& err, const std::string& code,
-          const std::string& message, json extra = json::object(), int exit_code = kInputError) {
-  err << "hestia: error: " << message << "\n";
-  if (a.json) {
-    json j{{"error", code}};
-    for (auto& [k, v] : extra.items()) j[k] = v;
-    j["message"] = message;
-    out << j.dump() << "\n";
-  }
-  return exit_code;
-}
-
 // The map as the draft names it: relative to the draft's folder (map/1 is
 // resolved against the facts file), or absolute when the draft goes to stdout.
 std::string map_reference(const std::string& map, const std::string& draft) {
@@ -74,7 +62,7 @@ int cmd_map_rooms(const MapRoomsArgs& a, std::ostream& out, std::ostream& err) {
   try {
     map = nav::load_map_yaml(a.map);
   } catch (const nav::MapError& e) {
-    return error(a, out, err, "map_error", e.what(), {{"file", e.file().string()}});
+    throw InputError("map_error", e.what(), {}, {{"file", e.file().string()}});
   }
   nav::RoomOptions opt;
   opt.door_width = a.door_width;
@@ -86,13 +74,11 @@ int cmd_map_rooms(const MapRoomsArgs& a, std::ostream& out, std::ostream& err) {
   try {
     seg = nav::segment_rooms(map, opt);
   } catch (const std::invalid_argument& e) {
-    return error(a, out, err, "usage", e.what());
+    throw UsageError(e.what());
   }
   if (seg.rooms.empty())
-    return error(a, out, err, "no_rooms",
-                 a.map + ": no room found: no free floor of at least --min-core-area; check the map's thresholds "
-                     "(free cells must be free in the image)",
-                 {{"file", a.map}}, kNoAnswer);
+    throw NoAnswer("no_rooms", a.map + ": no room found: no free floor of at least --min-core-area",
+                   "check the map's thresholds (free cells must be free in the image)", {{"file", a.map}});
 
   nav::DraftOptions dopt;
   dopt.map_path = map_reference(a.map, a.out);
@@ -103,9 +89,8 @@ int cmd_map_rooms(const MapRoomsArgs& a, std::ostream& out, std::ostream& err) {
     f << facts;
     f.close();
     if (!f)
-      return error(a, out, err, "write_error",
-                   a.out + ": cannot write the draft: check that the folder exists and is writable",
-                   {{"file", a.out}});
+      throw InputError("write_error", a.out + ": cannot write the draft",
+                       "check that the folder exists and is writable", {{"file", a.out}});
   }
 
   int w = 0, h = 0;
@@ -123,7 +108,7 @@ int cmd_map_rooms(const MapRoomsArgs& a, std::ostream& out, std::ostream& err) {
     try {
       nav::write_png(a.png, img);
     } catch (const nav::MapError& e) {
-      return error(a, out, err, "png_error", e.what(), {{"file", a.png}});
+      throw InputError("png_error", e.what(), {}, {{"file", a.png}});
     }
     w = img.cols;
     h = img.rows;

@@ -80,7 +80,7 @@ struct Pipeline {
   std::optional<pp::BodyDetector> bodies;
   std::unique_ptr<pp::FeatureExtractor> extractor;
 
-  Pipeline(Command& c, const PeopleArgs& a) : target(a.body ? pp::Target::Body : pp::Target::Face), aligned(a.aligned) {
+  Pipeline(const PeopleArgs& a) : target(a.body ? pp::Target::Body : pp::Target::Face), aligned(a.aligned) {
     try {
       if (!aligned) {
         if (target == pp::Target::Face)
@@ -90,7 +90,7 @@ struct Pipeline {
       }
       extractor = pp::make_extractor(a.model, target);
     } catch (const pp::PeopleError& e) {
-      c.fail(a.model.empty() ? "detector_error" : "model_error", e.what(), kInputError);
+      throw InputError(a.model.empty() ? "detector_error" : "model_error", e.what());
     }
   }
 
@@ -108,27 +108,25 @@ struct Pipeline {
   }
 };
 
-cv::Mat read_image(Command& c, const std::string& file) {
+cv::Mat read_image(const std::string& file) {
   try {
     return pp::read_image(file);
   } catch (const pp::PeopleError& e) {
-    c.fail("bad_image", e.what(), kInputError);
+    throw InputError("bad_image", e.what());
   }
 }
 
 const char* what_kind(const Pipeline& p) { return p.target == pp::Target::Face ? "face" : "body"; }
 
 // The person's id must be an atom the facts can name.
-void check_id(Command& c, const std::string& id) {
+void check_id(const std::string& id) {
   static const std::regex kId("[a-z][a-z0-9_]{0,63}");
   if (!std::regex_match(id, kId))
-    c.fail("bad_name",
-           "'" + id + "' is not a person id: use lower-case letters, digits and _, starting with a letter "
-           "(e.g. ana or ana_garcia), and give the full name with --name",
-           kInputError);
+    throw InputError("bad_name", "'" + id + "' is not a person id: use lower-case letters, digits and _, starting with a letter "
+"(e.g. ana or ana_garcia), and give the full name with --name");
 }
 
-pp::Recognizer load_model(Command& c, const kb::StateStore* store, const pp::FeatureExtractor& ex,
+pp::Recognizer load_model(const kb::StateStore* store, const pp::FeatureExtractor& ex,
                           const pp::RecognizerOptions& opt, std::size_t* other_samples = nullptr) {
   pp::Recognizer r(opt);
   if (!store) return r;
@@ -137,18 +135,18 @@ pp::Recognizer load_model(Command& c, const kb::StateStore* store, const pp::Fea
   try {
     for (const auto& [p, fs] : by_person) r.add(p, fs);
   } catch (const pp::PeopleError& e) {
-    c.fail("state_invalid", std::string("the stored samples do not fit together: ") + e.what(), kInputError);
+    throw InputError("state_invalid", std::string("the stored samples do not fit together: ") + e.what());
   }
   if (other_samples) *other_samples = store->person_samples().size() - r.samples();
   return r;
 }
 
 int enroll(Command& c, const PeopleArgs& a) {
-  check_id(c, a.person);
+  check_id(a.person);
   if (a.images.empty() && a.video.empty())
-    c.fail("usage", "give images of the person, or --video FILE", kInputError);
+    throw UsageError("give images of the person, or --video FILE");
   kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
-  const Pipeline p(c, a);
+  const Pipeline p(a);
   const double now = kb::KnowledgeBase::now();
   std::vector<kb::PersonSample> samples;
   std::vector<pp::Feature> features;
@@ -172,7 +170,7 @@ int enroll(Command& c, const PeopleArgs& a) {
   };
   std::size_t skipped_images = 0;
   for (const auto& file : a.images) {
-    const cv::Mat image = read_image(c, file);
+    const cv::Mat image = read_image(file);
     const auto crops = p.crops(image);
     if (crops.empty()) {
       c.err() << "hestia: warning: no " << what_kind(p) << " found in image '" << file << "'; skipped"
@@ -188,15 +186,14 @@ int enroll(Command& c, const PeopleArgs& a) {
   std::size_t frames_read = 0, frames_used = 0;
   if (!a.video.empty()) {
     if (!std::filesystem::is_regular_file(a.video))
-      c.fail("bad_video", "video '" + a.video + "' does not exist", kInputError);
+      throw InputError("bad_video", "video '" + a.video + "' does not exist");
     cv::VideoCapture cap;
     try {
       cap.open(a.video);
     } catch (const cv::Exception&) {
     }
     if (!cap.isOpened())
-      c.fail("bad_video", "video '" + a.video + "' cannot be read (OpenCV videoio: AVI/MJPEG, or what FFmpeg reads)",
-             kInputError);
+      throw InputError("bad_video", "video '" + a.video + "' cannot be read (OpenCV videoio: AVI/MJPEG, or what FFmpeg reads)");
     cv::Mat frame;
     while (frames_read < static_cast<std::size_t>(a.max_frames) && cap.read(frame)) {
       if (frames_read++ % static_cast<std::size_t>(a.frameskip) != 0) continue;
@@ -206,17 +203,13 @@ int enroll(Command& c, const PeopleArgs& a) {
       add_crop(crops.front().second);
     }
     if (frames_used == 0 && samples.empty())
-      c.fail("no_face",
-             "no " + std::string(what_kind(p)) + " found in the " + std::to_string(frames_read) +
-                 " frames read of video '" + a.video + "'",
-             kInputError);
+      throw InputError("no_face", "no " + std::string(what_kind(p)) + " found in the " + std::to_string(frames_read) +
+" frames read of video '" + a.video + "'");
   }
   if (samples.empty())
-    c.fail("no_face",
-           "no " + std::string(what_kind(p)) + " found in " +
-               (a.images.size() == 1 ? "image '" + a.images[0] + "'" : "any of the " + std::to_string(a.images.size()) + " images") +
-               (p.target == pp::Target::Face ? "; if they are already face crops, pass --aligned" : ""),
-           kInputError);
+    throw InputError("no_face", "no " + std::string(what_kind(p)) + " found in " +
+(a.images.size() == 1 ? "image '" + a.images[0] + "'" : "any of the " + std::to_string(a.images.size()) + " images") +
+(p.target == pp::Target::Face ? "; if they are already face crops, pass --aligned" : ""));
   // Near-duplicates of stored samples or of each other add nothing.
   std::vector<pp::Feature> existing;
   if (const kb::StateStore* store = kb.store())
@@ -237,20 +230,14 @@ int enroll(Command& c, const PeopleArgs& a) {
   const std::size_t duplicates = candidates - samples.size();
   // The model update an enrolment costs: the stored people, then these
   // samples added to them (online, no refit from scratch).
-  pp::Recognizer model = load_model(c, kb.store(), *p.extractor, {});
+  pp::Recognizer model = load_model(kb.store(), *p.extractor, {});
   const auto t0 = std::chrono::steady_clock::now();
   model.add(a.person, features);
   const double update_ms = ms_since(t0);
   const std::string name = a.name.empty() ? a.person : a.name;
   std::int64_t seq = 0;
   if (!samples.empty()) {
-    try {
-      seq = kb.enroll_person({a.person, name, now}, samples, "cli");
-    } catch (const kb::StateError& e) {
-      c.fail(e);
-    } catch (const kb::PrologError& e) {
-      c.fail(e);
-    }
+    seq = kb.enroll_person({a.person, name, now}, samples, "cli");
   }
   const std::size_t total = model.samples(a.person);
   if (c.json_mode()) {
@@ -275,35 +262,31 @@ int enroll(Command& c, const PeopleArgs& a) {
 int identify(Command& c, const PeopleArgs& a) {
   kb::KnowledgeBase& kb = c.kb(/*writes=*/!a.room.empty());
   if (!a.room.empty()) {
-    try {
-      kb.engine().holds("topology:must_be_node(R)", {{"R", Value::atom(a.room)}});
-    } catch (const kb::PrologError& e) {
-      c.fail(e);
-    }
+    kb.engine().holds("topology:must_be_node(R)", {{"R", Value::atom(a.room)}});
   }
-  const Pipeline p(c, a);
+  const Pipeline p(a);
   pp::RecognizerOptions opt;
   try {
     opt.c1 = pp::outlier_method_from_string(a.c1);
   } catch (const pp::PeopleError& e) {
-    c.fail("usage", e.what(), kInputError);
+    throw UsageError(e.what());
   }
   std::size_t other = 0;
-  const pp::Recognizer model = load_model(c, kb.store(), *p.extractor, opt, &other);
+  const pp::Recognizer model = load_model(kb.store(), *p.extractor, opt, &other);
   if (model.samples() == 0) {
     std::string m = "nobody is enrolled with these features (" + p.extractor->id() + ")";
     m += other ? "; " + std::to_string(other) +
                      " samples were made with other options (--model, --body) or an older feature extractor:" +
                      " enrol the people again to use them"
                : "; enrol people first: hestia people enroll NAME IMAGE...";
-    c.fail("nobody_enrolled", m, kNoAnswer);
+    throw NoAnswer("nobody_enrolled", m);
   }
   std::map<std::string, std::string> names;
   for (const auto& pr : kb.store()->persons()) names[pr.id] = pr.name;
   std::set<std::string> seen;
   std::size_t faces = 0;
   for (const auto& file : a.images) {
-    const cv::Mat image = read_image(c, file);
+    const cv::Mat image = read_image(file);
     const auto crops = p.crops(image);
     if (crops.empty()) c.err() << "hestia: no " << what_kind(p) << " found in image '" << file << "'\n";
     for (const auto& [box, crop] : crops) {
@@ -334,13 +317,7 @@ int identify(Command& c, const PeopleArgs& a) {
   if (!a.room.empty()) {
     const double now = kb::KnowledgeBase::now();
     for (const auto& person : seen) {
-      try {
-        kb.record_sighting({person, a.room, now, "perception"});
-      } catch (const kb::PrologError& e) {
-        c.fail(e);
-      } catch (const kb::StateError& e) {
-        c.fail(e);
-      }
+      kb.record_sighting({person, a.room, now, "perception"});
       if (!c.json_mode()) c.err() << "hestia: recorded " << person << " seen in " << a.room << "\n";
     }
   }
@@ -385,15 +362,11 @@ int list(Command& c) {
 }
 
 int forget(Command& c, const PeopleArgs& a) {
-  check_id(c, a.person);
+  check_id(a.person);
   kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
   const double now = kb::KnowledgeBase::now();
   std::int64_t seq = 0;
-  try {
-    seq = kb.forget_person(a.person, now);
-  } catch (const kb::StateError& e) {
-    c.fail(e);
-  }
+  seq = kb.forget_person(a.person, now);
   json counts = json::object();
   for (const auto& ev : kb.store()->events(now))
     if (ev.seq == seq) counts = json::parse(ev.detail, nullptr, false);
@@ -423,11 +396,11 @@ int cmd_people(const PeopleArgs& a, std::ostream& out, std::ostream& err) {
     if (a.action == "list") return list(c);
     if (a.action == "forget") return forget(c, a);
   } catch (const pp::PeopleError& e) {
-    c.fail("people_error", e.what(), kInputError);
+    throw InputError("people_error", e.what());
   } catch (const cv::Exception& e) {
-    c.fail("opencv_error", std::string("OpenCV: ") + e.err, kInputError);
+    throw InputError("opencv_error", std::string("OpenCV: ") + e.err);
   }
-  c.fail("usage", "give a subcommand: enroll, identify, list or forget", kInputError);
+  throw UsageError("give a subcommand: enroll, identify, list or forget");
 }
 #endif
 

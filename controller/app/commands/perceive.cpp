@@ -74,20 +74,18 @@ namespace {
 
 constexpr const char* kSource = "perception";
 
-hp::SensorPose pose_of(Command& c, const PerceiveArgs& a, const std::string& cloud) {
+hp::SensorPose pose_of(const PerceiveArgs& a, const std::string& cloud) {
   hp::SensorPose p;
   if (a.pose.empty()) {
     try {
       p = hp::pcd_viewpoint(cloud);
     } catch (const hp::CloudError& e) {
-      c.fail("cloud_error", e.what(), kInputError);
+      throw InputError("cloud_error", e.what());
     }
   } else {
     const auto n = parse_number_list(a.pose, 6);
     if (!n)
-      c.fail("bad_pose",
-             "--pose '" + a.pose + "': expected six numbers x,y,z,roll,pitch,yaw (metres, radians), e.g. 1,0,1.2,0,0.7,0",
-             kInputError);
+      throw InputError("bad_pose", "--pose '" + a.pose + "': expected six numbers x,y,z,roll,pitch,yaw (metres, radians), e.g. 1,0,1.2,0,0.7,0");
     const auto& v = *n;
     p = {v[0], v[1], v[2], v[3], v[4], v[5], false};
   }
@@ -95,11 +93,11 @@ hp::SensorPose pose_of(Command& c, const PerceiveArgs& a, const std::string& clo
   return p;
 }
 
-hp::Cloud cloud_of(Command& c, const std::string& file) {
+hp::Cloud cloud_of(const std::string& file) {
   try {
     return hp::load_pcd(file);
   } catch (const hp::CloudError& e) {
-    c.fail("cloud_error", e.what(), kInputError);
+    throw InputError("cloud_error", e.what());
   }
 }
 
@@ -147,38 +145,36 @@ std::string id_stem(const std::string& kind) {
   return s;
 }
 
-std::vector<hp::Detection> load_detections(Command& c, const std::string& file) {
+std::vector<hp::Detection> load_detections(const std::string& file) {
   std::ifstream in(file);
-  if (!in) c.fail("detections_error", "detections '" + file + "': cannot be opened; give a JSON file", kInputError);
+  if (!in) throw InputError("detections_error", "detections '" + file + "': cannot be opened; give a JSON file");
   json j;
   try {
     j = json::parse(in);
   } catch (const json::parse_error& e) {
-    c.fail("detections_error", "detections '" + file + "': not valid JSON (" + e.what() + ")", kInputError);
+    throw InputError("detections_error", "detections '" + file + "': not valid JSON (" + e.what() + ")");
   }
   if (j.is_object() && j.contains("detections")) j = j["detections"];
   if (!j.is_array())
-    c.fail("detections_error",
-           "detections '" + file + "': expected a list of {\"label\",\"score\",\"box\":[x0,y0,x1,y1]}", kInputError);
+    throw InputError("detections_error", "detections '" + file + "': expected a list of {\"label\",\"score\",\"box\":[x0,y0,x1,y1]}");
   std::vector<hp::Detection> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
     const json& d = j[i];
     const std::string where = "detections '" + file + "': item " + std::to_string(i) + ": ";
     if (!d.is_object() || !d.contains("label") || !d["label"].is_string() || d["label"].get<std::string>().empty() ||
         !d.contains("box") || !d["box"].is_array() || d["box"].size() != 4)
-      c.fail("detections_error", where + "needs a \"label\" (text) and a \"box\" [x0, y0, x1, y1] in pixels",
-             kInputError);
+      throw InputError("detections_error", where + "needs a \"label\" (text) and a \"box\" [x0, y0, x1, y1] in pixels");
     hp::Detection det;
     det.label = d["label"].get<std::string>();
     for (const auto& v : d["box"])
-      if (!v.is_number()) c.fail("detections_error", where + "box values must be numbers (pixels)", kInputError);
+      if (!v.is_number()) throw InputError("detections_error", where + "box values must be numbers (pixels)");
     det.x0 = static_cast<int>(std::floor(d["box"][0].get<double>()));
     det.y0 = static_cast<int>(std::floor(d["box"][1].get<double>()));
     det.x1 = static_cast<int>(std::ceil(d["box"][2].get<double>()));
     det.y1 = static_cast<int>(std::ceil(d["box"][3].get<double>()));
     if (d.contains("score")) {
       if (!d["score"].is_number() || d["score"].get<double>() < 0 || d["score"].get<double>() > 1)
-        c.fail("detections_error", where + "score must be a number in [0, 1]", kInputError);
+        throw InputError("detections_error", where + "score must be a number in [0, 1]");
       det.score = d["score"].get<double>();
     }
     out.push_back(det);
@@ -205,8 +201,8 @@ json zone_json(const hp::Zone& z, const std::string& room, const std::string& st
 }
 
 int perceive_hazards(Command& c, const PerceiveArgs& a) {
-  const hp::SensorPose pose = pose_of(c, a, a.cloud);
-  const hp::Cloud cloud = cloud_of(c, a.cloud);
+  const hp::SensorPose pose = pose_of(a, a.cloud);
+  const hp::Cloud cloud = cloud_of(a.cloud);
   hp::OgtParams p;
   const auto& t = a.tuning;
   p.floor_threshold = t.floor_threshold;
@@ -221,13 +217,13 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
   try {
     ogt = a.baseline ? hp::detect_obstacles_baseline(cloud, pose, p) : hp::detect_obstacles(cloud, pose, p);
   } catch (const std::invalid_argument& e) {
-    c.fail("bad_option", e.what(), kInputError);
+    throw InputError("bad_option", e.what());
   }
   std::vector<hp::Zone> fresh = ogt.zones;
   std::vector<std::string> notes;
   if (!ogt.floor_found || ogt.zones.empty()) notes.push_back(a.cloud + ": " + ogt.message);
   if (!a.detections.empty()) {
-    const auto dets = load_detections(c, a.detections);
+    const auto dets = load_detections(a.detections);
     hp::SodParams sp;
     sp.scale = t.sod_scale;
     try {
@@ -235,7 +231,7 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
       for (auto& z : sod.zones) fresh.push_back(std::move(z));
       for (auto& s : sod.skipped) notes.push_back(a.detections + ": " + s);
     } catch (const std::invalid_argument& e) {
-      c.fail("bad_cloud", a.cloud + ": " + e.what(), kInputError);
+      throw InputError("bad_cloud", a.cloud + ": " + e.what());
     }
   }
 
@@ -245,132 +241,115 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
   const Value opts = a.ttl >= 0 ? Value::list({Value::compound("ttl", {Value::real(a.ttl)})}) : Value::list({});
   std::vector<std::string> expired;
   std::vector<hp::Zone> known;
-  try {
-    // Expired hazards go first, so that nothing merges with them.
-    if (const kb::StateStore* store = kb.store()) {
-      for (const kb::HazardRecord& h : store->hazards()) {
-        auto st = e.first("catch(hazard_status(Id, T, Now, O, S), error(existence_error(hazard, _), _), fail)",
-                          {{"Id", Value::atom(h.id)}, {"T", Value::real(h.time)}, {"Now", Value::real(now)}, {"O", opts}});
-        if (st && (*st)["S"].is_atom() && (*st)["S"].as_atom() == "expired") {
-          expired.push_back(h.id);
-          if (!a.dry_run) kb.remove_hazard(h.id, "expiry", now);
-          continue;
-        }
-        if (h.source != kSource || !st) continue;
-        if (auto z = zone_of(h.shape)) {
-          z->id = h.id;
-          z->kind = h.kind;
-          z->confidence = h.confidence;
-          known.push_back(*z);
-        }
+  // Expired hazards go first, so that nothing merges with them.
+  if (const kb::StateStore* store = kb.store()) {
+    for (const kb::HazardRecord& h : store->hazards()) {
+      auto st = e.first("catch(hazard_status(Id, T, Now, O, S), error(existence_error(hazard, _), _), fail)",
+                        {{"Id", Value::atom(h.id)}, {"T", Value::real(h.time)}, {"Now", Value::real(now)}, {"O", opts}});
+      if (st && (*st)["S"].is_atom() && (*st)["S"].as_atom() == "expired") {
+        expired.push_back(h.id);
+        if (!a.dry_run) kb.remove_hazard(h.id, "expiry", now);
+        continue;
+      }
+      if (h.source != kSource || !st) continue;
+      if (auto z = zone_of(h.shape)) {
+        z->id = h.id;
+        z->kind = h.kind;
+        z->confidence = h.confidence;
+        known.push_back(*z);
       }
     }
-    const hp::MergeResult m = hp::merge_zones(known, fresh);
-    std::set<std::string> ids;
-    for (const auto& s : e.query("hazard_zone(Id, _, _, _, _)")) ids.insert(s["Id"].to_prolog());
-    if (const kb::StateStore* store = kb.store())
-      for (const auto& h : store->hazards()) ids.insert(h.id);
-    const std::set<std::string> changed(m.changed.begin(), m.changed.end());
-    json list = json::array();
-    std::vector<std::pair<hp::Zone, std::string>> shown;  // zone, room
-    std::vector<std::string> statuses;
-    for (hp::Zone z : m.zones) {
-      std::string status;
-      if (z.id.empty()) {
-        const std::string stem = id_stem(z.kind);
-        for (int k = 1;; ++k)
-          if (!ids.count(stem + "_" + std::to_string(k))) {
-            z.id = stem + "_" + std::to_string(k);
-            break;
-          }
-        ids.insert(z.id);
-        status = "new";
-      } else if (changed.count(z.id)) {
-        status = "updated";
-      } else {
-        continue;  // known, not seen in this frame
-      }
-      auto r = e.first("room_at(X, Y, R)", {{"X", Value::real(z.cx)}, {"Y", Value::real(z.cy)}});
-      if (!r)
-        c.fail("no_room", "no room for the zone at " + num(z.cx) + ", " + num(z.cy) +
-                              ": the house has neither regions nor waypoints", kInputError);
-      const std::string room = (*r)["R"].as_atom();
-      if (!a.dry_run)
-        kb.add_hazard({z.id, z.kind, room, shape_of(z),
-                       std::clamp(z.confidence, 0.0, 1.0), kSource, now});
-      list.push_back(zone_json(z, room, status));
-      shown.emplace_back(z, room);
-      statuses.push_back(status);
-    }
-    for (const auto& id : m.removed)
-      if (!a.dry_run) kb.remove_hazard(id, kSource, now);
-
-    for (const auto& n : notes) c.err() << "hestia: note: " << n << "\n";
-    const bool nothing = !ogt.floor_found && list.empty();
-    if (c.json_mode()) {
-      c.out() << list.dump() << "\n";
-    } else {
-      c.out() << list.size() << " zone" << (list.size() == 1 ? "" : "s") << " from " << a.cloud;
-      if (ogt.floor_found)
-        c.out() << " (floor " << num(ogt.plane[0]) << " x + " << num(ogt.plane[1]) << " y + " << num(ogt.plane[2])
-                << " z + " << num(ogt.plane[3]) << " = 0; " << ogt.obstacle_points << " of " << ogt.finite_points
-                << " points above it)";
-      c.out() << (a.dry_run ? ", not saved (--dry-run)" : "") << "\n";
-      for (std::size_t i = 0; i < shown.size(); ++i) {
-        const auto& [z, room] = shown[i];
-        c.out() << "  " << std::left << std::setw(14) << z.id << std::setw(10) << z.kind << std::setw(14) << room
-                << std::setw(8) << statuses[i] << std::right << shape_term(z) << "  confidence " << std::fixed
-                << std::setprecision(2) << z.confidence << "\n";
-      }
-      for (const auto& id : m.removed) c.out() << "  " << id << " merged into another zone\n";
-      for (const auto& id : expired) c.out() << "  " << id << " expired" << (a.dry_run ? " (would be removed)" : ", removed") << "\n";
-    }
-    return nothing ? kNoAnswer : kOk;
-  } catch (const kb::PrologError& ex) {
-    c.fail(ex);
-  } catch (const kb::StateError& ex) {
-    c.fail(ex);
   }
+  const hp::MergeResult m = hp::merge_zones(known, fresh);
+  std::set<std::string> ids;
+  for (const auto& s : e.query("hazard_zone(Id, _, _, _, _)")) ids.insert(s["Id"].to_prolog());
+  if (const kb::StateStore* store = kb.store())
+    for (const auto& h : store->hazards()) ids.insert(h.id);
+  const std::set<std::string> changed(m.changed.begin(), m.changed.end());
+  json list = json::array();
+  std::vector<std::pair<hp::Zone, std::string>> shown;  // zone, room
+  std::vector<std::string> statuses;
+  for (hp::Zone z : m.zones) {
+    std::string status;
+    if (z.id.empty()) {
+      const std::string stem = id_stem(z.kind);
+      for (int k = 1;; ++k)
+        if (!ids.count(stem + "_" + std::to_string(k))) {
+          z.id = stem + "_" + std::to_string(k);
+          break;
+        }
+      ids.insert(z.id);
+      status = "new";
+    } else if (changed.count(z.id)) {
+      status = "updated";
+    } else {
+      continue;  // known, not seen in this frame
+    }
+    auto r = e.first("room_at(X, Y, R)", {{"X", Value::real(z.cx)}, {"Y", Value::real(z.cy)}});
+    if (!r)
+      throw InputError("no_room", "no room for the zone at " + num(z.cx) + ", " + num(z.cy) +
+": the house has neither regions nor waypoints");
+    const std::string room = (*r)["R"].as_atom();
+    if (!a.dry_run)
+      kb.add_hazard({z.id, z.kind, room, shape_of(z),
+                     std::clamp(z.confidence, 0.0, 1.0), kSource, now});
+    list.push_back(zone_json(z, room, status));
+    shown.emplace_back(z, room);
+    statuses.push_back(status);
+  }
+  for (const auto& id : m.removed)
+    if (!a.dry_run) kb.remove_hazard(id, kSource, now);
+
+  for (const auto& n : notes) c.err() << "hestia: note: " << n << "\n";
+  const bool nothing = !ogt.floor_found && list.empty();
+  if (c.json_mode()) {
+    c.out() << list.dump() << "\n";
+  } else {
+    c.out() << list.size() << " zone" << (list.size() == 1 ? "" : "s") << " from " << a.cloud;
+    if (ogt.floor_found)
+      c.out() << " (floor " << num(ogt.plane[0]) << " x + " << num(ogt.plane[1]) << " y + " << num(ogt.plane[2])
+              << " z + " << num(ogt.plane[3]) << " = 0; " << ogt.obstacle_points << " of " << ogt.finite_points
+              << " points above it)";
+    c.out() << (a.dry_run ? ", not saved (--dry-run)" : "") << "\n";
+    for (std::size_t i = 0; i < shown.size(); ++i) {
+      const auto& [z, room] = shown[i];
+      c.out() << "  " << std::left << std::setw(14) << z.id << std::setw(10) << z.kind << std::setw(14) << room
+              << std::setw(8) << statuses[i] << std::right << shape_term(z) << "  confidence " << std::fixed
+              << std::setprecision(2) << z.confidence << "\n";
+    }
+    for (const auto& id : m.removed) c.out() << "  " << id << " merged into another zone\n";
+    for (const auto& id : expired) c.out() << "  " << id << " expired" << (a.dry_run ? " (would be removed)" : ", removed") << "\n";
+  }
+  return nothing ? kNoAnswer : kOk;
 }
 
 int perceive_door(Command& c, const PerceiveArgs& a) {
   kb::KnowledgeBase& kb = c.kb(/*writes=*/!a.dry_run);
   kb::Engine& e = kb.engine();
   const kb::Bindings b{{"D", Value::atom(a.door)}};
-  try {
-    e.holds("door_state(D, _)", b);  // existence_error(door, D) with suggestions
-  } catch (const kb::PrologError& ex) {
-    c.fail(ex);
-  }
+  e.holds("door_state(D, _)", b);  // existence_error(door, D) with suggestions
   auto wp = e.first("house:waypoint(D, X, Y, Yaw)", b);
   if (!wp)
-    c.fail("no_waypoint", "door '" + a.door + "' has no waypoint/4: its doorway pose is unknown; add one to the facts",
-           kInputError);
+    throw InputError("no_waypoint", "door '" + a.door + "' has no waypoint/4: its doorway pose is unknown; add one to the facts");
   hp::Doorway d;
   d.x = (*wp)["X"].as_double();
   d.y = (*wp)["Y"].as_double();
   d.yaw = (*wp)["Yaw"].as_double();
   if (auto w = e.first("house:door_width(D, W)", b)) d.width = (*w)["W"].as_double();
   else c.err() << "hestia: note: door " << a.door << " has no door_width/2; assuming " << d.width << " m\n";
-  const hp::SensorPose pose = pose_of(c, a, a.cloud);
-  const hp::Cloud cloud = cloud_of(c, a.cloud);
+  const hp::SensorPose pose = pose_of(a, a.cloud);
+  const hp::Cloud cloud = cloud_of(a.cloud);
   hp::DoorObservation o;
   try {
     o = hp::observe_door(cloud, pose, d);
   } catch (const std::invalid_argument& ex) {
-    c.fail("bad_door", "door '" + a.door + "': " + ex.what(), kInputError);
+    throw InputError("bad_door", "door '" + a.door + "': " + ex.what());
   }
   std::string previous;
   if (auto s = e.first("door_state(D, S)", b)) previous = (*s)["S"].as_atom();
   std::int64_t seq = 0;
   const double now = kb::KnowledgeBase::now();
-  try {
-    if (!a.dry_run) seq = kb.set_door_state(a.door, o.state, kSource, now);
-  } catch (const kb::PrologError& ex) {
-    c.fail(ex);
-  } catch (const kb::StateError& ex) {
-    c.fail(ex);
-  }
+  if (!a.dry_run) seq = kb.set_door_state(a.door, o.state, kSource, now);
   if (c.json_mode()) {
     json j{{"door", a.door}, {"state", o.state}, {"previous", previous}, {"confidence", o.confidence},
            {"closed_rays", o.closed_rays}, {"open_rays", o.open_rays}, {"occluded_rays", o.occluded_rays},
@@ -401,7 +380,7 @@ namespace {
 
 int perceive_objects(Command& c, const PerceiveArgs& a) {
   std::ifstream in(a.frames);
-  if (!in) c.fail("frames_error", "frames '" + a.frames + "': cannot be opened; give a JSONL file", kInputError);
+  if (!in) throw InputError("frames_error", "frames '" + a.frames + "': cannot be opened; give a JSONL file");
   const std::filesystem::path base = std::filesystem::path(a.frames).parent_path();
   hp::ObjectMap map;
   std::string line;
@@ -414,31 +393,28 @@ int perceive_objects(Command& c, const PerceiveArgs& a) {
     try {
       j = json::parse(line);
     } catch (const json::parse_error& e) {
-      c.fail("frames_error", a.frames + ":" + std::to_string(n) + ":" + std::to_string(e.byte) + ": not valid JSON",
-             kInputError);
+      throw InputError("frames_error", a.frames + ":" + std::to_string(n) + ":" + std::to_string(e.byte) + ": not valid JSON");
     }
     if (!j.is_object() || !j.contains("cloud") || !j["cloud"].is_string() || !j.contains("pose") ||
         !j["pose"].is_array() || j["pose"].size() != 6 || !j.contains("labels") || !j["labels"].is_object())
-      c.fail("frames_error",
-             where + "a frame is {\"frame\": N, \"cloud\": \"file.pcd\", \"pose\": [x,y,z,roll,pitch,yaw], "
-                     "\"labels\": {\"label\": probability, ...}}",
-             kInputError);
+      throw InputError("frames_error", where + "a frame is {\"frame\": N, \"cloud\": \"file.pcd\", \"pose\": [x,y,z,roll,pitch,yaw], "
+"\"labels\": {\"label\": probability, ...}}");
     hp::SensorPose pose;
     double v[6];
     for (int i = 0; i < 6; ++i) {
-      if (!j["pose"][static_cast<std::size_t>(i)].is_number()) c.fail("frames_error", where + "pose values must be numbers", kInputError);
+      if (!j["pose"][static_cast<std::size_t>(i)].is_number()) throw InputError("frames_error", where + "pose values must be numbers");
       v[i] = j["pose"][static_cast<std::size_t>(i)].get<double>();
     }
     pose = {v[0], v[1], v[2], v[3], v[4], v[5], a.optical};
     std::map<std::string, double> labels;
     for (auto& [k, p] : j["labels"].items()) {
       if (!p.is_number() || p.get<double>() < 0 || p.get<double>() > 1)
-        c.fail("frames_error", where + "the probability of '" + k + "' must be a number in [0, 1]", kInputError);
+        throw InputError("frames_error", where + "the probability of '" + k + "' must be a number in [0, 1]");
       labels[k] = p.get<double>();
     }
     std::filesystem::path cloud = j["cloud"].get<std::string>();
     if (cloud.is_relative()) cloud = base / cloud;
-    map.add_frame(cloud_of(c, cloud.string()), pose, labels);
+    map.add_frame(cloud_of(cloud.string()), pose, labels);
     ++frames;
   }
   kb::KnowledgeBase& kbase = c.kb(/*writes=*/!a.dry_run);
@@ -451,12 +427,8 @@ int perceive_objects(Command& c, const PerceiveArgs& a) {
     const std::string id = id_stem(o.label) + "_" + std::to_string(o.instance);
     const double cx = (o.min.x + o.max.x) / 2.0, cy = (o.min.y + o.max.y) / 2.0;
     std::string room = "unknown";
-    try {
-      if (auto r = e.first("room_at(X, Y, R)", {{"X", Value::real(cx)}, {"Y", Value::real(cy)}}))
-        room = (*r)["R"].as_atom();
-    } catch (const kb::PrologError& ex) {
-      c.fail(ex);
-    }
+    if (auto r = e.first("room_at(X, Y, R)", {{"X", Value::real(cx)}, {"Y", Value::real(cy)}}))
+      room = (*r)["R"].as_atom();
     list.push_back({{"id", id}, {"label", o.label}, {"room", room}, {"min", {o.min.x, o.min.y, o.min.z}},
                     {"max", {o.max.x, o.max.y, o.max.z}}, {"points", o.points}});
     records.push_back({id, o.label, room, o.min.x, o.min.y, o.min.z, o.max.x, o.max.y, o.max.z,
@@ -469,13 +441,7 @@ int perceive_objects(Command& c, const PerceiveArgs& a) {
   // objects are no longer there).
   std::int64_t seq = 0;
   if (!a.dry_run) {
-    try {
-      seq = kbase.set_objects(records, kSource, now);
-    } catch (const kb::PrologError& ex) {
-      c.fail(ex);
-    } catch (const kb::StateError& ex) {
-      c.fail(ex);
-    }
+    seq = kbase.set_objects(records, kSource, now);
   }
   if (c.json_mode())
     c.out() << list.dump() << "\n";

@@ -38,24 +38,20 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
   Command c(a.kb, out, err);
   kb::Engine& e = c.kb().engine();
   const std::string map_file = map_path(e, a.map);
-  if (map_file.empty()) report(c, "no_map", "no map: pass --map MAP.yaml");
+  if (map_file.empty()) throw InputError("no_map", "no map: pass --map MAP.yaml");
   json route;
   std::vector<std::string> path;
-  try {
-    const RouteAnswer r = find_route(e, a.from, a.to);
-    if (!r.found) {
-      c.err() << "hestia: "
-              << r.no_route_message(r.blocked_by.size() > 1 ? "; opening them gives a route"
-                                                            : "; opening it gives a route")
-              << "\n";
-      if (c.json_mode()) out << r.to_json().dump() << "\n";
-      return kNoAnswer;
-    }
-    path = r.route.path;
-    route = r.to_json();
-  } catch (const kb::PrologError& pe) {
-    c.fail(pe);
+  const RouteAnswer r = find_route(e, a.from, a.to);
+  if (!r.found) {
+    c.err() << "hestia: "
+            << r.no_route_message(r.blocked_by.size() > 1 ? "; opening them gives a route"
+                                                          : "; opening it gives a route")
+            << "\n";
+    if (c.json_mode()) out << r.to_json().dump() << "\n";
+    return kNoAnswer;
   }
+  path = r.route.path;
+  route = r.to_json();
 
   std::vector<nav::Waypoint> waypoints;
   for (std::size_t i = 0; i < path.size(); ++i) {
@@ -63,14 +59,13 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
     if (w) {
       waypoints.push_back(*w);
     } else if (i == 0 || i + 1 == path.size()) {
-      report(c, "no_waypoint",
-             "node " + path[i] + " has no waypoint: add waypoint(" + path[i] + ", X, Y, Yaw) to the facts",
-             {{"node", path[i]}});
+      throw InputError("no_waypoint", "node " + path[i] + " has no waypoint",
+                       "add waypoint(" + path[i] + ", X, Y, Yaw) to the facts", {{"node", path[i]}});
     } else {
       err << "hestia: warning: node " << path[i] << " has no waypoint; the path goes straight past it\n";
     }
   }
-  const nav::OccupancyMap map = load_map(c, map_file);
+  const nav::OccupancyMap map = load_map(map_file);
   nav::Scene scene = scene_of(c, e);
   nav::PlanOptions opt;
   opt.robot_radius = a.robot_radius;
@@ -81,11 +76,11 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
   try {
     segments = nav::plan_route(map, waypoints, scene.hazards, opt);
   } catch (const nav::BlockedWaypointError& be) {
-    report(c, "waypoint_blocked", be.what(), {{"node", be.node()}, {"reason", be.reason()}});
+    throw InputError("waypoint_blocked", be.what(), {}, {{"node", be.node()}, {"reason", be.reason()}});
   } catch (const nav::NoPathError& ne) {
-    report(c, "no_path", ne.what(), {{"from", ne.from()}, {"to", ne.to()}});
+    throw InputError("no_path", ne.what(), {}, {{"from", ne.from()}, {"to", ne.to()}});
   } catch (const std::invalid_argument& ie) {
-    report(c, "usage", ie.what());
+    throw UsageError(ie.what());
   }
 
   double length = 0, ms = 0;
@@ -101,7 +96,7 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
   int w = 0, h = 0;
   if (!a.png.empty()) {
     scene.segments = segments;
-    write_picture(c, map, scene, a.png, w, h);
+    write_picture(map, scene, a.png, w, h);
   }
   if (c.json_mode()) {
     out << json{{"route", route}, {"segments", segs}, {"length_m", length}, {"planning_ms", ms}}.dump() << "\n";

@@ -45,19 +45,7 @@ int cmd_query(const QueryArgs& a, std::ostream& out, std::ostream& err) {
       }
     }
   } catch (const kb::PrologError& pe) {
-    if (pe.formal_name() == "time_limit_exceeded" || pe.formal_name() == "resource_error" ||
-        pe.formal_name() == "permission_error") {
-      err << "hestia: error: " << pe.what() << "\n";
-      if (pe.formal_name() == "permission_error")
-        err << "hestia: queries may only read the knowledge base; change doors and facts through "
-               "their commands\n";
-      else
-        err << "hestia: the query was stopped by its limits; see --time-limit and --inferences\n";
-      if (c.json_mode())
-        out << json{{"error", pe.formal_name()}, {"message", pe.what()}}.dump() << "\n";
-      return kInputError;
-    }
-    c.fail(pe);
+    throw LimitedGoalError(pe, limits);  // its report names the limits that stopped it
   }
   if (truncated) err << "hestia: stopped after " << a.max_solutions << " solutions (--max-solutions)\n";
   if (c.json_mode()) out << answers.dump() << "\n";

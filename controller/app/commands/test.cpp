@@ -28,10 +28,6 @@ struct Group {
   std::vector<fs::path> tests;
 };
 
-struct BadInput {
-  std::string code, message;
-};
-
 // Test files named on the command line: a .plt file as is, a folder gives
 // its .plt files.
 std::vector<fs::path> expand_test_paths(const std::vector<std::string>& paths) {
@@ -42,13 +38,13 @@ std::vector<fs::path> expand_test_paths(const std::vector<std::string>& paths) {
     if (fs::is_directory(p, ec)) {
       auto in = files_in(p, ".plt");
       if (in.empty())
-        throw BadInput{"no_tests", "no house test files (.plt) in " + s +
-                                       "; write one (docs/house-tests.md shows how)"};
+        throw InputError("no_tests", "no house test files (.plt) in " + s, "write one (docs/house-tests.md shows how)",
+                         nullptr, 404);
       out.insert(out.end(), in.begin(), in.end());
     } else if (!fs::exists(p, ec)) {
-      throw BadInput{"no_such_path", s + ": no such file or folder"};
+      throw InputError("no_such_path", s + ": no such file or folder", {}, nullptr, 404);
     } else if (p.extension() != ".plt") {
-      throw BadInput{"not_a_test_file", s + " is not a house test file (.plt); facts files are given with --facts"};
+      throw InputError("not_a_test_file", s + " is not a house test file (.plt)", "facts files are given with --facts");
     } else {
       out.push_back(p);
     }
@@ -68,8 +64,8 @@ std::vector<Group> groups_for(const HouseTestArgs& a) {
     } else {
       g.tests = house_test_files_beside(g.facts);
       if (g.tests.empty())
-        throw BadInput{"no_tests", "no house test files (.plt) beside the facts in " +
-                                       g.facts.front().string() + "; write one (docs/house-tests.md shows how)"};
+        throw InputError("no_tests", "no house test files (.plt) beside the facts in " + g.facts.front().string(),
+                         "write one (docs/house-tests.md shows how)", nullptr, 404);
     }
     groups.push_back(std::move(g));
     return groups;
@@ -80,8 +76,8 @@ std::vector<Group> groups_for(const HouseTestArgs& a) {
   for (const auto& t : expand_test_paths(a.paths)) {
     const fs::path dir = folder_of(t);
     if (files_in(dir, ".pl").empty())
-      throw BadInput{"no_facts", "no facts (.pl files) beside " + t.string() +
-                                     ": put the test file in the house's folder, or give --facts"};
+      throw InputError("no_facts", "no facts (.pl files) beside " + t.string(),
+                       "put the test file in the house's folder, or give --facts", nullptr, 404);
     auto [it, fresh] = by_dir.emplace(dir, groups.size());
     if (fresh) groups.push_back(Group{{dir}, {}});
     groups[it->second].tests.push_back(t);
@@ -91,14 +87,7 @@ std::vector<Group> groups_for(const HouseTestArgs& a) {
 
 int cmd_test(const HouseTestArgs& a, std::ostream& out, std::ostream& err) {
   const bool js = a.kb.json;
-  std::vector<Group> groups;
-  try {
-    groups = groups_for(a);
-  } catch (const BadInput& b) {
-    err << "hestia: error: " << b.message << "\n";
-    if (js) out << json{{"error", b.code}, {"message", b.message}}.dump() << "\n";
-    return kInputError;
-  }
+  const std::vector<Group> groups = groups_for(a);
 
   kb::Engine& engine = kb::Engine::instance();
   HouseTestRun run(engine, a.time_limit, a.inferences, a.only, js);
@@ -113,9 +102,7 @@ int cmd_test(const HouseTestArgs& a, std::ostream& out, std::ostream& err) {
       run.unloadable += g.tests.size();
       continue;
     } catch (const kb::Error& e) {
-      err << "hestia: error: " << e.what() << "\n";
-      if (js) out << json{{"error", "no_such_path"}, {"message", e.what()}}.dump() << "\n";
-      return kInputError;
+      throw InputError("no_such_path", e.what(), {}, nullptr, 404);
     }
     for (const auto& file : g.tests) run.run_file(file, out, err);
   }

@@ -24,29 +24,17 @@ int cmd_waypoints(const WaypointArgs& a, std::ostream& out, std::ostream& err) {
   Command c(a.kb, out, err);
   // --json is short for --format json; asking for both with different formats is no silent choice.
   if (c.json_mode() && a.format == "yaml")
-    c.fail("usage", "--json and --format yaml disagree; use one", kInputError);
+    throw UsageError("--json and --format yaml disagree; use one");
   const bool as_json = c.json_mode() || a.format == "json";
   kb::Engine& e = c.kb().engine();
   const kb::Bindings b{{"F", Value::atom(a.from)}, {"T", Value::atom(a.to)}};
-  std::optional<kb::Solution> sol;
-  try {
-    sol = e.first("route_poses(F, T, Poses)", b);
-  } catch (const kb::PrologError& pe) {
-    if (pe.formal_name() == "existence_error" && pe.formal().args().size() == 2 &&
-        pe.formal().args()[0].is_atom() && pe.formal().args()[0].as_atom() == "waypoint")
-      c.fail("no_waypoint",
-             "node '" + pe.formal().args()[1].to_prolog() +
-                 "' has no waypoint(Node, X, Y, Yaw) fact; add one to the house's facts",
-             kInputError);
-    c.fail(pe);
-  }
-  if (!sol) {
-    err << "hestia: no route from " << a.from << " to " << a.to << "; `hestia route " << a.from << " "
-        << a.to << "` tells which doors block it\n";
-    if (as_json)
-      out << json{{"error", "no_route"}, {"from", a.from}, {"to", a.to}}.dump() << "\n";
-    return kNoAnswer;
-  }
+  // A node without waypoint/4 is existence_error(waypoint, Node): the
+  // boundary reports it as no_waypoint (errors.hpp).
+  const std::optional<kb::Solution> sol = e.first("route_poses(F, T, Poses)", b);
+  if (!sol)
+    throw NoAnswer("no_route", "no route from " + a.from + " to " + a.to,
+                   "`hestia route " + a.from + " " + a.to + "` tells which doors block it",
+                   {{"from", a.from}, {"to", a.to}});
   struct Pose {
     std::string node;
     double x, y, yaw;
@@ -101,7 +89,8 @@ Registered add(CLI::App& cmd) {
   add_kb_options(&cmd, a->kb);
   cmd.footer("Each pose faces the next; the last keeps its node's yaw. Units: metres, radians, frame map.\n"
              "Example: hestia waypoints kitchen bedroom --format json");
-  return {[a](std::ostream& out, std::ostream& err) { return cmd_waypoints(*a, out, err); }, {}, a};
+  return {[a](std::ostream& out, std::ostream& err) { return cmd_waypoints(*a, out, err); }, {}, a,
+          [a] { return a->kb.json || a->format == "json"; }};
 }
 
 }  // namespace hestia::controller::commands::waypoints

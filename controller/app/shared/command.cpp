@@ -1,6 +1,7 @@
 #include <CLI/CLI.hpp>
 #include "command.hpp"
 
+#include "hestia/kb/api.hpp"
 #include "json_value.hpp"
 
 #include <algorithm>
@@ -36,92 +37,31 @@ void add_run_kb_options(CLI::App* cmd, KbOptions& o) {
   cmd->get_option("--json")->description("print one JSON object per line");
 }
 
-json diagnostic_json(const kb::Diagnostic& d) {
-  return {{"file", d.file},
-          {"line", d.line},
-          {"col", d.column},
-          {"severity", kb::Diagnostic::severity_name(d.severity)},
-          {"code", d.code},
-          {"message", d.message}};
-}
-
 kb::KnowledgeBase& Command::kb(bool writes) {
   if (kb_) return *kb_;
   kb::KnowledgeBase::Options opt;
   opt.facts.assign(o_.facts.begin(), o_.facts.end());
   opt.read_only = !writes;
-  try {
-    opt.state = o_.state;
-    opt.default_state = true;  // without --state: the house's own state file
-    kb_ = std::make_unique<kb::KnowledgeBase>(opt);
-  } catch (const kb::FactsError& fe) {
-    json diags = json::array();
-    for (const auto& d : fe.diagnostics()) {
-      err_ << d.to_string() << "\n";
-      diags.push_back(diagnostic_json(d));
-    }
-    err_ << "hestia: the facts have errors; fix them and run again (`hestia check` lists them)\n";
-    if (o_.json) out_ << json{{"error", "invalid_facts"}, {"diagnostics", diags}}.dump() << "\n";
-    throw Reported{kInputError};
-  } catch (const kb::StateError& se) {
-    fail(se);
-  } catch (const kb::PrologError& pe) {
-    fail(pe);
-  } catch (const kb::Error& e) {
-    fail("input", e.what(), kInputError);
-  }
+  opt.state = o_.state;
+  opt.default_state = true;  // without --state: the house's own state file
+  kb_ = std::make_unique<kb::KnowledgeBase>(opt);
   for (const auto& d : kb_->warnings()) err_ << d.to_string() << "\n";
   return *kb_;
 }
 
-void Command::fail(const kb::StateError& e) {
-  fail(std::string("state_") + kb::to_string(e.code()), e.what(), kInputError);
-}
-
-void Command::fail(const std::string& code, const std::string& message, int exit_code) {
-  err_ << "hestia: error: " << message << "\n";
-  if (o_.json) out_ << json{{"error", code}, {"message", message}}.dump() << "\n";
-  throw Reported{exit_code};
-}
-
-void Command::fail(const kb::PrologError& e) {
-  const Value& f = e.formal();
-  json j{{"error", e.formal_name().empty() ? "prolog_error" : e.formal_name()}, {"message", e.what()}};
-  std::string human = e.what();
-  if (e.formal_name() == "existence_error" && f.args().size() == 2 && f.args()[0].is_atom()) {
-    const std::string& kind = f.args()[0].as_atom();
-    const std::string name = f.args()[1].is_atom() ? f.args()[1].as_atom() : f.args()[1].to_prolog();
-    j["error"] = "unknown_" + kind;
-    j[kind] = name;
-    j["suggestions"] = suggestions(kind, name);
-    human = "unknown " + kind + " '" + name + "'";
-    const auto& s = j["suggestions"];
-    if (!s.empty()) {
-      human += "; did you mean ";
-      for (std::size_t i = 0; i < s.size(); ++i) human += (i ? ", " : "") + s[i].get<std::string>();
-      human += "?";
-    } else if (kind == "node" || kind == "door") {
-      human += std::string("; `hestia query '") + (kind == "door" ? "door(D)" : "node(N)") +
-               "'` lists the known ones";
-    }
-  }
-  err_ << "hestia: error: " << human << "\n";
-  if (o_.json) out_ << j.dump() << "\n";
-  throw Reported{kInputError};
-}
-
-json Command::suggestions(const std::string& kind, const std::string& name) {
-  json s = json::array();
-  const char* goal = kind == "door" ? "findall(D, house:door(D), Ds), topology:closest_names(N, Ds, 3, C)"
-                     : kind == "node" ? "closest_nodes(N, 3, C)"
-                                      : nullptr;
-  if (!goal) return s;
-  try {
-    if (auto sol = kb::Engine::instance().first(goal, {{"N", Value::atom(name)}}))
-      for (const auto& c : (*sol)["C"].as_atoms()) s.push_back(c);
-  } catch (const kb::Error&) {
-  }
-  return s;
+ErrorContext engine_error_context(Surface surface) {
+  ErrorContext ctx;
+  ctx.surface = surface;
+  ctx.suggest = [](const std::string& kind, const std::string& name) {
+    return kb::api::suggestions(kb::Engine::instance(), kind, name);
+  };
+  ctx.unknown_predicate = [](const Value& indicator) -> std::optional<std::string> {
+    // The house tests' wording and suggestions ("did you mean route/3?").
+    if (auto s = kb::Engine::instance().first("api:unknown_predicate_text(PI, T)", {{"PI", indicator}}))
+      return (*s)["T"].text();
+    return std::nullopt;
+  };
+  return ctx;
 }
 
 std::optional<std::vector<double>> parse_number_list(const std::string& text, std::size_t n) {

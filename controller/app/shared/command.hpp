@@ -1,9 +1,8 @@
 // The context of a subcommand (internal to the `hestia` application).
 //
-// Command opens the knowledge base for a subcommand and reports errors at
-// the one boundary where exceptions become exit codes: everything a
-// subcommand cannot handle becomes Reported{code} after it was explained on
-// stderr (and as JSON on stdout with --json).
+// Command opens the knowledge base for a subcommand. It reports no errors:
+// what goes wrong is thrown (errors.hpp) and reported at the one boundary,
+// the dispatcher.
 #pragma once
 
 #include "cli_fwd.hpp"
@@ -15,6 +14,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "errors.hpp"
 #include "hestia/kb/engine.hpp"
 #include "hestia/kb/knowledge_base.hpp"
 
@@ -33,12 +33,10 @@ void add_kb_options(CLI::App* cmd, KbOptions& o);
 // The same options, described as they work for a simulated run (run, demo).
 void add_run_kb_options(CLI::App* cmd, KbOptions& o);
 
-json diagnostic_json(const kb::Diagnostic& d);
-
-// An error that has already been explained to the user.
-struct Reported {
-  int code;
-};
+// What the error mapping needs from the engine (errors.hpp): "did you
+// mean" names and the wording of an unknown predicate, from the knowledge
+// base loaded in this process.
+ErrorContext engine_error_context(Surface surface);
 
 class Command {
  public:
@@ -46,22 +44,15 @@ class Command {
 
   // The house facts plus the stored state. `writes`: the command changes
   // state, so the state file is created if absent; otherwise an absent file
-  // is an empty state. Warnings go to stderr; errors end the command.
+  // is an empty state. Warnings go to stderr. Throws what
+  // kb::KnowledgeBase throws (kb::FactsError, kb::StateError, ...).
   kb::KnowledgeBase& kb(bool writes = false);
-
-  // Reports a Prolog error, as text and, with --json, as {"error": kind, ...}.
-  [[noreturn]] void fail(const kb::PrologError& e);
-  // A state file that cannot be used: {"error": "state_<code>"}, exit 1.
-  [[noreturn]] void fail(const kb::StateError& e);
-  [[noreturn]] void fail(const std::string& code, const std::string& message, int exit_code);
 
   std::ostream& out() { return out_; }
   std::ostream& err() { return err_; }
   bool json_mode() const { return o_.json; }
 
  private:
-  json suggestions(const std::string& kind, const std::string& name);
-
   const KbOptions& o_;
   std::ostream& out_;
   std::ostream& err_;

@@ -12,22 +12,11 @@ namespace hestia::controller {
 namespace nav = hestia::navigation;
 using kb::Value;
 
-void report(Command& c, const std::string& code, const std::string& message, json extra, int exit_code) {
-  c.err() << "hestia: error: " << message << "\n";
-  if (c.json_mode()) {
-    json j{{"error", code}};
-    for (auto& [k, v] : extra.items()) j[k] = v;
-    j["message"] = message;
-    c.out() << j.dump() << "\n";
-  }
-  throw Reported{exit_code};
-}
-
-nav::OccupancyMap load_map(Command& c, const std::string& path) {
+nav::OccupancyMap load_map(const std::string& path) {
   try {
     return nav::load_map_yaml(path);
   } catch (const nav::MapError& e) {
-    report(c, "map_error", e.what(), {{"file", e.file().string()}});
+    throw InputError("map_error", e.what(), {}, {{"file", e.file().string()}});
   }
 }
 
@@ -119,13 +108,13 @@ nav::Scene scene_of(Command& c, kb::Engine& e) {
   return sc;
 }
 
-void write_picture(Command& c, const nav::OccupancyMap& map, const nav::Scene& scene, const std::string& png,
+void write_picture(const nav::OccupancyMap& map, const nav::Scene& scene, const std::string& png,
                    int& width, int& height) {
   const cv::Mat img = nav::render(map, scene);
   try {
     nav::write_png(png, img);
   } catch (const nav::MapError& e) {
-    report(c, "png_error", e.what(), {{"file", png}});
+    throw InputError("png_error", e.what(), {}, {{"file", png}});
   }
   width = img.cols;
   height = img.rows;
@@ -142,9 +131,9 @@ std::pair<int, int> draw_house(Command& c, const std::vector<DrivenPath>& paths,
     scene.segments.push_back(std::move(seg));
   }
   const std::string map_file = map_path(e, "");
-  const nav::OccupancyMap map = map_file.empty() ? nav::blank_map_for(scene) : load_map(c, map_file);
+  const nav::OccupancyMap map = map_file.empty() ? nav::blank_map_for(scene) : load_map(map_file);
   int w = 0, h = 0;
-  write_picture(c, map, scene, png, w, h);
+  write_picture(map, scene, png, w, h);
   return {w, h};
 }
 

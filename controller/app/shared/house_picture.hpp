@@ -17,13 +17,9 @@
 
 namespace hestia::controller {
 
-// An error of these commands: text on stderr, `extra` plus error and
-// message as JSON on stdout with --json; throws Reported.
-[[noreturn]] void report(Command& c, const std::string& code, const std::string& message,
-                         json extra = json::object(), int exit_code = kInputError);
-
-// The occupancy map of a map_server YAML; a bad file is reported.
-navigation::OccupancyMap load_map(Command& c, const std::string& path);
+// The occupancy map of a map_server YAML; a bad file throws InputError
+// (map_error, with the file).
+navigation::OccupancyMap load_map(const std::string& path);
 // --map, else the house's map/1 fact (a path already resolved against the
 // facts file that names it), else empty.
 std::string map_path(kb::Engine& e, const std::string& option);
@@ -33,7 +29,7 @@ std::optional<navigation::Waypoint> waypoint_of(kb::Engine& e, const std::string
 // ignored with a warning).
 navigation::Scene scene_of(Command& c, kb::Engine& e);
 // Renders and writes the picture; its size in pixels into width, height.
-void write_picture(Command& c, const navigation::OccupancyMap& map, const navigation::Scene& scene,
+void write_picture(const navigation::OccupancyMap& map, const navigation::Scene& scene,
                    const std::string& png, int& width, int& height);
 
 // A path the robot drove, for pictures: poses (x, y, yaw) in metres and
@@ -45,7 +41,7 @@ struct DrivenPath {
 
 // Draws the house (the facts' map/1, else a blank canvas) with doors by
 // state, hazards and `paths` into `png`, as `hestia map` does. Returns the
-// picture's width and height in pixels; errors are reported through `c`.
+// picture's width and height in pixels; throws InputError (map_error, png_error).
 std::pair<int, int> draw_house(Command& c, const std::vector<DrivenPath>& paths, const std::string& png);
 
 }  // namespace hestia::controller

@@ -63,33 +63,15 @@ void play_script(const KbOptions& kbo, const std::string& script, std::ostream& 
   }
   Command c(o, out, err);
   kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
-  Script s;
-  try {
-    s = load_script(kb.engine(), script);
-  } catch (const ScriptError& se) {
-    json diags = json::array();
-    for (const auto& d : se.diagnostics()) {
-      err << d.to_string() << "\n";
-      diags.push_back(diagnostic_json(d));
-    }
-    err << "hestia: the task script has errors; fix them and run again (format: docs/controller.md)\n";
-    if (o.json) out << json{{"error", "invalid_script"}, {"diagnostics", diags}}.dump() << "\n";
-    throw Reported{kInputError};
-  } catch (const kb::PrologError& pe) {
-    c.fail(pe);
-  }
+  Script s = load_script(kb.engine(), script);  // a ScriptError is reported at the boundary (errors.hpp)
   for (const auto& w : s.warnings) err << w.to_string() << "\n";
   SimClock clock(s.start);
   RunSummary summary;
   try {
     Controller ctl(kb, clock, std::move(s), sink);
     summary = ctl.run();
-  } catch (const kb::PrologError& pe) {
-    c.fail(pe);
-  } catch (const kb::StateError& se) {
-    c.fail(se);
   } catch (const std::invalid_argument& ia) {
-    c.fail("input", ia.what(), kInputError);
+    throw InputError("input", ia.what());
   }
   after(c, summary);
 }

@@ -36,7 +36,8 @@ json entry_json(const TimelineEntry& e);
 // Opens the knowledge base (a temporary state file, removed afterwards,
 // unless --state is given), reads `script` and plays it into `sink` on a
 // simulated clock. `after` runs with the knowledge base still open. Errors
-// are reported (stderr; JSON on stdout with --json) and thrown as Reported.
+// are thrown, for the boundary to report (errors.hpp): a ScriptError for a
+// bad script, the knowledge base's own, InputError for a bad run.
 void play_script(const KbOptions& kb, const std::string& script, std::ostream& out, std::ostream& err,
                  TimelineSink& sink, const std::function<void(Command&, const RunSummary&)>& after);
 
