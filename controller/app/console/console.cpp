@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "console_internal.hpp"
+#include "errors.hpp"
 #include "hestia/kb/engine.hpp"
 #include "hestia/kb/knowledge_base.hpp"
 #include "json_value.hpp"
@@ -35,21 +36,6 @@ std::vector<std::string> words(const std::string& line) {
   std::vector<std::string> w;
   for (std::string x; s >> x;) w.push_back(x);
   return w;
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t prev = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t cur = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      prev = cur;
-    }
-  }
-  return row[b.size()];
 }
 
 const CommandInfo* find_command(const std::string& name) {
@@ -158,72 +144,28 @@ struct Session::Impl {
     j["seconds"] = seconds();
     if (json_mode()) out << j.dump() << "\n" << std::flush;
   }
-  void fail(const std::string& command, const std::string& code, const std::string& message, json extra = {}) {
+  // The failure of `command`, as the one error mapping words it
+  // (errors.hpp): its lines on stderr, and with --json the report's object
+  // with the command, "ok": false and "seconds".
+  void fail(const std::string& command, const ErrorReport& r) {
     *failed = true;
-    err << "hestia: error: " << message << "\n" << std::flush;
+    print_error(r, /*as_json=*/false, out, err);
     if (json_mode()) {
-      json j{{"command", command}, {"ok", false}, {"error", code}, {"message", message}};
-      if (extra.is_object())
-        for (auto& [k, v] : extra.items()) j[k] = v;
+      json j{{"command", command}, {"ok", false}};
+      j.update(r.body);
       j["seconds"] = seconds();
       out << j.dump() << "\n" << std::flush;
     }
   }
-
-  std::vector<std::string> closest(const std::string& kind, const std::string& name) {
-    const char* goal = kind == "door"     ? "findall(D, house:door(D), Ds), topology:closest_names(N, Ds, 3, C)"
-                       : kind == "node"   ? "closest_nodes(N, 3, C)"
-                       : kind == "person" ? "findall(P, house:person(P, _), Ps), topology:closest_names(N, Ps, 3, C)"
-                                          : nullptr;
-    if (!goal) return {};
-    try {
-      if (auto sol = engine().first(goal, {{"N", Value::atom(name)}})) return (*sol)["C"].as_atoms();
-    } catch (const kb::Error&) {
-    }
-    return {};
+  // A failure the console finds itself.
+  void fail(const std::string& command, const std::string& code, const std::string& message, json extra = nullptr) {
+    fail(command, report_error(std::make_exception_ptr(InputError(code, message, {}, std::move(extra)))));
   }
-
-  void prolog_fail(const std::string& command, const kb::PrologError& e) {
-    const std::string formal = e.formal_name();
-    const Value& f = e.formal();
-    if (formal == "existence_error" && f.args().size() == 2 && f.args()[0].is_atom() &&
-        (f.args()[0].as_atom() == "node" || f.args()[0].as_atom() == "door" ||
-         f.args()[0].as_atom() == "person")) {
-      const std::string& kind = f.args()[0].as_atom();
-      const std::string name = f.args()[1].is_atom() ? f.args()[1].as_atom() : f.args()[1].to_prolog();
-      const auto s = closest(kind, name);
-      std::string msg = "unknown " + kind + " '" + name + "'";
-      if (!s.empty()) {
-        msg += "; did you mean ";
-        for (std::size_t i = 0; i < s.size(); ++i) msg += (i ? ", " : "") + s[i];
-        msg += "?";
-      }
-      fail(command, "unknown_" + kind, msg, json{{kind, name}, {"suggestions", s}});
-      return;
-    }
-    if (formal == "existence_error" && f.args().size() == 2 && f.args()[0].is_atom() &&
-        f.args()[0].as_atom() == "procedure") {
-      // The house tests' wording and suggestions ("did you mean route/3?").
-      std::string msg = e.what();
-      try {
-        if (auto s = engine().first("api:unknown_predicate_text(PI, T)", {{"PI", f.args()[1]}})) msg = (*s)["T"].text();
-      } catch (const kb::Error&) {
-      }
-      fail(command, "unknown_predicate", msg);
-      return;
-    }
-    if (formal == "time_limit_exceeded" || formal == "resource_error") {
-      fail(command, formal,
-           std::string(e.what()) + " (the goal was stopped by its limits; see --time-limit and --inferences)");
-      return;
-    }
-    if (formal == "permission_error") {
-      fail(command, formal,
-           std::string(e.what()) +
-               " (goals may only read the knowledge base; change doors through `open` and `close`)");
-      return;
-    }
-    fail(command, formal.empty() ? "prolog_error" : formal, e.what());
+  // The exception being handled; `limits`: those the failing goal ran under.
+  void fail_current(const std::string& command, std::optional<kb::QueryLimits> limits = std::nullopt) {
+    ErrorContext ctx = engine_error_context(Surface::Console);
+    ctx.limits = limits;
+    fail(command, report_error(std::current_exception(), ctx));
   }
 
   // --- commands ---------------------------------------------------------------
@@ -297,8 +239,8 @@ struct Session::Impl {
       json j{{"command", "route"}, {"ok", true}, {"found", true}};
       j.update(r.to_json());  // route_json(): the same route object as `hestia route --json`
       ok(std::move(j));
-    } catch (const kb::PrologError& e) {
-      prolog_fail("route", e);
+    } catch (const kb::PrologError&) {
+      fail_current("route");
     }
   }
 
@@ -388,8 +330,8 @@ struct Session::Impl {
       }
       ok({{"command", "why"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"reachable", false},
           {"connected", true}, {"blocking", blocking}, {"fixes", fixes}});
-    } catch (const kb::PrologError& e) {
-      prolog_fail("why", e);
+    } catch (const kb::PrologError&) {
+      fail_current("why");
     }
   }
 
@@ -424,8 +366,8 @@ struct Session::Impl {
         list.push_back({{"door", r.door}, {"state", r.state}, {"source", r.source}, {"time", r.time}});
       }
       ok({{"command", "doors"}, {"ok", true}, {"doors", list}});
-    } catch (const kb::PrologError& e) {
-      prolog_fail("doors", e);
+    } catch (const kb::PrologError&) {
+      fail_current("doors");
     }
   }
 
@@ -435,10 +377,8 @@ struct Session::Impl {
       const auto seq = kb->set_door_state(w[1], state, "console", kb::KnowledgeBase::now());
       if (!json_mode()) out << w[1] << " is now " << state_text(state) << "\n";
       ok({{"command", cmd}, {"ok", true}, {"door", w[1]}, {"state", state}, {"seq", seq}});
-    } catch (const kb::PrologError& e) {
-      prolog_fail(cmd, e);
-    } catch (const kb::StateError& e) {
-      fail(cmd, std::string("state_") + kb::to_string(e.code()), e.what());
+    } catch (const kb::Error&) {  // an unknown door, a state file that cannot be written
+      fail_current(cmd);
     }
   }
 
@@ -455,8 +395,8 @@ struct Session::Impl {
       }
       if (!json_mode()) table({"id", "kind", "room", "origin", "shape"}, rows, "no hazards");
       ok({{"command", "hazards"}, {"ok", true}, {"hazards", list}});
-    } catch (const kb::PrologError& e) {
-      prolog_fail("hazards", e);
+    } catch (const kb::PrologError&) {
+      fail_current("hazards");
     }
   }
 
@@ -487,8 +427,8 @@ struct Session::Impl {
       }
       if (!json_mode()) table({"person", "name", "room", "how"}, rows, "no people");
       ok({{"command", "people"}, {"ok", true}, {"people", list}});
-    } catch (const kb::PrologError& e) {
-      prolog_fail("people", e);
+    } catch (const kb::PrologError&) {
+      fail_current("people");
     }
   }
 
@@ -586,18 +526,11 @@ struct Session::Impl {
       for (const auto& d : kb->warnings()) err << d.to_string() << "\n";
       if (!json_mode()) out << "reloaded the facts and the state\n";
       ok({{"command", "reload"}, {"ok", true}, {"warnings", kb->warnings().size()}});
-    } catch (const kb::FactsError& fe) {
-      json diags = json::array();
-      for (const auto& d : fe.diagnostics()) {
-        err << d.to_string() << "\n";
-        diags.push_back(diagnostic_json(d));
-      }
-      fail("reload", "invalid_facts", "the facts have errors; the old facts stay in force",
-           json{{"diagnostics", diags}});
-    } catch (const kb::StateError& e) {
-      fail("reload", std::string("state_") + kb::to_string(e.code()), e.what());
-    } catch (const kb::Error& e) {
-      fail("reload", "input", std::string(e.what()) + "; the old facts stay in force");
+    } catch (const kb::Error&) {
+      ErrorReport r = report_error(std::current_exception(), engine_error_context(Surface::Console));
+      r.message += "; the old facts stay in force";
+      r.body["message"] = r.message;
+      fail("reload", r);
     }
   }
 
@@ -703,12 +636,9 @@ struct Session::Impl {
       out << "\n" << std::flush;
       fail("query", "interrupted", "interrupted: the goal was stopped (Ctrl-C)");
       return;
-    } catch (const kb::PrologError& e) {
+    } catch (const kb::Error&) {
       out << std::flush;
-      prolog_fail("query", e);
-      return;
-    } catch (const kb::Error& e) {
-      fail("query", "error", e.what());
+      fail_current("query", limits);  // a limit's message names the limits that stopped it
       return;
     }
     if (truncated) err << "hestia: stopped after " << a.max_solutions << " solutions\n";
@@ -729,18 +659,8 @@ bool Session::start() {
     m.kb = std::make_unique<kb::KnowledgeBase>(m.options());
     for (const auto& d : m.kb->warnings()) m.err << d.to_string() << "\n";
     return true;
-  } catch (const kb::FactsError& fe) {
-    json diags = json::array();
-    for (const auto& d : fe.diagnostics()) {
-      m.err << d.to_string() << "\n";
-      diags.push_back(diagnostic_json(d));
-    }
-    m.fail("start", "invalid_facts", "the facts have errors; fix them and run again (`hestia check` lists them)",
-           json{{"diagnostics", diags}});
-  } catch (const kb::StateError& se) {
-    m.fail("start", std::string("state_") + kb::to_string(se.code()), se.what());
-  } catch (const kb::Error& e) {
-    m.fail("start", "input", e.what());
+  } catch (const std::exception&) {
+    m.fail_current("start");
   }
   return false;
 }
@@ -769,10 +689,8 @@ bool Session::command(const std::string& line) {
     else if (c == "reload") m.reload(w);
     else if (c == "test") m.test(w);
     else input_error("unknown_command", "unknown command '" + c + "'; `help` lists the commands");
-  } catch (const kb::Error& e) {
-    m.fail(c, "error", e.what());
-  } catch (const std::exception& e) {
-    m.fail(c, "internal", e.what());
+  } catch (const std::exception&) {
+    m.fail_current(c);
   }
   return true;
 }
@@ -781,8 +699,8 @@ void Session::goal(const std::string& text) {
   impl_->started = std::chrono::steady_clock::now();
   try {
     impl_->run_goal(text, want_more, interrupter);
-  } catch (const std::exception& e) {
-    impl_->fail("query", "internal", e.what());
+  } catch (const std::exception&) {
+    impl_->fail_current("query");
   }
 }
 

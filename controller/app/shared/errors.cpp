@@ -165,8 +165,12 @@ ErrorReport from_prolog(const kb::PrologError& e, const ErrorContext& ctx) {
       return make(formal, after + ": the goal did too much work (inference limit)",
                   raise_hint(ctx, "--inferences", "N"), kInputError, 503, {{"limit", "inferences"}});
     }
-    return make(formal, "stopped: the goal ran out of memory (" + (resource.empty() ? "a" : resource) + " limit)",
-                "ask a narrower question", kInputError, 503, {{"limit", resource.empty() ? "memory" : resource}});
+    const bool memory = resource == "memory" || resource.find("stack") != std::string::npos || resource == "trail";
+    if (memory)
+      return make(formal, "stopped: the goal ran out of memory (" + resource + " limit)", "ask a narrower question",
+                  kInputError, 503, {{"limit", resource}});
+    // Another resource (query_size, ...): Prolog's own words name it.
+    return make(formal, e.what(), {}, kInputError, 503, {{"limit", resource}});
   }
   if (formal == "permission_error")
     return make(formal, e.what(),
