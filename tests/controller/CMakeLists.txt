@@ -14,3 +14,10 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/corpus.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/nav.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/console.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/scenario.cmake)
+
+# The one error mapping of the application (controller/app/shared/errors.hpp),
+# in process, on the real engine.
+add_executable(app_errors_tests errors_test.cpp)
+target_link_libraries(app_errors_tests PRIVATE hestia_app GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
+  hestia_warnings)
+gtest_discover_tests(app_errors_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -210,6 +210,98 @@ TEST_F(Cli, OptionMissingItsValueIsAnErrorNamingIt) {
   EXPECT_EQ(dashdash.code, 0) << dashdash.err;
 }
 
+// --- the one error boundary (controller/app/shared/errors.hpp) -----------------
+
+TEST_F(Cli, OptionMissingItsValueAnswersInJsonToo) {
+  Result r = hestia({"route", "kitchen", "bedroom", "--closed", "--json"});
+  EXPECT_EQ(r.code, 1);
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["error"], "missing_value");
+  EXPECT_EQ(j["option"], "--closed");
+  EXPECT_EQ(j["message"], "--closed needs a value (got the option --json)");
+  EXPECT_NE(r.err.find("hestia: `hestia route --help` shows the options"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, UnknownCommandSuggestsTheClosest) {
+  Result r = hestia({"rout", "kitchen", "bedroom"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err,
+            "hestia: error: unknown command 'rout'; did you mean 'route'?\n"
+            "hestia: `hestia --help` lists the commands\n");
+  Result far = hestia({"foo"});
+  EXPECT_EQ(far.code, 1);
+  EXPECT_NE(far.err.find("hestia: error: unknown command 'foo'\n"), std::string::npos) << far.err;  // nothing close
+  Result js = hestia({"qeury", "true", "--json"});
+  EXPECT_EQ(js.code, 1);
+  const json j = json::parse(js.out);
+  EXPECT_EQ(j["error"], "unknown_command");
+  EXPECT_EQ(j["command"], "qeury");
+  EXPECT_EQ(j["suggestions"], json::array({"query"}));
+  // Under a command with subcommands too.
+  Result sub = hestia({"map", "roms"});
+  EXPECT_EQ(sub.code, 1);
+  EXPECT_NE(sub.err.find("unknown command 'map roms'; did you mean 'map rooms'?"), std::string::npos) << sub.err;
+}
+
+TEST_F(Cli, BadChoiceNamesTheChoices) {
+  Result r = hestia({"door", "shut", "door_one", "--json"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("hestia: error: ACTION: 'shut' is not one of: open, close, unknown\n"
+                       "hestia: `hestia door --help` shows the options"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("not in {"), std::string::npos) << r.err;  // CLI11's own words are gone
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["error"], "invalid_choice");
+  EXPECT_EQ(j["choices"], json::array({"open", "close", "unknown"}));
+  Result opt = hestia({"route", "kitchen", "bedroom", "--unknown-doors", "maybe"});
+  EXPECT_NE(opt.err.find("--unknown-doors: 'maybe' is not one of: allow, forbid"), std::string::npos) << opt.err;
+}
+
+TEST_F(Cli, ExtraArgumentsMissingArgumentsAndBadNumbers) {
+  Result extra = hestia({"route", "kitchen", "bedroom", "attic", "--json"});
+  EXPECT_EQ(extra.code, 1);
+  EXPECT_NE(extra.err.find("hestia: error: unexpected argument 'attic' for hestia route"), std::string::npos)
+      << extra.err;
+  EXPECT_EQ(json::parse(extra.out)["error"], "extra_arguments");
+  Result option = hestia({"route", "kitchen", "bedroom", "--bogus"});
+  EXPECT_NE(option.err.find("unknown option '--bogus' for hestia route"), std::string::npos) << option.err;
+  Result missing = hestia({"route", "kitchen"});
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("hestia: error: hestia route needs TO (goal node, e.g. bedroom)"), std::string::npos)
+      << missing.err;
+  Result nan = hestia({"log", "--limit", "x"});
+  EXPECT_EQ(nan.code, 1);
+  EXPECT_NE(nan.err.find("hestia: error: --limit: 'x' is not a number\nhestia: `hestia log --help` shows the options"),
+            std::string::npos)
+      << nan.err;
+  Result negative = hestia({"query", "true", "--time-limit", "-1", "--json"});
+  EXPECT_EQ(negative.code, 1);
+  EXPECT_EQ(json::parse(negative.out)["error"], "out_of_range");
+  Result none = hestia({});
+  EXPECT_EQ(none.code, 1);
+  EXPECT_NE(none.err.find("hestia: error: give a command"), std::string::npos) << none.err;
+  // --help and --version still answer, exit 0.
+  EXPECT_EQ(hestia({"--version"}).code, 0);
+  Result help = hestia({"door", "--help"});
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("ACTION"), std::string::npos);
+}
+
+TEST_F(Cli, QueryLimitMessageIsForPeople) {
+  Result t = hestia({"query", "length(L, N), N > 100000000", "--time-limit", "0.5", "--inferences", "100000000000",
+                     "--json"});
+  EXPECT_EQ(t.code, 1);
+  EXPECT_NE(t.err.find("hestia: error: stopped after 0.5 s: the goal ran too long (time limit)\n"
+                       "hestia: ask a narrower question, or raise the limit with --time-limit SECONDS"),
+            std::string::npos)
+      << t.err;
+  const json j = json::parse(t.out);
+  EXPECT_EQ(j["error"], "time_limit_exceeded");
+  EXPECT_EQ(j["limit"], "time");
+}
+
 TEST_F(Cli, UnknownDoorInClosed) {
   Result r = hestia({"route", "kitchen", "bedroom", "--closed", "dor_one"});
   EXPECT_EQ(r.code, 1);

@@ -388,6 +388,24 @@ TEST_F(Console, CatchAllLoopsAreStoppedByTheTimeLimit) {
   }
 }
 
+TEST_F(Console, LimitMessagesAreForPeople) {
+  ConsoleRun r = console("repeat, fail.\nlength(L, N), N > 100000000.\n",
+                         {"--time-limit", "0.5", "--inferences", "1000000"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("hestia: error: stopped after 1,000,000 inferences: the goal did too much work (inference "
+                       "limit)\nhestia: ask a narrower question, or start the console with a higher --inferences"),
+            std::string::npos)
+      << r.err;
+  ConsoleRun t = console("length(L, N), N > 100000000.\n", {"--json", "--time-limit", "0.5", "--inferences",
+                                                             "1000000000000"});
+  auto o = t.objects();
+  ASSERT_EQ(o.size(), 1u) << t.out;
+  EXPECT_EQ(o[0]["error"], "time_limit_exceeded");
+  EXPECT_EQ(o[0]["message"], "stopped after 0.5 s: the goal ran too long (time limit)");
+  EXPECT_EQ(o[0]["hint"], "ask a narrower question, or start the console with a higher --time-limit");
+  EXPECT_EQ(t.err.find("limited_call"), std::string::npos) << t.err;
+}
+
 TEST_F(Console, InferenceLimitHoldsEvenWhenCaught) {
   ConsoleRun r = console("catch(repeat, _, true), fail.\n", {"--json", "--inferences", "100000"});
   auto o = r.objects();

@@ -1,7 +1,6 @@
 #include <CLI/CLI.hpp>
 #include "command.hpp"
 
-#include "hestia/kb/api.hpp"
 #include "json_value.hpp"
 
 #include <algorithm>
@@ -47,21 +46,6 @@ kb::KnowledgeBase& Command::kb(bool writes) {
   kb_ = std::make_unique<kb::KnowledgeBase>(opt);
   for (const auto& d : kb_->warnings()) err_ << d.to_string() << "\n";
   return *kb_;
-}
-
-ErrorContext engine_error_context(Surface surface) {
-  ErrorContext ctx;
-  ctx.surface = surface;
-  ctx.suggest = [](const std::string& kind, const std::string& name) {
-    return kb::api::suggestions(kb::Engine::instance(), kind, name);
-  };
-  ctx.unknown_predicate = [](const Value& indicator) -> std::optional<std::string> {
-    // The house tests' wording and suggestions ("did you mean route/3?").
-    if (auto s = kb::Engine::instance().first("api:unknown_predicate_text(PI, T)", {{"PI", indicator}}))
-      return (*s)["T"].text();
-    return std::nullopt;
-  };
-  return ctx;
 }
 
 std::optional<std::vector<double>> parse_number_list(const std::string& text, std::size_t n) {

@@ -33,11 +33,6 @@ void add_kb_options(CLI::App* cmd, KbOptions& o);
 // The same options, described as they work for a simulated run (run, demo).
 void add_run_kb_options(CLI::App* cmd, KbOptions& o);
 
-// What the error mapping needs from the engine (errors.hpp): "did you
-// mean" names and the wording of an unknown predicate, from the knowledge
-// base loaded in this process.
-ErrorContext engine_error_context(Surface surface);
-
 class Command {
  public:
   Command(const KbOptions& o, std::ostream& out, std::ostream& err) : o_(o), out_(out), err_(err) {}

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "hestia/controller/script.hpp"
+#include "hestia/kb/api.hpp"
 #include "hestia/kb/state_store.hpp"
 
 namespace hestia::controller {
@@ -213,6 +214,21 @@ ErrorReport report_error(const std::exception_ptr& e, const ErrorContext& ctx) {
     return make("internal", "internal error: an unknown exception",
                 "this is a bug in hestia; please report it with the command that caused it", kInputError, 500);
   }
+}
+
+ErrorContext engine_error_context(Surface surface) {
+  ErrorContext ctx;
+  ctx.surface = surface;
+  ctx.suggest = [](const std::string& kind, const std::string& name) {
+    return kb::api::suggestions(kb::Engine::instance(), kind, name);
+  };
+  ctx.unknown_predicate = [](const kb::Value& indicator) -> std::optional<std::string> {
+    // The house tests' wording and suggestions ("did you mean route/3?").
+    if (auto s = kb::Engine::instance().first("api:unknown_predicate_text(PI, T)", {{"PI", indicator}}))
+      return (*s)["T"].text();
+    return std::nullopt;
+  };
+  return ctx;
 }
 
 int print_error(const ErrorReport& r, bool as_json, std::ostream& out, std::ostream& err) {

@@ -126,6 +126,12 @@ struct ErrorContext {
   std::optional<kb::QueryLimits> limits;
 };
 
+// What the mapping needs from the engine: "did you mean" names
+// (kb::api::suggestions) and the house tests' wording of an unknown
+// predicate, from the knowledge base loaded in this process (the engine
+// singleton). The callbacks are called only while mapping an error.
+ErrorContext engine_error_context(Surface surface);
+
 // The report of an exception; never throws for any exception (an unknown
 // one is an internal error, code "internal", HTTP 500).
 ErrorReport report_error(const std::exception_ptr& e, const ErrorContext& ctx = {});
