@@ -60,8 +60,8 @@ const std::vector<Subcommand>& subcommands() {
 namespace {
 
 // Replaces this process with hestia-full, installed beside this binary, and
-// the same arguments. Returns only if that fails, after saying why.
-int run_in_full_binary(const char* const* argv, int argc, std::ostream& out, std::ostream& err) {
+// the same arguments. Returns only if that fails, throwing why.
+[[noreturn]] void run_in_full_binary(const char* const* argv, int argc, std::ostream& out, std::ostream& err) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
@@ -76,10 +76,10 @@ int run_in_full_binary(const char* const* argv, int argc, std::ostream& out, std
   std::cerr.flush();
   ::execv(full.c_str(), args.data());
   const int e = errno;
-  err << "hestia: error: cannot start " << full.string() << ": " << std::strerror(e)
-      << "\nThis command runs in hestia-full, which is built and installed beside hestia; "
-         "rebuild with `cmake --build build` (target hestia-full).\n";
-  return kInputError;
+  throw CommandError("no_full_binary", "cannot start " + full.string() + ": " + std::strerror(e),
+                     "this command runs in hestia-full, which is built and installed beside hestia; "
+                     "rebuild with `cmake --build build` (target hestia-full)",
+                     {{"binary", full.string()}}, kInputError, 500);
 }
 
 // Where in the command line an error is: the deepest subcommand named in
@@ -375,8 +375,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     const bool forward = light_binary && (e.sub->weight == Weight::Heavy ||
                                           (e.sub->weight == Weight::HeavyWithOptions && e.reg.needs_full &&
                                            e.reg.needs_full()));
-    if (forward) return run_in_full_binary(argv, argc, out, err);
     try {
+      if (forward) run_in_full_binary(argv, argc, out, err);
       if (!e.reg.run) throw std::logic_error(std::string(e.sub->name) + " has no run code in this binary");
       return e.reg.run(out, err);
     } catch (...) {
