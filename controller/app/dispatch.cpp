@@ -175,7 +175,8 @@ std::vector<std::string> subcommand_names(const CLI::App* cmd) {
 
 UsageError unknown_command(const CLI::App* parent, const std::string& word) {
   // "map roms" for a word under `hestia map`
-  const std::string where = parent->get_parent() ? command_path(parent).substr(std::string("hestia ").size()) + " " : "";
+  const std::string where =
+      parent->get_parent() ? command_path(parent).substr(std::string("hestia ").size()) + " " : "";
   std::string message = "unknown command '" + where + word + "'";
   json extra{{"command", where + word}};
   if (const auto best = closest_name(word, subcommand_names(parent))) {

@@ -45,7 +45,8 @@ namespace {
 nav::SensorPose pose_of(const std::string& text) {
   const auto v = parse_number_list(text, 6);
   if (!v)
-    throw UsageError("--pose '" + text + "' is not six numbers x,y,z,roll,pitch,yaw (metres, radians), e.g. 0,0,1.1,0,0,0");
+    throw UsageError("--pose '" + text +
+                     "' is not six numbers x,y,z,roll,pitch,yaw (metres, radians), e.g. 0,0,1.1,0,0,0");
   return {(*v)[0], (*v)[1], (*v)[2], (*v)[3], (*v)[4], (*v)[5]};
 }
 

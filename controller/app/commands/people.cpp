@@ -122,8 +122,9 @@ const char* what_kind(const Pipeline& p) { return p.target == pp::Target::Face ?
 void check_id(const std::string& id) {
   static const std::regex kId("[a-z][a-z0-9_]{0,63}");
   if (!std::regex_match(id, kId))
-    throw InputError("bad_name", "'" + id + "' is not a person id: use lower-case letters, digits and _, starting with a letter "
-"(e.g. ana or ana_garcia), and give the full name with --name");
+    throw InputError("bad_name", "'" + id + "' is not a person id",
+                     "use lower-case letters, digits and _, starting with a letter (e.g. ana or ana_garcia), "
+                     "and give the full name with --name");
 }
 
 pp::Recognizer load_model(const kb::StateStore* store, const pp::FeatureExtractor& ex,
@@ -193,7 +194,8 @@ int enroll(Command& c, const PeopleArgs& a) {
     } catch (const cv::Exception&) {
     }
     if (!cap.isOpened())
-      throw InputError("bad_video", "video '" + a.video + "' cannot be read (OpenCV videoio: AVI/MJPEG, or what FFmpeg reads)");
+      throw InputError("bad_video",
+                       "video '" + a.video + "' cannot be read (OpenCV videoio: AVI/MJPEG, or what FFmpeg reads)");
     cv::Mat frame;
     while (frames_read < static_cast<std::size_t>(a.max_frames) && cap.read(frame)) {
       if (frames_read++ % static_cast<std::size_t>(a.frameskip) != 0) continue;
@@ -203,13 +205,15 @@ int enroll(Command& c, const PeopleArgs& a) {
       add_crop(crops.front().second);
     }
     if (frames_used == 0 && samples.empty())
-      throw InputError("no_face", "no " + std::string(what_kind(p)) + " found in the " + std::to_string(frames_read) +
-" frames read of video '" + a.video + "'");
+      throw InputError("no_face", "no " + std::string(what_kind(p)) + " found in the " +
+                                      std::to_string(frames_read) + " frames read of video '" + a.video + "'");
   }
   if (samples.empty())
-    throw InputError("no_face", "no " + std::string(what_kind(p)) + " found in " +
-(a.images.size() == 1 ? "image '" + a.images[0] + "'" : "any of the " + std::to_string(a.images.size()) + " images") +
-(p.target == pp::Target::Face ? "; if they are already face crops, pass --aligned" : ""));
+    throw InputError("no_face",
+                     "no " + std::string(what_kind(p)) + " found in " +
+                         (a.images.size() == 1 ? "image '" + a.images[0] + "'"
+                                               : "any of the " + std::to_string(a.images.size()) + " images"),
+                     p.target == pp::Target::Face ? "if they are already face crops, pass --aligned" : "");
   // Near-duplicates of stored samples or of each other add nothing.
   std::vector<pp::Feature> existing;
   if (const kb::StateStore* store = kb.store())

@@ -85,7 +85,8 @@ hp::SensorPose pose_of(const PerceiveArgs& a, const std::string& cloud) {
   } else {
     const auto n = parse_number_list(a.pose, 6);
     if (!n)
-      throw InputError("bad_pose", "--pose '" + a.pose + "': expected six numbers x,y,z,roll,pitch,yaw (metres, radians), e.g. 1,0,1.2,0,0.7,0");
+      throw InputError("bad_pose", "--pose '" + a.pose +
+                                       "': expected six numbers x,y,z,roll,pitch,yaw (metres, radians), e.g. 1,0,1.2,0,0.7,0");
     const auto& v = *n;
     p = {v[0], v[1], v[2], v[3], v[4], v[5], false};
   }
@@ -156,7 +157,8 @@ std::vector<hp::Detection> load_detections(const std::string& file) {
   }
   if (j.is_object() && j.contains("detections")) j = j["detections"];
   if (!j.is_array())
-    throw InputError("detections_error", "detections '" + file + "': expected a list of {\"label\",\"score\",\"box\":[x0,y0,x1,y1]}");
+    throw InputError("detections_error",
+                     "detections '" + file + "': expected a list of {\"label\",\"score\",\"box\":[x0,y0,x1,y1]}");
   std::vector<hp::Detection> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
     const json& d = j[i];
@@ -288,7 +290,7 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
     auto r = e.first("room_at(X, Y, R)", {{"X", Value::real(z.cx)}, {"Y", Value::real(z.cy)}});
     if (!r)
       throw InputError("no_room", "no room for the zone at " + num(z.cx) + ", " + num(z.cy) +
-": the house has neither regions nor waypoints");
+                                      ": the house has neither regions nor waypoints");
     const std::string room = (*r)["R"].as_atom();
     if (!a.dry_run)
       kb.add_hazard({z.id, z.kind, room, shape_of(z),
@@ -330,7 +332,8 @@ int perceive_door(Command& c, const PerceiveArgs& a) {
   e.holds("door_state(D, _)", b);  // existence_error(door, D) with suggestions
   auto wp = e.first("house:waypoint(D, X, Y, Yaw)", b);
   if (!wp)
-    throw InputError("no_waypoint", "door '" + a.door + "' has no waypoint/4: its doorway pose is unknown; add one to the facts");
+    throw InputError("no_waypoint", "door '" + a.door + "' has no waypoint/4: its doorway pose is unknown",
+                     "add one to the facts");
   hp::Doorway d;
   d.x = (*wp)["X"].as_double();
   d.y = (*wp)["Y"].as_double();
@@ -393,16 +396,19 @@ int perceive_objects(Command& c, const PerceiveArgs& a) {
     try {
       j = json::parse(line);
     } catch (const json::parse_error& e) {
-      throw InputError("frames_error", a.frames + ":" + std::to_string(n) + ":" + std::to_string(e.byte) + ": not valid JSON");
+      throw InputError("frames_error",
+                       a.frames + ":" + std::to_string(n) + ":" + std::to_string(e.byte) + ": not valid JSON");
     }
     if (!j.is_object() || !j.contains("cloud") || !j["cloud"].is_string() || !j.contains("pose") ||
         !j["pose"].is_array() || j["pose"].size() != 6 || !j.contains("labels") || !j["labels"].is_object())
-      throw InputError("frames_error", where + "a frame is {\"frame\": N, \"cloud\": \"file.pcd\", \"pose\": [x,y,z,roll,pitch,yaw], "
-"\"labels\": {\"label\": probability, ...}}");
+      throw InputError("frames_error", where +
+                                           "a frame is {\"frame\": N, \"cloud\": \"file.pcd\", "
+                                           "\"pose\": [x,y,z,roll,pitch,yaw], \"labels\": {\"label\": probability, ...}}");
     hp::SensorPose pose;
     double v[6];
     for (int i = 0; i < 6; ++i) {
-      if (!j["pose"][static_cast<std::size_t>(i)].is_number()) throw InputError("frames_error", where + "pose values must be numbers");
+      if (!j["pose"][static_cast<std::size_t>(i)].is_number())
+        throw InputError("frames_error", where + "pose values must be numbers");
       v[i] = j["pose"][static_cast<std::size_t>(i)].get<double>();
     }
     pose = {v[0], v[1], v[2], v[3], v[4], v[5], a.optical};

@@ -123,10 +123,10 @@ ErrorReport from_prolog(const kb::PrologError& e, const ErrorContext& ctx) {
     const std::string name = what.is_atom() ? what.as_atom() : what.to_prolog();
     if (kind == "procedure") {
       std::optional<std::string> text;
-      if (ctx.unknown_predicate) try {
-          text = ctx.unknown_predicate(what);
-        } catch (const std::exception&) {
-        }
+      try {
+        if (ctx.unknown_predicate) text = ctx.unknown_predicate(what);
+      } catch (const std::exception&) {  // the plain wording, then
+      }
       return make("unknown_predicate", text ? *text : "unknown predicate " + name, {}, kInputError, 400,
                   {{"predicate", name}});
     }
@@ -134,10 +134,10 @@ ErrorReport from_prolog(const kb::PrologError& e, const ErrorContext& ctx) {
       return make("no_waypoint", "node '" + name + "' has no waypoint(Node, X, Y, Yaw) fact",
                   "add one to the house's facts", kInputError, 422, {{"node", name}});
     std::vector<std::string> close;
-    if (ctx.suggest) try {
-        close = ctx.suggest(kind, name);
-      } catch (const std::exception&) {
-      }
+    try {
+      if (ctx.suggest) close = ctx.suggest(kind, name);
+    } catch (const std::exception&) {  // a suggestion is never worth failing for
+    }
     std::string message = "unknown " + kind + " '" + name + "'";
     std::string hint;
     if (!close.empty()) {
