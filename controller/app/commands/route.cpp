@@ -34,7 +34,6 @@ int cmd_route(const RouteArgs& a, std::ostream& out, std::ostream& err) {
                           Value::compound("unknown_doors", {Value::atom(a.unknown_doors)})};
   if (a.unknown_penalty) opts.push_back(Value::compound("unknown_door_penalty", {Value::real(*a.unknown_penalty)}));
   if (!a.avoid.empty()) opts.push_back(Value::compound("avoid", {atom_list(a.avoid)}));
-  try {
     const RouteAnswer r = find_route(e, a.from, a.to, Value::list(opts));
     if (c.json_mode()) out << r.to_json().dump() << "\n";
     if (!r.found) {
@@ -53,9 +52,6 @@ int cmd_route(const RouteArgs& a, std::ostream& out, std::ostream& err) {
     }
     if (!c.json_mode()) r.print_steps(out);
     return kOk;
-  } catch (const kb::PrologError& pe) {
-    c.fail(pe);
-  }
 }
 
 }  // namespace
