@@ -51,6 +51,18 @@ json route_json(const std::string& from, const std::string& to, const kb::api::R
           {"penalties", std::move(pens)}};
 }
 
+json waypoints_json(const std::string& from, const std::string& to, const std::vector<Target>& poses) {
+  json list = json::array();
+  for (const auto& t : poses)
+    list.push_back({{"node", t.node},
+                    {"x", t.pose.x},
+                    {"y", t.pose.y},
+                    {"yaw", t.pose.yaw},
+                    {"orientation",
+                     {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(t.pose.yaw / 2)}, {"w", std::cos(t.pose.yaw / 2)}}}});
+  return {{"from", from}, {"to", to}, {"frame_id", "map"}, {"poses", std::move(list)}};
+}
+
 std::string penalty_text(const RoutePenalty& p, bool at_start) {
   if (p.kind == RoutePenalty::Kind::UnknownDoor)
     return cost_number_text(p.cost) + " for " + p.node + ", whose state is unknown";

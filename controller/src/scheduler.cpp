@@ -1,8 +1,10 @@
 // The controller loop (see scheduler.hpp for what it does and promises).
 #include "hestia/controller/scheduler.hpp"
 
+#include "hestia/controller/clock.hpp"
 #include "hestia/controller/route.hpp"
 #include "hestia/kb/api.hpp"
+#include "hestia/kb/hazard_shape_json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -201,7 +203,7 @@ struct Controller::Impl {
           {"node", l0.node},
           {"speed", script.speed},
           {"turn_rate", script.turn_rate},
-          {"end", script.end}});
+          {"end", iso_time(script.end)}});
 
     for (double t = script.start;; t = std::min(t + opt.tick_s, script.end)) {
       clock.sleep_until(t);
@@ -262,7 +264,7 @@ struct Controller::Impl {
       decide(job->task, "missed",
              job->task + ": missed; its time ended at " + clock_text(job->end) + " before it was done (" + status() +
                  ")",
-             {{"ended", job->end}});
+             {{"ended", iso_time(job->end)}});
       outcome(job->task, job->start, "missed");
       job.reset();
       mode = Mode::Idle;
@@ -273,7 +275,7 @@ struct Controller::Impl {
       const double end = occ ? occ->second : start;
       if (t >= end) {
         decide(task, "missed", task + ": missed; its time ended at " + clock_text(end) + " while the robot was busy",
-               {{"ended", end}});
+               {{"ended", iso_time(end)}});
         outcome(task, start, "missed");
       }
     }
@@ -314,7 +316,7 @@ struct Controller::Impl {
     decide(task, "serve",
            task + ": serve it now: " + j.activity + " for " + j.person + " in " + j.room + ", " +
                clock_text(j.start) + " to " + clock_text(j.end),
-           {{"person", j.person}, {"activity", j.activity}, {"room", j.room}, {"start", j.start}, {"end", j.end}});
+           {{"person", j.person}, {"activity", j.activity}, {"room", j.room}, {"start", iso_time(j.start)}, {"end", iso_time(j.end)}});
     find_person();
   }
 
@@ -427,16 +429,14 @@ struct Controller::Impl {
     auto poses_of = kb::api::path_poses(e, path);
     if (!poses_of) throw kb::Error("path_poses/2 gave no poses for " + join(path, " > "));
     std::vector<Target> targets;
-    json poses = json::array();
     std::vector<std::string> texts;
     for (const Value& p : poses_of->as_list()) {
       const auto& a = p.args();
       Target t{a[0].as_atom(), {a[1].as_double(), a[2].as_double(), a[3].as_double()}};
-      poses.push_back({{"node", t.node}, {"x", t.pose.x}, {"y", t.pose.y}, {"yaw", t.pose.yaw}});
       texts.push_back(t.node + " " + pose_text(t.pose));
       targets.push_back(std::move(t));
     }
-    emit("waypoints", j.task, join(texts, ", "), {{"frame_id", "map"}, {"poses", poses}});
+    emit("waypoints", j.task, join(texts, ", "), waypoints_json(from, to, targets));
     // Already on the way from the first waypoint to the second (standing on
     // it, or between the two after a re-plan): go straight on to the second.
     while (targets.size() >= 2 && on_segment(base.pose(), targets[0].pose, targets[1].pose)) targets.erase(targets.begin());
@@ -565,10 +565,12 @@ struct Controller::Impl {
     if (ev.kind == "hazard") {
       const std::string id = name_of(a.at(0)), kind = name_of(a.at(1)), room = a.at(2).as_atom();
       // The script checked the shape when it was read (task_script.pl).
-      kb.add_hazard({id, kind, room, kb::shape_from_term(a.at(3)), 1.0, src, t});
+      const kb::HazardShape shape = kb::shape_from_term(a.at(3));
+      kb.add_hazard({id, kind, room, shape, 1.0, src, t});
       d["hazard"] = id;
       d["kind"] = kind;
       d["room"] = room;
+      d.update(kb::shape_to_json<json>(shape));  // the hazard's one shape form (hazard_shape_json.hpp)
       emit("event", id, "hazard " + id + " (" + kind + ") in " + room, d);
       if (!job) return;
       auto r = kb::api::hazard_response(e, kind, script.policies);

@@ -264,6 +264,10 @@ void replace_objects(Engine& e, const std::vector<ObjectRecord>& objects) {
   e.holds("api:replace_objects(Os)", {{"Os", Value::list(std::move(terms))}});
 }
 
+// --- state listing -----------------------------------------------------------
+
+StateListing state_listing(Engine& e) { return {door_states(e), observed_hazards(e), sightings(e), objects(e)}; }
+
 // --- routes ------------------------------------------------------------------
 
 namespace {

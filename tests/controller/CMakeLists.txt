@@ -1,6 +1,7 @@
 # End-to-end tests of the real `hestia` binary: exit codes, text, --json.
 find_package(SQLite3 REQUIRED)  # state_house_e2e_test.cpp builds an old state file by SQL
-add_executable(cli_e2e_tests cli_e2e_test.cpp house_test_e2e_test.cpp state_house_e2e_test.cpp)
+add_executable(cli_e2e_tests cli_e2e_test.cpp house_test_e2e_test.cpp state_house_e2e_test.cpp
+  json_vocabulary_e2e_test.cpp)
 # hestia::kb: to write an observed hazard into a state file as perception would.
 target_link_libraries(cli_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json SQLite::SQLite3
   hestia::kb hestia_warnings)

@@ -727,4 +727,39 @@ TEST_F(Console, TerminalSessionExitsZeroAfterErrors) {
   EXPECT_EQ(console("frobnicate\nquit\n").code, 1);
 }
 
+// The console's JSON speaks the vocabulary of the commands (docs/cli.md,
+// JSON vocabulary): a hazard is the object of `hestia hazards --json`, its
+// shape structured, and every time is ISO 8601 UTC.
+TEST_F(Console, HazardsDoorsAndPeopleUseTheOneJsonVocabulary) {
+  {
+    hestia::kb::StateStore store(dir_ / "state.db");
+    store.put_hazard({"wet", "spill", "corridor", hestia::kb::hazard::Circle{3.0, 0.0, 0.3}, 0.75, "test",
+                      1797411600.5});  // 2026-12-16T09:00:00.5Z
+    store.set_door({"door_one", "closed", "test", 1797411600.0});
+    store.record_sighting({"ana", "bedroom", 1797411660.0, "test"});
+  }
+  ConsoleRun r = console("hazards\ndoors\npeople\n", {"--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto o = r.objects();
+  ASSERT_EQ(o.size(), 3u) << r.out;
+  json wet, stove;
+  for (const auto& h : o[0]["hazards"]) {
+    if (h["id"] == "wet") wet = h;
+    if (h["id"] == "stove") stove = h;
+  }
+  EXPECT_EQ(wet, json::parse(R"({"id":"wet","kind":"spill","room":"corridor","origin":"observed","source":"test",
+      "shape":"circle","center":[3.0,0.0],"radius":0.3,"confidence":0.75,"time":"2026-12-16T09:00:00.5Z"})"))
+      << r.out;
+  EXPECT_EQ(stove, json::parse(R"({"id":"stove","kind":"stove","room":"kitchen","origin":"marked","source":"facts",
+      "shape":"circle","center":[-3.4,2.0],"radius":0.45,"confidence":1.0,"time":null})"))
+      << r.out;
+  for (const auto& d : o[1]["doors"])
+    EXPECT_EQ(d["time"], d["door"] == "door_one" ? json("2026-12-16T09:00:00Z") : json(nullptr)) << d;
+  for (const auto& p : o[2]["people"]) {
+    if (p["person"] == "ana") {
+      EXPECT_EQ(p["how"], json::parse(R"({"seen":"2026-12-16T09:01:00Z"})")) << p;
+    }
+  }
+}
+
 }  // namespace

@@ -19,6 +19,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -30,6 +31,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+// A time in JSON: 2026-12-13T08:54:00Z, or with a fraction ...:00.5Z.
+const std::regex kIsoTime(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d(\.\d{1,3})?Z)");
 using ::hestia::testing::slurp;
 
 const fs::path kSource = HESTIA_SOURCE_DIR;
@@ -135,9 +139,13 @@ TEST_P(Golden, JsonLinesParseAndMatchTheText) {
     json j;
     ASSERT_NO_THROW(j = json::parse(lines[i])) << "line " << i + 1 << ": " << lines[i];
     ASSERT_TRUE(j.is_object());
-    for (const char* key : {"time", "t", "kind", "subject", "message"}) EXPECT_TRUE(j.contains(key)) << lines[i];
-    EXPECT_GE(j["t"].get<double>(), last) << "the timeline goes back in time at line " << i + 1;
-    last = j["t"].get<double>();
+    for (const char* key : {"time", "time_epoch", "kind", "subject", "message"})
+      EXPECT_TRUE(j.contains(key)) << lines[i];
+    // The time is ISO 8601 UTC (a fraction only when it has one); epoch
+    // seconds beside it are named so (docs/cli.md, JSON vocabulary).
+    EXPECT_TRUE(std::regex_match(j["time"].get<std::string>(), kIsoTime)) << lines[i];
+    EXPECT_GE(j["time_epoch"].get<double>(), last) << "the timeline goes back in time at line " << i + 1;
+    last = j["time_epoch"].get<double>();
     // The text line carries the same message.
     EXPECT_NE(lines_of(text.out)[i].find(j["message"].get<std::string>()), std::string::npos) << lines[i];
     kinds.insert(j["kind"].get<std::string>());
@@ -170,6 +178,46 @@ TEST_F(Dir, RunJsonRouteEntriesBreakTheCostDown) {
   }
   EXPECT_GE(routes, 2);
   EXPECT_GE(with_basket, 1);
+}
+
+// The run's JSON lines speak the vocabulary of every other command
+// (docs/cli.md, JSON vocabulary): times as ISO 8601 UTC (the task's window
+// and the run's end too), a hazard's shape in its one structured form, and
+// route and waypoints entries the very objects `hestia route --json` and
+// `hestia waypoints --json` print for the same two nodes.
+TEST_F(Dir, RunJsonLinesUseTheOneVocabulary) {
+  const Result r = hestia({"run", (kExamples / "thesis_morning.pl").string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  bool start = false, serve = false, hazard = false, route = false, waypoints = false;
+  for (const auto& line : lines_of(r.out)) {
+    const json j = json::parse(line);
+    if (j["kind"] == "start") {
+      start = true;
+      EXPECT_EQ(j["end"], "2026-12-13T09:10:00Z") << line;  // 8:50 plus run_for(20)
+    }
+    if (j["kind"] == "decision" && j["decision"] == "serve") {
+      serve = true;
+      EXPECT_TRUE(std::regex_match(j["start"].get<std::string>(), kIsoTime)) << line;
+      EXPECT_TRUE(std::regex_match(j["end"].get<std::string>(), kIsoTime)) << line;
+    }
+    if (j["kind"] == "event" && j["event"] == "hazard") {
+      hazard = true;
+      EXPECT_EQ(j["shape"], "circle") << line;
+      EXPECT_EQ(j["center"], json::parse("[3.0, 0.3]")) << line;
+      EXPECT_EQ(j["radius"], 0.3) << line;
+    }
+    // The first route and waypoints entries (no door closed, no hazard yet)
+    // hold every field the command prints for their two nodes, as it does.
+    for (auto [kind, seen] : {std::pair{"route", &route}, std::pair{"waypoints", &waypoints}}) {
+      if (j["kind"] != kind || *seen) continue;
+      *seen = true;
+      const Result cli = hestia({kind, j["from"].get<std::string>(), j["to"].get<std::string>(), "--json"});
+      ASSERT_EQ(cli.code, 0) << cli.err;
+      const json want = json::parse(cli.out);
+      for (const auto& [k, v] : want.items()) EXPECT_EQ(j[k], v) << k << " in " << line;
+    }
+  }
+  EXPECT_TRUE(start && serve && hazard && route && waypoints) << r.out;
 }
 
 INSTANTIATE_TEST_SUITE_P(Scripts, Golden, ::testing::ValuesIn(scenarios()),

@@ -181,5 +181,36 @@ TEST_F(ApiTest, TasksAndScripts) {
   EXPECT_EQ(read.diagnostics[0].severity, Diagnostic::Severity::Error);
 }
 
+// --- state listing ------------------------------------------------------------
+
+// The listing `hestia state` prints: every door (robot-set or not) and
+// exactly the robot-set hazards, sightings and objects the engine holds.
+TEST_F(ApiTest, StateListingHoldsWhatTheRobotSet) {
+  auto l = api::state_listing(e());
+  EXPECT_EQ(l.doors.size(), api::doors(e()).size());
+  EXPECT_TRUE(l.hazards.empty());
+  EXPECT_TRUE(l.sightings.empty());
+  EXPECT_TRUE(l.objects.empty());
+  api::set_door_state(e(), {"door_one", "closed", "test", 5.0});
+  api::add_observed_hazard(e(), {"bag1", "obstacle", "corridor", hazard::Box{{1, 2, 0.3}, {0.5, 0.4, 0.6}, 0.5}, 0.9,
+                                 "test", 1.0});
+  api::see_person(e(), {"ana", "kitchen", 7.0, "test"});
+  api::replace_objects(e(), {{"b", "box", "kitchen", 0, 0, 0, 1, 1, 1, 0, "", 0}});
+  l = api::state_listing(e());
+  const auto one = std::find_if(l.doors.begin(), l.doors.end(), [](const auto& d) { return d.door == "door_one"; });
+  ASSERT_NE(one, l.doors.end());
+  EXPECT_EQ(one->state, "closed");
+  EXPECT_EQ(one->source, "test");
+  EXPECT_EQ(one->time, 5.0);
+  ASSERT_EQ(l.hazards.size(), 1u);
+  EXPECT_EQ(l.hazards[0].shape, (HazardShape{hazard::Box{{1, 2, 0.3}, {0.5, 0.4, 0.6}, 0.5}}));
+  EXPECT_EQ(l.hazards[0].confidence, 0.9);
+  ASSERT_EQ(l.sightings.size(), 1u);
+  EXPECT_EQ(l.sightings[0].person, "ana");
+  EXPECT_EQ(l.sightings[0].time, 7.0);
+  ASSERT_EQ(l.objects.size(), 1u);
+  EXPECT_EQ(l.objects[0].label, "box");
+}
+
 }  // namespace
 }  // namespace hestia::kb

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "time_text.hpp"
 #include "subcommand.hpp"
 
 namespace hestia::controller::commands::door {
@@ -29,7 +30,7 @@ int cmd_door(const DoorArgs& a, std::ostream& out, std::ostream& err) {
     const std::int64_t seq = kb.set_door_state(a.door, state, a.source, now);
     if (c.json_mode()) {
       out << json{{"door", a.door}, {"state", state}, {"previous", previous}, {"source", a.source},
-                  {"time", now}, {"seq", seq}}
+                  {"time", iso_time(now)}, {"seq", seq}}
                  .dump()
           << "\n";
     } else {

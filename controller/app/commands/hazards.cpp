@@ -37,11 +37,7 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
   json list = json::array();
   try {
     for (const auto& s : e.query("house:hazard(Id, K, R, Shape)")) {
-      json j{{"id", s["Id"].as_atom()}, {"kind", s["K"].as_atom()}, {"room", s["R"].as_atom()},
-             {"origin", "marked"}, {"source", "facts"}};
-      j.update(shape_json(s["Shape"]));
-      j["confidence"] = 1.0;
-      j["time"] = nullptr;
+      json j = marked_hazard_json(s["Id"].as_atom(), s["K"].as_atom(), s["R"].as_atom(), s["Shape"]);
       j["age_s"] = nullptr;
       j["status"] = "marked";
       j["expires_in_s"] = nullptr;
@@ -49,10 +45,7 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
     }
     if (const kb::StateStore* store = kb.store()) {
       for (const kb::HazardRecord& h : store->hazards()) {
-        json j{{"id", h.id}, {"kind", h.kind}, {"room", h.room}, {"origin", "observed"}, {"source", h.source}};
-        j.update(kb::shape_to_json(h.shape));
-        j["confidence"] = h.confidence;
-        j["time"] = h.time;
+        json j = observed_hazard_json(h);
         j["age_s"] = now - h.time;
         std::string status = "not_loaded";  // kept in the store, refused by the facts (see warnings)
         json left = nullptr;
@@ -103,7 +96,7 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
     }
     out << std::setw(16) << j["id"].get<std::string>() << std::setw(12) << j["kind"].get<std::string>()
         << std::setw(14) << j["room"].get<std::string>() << std::setw(10) << j["origin"].get<std::string>()
-        << std::setw(12) << j["source"].get<std::string>() << std::setw(8)
+        << std::setw(12) << (j["source"].is_null() ? std::string("-") : j["source"].get<std::string>()) << std::setw(8)
         << (j["age_s"].is_null() ? std::string("-") : age_text(j["age_s"].get<double>())) << std::setw(18) << status
         << shape.str() << "\n";
   }
@@ -118,7 +111,8 @@ Registered add(CLI::App& cmd) {
       ->check(CLI::NonNegativeNumber);
   add_kb_options(&cmd, a->kb);
   cmd.footer("Marked hazards never expire. --json: a list of {\"id\",\"kind\",\"room\",\"origin\",\"source\",\n"
-              "\"shape\",\"confidence\",\"time\",\"age_s\",\"status\",\"expires_in_s\"}.\n"
+              "\"shape\" and its fields,\"confidence\",\"time\" (ISO 8601 UTC),\"age_s\",\"status\",\"expires_in_s\"}\n"
+              "(docs/cli.md, JSON vocabulary).\n"
               "Example: hestia hazards --json");
   return {[a](std::ostream& out, std::ostream& err) { return cmd_hazards(*a, out, err); }, {}, a};
 }

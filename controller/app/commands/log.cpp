@@ -34,7 +34,7 @@ int cmd_log(const LogArgs& a, std::ostream& out, std::ostream& err) {
     for (const kb::Event& ev : store->events(since, a.limit)) {
       json detail = json::parse(ev.detail, nullptr, /*allow_exceptions=*/false);
       if (c.json_mode()) {
-        list.push_back({{"seq", ev.seq}, {"time", ev.time}, {"kind", ev.kind}, {"subject", ev.subject},
+        list.push_back({{"seq", ev.seq}, {"time", iso_time(ev.time)}, {"kind", ev.kind}, {"subject", ev.subject},
                         {"detail", detail.is_discarded() ? json(ev.detail) : detail}});
       } else {
         out << iso_time(ev.time) << "  #" << std::left << std::setw(5) << ev.seq << std::setw(16) << ev.kind

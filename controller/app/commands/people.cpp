@@ -362,7 +362,7 @@ int list(Command& c) {
                         {"name", p.name},
                         {"samples", p.samples},
                         {"extractors", extractors[p.id]},
-                        {"enrolled", p.time},
+                        {"enrolled", iso_time(p.time)},
                         {"room", where}});
     }
   }
@@ -378,7 +378,7 @@ int list(Command& c) {
           << std::setw(22) << "enrolled" << "room\n";
   for (const auto& p : people)
     c.out() << std::setw(20) << p["person"].get<std::string>() << std::setw(24) << p["name"].get<std::string>()
-            << std::setw(9) << p["samples"].get<std::size_t>() << std::setw(22) << iso_time(p["enrolled"].get<double>())
+            << std::setw(9) << p["samples"].get<std::size_t>() << std::setw(22) << p["enrolled"].get<std::string>()
             << (p["room"].is_null() ? "-" : p["room"].get<std::string>()) << "\n";
   c.out() << std::right;
   return kOk;

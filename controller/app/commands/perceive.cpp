@@ -186,20 +186,13 @@ std::vector<hp::Detection> load_detections(Command& c, const std::string& file) 
   return out;
 }
 
-json zone_json(const hp::Zone& z, const std::string& room, const std::string& status) {
-  json j{{"id", z.id}, {"kind", z.kind}, {"room", room}, {"source", kSource}};
-  if (z.shape == hp::Zone::Shape::Box) {
-    j["shape"] = "box";
-    j["center"] = {z.cx, z.cy, z.cz};
-    j["size"] = {z.sx, z.sy, z.sz};
-    j["yaw"] = z.yaw;
-  } else {
-    j["shape"] = "sphere";
-    j["center"] = {z.cx, z.cy, z.cz};
-    j["radius"] = z.radius;
-  }
-  j["confidence"] = z.confidence;
-  j["points"] = z.points;
+// The hazard object of `hestia hazards --json` (hazard_shapes.hpp) of the
+// record the zone is saved as, plus the cloud points it holds and whether
+// it is new or updated. ("cloud_points", not "points": that is a polygon's
+// corners in the one shape form.)
+json zone_json(const kb::HazardRecord& h, std::size_t cloud_points, const std::string& status) {
+  json j = observed_hazard_json(h);
+  j["cloud_points"] = cloud_points;
   j["status"] = status;
   return j;
 }
@@ -295,10 +288,9 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
         c.fail("no_room", "no room for the zone at " + num(z.cx) + ", " + num(z.cy) +
                               ": the house has neither regions nor waypoints", kInputError);
       const std::string room = (*r)["R"].as_atom();
-      if (!a.dry_run)
-        kb.add_hazard({z.id, z.kind, room, shape_of(z),
-                       std::clamp(z.confidence, 0.0, 1.0), kSource, now});
-      list.push_back(zone_json(z, room, status));
+      const kb::HazardRecord record{z.id, z.kind, room, shape_of(z), std::clamp(z.confidence, 0.0, 1.0), kSource, now};
+      if (!a.dry_run) kb.add_hazard(record);
+      list.push_back(zone_json(record, z.points, status));
       shown.emplace_back(z, room);
       statuses.push_back(status);
     }
@@ -524,8 +516,10 @@ Registered add(CLI::App& cmd) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   add_kb_options(hz, a->kb);
   hz->footer("Zones are merged with the observed hazards they overlap and written to the state file\n"
-             "(expired ones are removed first). --json: a list of zones, e.g.\n"
-             "  {\"id\",\"kind\",\"room\",\"source\",\"shape\":\"box\",\"center\":[x,y,z],\"size\":[sx,sy,sz],\"yaw\"}\n"
+             "(expired ones are removed first). --json: a list of zones, each the hazard object of\n"
+             "`hestia hazards --json` plus \"cloud_points\" and \"status\" (new or updated), e.g.\n"
+             "  {\"id\",\"kind\",\"room\",\"origin\",\"source\",\"shape\":\"box\",\"center\":[x,y,z],\"size\":[sx,sy,sz],\n"
+             "   \"yaw\",\"confidence\",\"time\",\"cloud_points\",\"status\"}\n"
              "Exit code 2 when no floor was found and nothing was detected.\n"
              "Example: hestia perceive hazards scan.pcd --pose 1,0,1.2,0,0.7,0 --optical --json");
   hz->callback([a] { a->which = "hazards"; });

@@ -1,51 +1,85 @@
-// hestia state: the robot's current dynamic state (doors, hazards, people seen, objects).
+// hestia state: the robot's current dynamic state (doors, hazards, people
+// seen, objects), and --prune: drop the stored records the facts no longer
+// support.
 #include <CLI/CLI.hpp>
 #include <iomanip>
 #include <iostream>
 
 #include "command.hpp"
+#include "hazard_shapes.hpp"
+#include "hestia/kb/api.hpp"
 #include "time_text.hpp"
 #include "subcommand.hpp"
 
 namespace hestia::controller::commands::state {
 namespace {
 
+struct StateArgs {
+  KbOptions kb;
+  bool prune = false;    // remove the records the facts no longer support
+  bool dry_run = false;  // with --prune: say what would go, change nothing
+};
 
-int cmd_state(const KbOptions& a, std::ostream& out, std::ostream& err) {
-  Command c(a, out, err);
-  kb::Engine& e = c.kb().engine();
-  json doors = json::array(), hazards = json::array(), people = json::array();
-  for (const auto& s : e.query("door_state(D, S, Src, T)"))
-    doors.push_back({{"door", s["D"].as_atom()}, {"state", s["S"].as_atom()},
-                     {"source", s["Src"].as_atom()}, {"time", s["T"].as_double()}});
-  for (const auto& s : e.query("observed_hazard(Id, K, R, Shape, C)"))
-    hazards.push_back({{"id", s["Id"].as_atom()}, {"kind", s["K"].as_atom()}, {"room", s["R"].as_atom()},
-                       {"shape", s["Shape"].to_prolog()}, {"confidence", s["C"].as_double()}});
-  for (const auto& s : e.query("person_seen(P, R, T)"))
-    people.push_back({{"person", s["P"].as_atom()}, {"room", s["R"].as_atom()}, {"time", s["T"].as_double()}});
-  json objects = json::array();
-  for (const auto& s : e.query("object(Id, L, R, aabb(X0, Y0, Z0, X1, Y1, Z1))"))
-    objects.push_back({{"id", s["Id"].as_atom()}, {"label", s["L"].as_atom()}, {"room", s["R"].as_atom()},
-                       {"min", {s["X0"].as_double(), s["Y0"].as_double(), s["Z0"].as_double()}},
-                       {"max", {s["X1"].as_double(), s["Y1"].as_double(), s["Z1"].as_double()}}});
+int cmd_prune(const StateArgs& a, Command& c) {
+  kb::KnowledgeBase& kb = c.kb(/*writes=*/!a.dry_run);
+  std::vector<kb::KnowledgeBase::Pruned> gone;
+  try {
+    gone = kb.prune(a.dry_run, "cli", kb::KnowledgeBase::now());
+  } catch (const kb::StateError& e) {
+    c.fail(e);
+  }
+  const std::string file = kb.store() ? kb.store()->path().string() : std::string();
+  if (c.json_mode()) {
+    json list = json::array();
+    for (const auto& p : gone) list.push_back({{"kind", p.kind}, {"id", p.id}, {"why", p.why}});
+    c.out() << json{{"state", file.empty() ? json(nullptr) : json(file)}, {"dry_run", a.dry_run}, {"pruned", list}}
+                   .dump()
+            << "\n";
+    return kOk;
+  }
+  if (gone.empty()) {
+    c.out() << "nothing to prune: the facts support every record" << (file.empty() ? "" : " in " + file) << "\n";
+    return kOk;
+  }
+  c.out() << (a.dry_run ? "would remove " : "removed ") << gone.size() << (gone.size() == 1 ? " record" : " records")
+          << " the facts no longer support from " << file << (a.dry_run ? " (--dry-run: nothing changed)" : "")
+          << ":\n";
+  for (const auto& p : gone) c.out() << "  " << p.kind << " " << p.id << ": " << p.why << "\n";
+  return kOk;
+}
+
+int cmd_state(const StateArgs& a, std::ostream& out, std::ostream& err) {
+  Command c(a.kb, out, err);
+  if (a.prune) return cmd_prune(a, c);
+  kb::KnowledgeBase& kb = c.kb();
+  kb::api::StateListing l = kb::api::state_listing(kb.engine());
+  l.hazards = with_store_records(kb, std::move(l.hazards));  // who saw each and when
+  json doors = json::array(), hazards = json::array(), people = json::array(), objects = json::array();
+  for (const auto& d : l.doors)
+    doors.push_back({{"door", d.door}, {"state", d.state}, {"source", d.source}, {"time", time_json(d.time)}});
+  for (const auto& h : l.hazards) hazards.push_back(observed_hazard_json(h));
+  for (const auto& s : l.sightings)
+    people.push_back({{"person", s.person}, {"room", s.room}, {"time", time_json(s.time)}});
+  for (const auto& o : l.objects)
+    objects.push_back({{"id", o.id}, {"label", o.label}, {"room", o.room},
+                       {"min", {o.min_x, o.min_y, o.min_z}}, {"max", {o.max_x, o.max_y, o.max_z}}});
   if (c.json_mode()) {
     out << json{{"doors", doors}, {"hazards", hazards}, {"people", people}, {"objects", objects}}.dump() << "\n";
     return kOk;
   }
-  auto when = [](const json& j) {
-    const double t = j["time"].get<double>();
-    return t > 0 ? iso_time(t) : std::string("-");
-  };
+  auto when = [](const json& j) { return j["time"].is_null() ? std::string("-") : j["time"].get<std::string>(); };
   out << "doors:\n";
   for (const auto& d : doors)
     out << "  " << std::left << std::setw(24) << d["door"].get<std::string>() << std::setw(8)
         << d["state"].get<std::string>() << std::setw(12) << d["source"].get<std::string>() << when(d)
         << std::right << "\n";
   out << "observed hazards:" << (hazards.empty() ? " none" : "") << "\n";
-  for (const auto& h : hazards)
+  for (std::size_t i = 0; i < hazards.size(); ++i) {
+    const json& h = hazards[i];
     out << "  " << h["id"].get<std::string>() << " (" << h["kind"].get<std::string>() << ") in "
-        << h["room"].get<std::string>() << ", " << h["shape"].get<std::string>() << ", confidence "
+        << h["room"].get<std::string>() << ", " << kb::to_term(l.hazards[i].shape).to_prolog() << ", confidence "
         << h["confidence"].get<double>() << "\n";
+  }
   out << "people seen:" << (people.empty() ? " none" : "") << "\n";
   for (const auto& p : people)
     out << "  " << p["person"].get<std::string>() << " in " << p["room"].get<std::string>() << " at "
@@ -60,8 +94,17 @@ int cmd_state(const KbOptions& a, std::ostream& out, std::ostream& err) {
 }  // namespace
 
 Registered add(CLI::App& cmd) {
-  auto a = std::make_shared<KbOptions>();
-  add_kb_options(&cmd, *a);
+  auto a = std::make_shared<StateArgs>();
+  cmd.add_flag("--prune", a->prune,
+               "remove the stored records the facts no longer support (door states of doors that are gone, "
+               "hazards, sightings and objects in rooms that are gone), each logged");
+  cmd.add_flag("--dry-run", a->dry_run, "with --prune: list what would be removed, change nothing")
+      ->needs(cmd.get_option("--prune"));
+  add_kb_options(&cmd, a->kb);
+  cmd.footer("--json: {\"doors\",\"hazards\",\"people\",\"objects\"}; a hazard is the object of `hestia hazards\n"
+             "--json`, times are ISO 8601 UTC (docs/cli.md, JSON vocabulary). With --prune:\n"
+             "{\"state\",\"dry_run\",\"pruned\":[{\"kind\",\"id\",\"why\"}]}.\n"
+             "Example: hestia state --prune --dry-run");
   return {[a](std::ostream& out, std::ostream& err) { return cmd_state(*a, out, err); }, {}, a};
 }
 

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "hestia/controller/route.hpp"
 #include "subcommand.hpp"
 
 namespace hestia::controller::commands::waypoints {
@@ -57,14 +58,9 @@ int cmd_waypoints(const WaypointArgs& a, std::ostream& out, std::ostream& err) {
     poses.push_back({args.at(0).as_atom(), args.at(1).as_double(), args.at(2).as_double(), args.at(3).as_double()});
   }
   if (as_json) {
-    json list = json::array();
-    for (const auto& p : poses)
-      list.push_back({{"node", p.node},
-                      {"x", p.x},
-                      {"y", p.y},
-                      {"yaw", p.yaw},
-                      {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(p.yaw / 2)}, {"w", std::cos(p.yaw / 2)}}}});
-    out << json{{"from", a.from}, {"to", a.to}, {"frame_id", "map"}, {"poses", list}}.dump() << "\n";
+    std::vector<Target> targets;  // the one waypoints object (route.hpp), as `hestia run` prints it
+    for (const auto& p : poses) targets.push_back({p.node, {p.x, p.y, p.yaw}});
+    out << waypoints_json(a.from, a.to, targets).dump() << "\n";
     return kOk;
   }
   YAML::Emitter y;

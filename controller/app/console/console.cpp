@@ -15,6 +15,7 @@
 #include "console_internal.hpp"
 #include "hestia/kb/engine.hpp"
 #include "hestia/kb/knowledge_base.hpp"
+#include "hazard_shapes.hpp"
 #include "json_value.hpp"
 #include "route_answer.hpp"
 #include "time_text.hpp"
@@ -364,7 +365,8 @@ struct Session::Impl {
           out << "  " << std::left << std::setw(static_cast<int>(dw)) << d << std::right << "  "
               << state_text(state) << " (set by " << source << (t > 0 ? ", " + iso_time(t) : std::string())
               << ")\n";
-        blocking.push_back({{"door", d}, {"state", state}, {"source", source}, {"time", t}});
+        blocking.push_back({{"door", d}, {"state", state}, {"source", source},
+                            {"time", time_json(t)}});
       }
       json fixes = json::array();
       for (const auto& s : sets) {
@@ -421,7 +423,8 @@ struct Session::Impl {
               << std::setw(static_cast<int>(sw)) << r.source << "  " << (r.time > 0 ? iso_time(r.time) : "-")
               << std::right << "\n";
         }
-        list.push_back({{"door", r.door}, {"state", r.state}, {"source", r.source}, {"time", r.time}});
+        list.push_back({{"door", r.door}, {"state", r.state}, {"source", r.source},
+                        {"time", time_json(r.time)}});
       }
       ok({{"command", "doors"}, {"ok", true}, {"doors", list}});
     } catch (const kb::PrologError& e) {
@@ -447,11 +450,16 @@ struct Session::Impl {
     try {
       std::vector<std::vector<std::string>> rows;
       json list = json::array();
+      // The JSON is the hazard object of `hestia hazards --json` (hazard_shapes.hpp).
+      const auto observed = with_store_records(*kb, kb::api::observed_hazards(engine()));
       for (const auto& s : engine().query("hazard_zone(Id, Kind, Room, Shape, Origin)")) {
         rows.push_back({s["Id"].to_prolog(), s["Kind"].to_prolog(), s["Room"].to_prolog(), s["Origin"].text(),
                         s["Shape"].to_prolog()});
-        list.push_back({{"id", to_json(s["Id"])}, {"kind", to_json(s["Kind"])}, {"room", to_json(s["Room"])},
-                        {"shape", to_json(s["Shape"])}, {"origin", s["Origin"].text()}});
+        const auto o = std::find_if(observed.begin(), observed.end(),
+                                    [&](const kb::HazardRecord& h) { return h.id == s["Id"].text(); });
+        list.push_back(s["Origin"].text() == "observed" && o != observed.end()
+                           ? observed_hazard_json(*o)
+                           : marked_hazard_json(s["Id"].text(), s["Kind"].text(), s["Room"].text(), s["Shape"]));
       }
       if (!json_mode()) table({"id", "kind", "room", "origin", "shape"}, rows, "no hazards");
       ok({{"command", "hazards"}, {"ok", true}, {"hazards", list}});
@@ -475,7 +483,7 @@ struct Session::Impl {
           const Value& h = (*l)["H"];
           if (h.kind() == Value::Kind::Compound && !h.args().empty()) {
             how = "seen " + iso_time(h.args()[0].as_double());
-            jh = {{"seen", to_json(h.args()[0])}};
+            jh = {{"seen", iso_time(h.args()[0].as_double())}};
           } else {
             how = h.text();
             jh = how;

@@ -20,7 +20,7 @@ void TextTimeline::entry(const TimelineEntry& e) {
 }
 
 json entry_json(const TimelineEntry& e) {
-  json j{{"time", iso_time(e.time)}, {"t", e.time}, {"kind", e.kind}, {"subject", e.subject}, {"message", e.message}};
+  json j{{"time", iso_time(e.time)}, {"time_epoch", e.time}, {"kind", e.kind}, {"subject", e.subject}, {"message", e.message}};
   for (auto& [k, v] : e.detail.items())
     if (!j.contains(k)) j[k] = v;
   return j;

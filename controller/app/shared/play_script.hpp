@@ -21,7 +21,8 @@ class TextTimeline : public TimelineSink {
   std::ostream& out_;
 };
 
-// One JSON object per line: {"time","t","kind","subject","message",...detail}.
+// One JSON object per line: {"time" (iso_time), "time_epoch" (seconds since the
+// epoch), "kind","subject","message",...detail}.
 class JsonTimeline : public TimelineSink {
  public:
   explicit JsonTimeline(std::ostream& out) : out_(out) {}

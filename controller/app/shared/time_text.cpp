@@ -1,6 +1,7 @@
 // Times as users give them and read them: see time_text.hpp.
 #include "time_text.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <sstream>
@@ -9,14 +10,8 @@
 
 namespace hestia::controller {
 
-std::string iso_time(double t) {
-  if (!std::isfinite(t)) return "?";
-  std::time_t secs = static_cast<std::time_t>(std::floor(t));
-  std::tm tm{};
-  gmtime_r(&secs, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
+nlohmann::ordered_json time_json(double t) {
+  return t > 0 ? nlohmann::ordered_json(iso_time(t)) : nlohmann::ordered_json(nullptr);
 }
 
 double parse_time(const std::string& text, double now) {
@@ -46,11 +41,20 @@ double parse_time(const std::string& text, double now) {
   std::tm tm{};
   std::string t = text;
   if (!t.empty() && (t.back() == 'Z' || t.back() == 'z')) t.pop_back();
+  // A fraction of a second after the seconds (iso_time() writes one for a
+  // simulated run's ticks): ".5", ".125".
+  double fraction = 0;
+  if (const auto dot = t.rfind('.'); dot != std::string::npos && dot + 1 < t.size() &&
+                                     std::count(t.begin(), t.end(), ':') == 2 && t.rfind(':') < dot &&
+                                     t.find_first_not_of("0123456789", dot + 1) == std::string::npos) {
+    fraction = std::stod("0" + t.substr(dot));
+    t.erase(dot);
+  }
   const char* end = nullptr;
   for (const char* fmt : {"%Y-%m-%dT%H:%M:%S", "%Y-%m-%dT%H:%M", "%Y-%m-%d %H:%M:%S", "%Y-%m-%d %H:%M", "%Y-%m-%d"}) {
     tm = std::tm{};
     end = strptime(t.c_str(), fmt, &tm);
-    if (end && *end == '\0') return static_cast<double>(timegm(&tm));
+    if (end && *end == '\0') return static_cast<double>(timegm(&tm)) + fraction;
   }
   throw bad();
 }

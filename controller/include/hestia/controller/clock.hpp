@@ -8,13 +8,22 @@
 //   gives the same answers every time. RealClock::sleep_until blocks the
 //   calling thread.
 // - Thread safety: a Clock is used by one thread at a time.
-// - Nothing here throws.
+// - Nothing here throws but std::bad_alloc.
 #pragma once
 
 #include <chrono>
+#include <string>
 #include <thread>
 
 namespace hestia::controller {
+
+// A time (seconds since the Unix epoch) as ISO 8601 UTC: the one form of a
+// time in every JSON Hestia prints (docs/cli.md, "JSON vocabulary").
+// Whole seconds read 2026-12-16T09:00:00Z; a time with a fraction of a
+// second (a simulated run's ticks) gets it to the millisecond, trailing
+// zeros dropped: 2026-12-16T09:00:00.5Z, ...:00.125Z. A time that is not
+// finite is "?". Pure: safe from any thread.
+std::string iso_time(double t);
 
 class Clock {
  public:

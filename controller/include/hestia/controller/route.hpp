@@ -13,7 +13,9 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "hestia/controller/sim_base.hpp"
 #include "hestia/kb/api.hpp"
 
 namespace hestia::controller {
@@ -25,6 +27,14 @@ namespace hestia::controller {
 // ("penalties":[] when there are none; distance = cost less penalties).
 nlohmann::ordered_json route_json(const std::string& from, const std::string& to, const kb::api::Route& route);
 nlohmann::ordered_json penalty_json(const kb::api::RoutePenalty& penalty);
+
+// The poses a base drives to along a route, in their one JSON form
+// (`hestia waypoints --json`, `hestia run`'s waypoints entries):
+// {"from","to","frame_id":"map","poses":[{"node","x","y","yaw",
+//  "orientation":{"x":0,"y":0,"z","w"}}]}: metres and radians in the map
+// frame, the orientation the quaternion of the yaw (REP-103).
+nlohmann::ordered_json waypoints_json(const std::string& from, const std::string& to,
+                                      const std::vector<Target>& poses);
 
 // "100 for door_two, whose state is unknown", "200 for the hazard basket
 // (obstacle) in corridor"; `at_start` adds ", where the route starts".

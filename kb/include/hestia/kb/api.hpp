@@ -156,6 +156,22 @@ std::vector<ObjectRecord> objects(Engine& e);  // api:object/4 (source and time 
 void check_object(Engine& e, const ObjectRecord& o);
 void replace_objects(Engine& e, const std::vector<ObjectRecord>& objects);  // api:replace_objects/1
 
+// --- state listing -----------------------------------------------------------
+
+// What the engine holds of the robot-set state, as `hestia state` lists it:
+// every door's state (door_states(), robot-set or not), the observed
+// hazards, sightings and mapped objects replayed or set since (their
+// source and time empty: the state store keeps those). A composition of
+// the typed questions above, so the listing asks the rules nothing they
+// are not asked elsewhere.
+struct StateListing {
+  std::vector<DoorStatus> doors;            // standard order of the doors
+  std::vector<HazardRecord> hazards;        // in the order they were added
+  std::vector<SightingRecord> sightings;    // one per person seen
+  std::vector<ObjectRecord> objects;        // the object map
+};
+StateListing state_listing(Engine& e);
+
 // --- routes ------------------------------------------------------------------
 
 // One part of a route's cost that is not distance (route/4's penalties/1).
