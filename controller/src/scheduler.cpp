@@ -203,7 +203,8 @@ struct Controller::Impl {
           {"node", l0.node},
           {"speed", script.speed},
           {"turn_rate", script.turn_rate},
-          {"end", iso_time(script.end)}});
+          {"end", iso_time(script.end)},
+          {"end_epoch", script.end}});  // for progress bars: seconds, as the clock counts
 
     for (double t = script.start;; t = std::min(t + opt.tick_s, script.end)) {
       clock.sleep_until(t);

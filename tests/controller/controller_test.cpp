@@ -148,6 +148,19 @@ TEST(Clock, SimulatedClockJumpsAndNeverGoesBack) {
   EXPECT_GT(r.now(), 1.7e9);
 }
 
+// The one form of a time in JSON: whole seconds without a fraction, a
+// fraction to the millisecond only when there is one.
+TEST(Clock, IsoTimeHasAFractionOnlyWhenTheTimeHasOne) {
+  constexpr double kNine = 1797411600.0;  // 2026-12-16T09:00:00Z
+  EXPECT_EQ(iso_time(kNine), "2026-12-16T09:00:00Z");
+  EXPECT_EQ(iso_time(kNine + 0.5), "2026-12-16T09:00:00.5Z");
+  EXPECT_EQ(iso_time(kNine + 0.125), "2026-12-16T09:00:00.125Z");
+  EXPECT_EQ(iso_time(kNine + 0.9996), "2026-12-16T09:00:01Z");  // rounds to the millisecond, carries
+  EXPECT_EQ(iso_time(kNine + 0.0004), "2026-12-16T09:00:00Z");
+  EXPECT_EQ(iso_time(0), "1970-01-01T00:00:00Z");
+  EXPECT_EQ(iso_time(std::nan("")), "?");
+}
+
 // --- the loop on the real engine ------------------------------------------------
 
 class Collect : public TimelineSink {

@@ -50,7 +50,7 @@ class ProgressTimeline : public TextTimeline {
   void entry(const TimelineEntry& e) override {
     if (e.kind == "start") {
       start_ = e.time;
-      end_ = e.detail.value("end", e.time);
+      end_ = e.detail.value("end_epoch", e.time);
     }
     clear();
     TextTimeline::entry(e);

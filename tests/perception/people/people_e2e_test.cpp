@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -115,6 +116,10 @@ TEST_F(PeopleCli, EnrolIdentifyListAndTheConsole) {
   ASSERT_EQ(j.size(), 2u);
   EXPECT_EQ(j[0]["person"], "quintessa");
   EXPECT_EQ(j[0]["samples"], 7);
+  // When enrolled: ISO 8601 UTC, as every time in JSON (docs/cli.md).
+  EXPECT_TRUE(std::regex_match(j[0]["enrolled"].get<std::string>(),
+                               std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d(\.\d{1,3})?Z)")))
+      << j[0];
 
   // The console's `people` command shows enrolled people.
   std::ofstream(dir_ / "script.txt") << "people\n";

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <regex>
 #include <string>
 
 #include "run_hestia.hpp"
@@ -69,6 +70,15 @@ TEST_F(Perceive, HazardsDryRunPrintsZonesAndWritesNothing) {
     EXPECT_EQ(z["size"].size(), 3u);
     EXPECT_TRUE(z["yaw"].is_number());
     EXPECT_EQ(z["status"], "new");
+    // The hazard object of `hestia hazards --json` (docs/cli.md, JSON
+    // vocabulary): observed, an ISO 8601 UTC time; the cloud's points are
+    // "cloud_points" ("points" is a polygon's corners).
+    EXPECT_EQ(z["origin"], "observed");
+    EXPECT_TRUE(std::regex_match(z["time"].get<std::string>(),
+                                 std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d(\.\d{1,3})?Z)")))
+        << z;
+    EXPECT_GT(z["cloud_points"].get<int>(), 0) << z;
+    EXPECT_FALSE(z.contains("points")) << z;
   }
   // The zone of the 0.6 x 0.4 x 0.5 box at (1.8, 0.45).
   bool found = false;

@@ -21,6 +21,11 @@
 // Contract
 // - Times are seconds since the Unix epoch; the controller waits on the
 //   Clock it is given (SimClock: deterministic, as fast as it can go).
+//   In an entry's JSON detail a time is iso_time() text (the task's
+//   "start"/"end", a missed task's "ended"), epoch seconds only in a field
+//   named so ("end_epoch" of the start entry); a hazard event carries the
+//   shape's fields (hazard_shape_json.hpp); a waypoints entry is
+//   waypoints_json() (route.hpp), a route entry route_json().
 // - Every decision (kind "decision") and every route (kind "route") is
 //   appended to the state store's event log (KnowledgeBase::log_event)
 //   with the simulated time, so the KnowledgeBase must have a writable
