@@ -600,8 +600,13 @@ std::int64_t StateStore::put_hazard(const HazardRecord& r) {
             doing);
     up.bind(1, r.id).bind(2, r.kind).bind(3, r.room).bind(4, shape.dump()).bind(5, r.confidence);
     up.bind(6, r.source).bind(7, r.time).run();
-    const Json detail{{"kind", r.kind},         {"room", r.room},     {"shape", shape},
-                      {"confidence", r.confidence}, {"source", r.source}, {"replaced", replaced}};
+    // The hazard object every command prints (the shape's fields beside
+    // kind and room, not nested), less what the event itself says (id, time).
+    Json detail{{"kind", r.kind}, {"room", r.room}};
+    detail.update(shape);
+    detail["confidence"] = r.confidence;
+    detail["source"] = r.source;
+    detail["replaced"] = replaced;
     return Impl::Logged{"hazard_added", r.id, detail.dump(), r.time};
   });
 }

@@ -218,6 +218,9 @@ TEST_F(Console, CloseWhyOpenPersistThroughTheStateStore) {
   EXPECT_EQ(o[2]["blocking"][0]["source"], "console");
   EXPECT_EQ(o[2]["fixes"][0]["open"], json::parse(R"(["door_one"])"));
   EXPECT_EQ(o[2]["fixes"][0]["cost"], 600);
+  // A fix's route is the one route object (route_json), as `hestia route --json`.
+  for (const char* key : {"from", "to", "path", "actions", "directions", "distance", "penalties"})
+    EXPECT_TRUE(o[2]["fixes"][0].contains(key)) << key << " missing: " << o[2];
 
   // A new session sees the stored state; text output is aligned.
   ConsoleRun d = console("doors\nwhy living_room kitchen\nopen door_one\nwhy living_room kitchen\n");

@@ -98,6 +98,11 @@ TEST_F(JsonVocabulary, LogAndDoorTimesAreIso) {
   ASSERT_GE(log.size(), 4u) << log;
   EXPECT_EQ(log[0]["time"], "2026-12-16T09:00:00.5Z") << log;  // the hazard, with its half second
   for (const auto& e : log) EXPECT_TRUE(iso(e["time"])) << e;
+  // The hazard_added event's detail: the hazard object less id and time.
+  json want = kBag;
+  for (const char* k : {"id", "origin", "time"}) want.erase(k);
+  want["replaced"] = false;
+  EXPECT_EQ(log[0]["detail"], want) << log[0];
   // A time as the log prints it is a time --since takes back.
   EXPECT_EQ(json_of({"log", "--state", db, "--since", "2026-12-16T09:00:00.5Z"}).size(), log.size() - 1);
 }

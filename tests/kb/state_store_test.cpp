@@ -263,7 +263,7 @@ TEST_F(StateStoreTest, HazardRoundTripUpsertAndRemove) {
   ASSERT_EQ(ev.size(), 3u);
   EXPECT_EQ(ev[0].kind, "hazard_added");
   EXPECT_EQ(ev[0].detail,
-            R"j({"kind":"spill","room":"kitchen","shape":{"shape":"circle","center":[1.0,2.0],"radius":0.5},)j"
+            R"j({"kind":"spill","room":"kitchen","shape":"circle","center":[1.0,2.0],"radius":0.5,)j"
             R"j("confidence":0.5,)j"
             R"j("source":"perception","replaced":false})j");
   EXPECT_NE(ev[2].detail.find(R"("replaced":true)"), std::string::npos);

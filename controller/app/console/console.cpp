@@ -372,20 +372,17 @@ struct Session::Impl {
       for (const auto& s : sets) {
         std::vector<Value> open;
         for (const auto& d : s) open.push_back(Value::atom(d));
-        auto r = engine().first("route(F, T, route(P, _, _, C), [open(O)])",
-                                {b[0], b[1], {"O", Value::list(open)}});
+        auto r = kb::api::route(engine(), w[1], w[2],
+                                Value::list({Value::compound("open", {Value::list(open)})}));
         std::string list;
         for (std::size_t i = 0; i < s.size(); ++i) list += (i ? (i + 1 == s.size() ? " and " : ", ") : "") + s[i];
         if (!json_mode()) {
           out << "  fix: open " << paint(list, "1");
-          if (r) out << " -> a route of cost " << cost_number_text((*r)["C"]);
+          if (r) out << " -> a route of cost " << cost_number_text(r->cost);
           out << "   (e.g. `open " << s[0] << "`)\n";
         }
         json fx{{"open", s}};
-        if (r) {
-          fx["cost"] = to_json((*r)["C"]);
-          fx["path"] = (*r)["P"].as_atoms();
-        }
+        if (r) fx.update(route_json(w[1], w[2], *r));  // the one route object, as `hestia route --json`
         fixes.push_back(fx);
       }
       ok({{"command", "why"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"reachable", false},
