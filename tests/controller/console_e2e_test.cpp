@@ -730,8 +730,8 @@ TEST_F(Console, TerminalSessionExitsZeroAfterErrors) {
   EXPECT_EQ(console("frobnicate\nquit\n").code, 1);
 }
 
-// The console's JSON speaks the vocabulary of the commands (docs/cli.md,
-// JSON vocabulary): a hazard is the object of `hestia hazards --json`, its
+// The console's JSON speaks the vocabulary of the commands
+// (docs/json.md): a hazard is the object of `hestia hazards --json`, its
 // shape structured, and every time is ISO 8601 UTC.
 TEST_F(Console, HazardsDoorsAndPeopleUseTheOneJsonVocabulary) {
   {

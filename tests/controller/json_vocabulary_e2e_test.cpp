@@ -1,5 +1,5 @@
-// The real hestia binary speaks one JSON vocabulary (docs/cli.md, "JSON
-// vocabulary"): a hazard is the object of `hestia hazards --json` with its
+// The real hestia binary speaks one JSON vocabulary (docs/json.md): a
+// hazard is the object of `hestia hazards --json` with its
 // shape in the one structured form, and every time is an ISO 8601 UTC
 // string. And `hestia state --prune [--dry-run]` on a real state file.
 #include <gtest/gtest.h>

@@ -142,7 +142,7 @@ TEST_P(Golden, JsonLinesParseAndMatchTheText) {
     for (const char* key : {"time", "time_epoch", "kind", "subject", "message"})
       EXPECT_TRUE(j.contains(key)) << lines[i];
     // The time is ISO 8601 UTC (a fraction only when it has one); epoch
-    // seconds beside it are named so (docs/cli.md, JSON vocabulary).
+    // seconds beside it are named so (docs/json.md).
     EXPECT_TRUE(std::regex_match(j["time"].get<std::string>(), kIsoTime)) << lines[i];
     EXPECT_GE(j["time_epoch"].get<double>(), last) << "the timeline goes back in time at line " << i + 1;
     last = j["time_epoch"].get<double>();
@@ -181,7 +181,7 @@ TEST_F(Dir, RunJsonRouteEntriesBreakTheCostDown) {
 }
 
 // The run's JSON lines speak the vocabulary of every other command
-// (docs/cli.md, JSON vocabulary): times as ISO 8601 UTC (the task's window
+// (docs/json.md): times as ISO 8601 UTC (the task's window
 // and the run's end too), a hazard's shape in its one structured form, and
 // route and waypoints entries the very objects `hestia route --json` and
 // `hestia waypoints --json` print for the same two nodes.

@@ -112,7 +112,7 @@ Registered add(CLI::App& cmd) {
   add_kb_options(&cmd, a->kb);
   cmd.footer("Marked hazards never expire. --json: a list of {\"id\",\"kind\",\"room\",\"origin\",\"source\",\n"
               "\"shape\" and its fields,\"confidence\",\"time\" (ISO 8601 UTC),\"age_s\",\"status\",\"expires_in_s\"}\n"
-              "(docs/cli.md, JSON vocabulary).\n"
+              "(docs/json.md).\n"
               "Example: hestia hazards --json");
   return {[a](std::ostream& out, std::ostream& err) { return cmd_hazards(*a, out, err); }, {}, a};
 }

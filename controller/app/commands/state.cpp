@@ -102,7 +102,7 @@ Registered add(CLI::App& cmd) {
       ->needs(cmd.get_option("--prune"));
   add_kb_options(&cmd, a->kb);
   cmd.footer("--json: {\"doors\",\"hazards\",\"people\",\"objects\"}; a hazard is the object of `hestia hazards\n"
-             "--json`, times are ISO 8601 UTC (docs/cli.md, JSON vocabulary). With --prune:\n"
+             "--json`, times are ISO 8601 UTC (docs/json.md). With --prune:\n"
              "{\"state\",\"dry_run\",\"pruned\":[{\"kind\",\"id\",\"why\"}]}.\n"
              "Example: hestia state --prune --dry-run");
   return {[a](std::ostream& out, std::ostream& err) { return cmd_state(*a, out, err); }, {}, a};

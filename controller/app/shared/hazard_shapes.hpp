@@ -19,7 +19,7 @@ namespace hestia::controller {
 json shape_json(const kb::Value& shape);
 
 // The one JSON object of a hazard, in every command that prints one
-// (docs/cli.md, "JSON vocabulary"):
+// (docs/json.md):
 //   {"id","kind","room","origin","source", the shape's fields
 //    ("shape":"circle","center":[x,y],"radius":r, ...), "confidence","time"}
 // Marked (house facts): origin "marked", source "facts", confidence 1,

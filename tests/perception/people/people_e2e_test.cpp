@@ -116,7 +116,7 @@ TEST_F(PeopleCli, EnrolIdentifyListAndTheConsole) {
   ASSERT_EQ(j.size(), 2u);
   EXPECT_EQ(j[0]["person"], "quintessa");
   EXPECT_EQ(j[0]["samples"], 7);
-  // When enrolled: ISO 8601 UTC, as every time in JSON (docs/cli.md).
+  // When enrolled: ISO 8601 UTC, as every time in JSON (docs/json.md).
   EXPECT_TRUE(std::regex_match(j[0]["enrolled"].get<std::string>(),
                                std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d(\.\d{1,3})?Z)")))
       << j[0];

@@ -70,8 +70,8 @@ TEST_F(Perceive, HazardsDryRunPrintsZonesAndWritesNothing) {
     EXPECT_EQ(z["size"].size(), 3u);
     EXPECT_TRUE(z["yaw"].is_number());
     EXPECT_EQ(z["status"], "new");
-    // The hazard object of `hestia hazards --json` (docs/cli.md, JSON
-    // vocabulary): observed, an ISO 8601 UTC time; the cloud's points are
+    // The hazard object of `hestia hazards --json` (docs/json.md):
+    // observed, an ISO 8601 UTC time; the cloud's points are
     // "cloud_points" ("points" is a polygon's corners).
     EXPECT_EQ(z["origin"], "observed");
     EXPECT_TRUE(std::regex_match(z["time"].get<std::string>(),

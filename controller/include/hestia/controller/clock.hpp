@@ -18,7 +18,7 @@
 namespace hestia::controller {
 
 // A time (seconds since the Unix epoch) as ISO 8601 UTC: the one form of a
-// time in every JSON Hestia prints (docs/cli.md, "JSON vocabulary").
+// time in every JSON Hestia prints (docs/json.md).
 // Whole seconds read 2026-12-16T09:00:00Z; a time with a fraction of a
 // second (a simulated run's ticks) gets it to the millisecond, trailing
 // zeros dropped: 2026-12-16T09:00:00.5Z, ...:00.125Z. A time that is not
