@@ -6,9 +6,11 @@
 #include <vector>
 
 #include "command.hpp"
+#include "hestia/kb/api.hpp"
 #include "subcommand.hpp"
 #include "hazard_shapes.hpp"
 #include "hestia/kb/hazard_shape_json.hpp"
+#include "text_width.hpp"
 #include "time_text.hpp"
 
 #include <cmath>
@@ -36,8 +38,8 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
   const Value opts = a.ttl >= 0 ? Value::list({Value::compound("ttl", {Value::real(a.ttl)})}) : Value::list({});
   json list = json::array();
   try {
-    for (const auto& s : e.query("house:hazard(Id, K, R, Shape)")) {
-      json j = marked_hazard_json(s["Id"].as_atom(), s["K"].as_atom(), s["R"].as_atom(), s["Shape"]);
+    for (const auto& z : kb::api::marked_hazards(e)) {
+      json j = marked_hazard_json(z.id, z.kind, z.room, z.shape);
       j["age_s"] = nullptr;
       j["status"] = "marked";
       j["expires_in_s"] = nullptr;
@@ -49,10 +51,8 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
         j["age_s"] = now - h.time;
         std::string status = "not_loaded";  // kept in the store, refused by the facts (see warnings)
         json left = nullptr;
-        if (auto st = e.first("catch(hazard_status(Id, T, Now, O, S), error(existence_error(hazard, _), _), fail)",
-                              {{"Id", Value::atom(h.id)}, {"T", Value::real(h.time)}, {"Now", Value::real(now)},
-                               {"O", opts}})) {
-          const Value& v = (*st)["S"];
+        if (const auto st = kb::api::hazard_status(e, h.id, h.time, now, opts)) {
+          const Value& v = *st;
           if (v.is_atom()) {
             status = v.as_atom();
           } else {
@@ -82,9 +82,8 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
     out << "no hazards\n";
     return kOk;
   }
-  out << std::left << std::setw(16) << "id" << std::setw(12) << "kind" << std::setw(14) << "room" << std::setw(10)
-      << "origin" << std::setw(12) << "source" << std::setw(8) << "age" << std::setw(18) << "status"
-      << "shape\n";
+  out << pad("id", 16) << pad("kind", 12) << pad("room", 14) << pad("origin", 10) << pad("source", 12)
+      << pad("age", 8) << pad("status", 18) << "shape\n";
   for (const auto& j : list) {
     std::string status = j["status"].get<std::string>();
     if (status == "live") status += " (" + age_text(j["expires_in_s"].get<double>()) + " left)";
@@ -94,10 +93,10 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
       shape << " at";
       for (const auto& v : j["center"]) shape << " " << std::fixed << std::setprecision(2) << v.get<double>();
     }
-    out << std::setw(16) << j["id"].get<std::string>() << std::setw(12) << j["kind"].get<std::string>()
-        << std::setw(14) << j["room"].get<std::string>() << std::setw(10) << j["origin"].get<std::string>()
-        << std::setw(12) << (j["source"].is_null() ? std::string("-") : j["source"].get<std::string>()) << std::setw(8)
-        << (j["age_s"].is_null() ? std::string("-") : age_text(j["age_s"].get<double>())) << std::setw(18) << status
+    out << pad(j["id"].get<std::string>(), 16) << pad(j["kind"].get<std::string>(), 12)
+        << pad(j["room"].get<std::string>(), 14) << pad(j["origin"].get<std::string>(), 10)
+        << pad(j["source"].is_null() ? std::string("-") : j["source"].get<std::string>(), 12)
+        << pad(j["age_s"].is_null() ? std::string("-") : age_text(j["age_s"].get<double>()), 8) << pad(status, 18)
         << shape.str() << "\n";
   }
   return kOk;

@@ -8,6 +8,7 @@
 #include "command.hpp"
 #include "hazard_shapes.hpp"
 #include "hestia/kb/api.hpp"
+#include "text_width.hpp"
 #include "time_text.hpp"
 #include "subcommand.hpp"
 
@@ -70,9 +71,8 @@ int cmd_state(const StateArgs& a, std::ostream& out, std::ostream& err) {
   auto when = [](const json& j) { return j["time"].is_null() ? std::string("-") : j["time"].get<std::string>(); };
   out << "doors:\n";
   for (const auto& d : doors)
-    out << "  " << std::left << std::setw(24) << d["door"].get<std::string>() << std::setw(8)
-        << d["state"].get<std::string>() << std::setw(12) << d["source"].get<std::string>() << when(d)
-        << std::right << "\n";
+    out << "  " << pad(d["door"].get<std::string>(), 24) << pad(d["state"].get<std::string>(), 8)
+        << pad(d["source"].get<std::string>(), 12) << when(d) << "\n";
   out << "observed hazards:" << (hazards.empty() ? " none" : "") << "\n";
   for (std::size_t i = 0; i < hazards.size(); ++i) {
     const json& h = hazards[i];
