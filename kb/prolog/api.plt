@@ -130,11 +130,6 @@ allowed('controller/app/console/console.cpp', "engine().query(text, {}, limits)"
         "the goal a person typed at the console, run as typed (api.hpp: typed goals go through Engine::query)").
 allowed('controller/app/commands/query.cpp', "e.query(a.goal, {}, limits)",
         "`hestia query GOAL`: the goal a person typed, run as typed").
-% Transitional: helper vocab (issue 14) moves state.cpp's listing goals
-% into api.hpp's "state listing" section. When that lands this entry
-% matches nothing and the stale check below fails: delete it then.
-allowed('controller/app/commands/state.cpp', "",
-        "the robot-set state listing, moving to kb::api (issue 14)").
 
 :- begin_tests(api_goal_text).
 

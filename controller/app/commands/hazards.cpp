@@ -38,10 +38,7 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
   const Value opts = a.ttl >= 0 ? Value::list({Value::compound("ttl", {Value::real(a.ttl)})}) : Value::list({});
   json list = json::array();
   for (const auto& z : kb::api::marked_hazards(e)) {
-    json j{{"id", z.id}, {"kind", z.kind}, {"room", z.room}, {"origin", "marked"}, {"source", "facts"}};
-    j.update(shape_json(z.shape));
-    j["confidence"] = 1.0;
-    j["time"] = nullptr;
+    json j = marked_hazard_json(z.id, z.kind, z.room, z.shape);
     j["age_s"] = nullptr;
     j["status"] = "marked";
     j["expires_in_s"] = nullptr;
@@ -49,10 +46,7 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
   }
   if (const kb::StateStore* store = kb.store()) {
     for (const kb::HazardRecord& h : store->hazards()) {
-      json j{{"id", h.id}, {"kind", h.kind}, {"room", h.room}, {"origin", "observed"}, {"source", h.source}};
-      j.update(kb::shape_to_json(h.shape));
-      j["confidence"] = h.confidence;
-      j["time"] = h.time;
+      json j = observed_hazard_json(h);
       j["age_s"] = now - h.time;
       std::string status = "not_loaded";  // kept in the store, refused by the facts (see warnings)
       json left = nullptr;
@@ -95,7 +89,7 @@ int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
     }
     out << pad(j["id"].get<std::string>(), 16) << pad(j["kind"].get<std::string>(), 12)
         << pad(j["room"].get<std::string>(), 14) << pad(j["origin"].get<std::string>(), 10)
-        << pad(j["source"].get<std::string>(), 12)
+        << pad(j["source"].is_null() ? std::string("-") : j["source"].get<std::string>(), 12)
         << pad(j["age_s"].is_null() ? std::string("-") : age_text(j["age_s"].get<double>()), 8) << pad(status, 18)
         << shape.str() << "\n";
   }
@@ -110,7 +104,8 @@ Registered add(CLI::App& cmd) {
       ->check(CLI::NonNegativeNumber);
   add_kb_options(&cmd, a->kb);
   cmd.footer("Marked hazards never expire. --json: a list of {\"id\",\"kind\",\"room\",\"origin\",\"source\",\n"
-              "\"shape\",\"confidence\",\"time\",\"age_s\",\"status\",\"expires_in_s\"}.\n"
+              "\"shape\" and its fields,\"confidence\",\"time\" (ISO 8601 UTC),\"age_s\",\"status\",\"expires_in_s\"}\n"
+              "(docs/json.md).\n"
               "Example: hestia hazards --json");
   return {[a](std::ostream& out, std::ostream& err) { return cmd_hazards(*a, out, err); }, {}, a};
 }

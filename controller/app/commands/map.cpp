@@ -43,7 +43,7 @@ int cmd_map(const MapArgs& a, std::ostream& out, std::ostream& err) {
   const std::string map_file = map_path(e, a.map);
   const nav::OccupancyMap map = map_file.empty() ? nav::blank_map_for(scene) : load_map(map_file);
   int w = 0, h = 0;
-  write_picture(map, scene, a.png, w, h);
+  write_picture(c, map, scene, a.png, w, h);
   if (c.json_mode()) {
     out << json{{"png", a.png}, {"width", w}, {"height", h}, {"nodes", scene.nodes.size()},
                 {"edges", scene.edges.size()}, {"hazards", scene.hazards.size()}}

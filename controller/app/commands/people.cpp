@@ -359,7 +359,7 @@ int list(Command& c) {
                         {"name", names.at(p.id)},
                         {"samples", p.samples},
                         {"extractors", extractors[p.id]},
-                        {"enrolled", p.time},
+                        {"enrolled", iso_time(p.time)},
                         {"room", where}});
     }
   }
@@ -381,7 +381,7 @@ int list(Command& c) {
   for (std::size_t i = 0; i < people.size(); ++i) {
     const json& p = people[i];
     c.out() << pad(who[i], width) << pad(std::to_string(p["samples"].get<std::size_t>()), 9)
-            << pad(iso_time(p["enrolled"].get<double>()), 22)
+            << pad(p["enrolled"].get<std::string>(), 22)
             << (p["room"].is_null() ? "-" : p["room"].get<std::string>()) << "\n";
   }
   return kOk;

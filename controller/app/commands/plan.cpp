@@ -103,7 +103,7 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
   int w = 0, h = 0;
   if (!a.png.empty()) {
     scene.segments = segments;
-    write_picture(map, scene, a.png, w, h);
+    write_picture(c, map, scene, a.png, w, h);
   }
   if (c.json_mode()) {
     out << json{{"route", route}, {"segments", segs}, {"length_m", length}, {"planning_ms", ms}}.dump() << "\n";

@@ -17,6 +17,7 @@
 #include "hestia/kb/api.hpp"
 #include "hestia/kb/engine.hpp"
 #include "hestia/kb/knowledge_base.hpp"
+#include "hazard_shapes.hpp"
 #include "json_value.hpp"
 #include "route_answer.hpp"
 #include "text_width.hpp"
@@ -299,7 +300,8 @@ struct Session::Impl {
         if (!json_mode())
           out << "  " << pad(d, dw) << "  " << state_text(state) << " (set by " << source << (t > 0 ? ", " + iso_time(t) : std::string())
               << ")\n";
-        blocking.push_back({{"door", d}, {"state", state}, {"source", source}, {"time", t}});
+        blocking.push_back({{"door", d}, {"state", state}, {"source", source},
+                            {"time", time_json(t)}});
       }
       json fixes = json::array();
       for (const auto& s : sets) {
@@ -314,10 +316,7 @@ struct Session::Impl {
           out << "   (e.g. `open " << s[0] << "`)\n";
         }
         json fx{{"open", s}};
-        if (r) {
-          fx["cost"] = to_json(r->cost);
-          fx["path"] = r->path;
-        }
+        if (r) fx.update(route_json(w[1], w[2], *r));  // the one route object, as `hestia route --json`
         fixes.push_back(fx);
       }
       ok({{"command", "why"}, {"ok", true}, {"from", w[1]}, {"to", w[2]}, {"reachable", false},
@@ -352,7 +351,8 @@ struct Session::Impl {
           out << pad(r.door, dw) << "  " << st << "  " << pad(r.source, sw) << "  "
               << (r.time > 0 ? iso_time(r.time) : "-") << "\n";
         }
-        list.push_back({{"door", r.door}, {"state", r.state}, {"source", r.source}, {"time", r.time}});
+        list.push_back({{"door", r.door}, {"state", r.state}, {"source", r.source},
+                        {"time", time_json(r.time)}});
       }
       ok({{"command", "doors"}, {"ok", true}, {"doors", list}});
     } catch (const kb::PrologError&) {
@@ -376,11 +376,16 @@ struct Session::Impl {
     try {
       std::vector<std::vector<std::string>> rows;
       json list = json::array();
+      // The JSON is the hazard object of `hestia hazards --json` (hazard_shapes.hpp).
+      const auto observed = with_store_records(*kb, kb::api::observed_hazards(engine()));
       for (const auto& z : kb::api::hazard_zones(engine())) {
         rows.push_back({Value::atom(z.id).to_prolog(), Value::atom(z.kind).to_prolog(), Value::atom(z.room).to_prolog(),
                         z.origin, z.shape.to_prolog()});
-        list.push_back({{"id", z.id}, {"kind", z.kind}, {"room", z.room}, {"shape", to_json(z.shape)},
-                        {"origin", z.origin}});
+        const auto o = std::find_if(observed.begin(), observed.end(),
+                                    [&](const kb::HazardRecord& h) { return h.id == z.id; });
+        list.push_back(z.origin == "observed" && o != observed.end()
+                           ? observed_hazard_json(*o)
+                           : marked_hazard_json(z.id, z.kind, z.room, z.shape));
       }
       if (!json_mode()) table({"id", "kind", "room", "origin", "shape"}, rows, "no hazards");
       ok({{"command", "hazards"}, {"ok", true}, {"hazards", list}});
@@ -402,7 +407,7 @@ struct Session::Impl {
           const Value& h = l->how;
           if (h.kind() == Value::Kind::Compound && !h.args().empty()) {
             how = "seen " + iso_time(h.args()[0].as_double());
-            jh = {{"seen", to_json(h.args()[0])}};
+            jh = {{"seen", iso_time(h.args()[0].as_double())}};
           } else {
             how = h.text();
             jh = how;

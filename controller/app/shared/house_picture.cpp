@@ -105,7 +105,7 @@ nav::Scene scene_of(Command& c, kb::Engine& e) {
   return sc;
 }
 
-void write_picture(const nav::OccupancyMap& map, const nav::Scene& scene, const std::string& png,
+void write_picture(Command& c, const nav::OccupancyMap& map, const nav::Scene& scene, const std::string& png,
                    int& width, int& height) {
   const cv::Mat img = nav::render(map, scene, {}, c.err());
   try {
@@ -130,7 +130,7 @@ std::pair<int, int> draw_house(Command& c, const std::vector<DrivenPath>& paths,
   const std::string map_file = map_path(e, "");
   const nav::OccupancyMap map = map_file.empty() ? nav::blank_map_for(scene) : load_map(map_file);
   int w = 0, h = 0;
-  write_picture(map, scene, png, w, h);
+  write_picture(c, map, scene, png, w, h);
   return {w, h};
 }
 

@@ -30,7 +30,7 @@ std::optional<navigation::Waypoint> waypoint_of(kb::Engine& e, const std::string
 // ignored with a warning).
 navigation::Scene scene_of(Command& c, kb::Engine& e);
 // Renders and writes the picture; its size in pixels into width, height.
-void write_picture(const navigation::OccupancyMap& map, const navigation::Scene& scene,
+void write_picture(Command& c, const navigation::OccupancyMap& map, const navigation::Scene& scene,
                    const std::string& png, int& width, int& height);
 
 // A path the robot drove, for pictures: poses (x, y, yaw) in metres and
