@@ -42,17 +42,17 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
   if (map_file.empty()) throw InputError("no_map", "no map: pass --map MAP.yaml");
   json route;
   std::vector<std::string> path;
-    const RouteAnswer r = find_route(e, a.from, a.to);
-    if (!r.found) {
-      c.err() << "hestia: "
-              << r.no_route_message(r.blocked_by.size() > 1 ? "; opening them gives a route"
-                                                            : "; opening it gives a route")
-              << "\n";
-      if (c.json_mode()) out << r.to_json().dump() << "\n";
-      return kNoAnswer;
-    }
-    path = r.route.path;
-    route = r.to_json();
+  const RouteAnswer r = find_route(e, a.from, a.to);
+  if (!r.found) {
+    c.err() << "hestia: "
+            << r.no_route_message(r.blocked_by.size() > 1 ? "; opening them gives a route"
+                                                          : "; opening it gives a route")
+            << "\n";
+    if (c.json_mode()) out << r.to_json().dump() << "\n";
+    return kNoAnswer;
+  }
+  path = r.route.path;
+  route = r.to_json();
 
   std::vector<nav::Waypoint> waypoints;
   for (std::size_t i = 0; i < path.size(); ++i) {

@@ -34,24 +34,24 @@ int cmd_route(const RouteArgs& a, std::ostream& out, std::ostream& err) {
                           Value::compound("unknown_doors", {Value::atom(a.unknown_doors)})};
   if (a.unknown_penalty) opts.push_back(Value::compound("unknown_door_penalty", {Value::real(*a.unknown_penalty)}));
   if (!a.avoid.empty()) opts.push_back(Value::compound("avoid", {atom_list(a.avoid)}));
-    const RouteAnswer r = find_route(e, a.from, a.to, Value::list(opts));
-    if (c.json_mode()) out << r.to_json().dump() << "\n";
-    if (!r.found) {
-      if (r.blocked_by.empty() && r.hazards.empty() && !a.avoid.empty() &&
-          kb::api::route(e, a.from, a.to, Value::list({Value::compound("closed", {atom_list(a.closed)})}))) {
-        std::string nodes;
-        for (const auto& n : a.avoid) nodes += (nodes.empty() ? "" : ", ") + n;
-        err << "hestia: no route from " << a.from << " to " << a.to << " avoids " << nodes
-            << ": every way passes through it; route without --avoid to see it\n";
-        return kNoAnswer;
-      }
-      err << "hestia: "
-          << r.no_route_message(r.blocked_by.size() > 1 ? "; opening them gives a route" : "; opening it gives a route")
-          << "\n";
+  const RouteAnswer r = find_route(e, a.from, a.to, Value::list(opts));
+  if (c.json_mode()) out << r.to_json().dump() << "\n";
+  if (!r.found) {
+    if (r.blocked_by.empty() && r.hazards.empty() && !a.avoid.empty() &&
+        kb::api::route(e, a.from, a.to, Value::list({Value::compound("closed", {atom_list(a.closed)})}))) {
+      std::string nodes;
+      for (const auto& n : a.avoid) nodes += (nodes.empty() ? "" : ", ") + n;
+      err << "hestia: no route from " << a.from << " to " << a.to << " avoids " << nodes
+          << ": every way passes through it; route without --avoid to see it\n";
       return kNoAnswer;
     }
-    if (!c.json_mode()) r.print_steps(out);
-    return kOk;
+    err << "hestia: "
+        << r.no_route_message(r.blocked_by.size() > 1 ? "; opening them gives a route" : "; opening it gives a route")
+        << "\n";
+    return kNoAnswer;
+  }
+  if (!c.json_mode()) r.print_steps(out);
+  return kOk;
 }
 
 }  // namespace
