@@ -48,7 +48,8 @@ install(FILES ${PROJECT_BINARY_DIR}/HestiaConfig.cmake ${PROJECT_BINARY_DIR}/Hes
 # Its saved rules state only loads into the SWI-Prolog it was made with, so
 # the package depends on exactly the swi-prolog-nox version of this build
 # (dpkg-query at configure time). The other dependencies come from
-# dpkg-shlibdeps (sqlite, OpenCV, PCL, OMPL, OctoMap, libedit, ...), plus
+# dpkg-shlibdeps (sqlite, OpenCV, PCL, OMPL, OctoMap, libedit, cpp-httplib,
+# libsodium, ...), plus
 # the font the pictures are drawn with.
 execute_process(COMMAND dpkg-query -W -f=\${Version} swi-prolog-nox
   OUTPUT_VARIABLE HESTIA_SWIPL_DEB_VERSION RESULT_VARIABLE _swipl_deb ERROR_QUIET)

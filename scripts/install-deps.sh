@@ -16,6 +16,8 @@ PACKAGES=(
   libboost-graph-dev
   # CLI, formats, logging, console line editing (libedit: BSD licence)
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libedit-dev
+  # hestia serve: the HTTP library, libsodium for its tokens
+  libcpp-httplib-dev libsodium-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # the .deb smoke test (scripts/deb-smoke.sh): a fresh Debian 12 root

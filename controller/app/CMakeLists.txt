@@ -9,7 +9,8 @@
 #                         the shared parts they need, for `hestia-full`
 set(HESTIA_LIGHT_COMMANDS
   commands/route.cpp commands/query.cpp commands/check.cpp commands/test.cpp commands/door.cpp
-  commands/state.cpp commands/log.cpp commands/waypoints.cpp commands/console.cpp commands/hazards.cpp)
+  commands/state.cpp commands/log.cpp commands/waypoints.cpp commands/console.cpp commands/hazards.cpp
+  commands/serve.cpp commands/token.cpp)
 # `run` is heavy only with --png (Weight::HeavyWithOptions): compiled twice
 # like the heavy commands, its light run is in both binaries.
 set(HESTIA_HEAVY_COMMANDS
@@ -22,7 +23,7 @@ add_library(hestia_app STATIC
   dispatch.cpp ${HESTIA_LIGHT_COMMANDS}
   shared/command.cpp shared/errors.cpp shared/route_answer.cpp shared/time_text.cpp shared/json_value.cpp
   shared/house_test_run.cpp shared/play_script.cpp shared/hazard_shapes.cpp shared/text_width.cpp
-  console/console.cpp console/console_edit.cpp)
+  shared/state_json.cpp console/console.cpp console/console_edit.cpp serve/server.cpp serve/tokens.cpp)
 target_include_directories(hestia_app PUBLIC ${HESTIA_APP_INCLUDES})
 target_link_libraries(hestia_app
   PUBLIC hestia::controller hestia::kb
@@ -30,6 +31,13 @@ target_link_libraries(hestia_app
 # The console's line editing: libedit (BSD licence; GNU readline is GPL).
 pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
 target_link_libraries(hestia_app PRIVATE PkgConfig::LIBEDIT)
+# hestia serve (issue #15): cpp-httplib (Debian builds it as a shared
+# library, with OpenSSL), libsodium for the tokens (random bits, their
+# hash), sqlite for the tokens file. All light: no OpenCV/PCL/OMPL.
+pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(LIBSODIUM REQUIRED IMPORTED_TARGET libsodium)
+find_package(SQLite3 REQUIRED)
+target_link_libraries(hestia_app PRIVATE PkgConfig::CPPHTTPLIB PkgConfig::LIBSODIUM SQLite::SQLite3)
 
 # Every file that registers options includes CLI11 (header-only, seconds per
 # translation unit): each target compiles its registering files as one unit.

@@ -85,6 +85,8 @@ namespace state { Registered add(CLI::App& cmd); }
 namespace log { Registered add(CLI::App& cmd); }
 namespace waypoints { Registered add(CLI::App& cmd); }
 namespace console { Registered add(CLI::App& cmd); }
+namespace serve { Registered add(CLI::App& cmd); }
+namespace token { Registered add(CLI::App& cmd); }
 namespace plan { Registered add(CLI::App& cmd); }
 namespace map { Registered add(CLI::App& cmd); }
 namespace map_rooms { Registered add(CLI::App& cmd); }    // under map

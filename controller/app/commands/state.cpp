@@ -7,6 +7,7 @@
 
 #include "command.hpp"
 #include "hazard_shapes.hpp"
+#include "state_json.hpp"
 #include "hestia/kb/api.hpp"
 #include "text_width.hpp"
 #include "time_text.hpp"
@@ -49,18 +50,11 @@ int cmd_state(const StateArgs& a, std::ostream& out, std::ostream& err) {
   if (a.prune) return cmd_prune(a, c);
   kb::KnowledgeBase& kb = c.kb();
   kb::api::StateListing l = kb::api::state_listing(kb.engine());
-  l.hazards = with_store_records(kb, std::move(l.hazards));  // who saw each and when
-  json doors = json::array(), hazards = json::array(), people = json::array(), objects = json::array();
-  for (const auto& d : l.doors)
-    doors.push_back({{"door", d.door}, {"state", d.state}, {"source", d.source}, {"time", time_json(d.time)}});
-  for (const auto& h : l.hazards) hazards.push_back(observed_hazard_json(h));
-  for (const auto& s : l.sightings)
-    people.push_back({{"person", s.person}, {"room", s.room}, {"time", time_json(s.time)}});
-  for (const auto& o : l.objects)
-    objects.push_back({{"id", o.id}, {"label", o.label}, {"room", o.room},
-                       {"min", {o.min_x, o.min_y, o.min_z}}, {"max", {o.max_x, o.max_y, o.max_z}}});
+  l.hazards = with_store_records(kb, std::move(l.hazards));  // for the text's shapes
+  const json all = state_json(kb);
+  const json &doors = all["doors"], &hazards = all["hazards"], &people = all["people"], &objects = all["objects"];
   if (c.json_mode()) {
-    out << json{{"doors", doors}, {"hazards", hazards}, {"people", people}, {"objects", objects}}.dump() << "\n";
+    out << all.dump() << "\n";
     return kOk;
   }
   auto when = [](const json& j) { return j["time"].is_null() ? std::string("-") : j["time"].get<std::string>(); };

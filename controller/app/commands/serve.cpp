@@ -1,0 +1,33 @@
+// hestia serve: the knowledge base as an HTTP/JSON service (serve/server.hpp).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "command.hpp"
+#include "serve/server.hpp"
+#include "subcommand.hpp"
+
+namespace hestia::controller::commands::serve {
+
+Registered add(CLI::App& cmd) {
+  auto a = std::make_shared<controller::serve::ServeOptions>();
+  cmd.add_option("--listen", a->listen,
+                 "HOST:PORT to listen on; port 0 picks a free port (shown in the start line). A non-loopback "
+                 "host needs --insecure: there is no TLS yet")
+      ->capture_default_str();
+  cmd.add_flag("--insecure", a->insecure,
+               "allow a non-loopback --listen without TLS (bearer tokens then travel in clear; a warning is "
+               "printed)");
+  cmd.add_option("--workers", a->workers, "worker threads answering requests (a fixed pool)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  add_kb_options(&cmd, a->kb);
+  cmd.footer(
+      "Prints `hestia: serving HOUSE on http://HOST:PORT (Ctrl-C stops)` on stderr once it listens;\n"
+      "SIGINT/SIGTERM stop it cleanly (exit 0). One server per state file. Every endpoint but\n"
+      "/api/v1/health needs `Authorization: Bearer TOKEN` (hestia token create). docs/serve.md\n"
+      "lists the endpoints and roles.\n"
+      "Example: hestia serve --listen 127.0.0.1:8450 --state /tmp/state.db");
+  return {[a](std::ostream& out, std::ostream& err) { return controller::serve::run_server(*a, out, err); }, {}, a};
+}
+
+}  // namespace hestia::controller::commands::serve

@@ -1,0 +1,379 @@
+#include "server.hpp"
+
+#include <fcntl.h>
+#include <httplib.h>
+#include <pthread.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <arpa/inet.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <iostream>
+#include <optional>
+#include <algorithm>
+#include <sstream>
+#include <thread>
+
+#include "errors.hpp"
+#include "route_answer.hpp"
+#include "state_json.hpp"
+#include "time_text.hpp"
+#include "tokens.hpp"
+
+namespace hestia::controller::serve {
+namespace {
+
+using kb::Value;
+
+constexpr std::size_t kMaxBody = 64 * 1024;  // bytes; a door change is ~60
+constexpr time_t kReadTimeoutS = 5, kWriteTimeoutS = 5, kKeepAliveS = 2;  // keep-alive bounds the stop (<= 2 s)
+constexpr const char* kVersion = "0.1.0";  // as `hestia --version`
+
+struct Listen {
+  std::string host;
+  int port = 0;
+};
+
+Listen parse_listen(const std::string& text) {
+  const auto colon = text.rfind(':');
+  const std::string hint = "give HOST:PORT, e.g. --listen 127.0.0.1:8450 (port 0: any free port)";
+  if (colon == std::string::npos || colon == 0) throw UsageError("--listen '" + text + "' is not HOST:PORT", hint);
+  Listen l{text.substr(0, colon), -1};
+  const std::string port = text.substr(colon + 1);
+  if (port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoi(port) > 65535)
+    throw UsageError("--listen '" + text + "': port '" + port + "' is not a number from 0 to 65535", hint);
+  l.port = std::stoi(port);
+  if (l.host.size() > 2 && l.host.front() == '[' && l.host.back() == ']') l.host = l.host.substr(1, l.host.size() - 2);
+  return l;
+}
+
+bool is_loopback(const std::string& host) {
+  if (host == "localhost") return true;
+  in_addr a4{};
+  if (inet_pton(AF_INET, host.c_str(), &a4) == 1) return (ntohl(a4.s_addr) >> 24) == 127;
+  in6_addr a6{};
+  if (inet_pton(AF_INET6, host.c_str(), &a6) == 1) return IN6_IS_ADDR_LOOPBACK(&a6);
+  return false;
+}
+
+// The exclusive lock that makes this the one server of a state file.
+class ServeLock {
+ public:
+  explicit ServeLock(const std::filesystem::path& state) : path_(state.string() + ".serve.lock") {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+    if (fd_ < 0)
+      throw kb::Error("cannot open the lock file " + path_.string() + ": " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      std::string holder;
+      char buf[32] = {};
+      if (::pread(fd_, buf, sizeof buf - 1, 0) > 0) holder = std::string(buf);
+      while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+      ::close(fd_);
+      throw CommandError("state_served",
+                         "another hestia serve" + (holder.empty() ? std::string() : " (pid " + holder + ")") +
+                             " already serves the state file " + state.string(),
+                         "stop that server first, or serve another state file (--state FILE)",
+                         {{"state", state.string()}, {"lock", path_.string()}}, kInputError, 409);
+    }
+    const std::string pid = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+      // the pid is only a courtesy for the message above
+    }
+  }
+  ~ServeLock() { ::close(fd_); }  // the kernel drops the flock; the file may stay
+  ServeLock(const ServeLock&) = delete;
+  ServeLock& operator=(const ServeLock&) = delete;
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+};
+
+void send_json(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_content(body.dump() + "\n", "application/json");
+}
+
+void send_error(httplib::Response& res, const ErrorReport& r) { send_json(res, r.http_status, r.body); }
+
+void send_error(httplib::Response& res, int status, const std::string& code, const std::string& message,
+                const std::string& hint = {}) {
+  json body{{"error", code}, {"message", message}};
+  if (!hint.empty()) body["hint"] = hint;
+  send_json(res, status, body);
+}
+
+// The routes, for 405 versus 404: a path pattern (httplib's regex syntax)
+// and the methods it answers.
+struct RouteSpec {
+  std::string pattern;
+  std::vector<std::string> methods;
+};
+
+const std::vector<RouteSpec>& route_specs() {
+  static const std::vector<RouteSpec> specs{
+      {"/api/v1/health", {"GET"}},
+      {"/api/v1/route", {"GET"}},
+      {"/api/v1/doors", {"GET"}},
+      {"/api/v1/doors/[^/]+", {"PUT"}},
+      {"/api/v1/state", {"GET"}},
+  };
+  return specs;
+}
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+Value atom_list(const std::vector<std::string>& xs) {
+  std::vector<Value> items;
+  for (const auto& x : xs) items.push_back(Value::atom(x));
+  return Value::list(std::move(items));
+}
+
+class Service {
+ public:
+  Service(kb::KnowledgeBase& kb, TokenStore& tokens, std::string house)
+      : kb_(kb), tokens_(tokens), house_(std::move(house)), started_(std::chrono::steady_clock::now()) {}
+
+  void install(httplib::Server& s) {
+    s.Get("/api/v1/health", [this](const httplib::Request&, httplib::Response& res) { health(res); });
+    s.Get("/api/v1/route", guarded(Role::Viewer, [this](const httplib::Request& q, httplib::Response& r,
+                                                         const TokenInfo&) { route(q, r); }));
+    s.Get("/api/v1/doors", guarded(Role::Viewer, [this](const httplib::Request&, httplib::Response& r,
+                                                         const TokenInfo&) { doors(r); }));
+    s.Put(R"(/api/v1/doors/([^/]+))", guarded(Role::Robot, [this](const httplib::Request& q, httplib::Response& r,
+                                                                   const TokenInfo& t) { put_door(q, r, t); }));
+    s.Get("/api/v1/state", guarded(Role::Viewer, [this](const httplib::Request&, httplib::Response& r,
+                                                         const TokenInfo&) { send_json(r, 200, state_json(kb_)); }));
+    // A known path with another method: 405 with Allow, registered for
+    // every method httplib routes, so it never falls through to a 404.
+    for (const auto& spec : route_specs()) {
+      std::string allow;
+      for (const auto& m : spec.methods) allow += (allow.empty() ? "" : ", ") + m;
+      auto refuse = [allow](const httplib::Request& req, httplib::Response& res) {
+        res.set_header("Allow", allow);
+        send_error(res, 405, "method_not_allowed", req.method + " is not allowed on " + req.path, "it answers " + allow);
+      };
+      auto has = [&](const char* m) { return std::find(spec.methods.begin(), spec.methods.end(), m) != spec.methods.end(); };
+      if (!has("GET")) s.Get(spec.pattern, refuse);
+      if (!has("PUT")) s.Put(spec.pattern, refuse);
+      if (!has("POST")) s.Post(spec.pattern, refuse);
+      if (!has("DELETE")) s.Delete(spec.pattern, refuse);
+      if (!has("PATCH")) s.Patch(spec.pattern, refuse);
+    }
+    // Anything that left no body (unrouted paths, httplib's own 400, 413,
+    // 414...) gets the JSON error body; never httplib's HTML-less default.
+    s.set_error_handler([](const httplib::Request& req, httplib::Response& res) { fill_error(req, res); });
+    s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr e) {
+      send_error(res, report_error(e, engine_error_context(Surface::Cli)));
+    });
+  }
+
+ private:
+  using Guarded = std::function<void(const httplib::Request&, httplib::Response&, const TokenInfo&)>;
+
+  static int rank(Role r) { return r == Role::Viewer ? 0 : r == Role::Robot ? 1 : 2; }
+
+  // Authentication (401), then the role (403), then the handler; every
+  // exception the handler throws becomes report_error's JSON.
+  httplib::Server::Handler guarded(Role least, Guarded h) {
+    return [this, least, h](const httplib::Request& req, httplib::Response& res) {
+      try {
+        const std::string auth = req.get_header_value("Authorization");
+        const std::string prefix = "Bearer ";
+        if (auth.compare(0, prefix.size(), prefix) != 0) {
+          res.set_header("WWW-Authenticate", "Bearer");
+          return send_error(res, 401, "unauthorized", "this endpoint needs an Authorization: Bearer TOKEN header",
+                            "make a token with `hestia token create NAME --role viewer`");
+        }
+        const std::optional<TokenInfo> who = tokens_.check(auth.substr(prefix.size()));
+        if (!who) {
+          res.set_header("WWW-Authenticate", "Bearer error=\"invalid_token\"");
+          return send_error(res, 401, "unauthorized", "the bearer token is unknown or revoked",
+                            "`hestia token list` names the tokens that exist");
+        }
+        if (rank(who->role) < rank(least))
+          return send_error(res, 403, "forbidden",
+                            std::string("token '") + who->name + "' has role " + role_name(who->role) + "; " +
+                                req.method + " " + req.path + " needs role " + role_name(least) + " or higher");
+        h(req, res, *who);
+      } catch (...) {
+        ErrorReport r = report_error(std::current_exception(), engine_error_context(Surface::Cli));
+        // A name the client got wrong in its query is a bad request, as
+        // the API promises (docs/serve.md), not a missing resource.
+        if (r.code == "unknown_node") r.http_status = 400;
+        send_error(res, r);
+      }
+    };
+  }
+
+  static void fill_error(const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    if (res.status == 404)
+      return send_error(res, 404, "not_found", "no endpoint " + req.path,
+                        "the endpoints are listed in docs/serve.md");
+    if (res.status == 413)
+      return send_error(res, 413, "payload_too_large",
+                        "the request body is over the limit of " + std::to_string(kMaxBody) + " bytes");
+    send_error(res, res.status, res.status >= 500 ? "internal" : "bad_request",
+               "the request was refused with HTTP status " + std::to_string(res.status),
+               "see docs/serve.md for the requests each endpoint takes");
+  }
+
+  void health(httplib::Response& res) {
+    const auto up = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    send_json(res, 200, {{"status", "ok"}, {"version", kVersion}, {"facts", house_}, {"uptime_s", up}});
+  }
+
+  void route(const httplib::Request& req, httplib::Response& res) {
+    const std::string from = req.get_param_value("from"), to = req.get_param_value("to");
+    if (from.empty() || to.empty())
+      return send_error(res, 400, "usage", "GET /api/v1/route needs the parameters from and to",
+                        "e.g. /api/v1/route?from=kitchen&to=bedroom");
+    const std::string unknown = req.has_param("unknown_doors") ? req.get_param_value("unknown_doors") : "allow";
+    if (unknown != "allow" && unknown != "forbid")
+      return send_error(res, 400, "usage", "unknown_doors must be allow or forbid, not '" + unknown + "'");
+    const auto closed = split_commas(req.get_param_value("closed"));
+    const auto avoid = split_commas(req.get_param_value("avoid"));
+    std::vector<Value> opts{Value::compound("closed", {atom_list(closed)}),
+                            Value::compound("unknown_doors", {Value::atom(unknown)})};
+    if (!avoid.empty()) opts.push_back(Value::compound("avoid", {atom_list(avoid)}));
+    const RouteAnswer r = find_route(kb_.engine(), from, to, Value::list(opts));
+    if (r.found) return send_json(res, 200, r.to_json());
+    json body{{"error", "no_route"},
+              {"message", r.no_route_message(r.blocked_by.empty()       ? ""
+                                            : r.blocked_by.size() > 1 ? "; opening them gives a route"
+                                                                      : "; opening it gives a route")},
+              {"from", from},
+              {"to", to},
+              {"blocked_by", r.blocked_by}};
+    send_json(res, 422, body);
+  }
+
+  void doors(httplib::Response& res) {
+    json list = json::array();
+    for (const auto& d : kb::api::door_states(kb_.engine())) list.push_back(door_json(d));
+    send_json(res, 200, {{"doors", list}});
+  }
+
+  void put_door(const httplib::Request& req, httplib::Response& res, const TokenInfo& who) {
+    const std::string door = req.matches[1];
+    json body;
+    try {
+      body = json::parse(req.body);
+    } catch (const json::parse_error& e) {
+      return send_error(res, 400, "invalid_json", std::string("the request body is not JSON: ") + e.what(),
+                        R"(send {"state": "open"|"closed"|"unknown", "source": "..."})");
+    }
+    if (!body.is_object() || !body.contains("state") || !body["state"].is_string())
+      return send_error(res, 400, "invalid_body", "the body needs \"state\": \"open\", \"closed\" or \"unknown\"");
+    const std::string state = body["state"].get<std::string>();
+    if (state != "open" && state != "closed" && state != "unknown")
+      return send_error(res, 400, "invalid_body",
+                        "\"state\" must be \"open\", \"closed\" or \"unknown\", not \"" + state + "\"");
+    if (body.contains("source") && !body["source"].is_string())
+      return send_error(res, 400, "invalid_body", "\"source\" must be a string");
+    for (const auto& [key, value] : body.items())
+      if (key != "state" && key != "source")
+        return send_error(res, 400, "invalid_body", "unknown field \"" + key + "\"", "the fields are state and source");
+    // The log names the token; a client's own source word is kept after it.
+    std::string source = "token:" + who.name;
+    if (body.contains("source") && !body["source"].get<std::string>().empty())
+      source += "/" + body["source"].get<std::string>();
+    const std::string previous = kb::api::door_state(kb_.engine(), door).state;  // throws for an unknown door
+    const double now = kb::KnowledgeBase::now();
+    const std::int64_t seq = kb_.set_door_state(door, state, source, now);  // committed, then believed
+    send_json(res, 200,
+              {{"door", door}, {"state", state}, {"previous", previous}, {"source", source},
+               {"time", iso_time(now)}, {"seq", seq}});
+  }
+
+  kb::KnowledgeBase& kb_;
+  TokenStore& tokens_;
+  std::string house_;
+  std::chrono::steady_clock::time_point started_;
+};
+
+}  // namespace
+
+int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
+  const Listen l = parse_listen(o.listen);
+  if (!is_loopback(l.host) && !o.insecure)
+    throw UsageError("--listen " + o.listen + " is not a loopback address, and this server has no TLS yet",
+                     "bearer tokens would travel in clear: listen on 127.0.0.1, or pass --insecure on a network "
+                     "you trust (TLS comes later)",
+                     "insecure_listen");
+  Command c(o.kb, out, err);
+  kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
+  const std::filesystem::path state = kb.store()->path();
+  const ServeLock lock(state);
+  TokenStore tokens(TokenStore::beside(state));
+  std::vector<std::filesystem::path> facts(o.kb.facts.begin(), o.kb.facts.end());
+  Service service(kb, tokens, kb::KnowledgeBase::house_of(facts));
+
+  // SIGINT/SIGTERM are taken by one thread with sigwait, blocked in every
+  // other (the pool threads inherit this mask), so a signal never lands
+  // inside a request or in Prolog.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  httplib::Server server;
+  const int workers = o.workers;
+  server.new_task_queue = [workers] { return new httplib::ThreadPool(static_cast<std::size_t>(workers)); };
+  server.set_payload_max_length(kMaxBody);
+  server.set_read_timeout(kReadTimeoutS, 0);
+  server.set_write_timeout(kWriteTimeoutS, 0);
+  server.set_keep_alive_timeout(kKeepAliveS);
+  server.set_keep_alive_max_count(100);
+  service.install(server);
+
+  int port = l.port;
+  if (port == 0) {
+    port = server.bind_to_any_port(l.host);
+    if (port < 0) port = 0;
+  } else if (!server.bind_to_port(l.host, port)) {
+    port = 0;
+  }
+  if (port == 0)
+    throw CommandError("cannot_listen", "cannot listen on " + o.listen + ": " + std::strerror(errno),
+                       "is another program using the port? choose another with --listen HOST:PORT",
+                       {{"listen", o.listen}}, kInputError, 500);
+  if (!is_loopback(l.host))
+    err << "hestia: warning: --insecure: serving without TLS on " << l.host << "; bearer tokens travel in clear\n";
+  const std::string shown = l.host.find(':') != std::string::npos ? "[" + l.host + "]" : l.host;
+  err << "hestia: serving " << kb::KnowledgeBase::house_of(facts) << " on http://" << shown << ":" << port
+      << " (Ctrl-C stops)" << std::endl;
+
+  std::atomic<bool> stopping{false};
+  std::thread watcher([&] {
+    int sig = 0;
+    sigwait(&stop_signals, &sig);
+    stopping = true;
+    server.stop();  // stops accepting; the pool finishes the requests in flight
+  });
+  const bool ok = server.listen_after_bind();
+  if (!stopping) pthread_kill(watcher.native_handle(), SIGTERM);  // listen ended by itself: wake the watcher
+  watcher.join();
+  if (!ok && !stopping) {
+    err << "hestia: the server stopped unexpectedly on " << o.listen << "\n";
+    return kInputError;
+  }
+  err << "hestia: stopped\n";
+  return kOk;  // the store and the lock close as their owners leave scope
+}
+
+}  // namespace hestia::controller::serve
