@@ -27,3 +27,12 @@ add_executable(app_errors_tests errors_test.cpp)
 target_link_libraries(app_errors_tests PRIVATE hestia_app GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
   hestia_warnings)
 gtest_discover_tests(app_errors_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+# `hestia serve` end to end (issue #15): the real server on a free port,
+# talked to over HTTP with cpp-httplib's client.
+pkg_check_modules(CPPHTTPLIB_TEST REQUIRED IMPORTED_TARGET cpp-httplib)
+add_executable(serve_e2e_tests serve_e2e_test.cpp)
+target_link_libraries(serve_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
+  PkgConfig::CPPHTTPLIB_TEST hestia_warnings)
+target_compile_definitions(serve_e2e_tests PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>")
+add_dependencies(serve_e2e_tests hestia)
+gtest_discover_tests(serve_e2e_tests TEST_PREFIX "serve." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -1,0 +1,330 @@
+// End-to-end tests of `hestia serve`: the real binary on a free port (port
+// 0, read back from its start line), a temp state file, real HTTP through
+// httplib::Client, and the real CLI beside it on the same state file.
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <signal.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <thread>
+
+#include "temp_dir_fixture.hpp"
+
+namespace {
+
+using CliRun = hestia::testing::Run;
+using hestia::testing::run_program;
+using hestia::testing::slurp;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+// A `hestia serve` child process, stopped (SIGTERM) when destroyed.
+class Server {
+ public:
+  Server(const fs::path& dir, std::vector<std::string> args) : err_(dir / "serve.err") {
+    args.insert(args.begin(), {HESTIA_BIN, "serve", "--listen", "127.0.0.1:0"});
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 1, (dir / "serve.out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    posix_spawn_file_actions_addopen(&fa, 2, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    std::string xdg = "XDG_DATA_HOME=" + (dir / "xdg").string();
+    std::vector<std::string> env_store;
+    for (char** e = environ; *e; ++e)
+      if (std::string_view(*e).substr(0, 14) != "XDG_DATA_HOME=") env_store.emplace_back(*e);
+    env_store.push_back(xdg);
+    std::vector<char*> envp;
+    for (auto& e : env_store) envp.push_back(e.data());
+    envp.push_back(nullptr);
+    if (posix_spawn(&pid_, HESTIA_BIN, &fa, nullptr, argv.data(), envp.data()) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&fa);
+  }
+  ~Server() {
+    if (pid_ > 0 && !reaped_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  // The port from "hestia: serving ... on http://127.0.0.1:PORT (Ctrl-C
+  // stops)", or 0 if the process ended or 30 s passed first.
+  int wait_port() {
+    static const std::regex line(R"(serving .* on http://127\.0\.0\.1:([0-9]+) \(Ctrl-C stops\))");
+    for (int i = 0; i < 3000; ++i) {
+      std::smatch m;
+      const std::string text = slurp(err_);
+      if (std::regex_search(text, m, line)) return std::stoi(m[1]);
+      if (exited_now()) return 0;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return 0;
+  }
+  // Sends `sig` and waits (up to 10 s) for the exit code; -1 if it did not end.
+  int stop(int sig = SIGTERM) {
+    ::kill(pid_, sig);
+    for (int i = 0; i < 1000; ++i) {
+      if (exited_now()) return code_;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return -1;
+  }
+  int wait_exit() { return stop(0); }
+  std::string err() const { return slurp(err_); }
+
+ private:
+  bool exited_now() {
+    if (reaped_) return true;
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) != pid_) return false;
+    reaped_ = true;
+    code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return true;
+  }
+  fs::path err_;
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  int code_ = -1;
+};
+
+class ServeTest : public hestia::testing::TempDirTest {
+ protected:
+  void SetUp() override {
+    TempDirTest::SetUp();
+    state_ = (dir_ / "state.db").string();
+    fs::create_directories(dir_ / "cli");
+  }
+  // A CLI run on the same state file (its own output files).
+  CliRun cli(std::vector<std::string> args) {
+    CliRun r = run_program(HESTIA_BIN, std::move(args), dir_ / "cli");
+    if (!r.started) ADD_FAILURE() << "cannot start " << HESTIA_BIN;
+    return r;
+  }
+  std::string token(const std::string& name, const std::string& role) {
+    const CliRun r = cli({"token", "create", name, "--role", role, "--state", state_});
+    EXPECT_EQ(r.code, 0) << r.err;
+    std::string t = r.out;
+    while (!t.empty() && t.back() == '\n') t.pop_back();
+    return t;
+  }
+  // Starts the server; its port, or a test failure.
+  void start() {
+    server_ = std::make_unique<Server>(dir_, std::vector<std::string>{"--state", state_});
+    port_ = server_->wait_port();
+    ASSERT_GT(port_, 0) << server_->err();
+  }
+  httplib::Client client(const std::string& token = {}) {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(10, 0);
+    if (!token.empty()) c.set_bearer_token_auth(token);
+    return c;
+  }
+  static json body(const httplib::Result& r) { return r ? json::parse(r->body) : json(); }
+
+  std::string state_;
+  std::unique_ptr<Server> server_;
+  int port_ = 0;
+};
+
+TEST_F(ServeTest, HealthNeedsNoTokenAndNamesTheHouse) {
+  start();
+  const auto r = client().Get("/api/v1/health");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+  const json j = body(r);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["version"], "0.1.0");
+  EXPECT_NE(j["facts"].get<std::string>().find("thesis_house"), std::string::npos);
+  EXPECT_GE(j["uptime_s"].get<double>(), 0.0);
+}
+
+TEST_F(ServeTest, NoTokenOrAWrongOneIs401) {
+  token("tablet", "viewer");
+  start();
+  auto r = client().Get("/api/v1/doors");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 401);
+  EXPECT_EQ(body(r)["error"], "unauthorized");
+  r = client(std::string(64, 'a')).Get("/api/v1/doors");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 401);
+  EXPECT_EQ(body(r)["error"], "unauthorized");
+}
+
+TEST_F(ServeTest, RouteIsWhatTheCliPrints) {
+  const std::string viewer = token("tablet", "viewer");
+  start();
+  const auto r = client(viewer).Get("/api/v1/route?from=kitchen&to=bedroom&closed=door_two");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200) << r->body;
+  const CliRun c = cli({"route", "kitchen", "bedroom", "--closed", "door_two", "--json", "--state", state_});
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_EQ(body(r), json::parse(c.out));
+}
+
+TEST_F(ServeTest, UnknownNodeIs400WithSuggestions) {
+  const std::string viewer = token("tablet", "viewer");
+  start();
+  const auto r = client(viewer).Get("/api/v1/route?from=kitchn&to=bedroom");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400);
+  const json j = body(r);
+  EXPECT_EQ(j["error"], "unknown_node");
+  EXPECT_NE(j["message"].get<std::string>().find("kitchn"), std::string::npos);
+  EXPECT_EQ(j["suggestions"], json::array({"kitchen"}));
+}
+
+TEST_F(ServeTest, NoRouteIs422NamingTheBlockingDoor) {
+  const std::string viewer = token("tablet", "viewer");
+  start();
+  const auto r = client(viewer).Get("/api/v1/route?from=kitchen&to=bedroom&closed=door_one");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 422);
+  const json j = body(r);
+  EXPECT_EQ(j["error"], "no_route");
+  EXPECT_EQ(j["from"], "kitchen");
+  EXPECT_EQ(j["to"], "bedroom");
+  EXPECT_EQ(j["blocked_by"], json::array({"door_one"}));
+}
+
+TEST_F(ServeTest, ViewerMayNotChangeADoorRobotMayAndItIsDurable) {
+  const std::string viewer = token("tablet", "viewer"), robot = token("base", "robot");
+  start();
+  const std::string put = R"({"state": "closed", "source": "camera"})";
+  auto r = client(viewer).Put("/api/v1/doors/door_one", put, "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 403);
+  EXPECT_EQ(body(r)["error"], "forbidden");
+
+  r = client(robot).Put("/api/v1/doors/door_one", put, "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(body(r)["state"], "closed");
+  EXPECT_EQ(body(r)["previous"], "open");
+  EXPECT_EQ(body(r)["source"], "token:base/camera");
+
+  r = client(viewer).Get("/api/v1/doors");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  bool seen = false;
+  const json doors = body(r);
+  for (const auto& d : doors["doors"])
+    if (d["door"] == "door_one") seen = d["state"] == "closed" && d["source"] == "token:base/camera";
+  EXPECT_TRUE(seen) << r->body;
+
+  // Another process reads the state file while the server runs.
+  const CliRun s = cli({"state", "--json", "--state", state_});
+  ASSERT_EQ(s.code, 0) << s.err;
+  seen = false;
+  const json state = json::parse(s.out);
+  for (const auto& d : state["doors"])
+    if (d["door"] == "door_one") seen = d["state"] == "closed" && d["source"] == "token:base/camera";
+  EXPECT_TRUE(seen) << s.out;
+
+  r = client(viewer).Get("/api/v1/state");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(body(r), json::parse(s.out));
+}
+
+TEST_F(ServeTest, BadBodiesAre400AndOversizedOnes413) {
+  const std::string robot = token("base", "robot");
+  start();
+  auto r = client(robot).Put("/api/v1/doors/door_one", "{\"state\":", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400);
+  EXPECT_EQ(body(r)["error"], "invalid_json");
+  r = client(robot).Put("/api/v1/doors/door_one", R"({"state": "ajar"})", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400);
+  EXPECT_EQ(body(r)["error"], "invalid_body");
+  r = client(robot).Put("/api/v1/doors/door_one", std::string(65 * 1024, ' '), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 413);
+  EXPECT_EQ(body(r)["error"], "payload_too_large");
+  r = client(robot).Put("/api/v1/doors/no_such_door", R"({"state": "open"})", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_GE(r->status, 400);
+  EXPECT_LT(r->status, 500);
+  EXPECT_EQ(body(r)["error"], "unknown_door") << r->body;
+  // Nothing of that reached the state file.
+  const CliRun s = cli({"log", "--json", "--state", state_});
+  EXPECT_EQ(s.out.find("door_one"), std::string::npos) << s.out;
+}
+
+TEST_F(ServeTest, UnknownPathIs404AndWrongMethod405AsJson) {
+  start();
+  auto r = client().Get("/api/v1/nothing");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 404);
+  EXPECT_EQ(body(r)["error"], "not_found");
+  r = client().Delete("/api/v1/health");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 405);
+  EXPECT_EQ(body(r)["error"], "method_not_allowed");
+  EXPECT_EQ(r->get_header_value("Allow"), "GET");
+}
+
+TEST_F(ServeTest, SigtermStopsCleanlyWithExit0) {
+  start();
+  ASSERT_TRUE(client().Get("/api/v1/health"));
+  EXPECT_EQ(server_->stop(SIGTERM), 0) << server_->err();
+  EXPECT_NE(server_->err().find("hestia: stopped"), std::string::npos);
+}
+
+TEST_F(ServeTest, SecondServerOnTheSameStateIsRefused) {
+  start();
+  Server second(dir_ / "cli", {"--state", state_});
+  EXPECT_EQ(second.wait_port(), 0);
+  EXPECT_EQ(second.wait_exit(), 1);
+  EXPECT_NE(second.err().find("already serves the state file " + state_), std::string::npos) << second.err();
+  // The first still answers.
+  const auto r = client().Get("/api/v1/health");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+}
+
+TEST_F(ServeTest, NonLoopbackListenNeedsInsecure) {
+  const CliRun r = cli({"serve", "--listen", "0.0.0.0:0", "--state", state_});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("not a loopback address"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--insecure"), std::string::npos) << r.err;
+}
+
+TEST_F(ServeTest, TokenCreatedOnceListedWithoutSecretRevokedIs401) {
+  const std::string t = token("tablet", "caretaker");
+  EXPECT_TRUE(std::regex_match(t, std::regex("[0-9a-f]{64}"))) << t;
+  EXPECT_NE(token("other", "viewer"), t);
+  const CliRun dup = cli({"token", "create", "tablet", "--role", "viewer", "--state", state_});
+  EXPECT_EQ(dup.code, 1);
+  EXPECT_NE(dup.err.find("exists already"), std::string::npos) << dup.err;
+
+  const CliRun l = cli({"token", "list", "--json", "--state", state_});
+  ASSERT_EQ(l.code, 0) << l.err;
+  EXPECT_EQ(l.out.find(t), std::string::npos);
+  const json list = json::parse(l.out)["tokens"];
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[1]["name"], "tablet");
+  EXPECT_EQ(list[1]["role"], "caretaker");
+  // Not even in the file: only the hash is kept.
+  EXPECT_EQ(slurp(state_ + ".tokens").find(t), std::string::npos);
+
+  start();
+  auto r = client(t).Get("/api/v1/doors");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  const CliRun rv = cli({"token", "revoke", "tablet", "--state", state_});
+  ASSERT_EQ(rv.code, 0) << rv.err;
+  r = client(t).Get("/api/v1/doors");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 401);
+  const CliRun again = cli({"token", "revoke", "tablet", "--state", state_});
+  EXPECT_EQ(again.code, 1);
+  EXPECT_NE(again.err.find("no token is named 'tablet'"), std::string::npos) << again.err;
+}
+
+}  // namespace
