@@ -123,6 +123,14 @@ class ServeTest : public hestia::testing::TempDirTest {
     return c;
   }
   static json body(const httplib::Result& r) { return r ? json::parse(r->body) : json(); }
+  // GET `path` with `token`, expecting `status`; the JSON body.
+  json get(const std::string& token, const std::string& path, int status) {
+    const auto r = client(token).Get(path);
+    EXPECT_TRUE(r) << "no answer to GET " << path;
+    if (!r) return json();
+    EXPECT_EQ(r->status, status) << r->body;
+    return body(r);
+  }
 
   std::string state_;
   std::unique_ptr<Server> server_;
@@ -169,10 +177,7 @@ TEST_F(ServeTest, RouteIsWhatTheCliPrints) {
 TEST_F(ServeTest, UnknownNodeIs400WithSuggestions) {
   const std::string viewer = token("tablet", "viewer");
   start();
-  const auto r = client(viewer).Get("/api/v1/route?from=kitchn&to=bedroom");
-  ASSERT_TRUE(r);
-  EXPECT_EQ(r->status, 400);
-  const json j = body(r);
+  const json j = get(viewer, "/api/v1/route?from=kitchn&to=bedroom", 400);
   EXPECT_EQ(j["error"], "unknown_node");
   EXPECT_NE(j["message"].get<std::string>().find("kitchn"), std::string::npos);
   EXPECT_EQ(j["suggestions"], json::array({"kitchen"}));
@@ -181,10 +186,7 @@ TEST_F(ServeTest, UnknownNodeIs400WithSuggestions) {
 TEST_F(ServeTest, NoRouteIs422NamingTheBlockingDoor) {
   const std::string viewer = token("tablet", "viewer");
   start();
-  const auto r = client(viewer).Get("/api/v1/route?from=kitchen&to=bedroom&closed=door_one");
-  ASSERT_TRUE(r);
-  EXPECT_EQ(r->status, 422);
-  const json j = body(r);
+  const json j = get(viewer, "/api/v1/route?from=kitchen&to=bedroom&closed=door_one", 422);
   EXPECT_EQ(j["error"], "no_route");
   EXPECT_EQ(j["from"], "kitchen");
   EXPECT_EQ(j["to"], "bedroom");
