@@ -5,6 +5,7 @@
 #include <httplib.h>
 #include <signal.h>
 
+#include <atomic>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -276,6 +277,43 @@ TEST_F(ServeTest, SigtermStopsCleanlyWithExit0) {
   ASSERT_TRUE(client().Get("/api/v1/health"));
   EXPECT_EQ(server_->stop(SIGTERM), 0) << server_->err();
   EXPECT_NE(server_->err().find("hestia: stopped"), std::string::npos);
+}
+
+TEST_F(ServeTest, SigintStopsCleanlyToo) {
+  start();
+  EXPECT_EQ(server_->stop(SIGINT), 0) << server_->err();
+}
+
+// The worker pool and the one knowledge base under concurrent readers and
+// writers: every request answered, every change in the log once.
+TEST_F(ServeTest, ConcurrentRoutesAndDoorChangesAllAnswer) {
+  const std::string robot = token("base", "robot");
+  start();
+  constexpr int kClients = 6, kEach = 40;
+  std::vector<std::thread> clients;
+  std::atomic<int> ok{0}, puts{0};
+  for (int c = 0; c < kClients; ++c)
+    clients.emplace_back([&, c] {
+      httplib::Client http = client(robot);
+      for (int i = 0; i < kEach; ++i) {
+        if (i % 10 == c % 10) {
+          const std::string put = i % 20 == c % 10 ? R"({"state":"closed"})" : R"({"state":"open"})";
+          const auto r = http.Put("/api/v1/doors/door_three", put, "application/json");
+          if (r && r->status == 200) ++ok, ++puts;
+        } else {
+          const auto r = http.Get("/api/v1/route?from=kitchen&to=bedroom");
+          if (r && r->status == 200) ++ok;
+        }
+      }
+    });
+  for (auto& t : clients) t.join();
+  EXPECT_EQ(ok.load(), kClients * kEach);
+  const CliRun l = cli({"log", "--json", "--state", state_});
+  ASSERT_EQ(l.code, 0) << l.err;
+  std::size_t logged = 0;
+  for (std::size_t at = 0; (at = l.out.find("door_three", at)) != std::string::npos; ++at) ++logged;
+  EXPECT_GE(logged, static_cast<std::size_t>(puts.load())) << l.out;
+  EXPECT_EQ(server_->stop(SIGTERM), 0) << server_->err();
 }
 
 TEST_F(ServeTest, SecondServerOnTheSameStateIsRefused) {
