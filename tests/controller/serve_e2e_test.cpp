@@ -3,7 +3,10 @@
 // httplib::Client, and the real CLI beside it on the same state file.
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 
 #include <atomic>
 #include <chrono>
@@ -277,6 +280,39 @@ TEST_F(ServeTest, SigtermStopsCleanlyWithExit0) {
   ASSERT_TRUE(client().Get("/api/v1/health"));
   EXPECT_EQ(server_->stop(SIGTERM), 0) << server_->err();
   EXPECT_NE(server_->err().find("hestia: stopped"), std::string::npos);
+}
+
+// A request under way when SIGTERM comes is finished and answered (and its
+// change kept) before the server exits 0: half its body is sent, then the
+// signal, then the rest.
+TEST_F(ServeTest, SigtermFinishesTheRequestInFlight) {
+  const std::string robot = token("base", "robot");
+  start();
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port_));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  const std::string payload = R"({"state":"closed"})";
+  const std::string head = "PUT /api/v1/doors/door_two HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer " +
+                           robot + "\r\nContent-Type: application/json\r\nConnection: close\r\nContent-Length: " +
+                           std::to_string(payload.size()) + "\r\n\r\n" + payload.substr(0, 5);
+  ASSERT_EQ(::send(fd, head.data(), head.size(), 0), static_cast<ssize_t>(head.size()));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the worker is reading the body
+  std::thread stopper([&] { EXPECT_EQ(server_->stop(SIGTERM), 0) << server_->err(); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string rest = payload.substr(5);
+  ASSERT_EQ(::send(fd, rest.data(), rest.size(), 0), static_cast<ssize_t>(rest.size()));
+  std::string answer;
+  char buf[4096];
+  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) answer.append(buf, static_cast<std::size_t>(n));
+  ::close(fd);
+  stopper.join();
+  EXPECT_EQ(answer.rfind("HTTP/1.1 200", 0), 0u) << answer;
+  const CliRun st = cli({"state", "--json", "--state", state_});
+  EXPECT_NE(st.out.find(R"({"door":"door_two","state":"closed")"), std::string::npos) << st.out;
 }
 
 TEST_F(ServeTest, SigintStopsCleanlyToo) {
