@@ -178,6 +178,34 @@ TEST_F(ServeTest, RouteIsWhatTheCliPrints) {
   EXPECT_EQ(body(r), json::parse(c.out));
 }
 
+// The endpoint x role table of docs/serve.md, walked whole.
+TEST_F(ServeTest, EveryEndpointAnswersEachRoleAsTheTableSays) {
+  const std::vector<std::string> roles{"", "viewer", "robot", "caretaker"};
+  std::vector<std::string> tokens{""};
+  for (std::size_t i = 1; i < roles.size(); ++i) tokens.push_back(token("t_" + roles[i], roles[i]));
+  start();
+  struct Row {
+    std::string method, path;
+    std::vector<int> status;  // none, viewer, robot, caretaker
+  };
+  const std::vector<Row> table{
+      {"GET", "/api/v1/health", {200, 200, 200, 200}},
+      {"GET", "/api/v1/route?from=kitchen&to=bedroom", {401, 200, 200, 200}},
+      {"GET", "/api/v1/doors", {401, 200, 200, 200}},
+      {"PUT", "/api/v1/doors/door_four", {401, 403, 200, 200}},
+      {"GET", "/api/v1/state", {401, 200, 200, 200}},
+  };
+  for (const auto& row : table)
+    for (std::size_t i = 0; i < roles.size(); ++i) {
+      httplib::Client c = client(tokens[i]);
+      const auto r = row.method == "GET" ? c.Get(row.path)
+                                         : c.Put(row.path, R"({"state":"unknown"})", "application/json");
+      ASSERT_TRUE(r) << row.method << " " << row.path;
+      EXPECT_EQ(r->status, row.status[i]) << row.method << " " << row.path << " as '" << roles[i] << "': " << r->body;
+      EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+    }
+}
+
 TEST_F(ServeTest, UnknownNodeIs400WithSuggestions) {
   const std::string viewer = token("tablet", "viewer");
   start();
