@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -543,7 +544,14 @@ TEST_F(Cli, TablesAlignByDisplayWidth) {
   const auto doors = lines_with(state.out, " closed ");
   ASSERT_EQ(doors.size(), 2u) << state.out;
   same_column(doors, {"closed", "closed"});
-  same_column(doors, {"Z", "Z"});  // the time after the source column
+  // The time after the source column (with a fraction of a second or not).
+  std::vector<std::string> times;
+  for (const auto& d : doors) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(d, m, std::regex(R"(\d{4}-\d\d-\d\dT[0-9:.]+Z)"))) << d;
+    times.push_back(m.str());
+  }
+  same_column(doors, times);
 
   Result log = hestia({"log", "--facts", facts, "--state", db});
   ASSERT_EQ(log.code, 0) << log.err;

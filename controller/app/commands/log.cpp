@@ -38,7 +38,7 @@ int cmd_log(const LogArgs& a, std::ostream& out, std::ostream& err) {
         list.push_back({{"seq", ev.seq}, {"time", iso_time(ev.time)}, {"kind", ev.kind}, {"subject", ev.subject},
                         {"detail", detail.is_discarded() ? json(ev.detail) : detail}});
       } else {
-        out << iso_time(ev.time) << "  #" << pad(std::to_string(ev.seq), 5) << pad(ev.kind, 16) << pad(ev.subject, 20)
+        out << pad(iso_time(ev.time), kIsoTimeWidth) << "  #" << pad(std::to_string(ev.seq), 5) << pad(ev.kind, 16) << pad(ev.subject, 20)
             << ev.detail << "\n";
       }
     }

@@ -377,11 +377,11 @@ int list(Command& c) {
     who.push_back(person_text(p["person"].get<std::string>(), p["name"].get<std::string>()));
     width = std::max(width, display_width(who.back()) + 2);
   }
-  c.out() << pad("person", width) << pad("samples", 9) << pad("enrolled", 22) << "room\n";
+  c.out() << pad("person", width) << pad("samples", 9) << pad("enrolled", kIsoTimeWidth + 2) << "room\n";
   for (std::size_t i = 0; i < people.size(); ++i) {
     const json& p = people[i];
     c.out() << pad(who[i], width) << pad(std::to_string(p["samples"].get<std::size_t>()), 9)
-            << pad(p["enrolled"].get<std::string>(), 22)
+            << pad(p["enrolled"].get<std::string>(), kIsoTimeWidth + 2)
             << (p["room"].is_null() ? "-" : p["room"].get<std::string>()) << "\n";
   }
   return kOk;

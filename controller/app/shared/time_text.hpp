@@ -2,6 +2,7 @@
 // application).
 #pragma once
 
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -15,6 +16,11 @@ namespace hestia::controller {
 // A time in JSON: iso_time(t), or null for t <= 0, which the rules and the
 // store use for "never" (a door nobody set).
 nlohmann::ordered_json time_json(double t);
+
+// The widest text iso_time() writes (to the millisecond,
+// 2026-12-13T16:50:00.125Z): a table column of times is this wide, so that
+// the columns after it line up whether a time has a fraction or not.
+inline constexpr std::size_t kIsoTimeWidth = 24;
 
 // Parses a time given by a user: seconds since the epoch ("1765650000"),
 // ISO 8601 in UTC ("2026-12-13", "2026-12-13T16:50", "...:30Z", with a
