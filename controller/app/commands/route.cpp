@@ -13,12 +13,6 @@ namespace hestia::controller::commands::route {
 namespace {
 using kb::Value;
 
-Value atom_list(const std::vector<std::string>& xs) {
-  std::vector<Value> items;
-  for (const auto& x : xs) items.push_back(Value::atom(x));
-  return Value::list(std::move(items));
-}
-
 struct RouteArgs {
   KbOptions kb;
   std::string from, to;
@@ -30,11 +24,7 @@ struct RouteArgs {
 int cmd_route(const RouteArgs& a, std::ostream& out, std::ostream& err) {
   Command c(a.kb, out, err);
   kb::Engine& e = c.kb().engine();
-  std::vector<Value> opts{Value::compound("closed", {atom_list(a.closed)}),
-                          Value::compound("unknown_doors", {Value::atom(a.unknown_doors)})};
-  if (a.unknown_penalty) opts.push_back(Value::compound("unknown_door_penalty", {Value::real(*a.unknown_penalty)}));
-  if (!a.avoid.empty()) opts.push_back(Value::compound("avoid", {atom_list(a.avoid)}));
-  const RouteAnswer r = find_route(e, a.from, a.to, Value::list(opts));
+  const RouteAnswer r = find_route(e, a.from, a.to, route_options(a.closed, a.unknown_doors, a.avoid, a.unknown_penalty));
   if (c.json_mode()) out << r.to_json().dump() << "\n";
   if (!r.found) {
     if (r.blocked_by.empty() && r.hazards.empty() && !a.avoid.empty() &&

@@ -135,12 +135,6 @@ std::vector<std::string> split_commas(const std::string& s) {
   return out;
 }
 
-Value atom_list(const std::vector<std::string>& xs) {
-  std::vector<Value> items;
-  for (const auto& x : xs) items.push_back(Value::atom(x));
-  return Value::list(std::move(items));
-}
-
 class Service {
  public:
   Service(kb::KnowledgeBase& kb, TokenStore& tokens, std::string house)
@@ -246,10 +240,7 @@ class Service {
       return send_error(res, 400, "usage", "unknown_doors must be allow or forbid, not '" + unknown + "'");
     const auto closed = split_commas(req.get_param_value("closed"));
     const auto avoid = split_commas(req.get_param_value("avoid"));
-    std::vector<Value> opts{Value::compound("closed", {atom_list(closed)}),
-                            Value::compound("unknown_doors", {Value::atom(unknown)})};
-    if (!avoid.empty()) opts.push_back(Value::compound("avoid", {atom_list(avoid)}));
-    const RouteAnswer r = find_route(kb_.engine(), from, to, Value::list(opts));
+    const RouteAnswer r = find_route(kb_.engine(), from, to, route_options(closed, unknown, avoid));
     if (r.found) return send_json(res, 200, r.to_json());
     json body{{"error", "no_route"},
               {"message", r.no_route_message(r.blocked_by.empty()       ? ""

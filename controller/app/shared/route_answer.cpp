@@ -17,6 +17,21 @@ std::string action_phrase(const std::string& a) {
   return a;
 }
 
+Value atom_list(const std::vector<std::string>& names) {
+  std::vector<Value> items;
+  for (const auto& n : names) items.push_back(Value::atom(n));
+  return Value::list(std::move(items));
+}
+
+Value route_options(const std::vector<std::string>& closed, const std::string& unknown_doors,
+                    const std::vector<std::string>& avoid, std::optional<double> unknown_door_penalty) {
+  std::vector<Value> opts{Value::compound("closed", {atom_list(closed)}),
+                          Value::compound("unknown_doors", {Value::atom(unknown_doors)})};
+  if (unknown_door_penalty) opts.push_back(Value::compound("unknown_door_penalty", {Value::real(*unknown_door_penalty)}));
+  if (!avoid.empty()) opts.push_back(Value::compound("avoid", {atom_list(avoid)}));
+  return Value::list(std::move(opts));
+}
+
 RouteAnswer find_route(kb::Engine& e, const std::string& from, const std::string& to, const Value& options) {
   RouteAnswer r;
   r.from = from;

@@ -5,6 +5,7 @@
 #include <iosfwd>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <optional>
 #include <vector>
 
 #include "hestia/controller/route.hpp"
@@ -45,6 +46,15 @@ struct RouteAnswer {
 // a list of route options as Values. Throws kb::PrologError (unknown names).
 RouteAnswer find_route(kb::Engine& engine, const std::string& from, const std::string& to,
                        const kb::Value& options = kb::Value::list({}));
+
+// Names as a Prolog list of atoms ([door_one, door_two]).
+kb::Value atom_list(const std::vector<std::string>& names);
+
+// The options of route/4 that `hestia route` and GET /api/v1/route take:
+// closed(Doors), unknown_doors(allow|forbid), then avoid(Nodes) if any and
+// unknown_door_penalty(P) if given, as one list for find_route().
+kb::Value route_options(const std::vector<std::string>& closed, const std::string& unknown_doors,
+                        const std::vector<std::string>& avoid, std::optional<double> unknown_door_penalty = {});
 
 // What the robot does for a Table 4.1 action: cd, fc.
 std::string action_phrase(const std::string& action);
