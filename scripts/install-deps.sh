@@ -20,6 +20,8 @@ PACKAGES=(
   libcpp-httplib-dev libsodium-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the check that hestia serve's answers match its OpenAPI schemas (tests/controller/serve_openapi_test.py)
+  python3 python3-jsonschema
   # the .deb smoke test (scripts/deb-smoke.sh): a fresh Debian 12 root
   debootstrap
 )

@@ -23,7 +23,7 @@ add_library(hestia_app STATIC
   dispatch.cpp ${HESTIA_LIGHT_COMMANDS}
   shared/command.cpp shared/errors.cpp shared/route_answer.cpp shared/time_text.cpp shared/json_value.cpp
   shared/house_test_run.cpp shared/play_script.cpp shared/hazard_shapes.cpp shared/text_width.cpp
-  shared/state_json.cpp console/console.cpp console/console_edit.cpp serve/server.cpp serve/tokens.cpp)
+  shared/state_json.cpp shared/answers.cpp shared/split.cpp shared/temp_dir.cpp console/console.cpp console/console_edit.cpp serve/server.cpp serve/tokens.cpp)
 target_include_directories(hestia_app PUBLIC ${HESTIA_APP_INCLUDES})
 target_link_libraries(hestia_app
   PUBLIC hestia::controller hestia::kb
@@ -38,6 +38,13 @@ pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(LIBSODIUM REQUIRED IMPORTED_TARGET libsodium)
 find_package(SQLite3 REQUIRED)
 target_link_libraries(hestia_app PRIVATE PkgConfig::CPPHTTPLIB PkgConfig::LIBSODIUM SQLite::SQLite3)
+# GET /api/v1/openapi.json: serve/openapi.json embedded as a string at build
+# time (a change to it re-runs CMake, which writes the source again).
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/serve/openapi.json HESTIA_OPENAPI_TEXT)
+configure_file(serve/openapi.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/serve/openapi.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/serve/openapi.json)
+target_sources(hestia_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/serve/openapi.cpp serve/endpoints.cpp)
+target_include_directories(hestia_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/serve)
 
 # Every file that registers options includes CLI11 (header-only, seconds per
 # translation unit): each target compiles its registering files as one unit.

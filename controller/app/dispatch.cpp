@@ -18,6 +18,7 @@
 #include "cli.hpp"
 #include "command.hpp"
 #include "errors.hpp"
+#include "split.hpp"
 #include "heavy.hpp"
 #include "subcommand.hpp"
 
@@ -198,13 +199,6 @@ std::optional<UsageError> unknown_top_command(const CLI::App& app, int argc, con
   if (w.empty() || w[0] == '-') return std::nullopt;
   if (!app.get_subcommands([&](const CLI::App* s) { return s->check_name(w); }).empty()) return std::nullopt;
   return unknown_command(&app, w);
-}
-
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> parts;
-  std::stringstream s(text);
-  for (std::string item; std::getline(s, item, sep);) parts.push_back(item);
-  return parts;
 }
 
 std::string join(const std::vector<std::string>& xs, const std::string& sep) {

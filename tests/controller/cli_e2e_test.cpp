@@ -128,7 +128,9 @@ TEST_F(Cli, NoRouteExitsTwoWithBlockers) {
   Result r = hestia({"route", "living_room", "kitchen", "--closed", "door_one", "--json"});
   EXPECT_EQ(r.code, 2);
   json j = json::parse(r.out);
-  EXPECT_EQ(j, json::parse(R"({"error":"no_route","from":"living_room","to":"kitchen","blocked_by":["door_one"]})"));
+  // The one no-route object, as GET /api/v1/route answers it too.
+  EXPECT_EQ(j, json::parse(R"({"error":"no_route","message":"no route from living_room to kitchen: blocked by door door_one; opening it gives a route",
+      "from":"living_room","to":"kitchen","blocked_by":["door_one"]})"));
   EXPECT_NE(r.err.find("blocked by door door_one"), std::string::npos) << r.err;
 }
 
@@ -138,8 +140,9 @@ TEST_F(Cli, NoRouteBecauseOfAnObservedHazardNamesIt) {
   const fs::path db = state_with_corridor_hazard("wet", "spill");
   Result r = hestia({"route", "kitchen", "bedroom", "--state", db.string(), "--json"});
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_EQ(json::parse(r.out), json::parse(R"({"error":"no_route","from":"kitchen","to":"bedroom","blocked_by":[],
-      "hazards":[{"id":"wet","kind":"spill","room":"corridor"}]})"));
+  EXPECT_EQ(json::parse(r.out), json::parse(R"({"error":"no_route",
+      "message":"no route from kitchen to bedroom: blocked by the hazard wet (spill) in corridor, which routes keep out of",
+      "from":"kitchen","to":"bedroom","blocked_by":[],"hazards":[{"id":"wet","kind":"spill","room":"corridor"}]})"));
   Result t = hestia({"route", "kitchen", "bedroom", "--state", db.string()});
   EXPECT_EQ(t.code, 2);
   EXPECT_NE(t.err.find("no route from kitchen to bedroom: blocked by the hazard wet (spill) in corridor"),

@@ -109,6 +109,41 @@ TEST(ErrorReport, UnknownNameWithSuggestions) {
   EXPECT_EQ(r.body["suggestions"], hc::json::array({"kitchen"}));
 }
 
+// The service (Surface::Http): a node named in a request's parameters that
+// the house lacks is the client's bad request, 400; other kinds stay 404
+// (a door in the path, /doors/{door}, is a missing resource).
+TEST(ErrorReport, UnknownNodeIs400OverHttpOtherKinds404) {
+  hc::ErrorContext http;
+  http.surface = hc::Surface::Http;
+  const auto node = report(prolog(Value::compound("existence_error", {Value::atom("node"), Value::atom("x")})), http);
+  EXPECT_EQ(node.code, "unknown_node");
+  EXPECT_EQ(node.http_status, 400);
+  EXPECT_EQ(node.hint, "POST /api/v1/query {\"goal\": \"node(N)\"} lists the known ones");
+  EXPECT_EQ(report(prolog(Value::compound("existence_error", {Value::atom("door"), Value::atom("x")})), http).http_status,
+            404);
+  EXPECT_EQ(report(prolog(Value::compound("existence_error", {Value::atom("node"), Value::atom("x")}))).http_status, 404);
+}
+
+// A request the service refuses itself is one more typed error.
+TEST(ErrorReport, RequestErrorKeepsItsStatus) {
+  const auto r = report(hc::RequestError(405, "method_not_allowed", "DELETE is not allowed on /x", "it answers GET"));
+  EXPECT_EQ(r.http_status, 405);
+  EXPECT_EQ(r.body, hc::json::parse(R"({"error":"method_not_allowed","message":"DELETE is not allowed on /x",
+                                        "hint":"it answers GET"})"));
+}
+
+// A goal's syntax error names where reading stopped.
+TEST(ErrorReport, SyntaxErrorNamesItsPosition) {
+  const kb::PrologError e("Syntax error: Operator expected",
+                          Value::compound("error", {Value::compound("syntax_error", {Value::atom("operator_expected")}),
+                                                    Value::compound("string", {Value::string("door(D . "),
+                                                                               Value::integer(6)})}));
+  const auto r = report(e);
+  EXPECT_EQ(r.http_status, 400);
+  EXPECT_EQ(r.body["syntax"], "operator_expected");
+  EXPECT_EQ(r.body["position"], 6);
+}
+
 TEST(ErrorReport, UnknownNameWithoutSuggestionsSaysHowToList) {
   const auto cli = report(prolog(Value::compound("existence_error", {Value::atom("door"), Value::atom("zzz")})));
   EXPECT_EQ(cli.message, "unknown door 'zzz'");

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "answers.hpp"
 #include "command.hpp"
 #include "subcommand.hpp"
 
@@ -29,16 +30,12 @@ int cmd_check(const CheckArgs& a, std::ostream& out, std::ostream& err) {
   }
   const auto diags = kb::Engine::instance().check_facts(files);
   std::size_t errors = 0, notes = 0;
-  json list = json::array();
   for (const auto& d : diags) {
     if (d.severity == kb::Diagnostic::Severity::Error) ++errors;
     if (d.severity == kb::Diagnostic::Severity::Note) ++notes;
-    if (a.json)
-      list.push_back(diagnostic_json(d));
-    else
-      out << d.to_string() << "\n";
+    if (!a.json) out << d.to_string() << "\n";
   }
-  if (a.json) out << list.dump() << "\n";
+  if (a.json) out << diagnostics_json(diags).dump() << "\n";
   const std::size_t warnings = diags.size() - errors - notes;
   err << files.size() << (files.size() == 1 ? " file" : " files") << " checked: " << errors
       << (errors == 1 ? " error" : " errors") << ", " << warnings << (warnings == 1 ? " warning" : " warnings");

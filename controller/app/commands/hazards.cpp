@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "answers.hpp"
 #include "command.hpp"
 #include "hestia/kb/api.hpp"
 #include "subcommand.hpp"
@@ -28,46 +29,11 @@ struct HazardsArgs {
 
 }  // namespace
 
-using kb::Value;
-
 int cmd_hazards(const HazardsArgs& a, std::ostream& out, std::ostream& err) {
   Command c(a.kb, out, err);
   kb::KnowledgeBase& kb = c.kb(/*writes=*/a.expire);
-  kb::Engine& e = kb.engine();
-  const double now = kb::KnowledgeBase::now();
-  const Value opts = a.ttl >= 0 ? Value::list({Value::compound("ttl", {Value::real(a.ttl)})}) : Value::list({});
-  json list = json::array();
-  for (const auto& z : kb::api::marked_hazards(e)) {
-    json j = marked_hazard_json(z.id, z.kind, z.room, z.shape);
-    j["age_s"] = nullptr;
-    j["status"] = "marked";
-    j["expires_in_s"] = nullptr;
-    list.push_back(j);
-  }
-  if (const kb::StateStore* store = kb.store()) {
-    for (const kb::HazardRecord& h : store->hazards()) {
-      json j = observed_hazard_json(h);
-      j["age_s"] = now - h.time;
-      std::string status = "not_loaded";  // kept in the store, refused by the facts (see warnings)
-      json left = nullptr;
-      if (const auto st = kb::api::hazard_status(e, h.id, h.time, now, opts)) {
-        const Value& v = *st;
-        if (v.is_atom()) {
-          status = v.as_atom();
-        } else {
-          status = "live";
-          left = v.args().at(0).as_double();
-        }
-      }
-      if (status == "expired" && a.expire) {
-        kb.remove_hazard(h.id, "expiry", now);
-        status = "removed";
-      }
-      j["status"] = status;
-      j["expires_in_s"] = left;
-      list.push_back(j);
-    }
-  }
+  const json list = hazards_json(kb, kb::KnowledgeBase::now(), a.ttl >= 0 ? std::optional<double>(a.ttl) : std::nullopt,
+                                 a.expire);
   if (c.json_mode()) {
     out << list.dump() << "\n";
     return kOk;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "answers.hpp"
 #include "command.hpp"
 #include "text_width.hpp"
 #include "time_text.hpp"
@@ -30,20 +31,14 @@ int cmd_log(const LogArgs& a, std::ostream& out, std::ostream& err) {
     }
   }
   const kb::StateStore* store = c.kb().store();
-  json list = json::array();
-  if (store) {
-    for (const kb::Event& ev : store->events(since, a.limit)) {
-      json detail = json::parse(ev.detail, nullptr, /*allow_exceptions=*/false);
-      if (c.json_mode()) {
-        list.push_back({{"seq", ev.seq}, {"time", iso_time(ev.time)}, {"kind", ev.kind}, {"subject", ev.subject},
-                        {"detail", detail.is_discarded() ? json(ev.detail) : detail}});
-      } else {
-        out << pad(iso_time(ev.time), kIsoTimeWidth) << "  #" << pad(std::to_string(ev.seq), 5) << pad(ev.kind, 16) << pad(ev.subject, 20)
-            << ev.detail << "\n";
-      }
-    }
+  if (c.json_mode()) {
+    out << log_json(store, since, a.limit).dump() << "\n";
+    return kOk;
   }
-  if (c.json_mode()) out << list.dump() << "\n";
+  if (store)
+    for (const kb::Event& ev : store->events(since, a.limit))
+      out << pad(iso_time(ev.time), kIsoTimeWidth) << "  #" << pad(std::to_string(ev.seq), 5) << pad(ev.kind, 16)
+          << pad(ev.subject, 20) << ev.detail << "\n";
   return kOk;
 }
 

@@ -22,6 +22,7 @@
 #include <regex>
 #include <set>
 
+#include "answers.hpp"
 #include "hestia/perception/people/detect.hpp"
 #include "hestia/perception/people/features.hpp"
 #include "hestia/perception/people/recognizer.hpp"
@@ -72,15 +73,6 @@ namespace {
 
 // Each known person's display name: as the facts declare it
 // (person(maria, "María")), else as enrolled (--name), else the id.
-std::map<std::string, std::string> display_names(Command& c) {
-  std::map<std::string, std::string> names;
-  kb::KnowledgeBase& kb = c.kb();
-  if (const kb::StateStore* store = kb.store())
-    for (const auto& pr : store->persons()) names[pr.id] = pr.name;
-  for (const auto& [id, name] : kb::api::people(kb.engine())) names[id] = name;
-  return names;
-}
-
 // "María (maria)", or the id alone when the name is the id.
 std::string person_text(const std::string& id, const std::string& name) {
   return name.empty() || name == id ? id : name + " (" + id + ")";
@@ -303,7 +295,7 @@ int identify(Command& c, const PeopleArgs& a) {
                : "; enrol people first: hestia people enroll NAME IMAGE...";
     throw NoAnswer("nobody_enrolled", m);
   }
-  std::map<std::string, std::string> names = display_names(c);
+  std::map<std::string, std::string> names = display_names(c.kb());
   std::set<std::string> seen;
   std::size_t faces = 0;
   for (const auto& file : a.images) {
@@ -346,23 +338,7 @@ int identify(Command& c, const PeopleArgs& a) {
 }
 
 int list(Command& c) {
-  kb::KnowledgeBase& kb = c.kb();
-  json people = json::array();
-  if (const kb::StateStore* store = kb.store()) {
-    const std::map<std::string, std::string> names = display_names(c);
-    std::map<std::string, std::set<std::string>> extractors;
-    for (const auto& s : store->person_samples()) extractors[s.person].insert(s.extractor);
-    for (const auto& p : store->persons()) {
-      json where = nullptr;
-      if (auto l = kb::api::person_location(kb.engine(), p.id)) where = l->room;
-      people.push_back({{"person", p.id},
-                        {"name", names.at(p.id)},
-                        {"samples", p.samples},
-                        {"extractors", extractors[p.id]},
-                        {"enrolled", iso_time(p.time)},
-                        {"room", where}});
-    }
-  }
+  const json people = people_json(c.kb());
   if (c.json_mode()) {
     c.out() << people.dump() << "\n";
     return kOk;

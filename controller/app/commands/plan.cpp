@@ -44,10 +44,7 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
   std::vector<std::string> path;
   const RouteAnswer r = find_route(e, a.from, a.to);
   if (!r.found) {
-    c.err() << "hestia: "
-            << r.no_route_message(r.blocked_by.size() > 1 ? "; opening them gives a route"
-                                                          : "; opening it gives a route")
-            << "\n";
+    c.err() << "hestia: " << r.no_route_text() << "\n";
     if (c.json_mode()) out << r.to_json().dump() << "\n";
     return kNoAnswer;
   }

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "command.hpp"
-#include "json_value.hpp"
+#include "answers.hpp"
 #include "subcommand.hpp"
 
 namespace hestia::controller::commands::query {
@@ -13,42 +13,27 @@ namespace {
 struct QueryArgs {
   KbOptions kb;
   std::string goal;
-  double time_limit = 2.0;
-  std::int64_t inferences = 10'000'000;
-  std::size_t max_solutions = 1000;
+  double time_limit = kQuerySeconds;
+  std::int64_t inferences = kQueryInferences;
+  std::size_t max_solutions = kQueryMaxSolutions;
 };
 
 int cmd_query(const QueryArgs& a, std::ostream& out, std::ostream& err) {
   Command c(a.kb, out, err);
   kb::Engine& e = c.kb().engine();
-  kb::QueryLimits limits{a.time_limit, a.inferences, true};
-  json answers = json::array();
-  std::size_t count = 0;
-  bool truncated = false;
-  try {
-    kb::Query q = e.query(a.goal, {}, limits);
-    while (auto sol = q.next()) {
-      ++count;
-      json obj = json::object();
+  const kb::QueryLimits limits{a.time_limit, a.inferences, true};
+  const QuerySolutions sols = run_query(e, a.goal, limits, a.max_solutions);
+  if (c.json_mode()) {
+    out << sols.to_json().dump() << "\n";
+  } else {
+    for (const auto& row : sols.rows) {
       std::string line;
-      for (const auto& [name, value] : sol->bindings()) {
-        obj[name] = to_json(value);
-        line += (line.empty() ? "" : ",\n") + name + " = " + value.to_prolog();
-      }
-      if (c.json_mode())
-        answers.push_back(std::move(obj));
-      else
-        out << (line.empty() ? "true" : line) << ".\n";
-      if (count >= a.max_solutions) {
-        truncated = true;
-        break;
-      }
+      for (const auto& [name, value] : row) line += (line.empty() ? "" : ",\n") + name + " = " + value.to_prolog();
+      out << (line.empty() ? "true" : line) << ".\n";
     }
-  } catch (const kb::PrologError& pe) {
-    throw LimitedGoalError(pe, limits);  // its report names the limits that stopped it
   }
-  if (truncated) err << "hestia: stopped after " << a.max_solutions << " solutions (--max-solutions)\n";
-  if (c.json_mode()) out << answers.dump() << "\n";
+  if (sols.truncated) err << "hestia: stopped after " << a.max_solutions << " solutions (--max-solutions)\n";
+  const std::size_t count = sols.rows.size();
   if (count == 0) {
     if (!c.json_mode()) out << "false.\n";
     return kNoAnswer;

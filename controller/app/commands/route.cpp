@@ -35,9 +35,7 @@ int cmd_route(const RouteArgs& a, std::ostream& out, std::ostream& err) {
           << ": every way passes through it; route without --avoid to see it\n";
       return kNoAnswer;
     }
-    err << "hestia: "
-        << r.no_route_message(r.blocked_by.size() > 1 ? "; opening them gives a route" : "; opening it gives a route")
-        << "\n";
+    err << "hestia: " << r.no_route_text() << "\n";
     return kNoAnswer;
   }
   if (!c.json_mode()) r.print_steps(out);

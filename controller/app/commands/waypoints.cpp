@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "answers.hpp"
 #include "command.hpp"
 #include "hestia/controller/route.hpp"
 #include "hestia/kb/api.hpp"
@@ -13,8 +14,6 @@
 
 namespace hestia::controller::commands::waypoints {
 namespace {
-
-using kb::Value;
 
 struct WaypointArgs {
   KbOptions kb;
@@ -28,27 +27,9 @@ int cmd_waypoints(const WaypointArgs& a, std::ostream& out, std::ostream& err) {
   if (c.json_mode() && a.format == "yaml")
     throw UsageError("--json and --format yaml disagree; use one");
   const bool as_json = c.json_mode() || a.format == "json";
-  kb::Engine& e = c.kb().engine();
-  // A node without waypoint/4 is existence_error(waypoint, Node): the
-  // boundary reports it as no_waypoint (errors.hpp).
-  const std::optional<Value> sol = kb::api::route_poses(e, a.from, a.to);
-  if (!sol)
-    throw NoAnswer("no_route", "no route from " + a.from + " to " + a.to,
-                   "`hestia route " + a.from + " " + a.to + "` tells which doors block it",
-                   {{"from", a.from}, {"to", a.to}});
-  struct Pose {
-    std::string node;
-    double x, y, yaw;
-  };
-  std::vector<Pose> poses;
-  for (const Value& p : sol->as_list()) {
-    const auto& args = p.args();
-    poses.push_back({args.at(0).as_atom(), args.at(1).as_double(), args.at(2).as_double(), args.at(3).as_double()});
-  }
+  const std::vector<Target> poses = route_targets(c.kb().engine(), a.from, a.to);
   if (as_json) {
-    std::vector<Target> targets;  // the one waypoints object (route.hpp), as `hestia run` prints it
-    for (const auto& p : poses) targets.push_back({p.node, {p.x, p.y, p.yaw}});
-    out << waypoints_json(a.from, a.to, targets).dump() << "\n";
+    out << waypoints_json(a.from, a.to, poses).dump() << "\n";  // the one waypoints object (route.hpp)
     return kOk;
   }
   YAML::Emitter y;
@@ -57,15 +38,16 @@ int cmd_waypoints(const WaypointArgs& a, std::ostream& out, std::ostream& err) {
   y << YAML::Key << "waypoints" << YAML::Value << YAML::BeginSeq;
   for (const auto& p : poses) {
     y << YAML::BeginMap;
+    const double x = p.pose.x, yy = p.pose.y, yaw = p.pose.yaw;
     y << YAML::Key << "node" << YAML::Value << p.node;
     y << YAML::Key << "header" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "frame_id"
       << YAML::Value << "map" << YAML::EndMap;
     y << YAML::Key << "pose" << YAML::Value << YAML::BeginMap;
     y << YAML::Key << "position" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "x" << YAML::Value
-      << p.x << YAML::Key << "y" << YAML::Value << p.y << YAML::Key << "z" << YAML::Value << 0.0 << YAML::EndMap;
+      << x << YAML::Key << "y" << YAML::Value << yy << YAML::Key << "z" << YAML::Value << 0.0 << YAML::EndMap;
     y << YAML::Key << "orientation" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "x"
       << YAML::Value << 0.0 << YAML::Key << "y" << YAML::Value << 0.0 << YAML::Key << "z" << YAML::Value
-      << std::sin(p.yaw / 2) << YAML::Key << "w" << YAML::Value << std::cos(p.yaw / 2) << YAML::EndMap;
+      << std::sin(yaw / 2) << YAML::Key << "w" << YAML::Value << std::cos(yaw / 2) << YAML::EndMap;
     y << YAML::EndMap << YAML::EndMap;
   }
   y << YAML::EndSeq << YAML::EndMap;

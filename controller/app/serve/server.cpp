@@ -19,8 +19,11 @@
 #include <sstream>
 #include <thread>
 
+#include "endpoints.hpp"
 #include "errors.hpp"
+#include "openapi.hpp"
 #include "route_answer.hpp"
+#include "split.hpp"
 #include "state_json.hpp"
 #include "time_text.hpp"
 #include "tokens.hpp"
@@ -95,18 +98,11 @@ class ServeLock {
   int fd_ = -1;
 };
 
-void send_json(httplib::Response& res, int status, const json& body) {
-  res.status = status;
-  res.set_content(body.dump() + "\n", "application/json");
-}
-
 void send_error(httplib::Response& res, const ErrorReport& r) { send_json(res, r.http_status, r.body); }
 
-void send_error(httplib::Response& res, int status, const std::string& code, const std::string& message,
-                const std::string& hint = {}) {
-  json body{{"error", code}, {"message", message}};
-  if (!hint.empty()) body["hint"] = hint;
-  send_json(res, status, body);
+// The service's own refusals go through the one error boundary too.
+void send_error(httplib::Response& res, const RequestError& e) {
+  send_error(res, report_error(std::make_exception_ptr(e), engine_error_context(Surface::Http)));
 }
 
 // The routes, for 405 versus 404: a path pattern (httplib's regex syntax)
@@ -123,22 +119,27 @@ const std::vector<RouteSpec>& route_specs() {
       {"/api/v1/doors", {"GET"}},
       {"/api/v1/doors/[^/]+", {"PUT"}},
       {"/api/v1/state", {"GET"}},
+      {"/api/v1/waypoints", {"GET"}},
+      {"/api/v1/hazards", {"GET", "POST"}},
+      {"/api/v1/hazards/[^/]+", {"DELETE"}},
+      {"/api/v1/people", {"GET"}},
+      {"/api/v1/log", {"GET"}},
+      {"/api/v1/query", {"POST"}},
+      {"/api/v1/facts/check", {"POST"}},
+      {"/api/v1/tests", {"POST"}},
+      {"/api/v1/openapi.json", {"GET"}},
   };
   return specs;
 }
 
-std::vector<std::string> split_commas(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 class Service {
  public:
-  Service(kb::KnowledgeBase& kb, TokenStore& tokens, std::string house)
-      : kb_(kb), tokens_(tokens), house_(std::move(house)), started_(std::chrono::steady_clock::now()) {}
+  Service(kb::KnowledgeBase& kb, TokenStore& tokens, std::string house, std::vector<std::filesystem::path> facts)
+      : kb_(kb),
+        tokens_(tokens),
+        house_(std::move(house)),
+        started_(std::chrono::steady_clock::now()),
+        here_{kb, std::move(facts)} {}
 
   void install(httplib::Server& s) {
     s.Get("/api/v1/health", [this](const httplib::Request&, httplib::Response& res) { health(res); });
@@ -150,6 +151,7 @@ class Service {
                                                                    const TokenInfo& t) { put_door(q, r, t); }));
     s.Get("/api/v1/state", guarded(Role::Viewer, [this](const httplib::Request&, httplib::Response& r,
                                                          const TokenInfo&) { send_json(r, 200, state_json(kb_)); }));
+    install_endpoints(s);
     // A known path with another method: 405 with Allow, registered for
     // every method httplib routes, so it never falls through to a 404.
     for (const auto& spec : route_specs()) {
@@ -157,7 +159,8 @@ class Service {
       for (const auto& m : spec.methods) allow += (allow.empty() ? "" : ", ") + m;
       auto refuse = [allow](const httplib::Request& req, httplib::Response& res) {
         res.set_header("Allow", allow);
-        send_error(res, 405, "method_not_allowed", req.method + " is not allowed on " + req.path, "it answers " + allow);
+        send_error(res, RequestError(405, "method_not_allowed", req.method + " is not allowed on " + req.path,
+                                     "it answers " + allow));
       };
       auto has = [&](const char* m) { return std::find(spec.methods.begin(), spec.methods.end(), m) != spec.methods.end(); };
       if (!has("GET")) s.Get(spec.pattern, refuse);
@@ -170,11 +173,32 @@ class Service {
     // 414...) gets the JSON error body; never httplib's HTML-less default.
     s.set_error_handler([](const httplib::Request& req, httplib::Response& res) { fill_error(req, res); });
     s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr e) {
-      send_error(res, report_error(e, engine_error_context(Surface::Cli)));
+      send_error(res, report_error(e, engine_error_context(Surface::Http)));
     });
   }
 
  private:
+  // The endpoints of endpoints.hpp, each with the least role it needs.
+  void install_endpoints(httplib::Server& s) {
+    using namespace endpoints;
+    using Q = const httplib::Request&;
+    using R = httplib::Response&;
+    using T = const TokenInfo&;
+    s.Get("/api/v1/openapi.json", [](Q, R r) { send_json(r, 200, json::parse(openapi_text())); });
+    s.Get("/api/v1/waypoints", guarded(Role::Viewer, [this](Q q, R r, T) { waypoints(here_, q, r); }));
+    s.Get("/api/v1/hazards", guarded(Role::Viewer, [this](Q q, R r, T) { hazards(here_, q, r); }));
+    s.Post("/api/v1/hazards", guarded(Role::Robot, [this](Q q, R r, T t) { post_hazard(here_, q, r, t); }));
+    s.Delete(R"(/api/v1/hazards/([^/]+))",
+             guarded(Role::Caretaker, [this](Q q, R r, T t) { delete_hazard(here_, q, r, t); }));
+    // A viewer (and the robot) sees who is enrolled, not their face samples.
+    s.Get("/api/v1/people",
+          guarded(Role::Viewer, [this](Q, R r, T t) { people(here_, r, rank(t.role) >= rank(Role::Caretaker)); }));
+    s.Get("/api/v1/log", guarded(Role::Viewer, [this](Q q, R r, T) { log(here_, q, r); }));
+    s.Post("/api/v1/query", guarded(Role::Viewer, [this](Q q, R r, T) { query(here_, q, r); }));
+    s.Post("/api/v1/facts/check", guarded(Role::Viewer, [this](Q q, R r, T) { check_facts(here_, q, r); }));
+    s.Post("/api/v1/tests", guarded(Role::Viewer, [this](Q, R r, T) { tests(here_, r); }));
+  }
+
   using Guarded = std::function<void(const httplib::Request&, httplib::Response&, const TokenInfo&)>;
 
   static int rank(Role r) { return r == Role::Viewer ? 0 : r == Role::Robot ? 1 : 2; }
@@ -188,26 +212,22 @@ class Service {
         const std::string prefix = "Bearer ";
         if (auth.compare(0, prefix.size(), prefix) != 0) {
           res.set_header("WWW-Authenticate", "Bearer");
-          return send_error(res, 401, "unauthorized", "this endpoint needs an Authorization: Bearer TOKEN header",
-                            "make a token with `hestia token create NAME --role viewer`");
+          throw RequestError(401, "unauthorized", "this endpoint needs an Authorization: Bearer TOKEN header",
+                             "make a token with `hestia token create NAME --role viewer`");
         }
         const std::optional<TokenInfo> who = tokens_.check(auth.substr(prefix.size()));
         if (!who) {
           res.set_header("WWW-Authenticate", "Bearer error=\"invalid_token\"");
-          return send_error(res, 401, "unauthorized", "the bearer token is unknown or revoked",
-                            "`hestia token list` names the tokens that exist");
+          throw RequestError(401, "unauthorized", "the bearer token is unknown or revoked",
+                             "`hestia token list` names the tokens that exist");
         }
         if (rank(who->role) < rank(least))
-          return send_error(res, 403, "forbidden",
-                            std::string("token '") + who->name + "' has role " + role_name(who->role) + "; " +
-                                req.method + " " + req.path + " needs role " + role_name(least) + " or higher");
+          throw RequestError(403, "forbidden",
+                             std::string("token '") + who->name + "' has role " + role_name(who->role) + "; " +
+                                 req.method + " " + req.path + " needs role " + role_name(least) + " or higher");
         h(req, res, *who);
       } catch (...) {
-        ErrorReport r = report_error(std::current_exception(), engine_error_context(Surface::Cli));
-        // A name the client got wrong in its query is a bad request, as
-        // the API promises (docs/serve.md), not a missing resource.
-        if (r.code == "unknown_node") r.http_status = 400;
-        send_error(res, r);
+        send_error(res, report_error(std::current_exception(), engine_error_context(Surface::Http)));
       }
     };
   }
@@ -215,14 +235,14 @@ class Service {
   static void fill_error(const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;
     if (res.status == 404)
-      return send_error(res, 404, "not_found", "no endpoint " + req.path,
-                        "the endpoints are listed in docs/serve.md");
+      return send_error(res, RequestError(404, "not_found", "no endpoint " + req.path,
+                                          "GET /api/v1/openapi.json (or docs/serve.md) lists the endpoints"));
     if (res.status == 413)
-      return send_error(res, 413, "payload_too_large",
-                        "the request body is over the limit of " + std::to_string(kMaxBody) + " bytes");
-    send_error(res, res.status, res.status >= 500 ? "internal" : "bad_request",
-               "the request was refused with HTTP status " + std::to_string(res.status),
-               "see docs/serve.md for the requests each endpoint takes");
+      return send_error(res, RequestError(413, "payload_too_large", "the request body is over the limit of " +
+                                                                        std::to_string(kMaxBody) + " bytes"));
+    send_error(res, RequestError(res.status, res.status >= 500 ? "internal" : "bad_request",
+                                 "the request was refused with HTTP status " + std::to_string(res.status),
+                                 "see docs/serve.md for the requests each endpoint takes"));
   }
 
   void health(httplib::Response& res) {
@@ -233,23 +253,16 @@ class Service {
   void route(const httplib::Request& req, httplib::Response& res) {
     const std::string from = req.get_param_value("from"), to = req.get_param_value("to");
     if (from.empty() || to.empty())
-      return send_error(res, 400, "usage", "GET /api/v1/route needs the parameters from and to",
-                        "e.g. /api/v1/route?from=kitchen&to=bedroom");
+      throw UsageError("GET /api/v1/route needs the parameters from and to",
+                       "e.g. /api/v1/route?from=kitchen&to=bedroom");
     const std::string unknown = req.has_param("unknown_doors") ? req.get_param_value("unknown_doors") : "allow";
     if (unknown != "allow" && unknown != "forbid")
-      return send_error(res, 400, "usage", "unknown_doors must be allow or forbid, not '" + unknown + "'");
-    const auto closed = split_commas(req.get_param_value("closed"));
-    const auto avoid = split_commas(req.get_param_value("avoid"));
+      throw UsageError("unknown_doors must be allow or forbid, not '" + unknown + "'");
+    const auto closed = split(req.get_param_value("closed"), ',', /*skip_empty=*/true);
+    const auto avoid = split(req.get_param_value("avoid"), ',', /*skip_empty=*/true);
     const RouteAnswer r = find_route(kb_.engine(), from, to, route_options(closed, unknown, avoid));
-    if (r.found) return send_json(res, 200, r.to_json());
-    json body{{"error", "no_route"},
-              {"message", r.no_route_message(r.blocked_by.empty()       ? ""
-                                            : r.blocked_by.size() > 1 ? "; opening them gives a route"
-                                                                      : "; opening it gives a route")},
-              {"from", from},
-              {"to", to},
-              {"blocked_by", r.blocked_by}};
-    send_json(res, 422, body);
+    // No route: the CLI's one no-route object (route_answer.hpp), 422.
+    send_json(res, r.found ? 200 : 422, r.to_json());
   }
 
   void doors(httplib::Response& res) {
@@ -260,28 +273,15 @@ class Service {
 
   void put_door(const httplib::Request& req, httplib::Response& res, const TokenInfo& who) {
     const std::string door = req.matches[1];
-    json body;
-    try {
-      body = json::parse(req.body);
-    } catch (const json::parse_error& e) {
-      return send_error(res, 400, "invalid_json", std::string("the request body is not JSON: ") + e.what(),
-                        R"(send {"state": "open"|"closed"|"unknown", "source": "..."})");
-    }
-    if (!body.is_object() || !body.contains("state") || !body["state"].is_string())
-      return send_error(res, 400, "invalid_body", "the body needs \"state\": \"open\", \"closed\" or \"unknown\"");
+    const std::string example = R"({"state": "open"|"closed"|"unknown", "source": "..."})";
+    const json body =
+        object_body(req, {{"state", FieldType::String, true}, {"source", FieldType::String}}, example);
     const std::string state = body["state"].get<std::string>();
     if (state != "open" && state != "closed" && state != "unknown")
-      return send_error(res, 400, "invalid_body",
-                        "\"state\" must be \"open\", \"closed\" or \"unknown\", not \"" + state + "\"");
-    if (body.contains("source") && !body["source"].is_string())
-      return send_error(res, 400, "invalid_body", "\"source\" must be a string");
-    for (const auto& [key, value] : body.items())
-      if (key != "state" && key != "source")
-        return send_error(res, 400, "invalid_body", "unknown field \"" + key + "\"", "the fields are state and source");
+      throw UsageError("\"state\" must be \"open\", \"closed\" or \"unknown\", not \"" + state + "\"",
+                       "send e.g. " + example, "invalid_body", {{"field", "state"}});
     // The log names the token; a client's own source word is kept after it.
-    std::string source = "token:" + who.name;
-    if (body.contains("source") && !body["source"].get<std::string>().empty())
-      source += "/" + body["source"].get<std::string>();
+    const std::string source = token_source(who, body);
     const std::string previous = kb::api::door_state(kb_.engine(), door).state;  // throws for an unknown door
     const double now = kb::KnowledgeBase::now();
     const std::int64_t seq = kb_.set_door_state(door, state, source, now);  // committed, then believed
@@ -294,6 +294,7 @@ class Service {
   TokenStore& tokens_;
   std::string house_;
   std::chrono::steady_clock::time_point started_;
+  House here_;
 };
 
 }  // namespace
@@ -311,7 +312,7 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   const ServeLock lock(state);
   TokenStore tokens(TokenStore::beside(state));
   std::vector<std::filesystem::path> facts(o.kb.facts.begin(), o.kb.facts.end());
-  Service service(kb, tokens, kb::KnowledgeBase::house_of(facts));
+  Service service(kb, tokens, kb::KnowledgeBase::house_of(facts), facts);
 
   // SIGINT/SIGTERM are taken by one thread with sigwait, blocked in every
   // other (the pool threads inherit this mask), so a signal never lands

@@ -107,6 +107,7 @@ std::string amount_text(double x) {
 }
 
 std::string raise_hint(const ErrorContext& ctx, const char* option, const char* unit) {
+  if (ctx.surface == Surface::Http) return "ask a narrower question (the service's limits are fixed: docs/serve.md)";
   const std::string how = ctx.surface == Surface::Console ? std::string("start the console with a higher ") + option
                                                           : std::string("raise the limit with ") + option + " " + unit;
   return "ask a narrower question, or " + how;
@@ -146,9 +147,12 @@ ErrorReport from_prolog(const kb::PrologError& e, const ErrorContext& ctx) {
       message += "?";
     } else if (kind == "node" || kind == "door") {
       const std::string goal = kind == "door" ? "door(D)" : "node(N)";
-      hint = console ? "`" + goal + ".` lists the known ones" : "`hestia query '" + goal + "'` lists the known ones";
+      hint = console                           ? "`" + goal + ".` lists the known ones"
+             : ctx.surface == Surface::Http ? "POST /api/v1/query {\"goal\": \"" + goal + "\"} lists the known ones"
+                                            : "`hestia query '" + goal + "'` lists the known ones";
     }
-    return make("unknown_" + kind, message, hint, kInputError, 404, {{kind, name}, {"suggestions", close}});
+    const int status = ctx.surface == Surface::Http && kind == "node" ? 400 : 404;
+    return make("unknown_" + kind, message, hint, kInputError, status, {{kind, name}, {"suggestions", close}});
   }
   if (formal == "time_limit_exceeded") {
     const std::string after =
@@ -178,7 +182,21 @@ ErrorReport from_prolog(const kb::PrologError& e, const ErrorContext& ctx) {
                 console ? "goals may only read the knowledge base; change doors through `open` and `close`"
                         : "queries may only read the knowledge base; change doors and facts through their commands",
                 kInputError, 403);
-  if (formal == "syntax_error") return make(formal, e.what(), {}, kInputError, 400);
+  if (formal == "syntax_error") {
+    // A goal's text: error(syntax_error(What), string(Text, CharPos)) names
+    // the character where reading stopped (0-based).
+    json extra = json::object();
+    if (f.args().size() == 1 && f.args()[0].is_atom()) extra["syntax"] = f.args()[0].as_atom();
+    const kb::Value& t = e.term();
+    using K = kb::Value::Kind;
+    if (t.kind() == K::Compound && t.args().size() == 2) {
+      const kb::Value& where = t.args()[1];
+      if (where.kind() == K::Compound && where.functor() == "string" && where.args().size() == 2 &&
+          where.args()[1].kind() == K::Integer)
+        extra["position"] = where.args()[1].as_int();
+    }
+    return make(formal, e.what(), {}, kInputError, 400, extra);
+  }
   return make(formal.empty() ? "prolog_error" : formal, e.what(), {}, kInputError, 422);
 }
 

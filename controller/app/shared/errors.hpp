@@ -87,6 +87,17 @@ class NoAnswer : public CommandError {
       : CommandError(std::move(code), message, std::move(hint), std::move(extra), kNoAnswer, 404) {}
 };
 
+// A request the service (`hestia serve`) refuses itself, before or instead
+// of an answer: 401 unauthorized, 403 forbidden, 404 not_found, 405
+// method_not_allowed, 413 payload_too_large, a 400 of the HTTP layer. Its
+// exit code means nothing (no process ends).
+class RequestError : public CommandError {
+ public:
+  RequestError(int http_status, std::string code, const std::string& message, std::string hint = {},
+               json extra = nullptr)
+      : CommandError(std::move(code), message, std::move(hint), std::move(extra), kInputError, http_status) {}
+};
+
 // A Prolog error of a goal that ran under limits (a query, a console goal):
 // rethrown as this, its report names the limits that stopped it.
 class LimitedGoalError : public kb::PrologError {
@@ -109,8 +120,11 @@ struct ErrorReport {
   json body;                         // {"error": code, "message": message, ["hint"], kind-specific keys}
 };
 
-// Where the report is shown: hints name what the user can do there.
-enum class Surface { Cli, Console };
+// Where the report is shown: hints name what the user can do there, and
+// statuses fit the surface. Http (`hestia serve`): a node named in a
+// request's parameters that the house does not have (unknown_node) is the
+// client's bad request, 400, not a missing resource (docs/serve.md).
+enum class Surface { Cli, Console, Http };
 
 struct ErrorContext {
   Surface surface = Surface::Cli;

@@ -8,6 +8,7 @@
 
 #include "hestia/controller/script.hpp"
 #include "play_script.hpp"
+#include "temp_dir.hpp"
 #include "text_width.hpp"
 #include "time_text.hpp"
 
@@ -28,37 +29,12 @@ json entry_json(const TimelineEntry& e) {
 
 void JsonTimeline::entry(const TimelineEntry& e) { out_ << entry_json(e).dump() << "\n"; }
 
-namespace {
-
-// A folder of our own under the system's temporary folder, removed when done.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "hestia-run-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw kb::Error("cannot make a temporary folder for the run's state file in " +
-                                                  fs::temp_directory_path().string() + "; pass --state FILE");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-}  // namespace
-
 void play_script(const KbOptions& kbo, const std::string& script, std::ostream& out, std::ostream& err,
                  TimelineSink& sink, const std::function<void(Command&, const RunSummary&)>& after) {
   std::optional<TempDir> tmp;
   KbOptions o = kbo;
   if (o.state.empty()) {
-    tmp.emplace();
+    tmp.emplace("hestia-run", "for the run's state file", "; pass --state FILE");
     o.state = (tmp->path() / "state.db").string();
   }
   Command c(o, out, err);

@@ -52,7 +52,7 @@ RouteAnswer find_route(kb::Engine& e, const std::string& from, const std::string
 
 json RouteAnswer::to_json() const {
   if (!found) {
-    json j{{"error", "no_route"}, {"from", from}, {"to", to}, {"blocked_by", blocked_by}};
+    json j{{"error", "no_route"}, {"message", no_route_text()}, {"from", from}, {"to", to}, {"blocked_by", blocked_by}};
     if (!hazards.empty()) {
       json hs = json::array();
       for (const auto& h : hazards) hs.push_back({{"id", h.id}, {"kind", h.kind}, {"room", h.room}});
@@ -75,6 +75,12 @@ std::string RouteAnswer::no_route_message(const std::string& advice) const {
   m += blocked_by.size() > 1 ? ": blocked by doors " : ": blocked by door ";
   for (std::size_t i = 0; i < blocked_by.size(); ++i) m += (i ? ", " : "") + blocked_by[i];
   return m + advice;
+}
+
+std::string RouteAnswer::no_route_text() const {
+  return no_route_message(blocked_by.empty()       ? ""
+                          : blocked_by.size() > 1 ? "; opening them gives a route"
+                                                  : "; opening it gives a route");
 }
 
 void RouteAnswer::print_steps(std::ostream& out) const {

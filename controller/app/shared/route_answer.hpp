@@ -29,10 +29,14 @@ struct RouteAnswer {
   // (route_hazard_blockers/4): those hazards, blocked_by then [].
   std::vector<kb::HazardRecord> hazards;
 
-  // route_json() (what `hestia route --json` prints), or
-  // {"error":"no_route","from","to","blocked_by"},
+  // route_json() (what `hestia route --json` prints), or the one no-route
+  // object of the CLI and the service (GET /api/v1/route's 422):
+  // {"error":"no_route","message":no_route_text(),"from","to","blocked_by"},
   // with "hazards":[{"id","kind","room"}] when hazards are why.
   json to_json() const;
+  // no_route_message() with the advice of `hestia route`: "; opening it
+  // (them) gives a route" after the doors.
+  std::string no_route_text() const;
   // "no route from A to B: blocked by door D", "...: blocked by the hazard
   // H (spill) in corridor, which routes avoid" or "...: they are not
   // connected, even with every door open". `advice` follows a list of doors.
