@@ -33,6 +33,16 @@ pkg_check_modules(CPPHTTPLIB_TEST REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(serve_e2e_tests serve_e2e_test.cpp)
 target_link_libraries(serve_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
   PkgConfig::CPPHTTPLIB_TEST hestia_warnings)
-target_compile_definitions(serve_e2e_tests PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>")
+# hestia::kb: to enrol a person in a state file before the server opens it.
+target_link_libraries(serve_e2e_tests PRIVATE hestia::kb)
+target_compile_definitions(serve_e2e_tests PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>"
+  HESTIA_FACTS_DIR="${PROJECT_SOURCE_DIR}/facts")
 add_dependencies(serve_e2e_tests hestia)
 gtest_discover_tests(serve_e2e_tests TEST_PREFIX "serve." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+# GET /api/v1/openapi.json against `hestia serve --routes` and the real
+# answers of every operation (python3-jsonschema, scripts/install-deps.sh).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME serve.OpenApiDescribesEveryRouteAndEveryAnswerMatches
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/serve_openapi_test.py $<TARGET_FILE:hestia>
+          ${PROJECT_SOURCE_DIR}/facts)
+set_tests_properties(serve.OpenApiDescribesEveryRouteAndEveryAnswerMatches PROPERTIES TIMEOUT 180)

@@ -14,6 +14,7 @@
 #include <regex>
 #include <thread>
 
+#include "hestia/kb/state_store.hpp"
 #include "temp_dir_fixture.hpp"
 
 namespace {
@@ -107,8 +108,19 @@ class ServeTest : public hestia::testing::TempDirTest {
     if (!r.started) ADD_FAILURE() << "cannot start " << HESTIA_BIN;
     return r;
   }
+  // Serves (and makes tokens for) a copy of the thesis house in the temp
+  // folder, which PUT /api/v1/facts/{file} may change, instead of the
+  // source tree's.
+  void use_house_copy() {
+    fs::create_directories(dir_ / "house");
+    for (const char* f : {"thesis_house.pl", "thesis_house.plt"})
+      fs::copy_file(fs::path(HESTIA_FACTS_DIR) / f, dir_ / "house" / f);
+    facts_ = {"--facts", (dir_ / "house").string()};
+  }
   std::string token(const std::string& name, const std::string& role) {
-    const CliRun r = cli({"token", "create", name, "--role", role, "--state", state_});
+    std::vector<std::string> args{"token", "create", name, "--role", role, "--state", state_};
+    args.insert(args.end(), facts_.begin(), facts_.end());
+    const CliRun r = cli(args);
     EXPECT_EQ(r.code, 0) << r.err;
     std::string t = r.out;
     while (!t.empty() && t.back() == '\n') t.pop_back();
@@ -116,7 +128,9 @@ class ServeTest : public hestia::testing::TempDirTest {
   }
   // Starts the server; its port, or a test failure.
   void start() {
-    server_ = std::make_unique<Server>(dir_, std::vector<std::string>{"--state", state_});
+    std::vector<std::string> args{"--state", state_};
+    args.insert(args.end(), facts_.begin(), facts_.end());
+    server_ = std::make_unique<Server>(dir_, args);
     port_ = server_->wait_port();
     ASSERT_GT(port_, 0) << server_->err();
   }
@@ -136,7 +150,31 @@ class ServeTest : public hestia::testing::TempDirTest {
     return body(r);
   }
 
+  // Sends `method` `path` with `body` as `token`, expecting `status`; the JSON body.
+  json call(const std::string& method, const std::string& token, const std::string& path, const std::string& body,
+            int status, const std::string& type = "application/json") {
+    httplib::Client c = client(token);
+    const auto r = method == "POST"   ? c.Post(path, body, type)
+                   : method == "PUT"  ? c.Put(path, body, type)
+                   : method == "DELETE" ? c.Delete(path)
+                                        : c.Get(path);
+    EXPECT_TRUE(r) << "no answer to " << method << " " << path;
+    if (!r) return json();
+    EXPECT_EQ(r->status, status) << method << " " << path << ": " << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+    return json::parse(r->body, nullptr, false);
+  }
+  // What the CLI prints with --json, on the same state file (and house).
+  json cli_json(std::vector<std::string> args, int code = 0) {
+    args.insert(args.end(), {"--json", "--state", state_});
+    args.insert(args.end(), facts_.begin(), facts_.end());
+    const CliRun r = cli(args);
+    EXPECT_EQ(r.code, code) << r.err;
+    return json::parse(r.out, nullptr, false);
+  }
+
   std::string state_;
+  std::vector<std::string> facts_;  // --facts DIR, or none: the default house
   std::unique_ptr<Server> server_;
   int port_ = 0;
 };
@@ -180,6 +218,7 @@ TEST_F(ServeTest, RouteIsWhatTheCliPrints) {
 
 // The endpoint x role table of docs/serve.md, walked whole.
 TEST_F(ServeTest, EveryEndpointAnswersEachRoleAsTheTableSays) {
+  use_house_copy();
   const std::vector<std::string> roles{"", "viewer", "robot", "caretaker"};
   std::vector<std::string> tokens{""};
   for (std::size_t i = 1; i < roles.size(); ++i) tokens.push_back(token("t_" + roles[i], roles[i]));
@@ -187,19 +226,37 @@ TEST_F(ServeTest, EveryEndpointAnswersEachRoleAsTheTableSays) {
   struct Row {
     std::string method, path;
     std::vector<int> status;  // none, viewer, robot, caretaker
+    std::string body = R"({"state":"unknown"})";
   };
+  // A hazard each role may try to delete (the robot's own post first).
+  const std::string hazard = R"({"id":"box_1","kind":"obstacle","room":"corridor","shape":"circle","center":[3,0],"radius":0.2})";
   const std::vector<Row> table{
       {"GET", "/api/v1/health", {200, 200, 200, 200}},
+      {"GET", "/api/v1/openapi.json", {200, 200, 200, 200}},
       {"GET", "/api/v1/route?from=kitchen&to=bedroom", {401, 200, 200, 200}},
+      {"GET", "/api/v1/waypoints?from=kitchen&to=bedroom", {401, 200, 200, 200}},
       {"GET", "/api/v1/doors", {401, 200, 200, 200}},
       {"PUT", "/api/v1/doors/door_four", {401, 403, 200, 200}},
       {"GET", "/api/v1/state", {401, 200, 200, 200}},
+      {"GET", "/api/v1/hazards", {401, 200, 200, 200}},
+      {"POST", "/api/v1/hazards", {401, 403, 201, 201}, hazard},
+      {"DELETE", "/api/v1/hazards/box_1", {401, 403, 403, 200}},
+      {"GET", "/api/v1/people", {401, 200, 200, 200}},
+      {"GET", "/api/v1/log", {401, 200, 200, 200}},
+      {"POST", "/api/v1/query", {401, 200, 200, 200}, R"j({"goal":"door(D)"})j"},
+      {"POST", "/api/v1/facts/check", {401, 200, 200, 200}, "room(attic)."},
+      // A bad edit (422, nothing written) is what the caretaker gets past
+      // the role check.
+      {"PUT", "/api/v1/facts/thesis_house.pl", {401, 403, 403, 422}, "room(x"},
+      {"POST", "/api/v1/tests", {401, 200, 200, 200}, ""},
   };
   for (const auto& row : table)
     for (std::size_t i = 0; i < roles.size(); ++i) {
       httplib::Client c = client(tokens[i]);
-      const auto r = row.method == "GET" ? c.Get(row.path)
-                                         : c.Put(row.path, R"({"state":"unknown"})", "application/json");
+      const auto r = row.method == "GET"      ? c.Get(row.path)
+                     : row.method == "DELETE" ? c.Delete(row.path)
+                     : row.method == "POST"   ? c.Post(row.path, row.body, "application/json")
+                                              : c.Put(row.path, row.body, "application/json");
       ASSERT_TRUE(r) << row.method << " " << row.path;
       EXPECT_EQ(r->status, row.status[i]) << row.method << " " << row.path << " as '" << roles[i] << "': " << r->body;
       EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
@@ -429,6 +486,268 @@ TEST_F(ServeTest, TokenCreatedOnceListedWithoutSecretRevokedIs401) {
   const CliRun again = cli({"token", "revoke", "tablet", "--state", state_});
   EXPECT_EQ(again.code, 1);
   EXPECT_NE(again.err.find("no token is named 'tablet'"), std::string::npos) << again.err;
+}
+
+// --- the endpoints beyond health, route, doors and state ---------------------
+
+TEST_F(ServeTest, WaypointsAreWhatTheCliPrints) {
+  const std::string viewer = token("tablet", "viewer");
+  start();
+  EXPECT_EQ(call("GET", viewer, "/api/v1/waypoints?from=kitchen&to=bedroom", "", 200),
+            cli_json({"waypoints", "kitchen", "bedroom"}));
+  const json unknown = call("GET", viewer, "/api/v1/waypoints?from=kitchn&to=bedroom", "", 400);
+  EXPECT_EQ(unknown["error"], "unknown_node");
+  EXPECT_EQ(unknown["suggestions"], json::array({"kitchen"}));
+  EXPECT_EQ(call("GET", viewer, "/api/v1/waypoints?from=kitchen", "", 400)["parameter"], "to");
+}
+
+// The issue's no-route object, {"error":"no_route","message","from","to",
+// "blocked_by"}, is the CLI's too: one shape.
+TEST_F(ServeTest, NoRouteIsTheCliObjectWithAMessage) {
+  const std::string viewer = token("tablet", "viewer");
+  start();
+  const json j = call("GET", viewer, "/api/v1/route?from=kitchen&to=bedroom&closed=door_one", "", 422);
+  EXPECT_EQ(j, cli_json({"route", "kitchen", "bedroom", "--closed", "door_one"}, 2));
+  EXPECT_EQ(j["message"], "no route from kitchen to bedroom: blocked by door door_one; opening it gives a route");
+  // closed= with empty items ("door_one,,") is the same list.
+  EXPECT_EQ(call("GET", viewer, "/api/v1/route?from=kitchen&to=bedroom&closed=door_one,,", "", 422), j);
+}
+
+TEST_F(ServeTest, HazardPostedIsCommittedListedLikeTheCliAndDeletedByACaretaker) {
+  const std::string robot = token("base", "robot"), carer = token("nurse", "caretaker");
+  start();
+  const json added = call("POST", robot, "/api/v1/hazards",
+                          R"({"id":"bag_1","kind":"obstacle","room":"corridor","shape":"box","center":[3.0,0.2,0.3],)"
+                          R"("size":[0.5,0.4,0.6],"yaw":0.5,"confidence":0.8,"source":"camera"})",
+                          201);
+  EXPECT_EQ(added["id"], "bag_1");
+  EXPECT_EQ(added["origin"], "observed");
+  EXPECT_EQ(added["source"], "token:base/camera");
+  EXPECT_EQ(added["shape"], "box");
+  EXPECT_EQ(added["confidence"], 0.8);
+  EXPECT_GT(added["seq"].get<int>(), 0);
+  // Committed: another process reads it from the state file.
+  const json listed = cli_json({"hazards"});
+  bool seen = false;
+  for (const auto& h : listed) seen = seen || (h["id"] == "bag_1" && h["source"] == "token:base/camera");
+  EXPECT_TRUE(seen) << listed;
+  // GET /hazards is the CLI's list (less the ages, which move).
+  json served = call("GET", robot, "/api/v1/hazards", "", 200), printed = listed;
+  for (auto* l : {&served, &printed})
+    for (auto& h : *l) h.erase("age_s"), h.erase("expires_in_s");
+  EXPECT_EQ(served, printed);
+  // Believed: routes now pay for it.
+  const json route = call("GET", robot, "/api/v1/route?from=kitchen&to=bedroom", "", 200);
+  EXPECT_NE(route["penalties"].dump().find("bag_1"), std::string::npos) << route;
+
+  EXPECT_EQ(call("DELETE", robot, "/api/v1/hazards/bag_1", "", 403)["error"], "forbidden");
+  const json removed = call("DELETE", carer, "/api/v1/hazards/bag_1", "", 200);
+  EXPECT_EQ(removed["removed"], true);
+  EXPECT_EQ(removed["source"], "token:nurse");
+  EXPECT_EQ(call("DELETE", carer, "/api/v1/hazards/bag_1", "", 404)["error"], "unknown_hazard");
+  EXPECT_EQ(call("DELETE", carer, "/api/v1/hazards/stove", "", 409)["error"], "hazard_marked");
+  // The log names the tokens.
+  const json log = cli_json({"log"});
+  ASSERT_EQ(log.size(), 2u) << log;
+  EXPECT_EQ(log[0]["kind"], "hazard_added");
+  EXPECT_EQ(log[0]["detail"]["source"], "token:base/camera");
+  EXPECT_EQ(log[1]["kind"], "hazard_removed");
+  EXPECT_EQ(log[1]["detail"]["source"], "token:nurse");
+}
+
+TEST_F(ServeTest, BadHazardBodiesAre400NamingTheFieldAndChangeNothing) {
+  const std::string robot = token("base", "robot");
+  start();
+  const json before = cli_json({"state"});
+  struct Case {
+    std::string body, error, field;
+  };
+  const std::string ok = R"("kind":"obstacle","room":"corridor","shape":"circle","center":[3,0],"radius":0.2)";
+  const std::vector<Case> cases{
+      {"{\"id\":", "invalid_json", ""},
+      {"[1,2]", "invalid_body", ""},
+      {"{" + ok + "}", "invalid_body", "id"},
+      {R"({"id":7,)" + ok + "}", "invalid_body", "id"},
+      {R"({"id":"a","colour":"red",)" + ok + "}", "invalid_body", "colour"},
+      {R"({"id":"a","confidence":"high",)" + ok + "}", "invalid_body", "confidence"},
+      {R"({"id":"a","confidence":1.5,)" + ok + "}", "invalid_body", "confidence"},
+      {R"({"id":"","kind":"obstacle","room":"corridor","shape":"circle","center":[3,0],"radius":0.2})", "invalid_body", "id"},
+      {R"({"id":"a","kind":"obstacle","room":"corridor","shape":"circle","center":[3],"radius":0.2})", "invalid_body",
+       "shape"},
+      {R"({"id":"a","kind":"obstacle","room":"corridor","shape":"blob"})", "invalid_body", "shape"},
+      {R"({"id":"a","kind":"obstacle","room":"corridor","shape":"circle","center":[3,0],"radius":-1})", "invalid_body",
+       "shape"},
+  };
+  for (const auto& c : cases) {
+    const json j = call("POST", robot, "/api/v1/hazards", c.body, 400);
+    EXPECT_EQ(j["error"], c.error) << c.body;
+    if (!c.field.empty()) {
+      EXPECT_EQ(j["field"], c.field) << c.body << ": " << j;
+    }
+    EXPECT_FALSE(j["message"].get<std::string>().empty());
+  }
+  // A room the house lacks: the facts refuse it, before anything is written.
+  EXPECT_EQ(call("POST", robot, "/api/v1/hazards",
+                 R"({"id":"a","kind":"obstacle","room":"attic","shape":"circle","center":[3,0],"radius":0.2})", 400)["error"],
+            "unknown_node");
+  EXPECT_EQ(cli_json({"state"}), before);
+  EXPECT_EQ(cli_json({"log"}), json::array());
+}
+
+TEST_F(ServeTest, PeopleHideFaceSamplesFromAViewerNotFromACaretaker) {
+  {
+    hestia::kb::StateStore store(state_);
+    store.enroll_person({"ana", "Ana", 1.8e9, 0}, {{"ana", "test-extractor", {0.1f, 0.2f}, "", 1.8e9}}, "test");
+  }
+  const std::string viewer = token("tablet", "viewer"), carer = token("nurse", "caretaker");
+  start();
+  const json seen = call("GET", viewer, "/api/v1/people", "", 200);
+  ASSERT_EQ(seen.size(), 1u) << seen;
+  EXPECT_EQ(seen[0]["person"], "ana");
+  EXPECT_EQ(seen[0]["name"], "Ana");
+  EXPECT_FALSE(seen[0].contains("samples")) << seen;
+  EXPECT_FALSE(seen[0].contains("extractors")) << seen;
+  const json full = call("GET", carer, "/api/v1/people", "", 200);
+  ASSERT_EQ(full.size(), 1u);
+  EXPECT_EQ(full[0]["samples"], 1);
+  EXPECT_EQ(full[0]["extractors"], json::array({"test-extractor"}));
+}
+
+TEST_F(ServeTest, LogIsTheCliLogBoundedAndFiltered) {
+  const std::string robot = token("base", "robot");
+  start();
+  for (const char* state : {"closed", "open", "closed"})
+    call("PUT", robot, "/api/v1/doors/door_one", std::string(R"({"state":")") + state + "\"}", 200);
+  const json all = call("GET", robot, "/api/v1/log", "", 200);
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all, cli_json({"log"}));
+  EXPECT_EQ(call("GET", robot, "/api/v1/log?limit=2", "", 200).size(), 2u);
+  EXPECT_EQ(call("GET", robot, "/api/v1/log?since=" + all[2]["time"].get<std::string>(), "", 200).back(), all[2]);
+  EXPECT_EQ(call("GET", robot, "/api/v1/log?limit=1001", "", 400)["parameter"], "limit");
+  EXPECT_EQ(call("GET", robot, "/api/v1/log?limit=two", "", 400)["parameter"], "limit");
+  EXPECT_EQ(call("GET", robot, "/api/v1/log?since=yesterday", "", 400)["parameter"], "since");
+}
+
+TEST_F(ServeTest, QueryIsTheCliQuerySandboxedAndLimited) {
+  const std::string viewer = token("tablet", "viewer");
+  start();
+  const std::string goal = "route(kitchen, bedroom, R)";
+  EXPECT_EQ(call("POST", viewer, "/api/v1/query", json{{"goal", goal}}.dump(), 200), cli_json({"query", goal}));
+  // No solutions: 200 with an empty list.
+  EXPECT_EQ(call("POST", viewer, "/api/v1/query", R"j({"goal":"door(attic)"})j", 200), json::array());
+  const json syntax = call("POST", viewer, "/api/v1/query", R"({"goal":"door(D"})", 400);
+  EXPECT_EQ(syntax["error"], "syntax_error");
+  EXPECT_EQ(syntax["position"], 6) << syntax;
+  for (const char* escape : {"shell('touch /tmp/x')", "open('/etc/passwd', read, S)", "assertz(door(evil))",
+                             "halt", "retractall(door(_))"}) {
+    const json j = call("POST", viewer, "/api/v1/query", json{{"goal", escape}}.dump(), 403);
+    EXPECT_EQ(j["error"], "permission_error") << escape << ": " << j;
+    EXPECT_NE(j["hint"].get<std::string>().find("only read"), std::string::npos);
+  }
+  const json limit = call("POST", viewer, "/api/v1/query", R"({"goal":"repeat, fail"})", 503);
+  EXPECT_EQ(limit["error"], "resource_error");
+  EXPECT_EQ(limit["limit"], "inferences");
+  EXPECT_EQ(call("POST", viewer, "/api/v1/query", R"j({"goal":"door(D)","limit":3})j", 400)["field"], "limit");
+  EXPECT_EQ(call("POST", viewer, "/api/v1/query", R"({"goal":42})", 400)["field"], "goal");
+  // Still serving, the house unchanged.
+  EXPECT_EQ(call("POST", viewer, "/api/v1/query", R"j({"goal":"door(evil)"})j", 200), json::array());
+}
+
+TEST_F(ServeTest, FactsCheckGivesTheDiagnosticsOfCheck) {
+  const std::string viewer = token("tablet", "viewer");
+  start();
+  const std::string text = "room(kitchen).\ndoor(door_x\n";
+  const json served = call("POST", viewer, "/api/v1/facts/check", text, 200, "text/plain");
+  const fs::path file = dir_ / "posted.pl";
+  std::ofstream(file) << text;
+  const CliRun check = cli({"check", file.string(), "--json"});
+  EXPECT_EQ(check.code, 1) << check.err;
+  json printed = json::parse(check.out);
+  for (auto& d : printed) d["file"] = "posted.pl";  // the name the server gives the posted text
+  EXPECT_EQ(served, printed);
+  ASSERT_FALSE(served.empty());
+  EXPECT_EQ(served.back()["severity"], "error");
+  EXPECT_EQ(served.back()["line"], 2);
+  // In place of the house's own file: the whole house checked, clean.
+  const std::string house = slurp(fs::path(HESTIA_FACTS_DIR) / "thesis_house.pl");
+  EXPECT_EQ(call("POST", viewer, "/api/v1/facts/check?file=thesis_house.pl", house, 200, "text/plain"), json::array());
+  for (const char* bad : {"../x.pl", "/etc/x.pl", "x.txt", "a/b.pl", ".."})
+    EXPECT_EQ(call("POST", viewer, std::string("/api/v1/facts/check?file=") + httplib::detail::encode_query_param(bad), "x.",
+                   400)["error"],
+              "invalid_file_name")
+        << bad;
+}
+
+TEST_F(ServeTest, PutFactsReplacesTheFileKeepsThePreviousAndReloads) {
+  use_house_copy();
+  const std::string carer = token("nurse", "caretaker");
+  start();
+  const fs::path file = dir_ / "house" / "thesis_house.pl";
+  const std::string old_text = slurp(file);
+  const std::string new_text = old_text + "\nroom(pantry).\nconnection(kitchen, pantry, east, 100).\n";
+  EXPECT_EQ(call("POST", carer, "/api/v1/query", R"j({"goal":"room(pantry)"})j", 200), json::array());
+  const json put = call("PUT", carer, "/api/v1/facts/thesis_house.pl", new_text, 200, "text/plain");
+  EXPECT_EQ(put["file"], "thesis_house.pl");
+  EXPECT_EQ(put["previous"], "thesis_house.pl.prev");
+  EXPECT_EQ(put["source"], "token:nurse");
+  EXPECT_EQ(slurp(file), new_text);
+  EXPECT_EQ(slurp(dir_ / "house" / "thesis_house.pl.prev"), old_text);
+  // Reloaded: the engine knows the new room.
+  EXPECT_EQ(call("POST", carer, "/api/v1/query", R"j({"goal":"room(pantry)"})j", 200), json::array({json::object()}));
+  const json log = cli_json({"log"});
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log.back()["kind"], "facts_replaced");
+  EXPECT_EQ(log.back()["detail"]["source"], "token:nurse");
+}
+
+TEST_F(ServeTest, ABadFactsEditChangesNothingAndNamesWhere) {
+  use_house_copy();
+  const std::string carer = token("nurse", "caretaker");
+  start();
+  const fs::path file = dir_ / "house" / "thesis_house.pl";
+  const std::string old_text = slurp(file);
+  const json bad = call("PUT", carer, "/api/v1/facts/thesis_house.pl", "room(kitchen).\ndoor(x\n", 422, "text/plain");
+  EXPECT_EQ(bad["error"], "invalid_facts");
+  ASSERT_FALSE(bad["diagnostics"].empty());
+  EXPECT_EQ(bad["diagnostics"].back()["file"], "thesis_house.pl");
+  EXPECT_EQ(bad["diagnostics"].back()["line"], 2);
+  EXPECT_EQ(slurp(file), old_text);
+  EXPECT_FALSE(fs::exists(dir_ / "house" / "thesis_house.pl.prev"));
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir_ / "house")) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names.size(), 2u) << "a temporary file was left behind";
+  // Names outside the house's folder, or not facts files.
+  for (const char* name : {"..%2Fthesis_house.pl", "thesis_house.plt", "x.txt", "%2Fetc%2Fpasswd.pl", "..", "check"}) {
+    const json j = call("PUT", carer, std::string("/api/v1/facts/") + name, "room(x).", 400, "text/plain");
+    EXPECT_EQ(j["error"], "invalid_file_name") << name << ": " << j;
+  }
+  EXPECT_EQ(call("PUT", carer, "/api/v1/facts/other.pl", "room(x).", 404, "text/plain")["error"], "unknown_facts_file");
+  EXPECT_EQ(slurp(file), old_text);
+  EXPECT_EQ(cli_json({"log"}), json::array());
+}
+
+TEST_F(ServeTest, AHouseThatIsNotWritableRefusesEditsWith409) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root writes into a read-only folder; run as a user to test this";
+  use_house_copy();
+  const std::string carer = token("nurse", "caretaker");
+  start();
+  fs::permissions(dir_ / "house", fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write,
+                  fs::perm_options::remove);
+  const json j = call("PUT", carer, "/api/v1/facts/thesis_house.pl", "room(x).", 409, "text/plain");
+  fs::permissions(dir_ / "house", fs::perms::owner_write, fs::perm_options::add);
+  EXPECT_EQ(j["error"], "house_read_only");
+  EXPECT_NE(j["hint"].get<std::string>().find("hestia serve --facts"), std::string::npos) << j;
+}
+
+TEST_F(ServeTest, TestsAreTheCliResult) {
+  const std::string viewer = token("tablet", "viewer");
+  start();
+  json served = call("POST", viewer, "/api/v1/tests", "", 200);
+  EXPECT_GT(served["passed"].get<int>(), 0);
+  EXPECT_EQ(served["failed"], 0);
+  const CliRun r = cli({"test", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(served, json::parse(r.out));
 }
 
 }  // namespace

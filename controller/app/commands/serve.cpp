@@ -20,6 +20,8 @@ Registered add(CLI::App& cmd) {
   cmd.add_option("--workers", a->workers, "worker threads answering requests (a fixed pool)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
+  cmd.add_flag("--routes", a->routes,
+               "print the routes it serves ([{\"path\": REGEX, \"methods\": [..]}], JSON) and exit, serving nothing");
   add_kb_options(&cmd, a->kb);
   cmd.footer(
       "Prints `hestia: serving HOUSE on http://HOST:PORT (Ctrl-C stops)` on stderr once it listens;\n"
@@ -27,7 +29,14 @@ Registered add(CLI::App& cmd) {
       "/api/v1/health needs `Authorization: Bearer TOKEN` (hestia token create). docs/serve.md\n"
       "lists the endpoints and roles.\n"
       "Example: hestia serve --listen 127.0.0.1:8450 --state /tmp/state.db");
-  return {[a](std::ostream& out, std::ostream& err) { return controller::serve::run_server(*a, out, err); }, {}, a};
+  return {[a](std::ostream& out, std::ostream& err) -> int {
+            if (a->routes) {
+              out << controller::serve::routes_json().dump() << "\n";
+              return kOk;
+            }
+            return controller::serve::run_server(*a, out, err);
+          },
+          {}, a};
 }
 
 }  // namespace hestia::controller::commands::serve

@@ -12,7 +12,9 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <random>
+#include <cerrno>
+#include <cstring>
+#include <mutex>
 
 #include "answers.hpp"
 #include "hazard_shapes.hpp"
@@ -250,6 +252,98 @@ void check_facts(House& h, const httplib::Request& req, httplib::Response& res) 
   for (auto& d : diags)
     if (fs::path(d.file) == text) d.file = name;  // the client's name, not the temporary path
   send_json(res, 200, diagnostics_json(diags));
+}
+
+namespace {
+
+// Writes `text` to `path` and flushes it to the disk; kb::Error if it fails.
+void write_synced(const fs::path& path, const std::string& text) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  bool ok = fd >= 0;
+  for (std::size_t done = 0; ok && done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    ok = n > 0;
+    if (ok) done += static_cast<std::size_t>(n);
+  }
+  ok = ok && ::fsync(fd) == 0;
+  if (fd >= 0) ok = ::close(fd) == 0 && ok;
+  if (!ok) throw kb::Error("cannot write " + path.string() + ": " + std::strerror(errno));
+}
+
+void sync_folder(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);  // the renames are durable; a failure here loses nothing written
+    ::close(fd);
+  }
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+}  // namespace
+
+void put_facts(House& h, const httplib::Request& req, httplib::Response& res, const TokenInfo& who) {
+  static std::mutex edits;  // one edit of the house at a time
+  const std::lock_guard lock(edits);
+  const std::string name = facts_file_name(req.matches[1]);
+  const std::vector<fs::path> house =
+      kb::Engine::expand_facts_paths(h.facts.empty() ? std::vector<fs::path>{kb::Engine::default_house()} : h.facts);
+  fs::path target;
+  std::string names;
+  for (const auto& f : house) {
+    names += (names.empty() ? "" : ", ") + f.filename().string();
+    if (f.filename() == name) target = f;
+  }
+  if (target.empty())
+    throw InputError("unknown_facts_file", "the house has no facts file '" + name + "'", "its files are " + names,
+                     {{"file", name}}, 404);
+  const fs::path dir = target.parent_path();
+  const fs::path fresh = dir / ("." + name + ".new");
+  // Writable is what a write says (access(2) would say yes to root on a
+  // read-only mount).
+  const int probe = ::open(fresh.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (probe >= 0) ::close(probe);
+  if (probe < 0 && (errno == EACCES || errno == EPERM || errno == EROFS))
+    throw InputError("house_read_only", "the house's folder " + dir.string() + " is not writable, so " + name +
+                                            " cannot be edited here",
+                     "serve a copy you own: cp -r " + dir.string() + " ~/my-house && hestia serve --facts ~/my-house",
+                     {{"file", name}, {"folder", dir.string()}}, 409);
+  // Checked in place: the new text beside the house's other files.
+  write_synced(fresh, req.body);
+  std::vector<fs::path> files;
+  for (const auto& f : house) files.push_back(f == target ? fresh : f);
+  std::vector<kb::Diagnostic> diags;
+  try {
+    diags = kb::Engine::instance().check_facts(files);
+  } catch (...) {
+    fs::remove(fresh);
+    throw;
+  }
+  bool errors = false;
+  for (auto& d : diags) {
+    if (fs::path(d.file) == fresh) d.file = name;
+    errors = errors || d.severity == kb::Diagnostic::Severity::Error;
+  }
+  if (errors) {
+    fs::remove(fresh);
+    throw InputError("invalid_facts", "the new " + name + " has errors; nothing was changed",
+                     "fix them (POST /api/v1/facts/check lists them) and send it again",
+                     {{"file", name}, {"diagnostics", diagnostics_json(diags)}}, 422);
+  }
+  // The previous text stays on disk; then the new one takes the name.
+  const fs::path prev = dir / (name + ".prev");
+  write_synced(prev, read_file(target));
+  fs::rename(fresh, target);
+  sync_folder(dir);
+  const std::vector<kb::Diagnostic> warnings = kb::Engine::instance().load_facts(house);  // checked above
+  const double now = kb::KnowledgeBase::now();
+  const std::string source = "token:" + who.name;
+  const std::int64_t seq = h.kb.log_event("facts_replaced", name, json{{"source", source}, {"previous", prev.filename().string()}}.dump(), now);
+  send_json(res, 200, {{"file", name}, {"previous", prev.filename().string()}, {"source", source},
+                       {"time", iso_time(now)}, {"seq", seq}, {"warnings", diagnostics_json(warnings)}});
 }
 
 namespace {

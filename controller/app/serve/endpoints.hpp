@@ -76,6 +76,14 @@ void query(House& h, const httplib::Request& req, httplib::Response& res);
 // POST /api/v1/facts/check[?file=NAME], the body a facts file's text:
 // `hestia check --json` of it (in place of the house's file NAME if given).
 void check_facts(House& h, const httplib::Request& req, httplib::Response& res);
+// PUT /api/v1/facts/{file}, the body the file's new text (caretaker): the
+// house's file `file` checked in place, then replaced atomically (a temp
+// file beside it, fsync, rename; the old text kept as FILE.prev) and the
+// engine's facts reloaded. A text with errors changes nothing: 422
+// "invalid_facts" with the diagnostics. `file` must name one of the
+// house's .pl files (400 otherwise); a folder that is not writable: 409.
+// One edit at a time (a mutex of its own).
+void put_facts(House& h, const httplib::Request& req, httplib::Response& res, const TokenInfo& who);
 // POST /api/v1/tests: `hestia test --json` of the house's tests, run by a
 // fresh `hestia` process (the tests' set-ups must not touch the served
 // engine), at most kTestsSeconds.

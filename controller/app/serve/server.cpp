@@ -126,6 +126,7 @@ const std::vector<RouteSpec>& route_specs() {
       {"/api/v1/log", {"GET"}},
       {"/api/v1/query", {"POST"}},
       {"/api/v1/facts/check", {"POST"}},
+      {"/api/v1/facts/[^/]+", {"PUT"}},  // after facts/check, whose 405 comes first
       {"/api/v1/tests", {"POST"}},
       {"/api/v1/openapi.json", {"GET"}},
   };
@@ -196,6 +197,10 @@ class Service {
     s.Get("/api/v1/log", guarded(Role::Viewer, [this](Q q, R r, T) { log(here_, q, r); }));
     s.Post("/api/v1/query", guarded(Role::Viewer, [this](Q q, R r, T) { query(here_, q, r); }));
     s.Post("/api/v1/facts/check", guarded(Role::Viewer, [this](Q q, R r, T) { check_facts(here_, q, r); }));
+    // (.+): a name with a slash (../x.pl, an absolute path) reaches the
+    // handler, whose 400 names it, instead of falling to a 404.
+    s.Put(R"(/api/v1/facts/(.+))",
+          guarded(Role::Caretaker, [this](Q q, R r, T t) { put_facts(here_, q, r, t); }));
     s.Post("/api/v1/tests", guarded(Role::Viewer, [this](Q, R r, T) { tests(here_, r); }));
   }
 
@@ -299,6 +304,12 @@ class Service {
 
 }  // namespace
 
+json routes_json() {
+  json list = json::array();
+  for (const auto& spec : route_specs()) list.push_back({{"path", spec.pattern}, {"methods", spec.methods}});
+  return list;
+}
+
 int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   const Listen l = parse_listen(o.listen);
   if (!is_loopback(l.host) && !o.insecure)
@@ -306,6 +317,16 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
                      "bearer tokens would travel in clear: listen on 127.0.0.1, or pass --insecure on a network "
                      "you trust (TLS comes later)",
                      "insecure_listen");
+  // SIGINT/SIGTERM are taken by one thread with sigwait, blocked in every
+  // other (the pool threads and the engine's, made below, inherit this
+  // mask), so a signal never lands inside a request or in Prolog. Blocked
+  // before the engine starts: a signal at start-up waits for sigwait.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
   Command c(o.kb, out, err);
   kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
   const std::filesystem::path state = kb.store()->path();
@@ -313,15 +334,6 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   TokenStore tokens(TokenStore::beside(state));
   std::vector<std::filesystem::path> facts(o.kb.facts.begin(), o.kb.facts.end());
   Service service(kb, tokens, kb::KnowledgeBase::house_of(facts), facts);
-
-  // SIGINT/SIGTERM are taken by one thread with sigwait, blocked in every
-  // other (the pool threads inherit this mask), so a signal never lands
-  // inside a request or in Prolog.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   httplib::Server server;
   const int workers = o.workers;

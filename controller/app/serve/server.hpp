@@ -16,6 +16,7 @@
 #pragma once
 
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "command.hpp"
@@ -27,7 +28,14 @@ struct ServeOptions {
   std::string listen = "127.0.0.1:8450";  // HOST:PORT; port 0: any free port
   bool insecure = false;                  // allow a non-loopback address without TLS
   int workers = 8;                        // the fixed worker pool
+  bool routes = false;                    // --routes: print routes_json() instead of serving
 };
+
+// The routes the server answers: [{"path": the path as a regular
+// expression (httplib's syntax), "methods": ["GET", ...]}], in the order
+// they are matched. The test against openapi.json reads it
+// (`hestia serve --routes`).
+nlohmann::ordered_json routes_json();
 
 // Runs until SIGTERM or SIGINT; returns the exit code (0 after a clean stop).
 // Throws UsageError for a bad --listen, CommandError "state_served" when

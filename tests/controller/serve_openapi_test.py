@@ -1,0 +1,178 @@
+#!/usr/bin/env python3
+"""GET /api/v1/openapi.json against the real server (issue #15).
+
+1. Every route `hestia serve --routes` lists is described, with the same
+   methods, and every described path is a route (both ways).
+2. Every described operation is called on the real server (a copy of the
+   thesis house, a temp state file) and each answer validates against the
+   schema the description gives for its status (python3-jsonschema).
+
+Usage: serve_openapi_test.py HESTIA_BINARY FACTS_FOLDER
+"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.error
+import urllib.request
+
+import jsonschema
+
+HESTIA, FACTS = sys.argv[1], sys.argv[2]
+failures = []
+
+
+def fail(msg):
+    failures.append(msg)
+    print("FAIL: " + msg)
+
+
+def template_regex(path):
+    """/api/v1/doors/{door} -> /api/v1/doors/[^/]+ (the routes' syntax)."""
+    return re.sub(r"\{[^}]+\}", "[^/]+", path)
+
+
+def main():
+    tmp = tempfile.mkdtemp(prefix="hestia-openapi-")
+    env = dict(os.environ, XDG_DATA_HOME=os.path.join(tmp, "xdg"))
+    house = os.path.join(tmp, "house")
+    os.makedirs(house)
+    for f in ("thesis_house.pl", "thesis_house.plt"):
+        shutil.copy(os.path.join(FACTS, f), house)
+    state = os.path.join(tmp, "state.db")
+
+    def hestia(*args):
+        return subprocess.run([HESTIA, *args], env=env, capture_output=True, text=True, check=True).stdout.strip()
+
+    routes = json.loads(hestia("serve", "--routes"))
+    tokens = {r: hestia("token", "create", "t_" + r, "--role", r, "--facts", house, "--state", state)
+              for r in ("viewer", "caretaker")}
+    err = open(os.path.join(tmp, "serve.err"), "w+")
+    server = subprocess.Popen([HESTIA, "serve", "--listen", "127.0.0.1:0", "--facts", house, "--state", state],
+                              env=env, stdout=subprocess.DEVNULL, stderr=err)
+    try:
+        port = None
+        for _ in range(3000):
+            err.seek(0)
+            m = re.search(r"on http://127\.0\.0\.1:(\d+) ", err.read())
+            if m:
+                port = int(m.group(1))
+                break
+            if server.poll() is not None:
+                break
+            time.sleep(0.01)
+        if not port:
+            err.seek(0)
+            fail("the server did not start: " + err.read())
+            return
+
+        def call(method, path, body=None, token="caretaker", ctype="application/json"):
+            data = None if body is None else (body if isinstance(body, bytes) else json.dumps(body).encode())
+            req = urllib.request.Request("http://127.0.0.1:%d%s" % (port, path), data=data, method=method)
+            if token:
+                req.add_header("Authorization", "Bearer " + tokens[token])
+            if data is not None:
+                req.add_header("Content-Type", ctype)
+            try:
+                with urllib.request.urlopen(req, timeout=60) as r:
+                    return r.status, r.headers.get("Content-Type"), json.loads(r.read())
+            except urllib.error.HTTPError as e:
+                return e.code, e.headers.get("Content-Type"), json.loads(e.read())
+
+        status, _, doc = call("GET", "/api/v1/openapi.json", token=None)
+        if status != 200:
+            fail("GET /api/v1/openapi.json: %d" % status)
+            return
+        jsonschema.Draft202012Validator.check_schema({"components": doc["components"]})
+
+        # 1. The routes and the description, both ways.
+        served = {(r["path"], m) for r in routes for m in r["methods"]}
+        described = {(template_regex(p), m.upper()) for p, ops in doc["paths"].items() for m in ops}
+        for r in sorted(served - described):
+            fail("route %s %s is served but not described in openapi.json" % (r[1], r[0]))
+        for r in sorted(described - served):
+            fail("openapi.json describes %s %s, which the server does not route" % (r[1], r[0]))
+
+        # 2. Each operation, called for real, against its schema.
+        text = open(os.path.join(house, "thesis_house.pl")).read()
+        calls = [
+            ("GET", "/api/v1/health", None, None, 200),
+            ("GET", "/api/v1/openapi.json", None, None, 200),
+            ("GET", "/api/v1/route?from=kitchen&to=bedroom", None, "viewer", 200),
+            ("GET", "/api/v1/route?from=kitchen&to=bedroom&closed=door_one", None, "viewer", 422),
+            ("GET", "/api/v1/route?from=kitchn&to=bedroom", None, "viewer", 400),
+            ("GET", "/api/v1/waypoints?from=kitchen&to=bedroom", None, "viewer", 200),
+            ("GET", "/api/v1/waypoints?from=kitchen", None, "viewer", 400),
+            ("GET", "/api/v1/doors", None, "viewer", 200),
+            ("PUT", "/api/v1/doors/door_one", {"state": "closed", "source": "test"}, "caretaker", 200),
+            ("PUT", "/api/v1/doors/door_one", {"state": "ajar"}, "caretaker", 400),
+            ("PUT", "/api/v1/doors/door_one", {"state": "open"}, "viewer", 403),
+            ("GET", "/api/v1/state", None, "viewer", 200),
+            ("POST", "/api/v1/hazards", {"id": "bag_1", "kind": "obstacle", "room": "corridor", "shape": "circle",
+                                         "center": [3.0, 0.2], "radius": 0.3}, "caretaker", 201),
+            ("POST", "/api/v1/hazards", {"id": "bag_2", "kind": "obstacle", "room": "corridor"}, "caretaker", 400),
+            ("GET", "/api/v1/hazards", None, "viewer", 200),
+            ("DELETE", "/api/v1/hazards/bag_1", None, "caretaker", 200),
+            ("DELETE", "/api/v1/hazards/bag_1", None, "caretaker", 404),
+            ("DELETE", "/api/v1/hazards/stove", None, "caretaker", 409),
+            ("GET", "/api/v1/people", None, "viewer", 200),
+            ("GET", "/api/v1/people", None, "caretaker", 200),
+            ("GET", "/api/v1/log?limit=5", None, "viewer", 200),
+            ("GET", "/api/v1/log?limit=5000", None, "viewer", 400),
+            ("POST", "/api/v1/query", {"goal": "door(D)"}, "viewer", 200),
+            ("POST", "/api/v1/query", {"goal": "door(D"}, "viewer", 400),
+            ("POST", "/api/v1/query", {"goal": "shell(ls)"}, "viewer", 403),
+            ("POST", "/api/v1/facts/check", b"room(kitchen).\ndoor(x", "viewer", 200),
+            ("POST", "/api/v1/facts/check?file=../x.pl", b"room(a).", "viewer", 400),
+            ("PUT", "/api/v1/facts/thesis_house.pl", b"room(x", "caretaker", 422),
+            ("PUT", "/api/v1/facts/thesis_house.pl", text.encode(), "caretaker", 200),
+            ("PUT", "/api/v1/facts/other.pl", b"room(x).", "caretaker", 404),
+            ("POST", "/api/v1/tests", b"", "viewer", 200),
+            ("GET", "/api/v1/doors", None, None, 401),
+        ]
+        called = set()
+        for method, path, body, token, want in calls:
+            ctype = "text/plain" if isinstance(body, bytes) else "application/json"
+            status, ctype_got, answer = call(method, path, body, token, ctype)
+            what = "%s %s" % (method, path)
+            if status != want:
+                fail("%s: status %d, expected %d: %s" % (what, status, want, json.dumps(answer)[:300]))
+            if ctype_got != "application/json":
+                fail("%s: Content-Type %s" % (what, ctype_got))
+            bare = path.split("?")[0]
+            template = next((p for p in doc["paths"] if re.fullmatch(template_regex(p), bare)), None)
+            if template is None or method.lower() not in doc["paths"][template]:
+                fail("%s: not described" % what)
+                continue
+            called.add((template, method.lower()))
+            responses = doc["paths"][template][method.lower()]["responses"]
+            described_resp = responses.get(str(status), responses.get("default"))
+            if described_resp is None:
+                fail("%s: status %d is not described" % (what, status))
+                continue
+            schema = described_resp["content"]["application/json"]["schema"]
+            try:
+                jsonschema.validate(answer, dict(schema, components=doc["components"]),
+                                    cls=jsonschema.Draft202012Validator)
+            except jsonschema.ValidationError as e:
+                fail("%s (%d): the answer does not match its schema: %s at %s" %
+                     (what, status, e.message, list(e.absolute_path)))
+        for p, ops in doc["paths"].items():
+            for m in ops:
+                if (p, m) not in called:
+                    fail("%s %s is described but this test never calls it" % (m.upper(), p))
+    finally:
+        server.terminate()
+        server.wait(10)
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+main()
+if failures:
+    print("%d failures" % len(failures))
+    sys.exit(1)
+print("ok: every route described, every answer matches its schema")
