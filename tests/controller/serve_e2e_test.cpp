@@ -242,6 +242,7 @@ TEST_F(ServeTest, EveryEndpointAnswersEachRoleAsTheTableSays) {
       {"POST", "/api/v1/hazards", {401, 403, 201, 201}, hazard},
       {"DELETE", "/api/v1/hazards/box_1", {401, 403, 403, 200}},
       {"GET", "/api/v1/people", {401, 200, 200, 200}},
+      {"GET", "/api/v1/tasks", {401, 200, 200, 200}},
       {"GET", "/api/v1/log", {401, 200, 200, 200}},
       {"POST", "/api/v1/query", {401, 200, 200, 200}, R"j({"goal":"door(D)"})j"},
       {"POST", "/api/v1/facts/check", {401, 200, 200, 200}, "room(attic)."},
@@ -611,6 +612,28 @@ TEST_F(ServeTest, PeopleHideFaceSamplesFromAViewerNotFromACaretaker) {
   ASSERT_EQ(full.size(), 1u);
   EXPECT_EQ(full[0]["samples"], 1);
   EXPECT_EQ(full[0]["extractors"], json::array({"test-extractor"}));
+}
+
+// The thesis house's Sunday 2026-12-13 at 09:02 UTC: medication and the
+// video call due since 09:00, the walk and lunch to come.
+TEST_F(ServeTest, TasksAreTodaysScheduleWithStatus) {
+  const std::string viewer = token("tablet", "viewer");
+  start();
+  const json j = call("GET", viewer, "/api/v1/tasks?now=2026-12-13T09:02:00Z", "", 200);
+  EXPECT_EQ(j["date"], "2026-12-13");
+  std::vector<std::string> seen;
+  for (const auto& t : j["tasks"])
+    seen.push_back(t["task"].get<std::string>() + " " + t["start"].get<std::string>() + " " + t["status"].get<std::string>());
+  EXPECT_EQ(seen, (std::vector<std::string>{"medication 2026-12-13T09:00:00Z due", "video_call 2026-12-13T09:00:00Z due",
+                                            "walk 2026-12-13T11:00:00Z upcoming", "lunch 2026-12-13T13:00:00Z upcoming"}));
+  EXPECT_EQ(j["tasks"][0]["room"], "kitchen");
+  EXPECT_EQ(j["tasks"][0]["end"], "2026-12-13T09:15:00Z");
+  // Monday: no video call; at 12:00 the morning's tasks have ended.
+  const json monday = call("GET", viewer, "/api/v1/tasks?now=2026-12-14T12:00:00Z", "", 200);
+  ASSERT_EQ(monday["tasks"].size(), 3u) << monday;
+  EXPECT_EQ(monday["tasks"][0]["status"], "ended");
+  EXPECT_EQ(monday["tasks"][2]["status"], "upcoming");
+  EXPECT_EQ(call("GET", viewer, "/api/v1/tasks?now=soon", "", 400)["parameter"], "now");
 }
 
 TEST_F(ServeTest, LogIsTheCliLogBoundedAndFiltered) {

@@ -184,6 +184,19 @@ void delete_hazard(House& h, const httplib::Request& req, httplib::Response& res
 
 void people(House& h, httplib::Response& res, bool biometric) { send_json(res, 200, people_json(h.kb, biometric)); }
 
+void tasks(House& h, const httplib::Request& req, httplib::Response& res) {
+  double now = kb::KnowledgeBase::now();
+  if (req.has_param("now")) {
+    try {
+      now = parse_time(req.get_param_value("now"), now);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what(), "now: epoch seconds, 2026-12-13T09:00:00Z, or an age such as 2h", "usage",
+                       {{"parameter", "now"}});
+    }
+  }
+  send_json(res, 200, tasks_json(h.kb.engine(), now));
+}
+
 void log(House& h, const httplib::Request& req, httplib::Response& res) {
   double since = -std::numeric_limits<double>::infinity();
   if (req.has_param("since")) {

@@ -67,6 +67,9 @@ void delete_hazard(House& h, const httplib::Request& req, httplib::Response& res
 // GET /api/v1/people: `hestia people list --json`, without the face samples'
 // fields unless `biometric`.
 void people(House& h, httplib::Response& res, bool biometric);
+// GET /api/v1/tasks[?now=T]: today's schedule with status (tasks_json(),
+// answers.hpp); `now` (any time parse_time() reads) for another moment.
+void tasks(House& h, const httplib::Request& req, httplib::Response& res);
 // GET /api/v1/log?since=T&limit=N: `hestia log --json` (limit default
 // kLogDefault, at most kLogMax).
 void log(House& h, const httplib::Request& req, httplib::Response& res);

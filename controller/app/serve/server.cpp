@@ -123,6 +123,7 @@ const std::vector<RouteSpec>& route_specs() {
       {"/api/v1/hazards", {"GET", "POST"}},
       {"/api/v1/hazards/[^/]+", {"DELETE"}},
       {"/api/v1/people", {"GET"}},
+      {"/api/v1/tasks", {"GET"}},
       {"/api/v1/log", {"GET"}},
       {"/api/v1/query", {"POST"}},
       {"/api/v1/facts/check", {"POST"}},
@@ -194,6 +195,7 @@ class Service {
     // A viewer (and the robot) sees who is enrolled, not their face samples.
     s.Get("/api/v1/people",
           guarded(Role::Viewer, [this](Q, R r, T t) { people(here_, r, rank(t.role) >= rank(Role::Caretaker)); }));
+    s.Get("/api/v1/tasks", guarded(Role::Viewer, [this](Q q, R r, T) { tasks(here_, q, r); }));
     s.Get("/api/v1/log", guarded(Role::Viewer, [this](Q q, R r, T) { log(here_, q, r); }));
     s.Post("/api/v1/query", guarded(Role::Viewer, [this](Q q, R r, T) { query(here_, q, r); }));
     s.Post("/api/v1/facts/check", guarded(Role::Viewer, [this](Q q, R r, T) { check_facts(here_, q, r); }));

@@ -1,6 +1,8 @@
 // The shared answers: see answers.hpp.
 #include "answers.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "hazard_shapes.hpp"
@@ -133,6 +135,32 @@ json people_json(kb::KnowledgeBase& kb, bool biometric) {
     }
   }
   return people;
+}
+
+json tasks_json(kb::Engine& e, double now) {
+  const double day = std::floor(now / 86400.0) * 86400.0, next_day = day + 86400.0;
+  std::vector<std::pair<double, json>> rows;
+  kb::Query q = e.query("api:task(T, P, A, R, _)", {}, {});
+  while (auto t = q.next()) {
+    const std::string id = (*t)["T"].text();
+    // Each occurrence not ended at `at`, from the day's start on.
+    double at = day;
+    for (int guard = 0; guard < 1440; ++guard) {
+      const auto w = kb::api::task_window(e, id, at);
+      if (!w || w->first >= next_day || w->second <= at) break;
+      if (w->first >= day) {
+        const char* status = now < w->first ? "upcoming" : now < w->second ? "due" : "ended";
+        rows.push_back({w->first, {{"task", id}, {"person", (*t)["P"].text()}, {"activity", to_json((*t)["A"])},
+                                   {"room", (*t)["R"].text()}, {"start", iso_time(w->first)},
+                                   {"end", iso_time(w->second)}, {"status", status}}});
+      }
+      at = w->second;
+    }
+  }
+  std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  json tasks = json::array();
+  for (auto& [start, j] : rows) tasks.push_back(std::move(j));
+  return {{"date", iso_time(day).substr(0, 10)}, {"now", iso_time(now)}, {"tasks", tasks}};
 }
 
 json diagnostics_json(const std::vector<kb::Diagnostic>& diags) {

@@ -65,6 +65,14 @@ std::map<std::string, std::string> display_names(kb::KnowledgeBase& kb);
 // "extractors") are left out.
 json people_json(kb::KnowledgeBase& kb, bool biometric = true);
 
+// Today's schedule (the UTC day of `now`, epoch seconds) for GET
+// /api/v1/tasks: {"date":"YYYY-MM-DD","now":iso,"tasks":[{"task","person",
+// "activity","room","start","end","status"}]}, every occurrence of every
+// task/5 whose window (tasks:task_window/4) starts that day, by start.
+// status: "upcoming" (now < start), "due" (start <= now < end) or "ended";
+// whether an ended one was done or missed is the controller loop's to say.
+json tasks_json(kb::Engine& e, double now);
+
 // The diagnostics as `hestia check --json` prints them: [diagnostic_json()].
 json diagnostics_json(const std::vector<kb::Diagnostic>& diags);
 
