@@ -576,6 +576,8 @@ TEST_F(ServeTest, BadHazardBodiesAre400NamingTheFieldAndChangeNothing) {
       {R"({"id":"a","kind":"obstacle","room":"corridor","shape":"circle","center":[3],"radius":0.2})", "invalid_body",
        "shape"},
       {R"({"id":"a","kind":"obstacle","room":"corridor","shape":"blob"})", "invalid_body", "shape"},
+      {R"({"id":"a","kind":"obstacle","room":"corridor","shape":"circle","center":[3,0],"radius":0.2,"size":[1,1,1]})",
+       "invalid_body", "size"},
       {R"({"id":"a","kind":"obstacle","room":"corridor","shape":"circle","center":[3,0],"radius":-1})", "invalid_body",
        "shape"},
   };

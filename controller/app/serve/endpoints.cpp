@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <cerrno>
 #include <cstring>
 #include <mutex>
@@ -144,6 +145,16 @@ void post_hazard(House& h, const httplib::Request& req, httplib::Response& res, 
   rec.room = body["room"].get<std::string>();
   for (const char* f : {"id", "kind", "room"})
     if (body[f].get<std::string>().empty()) throw invalid_body(f, std::string("\"") + f + "\" must not be empty", "send e.g. " + example);
+  // Only the fields of the shape given: a "size" on a circle is a mistake
+  // the client should hear of, not a field silently dropped.
+  const std::map<std::string, std::vector<std::string>> shape_fields{
+      {"circle", {"center", "radius"}}, {"polygon", {"points"}}, {"box", {"center", "size", "yaw"}},
+      {"sphere", {"center", "radius"}}};
+  if (const auto it = shape_fields.find(body["shape"].get<std::string>()); it != shape_fields.end())
+    for (const char* f : {"center", "radius", "points", "size", "yaw"})
+      if (body.contains(f) && std::find(it->second.begin(), it->second.end(), f) == it->second.end())
+        throw invalid_body(f, std::string("a ") + it->first + " has no \"" + f + "\"",
+                           "send e.g. " + example + " (docs/json.md lists each shape's fields)");
   try {
     rec.shape = kb::shape_from_json(body);
   } catch (const kb::ShapeError& e) {
