@@ -32,7 +32,7 @@ target_link_libraries(perception_bench PRIVATE hestia_synthetic_scene hestia::pe
 # Navigation: segment planning on the AWS house against raw RRTConnect and
 # the grid optimum; OctoMap insertion against plain insertPointCloud.
 add_executable(nav_bench nav_bench.cpp)
-target_link_libraries(nav_bench PRIVATE hestia::navigation benchmark::benchmark hestia_warnings)
+target_link_libraries(nav_bench PRIVATE hestia::navigation hestia_depth_room benchmark::benchmark hestia_warnings)
 target_compile_definitions(nav_bench PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The controller: hestia demo end to end against hestia route, and the loop in-process.

@@ -9,16 +9,20 @@
 //    16-connected (moves checked cell by cell like the planner's), computed
 //    here.
 // 2. OctoMap insertion of a synthetic 640 x 480 (and 320 x 240) depth frame
-//    of a room, plain insertPointCloud at 0.05 m against Hestia's choices.
+//    of a room, plain insertPointCloud at 0.05 m against Hestia's choices,
+//    and of a 20-frame walk through a furnished room (issue #17: camera
+//    rate at 5 cm), each map compared voxel by voxel with plain insertion's.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <queue>
 #include <regex>
 #include <sstream>
@@ -29,10 +33,13 @@
 #include "hestia/navigation/octomap.hpp"
 #include "hestia/navigation/planner.hpp"
 
+#include "depth_room.hpp"
+
 namespace hestia::bench {
 namespace {
 
 namespace nav = hestia::navigation;
+namespace test = hestia::navigation::test;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
@@ -207,113 +214,164 @@ BENCHMARK(BM_Plan_Hestia)
 
 // --- OctoMap insertion ---------------------------------------------------------
 
-// A depth frame of a 6 m x 5 m x 2.5 m room with a 1 m box in it, from a
-// camera at (-2.5, -1.5, 1.1) looking north-east and 15 degrees down,
-// pinhole (fx = fy = 525 at 640 x 480), points in the optical frame; 1 %
-// of the pixels are NaN (no return), as in real organized clouds.
-struct Frame {
-  std::vector<nav::Point3> points;
-  nav::SensorPose pose;
-};
-
-Frame make_frame(int width, int height) {
-  Frame f;
-  f.pose = {-2.5, -1.5, 1.1, -M_PI / 2 - 0.26, 0, -M_PI / 2 + 0.6};
-  const double fx = 525.0 * width / 640.0, cx = width / 2.0, cy = height / 2.0;
-  const double cr = std::cos(f.pose.roll), sr = std::sin(f.pose.roll), cp = std::cos(f.pose.pitch),
-               sp = std::sin(f.pose.pitch), cyw = std::cos(f.pose.yaw), syw = std::sin(f.pose.yaw);
-  // R = Rz(yaw) Ry(pitch) Rx(roll)
-  const double R[3][3] = {{cyw * cp, cyw * sp * sr - syw * cr, cyw * sp * cr + syw * sr},
-                          {syw * cp, syw * sp * sr + cyw * cr, syw * sp * cr - cyw * sr},
-                          {-sp, cp * sr, cp * cr}};
-  const double lo[3] = {-3, -2.5, 0}, hi[3] = {3, 2.5, 2.5};
-  const double blo[3] = {0.5, 0.0, 0}, bhi[3] = {1.5, 1.0, 0.8};
-  const double o[3] = {f.pose.x, f.pose.y, f.pose.z};
-  f.points.reserve(static_cast<std::size_t>(width * height));
-  std::uint32_t rng = 12345;
-  for (int v = 0; v < height; ++v)
-    for (int u = 0; u < width; ++u) {
-      rng = rng * 1664525u + 1013904223u;
-      if ((rng >> 24) < 3) {
-        f.points.push_back({NAN, NAN, NAN});
-        continue;
-      }
-      const double dc[3] = {(u - cx) / fx, (v - cy) / fx, 1.0};  // optical frame, z = 1
-      double d[3];
-      for (int i = 0; i < 3; ++i) d[i] = R[i][0] * dc[0] + R[i][1] * dc[1] + R[i][2] * dc[2];
-      // Inside the room: the nearest wall along the ray.
-      double t = std::numeric_limits<double>::infinity();
-      for (int i = 0; i < 3; ++i)
-        if (d[i] != 0) t = std::min(t, std::max((lo[i] - o[i]) / d[i], (hi[i] - o[i]) / d[i]));
-      // The box (slab test).
-      double t0 = 0, t1 = t;
-      for (int i = 0; i < 3 && t0 <= t1; ++i) {
-        if (d[i] == 0) {
-          if (o[i] < blo[i] || o[i] > bhi[i]) t0 = t1 + 1;
-          continue;
-        }
-        double a = (blo[i] - o[i]) / d[i], b = (bhi[i] - o[i]) / d[i];
-        if (a > b) std::swap(a, b);
-        t0 = std::max(t0, a);
-        t1 = std::min(t1, b);
-      }
-      if (t0 <= t1 && t0 > 0) t = t0;
-      f.points.push_back({static_cast<float>(dc[0] * t), static_cast<float>(dc[1] * t), static_cast<float>(t)});
-    }
-  return f;
-}
-
-const Frame& frame(int width) {
-  static const Frame vga = make_frame(640, 480), qvga = make_frame(320, 240);
+// One frame (Args rows of BM_OctoMap_Insert): a 640 x 480 (or 320 x 240)
+// frame of depth_room's one_box_room (6 m x 5 m x 2.5 m, a 1 m box) from a
+// camera at (-2.5, -1.5, 1.1) looking north-east and 15 degrees down, 1 %
+// NaN, no noise: the scene of the issue #6 rows.
+const test::DepthFrame& frame(int width) {
+  static const nav::SensorPose pose = test::camera_pose(-2.5, -1.5, 1.1, 0.6, 0.26);
+  static const test::DepthFrame vga = test::render(test::one_box_room(), pose, 640, 480, false),
+                                qvga = test::render(test::one_box_room(), pose, 320, 240, false);
   return width == 640 ? vga : qvga;
 }
 
-// Args: {width, resolution in mm, discretize, max range in cm (0: none),
-// downsample in mm, free-ray cube in mm}
+// OctoMap's plain insertPointCloud (every beam traced, no discretization)
+// with the given range: what the issue #17 targets compare with.
+nav::InsertOptions plain_options(double max_range) {
+  nav::InsertOptions o;
+  o.method = nav::InsertMethod::OctoMap;
+  o.discretize = false;
+  o.max_range = max_range;
+  return o;
+}
+
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) / 1e6;
+}
+
+void agreement_counters(benchmark::State& state, const nav::OctoMap3D& reference, const nav::OctoMap3D& map) {
+  const nav::VoxelAgreement a = nav::compare_voxels(reference, map);
+  state.counters["agree"] = a.fraction();          // same state / voxels known in either map
+  state.counters["agree_plain"] = a.of_reference();  // same state / voxels known to plain insertion
+}
+
+// Args: {width, resolution in mm, method (0 OctoMap, 1 ray cache),
+// discretize, max range in cm (0: none), downsample in mm, free-ray cube in
+// mm, ray cache stop}. Each iteration inserts the frame into a new map;
+// creating and destroying the map is not timed. `agree` compares the map
+// with plain insertPointCloud at the same resolution and range.
 void BM_OctoMap_Insert(benchmark::State& state) {
-  const Frame& f = frame(static_cast<int>(state.range(0)));
+  const test::DepthFrame& f = frame(static_cast<int>(state.range(0)));
   const double res = static_cast<double>(state.range(1)) / 1000;
   nav::InsertOptions o;
-  o.discretize = state.range(2) != 0;
-  o.max_range = static_cast<double>(state.range(3)) / 100;
+  o.method = state.range(2) != 0 ? nav::InsertMethod::RayCache : nav::InsertMethod::OctoMap;
+  o.discretize = state.range(3) != 0;
+  o.max_range = static_cast<double>(state.range(4)) / 100;
   if (o.max_range == 0) o.max_range = -1;
-  o.downsample = static_cast<double>(state.range(4)) / 1000;
-  o.free_ray_cube = static_cast<double>(state.range(5)) / 1000;
+  o.downsample = static_cast<double>(state.range(5)) / 1000;
+  o.free_ray_cube = static_cast<double>(state.range(6)) / 1000;
+  o.ray_cache_stop = static_cast<int>(state.range(7));
   nav::InsertStats st;
-  std::size_t leaves = 0;
-  double free_m3 = 0, occupied_m3 = 0;
+  std::optional<nav::OctoMap3D> map;
   for (auto _ : state) {
     state.PauseTiming();
-    nav::OctoMap3D map(res);
+    map.reset();
+    map.emplace(res);
     state.ResumeTiming();
-    st = map.insert(f.points, f.pose, o);
-    state.PauseTiming();
-    leaves = map.leaf_count();
-    free_m3 = map.free_volume();
-    occupied_m3 = map.occupied_volume();
-    state.ResumeTiming();
+    st = map->insert(f.points, f.pose, o);
   }
   state.counters["points"] = static_cast<double>(st.points);
   state.counters["inserted"] = static_cast<double>(st.inserted);
-  state.counters["leaves"] = static_cast<double>(leaves);
-  state.counters["free_m3"] = free_m3;
-  state.counters["occ_m3"] = occupied_m3;
+  state.counters["leaves"] = static_cast<double>(map->leaf_count());
+  state.counters["free_m3"] = map->free_volume();
+  state.counters["occ_m3"] = map->occupied_volume();
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+  nav::OctoMap3D reference(res);
+  reference.insert(f.points, f.pose, plain_options(o.max_range));
+  agreement_counters(state, reference, *map);
 }
 
 BENCHMARK(BM_OctoMap_Insert)
-    ->ArgNames({"w", "res_mm", "discrete", "range_cm", "down_mm", "cube_mm"})
-    ->Args({640, 50, 0, 0, 0, 0})      // baseline: plain insertPointCloud at 0.05 m
-    ->Args({640, 50, 1, 0, 0, 0})      // discretized (computeDiscreteUpdate)
-    ->Args({640, 50, 0, 400, 0, 0})    // max range 4 m
-    ->Args({640, 50, 1, 400, 0, 0})    // Hestia's default: discretized, 4 m
-    ->Args({640, 50, 1, 400, 50, 0})   // + downsampling to 5 cm first
-    ->Args({640, 50, 1, 400, 0, 150})  // + free beams only per 15 cm cube
-    ->Args({640, 100, 1, 400, 0, 0})   // Hestia's default at 0.10 m
-    ->Args({320, 50, 0, 0, 0, 0})      // Pepper's depth sensor, plain
-    ->Args({320, 50, 1, 400, 0, 0})    // Pepper's depth sensor, Hestia's default
-    ->Args({320, 50, 1, 300, 0, 0})    // ... with a 3 m range
-    ->Args({320, 100, 1, 400, 0, 0})   // ... at 0.10 m
+    ->ArgNames({"w", "res_mm", "cache", "discrete", "range_cm", "down_mm", "cube_mm", "stop"})
+    ->Args({640, 50, 0, 0, 0, 0, 0, 0})      // baseline: plain insertPointCloud at 0.05 m
+    ->Args({640, 50, 0, 1, 0, 0, 0, 0})      // discretized (computeDiscreteUpdate)
+    ->Args({640, 50, 0, 0, 400, 0, 0, 0})    // max range 4 m
+    ->Args({640, 50, 0, 1, 400, 0, 0, 0})    // issue #6's default: discretized, 4 m
+    ->Args({640, 50, 0, 1, 400, 50, 0, 0})   // + downsampling to 5 cm first
+    ->Args({640, 50, 0, 1, 400, 0, 150, 0})  // + free beams only per 15 cm cube
+    ->Args({640, 50, 1, 0, 400, 0, 0, 12})   // Hestia's default (issue #17): ray cache, 4 m
+    ->Args({640, 100, 1, 0, 400, 0, 0, 12})  // ... at 0.10 m
+    ->Args({320, 50, 0, 0, 0, 0, 0, 0})      // Pepper's depth sensor, plain, whole beams
+    ->Args({320, 50, 0, 0, 400, 0, 0, 0})    // ... plain, 4 m: the reference of issue #17
+    ->Args({320, 50, 0, 1, 400, 0, 0, 0})    // ... issue #6's default (discretized, 4 m)
+    ->Args({320, 50, 1, 0, 400, 0, 0, 0})    // ... ray cache never stopping (bit grid + one-pass update)
+    ->Args({320, 50, 1, 0, 400, 0, 0, 1})    // ... ray cache stopping at the first carved voxel
+    ->Args({320, 50, 1, 0, 400, 0, 0, 2})
+    ->Args({320, 50, 1, 0, 400, 0, 0, 4})
+    ->Args({320, 50, 1, 0, 400, 0, 0, 8})
+    ->Args({320, 50, 1, 0, 400, 0, 0, 12})   // ... Hestia's default
+    ->Args({320, 50, 1, 0, 400, 0, 0, 16})
+    ->Args({320, 100, 1, 0, 400, 0, 0, 12})  // ... at 0.10 m
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// A walk (BM_OctoMap_Walk): 20 noisy 320 x 240 frames of depth_room's
+// living_room (a table, a sofa, a shelf, a cupboard, a chair, a box) along
+// living_room_walk, inserted one after the other into one map at 0.05 m
+// with the 4 m range: CPU ms per frame (thread CPU clock, the map's
+// creation and destruction not counted), and the map after the walk
+// against plain insertPointCloud's after the same walk.
+constexpr int kWalkFrames = 20;
+
+const std::vector<test::DepthFrame>& walk() {
+  static const std::vector<test::DepthFrame> frames = [] {
+    std::vector<test::DepthFrame> out;
+    const auto poses = test::living_room_walk(kWalkFrames);
+    for (int i = 0; i < kWalkFrames; ++i)
+      out.push_back(test::render(test::living_room(), poses[static_cast<std::size_t>(i)], 320, 240, true,
+                                 1000 + static_cast<unsigned>(i)));
+    return out;
+  }();
+  return frames;
+}
+
+const nav::OctoMap3D& walk_reference() {
+  static const nav::OctoMap3D m = [] {
+    nav::OctoMap3D r(0.05);
+    for (const auto& f : walk()) r.insert(f.points, f.pose, plain_options(4.0));
+    return r;
+  }();
+  return m;
+}
+
+// Args: {method (0 OctoMap, 1 ray cache), discretize, ray cache stop}.
+void BM_OctoMap_Walk(benchmark::State& state) {
+  nav::InsertOptions o;
+  o.method = state.range(0) != 0 ? nav::InsertMethod::RayCache : nav::InsertMethod::OctoMap;
+  o.discretize = state.range(1) != 0;
+  o.ray_cache_stop = static_cast<int>(state.range(2));
+  const auto& frames = walk();
+  std::optional<nav::OctoMap3D> map;
+  double cpu_ms = 0;
+  std::size_t inserted = 0;
+  for (auto _ : state) {
+    map.reset();
+    map.emplace(0.05);
+    for (const auto& f : frames) {
+      const double t0 = thread_cpu_ms();
+      map->insert(f.points, f.pose, o);
+      cpu_ms += thread_cpu_ms() - t0;
+      ++inserted;
+    }
+  }
+  state.counters["cpu_ms_per_frame"] = cpu_ms / static_cast<double>(inserted);
+  state.counters["fps_cpu"] = 1000.0 * static_cast<double>(inserted) / cpu_ms;
+  state.counters["leaves"] = static_cast<double>(map->leaf_count());
+  agreement_counters(state, walk_reference(), *map);
+}
+
+BENCHMARK(BM_OctoMap_Walk)
+    ->ArgNames({"cache", "discrete", "stop"})
+    ->Args({0, 0, 0})  // plain insertPointCloud, 4 m: the reference
+    ->Args({0, 1, 0})  // issue #6's default (discretized + lazy evaluation)
+    ->Args({1, 0, 0})  // ray cache never stopping
+    ->Args({1, 0, 1})
+    ->Args({1, 0, 4})
+    ->Args({1, 0, 8})
+    ->Args({1, 0, 12})  // Hestia's default
+    ->Iterations(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

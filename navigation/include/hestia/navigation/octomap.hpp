@@ -15,6 +15,11 @@
 //   (OctoMap's default sensor model: hit 0.7, miss 0.4, clamped to
 //   [0.12, 0.97]). Non-finite points (NaN in organized clouds) are skipped.
 //   With max_range > 0, longer beams are cut there and mark no obstacle.
+//   Within one insert() each voxel is updated at most once, occupied
+//   winning over free (as OctoMap's insertPointCloud). The default method
+//   (InsertMethod::RayCache) gives at least 98 % of the voxels the state
+//   OctoMap's plain insertPointCloud gives them (measured by
+//   compare_voxels(), pinned by tests/navigation/octomap_agreement_test.cpp).
 // - project(z_min, z_max): a cell of the grid (the octree's resolution,
 //   aligned with its voxels) is occupied when any occupied voxel in the band
 //   lies over it, free when only free voxels do, unknown (-1) otherwise.
@@ -57,9 +62,26 @@ struct SensorPose {
   double roll = 0, pitch = 0, yaw = 0;  // radians
 };
 
+// How insert() traces the beams (measured in docs/benchmarks.md, "OctoMap
+// at camera rate").
+enum class InsertMethod {
+  // Hestia's default. Each beam is traced back from its end towards the
+  // sensor and stops at the first voxel another beam of the same frame has
+  // already carved free (nearer the sensor the beams of a frame overlap, so
+  // the rest of the way is carved already); the carved voxels are kept in a
+  // bit grid around the sensor, and the octree is updated in one pass over
+  // them in key (Morton) order, inner nodes and pruning included. Ignores
+  // discretize and free_ray_cube. Falls back to OctoMap when the beams span
+  // more than 2^28 voxels (whole beams of a huge scan at a fine resolution).
+  RayCache,
+  // OctoMap's own insertPointCloud (lazy evaluation, one
+  // updateInnerOccupancy() after), with discretize and free_ray_cube below.
+  OctoMap,
+};
+
 struct InsertOptions {
   double max_range = 4.0;  // metres; <= 0: whole beams
-  bool discretize = true;  // one ray per end voxel (OctoMap computeDiscreteUpdate)
+  bool discretize = true;  // InsertMethod::OctoMap: one ray per end voxel (computeDiscreteUpdate)
   // > 0: before inserting, keep one point (the first) per cube of this side
   // (metres, in the cloud's frame); 0: every point.
   double downsample = 0;
@@ -70,12 +92,42 @@ struct InsertOptions {
   // (docs/benchmarks.md): 0.15 m is 2.6x faster but loses half the free
   // space seen, so it is off by default.
   double free_ray_cube = 0;
+  InsertMethod method = InsertMethod::RayCache;
+  // InsertMethod::RayCache: a beam stops after this many voxels in a row
+  // that the frame has already carved; 0: never (every beam traced whole,
+  // the same free space as OctoMap's insertPointCloud, 2.5x slower). Fewer
+  // lose free space: on a 320 x 240 frame at 0.05 m, 1 keeps 57 % of the
+  // voxels plain insertion marks, 8 keeps 98.7 %, 12 99.7 %
+  // (docs/benchmarks.md).
+  int ray_cache_stop = 12;
 };
 
 struct InsertStats {
   std::size_t points = 0;    // given
   std::size_t inserted = 0;  // finite, after downsampling
   double ms = 0;             // wall time of the insertion
+};
+
+// Voxel by voxel (at the finest resolution, pruned leaves counted as the
+// voxels they stand for), how two maps of the same resolution agree: over
+// the voxels known (free or occupied) in either map, how many have the
+// same state in both. Unknown in one and known in the other counts as a
+// disagreement.
+struct VoxelAgreement {
+  std::size_t reference_known = 0;  // voxels free or occupied in the reference
+  std::size_t other_known = 0;      // ... in the other map
+  std::size_t union_known = 0;      // known in either
+  std::size_t same = 0;             // known in both, with the same state
+  std::size_t flipped = 0;          // free in one, occupied in the other
+  std::size_t reference_only = 0;   // known in the reference, unknown in the other
+  std::size_t other_only = 0;       // unknown in the reference, known in the other
+  // same / union_known (1 when neither map knows anything).
+  double fraction() const { return union_known ? static_cast<double>(same) / static_cast<double>(union_known) : 1.0; }
+  // same / reference_known: the share of the reference's known voxels the
+  // other map marks the same way (1 for an empty reference).
+  double of_reference() const {
+    return reference_known ? static_cast<double>(same) / static_cast<double>(reference_known) : 1.0;
+  }
 };
 
 class OctoMap3D {
@@ -115,8 +167,14 @@ class OctoMap3D {
  private:
   explicit OctoMap3D(std::unique_ptr<octomap::OcTree> tree);
   void insert_coarse_rays(const octomap::Pointcloud& cloud, const octomath::Pose6D& frame, const InsertOptions& o);
+  bool insert_ray_cache(const octomap::Pointcloud& cloud, const octomath::Pose6D& frame, const InsertOptions& o);
   std::unique_ptr<octomap::OcTree> tree_;
 };
+
+// Compares two maps voxel by voxel (VoxelAgreement). Throws
+// std::invalid_argument when their resolutions differ. Cost: one lookup per
+// known voxel of either map (about a second per million voxels).
+VoxelAgreement compare_voxels(const OctoMap3D& reference, const OctoMap3D& other);
 
 // Reads the x, y, z of every point of a PCD file (ascii, binary or
 // binary_compressed; any point type with x, y, z). Throws MapError. PCL is
