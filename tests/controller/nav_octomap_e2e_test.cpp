@@ -69,6 +69,29 @@ TEST_F(MapOctomap, BuildsSavesAndProjects) {
   EXPECT_EQ(p.code, 0) << p.err;
 }
 
+TEST_F(MapOctomap, PlainInsertionStaysReachableAndGivesTheSameGrid) {
+  const fs::path pcd = wall_pcd(), fast = dir_ / "fast.yaml", plain = dir_ / "plain.yaml";
+  auto r = hestia({"map", "octomap", pcd.string(), "--pose", "0,0,0.6,0,0,0", "--project", fast.string(), "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["insertion"], "ray_cache");
+  auto p = hestia(
+      {"map", "octomap", pcd.string(), "--pose", "0,0,0.6,0,0,0", "--project", plain.string(), "--plain", "--json"});
+  ASSERT_EQ(p.code, 0) << p.err;
+  const json j = json::parse(p.out);
+  EXPECT_EQ(j["insertion"], "plain");
+  EXPECT_EQ(j["inserted"], 101 * 51);
+  // The same obstacles; free space within 2 % (the ray cache may miss a
+  // voxel at the edge of the beams' fan).
+  const json f = json::parse(r.out)["projection"], q = j["projection"];
+  EXPECT_EQ(f["occupied_cells"], q["occupied_cells"]);
+  EXPECT_NEAR(f["free_cells"].get<double>(), q["free_cells"].get<double>(), 0.02 * q["free_cells"].get<double>());
+  for (const fs::path& y : {fast, plain}) {
+    const nav::OccupancyMap m = nav::load_map_yaml(y);
+    EXPECT_EQ(m.state(m.world_to_cell(3.02, 0)), nav::CellState::Occupied) << y;
+    EXPECT_EQ(m.state(m.world_to_cell(1.5, 0)), nav::CellState::Free) << y;
+  }
+}
+
 TEST_F(MapOctomap, PoseErrorsSayWhatToGive) {
   const fs::path pcd = wall_pcd();
   auto nopose = hestia({"map", "octomap", pcd.string()});

@@ -32,6 +32,7 @@ struct MapOctomapArgs {
   std::string out;                  // .bt to write
   std::string project;              // map_server YAML to write
   std::string band = "0.1,1.2";     // "z_min,z_max", metres
+  bool plain = false;               // OctoMap's own insertPointCloud instead of the ray cache
   bool json = false;
 };
 
@@ -78,6 +79,10 @@ int run(const MapOctomapArgs& a, std::ostream& out, std::ostream& err) {
 
   nav::InsertOptions opt;
   opt.max_range = a.max_range;
+  if (a.plain) {
+    opt.method = nav::InsertMethod::OctoMap;
+    opt.discretize = false;
+  }
   json clouds = json::array();
   std::size_t points = 0, inserted = 0;
   double ms = 0;
@@ -126,6 +131,7 @@ int run(const MapOctomapArgs& a, std::ostream& out, std::ostream& err) {
   if (a.json) {
     json j{{"resolution", map->resolution()}, {"clouds", clouds},   {"points", points},
            {"inserted", inserted},            {"insert_ms", ms},   {"leaves", map->leaf_count()}};
+    j["insertion"] = a.plain ? "plain" : "ray_cache";
     j["bounds"] = known ? json{{lo.x, lo.y, lo.z}, {hi.x, hi.y, hi.z}} : json(nullptr);
     j["out"] = a.out.empty() ? json(nullptr) : json(a.out);
     j["projection"] = projection;
@@ -183,6 +189,9 @@ Registered add(CLI::App& cmd) {
                   "for hestia plan --map");
   cmd.add_option("--band", a->band, "z_min,z_max in metres: the robot's height band for --project")
       ->capture_default_str();
+  cmd.add_flag("--plain", a->plain,
+               "insert with OctoMap's own insertPointCloud, every beam traced whole (slower; the ray cache "
+               "used by default marks at least 98 % of voxels the same way: docs/benchmarks.md)");
   cmd.add_flag("--json", a->json, "print the result as one JSON object");
   cmd.footer(
       "Exit code 1 for a missing or unreadable file, a bad pose or band.\n"
