@@ -269,7 +269,7 @@ bool OctoMap3D::insert_ray_cache(const octomap::Pointcloud& cloud, const octomat
   hit.reserve(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const octomap::point3d p = frame.transform(cloud[i]);
-    if (o.max_range < 0.0 || o.max_range == 0.0 || (p - origin).norm() <= o.max_range) {
+    if (o.max_range <= 0.0 || (p - origin).norm() <= o.max_range) {
       ends.push_back(p);
       hit.push_back(1);
     } else {
@@ -291,8 +291,8 @@ bool OctoMap3D::insert_ray_cache(const octomap::Pointcloud& cloud, const octomat
     for (const auto& p : ends)
       for (unsigned a = 0; a < 3; ++a) {
         const long k = static_cast<long>(std::floor(p(a) / res)) + 32768;
-        lo[a] = std::min(lo[a], k - 1);
-        hi[a] = std::max(hi[a], k + 1);
+        lo[a] = std::min(lo[a], k - 2);
+        hi[a] = std::max(hi[a], k + 2);
       }
   }
   std::array<std::uint32_t, 3> n{};

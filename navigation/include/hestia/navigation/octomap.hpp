@@ -71,8 +71,10 @@ enum class InsertMethod {
   // the rest of the way is carved already); the carved voxels are kept in a
   // bit grid around the sensor, and the octree is updated in one pass over
   // them in key (Morton) order, inner nodes and pruning included. Ignores
-  // discretize and free_ray_cube. Falls back to OctoMap when the beams span
-  // more than 2^28 voxels (whole beams of a huge scan at a fine resolution).
+  // discretize and free_ray_cube. Memory: two bits per voxel of the box the
+  // beams span (1 MB for a 4 m range at 0.05 m). Falls back to
+  // InsertMethod::OctoMap when that box holds more than 2^28 voxels (whole
+  // beams of a huge scan at a fine resolution).
   RayCache,
   // OctoMap's own insertPointCloud (lazy evaluation, one
   // updateInnerOccupancy() after), with discretize and free_ray_cube below.
