@@ -181,6 +181,8 @@ InsertStats OctoMap3D::insert(const std::vector<Point3>& points, const SensorPos
   if (!finite(o.max_range)) throw std::invalid_argument("max range must be a finite number (metres; <= 0: none)");
   if (!(o.downsample >= 0) || !finite(o.downsample))
     throw std::invalid_argument("downsample must be a finite number >= 0 (metres)");
+  if (o.ray_cache_stop < 0)
+    throw std::invalid_argument("ray cache stop must be >= 0 (voxels in a row; 0: trace every beam whole)");
   const auto t0 = std::chrono::steady_clock::now();
   InsertStats st;
   st.points = points.size();
@@ -298,8 +300,9 @@ bool OctoMap3D::insert_ray_cache(const octomap::Pointcloud& cloud, const octomat
   std::array<std::uint32_t, 3> n{};
   double volume = 1;
   for (unsigned a = 0; a < 3; ++a) {
-    lo[a] = std::max(lo[a], 0L);
-    hi[a] = std::min(hi[a], 65535L);
+    // At the edge of the tree's key range the box would be cut and beams
+    // could leave it: let OctoMap do those (it checks every key).
+    if (lo[a] < 0 || hi[a] > 65535) return false;
     n[a] = static_cast<std::uint32_t>(hi[a] - lo[a] + 1);
     volume *= n[a];
   }

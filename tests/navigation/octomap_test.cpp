@@ -59,13 +59,31 @@ TEST_F(OctoMap, MaxRangeCutsBeamsWithoutObstacles) {
 }
 
 TEST_F(OctoMap, PlainAndCoarseRayInsertionAgreeOnObstacles) {
-  for (const auto& o : {InsertOptions{-1, false, 0, 0}, InsertOptions{4, true, 0.05, 0}, InsertOptions{4, true, 0, 0.15}}) {
+  for (const auto& o : {InsertOptions{-1, false, 0, 0, InsertMethod::OctoMap},
+                        InsertOptions{4, true, 0.05, 0, InsertMethod::OctoMap},
+                        InsertOptions{4, true, 0, 0.15, InsertMethod::OctoMap}, InsertOptions{}}) {
     OctoMap3D m(0.05);
     m.insert(wall_and_floor(), kAtHalfMetre, o);
     EXPECT_EQ(m.state(3.02, 0, 0.5), CellState::Occupied);
     EXPECT_EQ(m.state(3.02, -0.8, 0.2), CellState::Occupied);
     EXPECT_EQ(m.state(1.0, 0, 0.5), CellState::Free);
   }
+}
+
+TEST_F(OctoMap, RayCacheLeavesHugeBoxesToOctoMap) {
+  // Whole beams 200 m long on three axes at 0.05 m: the bit grid would
+  // span 4000^3 voxels, so OctoMap's own insertion takes over.
+  OctoMap3D m(0.05);
+  InsertOptions o;
+  o.max_range = -1;
+  const InsertStats st = m.insert({{200, 0, 0}, {0, 200, 0}, {0, 0, 200}}, {}, o);
+  EXPECT_EQ(st.inserted, 3u);
+  EXPECT_EQ(m.state(200.01, 0.01, 0.01), CellState::Occupied);
+  EXPECT_EQ(m.state(0.01, 0.01, 200.01), CellState::Occupied);
+  EXPECT_EQ(m.state(100.01, 0.01, 0.01), CellState::Free);
+  EXPECT_EQ(m.state(0.01, 150.01, 0.01), CellState::Free);
+  o.ray_cache_stop = -1;
+  EXPECT_THROW(m.insert({{1, 0, 0}}, {}, o), std::invalid_argument);
 }
 
 TEST_F(OctoMap, SensorPoseOfACameraOpticalFrame) {
