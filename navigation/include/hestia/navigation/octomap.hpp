@@ -66,15 +66,16 @@ struct SensorPose {
 // at camera rate").
 enum class InsertMethod {
   // Hestia's default. Each beam is traced back from its end towards the
-  // sensor and stops at the first voxel another beam of the same frame has
-  // already carved free (nearer the sensor the beams of a frame overlap, so
-  // the rest of the way is carved already); the carved voxels are kept in a
-  // bit grid around the sensor, and the octree is updated in one pass over
-  // them in key (Morton) order, inner nodes and pruning included. Ignores
-  // discretize and free_ray_cube. Memory: two bits per voxel of the box the
-  // beams span (1 MB for a 4 m range at 0.05 m). Falls back to
-  // InsertMethod::OctoMap when that box holds more than 2^28 voxels (whole
-  // beams of a huge scan at a fine resolution).
+  // sensor and stops after ray_cache_stop voxels in a row that other beams
+  // of the same frame have already carved free (nearer the sensor the beams
+  // of a frame overlap, so the rest of the way is carved already); the
+  // carved voxels are kept in a bit grid around the sensor, and the octree
+  // is updated in one pass over them in key (Morton) order, inner nodes and
+  // pruning included. Ignores discretize and free_ray_cube. Memory: two bits
+  // per voxel of the box the beams span (1 MB for a 4 m range at 0.05 m).
+  // Falls back to InsertMethod::OctoMap when that box holds more than 2^28
+  // voxels (whole beams of a huge scan at a fine resolution) or reaches the
+  // edge of the tree's key range.
   RayCache,
   // OctoMap's own insertPointCloud (lazy evaluation, one
   // updateInnerOccupancy() after), with discretize and free_ray_cube below.
