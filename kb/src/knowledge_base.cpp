@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <optional>
+#include <set>
 #include <utility>
 
 #include "hestia/kb/api.hpp"
@@ -326,6 +327,95 @@ std::int64_t KnowledgeBase::record_sighting(const SightingRecord& s) {
   const std::int64_t seq = store.record_sighting(s);
   api::see_person(engine_, s);
   return seq;
+}
+
+KnowledgeBase::Synced KnowledgeBase::sync(std::int64_t after, std::size_t limit) {
+  std::lock_guard lock(write_mutex_);
+  Synced out;
+  if (!store_) return out;
+  out.events = store_->events_after(after, limit);
+  // What the events name; each table is then read once for the batch.
+  std::set<std::string> doors, hazards, seen, enrolled;
+  bool forgotten = false, objects = false, all = false;
+  for (const Event& ev : out.events) {
+    if (ev.kind == "door") doors.insert(ev.subject);
+    else if (ev.kind == "hazard_added" || ev.kind == "hazard_removed") hazards.insert(ev.subject);
+    else if (ev.kind == "person_seen") seen.insert(ev.subject);
+    else if (ev.kind == "person_enrolled") enrolled.insert(ev.subject);
+    else if (ev.kind == "person_forgotten") forgotten = true;
+    else if (ev.kind == "objects_mapped") objects = true;
+    else if (ev.kind == "state_adopted") all = true;
+  }
+  const fs::path& file = store_->path();
+  auto believe = [&](const std::string& what, auto&& apply) {
+    try {
+      apply();
+      return true;
+    } catch (const PrologError& e) {
+      out.notes.push_back(replay_note(file, what, e.what()));
+      return false;
+    }
+  };
+  auto named = [all](const std::set<std::string>& names, const std::string& name) {
+    return all || names.count(name) > 0;
+  };
+
+  // People first, as at replay: a sighting needs its person.
+  if (all || forgotten || !enrolled.empty()) {
+    const std::vector<PersonRecord> persons = store_->persons();
+    for (const PersonRecord& p : persons)
+      if (named(enrolled, p.id)) believe("the enrolment of " + p.id, [&] { api::enroll_person(engine_, p.id, p.name); });
+    if (all || forgotten) {
+      // forget_person() leaves no name in the log: whoever the engine knows
+      // by an enrolment or a sighting the store no longer has is the one.
+      std::set<std::string> stored, stored_seen;
+      for (const PersonRecord& p : persons) stored.insert(p.id);
+      for (const SightingRecord& s : store_->sightings()) stored_seen.insert(s.person);
+      std::set<std::string> gone;
+      for (const auto& person : api::people(engine_))
+        if (!stored.count(person.first) && !api::declared_person(engine_, person.first)) gone.insert(person.first);
+      if (other_house_.empty())
+        for (const SightingRecord& s : api::sightings(engine_))
+          if (!stored_seen.count(s.person)) gone.insert(s.person);
+      for (const std::string& id : gone) {
+        api::forget_person(engine_, id);
+        for (const PersonRecord& p : persons)  // still enrolled: only the sighting went
+          if (p.id == id) believe("the enrolment of " + p.id, [&] { api::enroll_person(engine_, p.id, p.name); });
+      }
+    }
+  }
+  if (!other_house_.empty()) return out;  // its house records are not this house's
+
+  if (all || !doors.empty())
+    for (const DoorRecord& d : store_->doors())
+      if (named(doors, d.door)) believe("the state of door " + d.door, [&] { api::set_door_state(engine_, d); });
+  if (all || !hazards.empty()) {
+    const std::vector<HazardRecord> stored = store_->hazards();
+    std::set<std::string> ids = hazards;
+    if (all)
+      for (const HazardRecord& h : api::observed_hazards(engine_)) ids.insert(h.id);
+    for (const HazardRecord& h : stored)
+      if (all) ids.insert(h.id);
+    for (const std::string& id : ids) {
+      const auto it = std::find_if(stored.begin(), stored.end(), [&](const HazardRecord& h) { return h.id == id; });
+      if (it == stored.end())
+        api::remove_observed_hazard(engine_, id);
+      else
+        believe("hazard " + id, [&] { api::add_observed_hazard(engine_, *it); });
+    }
+  }
+  if (all || objects) {
+    // As at replay: an object the facts do not support is left out alone.
+    std::vector<ObjectRecord> kept;
+    for (const ObjectRecord& o : store_->objects())
+      if (believe("object " + o.id, [&] { api::check_object(engine_, o); })) kept.push_back(o);
+    api::replace_objects(engine_, kept);  // even empty: the map may have been emptied
+  }
+  if (all || !seen.empty())
+    for (const SightingRecord& s : store_->sightings())
+      if (named(seen, s.person))
+        believe("the sighting of " + s.person, [&] { api::see_person(engine_, s); });
+  return out;
 }
 
 }  // namespace hestia::kb

@@ -990,6 +990,11 @@ std::vector<SightingRecord> StateStore::sightings() const {
       [](Stmt& q) { return SightingRecord{q.text(0), q.text(1), q.real(2), q.text(3)}; });
 }
 
+namespace {
+// A row of "SELECT seq, time, kind, subject, detail FROM event".
+Event event_row(Stmt& q) { return Event{q.integer(0), q.real(1), q.text(2), q.text(3), q.text(4)}; }
+}  // namespace
+
 std::vector<Event> StateStore::events(double since, std::size_t limit) const {
   if (std::isnan(since)) impl_->invalid("reading events", "since is NaN");
   const auto max = static_cast<std::size_t>(std::numeric_limits<std::int64_t>::max());
@@ -997,9 +1002,16 @@ std::vector<Event> StateStore::events(double since, std::size_t limit) const {
       // The newest `limit` (seq DESC), handed back oldest first.
       "SELECT seq, time, kind, subject, detail FROM (SELECT * FROM event WHERE time >= ?1 "
       "ORDER BY seq DESC LIMIT ?2) ORDER BY seq",
-      "reading events",
-      [](Stmt& q) { return Event{q.integer(0), q.real(1), q.text(2), q.text(3), q.text(4)}; },
+      "reading events", event_row,
       [&](Stmt& q) { q.bind(1, since).bind(2, static_cast<std::int64_t>(limit > max ? max : limit)); });
+}
+
+std::vector<Event> StateStore::events_after(std::int64_t after, std::size_t limit) const {
+  const auto max = static_cast<std::size_t>(std::numeric_limits<std::int64_t>::max());
+  return impl_->rows<Event>(
+      "SELECT seq, time, kind, subject, detail FROM event WHERE seq > ?1 ORDER BY seq LIMIT ?2",
+      "reading events", event_row,
+      [&](Stmt& q) { q.bind(1, after).bind(2, static_cast<std::int64_t>(limit > max ? max : limit)); });
 }
 
 std::int64_t StateStore::last_seq() const {

@@ -128,6 +128,37 @@ class KnowledgeBase {
   std::int64_t log_event(const std::string& kind, const std::string& subject,
                          const std::string& detail_json, double time);
 
+  // What sync() read and what the engine could not take.
+  struct Synced {
+    std::vector<Event> events;      // every event read, in seq order, whatever its kind
+    std::vector<Diagnostic> notes;  // not_replayed warnings, as replay makes them
+  };
+  // Brings the engine up to date with what any connection committed to the
+  // state file after event `after` (another process: a `hestia door close`
+  // beside a running `hestia serve`; or this one). Reads the events after
+  // `after` (at most `limit`, the oldest first) and, for what each names,
+  // makes the engine believe the store's current record as replay does at
+  // construction:
+  //   door              the door's state
+  //   hazard_added/_removed  the hazard, or its absence
+  //   person_seen       the sighting
+  //   person_enrolled   the person
+  //   person_forgotten  drops every enrolment and sighting the engine has
+  //                     and the store no longer has
+  //   objects_mapped    the whole object map
+  //   state_adopted     all of the above
+  // The current record, not the event's detail: several events on one
+  // subject end in the store's state, and a change this KnowledgeBase made
+  // itself is applied again, which changes nothing. door_removed and
+  // sighting_removed (prune()) change nothing: they remove records the
+  // engine never took. Other kinds ("decision", ...) do not touch the
+  // engine. A record the facts do not support is skipped with a note, as
+  // at replay. Of a file of another house only people are applied.
+  // Serialised with the mutators, so a sync never undoes a change this
+  // process committed after the sync read the store. Without a store:
+  // nothing. Throws StateError if the store cannot be read.
+  Synced sync(std::int64_t after, std::size_t limit = 256);
+
   static double now();  // seconds since the Unix epoch
 
  private:

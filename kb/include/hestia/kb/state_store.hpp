@@ -349,6 +349,11 @@ class StateStore {
   // only the newest `limit` of them (still in seq order).
   std::vector<Event> events(double since = -std::numeric_limits<double>::infinity(),
                             std::size_t limit = std::numeric_limits<std::size_t>::max()) const;
+  // Events with seq > after, in seq order; at most `limit`, the oldest of
+  // them (a reader following the log pages through it with the last seq
+  // it got).
+  std::vector<Event> events_after(std::int64_t after,
+                                  std::size_t limit = std::numeric_limits<std::size_t>::max()) const;
   // The highest seq ever assigned (0 for a new file), even if that event
   // has since been deleted by forget_person().
   std::int64_t last_seq() const;
