@@ -30,9 +30,13 @@ gtest_discover_tests(app_errors_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PR
 # `hestia serve` end to end (issue #15): the real server on a free port,
 # talked to over HTTP with cpp-httplib's client.
 pkg_check_modules(CPPHTTPLIB_TEST REQUIRED IMPORTED_TARGET cpp-httplib)
-add_executable(serve_e2e_tests serve_e2e_test.cpp)
-target_link_libraries(serve_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
-  PkgConfig::CPPHTTPLIB_TEST hestia_warnings)
-target_compile_definitions(serve_e2e_tests PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>")
-add_dependencies(serve_e2e_tests hestia)
-gtest_discover_tests(serve_e2e_tests TEST_PREFIX "serve." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+# serve_events_e2e: its live event stream (GET /api/v1/events) and CLI
+# changes reaching it.
+foreach(name serve_e2e serve_events_e2e)
+  add_executable(${name}_tests ${name}_test.cpp)
+  target_link_libraries(${name}_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
+    PkgConfig::CPPHTTPLIB_TEST hestia_warnings)
+  target_compile_definitions(${name}_tests PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>")
+  add_dependencies(${name}_tests hestia)
+  gtest_discover_tests(${name}_tests TEST_PREFIX "serve." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+endforeach()

@@ -14,85 +14,17 @@
 #include <regex>
 #include <thread>
 
+#include "serve_process.hpp"
 #include "temp_dir_fixture.hpp"
 
 namespace {
 
 using CliRun = hestia::testing::Run;
+using hestia::testing::Server;
 using hestia::testing::run_program;
 using hestia::testing::slurp;
 using nlohmann::json;
 namespace fs = std::filesystem;
-
-// A `hestia serve` child process, stopped (SIGTERM) when destroyed.
-class Server {
- public:
-  Server(const fs::path& dir, std::vector<std::string> args) : err_(dir / "serve.err") {
-    args.insert(args.begin(), {HESTIA_BIN, "serve", "--listen", "127.0.0.1:0"});
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 1, (dir / "serve.out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    posix_spawn_file_actions_addopen(&fa, 2, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    std::string xdg = "XDG_DATA_HOME=" + (dir / "xdg").string();
-    std::vector<std::string> env_store;
-    for (char** e = environ; *e; ++e)
-      if (std::string_view(*e).substr(0, 14) != "XDG_DATA_HOME=") env_store.emplace_back(*e);
-    env_store.push_back(xdg);
-    std::vector<char*> envp;
-    for (auto& e : env_store) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    if (posix_spawn(&pid_, HESTIA_BIN, &fa, nullptr, argv.data(), envp.data()) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&fa);
-  }
-  ~Server() {
-    if (pid_ > 0 && !reaped_) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  // The port from "hestia: serving ... on http://127.0.0.1:PORT (Ctrl-C
-  // stops)", or 0 if the process ended or 30 s passed first.
-  int wait_port() {
-    static const std::regex line(R"(serving .* on http://127\.0\.0\.1:([0-9]+) \(Ctrl-C stops\))");
-    for (int i = 0; i < 3000; ++i) {
-      std::smatch m;
-      const std::string text = slurp(err_);
-      if (std::regex_search(text, m, line)) return std::stoi(m[1]);
-      if (exited_now()) return 0;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return 0;
-  }
-  // Sends `sig` and waits (up to 10 s) for the exit code; -1 if it did not end.
-  int stop(int sig = SIGTERM) {
-    ::kill(pid_, sig);
-    for (int i = 0; i < 1000; ++i) {
-      if (exited_now()) return code_;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return -1;
-  }
-  int wait_exit() { return stop(0); }
-  std::string err() const { return slurp(err_); }
-
- private:
-  bool exited_now() {
-    if (reaped_) return true;
-    int status = 0;
-    if (::waitpid(pid_, &status, WNOHANG) != pid_) return false;
-    reaped_ = true;
-    code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    return true;
-  }
-  fs::path err_;
-  pid_t pid_ = -1;
-  bool reaped_ = false;
-  int code_ = -1;
-};
 
 class ServeTest : public hestia::testing::TempDirTest {
  protected:

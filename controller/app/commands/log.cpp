@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "command.hpp"
+#include "state_json.hpp"
 #include "text_width.hpp"
 #include "time_text.hpp"
 #include "subcommand.hpp"
@@ -33,10 +34,8 @@ int cmd_log(const LogArgs& a, std::ostream& out, std::ostream& err) {
   json list = json::array();
   if (store) {
     for (const kb::Event& ev : store->events(since, a.limit)) {
-      json detail = json::parse(ev.detail, nullptr, /*allow_exceptions=*/false);
       if (c.json_mode()) {
-        list.push_back({{"seq", ev.seq}, {"time", iso_time(ev.time)}, {"kind", ev.kind}, {"subject", ev.subject},
-                        {"detail", detail.is_discarded() ? json(ev.detail) : detail}});
+        list.push_back(event_json(ev));
       } else {
         out << pad(iso_time(ev.time), kIsoTimeWidth) << "  #" << pad(std::to_string(ev.seq), 5) << pad(ev.kind, 16) << pad(ev.subject, 20)
             << ev.detail << "\n";

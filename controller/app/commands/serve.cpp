@@ -20,6 +20,14 @@ Registered add(CLI::App& cmd) {
   cmd.add_option("--workers", a->workers, "worker threads answering requests (a fixed pool)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
+  cmd.add_option("--max-streams", a->max_streams,
+                 "open event streams (GET /api/v1/events) at most; each has a thread of its own besides the "
+                 "workers; one more is refused with 503 too_many_streams")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  cmd.add_option("--heartbeat", a->heartbeat_s, "seconds between heartbeat comments on an idle event stream")
+      ->check(CLI::Range(1, 3600))
+      ->capture_default_str();
   add_kb_options(&cmd, a->kb);
   cmd.footer(
       "Prints `hestia: serving HOUSE on http://HOST:PORT (Ctrl-C stops)` on stderr once it listens;\n"

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "errors.hpp"
+#include "events.hpp"
 #include "route_answer.hpp"
 #include "state_json.hpp"
 #include "time_text.hpp"
@@ -123,6 +124,7 @@ const std::vector<RouteSpec>& route_specs() {
       {"/api/v1/doors", {"GET"}},
       {"/api/v1/doors/[^/]+", {"PUT"}},
       {"/api/v1/state", {"GET"}},
+      {"/api/v1/events", {"GET"}},
   };
   return specs;
 }
@@ -137,8 +139,9 @@ std::vector<std::string> split_commas(const std::string& s) {
 
 class Service {
  public:
-  Service(kb::KnowledgeBase& kb, TokenStore& tokens, std::string house)
-      : kb_(kb), tokens_(tokens), house_(std::move(house)), started_(std::chrono::steady_clock::now()) {}
+  Service(kb::KnowledgeBase& kb, TokenStore& tokens, std::string house, EventFeed& events)
+      : kb_(kb), tokens_(tokens), house_(std::move(house)), events_(events),
+        started_(std::chrono::steady_clock::now()) {}
 
   void install(httplib::Server& s) {
     s.Get("/api/v1/health", [this](const httplib::Request&, httplib::Response& res) { health(res); });
@@ -150,6 +153,8 @@ class Service {
                                                                    const TokenInfo& t) { put_door(q, r, t); }));
     s.Get("/api/v1/state", guarded(Role::Viewer, [this](const httplib::Request&, httplib::Response& r,
                                                          const TokenInfo&) { send_json(r, 200, state_json(kb_)); }));
+    s.Get("/api/v1/events", guarded(Role::Viewer, [this](const httplib::Request& q, httplib::Response& r,
+                                                          const TokenInfo&) { events_.serve(q, r); }));
     // A known path with another method: 405 with Allow, registered for
     // every method httplib routes, so it never falls through to a 404.
     for (const auto& spec : route_specs()) {
@@ -293,6 +298,7 @@ class Service {
   kb::KnowledgeBase& kb_;
   TokenStore& tokens_;
   std::string house_;
+  EventFeed& events_;
   std::chrono::steady_clock::time_point started_;
 };
 
@@ -311,7 +317,11 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   const ServeLock lock(state);
   TokenStore tokens(TokenStore::beside(state));
   std::vector<std::filesystem::path> facts(o.kb.facts.begin(), o.kb.facts.end());
-  Service service(kb, tokens, kb::KnowledgeBase::house_of(facts));
+  EventOptions eo;
+  eo.max_streams = static_cast<std::size_t>(o.max_streams);
+  eo.heartbeat = std::chrono::seconds(o.heartbeat_s);
+  EventFeed events(kb, eo, err);  // declared before the server: its streams end first
+  Service service(kb, tokens, kb::KnowledgeBase::house_of(facts), events);
 
   // SIGINT/SIGTERM are taken by one thread with sigwait, blocked in every
   // other (the pool threads inherit this mask), so a signal never lands
@@ -323,8 +333,10 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   httplib::Server server;
-  const int workers = o.workers;
-  server.new_task_queue = [workers] { return new httplib::ThreadPool(static_cast<std::size_t>(workers)); };
+  // One pool thread per open event stream, on top of the request workers:
+  // streams never take a request's thread (events.hpp).
+  const auto threads = static_cast<std::size_t>(o.workers) + eo.max_streams;
+  server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   server.set_payload_max_length(kMaxBody);
   server.set_read_timeout(kReadTimeoutS, 0);
   server.set_write_timeout(kWriteTimeoutS, 0);
@@ -355,7 +367,9 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
     sigwait(&stop_signals, &sig);
     stopping = true;
     server.stop();  // stops accepting; the pool finishes the requests in flight
+    events.close();  // and the event streams end now
   });
+  events.start();
   const bool ok = server.listen_after_bind();
   if (!stopping) pthread_kill(watcher.native_handle(), SIGTERM);  // listen ended by itself: wake the watcher
   watcher.join();

@@ -27,6 +27,8 @@ struct ServeOptions {
   std::string listen = "127.0.0.1:8450";  // HOST:PORT; port 0: any free port
   bool insecure = false;                  // allow a non-loopback address without TLS
   int workers = 8;                        // the fixed worker pool
+  int max_streams = 64;                   // open event streams (each holds a pool thread of its own)
+  int heartbeat_s = 15;                   // seconds between heartbeats on an idle event stream
 };
 
 // Runs until SIGTERM or SIGINT; returns the exit code (0 after a clean stop).

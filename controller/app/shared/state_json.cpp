@@ -25,4 +25,10 @@ json state_json(kb::KnowledgeBase& kb) {
   return {{"doors", doors}, {"hazards", hazards}, {"people", people}, {"objects", objects}};
 }
 
+json event_json(const kb::Event& ev) {
+  json detail = json::parse(ev.detail, nullptr, /*allow_exceptions=*/false);
+  return {{"seq", ev.seq}, {"time", iso_time(ev.time)}, {"kind", ev.kind}, {"subject", ev.subject},
+          {"detail", detail.is_discarded() ? json(ev.detail) : detail}};
+}
+
 }  // namespace hestia::controller
