@@ -42,3 +42,14 @@ target_link_libraries(controller_bench PRIVATE hestia::controller benchmark::ben
 target_compile_definitions(controller_bench PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>"
                            HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(controller_bench hestia)
+
+# hestia serve's event stream (issue #15): PUT door change -> event, and a
+# CLI change on the same state file -> event, against the server binary.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPPHTTPLIB_BENCH REQUIRED IMPORTED_TARGET cpp-httplib)
+add_executable(serve_events_bench serve_events_bench.cpp)
+target_include_directories(serve_events_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/controller)
+target_link_libraries(serve_events_bench PRIVATE PkgConfig::CPPHTTPLIB_BENCH nlohmann_json::nlohmann_json
+                      benchmark::benchmark hestia_warnings)
+target_compile_definitions(serve_events_bench PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>")
+add_dependencies(serve_events_bench hestia)

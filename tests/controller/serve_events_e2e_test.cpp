@@ -159,6 +159,16 @@ TEST_F(ServeEventsTest, ACliChangeReachesTheEngineAndTheStream) {
   ASSERT_TRUE(route);
   EXPECT_EQ(route->status, 422) << route->body;
   EXPECT_EQ(json::parse(route->body)["blocked_by"], json::array({"door_one"}));
+  // And the next one: a CLI command closing the file must not take the
+  // server's view of it away (it once did, when the server opened the file
+  // a second time and so lost its locks).
+  ASSERT_EQ(cli({"door", "open", "door_one"}).code, 0);
+  const auto again = s->wait_for([](const SseEvent& e) { return e.event == "door"; }, kArrives, 1);
+  ASSERT_TRUE(again) << s->text();
+  EXPECT_EQ(json::parse(again->data)["detail"]["state"], "open");
+  const auto open = client(viewer).Get("/api/v1/route?from=kitchen&to=bedroom");
+  ASSERT_TRUE(open);
+  EXPECT_EQ(open->status, 200) << open->body;
 }
 
 TEST_F(ServeEventsTest, NoTokenIs401AndABadLastEventIdIs400) {

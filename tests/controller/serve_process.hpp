@@ -103,6 +103,7 @@ class Server {
 struct SseEvent {
   std::string id, event, data;
   std::chrono::steady_clock::time_point at;
+  std::chrono::system_clock::time_point wall;  // `at` on the wall clock, to compare with a record's time
 };
 
 // GET `path` (default /api/v1/events) read as a stream on a thread of its
@@ -199,11 +200,13 @@ class EventStream {
   // an empty line; ": ..." lines are comments; a frame with data is an event).
   void take(const std::string& chunk) {
     const auto now = Clock::now();
+    const auto wall = std::chrono::system_clock::now();
     std::lock_guard lock(mu_);
     text_ += chunk;
     for (std::size_t end; (end = text_.find("\n\n", parsed_)) != std::string::npos; parsed_ = end + 2) {
       SseEvent ev;
       ev.at = now;
+      ev.wall = wall;
       bool data = false;
       std::size_t pos = parsed_;
       while (pos < end) {

@@ -110,8 +110,8 @@ struct EventFeed::Impl {
 
   // Reads what was committed after `seen`, has the engine believe it
   // (KnowledgeBase::sync) and publishes it; returns the new `seen`.
-  std::int64_t follow(const kb::StateStore& own, std::int64_t seen) {
-    const std::int64_t last = own.last_seq();
+  std::int64_t follow(const kb::StateStore& store, std::int64_t seen) {
+    const std::int64_t last = store.last_seq();
     while (last > seen) {
       const kb::KnowledgeBase::Synced s = kb.sync(seen, kPage);
       for (const auto& note : s.notes) warn(note.message);
@@ -135,25 +135,21 @@ struct EventFeed::Impl {
   }
 
   void watch() {
-    std::optional<kb::StateStore> own;  // the watcher's own connection
-    std::int64_t seen = 0;
-    {
-      std::lock_guard lock(mu);
-      seen = published;
-    }
+    // The knowledge base's own connection, not a second one: opening the
+    // state file again in this process (StateStore reads its header with
+    // open()/close()) would release this process's POSIX locks on it, and
+    // a CLI command closing the file would then take this server's WAL
+    // away. A poll is one small read (sqlite_sequence) under the store's
+    // mutex.
+    const kb::StateStore& store = *kb.store();
     std::unique_lock lock(mu);
+    std::int64_t seen = published;
     while (!closed) {
       stop_cv.wait_for(lock, o.poll, [&] { return closed; });
       if (closed) break;
       lock.unlock();
       try {
-        if (!own) {
-          kb::StateStore::Options so;
-          so.read_only = true;
-          so.check_integrity = false;  // the server checked it at start
-          own.emplace(kb.store()->path(), so);
-        }
-        seen = follow(*own, seen);
+        seen = follow(store, seen);
         last_problem.clear();
       } catch (const std::exception& e) {
         // The store is unreadable for now (locked past the busy timeout,
@@ -161,7 +157,6 @@ struct EventFeed::Impl {
         const std::string problem = std::string("the event stream cannot follow the state file: ") + e.what();
         if (problem != last_problem) warn(problem);
         last_problem = problem;
-        own.reset();
       }
       lock.lock();
       flush_pose(Clock::now());

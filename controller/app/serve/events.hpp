@@ -1,9 +1,10 @@
 // The live event stream of `hestia serve`: GET /api/v1/events as
 // Server-Sent Events, and the one path that feeds it.
 //
-// The one path: a watcher thread polls the state file on a connection of
-// its own (StateStore::last_seq(), every EventOptions::poll) and, when any
-// connection committed something (this server's own PUT, or a `hestia`
+// The one path: a watcher thread polls the state file (StateStore::
+// last_seq() on the knowledge base's own connection, every
+// EventOptions::poll; never a second StateStore on the file in this
+// process, see events.cpp) and, when any connection committed something (this server's own PUT, or a `hestia`
 // CLI command on the same file), calls KnowledgeBase::sync() so the engine
 // believes it, and only then publishes each new log record to every open
 // stream. So the server's own changes and the CLI's reach the streams the

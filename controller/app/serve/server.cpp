@@ -342,6 +342,10 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   server.set_write_timeout(kWriteTimeoutS, 0);
   server.set_keep_alive_timeout(kKeepAliveS);
   server.set_keep_alive_max_count(100);
+  // Small writes (a response's head and body, an event) go out at once:
+  // with Nagle's algorithm against the client's delayed ACK each would
+  // wait ~40 ms (bench/serve_events_bench.cpp).
+  server.set_tcp_nodelay(true);
   service.install(server);
 
   int port = l.port;
