@@ -119,12 +119,12 @@ struct RouteSpec {
 
 const std::vector<RouteSpec>& route_specs() {
   static const std::vector<RouteSpec> specs{
+      {"/api/v1/events", {"GET"}},
       {"/api/v1/health", {"GET"}},
       {"/api/v1/route", {"GET"}},
       {"/api/v1/doors", {"GET"}},
       {"/api/v1/doors/[^/]+", {"PUT"}},
       {"/api/v1/state", {"GET"}},
-      {"/api/v1/events", {"GET"}},
   };
   return specs;
 }
@@ -139,12 +139,16 @@ std::vector<std::string> split_commas(const std::string& s) {
 
 class Service {
  public:
-  Service(kb::KnowledgeBase& kb, TokenStore& tokens, std::string house, EventFeed& events)
-      : kb_(kb), tokens_(tokens), house_(std::move(house)), events_(events),
-        started_(std::chrono::steady_clock::now()) {}
+  Service(kb::KnowledgeBase& kb, TokenStore& tokens, std::string house)
+      : kb_(kb), tokens_(tokens), house_(std::move(house)), started_(std::chrono::steady_clock::now()) {}
+
+  // The feed of GET /api/v1/events (events.hpp); set before install().
+  void stream_events(EventFeed& feed) { events_ = &feed; }
 
   void install(httplib::Server& s) {
     s.Get("/api/v1/health", [this](const httplib::Request&, httplib::Response& res) { health(res); });
+    s.Get("/api/v1/events", guarded(Role::Viewer, [this](const httplib::Request& q, httplib::Response& r,
+                                                          const TokenInfo&) { events_->serve(q, r); }));
     s.Get("/api/v1/route", guarded(Role::Viewer, [this](const httplib::Request& q, httplib::Response& r,
                                                          const TokenInfo&) { route(q, r); }));
     s.Get("/api/v1/doors", guarded(Role::Viewer, [this](const httplib::Request&, httplib::Response& r,
@@ -153,8 +157,6 @@ class Service {
                                                                    const TokenInfo& t) { put_door(q, r, t); }));
     s.Get("/api/v1/state", guarded(Role::Viewer, [this](const httplib::Request&, httplib::Response& r,
                                                          const TokenInfo&) { send_json(r, 200, state_json(kb_)); }));
-    s.Get("/api/v1/events", guarded(Role::Viewer, [this](const httplib::Request& q, httplib::Response& r,
-                                                          const TokenInfo&) { events_.serve(q, r); }));
     // A known path with another method: 405 with Allow, registered for
     // every method httplib routes, so it never falls through to a 404.
     for (const auto& spec : route_specs()) {
@@ -296,9 +298,9 @@ class Service {
   }
 
   kb::KnowledgeBase& kb_;
+  EventFeed* events_ = nullptr;
   TokenStore& tokens_;
   std::string house_;
-  EventFeed& events_;
   std::chrono::steady_clock::time_point started_;
 };
 
@@ -317,11 +319,7 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   const ServeLock lock(state);
   TokenStore tokens(TokenStore::beside(state));
   std::vector<std::filesystem::path> facts(o.kb.facts.begin(), o.kb.facts.end());
-  EventOptions eo;
-  eo.max_streams = static_cast<std::size_t>(o.max_streams);
-  eo.heartbeat = std::chrono::seconds(o.heartbeat_s);
-  EventFeed events(kb, eo, err);  // declared before the server: its streams end first
-  Service service(kb, tokens, kb::KnowledgeBase::house_of(facts), events);
+  Service service(kb, tokens, kb::KnowledgeBase::house_of(facts));
 
   // SIGINT/SIGTERM are taken by one thread with sigwait, blocked in every
   // other (the pool threads inherit this mask), so a signal never lands
@@ -331,6 +329,13 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   sigaddset(&stop_signals, SIGINT);
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  // The live event feed; its watcher thread starts below, after the mask.
+  EventOptions eo;
+  eo.max_streams = static_cast<std::size_t>(o.max_streams);
+  eo.heartbeat = std::chrono::seconds(o.heartbeat_s);
+  EventFeed events(kb, eo, err);  // declared before the server, so it outlives the streams
+  service.stream_events(events);
 
   httplib::Server server;
   // One pool thread per open event stream, on top of the request workers:
