@@ -23,8 +23,9 @@ add_library(hestia_app STATIC
   dispatch.cpp ${HESTIA_LIGHT_COMMANDS}
   shared/command.cpp shared/errors.cpp shared/route_answer.cpp shared/time_text.cpp shared/json_value.cpp
   shared/house_test_run.cpp shared/play_script.cpp shared/hazard_shapes.cpp shared/text_width.cpp
-  shared/state_json.cpp console/console.cpp console/console_edit.cpp serve/server.cpp serve/tokens.cpp
-  serve/events.cpp)
+  shared/state_json.cpp console/console.cpp console/console_edit.cpp serve/server.cpp serve/tokens.cpp)
+# hestia serve's live event stream (GET /api/v1/events).
+target_sources(hestia_app PRIVATE serve/events.cpp)
 target_include_directories(hestia_app PUBLIC ${HESTIA_APP_INCLUDES})
 target_link_libraries(hestia_app
   PUBLIC hestia::controller hestia::kb

@@ -20,11 +20,11 @@
 #include <thread>
 
 #include "errors.hpp"
-#include "events.hpp"
 #include "route_answer.hpp"
 #include "state_json.hpp"
 #include "time_text.hpp"
 #include "tokens.hpp"
+#include "events.hpp"
 
 namespace hestia::controller::serve {
 namespace {
@@ -370,16 +370,20 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   err << "hestia: serving " << kb::KnowledgeBase::house_of(facts) << " on http://" << shown << ":" << port
       << " (Ctrl-C stops)" << std::endl;
 
-  std::atomic<bool> stopping{false};
+  std::atomic<bool> stopping{false}, listened{false};
   std::thread watcher([&] {
     int sig = 0;
     sigwait(&stop_signals, &sig);
     stopping = true;
+    // httplib's stop() does nothing before listen_after_bind() has begun:
+    // a signal right after the start line must wait for it.
+    while (!server.is_running() && !listened) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     server.stop();  // stops accepting; the pool finishes the requests in flight
     events.close();  // and the event streams end now
   });
   events.start();
   const bool ok = server.listen_after_bind();
+  listened = true;
   if (!stopping) pthread_kill(watcher.native_handle(), SIGTERM);  // listen ended by itself: wake the watcher
   watcher.join();
   if (!ok && !stopping) {
