@@ -24,8 +24,6 @@ add_library(hestia_app STATIC
   shared/command.cpp shared/errors.cpp shared/route_answer.cpp shared/time_text.cpp shared/json_value.cpp
   shared/house_test_run.cpp shared/play_script.cpp shared/hazard_shapes.cpp shared/text_width.cpp
   shared/state_json.cpp console/console.cpp console/console_edit.cpp serve/server.cpp serve/tokens.cpp)
-# hestia serve's live event stream (GET /api/v1/events).
-target_sources(hestia_app PRIVATE serve/events.cpp)
 target_include_directories(hestia_app PUBLIC ${HESTIA_APP_INCLUDES})
 target_link_libraries(hestia_app
   PUBLIC hestia::controller hestia::kb
@@ -33,6 +31,8 @@ target_link_libraries(hestia_app
 # The console's line editing: libedit (BSD licence; GNU readline is GPL).
 pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
 target_link_libraries(hestia_app PRIVATE PkgConfig::LIBEDIT)
+# hestia serve's live event stream (GET /api/v1/events).
+target_sources(hestia_app PRIVATE serve/events.cpp)
 # hestia serve (issue #15): cpp-httplib (Debian builds it as a shared
 # library, with OpenSSL), libsodium for the tokens (random bits, their
 # hash), sqlite for the tokens file. All light: no OpenCV/PCL/OMPL.
