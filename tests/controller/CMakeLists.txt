@@ -40,3 +40,8 @@ foreach(name serve_e2e serve_events_e2e)
   add_dependencies(${name}_tests hestia)
   gtest_discover_tests(${name}_tests TEST_PREFIX "serve." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 endforeach()
+# The event feed in process: a slow stream dropped (serve_events_test.cpp).
+add_executable(app_event_feed_tests serve_events_test.cpp)
+target_link_libraries(app_event_feed_tests PRIVATE hestia_app PkgConfig::CPPHTTPLIB_TEST GTest::gtest GTest::gtest_main
+  hestia_warnings)
+gtest_discover_tests(app_event_feed_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
