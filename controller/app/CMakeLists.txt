@@ -31,6 +31,8 @@ target_link_libraries(hestia_app
 # The console's line editing: libedit (BSD licence; GNU readline is GPL).
 pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
 target_link_libraries(hestia_app PRIVATE PkgConfig::LIBEDIT)
+# hestia serve's live event stream (GET /api/v1/events).
+target_sources(hestia_app PRIVATE serve/events.cpp)
 # hestia serve (issue #15): cpp-httplib (Debian builds it as a shared
 # library, with OpenSSL), libsodium for the tokens (random bits, their
 # hash), sqlite for the tokens file. All light: no OpenCV/PCL/OMPL.

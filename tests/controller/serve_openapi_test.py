@@ -136,6 +136,7 @@ def main():
             ("PUT", "/api/v1/facts/other.pl", b"room(x).", "caretaker", 404),
             ("POST", "/api/v1/tests", b"", "viewer", 200),
             ("GET", "/api/v1/doors", None, None, 401),
+            ("GET", "/api/v1/events?since=soon", None, "viewer", 400),
         ]
         called = set()
         for method, path, body, token, want in calls:
@@ -164,6 +165,31 @@ def main():
             except jsonschema.ValidationError as e:
                 fail("%s (%d): the answer does not match its schema: %s at %s" %
                      (what, status, e.message, list(e.absolute_path)))
+        # The event stream: its first event (the door change above, from the
+        # log) has the form the description gives, and its data is an Event.
+        req = urllib.request.Request("http://127.0.0.1:%d/api/v1/events" % port)
+        req.add_header("Authorization", "Bearer " + tokens["viewer"])
+        req.add_header("Last-Event-ID", "0")
+        with urllib.request.urlopen(req, timeout=60) as r:
+            described = doc["paths"]["/api/v1/events"]["get"]["responses"]["200"]["content"]
+            if r.status != 200 or not r.headers.get("Content-Type", "").startswith("text/event-stream") \
+                    or "text/event-stream" not in described:
+                fail("GET /api/v1/events: status %d, Content-Type %s" % (r.status, r.headers.get("Content-Type")))
+            fields = {}
+            while "data" not in fields:
+                line = r.readline().decode().rstrip("\n")
+                if line and not line.startswith(":"):
+                    key, _, value = line.partition(": ")
+                    fields[key] = value
+            event = json.loads(fields["data"])
+            try:
+                jsonschema.validate(event, dict(described["text/event-stream"]["x-hestia-data"],
+                                                components=doc["components"]), cls=jsonschema.Draft202012Validator)
+            except jsonschema.ValidationError as e:
+                fail("GET /api/v1/events: an event's data does not match Event: %s" % e.message)
+            if fields.get("id") != str(event.get("seq")) or fields.get("event") != event.get("kind"):
+                fail("GET /api/v1/events: id/event lines %s do not match the data %s" % (fields, event))
+            called.add(("/api/v1/events", "get"))
         for p, ops in doc["paths"].items():
             for m in ops:
                 if (p, m) not in called:

@@ -22,6 +22,14 @@ Registered add(CLI::App& cmd) {
       ->capture_default_str();
   cmd.add_flag("--routes", a->routes,
                "print the routes it serves ([{\"path\": REGEX, \"methods\": [..]}], JSON) and exit, serving nothing");
+  cmd.add_option("--max-streams", a->max_streams,
+                 "open event streams (GET /api/v1/events) at most; each has a thread of its own besides the "
+                 "workers; one more is refused with 503 too_many_streams")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  cmd.add_option("--heartbeat", a->heartbeat_s, "seconds between heartbeat comments on an idle event stream")
+      ->check(CLI::Range(1, 3600))
+      ->capture_default_str();
   add_kb_options(&cmd, a->kb);
   cmd.footer(
       "Prints `hestia: serving HOUSE on http://HOST:PORT (Ctrl-C stops)` on stderr once it listens;\n"

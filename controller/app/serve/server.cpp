@@ -27,6 +27,7 @@
 #include "state_json.hpp"
 #include "time_text.hpp"
 #include "tokens.hpp"
+#include "events.hpp"
 
 namespace hestia::controller::serve {
 namespace {
@@ -114,6 +115,7 @@ struct RouteSpec {
 
 const std::vector<RouteSpec>& route_specs() {
   static const std::vector<RouteSpec> specs{
+      {"/api/v1/events", {"GET"}},
       {"/api/v1/health", {"GET"}},
       {"/api/v1/route", {"GET"}},
       {"/api/v1/doors", {"GET"}},
@@ -143,8 +145,13 @@ class Service {
         started_(std::chrono::steady_clock::now()),
         here_{kb, std::move(facts)} {}
 
+  // The feed of GET /api/v1/events (events.hpp); set before install().
+  void stream_events(EventFeed& feed) { events_ = &feed; }
+
   void install(httplib::Server& s) {
     s.Get("/api/v1/health", [this](const httplib::Request&, httplib::Response& res) { health(res); });
+    s.Get("/api/v1/events", guarded(Role::Viewer, [this](const httplib::Request& q, httplib::Response& r,
+                                                          const TokenInfo&) { events_->serve(q, r); }));
     s.Get("/api/v1/route", guarded(Role::Viewer, [this](const httplib::Request& q, httplib::Response& r,
                                                          const TokenInfo&) { route(q, r); }));
     s.Get("/api/v1/doors", guarded(Role::Viewer, [this](const httplib::Request&, httplib::Response& r,
@@ -298,6 +305,7 @@ class Service {
   }
 
   kb::KnowledgeBase& kb_;
+  EventFeed* events_ = nullptr;
   TokenStore& tokens_;
   std::string house_;
   std::chrono::steady_clock::time_point started_;
@@ -337,14 +345,27 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   std::vector<std::filesystem::path> facts(o.kb.facts.begin(), o.kb.facts.end());
   Service service(kb, tokens, kb::KnowledgeBase::house_of(facts), facts);
 
+  // The live event feed; its watcher thread starts below, after the mask.
+  EventOptions eo;
+  eo.max_streams = static_cast<std::size_t>(o.max_streams);
+  eo.heartbeat = std::chrono::seconds(o.heartbeat_s);
+  EventFeed events(kb, eo, err);  // declared before the server, so it outlives the streams
+  service.stream_events(events);
+
   httplib::Server server;
-  const int workers = o.workers;
-  server.new_task_queue = [workers] { return new httplib::ThreadPool(static_cast<std::size_t>(workers)); };
+  // One pool thread per open event stream, on top of the request workers:
+  // streams never take a request's thread (events.hpp).
+  const auto threads = static_cast<std::size_t>(o.workers) + eo.max_streams;
+  server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   server.set_payload_max_length(kMaxBody);
   server.set_read_timeout(kReadTimeoutS, 0);
   server.set_write_timeout(kWriteTimeoutS, 0);
   server.set_keep_alive_timeout(kKeepAliveS);
   server.set_keep_alive_max_count(100);
+  // Small writes (a response's head and body, an event) go out at once:
+  // with Nagle's algorithm against the client's delayed ACK each would
+  // wait ~40 ms (bench/serve_events_bench.cpp).
+  server.set_tcp_nodelay(true);
   service.install(server);
 
   int port = l.port;
@@ -364,14 +385,20 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   err << "hestia: serving " << kb::KnowledgeBase::house_of(facts) << " on http://" << shown << ":" << port
       << " (Ctrl-C stops)" << std::endl;
 
-  std::atomic<bool> stopping{false};
+  std::atomic<bool> stopping{false}, listened{false};
   std::thread watcher([&] {
     int sig = 0;
     sigwait(&stop_signals, &sig);
     stopping = true;
+    // httplib's stop() does nothing before listen_after_bind() has begun:
+    // a signal right after the start line must wait for it.
+    while (!server.is_running() && !listened) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     server.stop();  // stops accepting; the pool finishes the requests in flight
+    events.close();  // and the event streams end now
   });
+  events.start();
   const bool ok = server.listen_after_bind();
+  listened = true;
   if (!stopping) pthread_kill(watcher.native_handle(), SIGTERM);  // listen ended by itself: wake the watcher
   watcher.join();
   if (!ok && !stopping) {

@@ -29,6 +29,8 @@ struct ServeOptions {
   bool insecure = false;                  // allow a non-loopback address without TLS
   int workers = 8;                        // the fixed worker pool
   bool routes = false;                    // --routes: print routes_json() instead of serving
+  int max_streams = 64;                   // open event streams (each holds a pool thread of its own)
+  int heartbeat_s = 15;                   // seconds between heartbeats on an idle event stream
 };
 
 // The routes the server answers: [{"path": the path as a regular

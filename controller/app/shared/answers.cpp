@@ -8,6 +8,7 @@
 #include "hazard_shapes.hpp"
 #include "hestia/kb/api.hpp"
 #include "json_value.hpp"
+#include "state_json.hpp"
 #include "time_text.hpp"
 
 namespace hestia::controller {
@@ -70,11 +71,7 @@ json hazards_json(kb::KnowledgeBase& kb, double now, std::optional<double> ttl, 
 json log_json(const kb::StateStore* store, double since, std::size_t limit) {
   json list = json::array();
   if (!store) return list;
-  for (const kb::Event& ev : store->events(since, limit)) {
-    json detail = json::parse(ev.detail, nullptr, /*allow_exceptions=*/false);
-    list.push_back({{"seq", ev.seq}, {"time", iso_time(ev.time)}, {"kind", ev.kind}, {"subject", ev.subject},
-                    {"detail", detail.is_discarded() ? json(ev.detail) : detail}});
-  }
+  for (const kb::Event& ev : store->events(since, limit)) list.push_back(event_json(ev));  // as /events sends it
   return list;
 }
 
