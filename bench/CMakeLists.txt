@@ -26,8 +26,9 @@ target_compile_definitions(people_bench PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOU
 
 # OGT: the fast path against the plain PCL pipeline on synthetic frames (issue #7).
 add_executable(perception_bench perception_bench.cpp)
-target_link_libraries(perception_bench PRIVATE hestia_synthetic_scene hestia::perception::scene
+target_link_libraries(perception_bench PRIVATE hestia_synthetic_scene hestia_real_scenes hestia::perception::scene
                       benchmark::benchmark hestia_warnings)
+target_compile_definitions(perception_bench PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Navigation: segment planning on the AWS house against raw RRTConnect and
 # the grid optimum; OctoMap insertion against plain insertPointCloud.

@@ -479,7 +479,7 @@ Registered add(CLI::App& cmd) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   hz->add_option("--max-range", t.max_range, "m from the sensor: farther points are ignored")
       ->check(CLI::PositiveNumber)->capture_default_str();
-  hz->add_option("--stride", t.stride, "use every Nth row and column (0: automatic)")
+  hz->add_option("--stride", t.stride, "use every Nth row and column (0: every point, the default)")
       ->check(CLI::Range(0, 16))->capture_default_str();
   hz->add_option("--sod-scale", t.sod_scale, "SOD sphere radius = largest extent / 2 x this")
       ->check(CLI::PositiveNumber)->capture_default_str();

@@ -28,19 +28,28 @@ PlaneFit ransac_plane(const std::vector<Point3>& points, double distance, int it
 std::vector<std::vector<int>> euclidean_clusters(const std::vector<Point3>& points, double tolerance,
                                                  std::size_t min_size);
 
-// RANSAC on the whole cloud (PCL SACSegmentation, SACMODEL_PLANE), returning
-// the inlier indices too: the baseline's first step.
-PlaneFit ransac_plane_full(const std::vector<Point3>& points, double distance, int iterations,
+// RANSAC on the whole cloud (PCL SACSegmentation, SACMODEL_PERPENDICULAR_PLANE:
+// normal within eps_angle of z), returning the inlier indices too: the
+// baseline's first step.
+PlaneFit ransac_plane_full(const std::vector<Point3>& points, double distance, int iterations, double eps_angle,
                            std::vector<int>& inliers);
+
+// What SACSegmentation's refinement does to its model, on any plane: the
+// least-squares plane (as PCL SampleConsensusModelPlane::optimizeModelCoefficients)
+// of the points within `distance` of `plane`, its normal on the same side.
+// Not ok with fewer than 3.
+PlaneFit refit_plane(const std::vector<Point3>& points, const std::array<double, 4>& plane, double distance);
 // PCL ExtractIndices with setNegative(true).
 std::vector<Point3> extract_outliers(const std::vector<Point3>& points, const std::vector<int>& inliers);
 
+// The components of the graph that joins points at most `tolerance` apart
+// (the clusters of PCL's EuclideanClusterExtraction, before its size limits),
+// on a hash grid (euclidean_grid.cpp): labels[i] in [0, n) for each point,
+// numbered in no particular order; returns n.
+int euclidean_labels(const std::vector<Point3>& points, double tolerance, std::vector<int>& labels);
+
 // PCL VoxelGrid: one point (the centroid) per occupied voxel of `leaf` metres.
 std::vector<Point3> voxel_downsample(const std::vector<Point3>& points, double leaf);
-
-// Labels of the 8-connected components of a W x H mask (0 = background),
-// and their count including the background (OpenCV connectedComponents).
-int connected_components(const std::vector<unsigned char>& mask, int width, int height, std::vector<int>& labels);
 
 // The minimum-area rectangle of 2D points (x0, y0, x1, y1, ...), OpenCV
 // minAreaRect: centre, sides and angle (radians).

@@ -61,6 +61,62 @@ bool accept_floor(PlaneFit& f, const OgtParams& p, const Point3& sensor, std::st
   return true;
 }
 
+std::string no_floor_message(const OgtParams& p) {
+  return "no floor plane near z = 0 (within " + fmt(p.floor_max_offset) +
+         " m): no floor in view, or the sensor pose is wrong (--pose, --optical)";
+}
+
+// The floor both paths end with: the least-squares plane of the points
+// within floor_threshold of the RANSAC plane, again on the points within
+// floor_threshold of that one, until it stops moving. Both paths then cut the floor at floor_threshold of the same
+// plane to a fraction of a millimetre; the planes of two RANSAC runs alone
+// differ by millimetres, enough at a few metres to move floor noise across
+// the threshold, where it joins clusters the other path keeps apart.
+void refine_floor(const std::vector<Point3>& band, PlaneFit& f, const OgtParams& p) {
+  // Passes on every 16th point bring the plane close (a change below 1e-5:
+  // 0.05 mm at 5 m); at most three on every point settle it. A pass that
+  // holds fewer points than the one before is drifting off the floor (onto
+  // the foot of a wall, a rug): the plane before it is kept.
+  thread_local std::vector<Point3> coarse;
+  coarse.clear();
+  for (std::size_t i = 0; i < band.size(); i += 16) coarse.push_back(band[i]);
+  const std::vector<Point3>* sets[] = {&coarse, &band};
+  for (int set = 0; set < 2; ++set) {
+    const std::vector<Point3>* pts = sets[set];
+    std::size_t held = 0;
+    for (int pass = 0; pass < (set == 0 ? 20 : 3); ++pass) {
+      const PlaneFit g = detail::refit_plane(*pts, f.coeffs, p.floor_threshold);
+      if (!g.ok || g.inliers < held) break;
+      held = g.inliers;
+      double change = 0;
+      for (int k = 0; k < 4; ++k) change = std::max(change, std::abs(g.coeffs[k] - f.coeffs[k]));
+      f.coeffs = g.coeffs;
+      if (change < 1e-5) break;
+    }
+  }
+}
+
+// A floor is a large share of the points it was fitted on, and a surface: a
+// few stray points, or the strip where a wall meets the band, are not one.
+bool is_floor_surface(const PlaneFit& f, const std::vector<Point3>& fitted, const std::vector<int>& inliers) {
+  if (!f.ok || f.inliers < std::max<std::size_t>(30, fitted.size() / 10)) return false;
+  std::vector<float> xy;
+  for (int i : inliers) {
+    xy.push_back(fitted[static_cast<std::size_t>(i)].x);
+    xy.push_back(fitted[static_cast<std::size_t>(i)].y);
+  }
+  const detail::Rect2 r = detail::min_area_rect(xy);
+  return std::min(r.w, r.h) >= kMinFloorWidth;
+}
+
+// The points near z = 0, where the floor is looked for.
+void floor_band(const std::vector<Point3>& pts, const OgtParams& p, std::vector<Point3>& low) {
+  const double band = p.floor_max_offset + p.ransac_distance + 0.05;
+  low.clear();
+  for (const auto& q : pts)
+    if (std::abs(q.z) <= band) low.push_back(q);
+}
+
 struct Cluster {
   std::vector<float> xy;
   double top = 0;
@@ -91,6 +147,46 @@ void sort_zones(std::vector<Zone>& zs) {
   });
 }
 
+// A frame on a plane: z its unit normal towards the viewer, the origin the
+// viewer's foot on the plane, x the viewer's forward axis projected on the
+// plane (any horizontal axis if it looks straight along the normal).
+struct PlaneFrame {
+  double ex[3], ey[3], n[3], foot[3];
+  Point3 apply(const Point3& q) const {
+    const double d[3] = {q.x - foot[0], q.y - foot[1], q.z - foot[2]};
+    return {static_cast<float>(d[0] * ex[0] + d[1] * ex[1] + d[2] * ex[2]),
+            static_cast<float>(d[0] * ey[0] + d[1] * ey[1] + d[2] * ey[2]),
+            static_cast<float>(d[0] * n[0] + d[1] * n[1] + d[2] * n[2])};
+  }
+};
+
+PlaneFrame plane_frame(std::array<double, 4> c, const Point3& o, const double (&fwd)[3]) {
+  if (height_of(c, o) < 0)
+    for (double& v : c) v = -v;
+  PlaneFrame f{};
+  for (int i = 0; i < 3; ++i) f.n[i] = c[i];
+  const double* n = f.n;
+  double dot = fwd[0] * n[0] + fwd[1] * n[1] + fwd[2] * n[2];
+  double* ex = f.ex;
+  for (int i = 0; i < 3; ++i) ex[i] = fwd[i] - dot * n[i];
+  double len = std::sqrt(ex[0] * ex[0] + ex[1] * ex[1] + ex[2] * ex[2]);
+  if (len < 1e-6) {
+    const double alt[3] = {std::abs(n[0]) < 0.9 ? 1.0 : 0.0, std::abs(n[0]) < 0.9 ? 0.0 : 1.0, 0.0};
+    dot = alt[0] * n[0] + alt[1] * n[1];
+    for (int i = 0; i < 3; ++i) ex[i] = alt[i] - dot * n[i];
+    len = std::sqrt(ex[0] * ex[0] + ex[1] * ex[1] + ex[2] * ex[2]);
+  }
+  for (int i = 0; i < 3; ++i) ex[i] /= len;
+  f.ey[0] = n[1] * ex[2] - n[2] * ex[1];
+  f.ey[1] = n[2] * ex[0] - n[0] * ex[2];
+  f.ey[2] = n[0] * ex[1] - n[1] * ex[0];
+  const double h = height_of(c, o);
+  f.foot[0] = o.x - h * n[0];
+  f.foot[1] = o.y - h * n[1];
+  f.foot[2] = o.z - h * n[2];
+  return f;
+}
+
 // Moves the points (map frame) into the dominant plane's frame; returns false
 // if there is no plane.
 bool to_plane_frame(std::vector<Point3>& pts, const Transform& sensor, const OgtParams& p, std::string& why) {
@@ -102,40 +198,17 @@ bool to_plane_frame(std::vector<Point3>& pts, const Transform& sensor, const Ogt
     why = "no plane found";
     return false;
   }
-  auto& c = f.coeffs;
-  const Point3 o = sensor.origin();
-  if (height_of(c, o) < 0)
-    for (double& v : c) v = -v;
-  const double n[3] = {c[0], c[1], c[2]};
   // x axis: the sensor's forward (its z) projected on the plane.
-  double fwd[3] = {sensor.m[0][2], sensor.m[1][2], sensor.m[2][2]};
-  double dot = fwd[0] * n[0] + fwd[1] * n[1] + fwd[2] * n[2];
-  double ex[3] = {fwd[0] - dot * n[0], fwd[1] - dot * n[1], fwd[2] - dot * n[2]};
-  double len = std::sqrt(ex[0] * ex[0] + ex[1] * ex[1] + ex[2] * ex[2]);
-  if (len < 1e-6) {
-    const double alt[3] = {std::abs(n[0]) < 0.9 ? 1.0 : 0.0, std::abs(n[0]) < 0.9 ? 0.0 : 1.0, 0.0};
-    dot = alt[0] * n[0] + alt[1] * n[1];
-    for (int i = 0; i < 3; ++i) ex[i] = alt[i] - dot * n[i];
-    len = std::sqrt(ex[0] * ex[0] + ex[1] * ex[1] + ex[2] * ex[2]);
-  }
-  for (double& v : ex) v /= len;
-  const double ey[3] = {n[1] * ex[2] - n[2] * ex[1], n[2] * ex[0] - n[0] * ex[2], n[0] * ex[1] - n[1] * ex[0]};
-  const double h = height_of(c, o);
-  const double foot[3] = {o.x - h * n[0], o.y - h * n[1], o.z - h * n[2]};
-  for (auto& q : pts) {
-    const double d[3] = {q.x - foot[0], q.y - foot[1], q.z - foot[2]};
-    q = {static_cast<float>(d[0] * ex[0] + d[1] * ex[1] + d[2] * ex[2]),
-         static_cast<float>(d[0] * ey[0] + d[1] * ey[1] + d[2] * ey[2]),
-         static_cast<float>(d[0] * n[0] + d[1] * n[1] + d[2] * n[2])};
-  }
+  const double fwd[3] = {sensor.m[0][2], sensor.m[1][2], sensor.m[2][2]};
+  const PlaneFrame frame = plane_frame(f.coeffs, sensor.origin(), fwd);
+  for (auto& q : pts) q = frame.apply(q);
   return true;
 }
 
 struct Scratch {
   std::vector<Point3> pts, low, obs;
   std::vector<float> heights;
-  std::vector<unsigned char> mask;
-  std::vector<int> cell_of, labels;
+  std::vector<int> labels;
 };
 
 // The sensor's origin in the frame the zones are computed in.
@@ -161,14 +234,39 @@ void validate(const OgtParams& p) {
   check(!p.kind.empty(), "kind", "a non-empty name");
 }
 
+std::optional<std::array<double, 4>> fit_plane(const std::vector<Point3>& points, double distance) {
+  if (!pos(distance)) throw std::invalid_argument("fit_plane: distance must be a number of metres > 0");
+  const PlaneFit f = detail::ransac_plane(points, distance, 1000, false, 0);
+  if (!f.ok) return std::nullopt;
+  return f.coeffs;
+}
+
+SensorPose pose_from_plane(const std::array<double, 4>& plane) {
+  const double norm = std::sqrt(plane[0] * plane[0] + plane[1] * plane[1] + plane[2] * plane[2]);
+  if (!(norm > 0) || !std::isfinite(norm) || !std::isfinite(plane[3]))
+    throw std::invalid_argument("pose_from_plane: the plane's coefficients must be finite with a non-zero normal");
+  const std::array<double, 4> c{plane[0] / norm, plane[1] / norm, plane[2] / norm, plane[3] / norm};
+  if (std::abs(c[3]) < 1e-6) throw std::invalid_argument("pose_from_plane: the sensor lies on the plane");
+  const PlaneFrame f = plane_frame(c, Point3{}, {0.0, 0.0, 1.0});
+  // R's rows are the frame's axes; R = Rz(yaw) Ry(pitch) Rx(roll).
+  SensorPose pose;
+  pose.z = std::abs(c[3]);
+  pose.pitch = -std::asin(std::clamp(f.n[0], -1.0, 1.0));
+  pose.roll = std::atan2(f.n[1], f.n[2]);
+  pose.yaw = std::atan2(f.ey[0], f.ex[0]);
+  return pose;
+}
+
 OgtResult detect_obstacles(const Cloud& cloud, const SensorPose& pose, const OgtParams& p) {
   validate(p);
   OgtResult res;
   res.input_points = cloud.points.size();
   const Transform t = to_transform(pose);
-  int stride = p.stride != 0 ? p.stride : (cloud.points.size() >= 100000 ? 2 : 1);
-  // 1. Subsample (strided rows and columns of an organized cloud) and move
-  //    the finite points to the map frame.
+  const int stride = p.stride != 0 ? p.stride : 1;
+  // 1. Subsample if asked (strided rows and columns of an organized cloud)
+  //    and move the finite points to the map frame. Full resolution by
+  //    default: on real clouds stride 2 already splits and joins clusters
+  //    the baseline does not (docs/perception.md).
   // Scratch buffers kept per thread: allocating ~4 MB afresh on every frame
   // cost more in page faults than the work itself (measured: stride 1 at
   // 640x480 went from 47 ms to 7 ms of CPU).
@@ -202,45 +300,30 @@ OgtResult detect_obstacles(const Cloud& cloud, const SensorPose& pose, const Ogt
 
   // 2. The floor: RANSAC over a subsample of the points in a band around
   //    z = 0, planes within floor_max_tilt of horizontal only.
-  const double band = p.floor_max_offset + p.ransac_distance + 0.05;
   std::vector<Point3>& low = scratch.low;
-  low.clear();
-  for (const auto& q : pts)
-    if (std::abs(q.z) <= band) low.push_back(q);
+  floor_band(pts, p, low);
   std::vector<Point3> sample;
   const std::size_t step = std::max<std::size_t>(1, low.size() / p.ransac_sample);
   for (std::size_t i = 0; i < low.size(); i += step) sample.push_back(low[i]);
   std::vector<int> inl;
   PlaneFit f = detail::ransac_plane(sample, p.ransac_distance, p.ransac_iterations, true, p.floor_max_tilt, &inl);
-  // A floor is a large share of the sample, and a surface: a few stray
-  // points, or the strip where a wall meets the band, are not one.
-  bool surface = false;
-  if (f.ok) {
-    std::vector<float> xy;
-    for (int i : inl) {
-      xy.push_back(sample[static_cast<std::size_t>(i)].x);
-      xy.push_back(sample[static_cast<std::size_t>(i)].y);
-    }
-    const detail::Rect2 r = detail::min_area_rect(xy);
-    surface = std::min(r.w, r.h) >= kMinFloorWidth;
-  }
-  if (!f.ok || !surface || f.inliers < std::max<std::size_t>(30, sample.size() / 10)) {
-    res.message = "no floor plane near z = 0 (within " + fmt(p.floor_max_offset) +
-                  " m): no floor in view, or the sensor pose is wrong (--pose, --optical)";
+  if (!is_floor_surface(f, sample, inl)) {
+    res.message = no_floor_message(p);
     return res;
   }
+  refine_floor(low, f, p);
   if (!accept_floor(f, p, sensor, res.message)) return res;
   res.floor_found = true;
   res.plane = f.coeffs;
 
-  // 3. Obstacle points: above the floor threshold, below max_height, in range;
-  //    projected on a 2D grid of cell cluster_tolerance.
+  // 3. Obstacle points: above the floor threshold, below max_height, in
+  //    range; grouped as Euclidean clustering at cluster_tolerance groups
+  //    them (in 3D, as the baseline), on a hash grid rather than a KdTree.
   std::vector<Point3>& obs = scratch.obs;
   std::vector<float>& heights = scratch.heights;
   obs.clear();
   heights.clear();
   const double r2 = p.max_range * p.max_range;
-  double minx = 1e300, miny = 1e300, maxx = -1e300, maxy = -1e300;
   std::size_t floor_count = 0;
   for (const auto& q : pts) {
     const double h = height_of(f.coeffs, q);
@@ -252,10 +335,6 @@ OgtResult detect_obstacles(const Cloud& cloud, const SensorPose& pose, const Ogt
     if (h > p.max_height || dx * dx + dy * dy > r2) continue;
     obs.push_back(q);
     heights.push_back(static_cast<float>(h));
-    minx = std::min<double>(minx, q.x);
-    maxx = std::max<double>(maxx, q.x);
-    miny = std::min<double>(miny, q.y);
-    maxy = std::max<double>(maxy, q.y);
   }
   res.floor_points = static_cast<std::size_t>(std::llround(floor_count * weight));
   res.obstacle_points = static_cast<std::size_t>(std::llround(obs.size() * weight));
@@ -263,36 +342,22 @@ OgtResult detect_obstacles(const Cloud& cloud, const SensorPose& pose, const Ogt
     res.message = "nothing above the floor";
     return res;
   }
-  // At most ~4 million cells (a tiny tolerance over a big room gets coarser cells).
-  double cell = p.cluster_tolerance;
-  const double ext = std::max(maxx - minx, maxy - miny);
-  cell = std::max(cell, ext / 2000.0);
-  const int gw = static_cast<int>((maxx - minx) / cell) + 3, gh = static_cast<int>((maxy - miny) / cell) + 3;
-  std::vector<unsigned char>& mask = scratch.mask;
-  mask.assign(static_cast<std::size_t>(gw) * gh, 0);
-  std::vector<int>& cell_of = scratch.cell_of;
-  cell_of.resize(obs.size());
-  for (std::size_t i = 0; i < obs.size(); ++i) {
-    const int cx = static_cast<int>((obs[i].x - minx) / cell) + 1, cy = static_cast<int>((obs[i].y - miny) / cell) + 1;
-    cell_of[i] = cy * gw + cx;
-    mask[static_cast<std::size_t>(cell_of[i])] = 255;
-  }
   std::vector<int>& labels = scratch.labels;
-  const int n = detail::connected_components(mask, gw, gh, labels);
+  const int n = detail::euclidean_labels(obs, p.cluster_tolerance, labels);
   std::vector<Cluster> clusters(static_cast<std::size_t>(n));
   for (std::size_t i = 0; i < obs.size(); ++i) {
-    Cluster& c = clusters[static_cast<std::size_t>(labels[static_cast<std::size_t>(cell_of[i])])];
+    Cluster& c = clusters[static_cast<std::size_t>(labels[i])];
     ++c.count;
     c.top = std::max<double>(c.top, heights[i]);
   }
   for (std::size_t i = 0; i < obs.size(); ++i) {
-    Cluster& c = clusters[static_cast<std::size_t>(labels[static_cast<std::size_t>(cell_of[i])])];
+    Cluster& c = clusters[static_cast<std::size_t>(labels[i])];
     if (static_cast<double>(c.count) * weight < static_cast<double>(p.min_cluster_points)) continue;
     c.xy.push_back(obs[i].x);
     c.xy.push_back(obs[i].y);
   }
-  for (std::size_t l = 1; l < clusters.size(); ++l)
-    if (!clusters[l].xy.empty()) res.zones.push_back(box_of(clusters[l], f.coeffs, weight, p));
+  for (const Cluster& c : clusters)
+    if (!c.xy.empty()) res.zones.push_back(box_of(c, f.coeffs, weight, p));
   sort_zones(res.zones);
   if (res.zones.empty()) res.message = "no cluster above the floor reaches min_cluster_points";
   return res;
@@ -314,15 +379,25 @@ OgtResult detect_obstacles_baseline(const Cloud& cloud, const SensorPose& pose, 
   }
   if (p.floor_prior == OgtParams::FloorPrior::DominantPlane && !to_plane_frame(pts, t, p, res.message)) return res;
   const Point3 sensor = sensor_in_frame(t, p);
+  // The same prior as the fast path (a near-horizontal plane near z = 0),
+  // but RANSAC on every point of the band.
+  std::vector<Point3> low;
+  floor_band(pts, p, low);
   std::vector<int> inliers;
-  PlaneFit f = detail::ransac_plane_full(pts, p.floor_threshold, 1000, inliers);
-  if (!f.ok) {
-    res.message = "no plane found";
+  PlaneFit f = detail::ransac_plane_full(low, p.floor_threshold, 1000, p.floor_max_tilt, inliers);
+  if (!is_floor_surface(f, low, inliers)) {
+    res.message = no_floor_message(p);
     return res;
   }
+  refine_floor(low, f, p);
   if (!accept_floor(f, p, sensor, res.message)) return res;
   res.floor_found = true;
   res.plane = f.coeffs;
+  // The floor: the points within floor_threshold of the refined plane (PCL's
+  // own inliers are those of the plane before refinement).
+  inliers.clear();
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (std::abs(height_of(f.coeffs, pts[i])) <= p.floor_threshold) inliers.push_back(static_cast<int>(i));
   res.floor_points = inliers.size();
   std::vector<Point3> rest = detail::extract_outliers(pts, inliers);
   // Same filters as the fast path: above the floor, below max_height, in range.

@@ -187,6 +187,35 @@ Cloud load_pcd(const std::filesystem::path& file) {
   return c;
 }
 
+std::vector<std::uint32_t> load_pcd_field(const std::filesystem::path& file, const std::string& field) {
+  Header h;
+  read(file, h, false);
+  const pcl::PCLPointField* f = nullptr;
+  for (const auto& g : h.cloud.fields)
+    if (g.name == field) f = &g;
+  if (!f)
+    throw CloudError("point cloud '" + file.string() + "': has no field '" + field +
+                     "'; give a PCD file with that field (see its FIELDS line)");
+  using F = pcl::PCLPointField;
+  const int size = f->datatype == F::UINT8 || f->datatype == F::INT8     ? 1
+                   : f->datatype == F::UINT16 || f->datatype == F::INT16 ? 2
+                   : f->datatype == F::UINT32 || f->datatype == F::INT32 ? 4
+                                                                         : 0;
+  if (size == 0)
+    throw CloudError("point cloud '" + file.string() + "': field '" + field + "' is not an integer");
+  const std::size_t n = std::size_t{h.cloud.width} * h.cloud.height;
+  if (h.cloud.data.size() < n * h.cloud.point_step)
+    throw CloudError("point cloud '" + file.string() + "': holds fewer points than its header says; the file is truncated");
+  std::vector<std::uint32_t> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    // Little-endian, as PCD data is; signed fields keep their bit pattern.
+    std::uint32_t v = 0;
+    std::memcpy(&v, h.cloud.data.data() + i * h.cloud.point_step + f->offset, static_cast<std::size_t>(size));
+    out[i] = v;
+  }
+  return out;
+}
+
 SensorPose pcd_viewpoint(const std::filesystem::path& file) {
   Header h;
   read(file, h, true);

@@ -10,6 +10,7 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "internal.hpp"
@@ -66,9 +67,39 @@ PlaneFit ransac_plane(const std::vector<Point3>& points, double distance, int it
   return fit(to_pcl(points), distance, iterations, axis_z, eps_angle, inliers);
 }
 
-PlaneFit ransac_plane_full(const std::vector<Point3>& points, double distance, int iterations,
+PlaneFit ransac_plane_full(const std::vector<Point3>& points, double distance, int iterations, double eps_angle,
                            std::vector<int>& inliers) {
-  return fit(to_pcl(points), distance, iterations, false, 0.0, &inliers);
+  return fit(to_pcl(points), distance, iterations, true, eps_angle, &inliers);
+}
+
+PlaneFit refit_plane(const std::vector<Point3>& points, const std::array<double, 4>& plane, double distance) {
+  // What SampleConsensusModelPlane::selectWithinDistance and
+  // optimizeModelCoefficients compute (the normal: the covariance's
+  // eigenvector of the smallest eigenvalue), in one pass without copying the
+  // points into a PCL cloud, in double precision.
+  PlaneFit r;
+  Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  std::size_t n = 0;
+  for (const auto& p : points) {
+    const double h = plane[0] * p.x + plane[1] * p.y + plane[2] * p.z + plane[3];
+    if (std::abs(h) > distance) continue;
+    const Eigen::Vector3d v(p.x, p.y, p.z);
+    sum += v;
+    sum_sq += v * v.transpose();
+    ++n;
+  }
+  if (n < 3) return r;
+  const Eigen::Vector3d mean = sum / static_cast<double>(n);
+  const Eigen::Matrix3d cov = sum_sq / static_cast<double>(n) - mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  if (eig.info() != Eigen::Success) return r;
+  Eigen::Vector3d normal = eig.eigenvectors().col(0);
+  if (normal.dot(Eigen::Vector3d(plane[0], plane[1], plane[2])) < 0) normal = -normal;
+  r.ok = true;
+  r.coeffs = {normal[0], normal[1], normal[2], -normal.dot(mean)};
+  r.inliers = n;
+  return r;
 }
 
 std::vector<Point3> extract_outliers(const std::vector<Point3>& points, const std::vector<int>& inliers) {

@@ -145,13 +145,6 @@ Rect2 min_area_rect(const std::vector<float>& xy) {
   return {r.center.x, r.center.y, r.size.width, r.size.height, r.angle * kPi / 180.0};
 }
 
-int connected_components(const std::vector<unsigned char>& mask, int width, int height, std::vector<int>& labels) {
-  const cv::Mat m(height, width, CV_8UC1, const_cast<unsigned char*>(mask.data()));
-  labels.assign(static_cast<std::size_t>(width) * height, 0);
-  cv::Mat l(height, width, CV_32SC1, labels.data());
-  return cv::connectedComponents(m, l, 8, CV_32S);
-}
-
 }  // namespace detail
 
 }  // namespace hestia::perception

@@ -5,9 +5,15 @@ add_library(hestia_synthetic_scene STATIC synthetic_scene.cpp)
 target_include_directories(hestia_synthetic_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hestia_synthetic_scene PUBLIC hestia::perception::scene PRIVATE hestia_warnings)
 
+# The real clouds of ../shared/data with their poses, and the zone
+# comparisons (fast against baseline, zones against labels): tests and bench.
+add_library(hestia_real_scenes STATIC real_scenes.cpp)
+target_include_directories(hestia_real_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hestia_real_scenes PUBLIC hestia::perception::scene PRIVATE hestia_warnings)
+
 add_executable(perception_scene_tests ogt_test.cpp zones_test.cpp doors_test.cpp superficial_test.cpp
-  object_map_test.cpp real_clouds_test.cpp)
-target_link_libraries(perception_scene_tests PRIVATE hestia_synthetic_scene hestia::perception::scene
+  object_map_test.cpp real_clouds_test.cpp mosd_test.cpp)
+target_link_libraries(perception_scene_tests PRIVATE hestia_synthetic_scene hestia_real_scenes hestia::perception::scene
   GTest::gtest GTest::gtest_main hestia_warnings)
 target_compile_definitions(perception_scene_tests PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(perception_scene_tests TEST_PREFIX "perception." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -162,9 +162,11 @@ TEST(Ogt, NoFloorInViewIsAClearResult) {
   EXPECT_FALSE(r.floor_found);
   EXPECT_TRUE(r.zones.empty());
   EXPECT_NE(r.message.find("no floor"), std::string::npos) << r.message;
+  // The baseline looks for a floor with the same prior (issue #17): no
+  // near-horizontal plane near z = 0, the same message.
   const hp::OgtResult b = hp::detect_obstacles_baseline(hestia::testing::render(s), s.pose);
   EXPECT_FALSE(b.floor_found);
-  EXPECT_NE(b.message.find("tilted"), std::string::npos) << b.message;
+  EXPECT_EQ(b.message, r.message);
 }
 
 TEST(Ogt, WrongSensorHeightIsReported) {
@@ -174,9 +176,11 @@ TEST(Ogt, WrongSensorHeightIsReported) {
   const hp::OgtResult r = hp::detect_obstacles(hestia::testing::render(s), wrong);
   EXPECT_FALSE(r.floor_found);
   EXPECT_TRUE(r.zones.empty());
+  // The baseline looks for the floor near z = 0 as the fast path does
+  // (issue #17), so it finds none either.
   const hp::OgtResult b = hp::detect_obstacles_baseline(hestia::testing::render(s), wrong);
   EXPECT_FALSE(b.floor_found);
-  EXPECT_NE(b.message.find("check the sensor pose"), std::string::npos) << b.message;
+  EXPECT_NE(b.message.find("sensor pose"), std::string::npos) << b.message;
 }
 
 TEST(Ogt, InvalidParametersAreNamed) {

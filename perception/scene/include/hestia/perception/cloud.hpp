@@ -79,6 +79,10 @@ class CloudError : public std::runtime_error {
 // x, y and z are used). Throws CloudError for a missing or unreadable file,
 // a malformed header, or a cloud without x, y, z fields.
 Cloud load_pcd(const std::filesystem::path& file);
+// One unsigned integer field of a PCD file per point (e.g. the "label" of a
+// labelled data set such as mOSD), in the order of load_pcd's points. Throws
+// CloudError as load_pcd, and when the field is absent or not an integer.
+std::vector<std::uint32_t> load_pcd_field(const std::filesystem::path& file, const std::string& field);
 // The VIEWPOINT of a PCD file as a pose (identity when absent). Throws as load_pcd.
 SensorPose pcd_viewpoint(const std::filesystem::path& file);
 // Writes a binary PCD file (x y z). Throws CloudError if it cannot.

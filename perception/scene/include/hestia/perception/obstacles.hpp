@@ -9,15 +9,17 @@
 // min_cluster_points points becomes an oriented rectangle (OpenCV
 // minAreaRect) extruded from the floor to the cluster's top.
 //
-// Two implementations give the same zones on well separated obstacles
-// (docs/perception.md, docs/benchmarks.md):
-// - detect_obstacles: the fast one. Strided subsampling of organized clouds,
-//   RANSAC on a few thousand points, connected components on a 2D grid of
-//   cell cluster_tolerance (8-connected, so clusters closer than about
-//   2.8 x the tolerance may join; never split what Euclidean clustering joins).
-// - detect_obstacles_baseline: the straightforward PCL pipeline (RANSAC plane
-//   on the full cloud, ExtractIndices, KdTree EuclideanClusterExtraction at
-//   full resolution), kept as the reference and for the benchmark.
+// Two implementations give the same zones, on the synthetic scenes and on
+// real cluttered clouds (docs/perception.md, docs/benchmarks.md):
+// - detect_obstacles: the fast one. RANSAC on a few thousand points of the
+//   band around z = 0, the plane then refined on every point of the band;
+//   Euclidean clustering at cluster_tolerance (the same components as the
+//   baseline's) on a hash grid of cubes instead of a KdTree. Optional
+//   strided subsampling of organized clouds (stride; off by default).
+// - detect_obstacles_baseline: the straightforward PCL pipeline (RANSAC
+//   plane on every point of the band, ExtractIndices, KdTree
+//   EuclideanClusterExtraction at full resolution), kept as the reference
+//   and for the benchmark. Both refine the floor plane the same way.
 //
 // Contract: units metres, zones in the map frame (or, with
 // FloorPrior::DominantPlane, in the plane's frame: see below). Never throws
@@ -30,6 +32,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,13 +60,14 @@ struct OgtParams {
   double ransac_distance = 0.02;   // m: RANSAC inlier distance
   int ransac_iterations = 200;
   std::size_t ransac_sample = 4000;  // points the plane is fitted on (fast path only)
-  double cluster_tolerance = 0.05;   // m: Euclidean tolerance (baseline), grid cell (fast)
+  double cluster_tolerance = 0.05;   // m: Euclidean clustering tolerance (both paths)
   std::size_t min_cluster_points = 200;  // at full resolution (thesis: 200)
   double max_height = 2.0;  // m above the floor: higher points (ceilings, lamps) are ignored
   double max_range = 8.0;   // m from the sensor, horizontally: farther points are ignored
   // Fast path: use every stride-th column and row of an organized cloud
-  // (every stride^2-th point of an unorganized one); 0 picks 2 for clouds of
-  // 100 000 points or more, else 1.
+  // (every stride^2-th point of an unorganized one); 0 (the default) is 1,
+  // every point. Faster, but on real clouds stride 2 already splits or joins
+  // some clusters the baseline does not.
   int stride = 0;
   std::string kind = "obstacle";
 };
@@ -80,5 +84,19 @@ void validate(const OgtParams& params);  // throws std::invalid_argument
 
 OgtResult detect_obstacles(const Cloud& cloud, const SensorPose& pose, const OgtParams& params = {});
 OgtResult detect_obstacles_baseline(const Cloud& cloud, const SensorPose& pose, const OgtParams& params = {});
+
+// The plane a x + b y + c z + d = 0 (unit normal) through most of `points`
+// (RANSAC, inliers within `distance` metres, coefficients refined on the
+// inliers; PCL's fixed seed, so repeatable), in the points' frame; nullopt
+// for fewer than 3 points or no plane.
+std::optional<std::array<double, 4>> fit_plane(const std::vector<Point3>& points, double distance = 0.01);
+
+// The sensor pose a robot's TF would give if `plane` (in the sensor's frame,
+// as fit_plane gives it) were the floor: the map's z is the plane's normal
+// towards the sensor, its origin the sensor's foot on the plane, its x the
+// sensor's forward axis (z, as in an optical frame) projected on the plane.
+// The pose is of the cloud's own frame (optical false). Throws
+// std::invalid_argument if the sensor lies on the plane.
+SensorPose pose_from_plane(const std::array<double, 4>& plane);
 
 }  // namespace hestia::perception
