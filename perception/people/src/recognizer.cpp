@@ -11,6 +11,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kMinSamples = 3;
+constexpr double kTooFewSamples = -1.0;  // threshold_: fewer than kMinSamples in all
+constexpr double kNoCohort = -2.0;       // threshold_: the cohort rule without a cohort
 
 cv::Mat as_rows(const std::vector<Feature>& fs, int dims) {
   cv::Mat m(static_cast<int>(fs.size()), dims, CV_32F);
@@ -46,7 +48,38 @@ double quantile(std::vector<double> v, double q) {
   return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
 }
 
+// k-means of the rows of pts into k clusters (k-means++ with a fixed seed,
+// so the same samples give the same clusters); one cluster is the mean.
+void cluster_rows(const cv::Mat& pts, int k, cv::Mat& labels, cv::Mat& centres) {
+  if (k == 1) {
+    cv::reduce(pts, centres, 0, cv::REDUCE_AVG);
+    labels = cv::Mat::zeros(pts.rows, 1, CV_32S);
+    return;
+  }
+  cv::theRNG().state = 0x5eed;
+  cv::kmeans(pts, k, labels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-4), 3,
+             cv::KMEANS_PP_CENTERS, centres);
+}
+
 }  // namespace
+
+const char* to_string(ThresholdRule r) {
+  switch (r) {
+    case ThresholdRule::Cohort: return "cohort";
+    case ThresholdRule::Impostor: return "impostor";
+    case ThresholdRule::Genuine: return "genuine";
+  }
+  return "?";
+}
+
+const char* to_string(CohortNorm n) {
+  switch (n) {
+    case CohortNorm::None: return "none";
+    case CohortNorm::Ratio: return "ratio";
+    case CohortNorm::TNorm: return "t-norm";
+  }
+  return "?";
+}
 
 const char* to_string(OutlierMethod m) {
   switch (m) {
@@ -77,7 +110,7 @@ Recognizer::Recognizer(RecognizerOptions options) : opt_(options) {
 void Recognizer::add(const std::string& person, const std::vector<Feature>& features) {
   if (person.empty()) throw PeopleError("a person's name is empty");
   if (features.empty()) return;
-  const int dims = data_.empty() ? static_cast<int>(features.front().size()) : data_.cols;
+  const int dims = data_.empty() && cohort_.empty() ? static_cast<int>(features.front().size()) : this->dims();
   if (dims == 0) throw PeopleError("a feature is empty");
   for (const auto& f : features)
     if (static_cast<int>(f.size()) != dims)
@@ -201,14 +234,7 @@ void Recognizer::recluster(int label) {
   cv::Mat pts(n, data_.cols, CV_32F);
   for (int a = 0; a < n; ++a) data_.row(idx[static_cast<std::size_t>(a)]).copyTo(pts.row(a));
   cv::Mat best_labels, centres;
-  if (k == 1) {
-    cv::reduce(pts, centres, 0, cv::REDUCE_AVG);
-    best_labels = cv::Mat::zeros(n, 1, CV_32S);
-  } else {
-    cv::theRNG().state = 0x5eed;  // the same clusters for the same samples
-    cv::kmeans(pts, k, best_labels, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-4), 3,
-               cv::KMEANS_PP_CENTERS, centres);
-  }
+  cluster_rows(pts, k, best_labels, centres);
   const int base = static_cast<int>(centre_label_.size());
   for (int a = 0; a < n; ++a)
     assign_[static_cast<std::size_t>(idx[static_cast<std::size_t>(a)])] = base + best_labels.at<int>(a);
@@ -256,11 +282,16 @@ void Recognizer::refit() {
   centre_size_.assign(static_cast<std::size_t>(centres_.rows), 0);
   for (int a : assign_)
     if (a >= 0) ++centre_size_[static_cast<std::size_t>(a)];
-  // The threshold from scores of the enrolled samples.
+  // The threshold from scores of the enrolled samples (or of the cohort).
   threshold_ = 0.0;
+  person_threshold_.clear();
   if (opt_.c1 == OutlierMethod::None) return;
   if (static_cast<std::size_t>(n) < kMinSamples) {
-    threshold_ = -1.0;  // no decision possible: everyone is unknown
+    threshold_ = kTooFewSamples;  // no decision possible: everyone is unknown
+    return;
+  }
+  if (opt_.rule == ThresholdRule::Cohort) {
+    threshold_ = cohort_threshold();
     return;
   }
   const cv::Mat cd = clusters ? centre_distances(data_) : cv::Mat();
@@ -276,6 +307,98 @@ void Recognizer::refit() {
   threshold_ = impostor ? quantile(scores, opt_.far) : quantile(scores, opt_.quantile) * opt_.margin;
 }
 
+void Recognizer::set_cohort(const std::map<std::string, std::vector<Feature>>& people) {
+  cohort_ = cv::Mat();
+  cohort_label_.clear();
+  cohort_centres_ = cv::Mat();
+  cohort_centre_label_.clear();
+  cohort_to_cohort_centres_ = cv::Mat();
+  cohort_dist_ = cv::Mat();
+  cohort_names_ = 0;
+  for (const auto& [person, features] : people) {
+    if (features.empty()) continue;
+    const int d = dims() ? dims() : static_cast<int>(features.front().size());
+    for (const auto& f : features)
+      if (static_cast<int>(f.size()) != d)
+        throw PeopleError("a cohort feature of '" + person + "' has " + std::to_string(f.size()) + " values where " +
+                          std::to_string(d) + " were expected: make the cohort with the enrolled people's extractor");
+    const cv::Mat rows = as_rows(features, d);
+    const int n = rows.rows;
+    const int k = std::min(n, (n + opt_.cluster_size - 1) / opt_.cluster_size);
+    cv::Mat labels, centres;
+    cluster_rows(rows, k, labels, centres);
+    const int who = static_cast<int>(cohort_names_++);
+    cohort_.push_back(rows);
+    cohort_label_.insert(cohort_label_.end(), static_cast<std::size_t>(n), who);
+    cohort_centres_.push_back(centres);
+    cohort_centre_label_.insert(cohort_centre_label_.end(), static_cast<std::size_t>(k), who);
+  }
+  if (!cohort_.empty()) {
+    const cv::Mat n = squared_norms(cohort_);
+    cohort_to_cohort_centres_ = cross_distances(cohort_, n, cohort_centres_, squared_norms(cohort_centres_));
+    cohort_dist_ = cross_distances(cohort_, n, cohort_, n);
+  }
+  refit();
+}
+
+double Recognizer::cohort_threshold() {
+  person_threshold_.assign(names_.size(), kNoCohort);
+  if (cohort_.empty()) return kNoCohort;
+  // Each cohort sample scored as a stranger would be, its own cohort
+  // person left out of d2: against the nearest enrolled person (one
+  // threshold), and against each enrolled person (theirs).
+  const bool clusters = opt_.c1 == OutlierMethod::Cluster || opt_.c1 == OutlierMethod::ClusterRatio;
+  const cv::Mat d = clusters ? cv::Mat() : row_distances(cohort_);
+  const cv::Mat cd = clusters ? centre_distances(cohort_) : cv::Mat();
+  const bool per_person = opt_.cohort_per_person && (clusters || opt_.c1 == OutlierMethod::Distance);
+  std::vector<double> scores;
+  std::vector<std::vector<double>> by_person(per_person ? names_.size() : 0);
+  scores.reserve(static_cast<std::size_t>(cohort_.rows));
+  for (int i = 0; i < cohort_.rows; ++i) {
+    const int who = cohort_label_[static_cast<std::size_t>(i)];
+    const float* cc = cohort_to_cohort_centres_.ptr<float>(i);
+    auto scored = [&](int only) {
+      switch (opt_.c1) {
+        case OutlierMethod::ClusterRatio: return cluster_score(cd.ptr<float>(i), -1, -1, true, cc, who, only);
+        case OutlierMethod::Cluster: return cluster_score(cd.ptr<float>(i), -1, -1, false, nullptr, -1, only);
+        case OutlierMethod::Distance:
+          return cohort_normalise(nn_distance(d.ptr<float>(i), -1, -1, only), cohort_dist_.ptr<float>(i), who);
+        case OutlierMethod::Lof: return lof_score(d.ptr<float>(i), -1, -1);
+        case OutlierMethod::None: break;
+      }
+      return 0.0;
+    };
+    if (const double s = scored(-1); std::isfinite(s)) scores.push_back(s);
+    for (std::size_t l = 0; l < by_person.size(); ++l)
+      if (const double s = scored(static_cast<int>(l)); std::isfinite(s)) by_person[l].push_back(s);
+  }
+  for (std::size_t l = 0; l < by_person.size(); ++l) person_threshold_[l] = quantile(by_person[l], opt_.cohort_far);
+  return quantile(scores, opt_.cohort_far);
+}
+
+double Recognizer::cohort_normalise(double d1, const float* cd, int exclude_cohort) const {
+  if (opt_.cohort_norm == CohortNorm::None || !std::isfinite(d1)) return d1;
+  std::vector<double> nearest(cohort_names_, kInf);
+  for (int j = 0; j < cohort_.rows; ++j) {
+    const int who = cohort_label_[static_cast<std::size_t>(j)];
+    if (who != exclude_cohort)
+      nearest[static_cast<std::size_t>(who)] = std::min(nearest[static_cast<std::size_t>(who)], static_cast<double>(cd[j]));
+  }
+  std::erase_if(nearest, [](double v) { return !std::isfinite(v); });
+  if (nearest.empty()) return d1;
+  if (opt_.cohort_norm == CohortNorm::Ratio) {
+    const double m = *std::min_element(nearest.begin(), nearest.end());
+    return m > 0 ? d1 / m : kInf;
+  }
+  const double mean = std::accumulate(nearest.begin(), nearest.end(), 0.0) / static_cast<double>(nearest.size());
+  double var = 0;
+  for (double v : nearest) var += (v - mean) * (v - mean);
+  const double sd = std::sqrt(var / static_cast<double>(nearest.size()));
+  // exp keeps the score positive (thresholds and scores / threshold as for
+  // the other detectors) and the order of the z-scores.
+  return std::exp((d1 - mean) / std::max(sd, 1e-6));
+}
+
 double Recognizer::score(const float* dists, const float* centre_dists, int exclude, int exclude_label) const {
   switch (opt_.c1) {
     case OutlierMethod::Lof: return lof_score(dists, exclude, exclude_label);
@@ -287,10 +410,11 @@ double Recognizer::score(const float* dists, const float* centre_dists, int excl
   return 0.0;
 }
 
-double Recognizer::nn_distance(const float* d, int exclude, int exclude_label) const {
+double Recognizer::nn_distance(const float* d, int exclude, int exclude_label, int only_label) const {
   double best = kInf;
   for (int j = 0; j < data_.rows; ++j)
-    if (j != exclude && labels_[static_cast<std::size_t>(j)] != exclude_label)
+    if (j != exclude && labels_[static_cast<std::size_t>(j)] != exclude_label &&
+        (only_label < 0 || labels_[static_cast<std::size_t>(j)] == only_label))
       best = std::min(best, static_cast<double>(d[j]));
   return best;
 }
@@ -315,7 +439,8 @@ double Recognizer::lof_score(const float* d, int exclude, int exclude_label) con
   return (lrd_sum / k) / lrd_q;
 }
 
-double Recognizer::cluster_score(const float* cd, int exclude, int exclude_label, bool ratio) const {
+double Recognizer::cluster_score(const float* cd, int exclude, int exclude_label, bool ratio, const float* cohort_cd,
+                                 int exclude_cohort, int only_label) const {
   // Nearest centre of each person; a sample left out is taken out of its
   // own centre: |q - c'| = m / (m - 1) |q - c| for the centre c of m samples.
   std::vector<double> best(names_.size(), kInf);
@@ -331,13 +456,17 @@ double Recognizer::cluster_score(const float* cd, int exclude, int exclude_label
     }
     best[static_cast<std::size_t>(l)] = std::min(best[static_cast<std::size_t>(l)], d);
   }
-  const auto first = std::min_element(best.begin(), best.end());
+  const auto first = only_label >= 0 ? best.begin() + only_label : std::min_element(best.begin(), best.end());
   if (first == best.end()) return kInf;
   const double d1 = *first;
   if (!ratio) return d1;
   double d2 = kInf;
   for (auto it = best.begin(); it != best.end(); ++it)
     if (it != first) d2 = std::min(d2, *it);
+  if (cohort_cd)
+    for (int c = 0; c < cohort_centres_.rows; ++c)
+      if (cohort_centre_label_[static_cast<std::size_t>(c)] != exclude_cohort)
+        d2 = std::min(d2, static_cast<double>(cohort_cd[c]));
   return std::isfinite(d2) && d2 > 0 ? d1 * d1 / d2 : d1;
 }
 
@@ -347,11 +476,14 @@ cv::Mat Recognizer::centre_distances(const cv::Mat& q) const {
 }
 
 cv::Mat Recognizer::row_distances(const cv::Mat& q) const {
+  if (data_.empty()) return cv::Mat(q.rows, 1, CV_32F, cv::Scalar(kInf));
   const cv::Mat nq = squared_norms(q);
   return cross_distances(q, nq, data_, norms_);
 }
 
-double Recognizer::raw_score(const Feature& feature) const {
+double Recognizer::raw_score(const Feature& feature) const { return raw_score(feature, -1); }
+
+double Recognizer::raw_score(const Feature& feature, int only_label) const {
   if (data_.empty()) return kInf;
   if (static_cast<int>(feature.size()) != data_.cols)
     throw PeopleError("a feature has " + std::to_string(feature.size()) + " values where " +
@@ -360,6 +492,16 @@ double Recognizer::raw_score(const Feature& feature) const {
   const cv::Mat d = row_distances(q);
   const bool clusters = opt_.c1 == OutlierMethod::Cluster || opt_.c1 == OutlierMethod::ClusterRatio;
   const cv::Mat cd = clusters ? centre_distances(q) : cv::Mat();
+  if (opt_.rule == ThresholdRule::Cohort && opt_.c1 == OutlierMethod::ClusterRatio && !cohort_.empty()) {
+    const cv::Mat qc = cross_distances(q, squared_norms(q), cohort_centres_, squared_norms(cohort_centres_));
+    return cluster_score(cd.ptr<float>(0), -1, -1, true, qc.ptr<float>(0), -1, only_label);
+  }
+  if (only_label >= 0 && clusters)
+    return cluster_score(cd.ptr<float>(0), -1, -1, opt_.c1 == OutlierMethod::ClusterRatio, nullptr, -1, only_label);
+  if (opt_.rule == ThresholdRule::Cohort && opt_.c1 == OutlierMethod::Distance && !cohort_.empty()) {
+    const cv::Mat qc = cross_distances(q, squared_norms(q), cohort_, squared_norms(cohort_));
+    return cohort_normalise(nn_distance(d.ptr<float>(0), -1, -1, only_label), qc.ptr<float>(0), -1);
+  }
   return score(d.ptr<float>(0), clusters ? cd.ptr<float>(0) : nullptr, -1, -1);
 }
 
@@ -388,7 +530,7 @@ Identity Recognizer::identify(const Feature& feature) const {
     id.distance = kInf;
     return id;
   }
-  const double raw = raw_score(feature);  // also checks the length
+  double raw = raw_score(feature);  // also checks the length
   const cv::Mat q(1, data_.cols, CV_32F, const_cast<float*>(feature.data()));
   const cv::Mat d = row_distances(q);
   cv::Point min_loc;
@@ -396,13 +538,30 @@ Identity Recognizer::identify(const Feature& feature) const {
   cv::minMaxLoc(d, &min_val, nullptr, &min_loc, nullptr);
   id.distance = min_val;
   id.nearest = names_[static_cast<std::size_t>(labels_[static_cast<std::size_t>(min_loc.x)])];
-  if (opt_.c1 == OutlierMethod::None) {
+  const std::size_t own = samples(id.nearest);
+  if (own < opt_.min_person_samples) {
+    id.score = kInf;
+    id.warning = "the nearest enrolled person, " + id.nearest + ", has only " + std::to_string(own) +
+                 (own == 1 ? " sample" : " samples") + ", too few to tell them from a stranger: enrol at least " +
+                 std::to_string(opt_.min_person_samples) + " images of them";
+  } else if (opt_.c1 == OutlierMethod::None) {
     id.known = true;
+  } else if (threshold_ == kNoCohort) {
+    id.score = kInf;
+    id.warning = "no background cohort (faces of people never enrolled) to tell strangers by, so no face is named";
   } else if (threshold_ < 0) {
     id.score = kInf;  // too few samples to judge
   } else {
-    id.score = threshold_ > 0 ? raw / threshold_ : (raw > 0 ? kInf : 0.0);
-    id.known = raw <= threshold_;
+    double t = threshold_;
+    const int label = label_.at(id.nearest);
+    if (opt_.rule == ThresholdRule::Cohort && static_cast<std::size_t>(label) < person_threshold_.size() &&
+        person_threshold_[static_cast<std::size_t>(label)] >= 0) {
+      // The nearest person's own threshold, and the score against them.
+      t = person_threshold_[static_cast<std::size_t>(label)];
+      raw = raw_score(feature, label);
+    }
+    id.score = t > 0 ? raw / t : (raw > 0 ? kInf : 0.0);
+    id.known = raw <= t;
   }
   if (id.known) id.person = id.nearest;
   return id;

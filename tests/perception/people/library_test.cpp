@@ -160,6 +160,7 @@ TEST(Recognizer, IncrementalUpdatesMatchAFreshBuild) {
                       pp::OutlierMethod::Distance}) {
     pp::RecognizerOptions o;
     o.c1 = method;
+    o.rule = pp::ThresholdRule::Impostor;
     pp::Recognizer online(o), fresh(o);
     for (int s = 1; s <= 6; ++s) {
       std::vector<pp::Feature> t;
@@ -189,7 +190,8 @@ TEST(Recognizer, IncrementalUpdatesMatchAFreshBuild) {
 // `far` of the enrolled people, posing as strangers, would be let in.
 TEST(Recognizer, ImpostorThresholdLetsInAboutFarOfTheEnrolledPosingAsStrangers) {
   HESTIA_REQUIRE_ORL();
-  pp::RecognizerOptions o;  // cluster-ratio, impostor rule, far 0.05
+  pp::RecognizerOptions o;  // cluster-ratio, far 0.05
+  o.rule = pp::ThresholdRule::Impostor;
   std::vector<std::vector<pp::Feature>> people;
   pp::Recognizer all(o);
   for (int s = 1; s <= 10; ++s) {
@@ -214,9 +216,10 @@ TEST(Recognizer, ImpostorThresholdLetsInAboutFarOfTheEnrolledPosingAsStrangers) 
 
 TEST(Recognizer, ImpostorRuleNeedsThreePeopleElseTheGenuineRule) {
   HESTIA_REQUIRE_ORL();
-  pp::RecognizerOptions genuine;
+  pp::RecognizerOptions genuine, impostor;
   genuine.rule = pp::ThresholdRule::Genuine;
-  pp::Recognizer imp, gen(genuine);
+  impostor.rule = pp::ThresholdRule::Impostor;
+  pp::Recognizer imp(impostor), gen(genuine);
   for (int s = 1; s <= 3; ++s) {
     std::vector<pp::Feature> t;
     for (int i = 1; i <= 7; ++i) t.push_back(orl_feature(s, i));
@@ -233,7 +236,9 @@ TEST(Recognizer, ImpostorRuleNeedsThreePeopleElseTheGenuineRule) {
 }
 
 TEST(Recognizer, EmptyAndTooFewSamplesAreUnknownAndBadInputThrows) {
-  pp::Recognizer r;
+  pp::RecognizerOptions impostor;
+  impostor.rule = pp::ThresholdRule::Impostor;
+  pp::Recognizer r(impostor);
   auto id = r.identify({1.0f, 0.0f});
   EXPECT_FALSE(id.known);
   EXPECT_FALSE(id.person);

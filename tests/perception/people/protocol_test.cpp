@@ -140,7 +140,8 @@ TEST(Protocol, DevelopmentSweep) {
         if (g.size() == 1 && g[0] == cv::Size(5, 6) && c1 == pp::OutlierMethod::Cluster &&
             rule == pp::ThresholdRule::Genuine)
           previous = both;
-        if (ex.id() == pp::LbpExtractor().id() && c1 == pp::RecognizerOptions{}.c1 && rule == pp::RecognizerOptions{}.rule)
+        // The choice among the rules that need no cohort (issue #8's default).
+        if (ex.id() == pp::LbpExtractor().id() && c1 == pp::RecognizerOptions{}.c1 && rule == pp::ThresholdRule::Impostor)
           chosen = both;
       }
   }

@@ -29,6 +29,18 @@
 //   ThresholdRule::Genuine, the threshold is the `quantile` of the samples'
 //   leave-one-out scores, times `margin`. identify() reports the score
 //   divided by the threshold, so 1.0 is the boundary for any detector.
+// - Background cohort (ThresholdRule::Cohort, the default): faces of people
+//   who are never enrolled (set_cohort; Hestia ships some, docs/people.md).
+//   They are clustered like enrolled people; with the cluster detectors
+//   the d2 of the ratio score is taken over the other enrolled people *and*
+//   the cohort, and the threshold is the `far` quantile of the scores of
+//   the cohort's own samples (each scored with its cohort person left
+//   out): about `far` of strangers like the cohort's are accepted, however
+//   many people are enrolled. With no cohort the rule cannot judge: every
+//   face is unknown with a warning (Identity::warning).
+// - Trust: a face whose nearest enrolled person has fewer than
+//   `min_person_samples` samples is unknown with a warning, under every
+//   rule (a threshold says nothing about a person it barely knows).
 // - All features must have the same length (the first add() sets it).
 // - Thread safety: const members may run concurrently; add() and remove()
 //   need exclusive access.
@@ -56,14 +68,26 @@ const char* to_string(OutlierMethod m);
 // naming the text.
 OutlierMethod outlier_method_from_string(const std::string& text);
 
-enum class ThresholdRule { Impostor, Genuine };
+enum class ThresholdRule { Cohort, Impostor, Genuine };
+// How the distance detector's score is normalised against the cohort
+// (ThresholdRule::Cohort only): None, the distance d1 to the nearest
+// enrolled sample; Ratio, d1 / the distance to the nearest cohort person;
+// TNorm, (d1 - mean) / standard deviation of the face's distances to each
+// cohort person (its nearest sample).
+enum class CohortNorm { None, Ratio, TNorm };
+const char* to_string(CohortNorm n);
+const char* to_string(ThresholdRule r);
 
 struct RecognizerOptions {
-  OutlierMethod c1 = OutlierMethod::ClusterRatio;  // measured best: docs/people.md
-  ThresholdRule rule = ThresholdRule::Impostor;    // measured best: docs/people.md
+  OutlierMethod c1 = OutlierMethod::Distance;      // measured best with the cohort rule: docs/people.md
+  ThresholdRule rule = ThresholdRule::Cohort;      // measured best: docs/people.md
   int lof_k = 3;                // neighbours for LOF
   int cluster_size = 4;         // samples per cluster (a person with n samples gets ceil(n / 4))
   double far = 0.05;            // Impostor: quantile of the enrolled impostor scores
+  double cohort_far = 0.02;     // Cohort: quantile of the cohort's scores
+  CohortNorm cohort_norm = CohortNorm::None;  // Cohort with the distance detector
+  bool cohort_per_person = false;  // Cohort: a threshold per enrolled person (else one for all)
+  std::size_t min_person_samples = 3;  // fewer: unknown, with a warning
   double quantile = 0.95;       // Genuine: of the leave-one-out scores of enrolled samples
   double margin = 1.03;         // Genuine: threshold = quantile score * margin
 };
@@ -74,6 +98,10 @@ struct Identity {
   double score = 0.0;     // C1 score / threshold: <= 1 known, > 1 unknown (0 with C1 None)
   double distance = 0.0;  // to the nearest enrolled sample (Euclidean)
   std::string nearest;    // C2's answer even when C1 says unknown (empty if no one is enrolled)
+  // Not empty when C1 could not judge (no cohort for the cohort rule, or
+  // the nearest person has too few samples): then known is false and the
+  // text says why and what to do.
+  std::string warning;
 };
 
 class Recognizer {
@@ -84,6 +112,12 @@ class Recognizer {
   void add(const std::string& person, const std::vector<Feature>& features);
   // Removes every sample of `person`; returns how many there were.
   std::size_t remove(const std::string& person);
+
+  // The background cohort: samples of people never enrolled, by person
+  // (replaces any earlier cohort; an empty map removes it). Features must
+  // have the enrolled samples' length. Cohort people are never named.
+  void set_cohort(const std::map<std::string, std::vector<Feature>>& people);
+  std::size_t cohort_people() const { return cohort_names_; }
 
   // C1 then C2. With nobody enrolled: unknown, score infinite.
   Identity identify(const Feature& feature) const;
@@ -106,8 +140,21 @@ class Recognizer {
   // cluster centres.
   double score(const float* dists, const float* centre_dists, int exclude, int exclude_label) const;
   double lof_score(const float* dists, int exclude, int exclude_label) const;
-  double cluster_score(const float* centre_dists, int exclude, int exclude_label, bool ratio) const;
-  double nn_distance(const float* dists, int exclude, int exclude_label) const;
+  // `cohort_dists`: the query's distances to the cohort centres (null: no
+  // cohort in d2); `exclude_cohort`: a cohort person left out, -1 for none.
+  // `only_label` >= 0: d1 is the distance to that person (per-person
+  // cohort thresholds), not to the nearest.
+  double cluster_score(const float* centre_dists, int exclude, int exclude_label, bool ratio,
+                       const float* cohort_dists = nullptr, int exclude_cohort = -1, int only_label = -1) const;
+  // The cohort rule's threshold (kNoCohort without a cohort); fills
+  // person_threshold_ too.
+  double cohort_threshold();
+  double raw_score(const Feature& feature, int only_label) const;
+  // d1 normalised (options().cohort_norm) by the face's distances to the
+  // cohort samples, the cohort person `exclude_cohort` left out.
+  double cohort_normalise(double d1, const float* cohort_dists, int exclude_cohort) const;
+  int dims() const { return data_.empty() ? cohort_.cols : data_.cols; }
+  double nn_distance(const float* dists, int exclude, int exclude_label, int only_label = -1) const;
   cv::Mat row_distances(const cv::Mat& q) const;     // 1 x n Euclidean
   cv::Mat centre_distances(const cv::Mat& q) const;  // rows(q) x centres Euclidean
 
@@ -127,6 +174,15 @@ class Recognizer {
   std::vector<int> assign_;            // sample -> centre row
   std::vector<int> centre_size_;       // samples per centre
   std::vector<int> dirty_;             // labels to re-cluster
+  // Cohort: samples, the cohort person of each, their clusters.
+  cv::Mat cohort_;
+  std::vector<int> cohort_label_;
+  cv::Mat cohort_centres_;
+  std::vector<int> cohort_centre_label_;
+  cv::Mat cohort_to_cohort_centres_;   // cohort samples x cohort centres
+  cv::Mat cohort_dist_;                // cohort samples x cohort samples
+  std::size_t cohort_names_ = 0;
+  std::vector<double> person_threshold_;  // label -> cohort threshold (cohort_per_person)
   double threshold_ = 0.0;
 };
 

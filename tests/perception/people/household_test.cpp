@@ -1,0 +1,257 @@
+// Issue #18: stranger rejection that does not depend on how many people are
+// enrolled. Households of 1, 2, 3 and 5 ORL people, each enrolled with
+// images 1-5 (aligned), their images 6-10 held out; a background cohort of
+// other ORL people (never enrolled); strangers who are in neither. The 20
+// people are split three ways at random, over 10 draws per household size.
+//
+// The decision (detector, rule, cohort_far) was chosen on the development
+// draws, which use s01-s10 only (household 1-3, cohort 5, the rest
+// strangers); the test draws use all 20 people and were run once after
+// that choice. Assertions are a few points below the measured figures
+// (docs/people.md, "Households").
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <numeric>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hestia/perception/people/detect.hpp"
+#include "hestia/perception/people/features.hpp"
+#include "hestia/perception/people/recognizer.hpp"
+#include "orl.hpp"
+
+namespace {
+
+namespace pp = hestia::perception::people;
+using hestia::testing::orl_image;
+using hestia::testing::orl_name;
+
+const pp::Feature& feature(int s, int i) {
+  static std::map<std::pair<int, int>, pp::Feature> cache;
+  static const pp::LbpExtractor ex;
+  auto it = cache.find({s, i});
+  if (it == cache.end())
+    it = cache.emplace(std::pair{s, i}, ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face)))
+             .first;
+  return it->second;
+}
+
+struct Draw {
+  std::vector<int> household, cohort, strangers;
+};
+
+// `draws` splits of the people `pool` (ORL subject numbers): `household`
+// people, then `cohort` people, the rest strangers. Seeded, so every run
+// draws the same splits.
+std::vector<Draw> draws(std::vector<int> pool, int household, int cohort, int draws, unsigned seed) {
+  std::vector<Draw> out;
+  std::mt19937 rng(seed);
+  for (int d = 0; d < draws; ++d) {
+    std::shuffle(pool.begin(), pool.end(), rng);
+    Draw x;
+    x.household.assign(pool.begin(), pool.begin() + household);
+    x.cohort.assign(pool.begin() + household, pool.begin() + household + cohort);
+    x.strangers.assign(pool.begin() + household + cohort, pool.end());
+    out.push_back(x);
+  }
+  return out;
+}
+
+std::vector<int> people(int first, int last) {
+  std::vector<int> v(static_cast<std::size_t>(last - first + 1));
+  std::iota(v.begin(), v.end(), first);
+  return v;
+}
+
+struct Figures {
+  double known_mean = 0, known_min = 100, stranger_mean = 0, stranger_min = 100;
+  int known_wrong = 0;  // named as another household member, over all draws
+};
+
+// Enrols each draw's household (images 1-5), gives the recogniser its
+// cohort (all 10 images of each cohort person), identifies the household's
+// images 6-10 and every image of the strangers.
+Figures run(const char* what, const std::vector<Draw>& ds, pp::RecognizerOptions o) {
+  Figures f;
+  for (const Draw& d : ds) {
+    pp::Recognizer r(o);
+    std::map<std::string, std::vector<pp::Feature>> cohort;
+    for (int s : d.cohort)
+      for (int i = 1; i <= 10; ++i) cohort[orl_name(s)].push_back(feature(s, i));
+    r.set_cohort(cohort);
+    for (int s : d.household) {
+      std::vector<pp::Feature> train;
+      for (int i = 1; i <= 5; ++i) train.push_back(feature(s, i));
+
+      r.add(orl_name(s), train);
+    }
+    int known = 0, total = 0, rejected = 0, strangers = 0;
+    for (int s : d.household)
+      for (int i = 6; i <= 10; ++i) {
+        const pp::Identity id = r.identify(feature(s, i));
+        ++total;
+        known += id.known && *id.person == orl_name(s);
+        f.known_wrong += id.known && *id.person != orl_name(s);
+      }
+    for (int s : d.strangers)
+      for (int i = 1; i <= 10; ++i) {
+        const pp::Identity id = r.identify(feature(s, i));
+        ++strangers;
+        rejected += !id.known;
+        EXPECT_TRUE(id.warning.empty()) << id.warning;
+      }
+    const double k = 100.0 * known / total, u = 100.0 * rejected / strangers;
+    f.known_mean += k / static_cast<double>(ds.size());
+    f.stranger_mean += u / static_cast<double>(ds.size());
+    f.known_min = std::min(f.known_min, k);
+    f.stranger_min = std::min(f.stranger_min, u);
+  }
+  std::printf("%s, %s, %s rule, %s norm, cohort_far %.2f, %zu people enrolled, %zu in the cohort, %zu draws: household "
+              "named %.1f %% (worst %.1f %%, %d wrong in all), strangers rejected %.1f %% (worst %.1f %%)\n",
+              what, pp::to_string(o.c1), pp::to_string(o.rule), pp::to_string(o.cohort_norm), o.cohort_far, ds.front().household.size(),
+              ds.front().cohort.size(), ds.size(), f.known_mean, f.known_min, f.known_wrong, f.stranger_mean,
+              f.stranger_min);
+  return f;
+}
+
+pp::RecognizerOptions options(pp::OutlierMethod c1, pp::ThresholdRule rule, double cohort_far = 0.05,
+                              bool per_person = true, pp::CohortNorm norm = pp::CohortNorm::None) {
+  pp::RecognizerOptions o;
+  o.cohort_norm = norm;
+  o.cohort_per_person = per_person;
+  o.c1 = c1;
+  o.rule = rule;
+  o.cohort_far = cohort_far;
+  return o;
+}
+
+constexpr int kDraws = 10;
+
+// The development draws (s01-s10 only), where the decision was chosen:
+// detectors x rules x cohort_far. Prints the table; asserts only that the
+// chosen default meets the issue's targets there, as it must have to be
+// chosen.
+TEST(HouseholdProtocol, DevelopmentSweep) {
+  HESTIA_REQUIRE_ORL();
+  for (int h : {1, 2, 3}) {
+    const auto ds = draws(people(1, 10), h, 5, kDraws, 100u + static_cast<unsigned>(h));
+    for (auto c1 : {pp::OutlierMethod::ClusterRatio, pp::OutlierMethod::Cluster, pp::OutlierMethod::Distance,
+                    pp::OutlierMethod::Lof})
+      for (bool per_person : {false, true})
+        for (double far : {0.01, 0.02, 0.03, 0.05, 0.10})
+          run(per_person ? "development, per person" : "development, one threshold", ds,
+              options(c1, pp::ThresholdRule::Cohort, far, per_person));
+    run("development", ds, options(pp::OutlierMethod::ClusterRatio, pp::ThresholdRule::Impostor));
+    for (auto norm : {pp::CohortNorm::Ratio, pp::CohortNorm::TNorm})
+      for (bool per_person : {false, true})
+        for (double far : {0.01, 0.02, 0.03, 0.05, 0.10})
+          run(per_person ? "development, per person" : "development, one threshold", ds,
+              options(pp::OutlierMethod::Distance, pp::ThresholdRule::Cohort, far, per_person, norm));
+
+    const Figures f = run("development, default", ds, pp::RecognizerOptions{});
+    // Measured: 98 / 91.5, 98 / 96.3, 95.3 / 96 % for 1, 2, 3 people.
+    EXPECT_GE(f.known_mean, 93.0) << h;
+    EXPECT_GE(f.stranger_mean, 89.0) << h;
+  }
+}
+
+// The test draws (all 20 people, cohort 10, the rest strangers), run once
+// after the choice: the issue's targets are a mean of >= 95 % named and >=
+// 90 % rejected, and a worst draw of >= 85 % and >= 80 %.
+struct Targets {
+  double known_mean, stranger_mean, known_min, stranger_min;
+};
+
+void expect_households(int household, const Targets& t) {
+  const auto ds = draws(people(1, 20), household, 10, kDraws, 200u + static_cast<unsigned>(household));
+  const Figures f = run("test", ds, pp::RecognizerOptions{});
+  EXPECT_GE(f.known_mean, t.known_mean);
+  EXPECT_GE(f.stranger_mean, t.stranger_mean);
+  EXPECT_GE(f.known_min, t.known_min);
+  EXPECT_GE(f.stranger_min, t.stranger_min);
+  EXPECT_EQ(f.known_wrong, 0);
+}
+
+TEST(HouseholdProtocol, OnePerson) {
+  HESTIA_REQUIRE_ORL();
+  // Measured: named 100 % (worst draw 100 %), strangers rejected 95.6 %
+  // (worst 81.1 %): all four of the issue's targets met.
+  expect_households(1, {97.0, 92.0, 95.0, 78.0});
+}
+
+TEST(HouseholdProtocol, TwoPeople) {
+  HESTIA_REQUIRE_ORL();
+  // Measured: named 91.0 % (worst 70 %), rejected 96.0 % (worst 85 %):
+  // below the issue's 95 % / 85 % for the household (docs/people.md).
+  expect_households(2, {88.0, 93.0, 65.0, 80.0});
+}
+
+TEST(HouseholdProtocol, ThreePeople) {
+  HESTIA_REQUIRE_ORL();
+  // Measured: named 93.3 % (worst 73.3 %), rejected 97.0 % (worst 92.9 %).
+  expect_households(3, {90.0, 94.0, 70.0, 88.0});
+}
+
+TEST(HouseholdProtocol, FivePeople) {
+  HESTIA_REQUIRE_ORL();
+  // Measured: named 89.2 % (worst 80 %), rejected 97.8 % (worst 92 %).
+  expect_households(5, {86.0, 95.0, 75.0, 88.0});
+}
+
+// Issue #8's 15-person protocol (s01-s15 enrolled with images 1-7, their
+// images 8-10 held out) with the cohort rule: of s16-s20, 2 are the cohort
+// and 3 the strangers, over the 10 ways to choose the 2.
+TEST(HouseholdProtocol, FifteenPeopleWithASmallCohort) {
+  HESTIA_REQUIRE_ORL();
+  double known_mean = 0, stranger_mean = 0, known_min = 100, stranger_min = 100;
+  int wrong = 0, n = 0;
+  for (int a = 16; a <= 20; ++a)
+    for (int b = a + 1; b <= 20; ++b) {
+      pp::Recognizer r;
+      std::map<std::string, std::vector<pp::Feature>> cohort;
+      for (int s : {a, b})
+        for (int i = 1; i <= 10; ++i) cohort[orl_name(s)].push_back(feature(s, i));
+      r.set_cohort(cohort);
+      for (int s = 1; s <= 15; ++s) {
+        std::vector<pp::Feature> train;
+        for (int i = 1; i <= 7; ++i) train.push_back(feature(s, i));
+        r.add(orl_name(s), train);
+      }
+      int known = 0, rejected = 0, strangers = 0;
+      for (int s = 1; s <= 15; ++s)
+        for (int i = 8; i <= 10; ++i) {
+          const pp::Identity id = r.identify(feature(s, i));
+          known += id.known && *id.person == orl_name(s);
+          wrong += id.known && *id.person != orl_name(s);
+        }
+      for (int s = 16; s <= 20; ++s)
+        if (s != a && s != b)
+          for (int i = 1; i <= 10; ++i) {
+            rejected += !r.identify(feature(s, i)).known;
+            ++strangers;
+          }
+      const double k = 100.0 * known / 45, u = 100.0 * rejected / strangers;
+      known_mean += k / 10;
+      stranger_mean += u / 10;
+      known_min = std::min(known_min, k);
+      stranger_min = std::min(stranger_min, u);
+      ++n;
+    }
+  std::printf("15 people enrolled, cohort 2 of s16-s20, strangers the other 3, %d draws: named %.1f %% (worst %.1f "
+              "%%, %d wrong in all), strangers rejected %.1f %% (worst %.1f %%)\n",
+              n, known_mean, known_min, wrong, stranger_mean, stranger_min);
+  // Measured: named 91.1 % (every draw; 0 wrong), rejected 88.3 % (worst
+  // 63.3 %). The impostor rule, which needs no cohort, does better here
+  // (97.8 % / 90 %, people.Protocol.DefaultDetectorMeetsTheTargets).
+  EXPECT_EQ(n, 10);
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GE(known_mean, 88.0);
+  EXPECT_GE(stranger_mean, 85.0);
+}
+
+}  // namespace
