@@ -2,7 +2,8 @@
 # bundled houses and the examples, in the FHS layout that
 # hestia/kb/resources.hpp looks for beside the binary:
 #   <prefix>/bin/hestia, hestia-full
-#   <prefix>/share/hestia/{prolog/*.pl, hestia-rules.prc, facts/, examples/}
+#   <prefix>/share/hestia/{prolog/*.pl, hestia-rules.prc, facts/, examples/,
+#                          people/cohort/ (ORL faces, with their credit)}
 #   <prefix>/include/hestia/{kb,navigation}/*.hpp, <prefix>/lib/*.a
 #   <prefix>/lib/cmake/Hestia/: find_package(Hestia) gives hestia::kb and
 #   hestia::navigation
@@ -24,6 +25,7 @@ install(FILES ${HESTIA_INSTALL_RULES} DESTINATION ${HESTIA_INSTALL_DATADIR}/prol
 install(FILES ${HESTIA_RULES_STATE_FILE} DESTINATION ${HESTIA_INSTALL_DATADIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/facts/ DESTINATION ${HESTIA_INSTALL_DATADIR}/facts)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${HESTIA_INSTALL_DATADIR}/examples)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/people/ DESTINATION ${HESTIA_INSTALL_DATADIR}/people)
 
 # The libraries other projects can build on, with their public headers.
 set_target_properties(hestia_kb PROPERTIES EXPORT_NAME kb)

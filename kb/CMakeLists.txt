@@ -49,4 +49,5 @@ rules=${CMAKE_CURRENT_SOURCE_DIR}/prolog
 rules_state=${HESTIA_RULES_STATE_FILE}
 facts=${PROJECT_SOURCE_DIR}/facts
 examples=${PROJECT_SOURCE_DIR}/examples
+people_cohort=${PROJECT_SOURCE_DIR}/data/people/cohort
 ]])

@@ -58,6 +58,7 @@ TEST_F(ResourcesTest, DataDirOverrideIsTheInstalledLayout) {
   EXPECT_EQ(r.rules_state, root_ / "data" / "hestia-rules.prc");
   EXPECT_EQ(r.facts, root_ / "data" / "facts");
   EXPECT_EQ(r.examples, root_ / "data" / "examples");
+  EXPECT_EQ(r.people_cohort, root_ / "data" / "people" / "cohort");
   EXPECT_EQ(r.origin, "$HESTIA_DATA_DIR");
 }
 
@@ -86,7 +87,10 @@ TEST_F(ResourcesTest, BuildTreeMarkerInAFolderAboveTheExecutable) {
   EXPECT_EQ(r.rules_state, "/b/kb/hestia-rules.prc");
   EXPECT_EQ(r.facts, "/s/facts");
   EXPECT_EQ(r.examples, "/s/examples");
+  EXPECT_TRUE(r.people_cohort.empty());  // optional: markers from before the cohort have no line
   EXPECT_NE(r.origin.find(m.string()), std::string::npos) << r.origin;
+  put("build/hestia-resources.txt", marker("rules=/s/kb/prolog") + "people_cohort=/s/data/people/cohort\n");
+  EXPECT_EQ(find_resources(root_ / "build" / "hestia", "").people_cohort, "/s/data/people/cohort");
 }
 
 TEST_F(ResourcesTest, BrokenMarkerNamesItsLineAndTheFix) {
@@ -118,6 +122,7 @@ TEST_F(ResourcesTest, ThisBuildTreeUsesTheSourceTreeThroughItsMarker) {
   EXPECT_EQ(fs::weakly_canonical(r.rules), fs::weakly_canonical(fs::path(HESTIA_SOURCE_DIR) / "kb" / "prolog"));
   EXPECT_EQ(fs::weakly_canonical(r.facts), fs::weakly_canonical(fs::path(HESTIA_SOURCE_DIR) / "facts"));
   EXPECT_TRUE(fs::exists(r.examples / "scripts" / "thesis_morning.pl"));
+  EXPECT_TRUE(fs::exists(r.people_cohort / "s11" / "1.pgm"));
   EXPECT_EQ(r.rules_state.filename(), "hestia-rules.prc");
   EXPECT_NE(r.origin.find("hestia-resources.txt"), std::string::npos) << r.origin;
   if (!std::getenv("HESTIA_FACTS_DIR")) {

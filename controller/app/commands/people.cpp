@@ -22,6 +22,7 @@
 #include <regex>
 #include <set>
 
+#include "hestia/kb/resources.hpp"
 #include "hestia/perception/people/detect.hpp"
 #include "hestia/perception/people/features.hpp"
 #include "hestia/perception/people/recognizer.hpp"
@@ -45,8 +46,9 @@ struct PeopleArgs {
   bool body = false;                // --body: full bodies (HOG) instead of faces
   std::string model;                // --model: an ONNX embedding model instead of LBP
   std::string cascade;              // --cascade: face cascade XML (default: Debian's opencv-data)
-  std::string c1 = "cluster-ratio"; // --c1: cluster-ratio | cluster | lof | distance
+  std::string c1 = "distance";      // --c1: distance | cluster-ratio | cluster | lof (measured: docs/people.md)
   std::string room;                 // identify --room: record person_seen(Person, Room, Time)
+  std::string cohort;               // identify --cohort: background faces (default: the bundled ones)
   bool keep_images = false;         // enroll --keep-images: store the aligned crops too
 };
 
@@ -158,6 +160,39 @@ pp::Recognizer load_model(const kb::StateStore* store, const pp::FeatureExtracto
   }
   if (other_samples) *other_samples = store->person_samples().size() - r.samples();
   return r;
+}
+
+// The background cohort (faces of people never enrolled): one folder per
+// person under `dir`, each image an aligned face crop. A folder named like
+// an enrolled person is left out (their own faces are no strangers). No
+// cohort for bodies: the bundled one is faces. An explicit --cohort that is
+// not a folder is an error; a missing bundled one is no cohort (identify
+// then warns).
+std::map<std::string, std::vector<pp::Feature>> load_cohort(const PeopleArgs& a, const Pipeline& p,
+                                                            const pp::Recognizer& model) {
+  std::map<std::string, std::vector<pp::Feature>> cohort;
+  if (p.target != pp::Target::Face) return cohort;
+  const std::filesystem::path dir = a.cohort.empty() ? kb::resources().people_cohort : std::filesystem::path(a.cohort);
+  std::error_code ec;
+  if (!a.cohort.empty() && !std::filesystem::is_directory(dir, ec))
+    throw InputError("bad_cohort", "cohort folder '" + a.cohort + "' does not exist",
+                     "give a folder with one sub-folder of face crops per person");
+  if (dir.empty() || !std::filesystem::is_directory(dir, ec)) return cohort;
+  const std::vector<std::string> enrolled = model.people();
+  std::vector<std::filesystem::path> people;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.is_directory()) people.push_back(e.path());
+  std::sort(people.begin(), people.end());
+  for (const auto& person : people) {
+    const std::string who = person.filename().string();
+    if (std::binary_search(enrolled.begin(), enrolled.end(), who)) continue;
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(person, ec))
+      if (e.is_regular_file() && e.path().extension() != ".md") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) cohort[who].push_back(p.extractor->extract(pp::aligned_crop(read_image(f), p.target)));
+  }
+  return cohort;
 }
 
 int enroll(Command& c, const PeopleArgs& a) {
@@ -294,7 +329,7 @@ int identify(Command& c, const PeopleArgs& a) {
     throw UsageError(e.what());
   }
   std::size_t other = 0;
-  const pp::Recognizer model = load_model(kb.store(), *p.extractor, opt, &other);
+  pp::Recognizer model = load_model(kb.store(), *p.extractor, opt, &other);
   if (model.samples() == 0) {
     std::string m = "nobody is enrolled with these features (" + p.extractor->id() + ")";
     m += other ? "; " + std::to_string(other) +
@@ -303,17 +338,25 @@ int identify(Command& c, const PeopleArgs& a) {
                : "; enrol people first: hestia people enroll NAME IMAGE...";
     throw NoAnswer("nobody_enrolled", m);
   }
+  model.set_cohort(load_cohort(a, p, model));
   std::map<std::string, std::string> names = display_names(c);
   std::set<std::string> seen;
-  std::size_t faces = 0;
+  std::size_t faces = 0, untrusted = 0;
   for (const auto& file : a.images) {
     const cv::Mat image = read_image(file);
     const auto crops = p.crops(image);
     if (crops.empty()) c.err() << "hestia: no " << what_kind(p) << " found in image '" << file << "'\n";
     for (const auto& [box, crop] : crops) {
       ++faces;
-      const pp::Identity id = model.identify(p.extractor->extract(crop));
+      pp::Identity id = model.identify(p.extractor->extract(crop));
       if (id.known) seen.insert(*id.person);
+      if (!id.warning.empty()) {
+        ++untrusted;
+        if (model.cohort_people() == 0)
+          id.warning += p.target == pp::Target::Face
+                            ? "; reinstall Hestia's data files (share/hestia/people/cohort) or give --cohort DIR"
+                            : "; bodies have no cohort yet";
+      }
       if (c.json_mode()) {
         json j{{"image", file},
                {"person", id.known ? json(*id.person) : json(nullptr)},
@@ -321,7 +364,8 @@ int identify(Command& c, const PeopleArgs& a) {
                {"known", id.known},
                {"score", std::isfinite(id.score) ? json(id.score) : json(nullptr)},
                {"distance", id.distance},
-               {"box", {box.x, box.y, box.w, box.h}}};
+               {"box", {box.x, box.y, box.w, box.h}},
+               {"warning", id.warning.empty() ? json(nullptr) : json(id.warning)}};
         c.out() << j.dump() << "\n";
       } else {
         std::ostringstream who;
@@ -331,6 +375,7 @@ int identify(Command& c, const PeopleArgs& a) {
           who << "unknown (nearest: " << id.nearest << ")";
         c.out() << file << "  [" << box.x << "," << box.y << "," << box.w << "," << box.h << "]  "
                 << pad(who.str(), 28) << " score " << std::fixed << std::setprecision(2) << id.score << "\n";
+        if (!id.warning.empty()) c.out() << "  warning: " << id.warning << "\n";
       }
     }
   }
@@ -342,7 +387,9 @@ int identify(Command& c, const PeopleArgs& a) {
     }
   }
   if (faces == 0) return kNoAnswer;
-  return seen.empty() ? kNoAnswer : kOk;
+  // A face C1 could not judge is not "a stranger" (exit 2): it is reported
+  // unknown, with the warning, and the command succeeded.
+  return seen.empty() && untrusted == 0 ? kNoAnswer : kOk;
 }
 
 int list(Command& c) {
@@ -460,7 +507,10 @@ Registered add(CLI::App& cmd) {
   auto* identify = cmd.add_subcommand("identify", "Who is in the image: one result per face found");
   identify->add_option("IMAGE", a->images, "images to look at")->required();
   identify->add_option("--room", a->room, "also record that each known person was seen in this room, now");
-  identify->add_option("--c1", a->c1, "the known/unknown detector: cluster-ratio (default), cluster, lof, distance")
+  identify->add_option("--cohort", a->cohort,
+                       "faces of people never enrolled, one sub-folder of face crops per person, that strangers "
+                       "are told by (default: the bundled ORL cohort, share/hestia/people/cohort)");
+  identify->add_option("--c1", a->c1, "the known/unknown detector: distance (default), cluster-ratio, cluster, lof")
       ->check(CLI::IsMember({"cluster-ratio", "cluster", "lof", "distance"}))
       ->capture_default_str();
   add_vision_options(identify, *a);
@@ -468,8 +518,9 @@ Registered add(CLI::App& cmd) {
   identify->callback([a] { a->action = "identify"; });
   identify->footer(
       "--json: one object per face and line: {\"image\",\"person\" (null if unknown),\"name\",\"known\",\n"
-      "\"score\" (<= 1 known, > 1 unknown),\"distance\",\"box\":[x,y,w,h]}.\n"
-      "Exit code 0: someone known was found; 2: no face, or only unknown people.");
+      "\"score\" (<= 1 known, > 1 unknown),\"distance\",\"box\":[x,y,w,h],\"warning\" (null, or why the face\n"
+      "could not be judged: it is then unknown and no sighting is recorded)}.\n"
+      "Exit code 0: someone known was found, or a face could not be judged; 2: no face, or only strangers.");
 
   auto* list = cmd.add_subcommand("list", "The people the robot has enrolled");
   add_kb_options(list, a->kb);

@@ -79,9 +79,11 @@ class PeopleCli : public ::testing::Test {
   fs::path dir_, state_;
 };
 
+// quintessa is ORL s03: s01, the first subject, is one the cohort rule
+// rejects (its images 8-10 score 1.05-1.12, docs/people.md).
 TEST_F(PeopleCli, EnrolIdentifyListAndTheConsole) {
   HESTIA_REQUIRE_ORL();
-  auto r = enroll("quintessa", 1, 1, 7, {"--name", "Quintessa Vole", "--json"});
+  auto r = enroll("quintessa", 3, 1, 7, {"--name", "Quintessa Vole", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   json j = json::parse(r.out);
   EXPECT_EQ(j["person"], "quintessa");
@@ -99,7 +101,7 @@ TEST_F(PeopleCli, EnrolIdentifyListAndTheConsole) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("s02"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("[0,0,92,112]"), std::string::npos) << r.out;
-  r = hestia({"people", "identify", orl_image(1, 8).string(), orl_image(2, 10).string(), "--aligned", "--json"});
+  r = hestia({"people", "identify", orl_image(3, 8).string(), orl_image(2, 10).string(), "--aligned", "--json"});
   EXPECT_EQ(r.code, 0) << r.err;
   const auto lines = json_lines(r.out);
   ASSERT_EQ(lines.size(), 2u) << r.out;
@@ -108,6 +110,7 @@ TEST_F(PeopleCli, EnrolIdentifyListAndTheConsole) {
   EXPECT_EQ(lines[0]["known"], true);
   EXPECT_LE(lines[0]["score"].get<double>(), 1.0);
   EXPECT_EQ(lines[0]["box"], json::array({0, 0, 92, 112}));
+  EXPECT_TRUE(lines[0]["warning"].is_null());
   EXPECT_EQ(lines[1]["person"], "s02");
 
   r = hestia({"people", "list", "--json"});
@@ -132,11 +135,11 @@ TEST_F(PeopleCli, EnrolIdentifyListAndTheConsole) {
 TEST_F(PeopleCli, SightingThenForgetLeavesNoNameInTheDbOrWal) {
   HESTIA_REQUIRE_ORL();
   // Distinctive names, so that finding them in the file's bytes means something.
-  auto r = enroll("quintessa", 1, 1, 7, {"--name", "Quintessa Vole", "--keep-images"});
+  auto r = enroll("quintessa", 3, 1, 7, {"--name", "Quintessa Vole", "--keep-images"});
   ASSERT_EQ(r.code, 0) << r.err;
   ASSERT_EQ(enroll("s02", 2, 1, 4).code, 0);
   // --room records a sighting the rules and `hestia state` see.
-  r = hestia({"people", "identify", orl_image(1, 8).string(), "--aligned", "--room", "kitchen"});
+  r = hestia({"people", "identify", orl_image(3, 8).string(), "--aligned", "--room", "kitchen"});
   ASSERT_EQ(r.code, 0) << r.err;
   r = hestia({"query", "person(quintessa, N), person_location(quintessa, R, seen(_))", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -343,16 +346,17 @@ TEST_F(PeopleCli, ListAndIdentifyShowTheFactsDisplayName) {
   const std::string facts = (fs::path(HESTIA_SOURCE_DIR) / "tests" / "data" / "unicode_house" / "house.pl").string();
   cv::RNG rng(14);
   std::vector<std::string> crops;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 6; ++k) {
     cv::Mat img(112, 92, CV_8UC1);
     rng.fill(img, cv::RNG::UNIFORM, 0, 256);
     crops.push_back((dir_ / ("crop" + std::to_string(k) + ".pgm")).string());
     ASSERT_TRUE(cv::imwrite(crops.back(), img));
   }
-  auto r = hestia({"people", "enroll", "maria", crops[0], crops[1], "--aligned", "--name", "Maria Enrolled", "--facts",
-                   facts});
+  // Three samples each: fewer and identify warns instead of naming (issue #18).
+  auto r = hestia({"people", "enroll", "maria", crops[0], crops[1], crops[2], "--aligned", "--name", "Maria Enrolled",
+                   "--facts", facts});
   ASSERT_EQ(r.code, 0) << r.err;
-  ASSERT_EQ(hestia({"people", "enroll", "jose", crops[2], "--aligned", "--facts", facts}).code, 0);
+  ASSERT_EQ(hestia({"people", "enroll", "jose", crops[3], crops[4], crops[5], "--aligned", "--facts", facts}).code, 0);
 
   r = hestia({"people", "list", "--json", "--facts", facts});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -388,6 +392,95 @@ TEST_F(PeopleCli, ListAndIdentifyShowTheFactsDisplayName) {
   ASSERT_EQ(lines.size(), 1u) << r.out;
   EXPECT_EQ(lines[0]["person"], "maria");
   EXPECT_EQ(lines[0]["name"], "María");
+}
+
+// Issue #18: when C1 cannot judge a face, identify says why in the text
+// and in JSON ("warning"), reports the face unknown with exit 0 (not 2: it
+// was not found to be a stranger), and records no sighting even with --room.
+int sightings(const fs::path& state) {
+  const auto r = ::hestia::testing::run_program("/usr/bin/sqlite3", {state.string(), "SELECT count(*) FROM person_seen;"},
+                                                state.parent_path(), "/dev/null");
+  return r.code == 0 ? std::stoi(r.out) : -1;
+}
+
+TEST_F(PeopleCli, APersonWithTooFewSamplesIsUnknownWithAWarningAndNoSighting) {
+  HESTIA_REQUIRE_ORL();
+  if (!fs::exists("/usr/bin/sqlite3")) GTEST_SKIP() << "/usr/bin/sqlite3 absent";
+  ASSERT_EQ(enroll("s03", 3, 1, 2).code, 0);  // 2 samples
+  const std::string img = orl_image(3, 1).string();  // one of them: distance 0
+  auto r = hestia({"people", "identify", img, "--aligned", "--room", "kitchen"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("unknown (nearest: s03)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("warning: the nearest enrolled person, s03, has only 2 samples"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("enrol at least 3 images"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("recorded"), std::string::npos) << r.err;
+  r = hestia({"people", "identify", img, "--aligned", "--room", "kitchen", "--json"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  const auto lines = json_lines(r.out);
+  ASSERT_EQ(lines.size(), 1u) << r.out;
+  EXPECT_EQ(lines[0]["known"], false);
+  EXPECT_TRUE(lines[0]["person"].is_null());
+  EXPECT_TRUE(lines[0]["score"].is_null());
+  EXPECT_NE(lines[0]["warning"].get<std::string>().find("has only 2 samples"), std::string::npos) << r.out;
+  EXPECT_EQ(sightings(state_), 0);
+  r = hestia({"query", "person_location(s03, R, seen(_))"});
+  EXPECT_EQ(r.code, 2) << r.out;
+  // A third sample makes the same face known, and --room records it.
+  ASSERT_EQ(enroll("s03", 3, 3, 3).code, 0);
+  r = hestia({"people", "identify", img, "--aligned", "--room", "kitchen", "--json"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json_lines(r.out).at(0)["known"], true) << r.out;
+  EXPECT_TRUE(json_lines(r.out).at(0)["warning"].is_null());
+  EXPECT_EQ(sightings(state_), 1);
+}
+
+TEST_F(PeopleCli, NoCohortMeansUnknownWithAWarningAndNoSighting) {
+  HESTIA_REQUIRE_ORL();
+  if (!fs::exists("/usr/bin/sqlite3")) GTEST_SKIP() << "/usr/bin/sqlite3 absent";
+  ASSERT_EQ(enroll("s03", 3).code, 0);
+  const fs::path empty = dir_ / "no_cohort";
+  fs::create_directories(empty);
+  const std::string img = orl_image(3, 1).string();
+  auto r = hestia({"people", "identify", img, "--aligned", "--room", "kitchen", "--cohort", empty.string()});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("unknown (nearest: s03)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("warning: no background cohort"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--cohort DIR"), std::string::npos) << r.out;
+  r = hestia({"people", "identify", img, "--aligned", "--room", "kitchen", "--cohort", empty.string(), "--json"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  const auto lines = json_lines(r.out);
+  ASSERT_EQ(lines.size(), 1u) << r.out;
+  EXPECT_EQ(lines[0]["known"], false);
+  EXPECT_NE(lines[0]["warning"].get<std::string>().find("no background cohort"), std::string::npos) << r.out;
+  EXPECT_EQ(sightings(state_), 0);
+  // A --cohort that is not a folder is an input error; the bundled cohort
+  // (the default) judges the same face: known, no warning.
+  r = hestia({"people", "identify", img, "--aligned", "--cohort", (dir_ / "absent").string(), "--json"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(json::parse(r.out)["error"], "bad_cohort");
+  EXPECT_NE(r.err.find("cohort folder '" + (dir_ / "absent").string() + "' does not exist"), std::string::npos)
+      << r.err;
+  r = hestia({"people", "identify", img, "--aligned", "--json"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json_lines(r.out).at(0)["known"], true) << r.out;
+}
+
+// The issue's case: one resident enrolled, every other ORL person not in
+// the bundled cohort (s02-s10, all ten images) shown. Before the cohort 12
+// of 19 strangers' first images were named as her; measured now: 0 of 90.
+TEST_F(PeopleCli, OneResidentDoesNotLetStrangersIn) {
+  HESTIA_REQUIRE_ORL();
+  ASSERT_EQ(enroll("s01", 1).code, 0);
+  std::vector<std::string> args{"people", "identify", "--aligned", "--json"};
+  for (int s = 2; s <= 10; ++s)
+    for (int i = 1; i <= 10; ++i) args.push_back(orl_image(s, i).string());
+  const auto r = hestia(args);
+  const auto lines = json_lines(r.out);
+  ASSERT_EQ(lines.size(), 90u) << r.err;
+  int accepted = 0;
+  for (const auto& l : lines) accepted += l["known"].get<bool>();
+  EXPECT_LE(accepted, 3) << r.out;
+  EXPECT_EQ(r.code, accepted ? 0 : 2);
 }
 
 }  // namespace

@@ -141,7 +141,7 @@ TEST(Protocol, DevelopmentSweep) {
             rule == pp::ThresholdRule::Genuine)
           previous = both;
         // The choice among the rules that need no cohort (issue #8's default).
-        if (ex.id() == pp::LbpExtractor().id() && c1 == pp::RecognizerOptions{}.c1 && rule == pp::ThresholdRule::Impostor)
+        if (ex.id() == pp::LbpExtractor().id() && c1 == pp::OutlierMethod::ClusterRatio && rule == pp::ThresholdRule::Impostor)
           chosen = both;
       }
   }
