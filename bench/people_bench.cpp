@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <opencv2/face.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
@@ -65,10 +66,12 @@ const pp::LbpExtractor& extractor() {
 
 pp::Feature feature(const cv::Mat& gray) { return extractor().extract(pp::aligned_crop(gray, pp::Target::Face)); }
 
-// s01-s15 with images 1-7.
-pp::Recognizer enrolled_model(pp::OutlierMethod c1 = pp::RecognizerOptions{}.c1) {
+// s01-s15 with images 1-7; issue #8's rules (the impostor threshold, no
+// cohort), whose figures these benchmarks carry.
+pp::Recognizer enrolled_model(pp::OutlierMethod c1 = pp::OutlierMethod::ClusterRatio) {
   pp::RecognizerOptions o;
   o.c1 = c1;
+  o.rule = pp::ThresholdRule::Impostor;
   pp::Recognizer r(o);
   for (int s = 1; s <= 15; ++s) {
     std::vector<pp::Feature> t;
@@ -178,6 +181,54 @@ void BM_Hestia_IdentifyOne(benchmark::State& state) {
   }
   state.SetLabel(pp::to_string(c1));
   set_accuracy(state, r);
+}
+
+// The cohort rule (issue #18, the default): s01-s10 enrolled (images 1-7),
+// the bundled cohort's people s11-s20 (all ten images). set_cohort is what
+// every `hestia people identify` pays after extracting the cohort's
+// features; identify then scores against the cohort's threshold.
+std::map<std::string, std::vector<pp::Feature>> cohort_features() {
+  std::map<std::string, std::vector<pp::Feature>> c;
+  for (int s = 11; s <= 20; ++s)
+    for (int i = 1; i <= 10; ++i) c[name(s)].push_back(feature(data().gray[s][i]));
+  return c;
+}
+
+pp::Recognizer household_model() {
+  pp::Recognizer r;
+  for (int s = 1; s <= 10; ++s) {
+    std::vector<pp::Feature> t;
+    for (int i = 1; i <= 7; ++i) t.push_back(feature(data().gray[s][i]));
+    r.add(name(s), t);
+  }
+  return r;
+}
+
+void BM_Hestia_SetCohort(benchmark::State& state) {
+  if (!need_data(state)) return;
+  const auto cohort = cohort_features();
+  const pp::Recognizer base = household_model();
+  for (auto _ : state) {
+    state.PauseTiming();
+    pp::Recognizer r = base;
+    state.ResumeTiming();
+    r.set_cohort(cohort);
+    benchmark::DoNotOptimize(r.threshold());
+  }
+  state.SetLabel("100 cohort faces onto 10 people");
+}
+
+void BM_Hestia_IdentifyOneCohort(benchmark::State& state) {
+  if (!need_data(state)) return;
+  pp::Recognizer r = household_model();
+  r.set_cohort(cohort_features());
+  int k = 0;
+  for (auto _ : state) {
+    const int s = k % 10 + 1, i = k / 10 % 3 + 8;
+    ++k;
+    benchmark::DoNotOptimize(r.identify(feature(data().gray[s][i])));
+  }
+  state.SetLabel(pp::to_string(r.options().c1));
 }
 
 // --- OpenCV LBPH (the baseline) -------------------------------------------------
@@ -292,6 +343,8 @@ BENCHMARK(BM_Hestia_IdentifyOne)
     ->Arg(kLof)
     ->Arg(kDistance)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Hestia_SetCohort)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Hestia_IdentifyOneCohort)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Lbph_Train)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Lbph_UpdateOnePerson)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Lbph_Enrol300)->Unit(benchmark::kMillisecond);

@@ -29,6 +29,7 @@ clean_env() { env -u HESTIA_DATA_DIR -u HESTIA_RULES_DIR -u HESTIA_RULES_STATE -
 cmake --install "$build" --prefix "$prefix" >"$tmp/install.log" || { cat "$tmp/install.log"; fail "cmake --install"; }
 for f in bin/hestia bin/hestia-full share/hestia/prolog/hestia.pl share/hestia/hestia-rules.prc \
          share/hestia/facts/thesis_house.pl share/hestia/examples/scripts/thesis_morning.pl \
+         share/hestia/people/cohort/README.md share/hestia/people/cohort/s11/1.pgm \
          include/hestia/kb/knowledge_base.hpp lib/cmake/Hestia/HestiaConfig.cmake; do
   [ -e "$prefix/$f" ] || fail "cmake --install did not install $f"
 done

@@ -315,6 +315,7 @@ void Recognizer::set_cohort(const std::map<std::string, std::vector<Feature>>& p
   cohort_to_cohort_centres_ = cv::Mat();
   cohort_dist_ = cv::Mat();
   cohort_names_ = 0;
+  const bool clusters = opt_.c1 == OutlierMethod::Cluster || opt_.c1 == OutlierMethod::ClusterRatio;
   for (const auto& [person, features] : people) {
     if (features.empty()) continue;
     const int d = dims() ? dims() : static_cast<int>(features.front().size());
@@ -324,18 +325,21 @@ void Recognizer::set_cohort(const std::map<std::string, std::vector<Feature>>& p
                           std::to_string(d) + " were expected: make the cohort with the enrolled people's extractor");
     const cv::Mat rows = as_rows(features, d);
     const int n = rows.rows;
-    const int k = std::min(n, (n + opt_.cluster_size - 1) / opt_.cluster_size);
-    cv::Mat labels, centres;
-    cluster_rows(rows, k, labels, centres);
     const int who = static_cast<int>(cohort_names_++);
     cohort_.push_back(rows);
     cohort_label_.insert(cohort_label_.end(), static_cast<std::size_t>(n), who);
-    cohort_centres_.push_back(centres);
-    cohort_centre_label_.insert(cohort_centre_label_.end(), static_cast<std::size_t>(k), who);
+    if (clusters) {  // only the cluster detectors use the cohort's centres
+      const int k = std::min(n, (n + opt_.cluster_size - 1) / opt_.cluster_size);
+      cv::Mat labels, centres;
+      cluster_rows(rows, k, labels, centres);
+      cohort_centres_.push_back(centres);
+      cohort_centre_label_.insert(cohort_centre_label_.end(), static_cast<std::size_t>(k), who);
+    }
   }
   if (!cohort_.empty()) {
     const cv::Mat n = squared_norms(cohort_);
-    cohort_to_cohort_centres_ = cross_distances(cohort_, n, cohort_centres_, squared_norms(cohort_centres_));
+    if (clusters)
+      cohort_to_cohort_centres_ = cross_distances(cohort_, n, cohort_centres_, squared_norms(cohort_centres_));
     cohort_dist_ = cross_distances(cohort_, n, cohort_, n);
   }
   refit();
@@ -356,7 +360,7 @@ double Recognizer::cohort_threshold() {
   scores.reserve(static_cast<std::size_t>(cohort_.rows));
   for (int i = 0; i < cohort_.rows; ++i) {
     const int who = cohort_label_[static_cast<std::size_t>(i)];
-    const float* cc = cohort_to_cohort_centres_.ptr<float>(i);
+    const float* cc = clusters ? cohort_to_cohort_centres_.ptr<float>(i) : nullptr;
     auto scored = [&](int only) {
       switch (opt_.c1) {
         case OutlierMethod::ClusterRatio: return cluster_score(cd.ptr<float>(i), -1, -1, true, cc, who, only);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -258,6 +259,63 @@ TEST(Recognizer, EmptyAndTooFewSamplesAreUnknownAndBadInputThrows) {
   EXPECT_THROW(r.add("", {{1.0f, 0.0f}}), pp::PeopleError);
   EXPECT_THROW(pp::outlier_method_from_string("svm"), pp::PeopleError);
   EXPECT_EQ(pp::outlier_method_from_string("lof"), pp::OutlierMethod::Lof);
+}
+
+// The cohort rule (issue #18): the threshold is the cohort_far quantile of
+// the cohort's own faces scored against the enrolled people, so about that
+// share of the cohort would be let in, with one person enrolled as with
+// many; without a cohort nothing is named, with a warning.
+TEST(Recognizer, CohortThresholdLetsInAboutFarOfTheCohort) {
+  HESTIA_REQUIRE_ORL();
+  std::map<std::string, std::vector<pp::Feature>> cohort;
+  for (int s = 11; s <= 20; ++s)
+    for (int i = 1; i <= 10; ++i) cohort[orl_name(s)].push_back(orl_feature(s, i));
+  for (int household : {1, 5}) {
+    pp::Recognizer r;  // distance detector, cohort rule, cohort_far 0.02
+    for (int s = 1; s <= household; ++s) {
+      std::vector<pp::Feature> t;
+      for (int i = 1; i <= 5; ++i) t.push_back(orl_feature(s, i));
+      r.add(orl_name(s), t);
+    }
+    auto id = r.identify(orl_feature(1, 1));
+    EXPECT_FALSE(id.known);  // no cohort yet
+    EXPECT_NE(id.warning.find("no background cohort"), std::string::npos) << id.warning;
+    r.set_cohort(cohort);
+    EXPECT_EQ(r.cohort_people(), 10u);
+    int accepted = 0;
+    for (const auto& [who, fs] : cohort)
+      for (const auto& f : fs) accepted += r.raw_score(f) <= r.threshold();
+    // The 2nd percentile of 100 scores lies between the 2nd and 3rd smallest.
+    EXPECT_EQ(accepted, 2) << household;
+    id = r.identify(orl_feature(1, 1));  // an enrolled image
+    EXPECT_TRUE(id.known);
+    EXPECT_TRUE(id.warning.empty());
+    EXPECT_EQ(id.person, "s01");
+  }
+  pp::Recognizer r;
+  r.add("a", {{1.0f, 0.0f}, {0.9f, 0.1f}, {0.95f, 0.05f}});
+  EXPECT_THROW(r.set_cohort({{"b", {{1.0f, 0.0f, 0.0f}}}}), pp::PeopleError);
+  r.set_cohort({{"b", {{0.0f, 1.0f}, {0.1f, 0.9f}}}});
+  EXPECT_TRUE(r.identify({0.97f, 0.03f}).known);
+  EXPECT_FALSE(r.identify({0.05f, 0.95f}).known);  // a face like the cohort's
+  r.set_cohort({});
+  EXPECT_EQ(r.cohort_people(), 0u);
+  EXPECT_FALSE(r.identify({0.97f, 0.03f}).known);
+}
+
+// A person with fewer than min_person_samples samples is never named, under
+// any rule: the face is unknown with a warning saying who and what to do.
+TEST(Recognizer, TooFewSamplesOfTheNearestPersonIsAWarning) {
+  pp::RecognizerOptions o;
+  o.rule = pp::ThresholdRule::Impostor;
+  pp::Recognizer r(o);
+  r.add("a", {{1.0f, 0.0f}, {0.9f, 0.1f}, {0.95f, 0.05f}});
+  r.add("b", {{0.0f, 1.0f}, {0.1f, 0.9f}});
+  const auto id = r.identify({0.0f, 1.0f});
+  EXPECT_FALSE(id.known);
+  EXPECT_EQ(id.nearest, "b");
+  EXPECT_NE(id.warning.find("b, has only 2 samples"), std::string::npos) << id.warning;
+  EXPECT_TRUE(r.identify({1.0f, 0.0f}).warning.empty());
 }
 
 }  // namespace
