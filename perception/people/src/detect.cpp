@@ -170,7 +170,7 @@ std::vector<Box> BodyDetector::detect(const cv::Mat& image) const {
 
 cv::Mat aligned_crop(const cv::Mat& image, Target t) { return finish(to_gray(image), t); }
 
-cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t) {
+cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t, const FaceFraming& framing) {
   const cv::Mat gray = to_gray(image);
   const cv::Rect bounds(0, 0, gray.cols, gray.rows);
   if (box.w <= 0 || box.h <= 0) throw PeopleError("the box is empty");
@@ -207,8 +207,8 @@ cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t) {
     }
   }
   // The ORL framing around the cascade's box.
-  const double w = face.width * 1.1, h = face.width * 1.34;
-  const double cx = face.x + face.width / 2.0, cy = face.y + face.height / 2.0 + 0.08 * face.height;
+  const double w = face.width * framing.width, h = face.width * framing.height;
+  const double cx = face.x + face.width / 2.0, cy = face.y + face.height / 2.0 + framing.down * face.height;
   cv::Rect r(static_cast<int>(std::lround(cx - w / 2)), static_cast<int>(std::lround(cy - h / 2)),
              static_cast<int>(std::lround(w)), static_cast<int>(std::lround(h)));
   r &= bounds;

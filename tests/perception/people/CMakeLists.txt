@@ -18,3 +18,14 @@ target_compile_definitions(people_e2e_tests PRIVATE
   HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(people_e2e_tests hestia)
 gtest_discover_tests(people_e2e_tests TEST_PREFIX "people.cli." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# Faces in whole frames (issue #18): ORL faces composited into the colour
+# images of the PCL clouds in ../shared/data/pcl (read with PCL's pcd_io).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PEOPLE_PCL_IO REQUIRED pcl_io)
+add_executable(people_frames_tests frames_test.cpp)
+target_include_directories(people_frames_tests SYSTEM PRIVATE ${PEOPLE_PCL_IO_INCLUDE_DIRS})
+target_link_libraries(people_frames_tests PRIVATE hestia::perception_people pcl_io pcl_common GTest::gtest
+  GTest::gtest_main hestia_warnings)
+target_compile_definitions(people_frames_tests PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(people_frames_tests TEST_PREFIX "people." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

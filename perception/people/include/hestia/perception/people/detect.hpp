@@ -88,7 +88,14 @@ cv::Mat to_gray(const cv::Mat& image);
 // detector's width, 1.34 x its width in height, centred 8 % lower), and the
 // face is rotated so that the eyes are level when both are found
 // (haarcascade_eye). The box is clipped to the image.
-cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t);
+// `FaceFraming` says how a face box is widened: the crop is `width` x the
+// box's width wide, `height` x its width tall, centred `down` x its height
+// below the box's centre (defaults: docs/people.md says how they were
+// measured).
+struct FaceFraming {
+  double width = 1.0, height = 1.22, down = -0.08;
+};
+cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t, const FaceFraming& framing = {});
 // An aligned image used whole: to_gray, resized to crop_size(t), equalised.
 cv::Mat aligned_crop(const cv::Mat& image, Target t);
 

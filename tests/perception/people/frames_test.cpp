@@ -1,0 +1,284 @@
+// Issue #18, part 2: faces in whole camera frames. Every ORL image is
+// composited into a real 640 x 480 indoor picture, the colour image of one
+// of the two coloured PCL clouds in ../shared/data/pcl (tabletop scenes:
+// table_scene_mug_stereo_textured.pcd, milk_cartoon_all_small_clorox.pcd,
+// BSD licence), at a face width of 40-120 px (0.7-2 m at a 525 px focal
+// length), a random position, gain, offset and blur, through a feathered
+// elliptical mask (the ORL crop's own background does not show). People are
+// enrolled from aligned crops (images 1-5, as a caretaker would from a
+// photo); images 6-10 and the strangers are identified through the face
+// detector on the whole frame. The same draws as the household protocol
+// (cohort 10 of the others), so the --aligned figures of the same split are
+// printed beside. Everything is seeded: every run composes the same frames.
+#include <gtest/gtest.h>
+
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hestia/perception/people/detect.hpp"
+#include "hestia/perception/people/features.hpp"
+#include "hestia/perception/people/recognizer.hpp"
+#include "orl.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace pp = hestia::perception::people;
+using hestia::testing::orl_image;
+using hestia::testing::orl_name;
+
+fs::path pcl_dir() { return hestia::testing::orl_root().parent_path() / "pcl"; }
+
+// The colour image of an organized PCL cloud (one pixel per point).
+cv::Mat render(const fs::path& pcd) {
+  pcl::PointCloud<pcl::PointXYZRGBA> cloud;
+  if (pcl::io::loadPCDFile(pcd.string(), cloud) != 0 || cloud.height <= 1) return {};
+  cv::Mat img(static_cast<int>(cloud.height), static_cast<int>(cloud.width), CV_8UC3);
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u) {
+      const auto& p = cloud.at(u, v);
+      img.at<cv::Vec3b>(v, u) = {p.b, p.g, p.r};
+    }
+  return img;
+}
+
+const std::vector<cv::Mat>& backgrounds() {
+  static const std::vector<cv::Mat> bg = [] {
+    std::vector<cv::Mat> v;
+    for (const char* f : {"table_scene_mug_stereo_textured.pcd", "milk_cartoon_all_small_clorox.pcd"}) {
+      cv::Mat m = render(pcl_dir() / f);
+      if (!m.empty()) v.push_back(m);
+    }
+    return v;
+  }();
+  return bg;
+}
+
+// The ORL face (cheek to cheek) is about 0.65 of the crop's width.
+constexpr double kFaceShare = 0.65;
+
+struct Frame {
+  cv::Mat image;
+  cv::Rect crop;     // where the scaled ORL crop was put
+  int face_width;    // pixels
+};
+
+Frame compose(int s, int i) {
+  std::mt19937 rng(static_cast<unsigned>(1000 * s + i));
+  auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  Frame f;
+  const auto& bgs = backgrounds();
+  f.image = bgs[static_cast<std::size_t>(s + i) % bgs.size()].clone();
+  if (uniform(0, 1) < 0.5) cv::flip(f.image, f.image, 1);
+  f.face_width = static_cast<int>(std::lround(uniform(40, 120)));
+  const double scale = f.face_width / (kFaceShare * 92.0);
+  cv::Mat face = pp::to_gray(pp::read_image(orl_image(s, i))), big;
+  cv::resize(face, big, cv::Size(), scale, scale, cv::INTER_LINEAR);
+  big.convertTo(big, CV_32F, uniform(0.6, 1.3), uniform(-30, 30));
+  const int x = static_cast<int>(uniform(0, f.image.cols - big.cols)), y = static_cast<int>(uniform(0, f.image.rows - big.rows));
+  f.crop = cv::Rect(x, y, big.cols, big.rows);
+  // A feathered ellipse over hair, face and chin.
+  cv::Mat mask(big.size(), CV_32F, cv::Scalar(0));
+  cv::ellipse(mask, cv::Point(big.cols / 2, big.rows / 2), cv::Size(big.cols * 46 / 100, big.rows * 49 / 100), 0, 0,
+              360, cv::Scalar(1), cv::FILLED);
+  cv::GaussianBlur(mask, mask, cv::Size(0, 0), std::max(1.0, 0.06 * big.cols));
+  cv::Mat roi = f.image(f.crop);
+  for (int v = 0; v < big.rows; ++v)
+    for (int u = 0; u < big.cols; ++u) {
+      const float a = mask.at<float>(v, u), g = std::clamp(big.at<float>(v, u), 0.0f, 255.0f);
+      cv::Vec3b& px = roi.at<cv::Vec3b>(v, u);
+      for (int c = 0; c < 3; ++c) px[c] = cv::saturate_cast<uchar>(a * g + (1 - a) * px[c]);
+    }
+  const double sigma = uniform(0, 1.5);
+  if (sigma > 0.3) cv::GaussianBlur(f.image, f.image, cv::Size(0, 0), sigma);
+  return f;
+}
+
+struct Detected {
+  bool found = false;           // a box on the pasted face
+  pp::Feature face;             // its features (when found)
+  std::vector<pp::Feature> others;  // boxes elsewhere (false detections)
+};
+
+// A box is on the face when its centre is inside the pasted crop and its
+// width is within a factor 2 of the face's.
+Detected detect(const Frame& f, const pp::FaceDetector& det, const pp::FeatureExtractor& ex) {
+  Detected d;
+  for (const pp::Box& b : det.detect(f.image)) {
+    const cv::Point c(b.x + b.w / 2, b.y + b.h / 2);
+    const bool on = f.crop.contains(c) && b.w >= f.face_width / 2 && b.w <= f.face_width * 2;
+    pp::Feature feat = ex.extract(pp::align_crop(f.image, b, pp::Target::Face));
+    if (on && !d.found) {
+      d.found = true;
+      d.face = std::move(feat);
+    } else if (!on) {
+      d.others.push_back(std::move(feat));
+    }
+  }
+  return d;
+}
+
+bool data_present() {
+  return hestia::testing::orl_present() && fs::exists(pcl_dir() / "table_scene_mug_stereo_textured.pcd") &&
+         fs::exists(pp::FaceDetector::default_cascade());
+}
+
+std::vector<int> shuffled_draw(int household, int d, std::vector<int>* cohort, std::vector<int>* strangers) {
+  // The household protocol's draws (household_test.cpp): seed 200 + h.
+  std::vector<int> pool(20);
+  std::iota(pool.begin(), pool.end(), 1);
+  std::mt19937 rng(200u + static_cast<unsigned>(household));
+  for (int k = 0; k <= d; ++k) std::shuffle(pool.begin(), pool.end(), rng);
+  cohort->assign(pool.begin() + household, pool.begin() + household + 10);
+  strangers->assign(pool.begin() + household + 10, pool.end());
+  return {pool.begin(), pool.begin() + household};
+}
+
+// The framing of a detected face, chosen on s01-s10's frames only: the
+// framing whose crops' features come nearest those of the aligned ORL
+// crops of the same images (no identity, no stranger involved).
+TEST(Frames, FramingSweepOnTheDevelopmentPeople) {
+  if (!data_present()) GTEST_SKIP() << "ORL faces, the PCL clouds or opencv-data absent";
+  const pp::LbpExtractor ex;
+  const pp::FaceDetector det;
+  std::vector<std::pair<Frame, pp::Feature>> frames;
+  std::vector<pp::Box> boxes;
+  for (int s = 1; s <= 10; ++s)
+    for (int i = 1; i <= 10; ++i) {
+      Frame f = compose(s, i);
+      for (const pp::Box& b : det.detect(f.image)) {
+        const cv::Point c(b.x + b.w / 2, b.y + b.h / 2);
+        if (f.crop.contains(c) && b.w >= f.face_width / 2 && b.w <= f.face_width * 2) {
+          boxes.push_back(b);
+          frames.emplace_back(std::move(f),
+                              ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face)));
+          break;
+        }
+      }
+    }
+  for (double w : {0.9, 1.0, 1.1, 1.2, 1.3, 1.4})
+    for (double hr : {1.22, 1.3})
+      for (double down : {-0.08, 0.0, 0.08}) {
+        double sum = 0;
+        for (std::size_t k = 0; k < frames.size(); ++k) {
+          const pp::Feature g = ex.extract(pp::align_crop(frames[k].first.image, boxes[k], pp::Target::Face,
+                                                          {w, w * hr, down}));
+          double d = 0;
+          for (std::size_t j = 0; j < g.size(); ++j) d += (g[j] - frames[k].second[j]) * (g[j] - frames[k].second[j]);
+          sum += std::sqrt(d);
+        }
+        std::printf("framing width %.2f height %.2f down %.2f: mean distance to the aligned crop %.4f (%zu faces)\n", w,
+                    w * hr, down, sum / static_cast<double>(frames.size()), frames.size());
+      }
+}
+
+TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
+  if (!data_present()) GTEST_SKIP() << "ORL faces, the PCL clouds or opencv-data absent";
+  ASSERT_EQ(backgrounds().size(), 2u);
+  const pp::LbpExtractor ex;
+  const pp::FaceDetector det;
+  std::map<std::pair<int, int>, Detected> seen;
+  std::map<std::pair<int, int>, pp::Feature> aligned;
+  int found = 0, frames = 0;
+  for (int s = 1; s <= 20; ++s)
+    for (int i = 1; i <= 10; ++i) {
+      aligned[{s, i}] = ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face));
+      const Detected d = detect(compose(s, i), det, ex);
+      found += d.found;
+      ++frames;
+      seen[{s, i}] = d;
+    }
+  const double detection = 100.0 * found / frames;
+  std::printf("frames: %d of %d faces detected (%.1f %%)\n", found, frames, detection);
+  for (int h : {1, 5}) {
+    double named = 0, rejected = 0, named_aligned = 0, rejected_aligned = 0, named_detected = 0;
+    int draws = 0;
+    for (int d = 0; d < 10; ++d) {
+      std::vector<int> cohort_people, strangers;
+      const auto household = shuffled_draw(h, d, &cohort_people, &strangers);
+      pp::Recognizer r;
+      std::map<std::string, std::vector<pp::Feature>> cohort;
+      for (int s : cohort_people)
+        for (int i = 1; i <= 10; ++i) cohort[orl_name(s)].push_back(aligned[{s, i}]);
+      r.set_cohort(cohort);
+      for (int s : household) {
+        std::vector<pp::Feature> t;
+        for (int i = 1; i <= 5; ++i) t.push_back(aligned[{s, i}]);
+        r.add(orl_name(s), t);
+      }
+      int k = 0, ka = 0, kd = 0, detected = 0, total = 0, u = 0, ua = 0, strangers_total = 0;
+      for (int s : household)
+        for (int i = 6; i <= 10; ++i) {
+          ++total;
+          const auto ida = r.identify(aligned[{s, i}]);
+          ka += ida.known && *ida.person == orl_name(s);
+          const Detected& dt = seen[{s, i}];
+          if (!dt.found) continue;
+          ++detected;
+          const auto id = r.identify(dt.face);
+          k += id.known && *id.person == orl_name(s);
+        }
+      kd = detected;
+      for (int s : strangers)
+        for (int i = 1; i <= 10; ++i) {
+          ++strangers_total;
+          ua += !r.identify(aligned[{s, i}]).known;
+          const Detected& dt = seen[{s, i}];
+          bool any = dt.found && r.identify(dt.face).known;
+          for (const auto& o : dt.others) any = any || r.identify(o).known;
+          u += !any;
+        }
+      named += 100.0 * k / total / 10;
+      named_detected += kd ? 100.0 * k / kd / 10 : 0;
+      named_aligned += 100.0 * ka / total / 10;
+      rejected += 100.0 * u / strangers_total / 10;
+      rejected_aligned += 100.0 * ua / strangers_total / 10;
+      ++draws;
+    }
+    std::printf("frames, %d people enrolled, %d draws: named %.1f %% of held-out frames (%.1f %% of those detected; "
+                "--aligned %.1f %%), strangers' frames with no one named %.1f %% (--aligned %.1f %%)\n",
+                h, draws, named, named_detected, named_aligned, rejected, rejected_aligned);
+  }
+  // Measured 2026-12-17: 190 of 200 detected (95 %); named 32.0 % (1
+  // person) and 17.2 % (5 people) of the held-out frames against 100 % and
+  // 89.2 % --aligned; strangers' frames with no one named 98.0 % and
+  // 99.4 %. Far from the issue's "within 5 points" (docs/people.md).
+  EXPECT_GE(detection, 92.0);
+}
+
+// --body: OpenCV's HOG people detector on the same frames. There is no
+// licensed picture of a whole person here (person.pcd has no colour), so
+// the figure is its false detections: bodies found in frames that hold
+// none (a tabletop with a pasted face).
+TEST(Frames, BodyDetectorOnFramesWithoutBodies) {
+  if (!data_present()) GTEST_SKIP() << "ORL faces, the PCL clouds or opencv-data absent";
+  const pp::BodyDetector bodies;
+  int with_body = 0, frames = 0;
+  for (int s = 1; s <= 20; s += 2)
+    for (int i = 1; i <= 10; i += 3) {
+      with_body += !bodies.detect(compose(s, i).image).empty();
+      ++frames;
+    }
+  for (const cv::Mat& bg : backgrounds()) {
+    with_body += !bodies.detect(bg).empty();
+    ++frames;
+  }
+  std::printf("--body: a body found in %d of %d frames that hold none\n", with_body, frames);
+  // Measured 2026-12-17: 5 of 42 (12 %).
+  EXPECT_EQ(frames, 42);
+  EXPECT_LE(with_body, 8);
+}
+
+}  // namespace
