@@ -18,6 +18,16 @@ endif()
 option(HESTIA_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(HESTIA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HESTIA_BENCH "Build the benchmarks under bench/" ON)
+# libFuzzer targets (tests/fuzz, docs/fuzzing.md): needs clang; turns the
+# sanitizers on and gives every Hestia file libFuzzer's coverage hooks.
+option(HESTIA_FUZZ "Build the libFuzzer targets under tests/fuzz (clang; implies HESTIA_SANITIZE)" OFF)
+if(HESTIA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HESTIA_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(HESTIA_SANITIZE ON CACHE BOOL "" FORCE)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

@@ -315,12 +315,11 @@ std::vector<std::pair<std::string, term_t>> parse(std::string_view text, const B
   term_t list = PL_copy_term_ref(a + 2), head = PL_new_term_ref();
   while (PL_get_list(list, head, list)) {
     term_t name = PL_new_term_ref(), var = PL_new_term_ref();
-    PL_get_arg(1, head, name);
-    PL_get_arg(2, head, var);
+    if (!PL_get_arg(1, head, name) || !PL_get_arg(2, head, var)) throw Error("parse_goal gave a malformed binding");
     vars.emplace_back(get_text(name, CVT_ATOM), var);
   }
   for (const auto& [name, value] : bindings) {
-    auto it = std::find_if(vars.begin(), vars.end(), [&](auto& p) { return p.first == name; });
+    auto it = std::find_if(vars.begin(), vars.end(), [&n = name](auto& p) { return p.first == n; });
     if (it == vars.end()) throw Error("binding for " + name + ", which the goal does not use");
     term_t v = PL_new_term_ref();
     if (!put_value(v, value) || !PL_unify(it->second, v))

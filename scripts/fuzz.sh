@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Runs the libFuzzer targets of tests/fuzz (docs/fuzzing.md).
+#   scripts/fuzz.sh [--seconds N] [--runs N] [--build DIR] [--jobs J] [TARGET...]
+# With no TARGET, every target. Each starts from its corpus in
+# DIR/fuzz-corpus/TARGET (kept between runs) plus its seeds, with its
+# dictionary, leak detection on (tests/fuzz/lsan.supp), a 1 s hang limit and
+# a 2 GiB memory limit. A crash, hang, leak or sanitizer report is written to
+# DIR/fuzz-findings/TARGET/ and makes the script exit 1 (after the other
+# targets have run). The table at the end gives executions, executions per
+# second and coverage (libFuzzer's cov: edges, ft: features) per target.
+# Defaults: 15 s per target (CI's smoke run), DIR=build-fuzz, configured and
+# built first if needed (clang, -DHESTIA_FUZZ=ON).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+seconds=15 runs=-1 build=build-fuzz jobs=$(nproc)
+targets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --seconds) seconds=$2; shift 2 ;;
+    --runs) runs=$2; shift 2 ;;
+    --build) build=$2; shift 2 ;;
+    --jobs) jobs=$2; shift 2 ;;
+    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -*) echo "fuzz.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
+    *) targets+=("$1"); shift ;;
+  esac
+done
+
+if [ ! -f "$build/build.ninja" ]; then
+  CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+    -DHESTIA_WERROR=ON -DHESTIA_FUZZ=ON -DHESTIA_BENCH=OFF >/dev/null || exit 2
+fi
+cmake --build "$build" -j "$jobs" --target hestia_fuzz || exit 2
+
+list="$build/fuzz-targets.txt"
+[ -f "$list" ] || { echo "fuzz.sh: $list is missing; is $build configured with -DHESTIA_FUZZ=ON?" >&2; exit 2; }
+if [ ${#targets[@]} -eq 0 ]; then
+  mapfile -t targets < <(cut -d'|' -f1 "$list")
+fi
+
+export ASAN_OPTIONS="detect_leaks=1:use_sigaltstack=0:abort_on_error=0:symbolize=1"
+export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+status=0
+summary=()
+for t in "${targets[@]}"; do
+  line=$(grep "^$t|" "$list") || { echo "fuzz.sh: no target '$t'; the targets are: $(cut -d'|' -f1 "$list" | tr '\n' ' ')" >&2; exit 2; }
+  IFS='|' read -r name bin dict seeds <<<"$line"
+  corpus="$build/fuzz-corpus/$name" findings="$build/fuzz-findings/$name" log="$build/fuzz-logs/$name.log"
+  mkdir -p "$corpus" "$findings" "$(dirname "$log")"
+  IFS=':' read -ra seed_list <<<"$seeds"
+  for s in "${seed_list[@]}"; do
+    if [ -d "$s" ]; then find "$s" -maxdepth 1 -type f -exec cp -n {} "$corpus/" \; ; elif [ -f "$s" ]; then cp -n "$s" "$corpus/"; fi
+  done
+  echo "== $name: ${seconds} s from $(ls "$corpus" | wc -l) inputs"
+  start=$(date +%s%N)
+  "$bin" "$corpus" -dict="$dict" -max_total_time="$seconds" -runs="$runs" -timeout=1 -rss_limit_mb=2048 \
+    -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 >"$log" 2>&1
+  rc=$?
+  took_ns=$(( $(date +%s%N) - start ))
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+  cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+' "$log" | tail -1)
+  rate=$(( ${execs:-0} * 1000000000 / (took_ns > 0 ? took_ns : 1) ))
+  if [ $rc -ne 0 ]; then
+    status=1
+    echo "   FOUND something (exit $rc): $log; the input is in $findings/"
+    grep -E "ERROR: |SUMMARY: |broken promise" "$log" | head -5 | sed 's/^/   /'
+  fi
+  summary+=("$(printf '%-11s %10s %8s/s  %-22s  %s' "$name" "${execs:-?}" "$rate" "${cov:-?}" "$([ $rc -eq 0 ] && echo ok || echo FOUND)")")
+done
+echo
+printf '%-11s %10s %10s  %-22s  %s\n' target executions rate coverage result
+printf '%s\n' "${summary[@]}"
+exit $status

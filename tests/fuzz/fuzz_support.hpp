@@ -1,0 +1,65 @@
+// What every fuzz target shares (issue #16, docs/fuzzing.md).
+//
+// Contract
+// - A target defines `int hestia_fuzz_one(const std::uint8_t* data,
+//   std::size_t size)` and nothing else. It must not throw for any input:
+//   an exception the reader is documented to throw (FactsError, CloudError,
+//   MapError, PrologError...) is caught there; anything else escaping is a
+//   finding (the harness turns it into an abort so libFuzzer records it).
+// - Readers that take paths get the input through ScratchFile: a file in a
+//   per-process folder under /dev/shm (a tmpfs, so an input costs no disk
+//   write), removed when the process exits.
+// - fuzz_engine() is the one embedded engine of the process, started once
+//   and reused for every input, with the default house loaded.
+// - Thread safety: none; a fuzzing process runs one input at a time.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "hestia/kb/engine.hpp"
+
+namespace hestia::fuzz {
+
+// Limits far below a second, so a looping goal is an expected refusal and
+// never a hang (libFuzzer's own -timeout is 1 s above them).
+inline constexpr double kGoalSeconds = 0.2;
+inline constexpr std::int64_t kGoalInferences = 100'000;
+
+class ScratchFile {
+ public:
+  // `name` is the file name inside the scratch folder, e.g. "input.pl".
+  explicit ScratchFile(const std::string& name);
+  const std::filesystem::path& path() const { return path_; }
+  // Replaces the file's content with the bytes. Aborts if it cannot (the
+  // harness is broken, not the reader).
+  const std::filesystem::path& write(const std::uint8_t* data, std::size_t size) const;
+  const std::filesystem::path& write(std::string_view text) const;
+
+ private:
+  std::filesystem::path path_;
+};
+
+// The process's scratch folder (created on first use).
+const std::filesystem::path& scratch_dir();
+
+// The engine with the default house loaded.
+kb::Engine& fuzz_engine();
+
+// What the house and the robot's state look like, as text: nodes,
+// connections, doors, door states and the robot-state snapshot. Equal
+// before and after an input means the input changed nothing.
+std::string kb_fingerprint(kb::Engine& e);
+
+// Called when an input breaks a promise the reader makes (e.g. a rejected
+// facts file changed the house): prints what and aborts, so the fuzzer
+// keeps the input as a crash.
+[[noreturn]] void broken_promise(const std::string& what);
+
+}  // namespace hestia::fuzz
+
+// Defined by each target.
+int hestia_fuzz_one(const std::uint8_t* data, std::size_t size);

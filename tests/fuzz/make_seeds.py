@@ -1,0 +1,106 @@
+#!/usr/bin/env python3
+"""Writes the generated seed inputs of tests/fuzz/seeds (PCD, map, image,
+goal). Run it again after changing it; the files are committed so that a
+fuzz run needs nothing but the tree. Facts files, task scripts and house
+tests need no generated seeds: their targets start from the project's own
+test data (tests/fuzz/CMakeLists.txt names the folders)."""
+import os
+import struct
+import zlib
+
+HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "seeds")
+
+
+def put(rel, data):
+    path = os.path.join(HERE, rel)
+    with open(path, "wb") as f:
+        f.write(data if isinstance(data, bytes) else data.encode())
+
+
+POINTS = [(0.0, 0.0, 0.0), (1.0, 0.5, 0.25), (-0.5, 2.0, 1.0), (0.25, -1.0, 0.5)]
+
+
+def header(kind, fields="x y z", size="4 4 4", typ="F F F", count="1 1 1", width=4, height=1):
+    return (f"# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS {fields}\nSIZE {size}\n"
+            f"TYPE {typ}\nCOUNT {count}\nWIDTH {width}\nHEIGHT {height}\nVIEWPOINT 0 0 0 1 0 0 0\n"
+            f"POINTS {width * height}\nDATA {kind}\n")
+
+
+def lzf_literal(data):
+    """LZF with literal runs only (a control byte < 32: copy ctrl + 1 bytes)."""
+    out = bytearray()
+    for i in range(0, len(data), 32):
+        chunk = data[i:i + 32]
+        out.append(len(chunk) - 1)
+        out += chunk
+    return bytes(out)
+
+
+def pcd_seeds():
+    put("pcd/ascii.pcd", header("ascii") + "".join(f"{x} {y} {z}\n" for x, y, z in POINTS))
+    put("pcd/binary.pcd", header("binary").encode() + b"".join(struct.pack("<fff", *p) for p in POINTS))
+    # binary_compressed stores the fields one after another (all x, all y, all z).
+    soa = b"".join(struct.pack("<" + "f" * len(POINTS), *[p[i] for p in POINTS]) for i in range(3))
+    comp = lzf_literal(soa)
+    put("pcd/binary_compressed.pcd", header("binary_compressed").encode() + struct.pack("<II", len(comp), len(soa)) + comp)
+    rgb = header("ascii", "x y z rgb", "4 4 4 4", "F F F F", "1 1 1 1", 2, 2)
+    put("pcd/organized_rgb.pcd", rgb + "".join(f"{x} {y} {z} 4.2108e+06\n" for x, y, z in POINTS))
+    put("pcd/nan.pcd", header("ascii", width=2) + "nan nan nan\n1 2 3\n")
+
+
+def png(width, height, rows, color_type=0):
+    def chunk(kind, body):
+        return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body) & 0xFFFFFFFF)
+    raw = b"".join(b"\x00" + bytes(r) for r in rows)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, color_type, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+def map_seeds():
+    # First byte: even, the rest is the YAML; odd, the image (3: as PNG).
+    put("map/yaml_full.bin", b"\x00" + b"image: map.pgm\nresolution: 0.05\norigin: [-12.5, -12.5, 0.0]\n"
+        b"negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\nnorth: 1.5708\n")
+    put("map/yaml_minimal.bin", b"\x00image: map.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n")
+    put("map/yaml_scale.bin", b"\x00image: map.pgm\nresolution: 0.05\norigin: [1, 2, 0.5]\nmode: scale\nnegate: 1\n")
+    pgm = b"P5\n8 4\n255\n" + bytes([254, 254, 0, 205] * 8)
+    put("map/pgm_binary.bin", b"\x01" + pgm)
+    put("map/pgm_ascii.bin", b"\x01P2\n3 2\n255\n254 0 205\n0 254 254\n")
+    put("map/png_gray.bin", b"\x03" + png(4, 4, [[254, 0, 205, 254]] * 4))
+
+
+def image_seeds():
+    w, h = 46, 56
+    rows = [[(x * 5 + y * 3) % 256 for x in range(w)] for y in range(h)]
+    put("image/gradient.pgm", f"P5\n{w} {h}\n255\n".encode() + b"".join(bytes(r) for r in rows))
+    put("image/gradient.png", png(w, h, rows))
+    put("image/rgb.png", png(8, 8, [[(x * 30) % 256 for x in range(24)]] * 8, color_type=2))
+    put("image/tiny.pgm", b"P2\n2 2\n255\n0 255\n255 0\n")
+
+
+def goal_seeds():
+    goals = [
+        "route(kitchen, bedroom, R)",
+        "reachable(kitchen, Nodes)",
+        "door(D), door_state(D, S, Src, T)",
+        "findall(X-Y, connection(X, Y, _, _), L), length(L, N)",
+        "between(1, inf, X), X > 10 ** 9",
+        "atom_length(abc, N), N > 2 ; true",
+        "shell('ls')",
+        "assertz(door(evil))",
+        "open('/etc/passwd', read, S)",
+        "catch(throw(x), E, true)",
+        "X = f(X)",
+        "length(L, 1000000)",
+        "format(\"~w~n\", [hello])",
+        "'\\u0000'",
+        "route(kitchen, bedroom, R, [closed([door_one])])",
+    ]
+    for i, g in enumerate(goals):
+        put(f"goal/{i:02d}.txt", g)
+
+
+if __name__ == "__main__":
+    pcd_seeds()
+    map_seeds()
+    image_seeds()
+    goal_seeds()
