@@ -3,7 +3,8 @@
 #   scripts/fuzz.sh [--seconds N] [--runs N] [--build DIR] [--jobs J] [TARGET...]
 # With no TARGET, every target. Each starts from its corpus in
 # DIR/fuzz-corpus/TARGET (kept between runs) plus its seeds, with its
-# dictionary, leak detection on (tests/fuzz/lsan.supp), a 1 s hang limit and
+# dictionary, leak detection on (tests/fuzz/lsan.supp), a 1 s hang limit (the
+# watchdog of tests/fuzz/main_libfuzzer.cpp; HESTIA_FUZZ_HANG_S) and
 # a 2 GiB memory limit. A crash, hang, leak or sanitizer report is written to
 # DIR/fuzz-findings/TARGET/ and makes the script exit 1 (after the other
 # targets have run). The table at the end gives executions, executions per
@@ -54,7 +55,7 @@ for t in "${targets[@]}"; do
   done
   echo "== $name: ${seconds} s from $(ls "$corpus" | wc -l) inputs"
   start=$(date +%s%N)
-  "$bin" "$corpus" -dict="$dict" -max_total_time="$seconds" -runs="$runs" -timeout=1 -rss_limit_mb=2048 \
+  "$bin" "$corpus" -dict="$dict" -max_total_time="$seconds" -runs="$runs" -timeout=0 -rss_limit_mb=2048 \
     -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 >"$log" 2>&1
   rc=$?
   took_ns=$(( $(date +%s%N) - start ))

@@ -20,6 +20,8 @@ PACKAGES=(
   libcpp-httplib-dev libsodium-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # fuzzing (tests/fuzz, scripts/fuzz.sh): clang with libFuzzer's runtime
+  clang libclang-rt-14-dev
   # the .deb smoke test (scripts/deb-smoke.sh): a fresh Debian 12 root
   debootstrap
 )

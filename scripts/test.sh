@@ -3,7 +3,10 @@
 # with warnings as errors, and run every test: plunit files, GoogleTest,
 # and end-to-end tests of the binary. Then the same tests again in an
 # AddressSanitizer + UndefinedBehaviorSanitizer build.
+# Last, a smoke run of every fuzz target (15 s each, scripts/fuzz.sh): it
+# catches regressions, it is not a campaign (docs/fuzzing.md).
 #   HESTIA_SKIP_SANITIZE=1  skip the sanitizer pass (quicker local runs)
+#   HESTIA_SKIP_FUZZ=1      skip the fuzz smoke run
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -25,4 +28,8 @@ if [ "${HESTIA_SKIP_SANITIZE:-0}" != 1 ]; then
   # other check stays on.
   ASAN_OPTIONS=detect_leaks=0:use_sigaltstack=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600
+fi
+
+if [ "${HESTIA_SKIP_FUZZ:-0}" != 1 ]; then
+  ./scripts/fuzz.sh --seconds 15 --build build-fuzz --jobs "$jobs"
 fi
