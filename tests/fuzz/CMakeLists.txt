@@ -59,5 +59,6 @@ hestia_fuzz_target(house_test DICT prolog.dict SEEDS ${src}/facts/thesis_house.p
 hestia_fuzz_target(goal DICT prolog.dict SEEDS ${HESTIA_FUZZ_DIR}/seeds/goal)
 hestia_fuzz_target(pcd DICT pcd.dict LIBS hestia::perception::scene hestia::navigation SEEDS ${HESTIA_FUZZ_DIR}/seeds/pcd)
 hestia_fuzz_target(map DICT map.dict LIBS hestia::navigation SEEDS ${HESTIA_FUZZ_DIR}/seeds/map)
+hestia_fuzz_target(perception_json DICT json.dict LIBS hestia::perception::scene SEEDS ${HESTIA_FUZZ_DIR}/seeds/perception_json)
 hestia_fuzz_target(image DICT image.dict LIBS hestia::perception_people SEEDS ${HESTIA_FUZZ_DIR}/seeds/image)
 file(COPY_FILE ${PROJECT_BINARY_DIR}/fuzz-targets.txt.new ${PROJECT_BINARY_DIR}/fuzz-targets.txt ONLY_IF_DIFFERENT)

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes the generated seed inputs of tests/fuzz/seeds (PCD, map, image,
-goal). Run it again after changing it; the files are committed so that a
+goal, perception JSON). Run it again after changing it; the files are committed so that a
 fuzz run needs nothing but the tree. Facts files, task scripts and house
 tests need no generated seeds: their targets start from the project's own
 test data (tests/fuzz/CMakeLists.txt names the folders)."""
@@ -99,7 +99,19 @@ def goal_seeds():
         put(f"goal/{i:02d}.txt", g)
 
 
+def perception_json_seeds():
+    # First byte: even, a detections file; odd, frame lines (3: optical).
+    put("perception_json/detections.bin", b"\x00" + b'[{"label": "knife", "score": 0.9, "box": [10, 20, 30.5, 40]},'
+        b' {"label": "socket", "box": [0, 0, 5, 5]}]')
+    put("perception_json/detections_object.bin", b'\x00{"detections": [{"label": "oven", "score": 1, "box": [1, 2, 3, 4]}]}')
+    put("perception_json/frames.bin", b"\x01" + b'{"frame": 1, "cloud": "f1.pcd", "pose": [0, 0, 1.1, 0, 0, 0],'
+        b' "labels": {"chair": 0.8, "table": 0.1}}\n\n{"frame": 2, "cloud": "f2.pcd", "pose": [1, 0, 1.1, 0, 0, 1.57],'
+        b' "labels": {}}\n')
+    put("perception_json/frames_optical.bin", b'\x03{"cloud": "a.pcd", "pose": [0, 0, 0, -1.5708, 0, -1.5708], "labels": {"cup": 1}}')
+
+
 if __name__ == "__main__":
+    perception_json_seeds()
     pcd_seeds()
     map_seeds()
     image_seeds()

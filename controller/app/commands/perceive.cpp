@@ -18,6 +18,8 @@
 #include <map>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
+#include <optional>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -25,6 +27,7 @@
 #include "hazard_shapes.hpp"
 #include "hestia/perception/cloud.hpp"
 #include "hestia/perception/doors.hpp"
+#include "hestia/perception/detections_io.hpp"
 #include "hestia/perception/object_map.hpp"
 #include "hestia/perception/obstacles.hpp"
 #include "hestia/perception/superficial.hpp"
@@ -149,41 +152,14 @@ std::string id_stem(const std::string& kind) {
 }
 
 std::vector<hp::Detection> load_detections(const std::string& file) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError("detections_error", "detections '" + file + "': cannot be opened; give a JSON file");
-  json j;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError("detections_error", "detections '" + file + "': not valid JSON (" + e.what() + ")");
+    return hp::parse_detections(text, file);
+  } catch (const hp::InputFormatError& e) {
+    throw InputError("detections_error", e.what());
   }
-  if (j.is_object() && j.contains("detections")) j = j["detections"];
-  if (!j.is_array())
-    throw InputError("detections_error",
-                     "detections '" + file + "': expected a list of {\"label\",\"score\",\"box\":[x0,y0,x1,y1]}");
-  std::vector<hp::Detection> out;
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    const json& d = j[i];
-    const std::string where = "detections '" + file + "': item " + std::to_string(i) + ": ";
-    if (!d.is_object() || !d.contains("label") || !d["label"].is_string() || d["label"].get<std::string>().empty() ||
-        !d.contains("box") || !d["box"].is_array() || d["box"].size() != 4)
-      throw InputError("detections_error", where + "needs a \"label\" (text) and a \"box\" [x0, y0, x1, y1] in pixels");
-    hp::Detection det;
-    det.label = d["label"].get<std::string>();
-    for (const auto& v : d["box"])
-      if (!v.is_number()) throw InputError("detections_error", where + "box values must be numbers (pixels)");
-    det.x0 = static_cast<int>(std::floor(d["box"][0].get<double>()));
-    det.y0 = static_cast<int>(std::floor(d["box"][1].get<double>()));
-    det.x1 = static_cast<int>(std::ceil(d["box"][2].get<double>()));
-    det.y1 = static_cast<int>(std::ceil(d["box"][3].get<double>()));
-    if (d.contains("score")) {
-      if (!d["score"].is_number() || d["score"].get<double>() < 0 || d["score"].get<double>() > 1)
-        throw InputError("detections_error", where + "score must be a number in [0, 1]");
-      det.score = d["score"].get<double>();
-    }
-    out.push_back(det);
-  }
-  return out;
 }
 
 // The hazard object of `hestia hazards --json` (hazard_shapes.hpp) of the
@@ -380,37 +356,16 @@ int perceive_objects(Command& c, const PerceiveArgs& a) {
   int n = 0, frames = 0;
   while (std::getline(in, line)) {
     ++n;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = a.frames + ":" + std::to_string(n) + ":1: ";
-    json j;
+    std::optional<hp::FrameLine> f;
     try {
-      j = json::parse(line);
-    } catch (const json::parse_error& e) {
-      throw InputError("frames_error",
-                       a.frames + ":" + std::to_string(n) + ":" + std::to_string(e.byte) + ": not valid JSON");
+      f = hp::parse_frame_line(line, a.frames, n, a.optical);
+    } catch (const hp::InputFormatError& e) {
+      throw InputError("frames_error", e.what());
     }
-    if (!j.is_object() || !j.contains("cloud") || !j["cloud"].is_string() || !j.contains("pose") ||
-        !j["pose"].is_array() || j["pose"].size() != 6 || !j.contains("labels") || !j["labels"].is_object())
-      throw InputError("frames_error", where +
-                                           "a frame is {\"frame\": N, \"cloud\": \"file.pcd\", "
-                                           "\"pose\": [x,y,z,roll,pitch,yaw], \"labels\": {\"label\": probability, ...}}");
-    hp::SensorPose pose;
-    double v[6];
-    for (int i = 0; i < 6; ++i) {
-      if (!j["pose"][static_cast<std::size_t>(i)].is_number())
-        throw InputError("frames_error", where + "pose values must be numbers");
-      v[i] = j["pose"][static_cast<std::size_t>(i)].get<double>();
-    }
-    pose = {v[0], v[1], v[2], v[3], v[4], v[5], a.optical};
-    std::map<std::string, double> labels;
-    for (auto& [k, p] : j["labels"].items()) {
-      if (!p.is_number() || p.get<double>() < 0 || p.get<double>() > 1)
-        throw InputError("frames_error", where + "the probability of '" + k + "' must be a number in [0, 1]");
-      labels[k] = p.get<double>();
-    }
-    std::filesystem::path cloud = j["cloud"].get<std::string>();
+    if (!f) continue;
+    std::filesystem::path cloud = f->cloud;
     if (cloud.is_relative()) cloud = base / cloud;
-    map.add_frame(cloud_of(cloud.string()), pose, labels);
+    map.add_frame(cloud_of(cloud.string()), f->pose, f->labels);
     ++frames;
   }
   kb::KnowledgeBase& kbase = c.kb(/*writes=*/!a.dry_run);

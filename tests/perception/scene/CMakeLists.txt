@@ -6,7 +6,7 @@ target_include_directories(hestia_synthetic_scene PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(hestia_synthetic_scene PUBLIC hestia::perception::scene PRIVATE hestia_warnings)
 
 add_executable(perception_scene_tests ogt_test.cpp zones_test.cpp doors_test.cpp superficial_test.cpp
-  object_map_test.cpp real_clouds_test.cpp)
+  object_map_test.cpp real_clouds_test.cpp detections_io_test.cpp)
 target_link_libraries(perception_scene_tests PRIVATE hestia_synthetic_scene hestia::perception::scene
   GTest::gtest GTest::gtest_main hestia_warnings)
 target_compile_definitions(perception_scene_tests PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
