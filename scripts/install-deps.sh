@@ -22,6 +22,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # the check that hestia serve's answers match its OpenAPI schemas (tests/controller/serve_openapi_test.py)
   python3 python3-jsonschema
+  # fuzzing (tests/fuzz, scripts/fuzz.sh): clang with libFuzzer's runtime
+  clang libclang-rt-14-dev
   # the .deb smoke test (scripts/deb-smoke.sh): a fresh Debian 12 root
   debootstrap
 )
