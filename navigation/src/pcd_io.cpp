@@ -4,6 +4,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -54,6 +55,46 @@ void check_header(const std::filesystem::path& pcd) {
   if (!x || !y || !z) throw MapError(pcd, "the PCD file has no x, y, z fields: it is not a point cloud");
 }
 
+// PCL's reader also trusts the sizes the header promises: a
+// binary_compressed file whose size word asks for 3.9 GB had it allocate
+// and clear that much (found by the fuzz target pcd; regression input
+// tests/fuzz/regressions/pcd/compressed_size_4gb.pcd). So the promised data
+// is checked against the file before PCL reads it, using PCL's own parse of
+// the header.
+void check_body_size(const std::filesystem::path& pcd) {
+  pcl::PCLPointCloud2 head;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0, data_type = 0;
+  unsigned int data_idx = 0;
+  pcl::PCDReader reader;
+  int rc = -1;
+  try {
+    rc = reader.readHeader(pcd.string(), head, origin, orientation, version, data_type, data_idx);
+  } catch (const std::exception& e) {
+    throw MapError(pcd, std::string("cannot read the PCD header: ") + e.what());
+  }
+  if (rc < 0) throw MapError(pcd, "not a readable PCD header (ascii, binary or binary_compressed with fields x y z)");
+  const unsigned long long points = static_cast<unsigned long long>(head.width) * head.height;
+  if (points > 100'000'000ULL) throw MapError(pcd, "more than 100 million points: not a camera frame or a scan");
+  const unsigned long long bytes = points * head.point_step;
+  std::error_code ec;
+  const unsigned long long size = std::filesystem::file_size(pcd, ec);
+  if (ec || size < data_idx) throw MapError(pcd, "the PCD file is shorter than its header");
+  const unsigned long long rest = size - data_idx;
+  if (data_type == 1 && rest < bytes)
+    throw MapError(pcd, "the binary data is shorter than WIDTH x HEIGHT points of the header's fields");
+  if (data_type == 2) {
+    std::uint32_t sizes[2] = {0, 0};  // compressed, uncompressed
+    std::ifstream in(pcd, std::ios::binary);
+    in.seekg(data_idx);
+    if (rest < 8 || !in.read(reinterpret_cast<char*>(sizes), sizeof sizes))
+      throw MapError(pcd, "the compressed data is missing");
+    if (sizes[0] > rest - 8) throw MapError(pcd, "the compressed data is shorter than its size word says");
+    if (sizes[1] != bytes) throw MapError(pcd, "the compressed data does not hold WIDTH x HEIGHT points");
+  }
+}
+
 }  // namespace
 
 std::vector<Point3> read_pcd(const std::filesystem::path& pcd) {
@@ -61,6 +102,7 @@ std::vector<Point3> read_pcd(const std::filesystem::path& pcd) {
   if (!std::filesystem::is_regular_file(pcd, ec))
     throw MapError(pcd, "no such point cloud file: check the path (a PCD file)");
   check_header(pcd);
+  check_body_size(pcd);
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   int rc = -1;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstdint>
+
 #include <cmath>
 #include <fstream>
 
@@ -169,6 +171,28 @@ TEST_F(OctoMap, ReadsAsciiPcd) {
   EXPECT_FLOAT_EQ(pts[0].z, 3);
   EXPECT_FLOAT_EQ(pts[1].x, -1.5f);
   EXPECT_TRUE(std::isnan(pts[2].x));
+}
+
+// Found by the fuzz target pcd: PCL allocated what a damaged size word
+// promised (3.9 GB) before noticing the data was not there.
+TEST_F(OctoMap, PcdPromisingMoreDataThanItHoldsIsRefusedBeforePclReadsIt) {
+  const std::string head =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4\nHEIGHT 1\nPOINTS 4\n";
+  std::string compressed = head + "DATA binary_compressed\n";
+  const std::uint32_t sizes[2] = {16, 0xe8000030u};
+  compressed.append(reinterpret_cast<const char*>(sizes), sizeof sizes).append(16, '\x01');
+  try {
+    read_pcd(write("compressed.pcd", compressed));
+    FAIL() << "no error";
+  } catch (const MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not hold WIDTH x HEIGHT points"), std::string::npos) << e.what();
+  }
+  try {
+    read_pcd(write("short.pcd", head + "DATA binary\n" + std::string(20, '\0')));
+    FAIL() << "no error";
+  } catch (const MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("binary data is shorter"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(OctoMap, RealRoomScanGivesAPlannableGrid) {
