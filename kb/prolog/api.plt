@@ -128,8 +128,8 @@ test(task_window, [true(E - S =:= 15 * 60)]) :-
 % the rules. Keep this list short; every entry must still match a line.
 allowed('controller/app/console/console.cpp', "engine().query(text, {}, limits)",
         "the goal a person typed at the console, run as typed (api.hpp: typed goals go through Engine::query)").
-allowed('controller/app/commands/query.cpp', "e.query(a.goal, {}, limits)",
-        "`hestia query GOAL`: the goal a person typed, run as typed").
+allowed('controller/app/shared/answers.cpp', "e.query(goal, {}, limits)",
+        "the goal a person gives `hestia query GOAL` or POST /api/v1/query, run as given (run_query)").
 
 :- begin_tests(api_goal_text).
 

@@ -103,6 +103,13 @@ std::optional<TaskFact> task(Engine& e, const std::string& id) {
   return std::nullopt;
 }
 
+std::vector<TaskFact> tasks(Engine& e) {
+  std::vector<TaskFact> out;
+  for (const Solution& s : e.query("api:task(T, P, A, R, S)"))
+    out.push_back(TaskFact{s["T"].text(), s["P"].text(), s["A"], s["R"].text(), s["S"]});
+  return out;
+}
+
 void must_be_node(Engine& e, const std::string& node) { e.holds("api:must_be_node(N)", {{"N", atom(node)}}); }
 
 std::vector<std::string> suggestions(Engine& e, const std::string& kind, const std::string& name) {

@@ -137,9 +137,8 @@ json people_json(kb::KnowledgeBase& kb, bool biometric) {
 json tasks_json(kb::Engine& e, double now) {
   const double day = std::floor(now / 86400.0) * 86400.0, next_day = day + 86400.0;
   std::vector<std::pair<double, json>> rows;
-  kb::Query q = e.query("api:task(T, P, A, R, _)", {}, {});
-  while (auto t = q.next()) {
-    const std::string id = (*t)["T"].text();
+  for (const kb::api::TaskFact& t : kb::api::tasks(e)) {
+    const std::string& id = t.id;
     // Each occurrence not ended at `at`, from the day's start on.
     double at = day;
     for (int guard = 0; guard < 1440; ++guard) {
@@ -147,8 +146,8 @@ json tasks_json(kb::Engine& e, double now) {
       if (!w || w->first >= next_day || w->second <= at) break;
       if (w->first >= day) {
         const char* status = now < w->first ? "upcoming" : now < w->second ? "due" : "ended";
-        rows.push_back({w->first, {{"task", id}, {"person", (*t)["P"].text()}, {"activity", to_json((*t)["A"])},
-                                   {"room", (*t)["R"].text()}, {"start", iso_time(w->first)},
+        rows.push_back({w->first, {{"task", id}, {"person", t.person}, {"activity", to_json(t.activity)},
+                                   {"room", t.room}, {"start", iso_time(w->first)},
                                    {"end", iso_time(w->second)}, {"status", status}}});
       }
       at = w->second;

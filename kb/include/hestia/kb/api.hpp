@@ -81,6 +81,7 @@ std::vector<Region> regions(Engine& e);           // api:region/2
 std::optional<double> door_width(Engine& e, const std::string& door);  // api:door_width/2, metres
 std::optional<std::string> map_file(Engine& e);   // api:map/1, as written
 std::optional<TaskFact> task(Engine& e, const std::string& id);       // api:task/5
+std::vector<TaskFact> tasks(Engine& e);                               // api:task/5, in fact order
 // Throws PrologError existence_error(node, N) unless `node` is declared:
 // api:must_be_node/1.
 void must_be_node(Engine& e, const std::string& node);
