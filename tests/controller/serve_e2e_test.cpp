@@ -262,6 +262,12 @@ TEST_F(ServeTest, BadBodiesAre400AndOversizedOnes413) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 400);
   EXPECT_EQ(body(r)["error"], "invalid_json");
+  // A number too big for a double is nlohmann's out_of_range, not a
+  // parse_error: it was a 500 "internal" once.
+  r = client(robot).Put("/api/v1/doors/door_one", R"({"state": 1e400})", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400);
+  EXPECT_EQ(body(r)["error"], "invalid_json");
   r = client(robot).Put("/api/v1/doors/door_one", R"({"state": "ajar"})", "application/json");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 400);
@@ -498,6 +504,7 @@ TEST_F(ServeTest, BadHazardBodiesAre400NamingTheFieldAndChangeNothing) {
   const std::string ok = R"("kind":"obstacle","room":"corridor","shape":"circle","center":[3,0],"radius":0.2)";
   const std::vector<Case> cases{
       {"{\"id\":", "invalid_json", ""},
+      {R"({"id":"a","confidence":1e400,)" + ok + "}", "invalid_json", ""},  // overflows a double
       {"[1,2]", "invalid_body", ""},
       {"{" + ok + "}", "invalid_body", "id"},
       {R"({"id":7,)" + ok + "}", "invalid_body", "id"},

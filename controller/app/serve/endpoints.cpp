@@ -78,7 +78,7 @@ json object_body(const httplib::Request& req, const std::vector<Field>& fields, 
   json body;
   try {
     body = json::parse(req.body);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
     throw UsageError(std::string("the request body is not JSON: ") + e.what(), "send e.g. " + example,
                      "invalid_json");
   }
