@@ -586,7 +586,14 @@ TEST_F(ServeTest, LogIsTheCliLogBoundedAndFiltered) {
   ASSERT_EQ(all.size(), 3u);
   EXPECT_EQ(all, cli_json({"log"}));
   EXPECT_EQ(call("GET", robot, "/api/v1/log?limit=2", "", 200).size(), 2u);
-  EXPECT_EQ(call("GET", robot, "/api/v1/log?since=" + all[2]["time"].get<std::string>(), "", 200).back(), all[2]);
+  // since= a time as the log shows it. The shown time is rounded to the
+  // millisecond, so the event at exactly that time may fall on either side
+  // (under ASan the third one once did: the answer was empty); the newest
+  // one, a synced commit later, is always in.
+  const json recent = call("GET", robot, "/api/v1/log?since=" + all[1]["time"].get<std::string>(), "", 200);
+  ASSERT_FALSE(recent.empty());
+  EXPECT_LE(recent.size(), 2u);
+  EXPECT_EQ(recent.back(), all[2]);
   EXPECT_EQ(call("GET", robot, "/api/v1/log?limit=1001", "", 400)["parameter"], "limit");
   EXPECT_EQ(call("GET", robot, "/api/v1/log?limit=two", "", 400)["parameter"], "limit");
   EXPECT_EQ(call("GET", robot, "/api/v1/log?since=yesterday", "", 400)["parameter"], "since");
