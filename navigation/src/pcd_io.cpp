@@ -1,5 +1,6 @@
 // The one translation unit of hestia::navigation that includes PCL (its
 // headers cost seconds of compile time each).
+#include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -75,6 +76,19 @@ void check_body_size(const std::filesystem::path& pcd) {
     throw MapError(pcd, std::string("cannot read the PCD header: ") + e.what());
   }
   if (rc < 0) throw MapError(pcd, "not a readable PCD header (ascii, binary or binary_compressed with fields x y z)");
+  // The conversion to x, y, z copies 4-byte floats: a field declared with
+  // another size (SIZE 3, found by the fuzz target pcd: a heap overflow in
+  // pcl::fromPCLPointCloud2) or type must be refused first.
+  std::size_t step = 0;
+  for (const auto& field : head.fields) {
+    const bool xyz = field.name == "x" || field.name == "y" || field.name == "z";
+    if (xyz && (field.datatype != pcl::PCLPointField::FLOAT32 || field.count != 1))
+      throw MapError(pcd, "field " + field.name + " must be one 4-byte float (TYPE F, SIZE 4, COUNT 1)");
+    const std::size_t size = pcl::getFieldSize(field.datatype);
+    if (size == 0) throw MapError(pcd, "field " + field.name + " has a SIZE and TYPE that PCD does not define");
+    step += size * field.count;
+  }
+  if (step != head.point_step) throw MapError(pcd, "the fields' sizes do not add up to a point");
   const unsigned long long points = static_cast<unsigned long long>(head.width) * head.height;
   if (points > 100'000'000ULL) throw MapError(pcd, "more than 100 million points: not a camera frame or a scan");
   const unsigned long long bytes = points * head.point_step;
@@ -120,6 +134,12 @@ std::vector<Point3> read_pcd(const std::filesystem::path& pcd) {
     has_z = has_z || f.name == "z";
   }
   if (!has_x || !has_y || !has_z) throw MapError(pcd, "the PCD file has no x, y, z fields: it is not a point cloud");
+  // No points (a header without WIDTH or POINTS, found by the fuzz target
+  // pcd): PCL's conversion would take the address of element 0 of an empty
+  // vector. Data shorter than the header says is refused, not read past.
+  const std::size_t n = std::size_t{blob.width} * blob.height;
+  if (n == 0) return {};
+  if (blob.data.size() < n * blob.point_step) throw MapError(pcd, "the PCD data is shorter than its header says");
   pcl::PointCloud<pcl::PointXYZ> cloud;
   pcl::fromPCLPointCloud2(blob, cloud);
   return to_points(cloud);
