@@ -16,11 +16,10 @@ int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
   } catch (const kb::FactsError&) {
   } catch (const kb::Error&) {  // e.g. a file the engine cannot read
   }
-  if (loaded) {
-    e.load_facts({kb::Engine::default_house()});  // back to the house every input starts from
-  } else if (fuzz::kb_fingerprint(e) != before) {
-    fuzz::broken_promise("a refused facts file changed the knowledge base");
-  }
-  if (fuzz::kb_fingerprint(e) != before) fuzz::broken_promise("reloading the default house did not restore it");
+  if (loaded) e.load_facts({kb::Engine::default_house()});  // back to the house every input starts from
+  // One fingerprint per input: it costs four queries, the larger part of an input's time.
+  if (fuzz::kb_fingerprint(e) != before)
+    fuzz::broken_promise(loaded ? "reloading the default house did not restore it"
+                                : "a refused facts file changed the knowledge base");
   return 0;
 }
