@@ -6,6 +6,10 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <cstdint>
+#include <limits>
+#include <unordered_map>
+#include <utility>
 
 #include "hestia/perception/obstacles.hpp"
 #include "internal.hpp"
@@ -94,6 +98,81 @@ void refine_floor(const std::vector<Point3>& band, PlaneFit& f, const OgtParams&
       if (change < 1e-5) break;
     }
   }
+}
+
+// For the level z + a x + b y = c: the c with the most points within
+// distance (on bins of distance / 3), and how many.
+std::pair<double, std::size_t> best_level(const std::vector<Point3>& pts, double a, double b, double distance,
+                                          std::vector<std::uint32_t>& hist) {
+  double lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
+  for (const auto& q : pts) {
+    const double v = q.z + a * q.x + b * q.y;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  const double w = distance * std::sqrt(1 + a * a + b * b) / 3;
+  const auto bins = static_cast<std::size_t>((hi - lo) / w) + 1;
+  hist.assign(bins + 6, 0);
+  for (const auto& q : pts) ++hist[static_cast<std::size_t>((q.z + a * q.x + b * q.y - lo) / w)];
+  std::size_t best = 0, at = 0, run = 0;
+  for (std::size_t k = 0; k < hist.size(); ++k) {
+    run += hist[k];
+    if (k >= 6) run -= hist[k - 6];
+    if (run > best) {
+      best = run;
+      at = k;
+    }
+  }
+  return {lo + (static_cast<double>(at) - 2.5) * w, best};
+}
+
+// The floor both paths use, a function of the band alone, so that both cut
+// the floor at the same plane: the level plane within floor_max_tilt that
+// holds the most points of an even sample of the band (ransac_sample points)
+// within floor_threshold, by a search over slopes (coarse, then fine), then
+// refine_floor on the band. Each path used to start refine_floor from its own
+// RANSAC plane; where the floor's tilt is weakly held (the room scans, whose
+// floor points lie mostly within half a metre of the scanner: planes 7
+// degrees apart hold as many) the two settled on planes degrees apart, and
+// floor noise crossed the threshold into a zone one path had and not the
+// other (docs/perception.md).
+PlaneFit find_floor(const std::vector<Point3>& band, const OgtParams& p, std::vector<Point3>& sample,
+                    std::vector<int>& inliers) {
+  thread_local std::vector<std::uint32_t> hist;
+  sample.clear();
+  inliers.clear();
+  const std::size_t step = std::max<std::size_t>(1, band.size() / p.ransac_sample);
+  for (std::size_t i = 0; i < band.size(); i += step) sample.push_back(band[i]);
+  PlaneFit f;
+  if (sample.size() < 3) return f;
+  const double max_slope = std::tan(p.floor_max_tilt);
+  double ba = 0, bb = 0, bc = 0;
+  std::size_t bn = 0;
+  auto search = [&](double ca, double cb, double half, double grid) {
+    const int k = static_cast<int>(std::ceil(half / grid - 1e-9));
+    for (int i = -k; i <= k; ++i)
+      for (int j = -k; j <= k; ++j) {
+        const double a = ca + i * grid, b = cb + j * grid;
+        if (std::hypot(a, b) > max_slope + 1e-12) continue;
+        const auto [c, n] = best_level(sample, a, b, p.floor_threshold, hist);
+        if (n > bn) {
+          bn = n;
+          ba = a;
+          bb = b;
+          bc = c;
+        }
+      }
+  };
+  search(0, 0, max_slope, 0.02);
+  search(ba, bb, 0.02, 0.004);
+  const double norm = std::sqrt(1 + ba * ba + bb * bb);
+  f.ok = true;
+  f.coeffs = {ba / norm, bb / norm, 1 / norm, -bc / norm};
+  refine_floor(band, f, p);
+  for (std::size_t i = 0; i < sample.size(); ++i)
+    if (std::abs(height_of(f.coeffs, sample[i])) <= p.floor_threshold) inliers.push_back(static_cast<int>(i));
+  f.inliers = inliers.size();
+  return f;
 }
 
 // A floor is a large share of the points it was fitted on, and a surface: a
@@ -298,20 +377,17 @@ OgtResult detect_obstacles(const Cloud& cloud, const SensorPose& pose, const Ogt
   if (p.floor_prior == OgtParams::FloorPrior::DominantPlane && !to_plane_frame(pts, t, p, res.message)) return res;
   const Point3 sensor = sensor_in_frame(t, p);
 
-  // 2. The floor: RANSAC over a subsample of the points in a band around
-  //    z = 0, planes within floor_max_tilt of horizontal only.
+  // 2. The floor: the search both paths share (find_floor), on the points
+  //    in a band around z = 0.
   std::vector<Point3>& low = scratch.low;
   floor_band(pts, p, low);
-  std::vector<Point3> sample;
-  const std::size_t step = std::max<std::size_t>(1, low.size() / p.ransac_sample);
-  for (std::size_t i = 0; i < low.size(); i += step) sample.push_back(low[i]);
+  std::vector<Point3> reps;
   std::vector<int> inl;
-  PlaneFit f = detail::ransac_plane(sample, p.ransac_distance, p.ransac_iterations, true, p.floor_max_tilt, &inl);
-  if (!is_floor_surface(f, sample, inl)) {
+  PlaneFit f = find_floor(low, p, reps, inl);
+  if (!is_floor_surface(f, reps, inl)) {
     res.message = no_floor_message(p);
     return res;
   }
-  refine_floor(low, f, p);
   if (!accept_floor(f, p, sensor, res.message)) return res;
   res.floor_found = true;
   res.plane = f.coeffs;
@@ -379,22 +455,20 @@ OgtResult detect_obstacles_baseline(const Cloud& cloud, const SensorPose& pose, 
   }
   if (p.floor_prior == OgtParams::FloorPrior::DominantPlane && !to_plane_frame(pts, t, p, res.message)) return res;
   const Point3 sensor = sensor_in_frame(t, p);
-  // The same prior as the fast path (a near-horizontal plane near z = 0),
-  // but RANSAC on every point of the band.
+  // The same floor as the fast path: the paths differ in what comes after.
   std::vector<Point3> low;
   floor_band(pts, p, low);
+  std::vector<Point3> reps;
   std::vector<int> inliers;
-  PlaneFit f = detail::ransac_plane_full(low, p.floor_threshold, 1000, p.floor_max_tilt, inliers);
-  if (!is_floor_surface(f, low, inliers)) {
+  PlaneFit f = find_floor(low, p, reps, inliers);
+  if (!is_floor_surface(f, reps, inliers)) {
     res.message = no_floor_message(p);
     return res;
   }
-  refine_floor(low, f, p);
   if (!accept_floor(f, p, sensor, res.message)) return res;
   res.floor_found = true;
   res.plane = f.coeffs;
-  // The floor: the points within floor_threshold of the refined plane (PCL's
-  // own inliers are those of the plane before refinement).
+  // The floor: the points within floor_threshold of that plane.
   inliers.clear();
   for (std::size_t i = 0; i < pts.size(); ++i)
     if (std::abs(height_of(f.coeffs, pts[i])) <= p.floor_threshold) inliers.push_back(static_cast<int>(i));

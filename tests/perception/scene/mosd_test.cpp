@@ -67,9 +67,7 @@ INSTANTIATE_TEST_SUITE_P(Learn, Mosd,
                                            "learn30", "learn36", "learn40", "learn44"));
 INSTANTIATE_TEST_SUITE_P(Samples, PclClouds,
                          ::testing::Values("table_scene_mug_stereo_textured", "milk_cartoon_all_small_clorox",
-                                           "capture0001", "person", "room_scan1"));
-// room_scan2 is left out: the fast path finds 4 zones there, the baseline 3
-// (docs/perception.md); not yet explained.
+                                           "capture0001", "person", "room_scan1", "room_scan2"));
 
 TEST(MosdLabels, PoseFromTheTablePutsTheTableAtZeroUp) {
   const fs::path file = kData / "mosd_learn" / "learn2.pcd";
@@ -92,3 +90,4 @@ TEST(MosdLabels, PoseFromTheTablePutsTheTableAtZeroUp) {
   EXPECT_GT(above, objects * 99 / 100);  // and the objects stand on it, z up
   EXPECT_GT(s.pose.z, 0.3);              // the camera above the table
 }
+
