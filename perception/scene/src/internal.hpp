@@ -28,12 +28,6 @@ PlaneFit ransac_plane(const std::vector<Point3>& points, double distance, int it
 std::vector<std::vector<int>> euclidean_clusters(const std::vector<Point3>& points, double tolerance,
                                                  std::size_t min_size);
 
-// RANSAC on the whole cloud (PCL SACSegmentation, SACMODEL_PERPENDICULAR_PLANE:
-// normal within eps_angle of z), returning the inlier indices too: the
-// baseline's first step.
-PlaneFit ransac_plane_full(const std::vector<Point3>& points, double distance, int iterations, double eps_angle,
-                           std::vector<int>& inliers);
-
 // What SACSegmentation's refinement does to its model, on any plane: the
 // least-squares plane (as PCL SampleConsensusModelPlane::optimizeModelCoefficients)
 // of the points within `distance` of `plane`, its normal on the same side.

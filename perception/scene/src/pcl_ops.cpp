@@ -67,11 +67,6 @@ PlaneFit ransac_plane(const std::vector<Point3>& points, double distance, int it
   return fit(to_pcl(points), distance, iterations, axis_z, eps_angle, inliers);
 }
 
-PlaneFit ransac_plane_full(const std::vector<Point3>& points, double distance, int iterations, double eps_angle,
-                           std::vector<int>& inliers) {
-  return fit(to_pcl(points), distance, iterations, true, eps_angle, &inliers);
-}
-
 PlaneFit refit_plane(const std::vector<Point3>& points, const std::array<double, 4>& plane, double distance) {
   // What SampleConsensusModelPlane::selectWithinDistance and
   // optimizeModelCoefficients compute (the normal: the covariance's

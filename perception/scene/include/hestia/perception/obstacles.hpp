@@ -2,8 +2,9 @@
 // everything that stands on the floor, from one point cloud.
 //
 // Steps: the cloud is moved to the map frame with the sensor pose; the floor
-// plane is found with RANSAC (PCL) on a subsample and checked to be near
-// horizontal and near z = 0; points within floor_threshold of it (and below
+// plane is found by a search over level planes on a subsample of the band
+// around z = 0, refined by least squares, and checked to be near horizontal
+// and near z = 0; points within floor_threshold of it (and below
 // it) are dropped, as are points above max_height; the rest are projected on
 // the floor and grouped into clusters; each cluster of at least
 // min_cluster_points points becomes an oriented rectangle (OpenCV
@@ -11,15 +12,14 @@
 //
 // Two implementations give the same zones, on the synthetic scenes and on
 // real cluttered clouds (docs/perception.md, docs/benchmarks.md):
-// - detect_obstacles: the fast one. RANSAC on a few thousand points of the
-//   band around z = 0, the plane then refined on every point of the band;
-//   Euclidean clustering at cluster_tolerance (the same components as the
+// - detect_obstacles: the fast one. Euclidean clustering at cluster_tolerance (the same components as the
 //   baseline's) on a hash grid of cubes instead of a KdTree. Optional
 //   strided subsampling of organized clouds (stride; off by default).
-// - detect_obstacles_baseline: the straightforward PCL pipeline (RANSAC
-//   plane on every point of the band, ExtractIndices, KdTree
-//   EuclideanClusterExtraction at full resolution), kept as the reference
-//   and for the benchmark. Both refine the floor plane the same way.
+// - detect_obstacles_baseline: the straightforward PCL pipeline after the
+//   floor (ExtractIndices, KdTree EuclideanClusterExtraction at full
+//   resolution), kept as the reference and for the benchmark.
+// Both find the floor with the same search, a function of the band alone, so
+// that they cut it at the same plane.
 //
 // Contract: units metres, zones in the map frame (or, with
 // FloorPrior::DominantPlane, in the plane's frame: see below). Never throws
@@ -57,9 +57,9 @@ struct OgtParams {
   double floor_threshold = 0.03;   // m: points at most this high above the floor are floor
   double floor_max_offset = 0.10;  // m: |height of the floor plane at the sensor's foot| allowed
   double floor_max_tilt = 0.175;   // rad (10 degrees): allowed angle of the floor's normal to z
-  double ransac_distance = 0.02;   // m: RANSAC inlier distance
-  int ransac_iterations = 200;
-  std::size_t ransac_sample = 4000;  // points the plane is fitted on (fast path only)
+  double ransac_distance = 0.02;   // m: RANSAC inlier distance (FloorPrior::DominantPlane)
+  int ransac_iterations = 200;     // (FloorPrior::DominantPlane)
+  std::size_t ransac_sample = 4000;  // points the floor is searched on (and DominantPlane's RANSAC)
   double cluster_tolerance = 0.05;   // m: Euclidean clustering tolerance (both paths)
   std::size_t min_cluster_points = 200;  // at full resolution (thesis: 200)
   double max_height = 2.0;  // m above the floor: higher points (ceilings, lamps) are ignored
