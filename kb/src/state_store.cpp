@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <random>
 #include <mutex>
@@ -648,7 +649,7 @@ namespace {
 // refuses them.
 constexpr const char* kOwnKinds[] = {"door",           "door_removed",   "hazard_added", "hazard_removed",
                                      "person_seen",    "sighting_removed", "person_forgotten", "person_enrolled",
-                                     "objects_mapped", "state_adopted",  "state_released"};
+                                     "objects_mapped", "state_adopted",  "state_released", "log_pruned"};
 }  // namespace
 
 std::int64_t StateStore::append_event(const std::string& kind, const std::string& subject,
@@ -1018,6 +1019,137 @@ std::int64_t StateStore::last_seq() const {
   Impl& s = *impl_;
   std::lock_guard lock(s.mu);
   return s.conn->scalar_int("SELECT seq FROM sqlite_sequence WHERE name = 'event'", "reading the last event number");
+}
+
+std::int64_t StateStore::first_seq() const {
+  Impl& s = *impl_;
+  std::lock_guard lock(s.mu);
+  return s.conn->scalar_int("SELECT coalesce(min(seq), 0) FROM event", "reading the oldest event number");
+}
+
+std::int64_t StateStore::pruned_through() const {
+  const std::string v = meta("pruned_through");
+  std::int64_t n = 0;
+  const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+  return ec == std::errc() && end == v.data() + v.size() ? n : 0;
+}
+
+namespace {
+// The bytes one event counts for in event_log_bytes().
+constexpr const char* kEventBytes =
+    "length(CAST(kind AS BLOB)) + length(CAST(subject AS BLOB)) + length(CAST(detail AS BLOB)) + 16";
+constexpr std::int64_t kScanPage = 10000;  // events summed under the lock at once
+}  // namespace
+
+std::uint64_t StateStore::event_log_bytes() const {
+  Impl& s = *impl_;
+  const std::string sql = std::string("SELECT coalesce(max(seq), 0), coalesce(sum(b), 0), count(*) FROM (SELECT seq, ") +
+                          kEventBytes + " AS b FROM event WHERE seq > ?1 ORDER BY seq LIMIT ?2)";
+  std::uint64_t total = 0;
+  for (std::int64_t after = 0;;) {
+    std::lock_guard lock(s.mu);
+    Stmt q(*s.conn, sql.c_str(), "measuring the event log");
+    q.bind(1, after).bind(2, kScanPage).step();
+    total += static_cast<std::uint64_t>(q.integer(1));
+    if (q.integer(2) < kScanPage) return total;
+    after = q.integer(0);
+  }
+}
+
+Pruned StateStore::prune_events(const Retention& r, double now) {
+  Impl& s = *impl_;
+  const std::string what = "the retention policy of the event log";
+  s.check_time(what, now);
+  if (std::isnan(r.max_age_s) || r.max_age_s <= 0)
+    s.invalid(what, "the age limit " + number(r.max_age_s) + " is not a positive number of seconds");
+  if (r.batch == 0) s.invalid(what, "the batch size is 0");
+  s.ensure_writable("applying " + what);
+  const std::string doing = "applying " + what;
+  const auto batch = static_cast<std::int64_t>(std::min<std::size_t>(r.batch, 1000000));
+  Pruned out;
+  out.bytes_before = event_log_bytes();
+  std::int64_t through = pruned_through();
+
+  // Deletes, in one transaction, the events of `select` (seqs, oldest first,
+  // at most ?2, with ?1 bound by `bind`); the number deleted.
+  auto delete_batch = [&](const char* select, auto bind) {
+    std::int64_t n = 0;
+    s.write(doing, [&](Conn& c) -> std::optional<Impl::Logged> {
+      std::int64_t high = 0;
+      {
+        Stmt q(c, (std::string("SELECT coalesce(max(seq), 0), count(*) FROM (") + select + ")").c_str(), doing);
+        bind(q);
+        q.bind(2, batch).step();
+        high = q.integer(0);
+        n = q.integer(1);
+      }
+      if (n == 0) return std::nullopt;
+      Stmt d(c, (std::string("DELETE FROM event WHERE seq IN (") + select + ")").c_str(), doing);
+      bind(d);
+      d.bind(2, batch).run();
+      through = std::max(through, high);
+      Stmt m(c, "INSERT INTO meta(key, value) VALUES ('pruned_through', ?1) "
+                "ON CONFLICT(key) DO UPDATE SET value = ?1", doing);
+      m.bind(1, std::to_string(through)).run();
+      return Impl::Logged{"", "", "", 0.0};  // no event per batch; one log_pruned at the end
+    });
+    return n;
+  };
+
+  if (std::isfinite(r.max_age_s)) {
+    const double cutoff = now - r.max_age_s;
+    for (;;) {
+      const std::int64_t n = delete_batch("SELECT seq FROM event WHERE time < ?1 ORDER BY seq LIMIT ?2",
+                                          [&](Stmt& q) { q.bind(1, cutoff); });
+      out.by_age += n;
+      if (n < batch) break;
+    }
+  }
+
+  std::uint64_t bytes = out.by_age > 0 ? event_log_bytes() : out.bytes_before;
+  if (r.max_bytes > 0 && bytes > r.max_bytes) {
+    // Find the newest seq whose deletion (with every older one) brings the
+    // log within the limit, a page at a time, then delete up to it.
+    std::uint64_t excess = bytes - r.max_bytes, freed = 0;
+    std::int64_t cut = 0;
+    const std::string sql =
+        std::string("SELECT seq, ") + kEventBytes + " FROM event WHERE seq > ?1 ORDER BY seq LIMIT ?2";
+    for (bool more = true; more && freed < excess;) {
+      std::lock_guard lock(s.mu);
+      Stmt q(*s.conn, sql.c_str(), doing);
+      q.bind(1, cut).bind(2, kScanPage);
+      std::int64_t rows = 0;
+      while (freed < excess && q.step()) {
+        ++rows;
+        cut = q.integer(0);
+        freed += static_cast<std::uint64_t>(q.integer(1));
+      }
+      more = rows == kScanPage;
+    }
+    for (;;) {
+      const std::int64_t n = delete_batch("SELECT seq FROM event WHERE seq <= ?1 ORDER BY seq LIMIT ?2",
+                                          [&](Stmt& q) { q.bind(1, cut); });
+      out.by_size += n;
+      if (n < batch) break;
+    }
+    bytes = event_log_bytes();
+  }
+  out.bytes_after = bytes;
+  out.through = through;
+  if (out.by_age + out.by_size > 0) {
+    const std::int64_t oldest = first_seq();
+    Json detail{{"by_age", out.by_age},     {"by_size", out.by_size},
+                {"through", through},       {"oldest_kept", oldest},
+                {"bytes", bytes},           {"max_age_s", nullptr},
+                {"max_bytes", nullptr}};
+    if (std::isfinite(r.max_age_s)) detail["max_age_s"] = r.max_age_s;
+    if (r.max_bytes > 0) detail["max_bytes"] = r.max_bytes;
+    out.seq = s.write(doing, [&](Conn&) { return std::optional<Impl::Logged>(Impl::Logged{"log_pruned", "", detail.dump(), now}); });
+    std::lock_guard lock(s.mu);
+    s.checkpoint_truncate();
+  }
+  out.oldest_kept = first_seq();
+  return out;
 }
 
 }  // namespace hestia::kb

@@ -188,6 +188,7 @@ struct ObjectRecord {
 //   objects_mapped    ""         {"objects","added","removed","source"}  (ids added and gone)
 //   state_adopted     ""         see adopt()
 //   state_released    ""         see release()
+//   log_pruned        ""         see prune_events()
 //   (any other kind)  as given   as given, through append_event() (e.g. the
 //                                controller's "decision" events)
 struct Event {
@@ -209,6 +210,41 @@ struct Adoption {
   std::vector<PersonSample> samples;
   std::vector<ObjectRecord> objects;
   std::vector<Event> events;  // appended in seq order, with this file's new seqs
+};
+
+// The event log's retention policy (prune_events()). Issue #15: a robot
+// runs for months, so the log must not grow without end.
+//
+// Why 256 MiB: at the rates a home robot logs (a door, a sighting or a
+// decision every few seconds, ~250 bytes each: ~2-3 MB a day) 90 days stay
+// below it, so the age limit is the one that normally applies; the size
+// limit catches a runaway writer. It also bounds what opening costs: the
+// integrity check at opening reads the whole file (~0.8 s per 100 MB here),
+// about 2 s at 256 MiB.
+struct Retention {
+  static constexpr double kDefaultMaxAgeS = 90.0 * 86400.0;
+  static constexpr std::uint64_t kDefaultMaxBytes = 256ULL * 1024 * 1024;
+  // Events whose time is more than this many seconds before `now` go.
+  // +infinity: no age limit. Must be > 0 (NaN refused).
+  double max_age_s = kDefaultMaxAgeS;
+  // Then, oldest first, events go until the log's size (event_log_bytes())
+  // is at most this. 0: no size limit.
+  std::uint64_t max_bytes = kDefaultMaxBytes;
+  // Events deleted per transaction (>= 1). The store's lock is released
+  // between batches, so writers and readers of the same StateStore wait at
+  // most one batch (a few milliseconds at 1000).
+  std::size_t batch = 1000;
+};
+
+// What prune_events() did.
+struct Pruned {
+  std::int64_t by_age = 0;        // events deleted for their age
+  std::int64_t by_size = 0;       // events deleted for the size limit
+  std::int64_t through = 0;       // the highest seq the policy ever deleted (pruned_through())
+  std::int64_t oldest_kept = 0;   // the oldest seq left (0: the log is empty)
+  std::uint64_t bytes_before = 0; // event_log_bytes() before and after
+  std::uint64_t bytes_after = 0;
+  std::int64_t seq = 0;           // the log_pruned event appended (0: nothing deleted, nothing appended)
 };
 
 class StateStore {
@@ -355,8 +391,38 @@ class StateStore {
   std::vector<Event> events_after(std::int64_t after,
                                   std::size_t limit = std::numeric_limits<std::size_t>::max()) const;
   // The highest seq ever assigned (0 for a new file), even if that event
-  // has since been deleted by forget_person().
+  // has since been deleted by forget_person() or prune_events().
   std::int64_t last_seq() const;
+  // The oldest seq still in the log (0 if it is empty).
+  std::int64_t first_seq() const;
+
+  // Applies the retention policy: deletes the events older than
+  // r.max_age_s before `now` (seconds since the Unix epoch, finite), then
+  // the oldest events while the log is over r.max_bytes, in batches of
+  // r.batch, each its own transaction (the lock is released between them:
+  // a long prune never blocks other calls for long). If anything was
+  // deleted it appends one log_pruned event {"by_age","by_size","through",
+  // "oldest_kept","bytes","max_age_s" (null: none),"max_bytes" (null:
+  // none)} -- counts and seqs, never a deleted record's content -- records
+  // the meta row "pruned_through" (pruned_through()), and checkpoints the
+  // WAL with TRUNCATE, so deleted records are zeroed (secure_delete) and
+  // leave the -wal file too, as after forget_person(). Seqs are not
+  // reused: the next event still gets last_seq() + 1. The file does not
+  // shrink (SQLite reuses the freed pages; no VACUUM, which would rewrite
+  // the whole file under the write lock). Safe while other connections
+  // write: a batch waits for the write lock like any mutator. Throws
+  // StateError (InvalidArgument for a bad policy, ReadOnly, Locked, Io);
+  // batches committed before a failure stay deleted.
+  Pruned prune_events(const Retention& r, double now);
+  // The log's size in bytes: the sum over its events of the bytes of
+  // kind, subject and detail plus 16 (seq and time). The file is larger
+  // (indexes, page overhead, the other tables). Reads every event, in
+  // pages, releasing the lock between them.
+  std::uint64_t event_log_bytes() const;
+  // The highest seq prune_events() ever deleted (0: never), from the meta
+  // row "pruned_through". A reader resuming after a seq below it has
+  // missed records that are gone (the event stream says so).
+  std::int64_t pruned_through() const;
 
  private:
   struct Impl;
