@@ -23,7 +23,7 @@ add_library(hestia_app STATIC
   dispatch.cpp ${HESTIA_LIGHT_COMMANDS}
   shared/command.cpp shared/errors.cpp shared/route_answer.cpp shared/time_text.cpp shared/json_value.cpp
   shared/house_test_run.cpp shared/play_script.cpp shared/hazard_shapes.cpp shared/text_width.cpp
-  shared/state_json.cpp shared/answers.cpp shared/split.cpp shared/temp_dir.cpp console/console.cpp console/console_edit.cpp serve/server.cpp serve/tokens.cpp)
+  shared/state_json.cpp shared/answers.cpp shared/split.cpp shared/temp_dir.cpp shared/retention.cpp console/console.cpp console/console_edit.cpp serve/server.cpp serve/tokens.cpp)
 target_include_directories(hestia_app PUBLIC ${HESTIA_APP_INCLUDES})
 target_link_libraries(hestia_app
   PUBLIC hestia::controller hestia::kb
@@ -32,7 +32,7 @@ target_link_libraries(hestia_app
 pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
 target_link_libraries(hestia_app PRIVATE PkgConfig::LIBEDIT)
 # hestia serve's live event stream (GET /api/v1/events).
-target_sources(hestia_app PRIVATE serve/events.cpp)
+target_sources(hestia_app PRIVATE serve/events.cpp serve/server_log.cpp serve/log_retention.cpp)
 # hestia serve (issue #15): cpp-httplib (Debian builds it as a shared
 # library, with OpenSSL), libsodium for the tokens (random bits, their
 # hash), sqlite for the tokens file. All light: no OpenCV/PCL/OMPL.

@@ -240,6 +240,10 @@ std::int64_t KnowledgeBase::forget_person(const std::string& id, double time) {
   return seq;
 }
 
+PrunedEvents KnowledgeBase::prune_events(const Retention& r, double now) {
+  return writable_store(/*house_record=*/false).prune_events(r, now);
+}
+
 StateStore& KnowledgeBase::writable_store(bool house_record) {
   if (!store_) throw Error("no state file is open, so the change cannot be made durable; pass --state FILE");
   if (house_record && !other_house_.empty())

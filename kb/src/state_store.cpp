@@ -1056,7 +1056,7 @@ std::uint64_t StateStore::event_log_bytes() const {
   }
 }
 
-Pruned StateStore::prune_events(const Retention& r, double now) {
+PrunedEvents StateStore::prune_events(const Retention& r, double now) {
   Impl& s = *impl_;
   const std::string what = "the retention policy of the event log";
   s.check_time(what, now);
@@ -1066,7 +1066,7 @@ Pruned StateStore::prune_events(const Retention& r, double now) {
   s.ensure_writable("applying " + what);
   const std::string doing = "applying " + what;
   const auto batch = static_cast<std::int64_t>(std::min<std::size_t>(r.batch, 1000000));
-  Pruned out;
+  PrunedEvents out;
   out.bytes_before = event_log_bytes();
   std::int64_t through = pruned_through();
 

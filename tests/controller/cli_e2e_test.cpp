@@ -804,3 +804,75 @@ TEST_F(StartUp, RunNeedsHestiaFullOnlyForPng) {
 }
 
 }  // namespace
+
+// hestia log prune (issue #15, "running for months"): the retention policy
+// once, by age and by size, on a real state file.
+class LogPrune : public Cli {
+ protected:
+  // `old` decisions 100 days ago, then `young` an hour ago.
+  std::string state_with_events(int old, int young) {
+    const fs::path db = dir_ / "state.db";
+    hestia::kb::StateStore store(db);
+    const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    for (int i = 0; i < old; ++i) store.append_event("decision", "old", R"({"n":1})", now - 100 * 86400.0 + i);
+    for (int i = 0; i < young; ++i) store.append_event("decision", "young", R"({"n":2})", now - 3600.0 + i);
+    return db.string();
+  }
+};
+
+TEST_F(LogPrune, DefaultPolicyDeletesWhatIsOlderThan90DaysAndSeqsGoOn) {
+  const std::string db = state_with_events(5, 3);
+  Result r = hestia({"log", "prune", "--state", db, "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json p = json::parse(r.out);
+  EXPECT_EQ(p["by_age"], 5);
+  EXPECT_EQ(p["by_size"], 0);
+  EXPECT_EQ(p["through"], 5);
+  EXPECT_EQ(p["oldest_kept"], 6);
+  EXPECT_EQ(p["seq"], 9);
+  EXPECT_LT(p["bytes_after"].get<int>(), p["bytes_before"].get<int>());
+  const json log = json::parse(hestia({"log", "--state", db, "--json"}).out);
+  ASSERT_EQ(log.size(), 4u);
+  EXPECT_EQ(log[0]["seq"], 6);
+  EXPECT_EQ(log[3]["kind"], "log_pruned");
+  EXPECT_EQ(log[3]["detail"]["by_age"], 5);
+  // Nothing more to do: nothing written.
+  r = hestia({"log", "prune", "--state", db});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("pruned 0 events"), std::string::npos) << r.out;
+  // A shorter age, in text; then a change still gets the next seq.
+  r = hestia({"log", "prune", "--older-than", "30m", "--state", db});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("pruned 3 events (3 too old, 0 over the size limit)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("from seq 9"), std::string::npos) << r.out;
+  ASSERT_EQ(hestia({"door", "close", "door_one", "--state", db}).code, 0);
+  const json after = json::parse(hestia({"log", "--state", db, "--json"}).out);
+  ASSERT_FALSE(after.empty());
+  EXPECT_EQ(after.back()["seq"], 11);
+}
+
+TEST_F(LogPrune, MaxSizeDeletesTheOldestUntilTheLogFits) {
+  const std::string db = state_with_events(0, 40);
+  // Each record: "decision" (8) + "young" (5) + {"n":2} (7) + 16 = 36 bytes.
+  Result r = hestia({"log", "prune", "--older-than", "none", "--max-size", "360B", "--state", db, "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json p = json::parse(r.out);
+  EXPECT_EQ(p["bytes_before"], 40 * 36);
+  EXPECT_EQ(p["by_size"], 30);
+  EXPECT_EQ(p["bytes_after"], 360);
+  EXPECT_EQ(p["oldest_kept"], 31);
+}
+
+TEST_F(LogPrune, BadPolicyIsAnErrorNamingTheOption) {
+  const std::string db = state_with_events(1, 1);
+  Result r = hestia({"log", "prune", "--older-than", "yesterday", "--state", db});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--older-than"), std::string::npos) << r.err;
+  r = hestia({"log", "prune", "--max-size", "12XB", "--state", db, "--json"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("unknown unit 'xb'"), std::string::npos) << r.out << r.err;
+  r = hestia({"log", "prune", "--older-than", "2999-01-01", "--state", db});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("is not in the past"), std::string::npos) << r.err;
+  EXPECT_EQ(json::parse(hestia({"log", "--state", db, "--json"}).out).size(), 2u);  // nothing deleted
+}

@@ -64,7 +64,7 @@ TEST_F(StateRetentionTest, ByAgeDeletesOlderEventsKeepsNewerAndSeqsGoOn) {
   Retention r;
   r.max_age_s = 30 * kDay;
   r.batch = 7;  // many batches
-  const Pruned p = s.prune_events(r, 100 * kDay);
+  const PrunedEvents p = s.prune_events(r, 100 * kDay);
   // Older than day 70 goes: days 0..69, seqs 1..70.
   EXPECT_EQ(p.by_age, 70);
   EXPECT_EQ(p.by_size, 0);
@@ -98,7 +98,7 @@ TEST_F(StateRetentionTest, EverythingPrunedStillNeverReusesASeq) {
   decisions(s, 20);
   Retention r;
   r.max_age_s = 1;
-  const Pruned p = s.prune_events(r, 1000 * kDay);
+  const PrunedEvents p = s.prune_events(r, 1000 * kDay);
   EXPECT_EQ(p.by_age, 20);
   EXPECT_EQ(p.oldest_kept, 21);  // only the log_pruned record is left
   EXPECT_EQ(s.events().size(), 1u);
@@ -117,7 +117,7 @@ TEST_F(StateRetentionTest, BySizeDeletesOldestFirstUntilWithinTheLimit) {
   r.max_age_s = std::numeric_limits<double>::infinity();  // size only
   r.max_bytes = before / 4;
   r.batch = 13;
-  const Pruned p = s.prune_events(r, 200 * kDay);
+  const PrunedEvents p = s.prune_events(r, 200 * kDay);
   EXPECT_EQ(p.by_age, 0);
   EXPECT_GT(p.by_size, 140);
   EXPECT_LE(p.bytes_after, r.max_bytes);
@@ -136,7 +136,7 @@ TEST_F(StateRetentionTest, BySizeDeletesOldestFirstUntilWithinTheLimit) {
 TEST_F(StateRetentionTest, NothingToPruneWritesNothing) {
   StateStore s(db_);
   decisions(s, 5, 99);
-  const Pruned p = s.prune_events(Retention{}, 100 * kDay);
+  const PrunedEvents p = s.prune_events(Retention{}, 100 * kDay);
   EXPECT_EQ(p.by_age + p.by_size, 0);
   EXPECT_EQ(p.seq, 0);
   EXPECT_EQ(p.oldest_kept, 1);
@@ -162,7 +162,7 @@ TEST_F(StateRetentionTest, PrunesInBatchesWhileAnotherConnectionWrites) {
   Retention r;
   r.max_age_s = 200 * kDay;
   r.batch = 10;  // 40 batches, the writer's commits between them
-  const Pruned p = s.prune_events(r, 600 * kDay);
+  const PrunedEvents p = s.prune_events(r, 600 * kDay);
   done = true;
   writer.join();
   EXPECT_EQ(p.by_age, 400);  // days 0..399
@@ -186,7 +186,7 @@ TEST_F(StateRetentionTest, PrunedRecordsAreGoneFromTheFileAndItsWal) {
               bytes_of(db_.string() + "-wal").find(name) != std::string::npos);  // the log has her
   Retention r;
   r.max_age_s = 30 * kDay;
-  const Pruned p = s.prune_events(r, 40 * kDay);
+  const PrunedEvents p = s.prune_events(r, 40 * kDay);
   EXPECT_EQ(p.by_age, 2);
   for (const auto& e : s.events()) EXPECT_EQ(e.detail.find(name), std::string::npos) << e.detail;
   EXPECT_EQ(bytes_of(db_).find(name), std::string::npos);
@@ -201,7 +201,7 @@ TEST_F(StateRetentionTest, AForgottenPersonStaysForgottenAndTheForgetRecordIsKep
   const std::int64_t forgot = s.forget_person(name, 20 * kDay);
   Retention r;
   r.max_age_s = 15 * kDay;
-  const Pruned p = s.prune_events(r, 28 * kDay);  // days 10..12 go; the forget record (day 20) stays
+  const PrunedEvents p = s.prune_events(r, 28 * kDay);  // days 10..12 go; the forget record (day 20) stays
   EXPECT_EQ(p.by_age, 3);
   const auto ev = s.events();
   ASSERT_EQ(ev.size(), 2u);

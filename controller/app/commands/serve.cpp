@@ -30,6 +30,21 @@ Registered add(CLI::App& cmd) {
   cmd.add_option("--heartbeat", a->heartbeat_s, "seconds between heartbeat comments on an idle event stream")
       ->check(CLI::Range(1, 3600))
       ->capture_default_str();
+  cmd.add_option("--log-format", a->log_format,
+                 "the server's own log on stderr: text (hestia: lines) or json (one object per line); one line "
+                 "per request (method, path, status, duration, token name; never a token or a body)")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  cmd.add_option("--log-max-age", a->log_max_age,
+                 "the event log (hestia log) keeps events this long: 90d, 12h, or none; applied at start and "
+                 "every --log-prune-every (hestia log prune does it once)")
+      ->capture_default_str();
+  cmd.add_option("--log-max-size", a->log_max_size,
+                 "and at most this much of them, the oldest going first: 256MiB, 100MB, or none")
+      ->capture_default_str();
+  cmd.add_option("--log-prune-every", a->log_prune_every_s, "seconds between applications of the retention policy")
+      ->check(CLI::Range(1, 7 * 86400))
+      ->capture_default_str();
   add_kb_options(&cmd, a->kb);
   cmd.footer(
       "Prints `hestia: serving HOUSE on http://HOST:PORT (Ctrl-C stops)` on stderr once it listens;\n"

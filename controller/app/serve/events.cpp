@@ -48,6 +48,7 @@ struct Stream {
   std::optional<std::int64_t> cursor;  // the last seq sent, or resumed after
   bool caught_up = true;               // false while the log is being replayed to it
   bool opened = false;
+  std::string gap;         // sent after the opening comment: records the retention policy deleted
   Clock::time_point beat;  // when a heartbeat is due
 };
 
@@ -190,7 +191,7 @@ struct EventFeed::Impl {
       if (!st.opened) {
         st.opened = true;
         st.beat = Clock::now() + o.heartbeat;
-        return write(": hestia events\nretry: 1000\n\n");
+        return write(": hestia events\nretry: 1000\n\n" + st.gap);
       }
       if (!st.caught_up) {
         std::int64_t upto = 0;
@@ -280,6 +281,18 @@ void EventFeed::serve(const httplib::Request& req, httplib::Response& res) {
   else if (req.has_param("since"))
     st->cursor = parse_seq(req.get_param_value("since"), "since");
   st->caught_up = !st->cursor;
+  // Resuming from before what the retention policy kept: say so plainly,
+  // before the records that are still there (docs/serve.md).
+  if (st->cursor) {
+    const kb::StateStore& store = *impl_->kb.store();
+    if (const std::int64_t through = store.pruned_through(); *st->cursor < through) {
+      const std::int64_t oldest = store.first_seq();
+      st->gap = ": gap: the records after " + std::to_string(*st->cursor) + " up to " + std::to_string(through) +
+                " were deleted by the event log's retention policy; the oldest kept is " +
+                (oldest > 0 ? std::to_string(oldest) : std::string("none")) + "\nevent: gap\ndata: " +
+                json{{"after", *st->cursor}, {"pruned_through", through}, {"oldest_kept", oldest}}.dump() + "\n\n";
+    }
+  }
   // Subscribed before the log is read: a record committed meanwhile is in
   // the queue, the log, or both (then sent once, by seq).
   st->sub = impl_->subscribe();

@@ -22,7 +22,11 @@
 // Resume: a request with `Last-Event-ID: N` (or `?since=N`) first gets
 // every record after N still in the log, read from the store page by page,
 // then the live ones, without a gap or a duplicate (the subscription
-// starts before the log is read; records are told apart by seq).
+// starts before the log is read; records are told apart by seq). If N is
+// below what the retention policy deleted (StateStore::pruned_through()),
+// the stream first says so: a comment ": gap: ..." and an event without
+// an id, `event: gap`, data {"after": N, "pruned_through", "oldest_kept"}
+// (0: the log is empty).
 //
 // Bounds: at most EventOptions::max_streams open streams (each holds one
 // of cpp-httplib's pool threads for its life; the server sizes the pool

@@ -28,6 +28,9 @@
 #include "time_text.hpp"
 #include "tokens.hpp"
 #include "events.hpp"
+#include "log_retention.hpp"
+#include "retention.hpp"
+#include "server_log.hpp"
 
 namespace hestia::controller::serve {
 namespace {
@@ -235,6 +238,7 @@ class Service {
           throw RequestError(401, "unauthorized", "the bearer token is unknown or revoked",
                              "`hestia token list` names the tokens that exist");
         }
+        note_token(who->name);  // for the access log line (server_log.hpp)
         if (rank(who->role) < rank(least))
           throw RequestError(403, "forbidden",
                              std::string("token '") + who->name + "' has role " + role_name(who->role) + "; " +
@@ -337,6 +341,9 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
+  ServerLog slog(err, parse_log_format(o.log_format));
+  const kb::Retention retention_policy =
+      retention_from(o.log_max_age, "--log-max-age", o.log_max_size, "--log-max-size", kb::KnowledgeBase::now());
   Command c(o.kb, out, err);
   kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
   const std::filesystem::path state = kb.store()->path();
@@ -349,7 +356,7 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   EventOptions eo;
   eo.max_streams = static_cast<std::size_t>(o.max_streams);
   eo.heartbeat = std::chrono::seconds(o.heartbeat_s);
-  EventFeed events(kb, eo, err);  // declared before the server, so it outlives the streams
+  EventFeed events(kb, eo, slog.stream());  // declared before the server, so it outlives the streams
   service.stream_events(events);
 
   httplib::Server server;
@@ -367,6 +374,15 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   // wait ~40 ms (bench/serve_events_bench.cpp).
   server.set_tcp_nodelay(true);
   service.install(server);
+  // One access line per request (server_log.hpp): timed from routing.
+  server.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
+    begin_request();
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  server.set_logger([&slog](const httplib::Request& req, const httplib::Response& res) {
+    const auto [ms, token] = take_request();
+    slog.access({req.method, req.path, req.remote_addr, res.status, ms, token});
+  });
 
   int port = l.port;
   if (port == 0) {
@@ -380,10 +396,14 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
                        "is another program using the port? choose another with --listen HOST:PORT",
                        {{"listen", o.listen}}, kInputError, 500);
   if (!is_loopback(l.host))
-    err << "hestia: warning: --insecure: serving without TLS on " << l.host << "; bearer tokens travel in clear\n";
+    slog.warn("--insecure: serving without TLS on " + l.host + "; bearer tokens travel in clear");
   const std::string shown = l.host.find(':') != std::string::npos ? "[" + l.host + "]" : l.host;
-  err << "hestia: serving " << kb::KnowledgeBase::house_of(facts) << " on http://" << shown << ":" << port
-      << " (Ctrl-C stops)" << std::endl;
+  const std::string url = "http://" + shown + ":" + std::to_string(port);
+  slog.info("start", "serving " + kb::KnowledgeBase::house_of(facts) + " on " + url + " (Ctrl-C stops)",
+            {{"url", url}, {"pid", ::getpid()}});
+  // The event log's retention: now, then every --log-prune-every (log_retention.hpp).
+  LogRetention retention(kb, retention_policy, std::chrono::seconds(o.log_prune_every_s), slog);
+  retention.start();
 
   std::atomic<bool> stopping{false}, listened{false};
   std::thread watcher([&] {
@@ -401,11 +421,12 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   listened = true;
   if (!stopping) pthread_kill(watcher.native_handle(), SIGTERM);  // listen ended by itself: wake the watcher
   watcher.join();
+  retention.stop();
   if (!ok && !stopping) {
-    err << "hestia: the server stopped unexpectedly on " << o.listen << "\n";
+    slog.warn("the server stopped unexpectedly on " + o.listen);
     return kInputError;
   }
-  err << "hestia: stopped\n";
+  slog.info("stop", "stopped");
   return kOk;  // the store and the lock close as their owners leave scope
 }
 

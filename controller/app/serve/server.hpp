@@ -31,6 +31,10 @@ struct ServeOptions {
   bool routes = false;                    // --routes: print routes_json() instead of serving
   int max_streams = 64;                   // open event streams (each holds a pool thread of its own)
   int heartbeat_s = 15;                   // seconds between heartbeats on an idle event stream
+  std::string log_format = "text";        // the server's own log on stderr: text | json (server_log.hpp)
+  std::string log_max_age = "90d";        // the event log's retention (log_retention.hpp, retention.hpp)
+  std::string log_max_size = "256MiB";
+  int log_prune_every_s = 3600;           // seconds between applications of the retention policy
 };
 
 // The routes the server answers: [{"path": the path as a regular

@@ -99,6 +99,13 @@ class KnowledgeBase {
   // Nothing is pruned from a file of another house (it is not replayed).
   std::vector<Pruned> prune(bool dry_run, const std::string& source, double time);
 
+  // Applies the event log's retention policy (StateStore::prune_events).
+  // The engine is not told: the log is history, not what it believes.
+  // Not serialised with the other mutators: the prune's batches take the
+  // store's lock one at a time, so changes go on meanwhile. Throws what
+  // prune_events() throws, and Error without a state file.
+  PrunedEvents prune_events(const Retention& r, double now);
+
   // Commit, then assert. Return the state store's event seq.
   std::int64_t set_door_state(const std::string& door, const std::string& state,
                               const std::string& source, double time);

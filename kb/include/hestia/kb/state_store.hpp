@@ -237,7 +237,7 @@ struct Retention {
 };
 
 // What prune_events() did.
-struct Pruned {
+struct PrunedEvents {
   std::int64_t by_age = 0;        // events deleted for their age
   std::int64_t by_size = 0;       // events deleted for the size limit
   std::int64_t through = 0;       // the highest seq the policy ever deleted (pruned_through())
@@ -413,7 +413,7 @@ class StateStore {
   // write: a batch waits for the write lock like any mutator. Throws
   // StateError (InvalidArgument for a bad policy, ReadOnly, Locked, Io);
   // batches committed before a failure stay deleted.
-  Pruned prune_events(const Retention& r, double now);
+  PrunedEvents prune_events(const Retention& r, double now);
   // The log's size in bytes: the sum over its events of the bytes of
   // kind, subject and detail plus 16 (seq and time). The file is larger
   // (indexes, page overhead, the other tables). Reads every event, in
