@@ -33,7 +33,7 @@ pkg_check_modules(CPPHTTPLIB_TEST REQUIRED IMPORTED_TARGET cpp-httplib)
 # serve_events_e2e: its live event stream (GET /api/v1/events) and CLI
 # changes reaching it. hestia::kb: to enrol a person in a state file
 # before the server opens it.
-foreach(name serve_e2e serve_events_e2e)
+foreach(name serve_e2e serve_events_e2e serve_ops_e2e)
   add_executable(${name}_tests ${name}_test.cpp)
   target_link_libraries(${name}_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
     PkgConfig::CPPHTTPLIB_TEST hestia::kb hestia_warnings)

@@ -1,0 +1,202 @@
+// End-to-end tests of what keeps `hestia serve` fit for months (issue #15
+// §5): the server's own log (--log-format text|json, one access line per
+// request, never a token or a body), the event log's retention applied at
+// start, and an event stream resuming from before what retention kept.
+// The real server on a free port, real HTTP, a real state file.
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <chrono>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hestia/kb/state_store.hpp"
+#include "serve_process.hpp"
+#include "temp_dir_fixture.hpp"
+
+namespace {
+
+using hestia::testing::EventStream;
+using hestia::testing::Server;
+using hestia::testing::SseEvent;
+using nlohmann::json;
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+constexpr auto kArrives = 10s;
+
+double now_s() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) out.push_back(l);
+  return out;
+}
+
+class ServeOpsTest : public hestia::testing::TempDirTest {
+ protected:
+  void SetUp() override {
+    TempDirTest::SetUp();
+    state_ = (dir_ / "state.db").string();
+    fs::create_directories(dir_ / "cli");
+  }
+  hestia::testing::Run cli(std::vector<std::string> args) {
+    args.insert(args.end(), {"--state", state_});
+    hestia::testing::Run r = hestia::testing::run_program(HESTIA_BIN, std::move(args), dir_ / "cli");
+    if (!r.started) ADD_FAILURE() << "cannot start " << HESTIA_BIN;
+    return r;
+  }
+  std::string token(const std::string& name, const std::string& role) {
+    const hestia::testing::Run r = cli({"token", "create", name, "--role", role});
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.out.substr(0, r.out.find('\n'));
+  }
+  void start(std::vector<std::string> args = {}) {
+    args.insert(args.begin(), {"--state", state_});
+    server_ = std::make_unique<Server>(dir_, std::move(args));
+    port_ = server_->wait_port();
+    ASSERT_GT(port_, 0) << server_->err();
+  }
+  httplib::Client client(const std::string& token) {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(10, 0);
+    if (!token.empty()) c.set_bearer_token_auth(token.c_str());
+    return c;
+  }
+
+  std::string state_;
+  std::unique_ptr<Server> server_;
+  int port_ = 0;
+};
+
+TEST_F(ServeOpsTest, JsonLogIsOneObjectPerLineWithAnAccessLinePerRequestAndNoSecrets) {
+  const std::string robot = token("bot", "robot");
+  start({"--log-format", "json"});
+  ASSERT_EQ(client("").Get("/api/v1/health")->status, 200);
+  ASSERT_EQ(client(robot).Get("/api/v1/route?from=kitchen&to=bedroom")->status, 200);
+  const std::string body = R"({"state":"closed","source":"body-words-never-logged"})";
+  ASSERT_EQ(client(robot).Put("/api/v1/doors/door_one", body, "application/json")->status, 200);
+  ASSERT_EQ(client("not-a-token-at-all").Get("/api/v1/doors")->status, 401);
+  ASSERT_EQ(client(robot).Get("/api/v1/nowhere")->status, 404);
+  ASSERT_EQ(server_->stop(SIGTERM), 0) << server_->err();
+  const std::string err = server_->err();
+  EXPECT_EQ(err.find(robot), std::string::npos) << err;
+  EXPECT_EQ(err.find("not-a-token-at-all"), std::string::npos) << err;
+  EXPECT_EQ(err.find("body-words-never-logged"), std::string::npos) << err;
+  EXPECT_EQ(err.find("from=kitchen"), std::string::npos) << err;  // the path, not the query
+  std::vector<json> requests;
+  std::vector<std::string> events;
+  for (const std::string& l : lines(err)) {
+    json j;
+    ASSERT_NO_THROW(j = json::parse(l)) << "not one JSON object: " << l;
+    ASSERT_TRUE(j.is_object()) << l;
+    EXPECT_TRUE(j["time"].is_string()) << l;
+    EXPECT_TRUE(j["level"] == "info" || j["level"] == "warning") << l;
+    EXPECT_TRUE(j["message"].is_string()) << l;
+    events.push_back(j["event"]);
+    if (j["event"] == "request") requests.push_back(j);
+  }
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.front(), "start");
+  EXPECT_EQ(events.back(), "stop");
+  ASSERT_EQ(requests.size(), 5u) << err;
+  auto expect = [&](std::size_t i, const char* method, const char* path, int status, const json& tok) {
+    EXPECT_EQ(requests[i]["method"], method);
+    EXPECT_EQ(requests[i]["path"], path);
+    EXPECT_EQ(requests[i]["status"], status);
+    EXPECT_EQ(requests[i]["token"], tok);
+    EXPECT_EQ(requests[i]["remote"], "127.0.0.1");
+    EXPECT_GE(requests[i]["duration_ms"].get<double>(), 0.0);
+    EXPECT_LT(requests[i]["duration_ms"].get<double>(), 10000.0);
+  };
+  expect(0, "GET", "/api/v1/health", 200, nullptr);
+  expect(1, "GET", "/api/v1/route", 200, "bot");
+  expect(2, "PUT", "/api/v1/doors/door_one", 200, "bot");
+  expect(3, "GET", "/api/v1/doors", 401, nullptr);
+  expect(4, "GET", "/api/v1/nowhere", 404, nullptr);
+  EXPECT_GT(requests[1]["duration_ms"].get<double>(), 0.0);  // a route takes some time
+}
+
+TEST_F(ServeOpsTest, TextLogKeepsTheStartLineAndAddsOneAccessLinePerRequest) {
+  const std::string viewer = token("tablet", "viewer");
+  start();
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(client(viewer).Get("/api/v1/doors")->status, 200);
+  ASSERT_EQ(server_->stop(SIGTERM), 0) << server_->err();
+  const auto ls = lines(server_->err());
+  ASSERT_GE(ls.size(), 5u);
+  EXPECT_EQ(ls.front().rfind("hestia: serving ", 0), 0u) << ls.front();
+  int access = 0;
+  for (const auto& l : ls)
+    if (l.rfind("hestia: request GET /api/v1/doors 200 ", 0) == 0) {
+      ++access;
+      EXPECT_NE(l.find(" ms token=tablet from 127.0.0.1"), std::string::npos) << l;
+    }
+  EXPECT_EQ(access, 3);
+  EXPECT_EQ(ls.back(), "hestia: stopped");
+}
+
+TEST_F(ServeOpsTest, RetentionRunsAtStartAndAResumeFromBeforeItSaysTheGap) {
+  {
+    hestia::kb::StateStore s(state_);
+    const double now = now_s();
+    for (int i = 0; i < 5; ++i) s.append_event("decision", "old", "{}", now - 100 * 86400.0 + i);  // seqs 1..5
+    for (int i = 0; i < 2; ++i) s.append_event("decision", "young", "{}", now - 60.0 + i);          // 6, 7
+  }
+  const std::string viewer = token("tablet", "viewer");
+  start({"--log-format", "json"});
+  // Applied at start, on its own thread: the log_pruned record (seq 8) comes.
+  json pruned;
+  for (int i = 0; i < 500 && pruned.is_null(); ++i) {
+    for (const auto& l : lines(server_->err())) {
+      const json j = json::parse(l);
+      if (j["event"] == "retention") pruned = j;
+    }
+    if (pruned.is_null()) std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_FALSE(pruned.is_null()) << server_->err();
+  EXPECT_EQ(pruned["by_age"], 5);
+  EXPECT_EQ(pruned["oldest_kept"], 6);
+  EXPECT_EQ(pruned["seq"], 8);
+
+  EventStream gap(port_, viewer, {{"Last-Event-ID", "2"}});
+  ASSERT_EQ(gap.status(), 200);
+  const auto got = gap.wait_count(4, kArrives);
+  ASSERT_EQ(got.size(), 4u) << gap.text();
+  EXPECT_EQ(got[0].event, "gap");
+  EXPECT_EQ(got[0].id, "");  // not a record: it has no id
+  EXPECT_EQ(json::parse(got[0].data), (json{{"after", 2}, {"pruned_through", 5}, {"oldest_kept", 6}}));
+  EXPECT_NE(gap.text().find(": gap: the records after 2 up to 5 were deleted by the event log's retention policy; "
+                            "the oldest kept is 6"),
+            std::string::npos)
+      << gap.text();
+  EXPECT_EQ(got[1].id, "6");
+  EXPECT_EQ(got[2].id, "7");
+  EXPECT_EQ(got[3].id, "8");
+  EXPECT_EQ(got[3].event, "log_pruned");
+
+  EventStream whole(port_, viewer, {{"Last-Event-ID", "5"}});  // nothing missed: no gap
+  const auto rest = whole.wait_count(3, kArrives);
+  ASSERT_EQ(rest.size(), 3u) << whole.text();
+  EXPECT_EQ(rest[0].id, "6");
+  EXPECT_EQ(whole.text().find("gap"), std::string::npos) << whole.text();
+}
+
+TEST_F(ServeOpsTest, BadLogOptionsAreRefusedBeforeServing) {
+  hestia::testing::Run r = hestia({"serve", "--log-format", "xml", "--state", state_});
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--log-format"), std::string::npos) << r.err;
+  r = hestia({"serve", "--log-max-age", "soon", "--state", state_, "--listen", "127.0.0.1:0"});
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--log-max-age"), std::string::npos) << r.err;
+  r = hestia({"serve", "--log-max-size", "12 parsecs", "--state", state_, "--listen", "127.0.0.1:0"});
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--log-max-size"), std::string::npos) << r.err;
+}
+
+}  // namespace
