@@ -54,3 +54,14 @@ target_link_libraries(serve_events_bench PRIVATE PkgConfig::CPPHTTPLIB_BENCH nlo
                       benchmark::benchmark hestia_warnings)
 target_compile_definitions(serve_events_bench PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>")
 add_dependencies(serve_events_bench hestia)
+
+# hestia serve under load (issue #15): 50 clients (90 % routes, 10 % door
+# changes) with 50 open event streams, closed and open loop, on the thesis
+# house and a generated 10 000-node one; a fresh `hestia route` process in
+# the same run; the soak (--soak=N) with the server's resident memory.
+add_executable(serve_load_bench serve_load_bench.cpp)
+target_include_directories(serve_load_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/controller)
+target_link_libraries(serve_load_bench PRIVATE hestia_house_gen PkgConfig::CPPHTTPLIB_BENCH nlohmann_json::nlohmann_json
+                      benchmark::benchmark hestia_warnings)
+target_compile_definitions(serve_load_bench PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>")
+add_dependencies(serve_load_bench hestia)

@@ -82,6 +82,7 @@ class Server {
   }
   int wait_exit() { return stop(0); }
   std::string err() const { return slurp(err_); }
+  pid_t pid() const { return pid_; }  // for /proc/PID (the load benchmark's CPU and memory)
 
  private:
   bool exited_now() {

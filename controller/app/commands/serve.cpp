@@ -17,7 +17,8 @@ Registered add(CLI::App& cmd) {
   cmd.add_flag("--insecure", a->insecure,
                "allow a non-loopback --listen without TLS (bearer tokens then travel in clear; a warning is "
                "printed)");
-  cmd.add_option("--workers", a->workers, "worker threads answering requests (a fixed pool)")
+  cmd.add_option("--workers", a->workers, "worker threads answering requests (a fixed pool); a keep-alive connection holds one while it is "
+                 "open, so this is how many clients are answered at once")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd.add_flag("--routes", a->routes,

@@ -27,7 +27,11 @@ struct ServeOptions {
   KbOptions kb;
   std::string listen = "127.0.0.1:8450";  // HOST:PORT; port 0: any free port
   bool insecure = false;                  // allow a non-loopback address without TLS
-  int workers = 8;                        // the fixed worker pool
+  // The fixed worker pool. cpp-httplib keeps a keep-alive connection on
+  // one worker until it closes, so this is also how many clients are
+  // answered at once: 8 left 42 of 50 benchmark clients queued behind
+  // others' connections (seconds of p99, bench/serve_load_bench.cpp).
+  int workers = 64;
   bool routes = false;                    // --routes: print routes_json() instead of serving
   int max_streams = 64;                   // open event streams (each holds a pool thread of its own)
   int heartbeat_s = 15;                   // seconds between heartbeats on an idle event stream
