@@ -1072,8 +1072,10 @@ PrunedEvents StateStore::prune_events(const Retention& r, double now) {
 
   // Deletes, in one transaction, the events of `select` (seqs, oldest first,
   // at most ?2, with ?1 bound by `bind`); the number deleted.
+  auto cancelled = [&] { return r.cancel && r.cancel->load(); };
   auto delete_batch = [&](const char* select, auto bind) {
     std::int64_t n = 0;
+    if (cancelled()) return n;
     s.write(doing, [&](Conn& c) -> std::optional<Impl::Logged> {
       std::int64_t high = 0;
       {
@@ -1102,12 +1104,12 @@ PrunedEvents StateStore::prune_events(const Retention& r, double now) {
       const std::int64_t n = delete_batch("SELECT seq FROM event WHERE time < ?1 ORDER BY seq LIMIT ?2",
                                           [&](Stmt& q) { q.bind(1, cutoff); });
       out.by_age += n;
-      if (n < batch) break;
+      if (n < batch || cancelled()) break;
     }
   }
 
   std::uint64_t bytes = out.by_age > 0 ? event_log_bytes() : out.bytes_before;
-  if (r.max_bytes > 0 && bytes > r.max_bytes) {
+  if (r.max_bytes > 0 && bytes > r.max_bytes && !cancelled()) {
     // Find the newest seq whose deletion (with every older one) brings the
     // log within the limit, a page at a time, then delete up to it.
     std::uint64_t excess = bytes - r.max_bytes, freed = 0;
@@ -1130,7 +1132,7 @@ PrunedEvents StateStore::prune_events(const Retention& r, double now) {
       const std::int64_t n = delete_batch("SELECT seq FROM event WHERE seq <= ?1 ORDER BY seq LIMIT ?2",
                                           [&](Stmt& q) { q.bind(1, cut); });
       out.by_size += n;
-      if (n < batch) break;
+      if (n < batch || cancelled()) break;
     }
     bytes = event_log_bytes();
   }

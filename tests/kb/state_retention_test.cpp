@@ -176,6 +176,20 @@ TEST_F(StateRetentionTest, PrunesInBatchesWhileAnotherConnectionWrites) {
   EXPECT_EQ(s.first_seq(), 401);
 }
 
+TEST_F(StateRetentionTest, ACancelledPruneStopsBetweenBatchesAndRecordsWhatWent) {
+  StateStore s(db_);
+  decisions(s, 50);
+  const std::atomic<bool> cancel{true};
+  Retention r;
+  r.max_age_s = 1;
+  r.batch = 10;
+  r.cancel = &cancel;
+  const PrunedEvents none = s.prune_events(r, 100 * kDay);  // cancelled before the first batch
+  EXPECT_EQ(none.by_age, 0);
+  EXPECT_EQ(none.seq, 0);
+  EXPECT_EQ(s.first_seq(), 1);
+}
+
 TEST_F(StateRetentionTest, PrunedRecordsAreGoneFromTheFileAndItsWal) {
   const std::string name = "quintessa_retention";
   StateStore s(db_);

@@ -7,7 +7,9 @@
 namespace hestia::controller::serve {
 
 LogRetention::LogRetention(kb::KnowledgeBase& kb, kb::Retention policy, std::chrono::seconds every, ServerLog& log)
-    : kb_(kb), policy_(policy), every_(every), log_(log) {}
+    : kb_(kb), policy_(policy), every_(every), log_(log) {
+  policy_.cancel = &cancel_;
+}
 
 LogRetention::~LogRetention() { stop(); }
 
@@ -20,6 +22,7 @@ void LogRetention::stop() {
     std::lock_guard lock(mu_);
     stopping_ = true;
   }
+  cancel_ = true;
   cv_.notify_all();
   if (thread_.joinable()) thread_.join();
 }

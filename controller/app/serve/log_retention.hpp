@@ -9,6 +9,7 @@
 // Thread safety: start() and stop() from one thread (the server's).
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -28,8 +29,8 @@ class LogRetention {
   LogRetention& operator=(const LogRetention&) = delete;
 
   void start();
-  // Ends the thread; a prune under way stops after its current batch's
-  // turn ends (at most one prune_events call).
+  // Ends the thread; a prune under way stops after its current batch
+  // (Retention::cancel), so stopping the server never waits for it.
   void stop();
 
  private:
@@ -37,12 +38,13 @@ class LogRetention {
   void once();
 
   kb::KnowledgeBase& kb_;
-  const kb::Retention policy_;
+  kb::Retention policy_;
   const std::chrono::seconds every_;
   ServerLog& log_;
   std::mutex mu_;
   std::condition_variable cv_;
   bool stopping_ = false;
+  std::atomic<bool> cancel_{false};  // ends a prune under way after its batch
   std::thread thread_;
 };
 

@@ -59,6 +59,7 @@
 //   written. std::bad_alloc may escape.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -234,6 +235,10 @@ struct Retention {
   // between batches, so writers and readers of the same StateStore wait at
   // most one batch (a few milliseconds at 1000).
   std::size_t batch = 1000;
+  // If set, checked before each batch: once true, prune_events() stops
+  // (what is deleted stays deleted, and is recorded as usual), so a
+  // server's stop never waits for a long prune.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 // What prune_events() did.
