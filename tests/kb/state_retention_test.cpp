@@ -176,7 +176,7 @@ TEST_F(StateRetentionTest, PrunesInBatchesWhileAnotherConnectionWrites) {
   EXPECT_EQ(s.first_seq(), 401);
 }
 
-TEST_F(StateRetentionTest, ACancelledPruneStopsBetweenBatchesAndRecordsWhatWent) {
+TEST_F(StateRetentionTest, ACancelledPruneStopsBeforeItsNextBatch) {
   StateStore s(db_);
   decisions(s, 50);
   const std::atomic<bool> cancel{true};
