@@ -46,6 +46,10 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/serve/openapi.json HESTIA_OPENAPI_TEXT)
 configure_file(serve/openapi.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/serve/openapi.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/serve/openapi.json)
 target_sources(hestia_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/serve/openapi.cpp serve/endpoints.cpp)
+# Its limits on clients: request deadlines, byte budgets, rate limits.
+target_sources(hestia_app PRIVATE serve/limits.cpp)
+# (Alone: its <linux/tcp.h> clashes with the <netinet/tcp.h> of httplib.h.)
+set_source_files_properties(serve/limits.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(hestia_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/serve)
 
 # Every file that registers options includes CLI11 (header-only, seconds per

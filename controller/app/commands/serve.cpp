@@ -12,11 +12,34 @@ Registered add(CLI::App& cmd) {
   auto a = std::make_shared<controller::serve::ServeOptions>();
   cmd.add_option("--listen", a->listen,
                  "HOST:PORT to listen on; port 0 picks a free port (shown in the start line). A non-loopback "
-                 "host needs --insecure: there is no TLS yet")
+                 "host needs TLS (--tls-cert, --tls-key) or --insecure")
       ->capture_default_str();
   cmd.add_flag("--insecure", a->insecure,
                "allow a non-loopback --listen without TLS (bearer tokens then travel in clear; a warning is "
                "printed)");
+  cmd.add_option("--tls-cert", a->tls_cert,
+                 "serve HTTPS with this certificate (PEM; a chain: the server's first); needs --tls-key");
+  cmd.add_option("--tls-key", a->tls_key, "the private key (PEM, unencrypted) of --tls-cert");
+  cmd.add_option("--request-deadline", a->request_deadline_s,
+                 "seconds a client has to send a whole request, headers and body; a slower one is cut off "
+                 "(closed without an answer)")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
+  cmd.add_option("--max-body", a->max_body,
+                 "bytes a request body may have (a point cloud upload has its own 64 MiB limit); more: 413 "
+                 "payload_too_large")
+      ->check(CLI::Range(1LL, 1LL << 30))
+      ->capture_default_str();
+  cmd.add_option("--rate-limit", a->rate_limit,
+                 "requests a second each token may send, N/s, or off; more: 429 rate_limited with Retry-After")
+      ->capture_default_str();
+  cmd.add_option("--rate-burst", a->rate_burst,
+                 "requests a token may send at once above the rate (its bucket's size); 0: one second's worth")
+      ->check(CLI::Range(0.0, 1e9))
+      ->capture_default_str();
+  cmd.add_option("--cors-origin", a->cors_origins,
+                 "an origin (scheme://host[:port]) whose browser scripts may call the API: preflights answered, "
+                 "CORS headers for it only; repeatable; none: CORS off");
   cmd.add_option("--workers", a->workers, "worker threads answering requests (a fixed pool)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();

@@ -16,7 +16,10 @@
 #include <iostream>
 #include <optional>
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
 #include "endpoints.hpp"
@@ -28,13 +31,24 @@
 #include "time_text.hpp"
 #include "tokens.hpp"
 #include "events.hpp"
+#include "limits.hpp"
 
 namespace hestia::controller::serve {
 namespace {
 
 using kb::Value;
 
-constexpr std::size_t kMaxBody = 64 * 1024;  // bytes; a door change is ~60
+// The routes whose bodies may be larger than --max-body: a point cloud
+// (PCD, POST /api/v1/observations/cloud) is megabytes. httplib's own limit
+// (set_payload_max_length) is the largest of all, for a chunked body whose
+// size shows only as it comes; the pre-routing handler refuses a declared
+// Content-Length over its route's limit before reading it, and guarded()
+// checks a chunked body's size once read.
+struct BodyLimit {
+  std::string_view prefix;
+  std::size_t bytes;
+};
+constexpr BodyLimit kLargeBodies[] = {{"/api/v1/observations/cloud", 64u << 20}};
 constexpr time_t kReadTimeoutS = 5, kWriteTimeoutS = 5, kKeepAliveS = 2;  // keep-alive bounds the stop (<= 2 s)
 constexpr const char* kVersion = "0.1.0";  // as `hestia --version`
 
@@ -136,6 +150,25 @@ const std::vector<RouteSpec>& route_specs() {
   return specs;
 }
 
+// What the limits of ServeOptions become (limits.hpp), shared by the
+// pre-routing handler and guarded().
+struct Limits {
+  std::size_t max_body;
+  RateLimiter rate;
+  std::vector<std::string> cors_origins;
+
+  std::size_t body_limit(const std::string& path) const {
+    for (const auto& l : kLargeBodies)
+      if (path.compare(0, l.prefix.size(), l.prefix) == 0) return std::max(l.bytes, max_body);
+    return max_body;
+  }
+  std::size_t largest_body() const {
+    std::size_t n = max_body;
+    for (const auto& l : kLargeBodies) n = std::max(n, l.bytes);
+    return n;
+  }
+};
+
 class Service {
  public:
   Service(kb::KnowledgeBase& kb, TokenStore& tokens, std::string house, std::vector<std::filesystem::path> facts)
@@ -147,6 +180,8 @@ class Service {
 
   // The feed of GET /api/v1/events (events.hpp); set before install().
   void stream_events(EventFeed& feed) { events_ = &feed; }
+  // The limits; set before install().
+  void limit(Limits& l) { limits_ = &l; }
 
   void install(httplib::Server& s) {
     s.Get("/api/v1/health", [this](const httplib::Request&, httplib::Response& res) { health(res); });
@@ -180,10 +215,11 @@ class Service {
     }
     // Anything that left no body (unrouted paths, httplib's own 400, 413,
     // 414...) gets the JSON error body; never httplib's HTML-less default.
-    s.set_error_handler([](const httplib::Request& req, httplib::Response& res) { fill_error(req, res); });
+    s.set_error_handler([this](const httplib::Request& req, httplib::Response& res) { fill_error(req, res); });
     s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr e) {
       send_error(res, report_error(e, engine_error_context(Surface::Http)));
     });
+    install_limits(s);
   }
 
  private:
@@ -213,6 +249,62 @@ class Service {
     s.Post("/api/v1/tests", guarded(Role::Viewer, [this](Q, R r, T) { tests(here_, r); }));
   }
 
+  // Before routing (the headers are in, the body is not): CORS, and the
+  // body's limit. After routing (before the answer is written): the
+  // connection's watch learns the request was answered.
+  void install_limits(httplib::Server& s) {
+    s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      const std::string origin = req.get_header_value("Origin");
+      const bool cors = !origin.empty() && std::find(limits_->cors_origins.begin(), limits_->cors_origins.end(),
+                                                     origin) != limits_->cors_origins.end();
+      if (cors) {
+        res.set_header("Access-Control-Allow-Origin", origin);
+        res.set_header("Vary", "Origin");
+      }
+      const bool chunked = req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos;
+      if (!chunked && !req.has_header("Content-Length")) ConnectionWatch::request_read();  // no body to come
+      if (cors && req.method == "OPTIONS" && req.has_header("Access-Control-Request-Method")) {
+        // A preflight: what a browser script from that origin may send.
+        res.status = 204;
+        res.set_header("Access-Control-Allow-Methods", "GET, PUT, POST, DELETE");
+        res.set_header("Access-Control-Allow-Headers", "Authorization, Content-Type, Last-Event-ID");
+        res.set_header("Access-Control-Max-Age", "600");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+      if (chunked || !req.has_header("Content-Length")) {
+        if (chunked) ConnectionWatch::headers_read(2 * limits_->body_limit(req.path) + 64 * 1024);  // framing too
+        return httplib::Server::HandlerResponse::Unhandled;
+      }
+      const std::string text = req.get_header_value("Content-Length");
+      std::uint64_t length = 0;
+      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), length);
+      const std::size_t limit = limits_->body_limit(req.path);
+      std::optional<RequestError> refusal;
+      if (ec != std::errc() || end != text.data() + text.size())
+        refusal = RequestError(400, "bad_request", "Content-Length '" + text + "' is not a number of bytes");
+      else if (length > limit)
+        refusal = RequestError(413, "payload_too_large",
+                               "the request body (Content-Length " + text + ") is over the limit of " +
+                                   std::to_string(limit) + " bytes for " + req.path,
+                               "send a smaller body; `hestia serve --max-body BYTES` sets the limit");
+      if (!refusal) {
+        ConnectionWatch::headers_read(length);
+        return httplib::Server::HandlerResponse::Unhandled;
+      }
+      // Refused before its body was read: this connection reads no more
+      // (the body would be taken for the next request).
+      ConnectionWatch::request_read();
+      ConnectionWatch::close_after_answer();
+      res.set_header("Connection", "close");
+      send_error(res, *refusal);
+      return httplib::Server::HandlerResponse::Handled;
+    });
+    s.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
+      // An event stream (a content provider) is open-ended: no deadline.
+      ConnectionWatch::answered(static_cast<bool>(res.content_provider_));
+    });
+  }
+
   using Guarded = std::function<void(const httplib::Request&, httplib::Response&, const TokenInfo&)>;
 
   static int rank(Role r) { return r == Role::Viewer ? 0 : r == Role::Robot ? 1 : 2; }
@@ -222,6 +314,12 @@ class Service {
   httplib::Server::Handler guarded(Role least, Guarded h) {
     return [this, least, h](const httplib::Request& req, httplib::Response& res) {
       try {
+        ConnectionWatch::request_read();  // the body too is in: a long answer is not cut
+        if (req.body.size() > limits_->body_limit(req.path))  // a chunked body (a declared one is refused before)
+          throw RequestError(413, "payload_too_large",
+                             "the request body (" + std::to_string(req.body.size()) + " bytes) is over the limit of " +
+                                 std::to_string(limits_->body_limit(req.path)) + " bytes for " + req.path,
+                             "send a smaller body; `hestia serve --max-body BYTES` sets the limit");
         const std::string auth = req.get_header_value("Authorization");
         const std::string prefix = "Bearer ";
         if (auth.compare(0, prefix.size(), prefix) != 0) {
@@ -235,6 +333,14 @@ class Service {
           throw RequestError(401, "unauthorized", "the bearer token is unknown or revoked",
                              "`hestia token list` names the tokens that exist");
         }
+        if (const auto wait = limits_->rate.take(who->name)) {
+          res.set_header("Retry-After", std::to_string(static_cast<long>(std::ceil(*wait))));
+          throw RequestError(429, "rate_limited",
+                             "token '" + who->name + "' sent more than its " + rate_text(limits_->rate.per_second()) +
+                                 " requests a second",
+                             "wait the Retry-After seconds; `hestia serve --rate-limit N/s --rate-burst N` sets the "
+                             "limit");
+        }
         if (rank(who->role) < rank(least))
           throw RequestError(403, "forbidden",
                              std::string("token '") + who->name + "' has role " + role_name(who->role) + "; " +
@@ -246,14 +352,31 @@ class Service {
     };
   }
 
-  static void fill_error(const httplib::Request& req, httplib::Response& res) {
+  static std::string rate_text(double r) {
+    std::ostringstream o;
+    o << r;
+    return o.str();
+  }
+
+  void fill_error(const httplib::Request& req, httplib::Response& res) const {
     if (!res.body.empty()) return;
+    // httplib's own refusal of what it could not read (a bad request line
+    // or header, a body over the limit) may leave bytes unread: close.
+    if (res.status == 400 || res.status == 413 || res.status == 414) {
+      ConnectionWatch::close_after_answer();
+      res.set_header("Connection", "close");
+    }
     if (res.status == 404)
       return send_error(res, RequestError(404, "not_found", "no endpoint " + req.path,
                                           "GET /api/v1/openapi.json (or docs/serve.md) lists the endpoints"));
     if (res.status == 413)
-      return send_error(res, RequestError(413, "payload_too_large", "the request body is over the limit of " +
-                                                                        std::to_string(kMaxBody) + " bytes"));
+      return send_error(res, RequestError(413, "payload_too_large",
+                                          "the request body is over the limit of " +
+                                              std::to_string(limits_->body_limit(req.path)) + " bytes for " + req.path,
+                                          "send a smaller body; `hestia serve --max-body BYTES` sets the limit"));
+    if (res.status == 414)
+      return send_error(res, RequestError(414, "uri_too_long", "the request line is over 8192 bytes",
+                                          "send long parameters in a body (POST /api/v1/query)"));
     send_error(res, RequestError(res.status, res.status >= 500 ? "internal" : "bad_request",
                                  "the request was refused with HTTP status " + std::to_string(res.status),
                                  "see docs/serve.md for the requests each endpoint takes"));
@@ -306,11 +429,52 @@ class Service {
 
   kb::KnowledgeBase& kb_;
   EventFeed* events_ = nullptr;
+  Limits* limits_ = nullptr;
   TokenStore& tokens_;
   std::string house_;
   std::chrono::steady_clock::time_point started_;
   House here_;
 };
+
+// A connection's deadline needs the socket, which cpp-httplib shows only to
+// Server::process_and_close_socket(sock): a private virtual in 0.11.4
+// (Debian 12), overridden below to put each connection under the watch.
+// A private base member cannot be called by name from the override, so it
+// is called by its symbol, which Debian's libcpp-httplib exports (the
+// Itanium C++ ABI: `this` is the first argument). The static_assert stops
+// the build on another version, whose class may differ.
+static_assert(std::string_view(CPPHTTPLIB_VERSION) == "0.11.4",
+              "server.cpp calls httplib's process_and_close_socket by its symbol: check it for this version");
+}  // namespace
+// (External declarations: the definitions are httplib's.)
+bool plain_process(httplib::Server*, socket_t) __asm__("_ZN7httplib6Server24process_and_close_socketEi");
+bool tls_process(httplib::SSLServer*, socket_t) __asm__("_ZN7httplib9SSLServer24process_and_close_socketEi");
+namespace {
+
+// httplib's Server or SSLServer, each connection watched (limits.hpp) for
+// as long as a pool thread serves it.
+template <class Base, bool (*Process)(Base*, socket_t)>
+class WatchedServer final : public Base {
+ public:
+  template <class... A>
+  explicit WatchedServer(ConnectionWatch& watch, A&&... a) : Base(std::forward<A>(a)...), watch_(watch) {}
+
+ private:
+  bool process_and_close_socket(socket_t sock) override {
+    const ConnectionWatch::Watched scope(watch_, sock);
+    return Process(this, sock);
+  }
+  ConnectionWatch& watch_;
+};
+
+// A file --tls-cert/--tls-key names that cannot be read, named.
+void check_readable(const std::string& option, const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec) || ::access(path.c_str(), R_OK) != 0)
+    throw UsageError(option + " " + path + " is not a readable file",
+                     "give a PEM file; docs/serve.md shows how to make a certificate with openssl req",
+                     "tls_file");
+}
 
 }  // namespace
 
@@ -322,11 +486,23 @@ json routes_json() {
 
 int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   const Listen l = parse_listen(o.listen);
-  if (!is_loopback(l.host) && !o.insecure)
-    throw UsageError("--listen " + o.listen + " is not a loopback address, and this server has no TLS yet",
-                     "bearer tokens would travel in clear: listen on 127.0.0.1, or pass --insecure on a network "
-                     "you trust (TLS comes later)",
+  const bool tls = !o.tls_cert.empty() || !o.tls_key.empty();
+  if (tls && (o.tls_cert.empty() || o.tls_key.empty()))
+    throw UsageError(std::string("--tls-cert and --tls-key go together; ") +
+                         (o.tls_cert.empty() ? "--tls-cert" : "--tls-key") + " is missing",
+                     "give the certificate (PEM) and its private key (PEM)", "tls_file");
+  if (tls) {
+    check_readable("--tls-cert", o.tls_cert);
+    check_readable("--tls-key", o.tls_key);
+  }
+  if (!is_loopback(l.host) && !o.insecure && !tls)
+    throw UsageError("--listen " + o.listen + " is not a loopback address, and no TLS is configured",
+                     "bearer tokens would travel in clear: give --tls-cert FILE --tls-key FILE, listen on "
+                     "127.0.0.1, or pass --insecure on a network you trust",
                      "insecure_listen");
+  Limits limits{static_cast<std::size_t>(o.max_body),
+                RateLimiter(parse_rate(o.rate_limit), o.rate_burst > 0 ? o.rate_burst : parse_rate(o.rate_limit)),
+                o.cors_origins};
   // SIGINT/SIGTERM are taken by one thread with sigwait, blocked in every
   // other (the pool threads and the engine's, made below, inherit this
   // mask), so a signal never lands inside a request or in Prolog. Blocked
@@ -351,13 +527,31 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   eo.heartbeat = std::chrono::seconds(o.heartbeat_s);
   EventFeed events(kb, eo, err);  // declared before the server, so it outlives the streams
   service.stream_events(events);
+  service.limit(limits);
 
-  httplib::Server server;
+  ConnectionWatch::Options wo;
+  wo.deadline = std::chrono::milliseconds(static_cast<long>(std::lround(o.request_deadline_s * 1000)));
+  wo.keep_alive = std::chrono::seconds(kKeepAliveS);
+  ConnectionWatch watch(wo);  // declared before the server: it outlives every connection
+  std::unique_ptr<httplib::Server> owned;
+  if (tls) {
+    auto s = std::make_unique<WatchedServer<httplib::SSLServer, tls_process>>(watch, o.tls_cert.c_str(),
+                                                                               o.tls_key.c_str());
+    if (!s->is_valid())
+      throw UsageError("cannot use --tls-cert " + o.tls_cert + " with --tls-key " + o.tls_key +
+                           ": OpenSSL refused them (not PEM, or the key is not the certificate's)",
+                       "check them with `openssl x509 -in CERT -noout -text` and `openssl pkey -in KEY -noout`",
+                       "tls_file");
+    owned = std::move(s);
+  } else {
+    owned = std::make_unique<WatchedServer<httplib::Server, plain_process>>(watch);
+  }
+  httplib::Server& server = *owned;
   // One pool thread per open event stream, on top of the request workers:
   // streams never take a request's thread (events.hpp).
   const auto threads = static_cast<std::size_t>(o.workers) + eo.max_streams;
   server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-  server.set_payload_max_length(kMaxBody);
+  server.set_payload_max_length(limits.largest_body());
   server.set_read_timeout(kReadTimeoutS, 0);
   server.set_write_timeout(kWriteTimeoutS, 0);
   server.set_keep_alive_timeout(kKeepAliveS);
@@ -379,10 +573,11 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
     throw CommandError("cannot_listen", "cannot listen on " + o.listen + ": " + std::strerror(errno),
                        "is another program using the port? choose another with --listen HOST:PORT",
                        {{"listen", o.listen}}, kInputError, 500);
-  if (!is_loopback(l.host))
+  if (!is_loopback(l.host) && !tls)
     err << "hestia: warning: --insecure: serving without TLS on " << l.host << "; bearer tokens travel in clear\n";
   const std::string shown = l.host.find(':') != std::string::npos ? "[" + l.host + "]" : l.host;
-  err << "hestia: serving " << kb::KnowledgeBase::house_of(facts) << " on http://" << shown << ":" << port
+  err << "hestia: serving " << kb::KnowledgeBase::house_of(facts) << " on " << (tls ? "https" : "http") << "://"
+      << shown << ":" << port
       << " (Ctrl-C stops)" << std::endl;
 
   std::atomic<bool> stopping{false}, listened{false};

@@ -18,6 +18,7 @@
 #include <iosfwd>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 
@@ -31,6 +32,13 @@ struct ServeOptions {
   bool routes = false;                    // --routes: print routes_json() instead of serving
   int max_streams = 64;                   // open event streams (each holds a pool thread of its own)
   int heartbeat_s = 15;                   // seconds between heartbeats on an idle event stream
+  // The limits on clients (limits.hpp, docs/serve.md "Limits").
+  double request_deadline_s = 10;         // to read one whole request, headers and body
+  long long max_body = 64 * 1024;         // bytes of a request body (a PCD upload has its own, larger limit)
+  std::string rate_limit = "2000/s";      // requests a second per token ("N/s" or "off")
+  double rate_burst = 0;                  // the token bucket's size; 0: one second's worth
+  std::vector<std::string> cors_origins;  // origins answered with CORS headers; none: CORS off
+  std::string tls_cert, tls_key;          // PEM files: serve HTTPS (both or neither)
 };
 
 // The routes the server answers: [{"path": the path as a regular
