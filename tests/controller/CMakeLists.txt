@@ -42,6 +42,17 @@ foreach(name serve_e2e serve_events_e2e)
   add_dependencies(${name}_tests hestia)
   gtest_discover_tests(${name}_tests TEST_PREFIX "serve." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 endforeach()
+# Hostile requests, CORS, HTTPS and SIGKILL against the real server
+# (serve_hostile_e2e_test.cpp); sqlite reads the state file beside it, and
+# the openssl binary makes a throwaway certificate.
+find_package(SQLite3 REQUIRED)
+add_executable(serve_hostile_e2e_tests serve_hostile_e2e_test.cpp)
+target_link_libraries(serve_hostile_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
+  PkgConfig::CPPHTTPLIB_TEST SQLite::SQLite3 hestia_warnings)
+target_compile_definitions(serve_hostile_e2e_tests PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>"
+  HESTIA_FACTS_DIR="${PROJECT_SOURCE_DIR}/facts")
+add_dependencies(serve_hostile_e2e_tests hestia)
+gtest_discover_tests(serve_hostile_e2e_tests TEST_PREFIX "serve." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180)
 # The event feed in process: a slow stream dropped (serve_events_test.cpp).
 add_executable(app_event_feed_tests serve_events_test.cpp)
 target_link_libraries(app_event_feed_tests PRIVATE hestia_app PkgConfig::CPPHTTPLIB_TEST GTest::gtest GTest::gtest_main

@@ -58,10 +58,10 @@ class Server {
       ::waitpid(pid_, nullptr, 0);
     }
   }
-  // The port from "hestia: serving ... on http://127.0.0.1:PORT (Ctrl-C
+  // The port from "hestia: serving ... on http(s)://127.0.0.1:PORT (Ctrl-C
   // stops)", or 0 if the process ended or 30 s passed first.
   int wait_port() {
-    static const std::regex line(R"(serving .* on http://127\.0\.0\.1:([0-9]+) \(Ctrl-C stops\))");
+    static const std::regex line(R"(serving .* on https?://127\.0\.0\.1:([0-9]+) \(Ctrl-C stops\))");
     for (int i = 0; i < 3000; ++i) {
       std::smatch m;
       const std::string text = slurp(err_);

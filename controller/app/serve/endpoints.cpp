@@ -32,7 +32,9 @@ namespace fs = std::filesystem;
 
 void send_json(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump() + "\n", "application/json");
+  // A client's bytes that are not UTF-8 (a message may quote them) are
+  // replaced, not thrown about: dump() would throw type_error 316.
+  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace) + "\n", "application/json");
 }
 
 namespace {

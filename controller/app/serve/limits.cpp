@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <linux/tcp.h>  // struct tcp_info with tcpi_bytes_received (glibc's netinet/tcp.h lacks it)
 #include <netinet/in.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -22,12 +23,18 @@ struct Current {
 };
 thread_local Current current;
 
-// Bytes the kernel has received on the socket; 0 if it cannot say.
-std::uint64_t bytes_received(int fd) {
+// Bytes the server has read from the socket: what the kernel received
+// less what waits unread (a client may send its body with its headers,
+// before httplib has read them); 0 if the kernel cannot say. Received is
+// asked first: a byte coming in between makes this smaller, never larger.
+std::uint64_t bytes_read(int fd) {
   tcp_info info{};
   socklen_t len = sizeof info;
   if (::getsockopt(fd, IPPROTO_TCP, TCP_INFO, &info, &len) != 0) return 0;
-  return info.tcpi_bytes_received;
+  int unread = 0;
+  if (::ioctl(fd, FIONREAD, &unread) != 0 || unread < 0) return 0;
+  const auto waiting = static_cast<std::uint64_t>(unread);
+  return info.tcpi_bytes_received > waiting ? info.tcpi_bytes_received - waiting : 0;
 }
 
 constexpr std::uint64_t kNoBudget = ~std::uint64_t{0};
@@ -70,7 +77,7 @@ ConnectionWatch::Watched::~Watched() {
 void ConnectionWatch::arm(Conn& c, Clock::time_point deadline, std::uint64_t budget) {
   c.phase = Phase::Reading;
   c.deadline = deadline;
-  c.base = bytes_received(c.fd);
+  c.base = bytes_read(c.fd);
   c.budget = budget;
 }
 
@@ -82,7 +89,7 @@ void ConnectionWatch::headers_read(std::uint64_t body_bytes) {
   if (it == w.conns_.end() || it->second.phase != Phase::Reading) return;
   // The same deadline; a new budget from here for the body.
   Conn& c = it->second;
-  c.base = bytes_received(c.fd);
+  c.base = bytes_read(c.fd);
   c.budget = body_bytes > kNoBudget - w.o_.header_bytes ? kNoBudget : body_bytes + w.o_.header_bytes;
 }
 
@@ -128,7 +135,7 @@ void ConnectionWatch::run() {
     const auto now = Clock::now();
     for (auto& [id, c] : conns_) {
       if (c.shut || c.phase != Phase::Reading) continue;
-      const std::uint64_t got = bytes_received(c.fd);
+      const std::uint64_t got = bytes_read(c.fd);
       if (now > c.deadline || (got > c.base && got - c.base > c.budget)) {
         // Both ways: the worker's read returns 0 and it closes the connection.
         ::shutdown(c.fd, SHUT_RDWR);

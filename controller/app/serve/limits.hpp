@@ -8,8 +8,9 @@
 // thread that serves it (a Watched scope); one watchdog thread shuts the
 // socket down (shutdown(2), which makes the worker's blocked read return)
 // when the request in progress has not been read whole by its deadline, or
-// when more bytes than its budget came in (the kernel's count, TCP_INFO's
-// tcpi_bytes_received, checked every `tick`). The serving thread reports
+// when it has read more bytes than its budget (the kernel's count: TCP_INFO's
+// tcpi_bytes_received less the bytes still unread, checked every `tick`;
+// between two ticks a fast client may get further). The serving thread reports
 // progress through the static functions, which act on the connection that
 // thread serves (a thread-local) and do nothing on a thread that serves none.
 //
@@ -88,7 +89,7 @@ class ConnectionWatch {
     int fd = -1;  // the dup
     Phase phase = Phase::Reading;
     Clock::time_point deadline;
-    std::uint64_t base = 0, budget = 0;  // bytes received when the budget was set, and its size
+    std::uint64_t base = 0, budget = 0;  // bytes read when the budget was set, and its size
     bool shut = false;
     bool closing = false;  // close_after_answer()
   };

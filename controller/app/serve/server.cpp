@@ -48,6 +48,10 @@ struct BodyLimit {
   std::string_view prefix;
   std::size_t bytes;
 };
+// Headers a request may have (httplib adds 4 of its own: REMOTE_ADDR...),
+// and their bytes; the connection watch's budget for them on the wire is
+// ConnectionWatch::Options::header_bytes.
+constexpr std::size_t kMaxHeaders = 100, kMaxHeaderBytes = 32 * 1024;
 constexpr BodyLimit kLargeBodies[] = {{"/api/v1/observations/cloud", 64u << 20}};
 constexpr time_t kReadTimeoutS = 5, kWriteTimeoutS = 5, kKeepAliveS = 2;  // keep-alive bounds the stop (<= 2 s)
 constexpr const char* kVersion = "0.1.0";  // as `hestia --version`
@@ -260,6 +264,22 @@ class Service {
       if (cors) {
         res.set_header("Access-Control-Allow-Origin", origin);
         res.set_header("Vary", "Origin");
+      }
+      // httplib 0.11.4 has no bound on the number of headers (only 8192
+      // bytes a line); the watch bounds their bytes while they come.
+      std::size_t header_bytes = 0;
+      for (const auto& [k, v] : req.headers) header_bytes += k.size() + v.size() + 4;
+      if (req.headers.size() > kMaxHeaders || header_bytes > kMaxHeaderBytes) {
+        ConnectionWatch::request_read();
+        ConnectionWatch::close_after_answer();
+        res.set_header("Connection", "close");
+        send_error(res, RequestError(431, "headers_too_large",
+                                     std::to_string(req.headers.size()) + " headers of " +
+                                         std::to_string(header_bytes) + " bytes are more than " +
+                                         std::to_string(kMaxHeaders) + " headers or " +
+                                         std::to_string(kMaxHeaderBytes) + " bytes",
+                                     "send fewer and smaller headers"));
+        return httplib::Server::HandlerResponse::Handled;
       }
       const bool chunked = req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos;
       if (!chunked && !req.has_header("Content-Length")) ConnectionWatch::request_read();  // no body to come
