@@ -16,8 +16,9 @@ PACKAGES=(
   libboost-graph-dev
   # CLI, formats, logging, console line editing (libedit: BSD licence)
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libedit-dev
-  # hestia serve: the HTTP library, libsodium for its tokens
-  libcpp-httplib-dev libsodium-dev
+  # hestia serve: the HTTP library, libsodium for its tokens; openssl makes the
+  # HTTPS test's throwaway certificate (and yours, docs/serve.md)
+  libcpp-httplib-dev libsodium-dev openssl
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # the check that hestia serve's answers match its OpenAPI schemas (tests/controller/serve_openapi_test.py)

@@ -55,10 +55,10 @@ Registered add(CLI::App& cmd) {
       ->capture_default_str();
   add_kb_options(&cmd, a->kb);
   cmd.footer(
-      "Prints `hestia: serving HOUSE on http://HOST:PORT (Ctrl-C stops)` on stderr once it listens;\n"
+      "Prints `hestia: serving HOUSE on http(s)://HOST:PORT (Ctrl-C stops)` on stderr once it listens;\n"
       "SIGINT/SIGTERM stop it cleanly (exit 0). One server per state file. Every endpoint but\n"
       "/api/v1/health needs `Authorization: Bearer TOKEN` (hestia token create). docs/serve.md\n"
-      "lists the endpoints and roles.\n"
+      "lists the endpoints and roles, the limits (deadline, bodies, rate, CORS) and the TLS setup.\n"
       "Example: hestia serve --listen 127.0.0.1:8450 --state /tmp/state.db");
   return {[a](std::ostream& out, std::ostream& err) -> int {
             if (a->routes) {
