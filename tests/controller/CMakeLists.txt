@@ -53,6 +53,11 @@ target_compile_definitions(serve_hostile_e2e_tests PRIVATE HESTIA_BIN="$<TARGET_
   HESTIA_FACTS_DIR="${PROJECT_SOURCE_DIR}/facts")
 add_dependencies(serve_hostile_e2e_tests hestia)
 gtest_discover_tests(serve_hostile_e2e_tests TEST_PREFIX "serve." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180)
+# Its limits in process: rate text, token buckets, the connection watch on
+# loopback sockets (serve_limits_test.cpp).
+add_executable(app_serve_limits_tests serve_limits_test.cpp)
+target_link_libraries(app_serve_limits_tests PRIVATE hestia_app GTest::gtest GTest::gtest_main hestia_warnings)
+gtest_discover_tests(app_serve_limits_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 # The event feed in process: a slow stream dropped (serve_events_test.cpp).
 add_executable(app_event_feed_tests serve_events_test.cpp)
 target_link_libraries(app_event_feed_tests PRIVATE hestia_app PkgConfig::CPPHTTPLIB_TEST GTest::gtest GTest::gtest_main
