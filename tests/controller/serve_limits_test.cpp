@@ -94,6 +94,19 @@ ConnectionWatch::Options quick() {
   return o;
 }
 
+// quick(), with a deadline the byte tests do not reach.
+ConnectionWatch::Options patient() {
+  ConnectionWatch::Options o = quick();
+  o.deadline = 10s;
+  return o;
+}
+
+// Sends `n` bytes from the client end.
+void send_from_client(const Pair& p, std::size_t n) {
+  const std::string bytes(n, 'x');
+  ASSERT_EQ(::send(p.client, bytes.data(), bytes.size(), 0), static_cast<ssize_t>(n));
+}
+
 TEST(ServeLimits, AConnectionNotReadByItsDeadlineIsCut) {
   ConnectionWatch w(quick());
   Pair p;
@@ -130,13 +143,10 @@ TEST(ServeLimits, TheNextRequestOnAKeptConnectionHasADeadlineAgain) {
 }
 
 TEST(ServeLimits, BytesReadOverTheBudgetAreCutNotBytesWaitingUnread) {
-  ConnectionWatch::Options o = quick();
-  o.deadline = 10s;
-  ConnectionWatch w(o);
+  ConnectionWatch w(patient());
   Pair p;
   const ConnectionWatch::Watched scope(w, p.server);
-  const std::string bytes(5000, 'x');
-  ASSERT_EQ(::send(p.client, bytes.data(), bytes.size(), 0), 5000);
+  send_from_client(p, 5000);
   // Unread in the kernel: not the server's doing yet.
   std::this_thread::sleep_for(100ms);
   EXPECT_EQ(w.cut(), 0u);
@@ -153,14 +163,11 @@ TEST(ServeLimits, BytesReadOverTheBudgetAreCutNotBytesWaitingUnread) {
 }
 
 TEST(ServeLimits, ABodyMayHaveItsOwnBudgetOnceTheHeadersAreIn) {
-  ConnectionWatch::Options o = quick();
-  o.deadline = 10s;
-  ConnectionWatch w(o);
+  ConnectionWatch w(patient());
   Pair p;
   const ConnectionWatch::Watched scope(w, p.server);
   ConnectionWatch::headers_read(100000);
-  const std::string bytes(50000, 'x');
-  ASSERT_EQ(::send(p.client, bytes.data(), bytes.size(), 0), 50000);
+  send_from_client(p, 50000);
   EXPECT_FALSE(p.server_cut_within(300ms));  // reads it all, within the budget
   EXPECT_EQ(w.cut(), 0u);
 }
