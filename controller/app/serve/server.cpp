@@ -38,6 +38,10 @@ namespace {
 
 using kb::Value;
 
+// Headers a request may have (httplib adds 4 of its own: REMOTE_ADDR...),
+// and their bytes; the connection watch's budget for them on the wire is
+// ConnectionWatch::Options::header_bytes.
+constexpr std::size_t kMaxHeaders = 100, kMaxHeaderBytes = 32 * 1024;
 // The routes whose bodies may be larger than --max-body: a point cloud
 // (PCD, POST /api/v1/observations/cloud) is megabytes. httplib's own limit
 // (set_payload_max_length) is the largest of all, for a chunked body whose
@@ -48,10 +52,6 @@ struct BodyLimit {
   std::string_view prefix;
   std::size_t bytes;
 };
-// Headers a request may have (httplib adds 4 of its own: REMOTE_ADDR...),
-// and their bytes; the connection watch's budget for them on the wire is
-// ConnectionWatch::Options::header_bytes.
-constexpr std::size_t kMaxHeaders = 100, kMaxHeaderBytes = 32 * 1024;
 constexpr BodyLimit kLargeBodies[] = {{"/api/v1/observations/cloud", 64u << 20}};
 constexpr time_t kReadTimeoutS = 5, kWriteTimeoutS = 5, kKeepAliveS = 2;  // keep-alive bounds the stop (<= 2 s)
 constexpr const char* kVersion = "0.1.0";  // as `hestia --version`
@@ -520,8 +520,8 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
                      "bearer tokens would travel in clear: give --tls-cert FILE --tls-key FILE, listen on "
                      "127.0.0.1, or pass --insecure on a network you trust",
                      "insecure_listen");
-  Limits limits{static_cast<std::size_t>(o.max_body),
-                RateLimiter(parse_rate(o.rate_limit), o.rate_burst > 0 ? o.rate_burst : parse_rate(o.rate_limit)),
+  const double rate = parse_rate(o.rate_limit);
+  Limits limits{static_cast<std::size_t>(o.max_body), RateLimiter(rate, o.rate_burst > 0 ? o.rate_burst : rate),
                 o.cors_origins};
   // SIGINT/SIGTERM are taken by one thread with sigwait, blocked in every
   // other (the pool threads and the engine's, made below, inherit this

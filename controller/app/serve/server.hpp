@@ -10,6 +10,14 @@
 // One server per state file: an exclusive flock(2) on "<state>.serve.lock"
 // held for the process's life (released by the kernel even on SIGKILL).
 //
+// Limits (limits.hpp, docs/serve.md "Limits"): each connection is watched
+// from its accept, so a request not read whole by --request-deadline, or
+// reading more bytes than it may, is cut off (closed, no answer); bodies
+// over their route's limit are 413, too many headers 431, a token over its
+// rate 429 with Retry-After. CORS headers only for --cors-origin origins.
+// TLS: --tls-cert/--tls-key serve HTTPS (httplib::SSLServer, OpenSSL); a
+// non-loopback --listen needs it unless --insecure.
+//
 // Errors: every failure of a request is mapped by report_error (errors.hpp)
 // to {"error": code, "message", ...} with its HTTP status; unknown paths
 // are 404 and known paths with another method 405, always JSON.
@@ -48,7 +56,8 @@ struct ServeOptions {
 nlohmann::ordered_json routes_json();
 
 // Runs until SIGTERM or SIGINT; returns the exit code (0 after a clean stop).
-// Throws UsageError for a bad --listen, CommandError "state_served" when
+// Throws UsageError for a bad --listen, --rate-limit, TLS files ("tls_file")
+// or a non-loopback --listen without TLS or --insecure; CommandError "state_served" when
 // another server holds the state file, and what KnowledgeBase throws.
 int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err);
 
