@@ -17,8 +17,6 @@ endif()
 
 option(HESTIA_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(HESTIA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-# scripts/tsan.sh: hestia serve and its concurrency tests under ThreadSanitizer.
-option(HESTIA_TSAN "Build with ThreadSanitizer (not with HESTIA_SANITIZE)" OFF)
 option(HESTIA_BENCH "Build the benchmarks under bench/" ON)
 # libFuzzer targets (tests/fuzz, docs/fuzzing.md): needs clang; turns the
 # sanitizers on and gives every Hestia file libFuzzer's coverage hooks.
@@ -54,11 +52,6 @@ if(HESTIA_SANITIZE)
   # bad-free inside RANSAC. ASan's malloc is 16-byte aligned on x86-64 (PCL
   # relies on that already), so Eigen is told so.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
-endif()
-
-if(HESTIA_TSAN)
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(PkgConfig REQUIRED)
