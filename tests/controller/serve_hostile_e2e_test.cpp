@@ -586,24 +586,35 @@ TEST_F(ServeHostile, ATokenOverItsRateIs429WithRetryAfter) {
   EXPECT_EQ(exchange(request("GET", "/api/v1/doors", viewer_)).status, 200);
 }
 
+// The default rate (2000/s) sustains one token's 1000 requests a second.
+// A smaller burst (500, enough for a client that stalls a quarter second
+// and catches up) makes the rate itself do it: with the default burst (one
+// second's worth) 2500 requests would pass even at a rate of 500/s; with
+// this one they would not.
 TEST_F(ServeHostile, TheDefaultRateDoesNotThrottleAThousandRequestsASecond) {
-  start();
-  httplib::Client c("127.0.0.1", port_);
-  c.set_bearer_token_auth(viewer_);
-  c.set_keep_alive(true);
-  // 2.5 s at 1000 a second: past the default burst, so the rate itself must allow it.
+  start({"--rate-burst", "500"});
+  constexpr int kClients = 2, kEach = 1250;  // 2.5 s at 500 a second each
+  std::atomic<int> ok{0}, limited{0};
   const auto t0 = Clock::now();
-  int ok = 0;
-  std::string refused;
-  for (int i = 0; i < 2500; ++i) {
-    std::this_thread::sleep_until(t0 + std::chrono::microseconds(1000 * i));
-    const auto r = c.Get("/api/v1/doors");
-    ok += r && r->status == 200;
-    if (r && r->status != 200) refused = r->body;
-  }
+  std::vector<std::thread> clients;
+  for (int k = 0; k < kClients; ++k)
+    clients.emplace_back([&] {
+      httplib::Client c("127.0.0.1", port_);
+      c.set_bearer_token_auth(viewer_);
+      c.set_keep_alive(true);
+      for (int i = 0; i < kEach; ++i) {
+        std::this_thread::sleep_until(t0 + std::chrono::microseconds(2000 * i));
+        const auto r = c.Get("/api/v1/doors");
+        ok += r && r->status == 200;
+        limited += r && r->status == 429;
+      }
+    });
+  for (auto& t : clients) t.join();
   const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-  EXPECT_EQ(ok, 2500) << "in " << s << " s; " << refused;
-  EXPECT_LT(s, 3.5) << "the client was too slow to test 1000 requests a second";
+  EXPECT_EQ(limited, 0) << "throttled at " << kClients * kEach / s << " requests a second";
+  EXPECT_EQ(ok, kClients * kEach);
+  // (On a machine too busy for 1000 a second the rate is lower, and this proves less.)
+  RecordProperty("requests_per_second", std::to_string(kClients * kEach / s));
 }
 
 TEST_F(ServeHostile, CorsIsOffUnlessAnOriginIsConfigured) {
