@@ -32,7 +32,7 @@ target_link_libraries(hestia_app
 pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
 target_link_libraries(hestia_app PRIVATE PkgConfig::LIBEDIT)
 # hestia serve's live event stream (GET /api/v1/events).
-target_sources(hestia_app PRIVATE serve/events.cpp)
+target_sources(hestia_app PRIVATE serve/events.cpp serve/loop.cpp)
 # hestia serve (issue #15): cpp-httplib (Debian builds it as a shared
 # library, with OpenSSL), libsodium for the tokens (random bits, their
 # hash), sqlite for the tokens file. All light: no OpenCV/PCL/OMPL.

@@ -1,8 +1,10 @@
 // Times as ISO 8601 text: see clock.hpp.
 #include "hestia/controller/clock.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <stdexcept>
 
 namespace hestia::controller {
 
@@ -25,6 +27,38 @@ std::string iso_time(double t) {
     out += "." + frac;
   }
   return out + "Z";
+}
+
+ScaledClock::ScaledClock(double start, double speed) : start_(start), speed_(speed), wall0_(Wall::now()) {
+  if (!(std::isfinite(speed) && speed > 0))
+    throw std::invalid_argument("the clock's speed must be a number greater than 0 (1: real time)");
+}
+
+double ScaledClock::now() const {
+  return start_ + speed_ * std::chrono::duration<double>(Wall::now() - wall0_).count();
+}
+
+void ScaledClock::sleep_until(double t) {
+  std::unique_lock lock(mu_);
+  while (!interrupted_) {
+    const double wait = (t - now()) / speed_;  // wall seconds
+    if (!(wait > 0)) return;
+    // At most a second at a time: the system clock may be set meanwhile.
+    cv_.wait_for(lock, std::chrono::duration<double>(std::min(wait, 1.0)));
+  }
+}
+
+void ScaledClock::interrupt() {
+  {
+    std::lock_guard lock(mu_);
+    interrupted_ = true;
+  }
+  cv_.notify_all();
+}
+
+bool ScaledClock::interrupted() const {
+  std::lock_guard lock(mu_);
+  return interrupted_;
 }
 
 }  // namespace hestia::controller

@@ -196,7 +196,8 @@ struct Controller::Impl {
     const Location l0 = here();
     emit("start", "",
          (script.title.empty() ? std::string("run") : script.title) + ": robot in " + describe(l0) + " " +
-             pose_text(base.pose()) + ", speed " + fixed(script.speed) + " m/s; until " + clock_text(script.end),
+             pose_text(base.pose()) + ", speed " + fixed(script.speed) + " m/s; " +
+             (std::isfinite(script.end) ? "until " + clock_text(script.end) : std::string("until stopped")),
          {{"script", script.file.string()},
           {"title", script.title},
           {"robot", pose_json(base.pose())},
@@ -213,7 +214,8 @@ struct Controller::Impl {
       if (mode == Mode::Idle) schedule(t);
       if (mode == Mode::ToPerson || mode == Mode::Guiding) move();
       sink.tick(t, status());
-      if (t >= script.end) break;
+      sink.robot(t, base.pose(), status());
+      if (t >= script.end || (opt.stop && opt.stop())) break;
     }
     finish();
     return summary;
@@ -441,7 +443,7 @@ struct Controller::Impl {
     // Already on the way from the first waypoint to the second (standing on
     // it, or between the two after a re-plan): go straight on to the second.
     while (targets.size() >= 2 && on_segment(base.pose(), targets[0].pose, targets[1].pose)) targets.erase(targets.begin());
-    summary.trails.push_back({from, to, {base.pose()}});
+    if (opt.keep_trails) summary.trails.push_back({from, to, {base.pose()}});
     base.follow(std::move(targets));
     mode = phase == Phase::ToPerson ? Mode::ToPerson : Mode::Guiding;
     if (base.idle()) arrive();

@@ -32,13 +32,14 @@ gtest_discover_tests(app_errors_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PR
 pkg_check_modules(CPPHTTPLIB_TEST REQUIRED IMPORTED_TARGET cpp-httplib)
 # serve_events_e2e: its live event stream (GET /api/v1/events) and CLI
 # changes reaching it. hestia::kb: to enrol a person in a state file
-# before the server opens it.
-foreach(name serve_e2e serve_events_e2e)
+# before the server opens it. serve_loop_e2e: the controller loop (--sim,
+# --speed) seen through the stream and GET /state.
+foreach(name serve_e2e serve_events_e2e serve_loop_e2e)
   add_executable(${name}_tests ${name}_test.cpp)
   target_link_libraries(${name}_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
     PkgConfig::CPPHTTPLIB_TEST hestia::kb hestia_warnings)
   target_compile_definitions(${name}_tests PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>"
-    HESTIA_FACTS_DIR="${PROJECT_SOURCE_DIR}/facts")
+    HESTIA_FACTS_DIR="${PROJECT_SOURCE_DIR}/facts" HESTIA_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/examples/scripts")
   add_dependencies(${name}_tests hestia)
   gtest_discover_tests(${name}_tests TEST_PREFIX "serve." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 endforeach()

@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "hestia/controller/clock.hpp"
@@ -289,7 +292,75 @@ TEST_F(Loop, NonPositiveTickRefused) {
   const Script s = load_script(kb.engine(), write("start(date(2026,12,13), 8:54). robot(kitchen). run_for(1). tasks(house).\n"));
   SimClock clock(s.start);
   Collect sink;
-  EXPECT_THROW(Controller(kb, clock, s, sink, {0.0, "x"}), std::invalid_argument);
+  ControllerOptions zero;
+  zero.tick_s = 0.0;
+  EXPECT_THROW(Controller(kb, clock, s, sink, zero), std::invalid_argument);
+}
+
+// hestia serve's loop: a script stopped from outside ends at once, with
+// its task under way unfinished and the end entry; an endless run (the
+// house's tasks on the real clock) ends only so. Poses reach the sink's
+// robot() every tick.
+TEST_F(Loop, StopEndsARunAndAnEndlessOne) {
+  kb::KnowledgeBase kb({{}, dir_ / "state.db", false});
+  Script s = load_script(kb.engine(), write("start(date(2026,12,13), 8:54). robot(kitchen). run_for(30). tasks(house).\n"));
+  struct Poses : Collect {
+    void robot(double, const Pose& p, const std::string& what) override {
+      poses.push_back(p);
+      status = what;
+    }
+    std::vector<Pose> poses;
+    std::string status;
+  } sink;
+  SimClock clock(s.start);
+  ControllerOptions o;
+  o.stop = [&] { return clock.now() >= s.start + 120; };  // two minutes in: driving to ana
+  const RunSummary sum = Controller(kb, clock, s, sink, o).run();
+  EXPECT_EQ(clock.now(), s.start + 120);
+  ASSERT_FALSE(sum.tasks.empty());
+  EXPECT_EQ(sum.tasks.front().outcome, "unfinished");
+  EXPECT_EQ(sink.entries.back().kind, "end");
+  EXPECT_EQ(sink.poses.size(), static_cast<std::size_t>(sink.ticks));
+  EXPECT_FALSE(sink.status.empty());
+
+  kb::KnowledgeBase kb2({{}, dir_ / "state2.db", false});
+  Script endless = load_script(kb2.engine(), write("start(date(2026,12,13), 6:00). robot(kitchen). run_for(1). tasks(house).\n"));
+  endless.end = std::numeric_limits<double>::infinity();
+  SimClock clock2(endless.start);
+  Collect sink2;
+  ControllerOptions o2;
+  o2.keep_trails = false;
+  o2.stop = [&] { return sink2.ticks >= 50; };
+  const RunSummary sum2 = Controller(kb2, clock2, endless, sink2, o2).run();
+  EXPECT_EQ(sink2.ticks, 50);
+  EXPECT_TRUE(sum2.trails.empty());
+  EXPECT_NE(sink2.entries.front().message.find("until stopped"), std::string::npos) << sink2.entries.front().message;
+}
+
+// ScaledClock: `speed` simulated seconds a wall second; interrupt() ends a
+// wait at once, from another thread.
+TEST(ScaledClockTest, RunsFasterAndStopsWaiting) {
+  using namespace std::chrono;
+  ScaledClock c(1000.0, 100.0);
+  EXPECT_NEAR(c.now(), 1000.0, 1.0);
+  const auto t0 = steady_clock::now();
+  c.sleep_until(1010.0);  // 10 simulated seconds: 0.1 s
+  const double waited = duration<double>(steady_clock::now() - t0).count();
+  EXPECT_GE(c.now(), 1010.0);
+  EXPECT_GE(waited, 0.09);
+  EXPECT_LT(waited, 1.0);
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(milliseconds(50));
+    c.interrupt();
+  });
+  const auto t1 = steady_clock::now();
+  c.sleep_until(1e9);  // years: only the interrupt ends it
+  stopper.join();
+  EXPECT_LT(duration<double>(steady_clock::now() - t1).count(), 1.0);
+  EXPECT_TRUE(c.interrupted());
+  c.sleep_until(c.now() + 1000);  // after an interrupt, every wait returns at once
+  EXPECT_THROW(ScaledClock(0, 0), std::invalid_argument);
+  EXPECT_THROW(ScaledClock(0, std::nan("")), std::invalid_argument);
 }
 
 }  // namespace

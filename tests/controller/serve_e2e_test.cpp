@@ -252,7 +252,11 @@ TEST_F(ServeTest, ViewerMayNotChangeADoorRobotMayAndItIsDurable) {
   r = client(viewer).Get("/api/v1/state");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
-  EXPECT_EQ(body(r), json::parse(s.out));
+  // `hestia state --json`, and the controller loop's robot (off here).
+  json served = body(r);
+  EXPECT_TRUE(served.contains("robot") && served["robot"].is_null()) << r->body;
+  served.erase("robot");
+  EXPECT_EQ(served, json::parse(s.out));
 }
 
 TEST_F(ServeTest, BadBodiesAre400AndOversizedOnes413) {

@@ -10,8 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "serve_process.hpp"
-#include "temp_dir_fixture.hpp"
+#include "serve_fixture.hpp"
 
 namespace {
 
@@ -26,30 +25,8 @@ using namespace std::chrono_literals;
 // bench/serve_events_bench.cpp's business.
 constexpr auto kArrives = 10s;
 
-class ServeEventsTest : public hestia::testing::TempDirTest {
+class ServeEventsTest : public hestia::testing::ServeFixture {
  protected:
-  void SetUp() override {
-    TempDirTest::SetUp();
-    state_ = (dir_ / "state.db").string();
-    fs::create_directories(dir_ / "cli");
-  }
-  hestia::testing::Run cli(std::vector<std::string> args) {
-    args.insert(args.end(), {"--state", state_});
-    hestia::testing::Run r = hestia::testing::run_program(HESTIA_BIN, std::move(args), dir_ / "cli");
-    if (!r.started) ADD_FAILURE() << "cannot start " << HESTIA_BIN;
-    return r;
-  }
-  std::string token(const std::string& name, const std::string& role) {
-    const hestia::testing::Run r = cli({"token", "create", name, "--role", role});
-    EXPECT_EQ(r.code, 0) << r.err;
-    return r.out.substr(0, r.out.find('\n'));
-  }
-  void start(std::vector<std::string> args = {}) {
-    args.insert(args.begin(), {"--state", state_});
-    server_ = std::make_unique<Server>(dir_, std::move(args));
-    port_ = server_->wait_port();
-    ASSERT_GT(port_, 0) << server_->err();
-  }
   std::unique_ptr<EventStream> stream(const std::string& token, httplib::Headers headers = {},
                                       const std::string& path = "/api/v1/events") {
     return std::make_unique<EventStream>(port_, token, std::move(headers), path);
@@ -74,10 +51,6 @@ class ServeEventsTest : public hestia::testing::TempDirTest {
     for (const auto& e : events) out.push_back(e.id.empty() ? 0 : std::stoll(e.id));
     return out;
   }
-
-  std::string state_;
-  std::unique_ptr<Server> server_;
-  int port_ = 0;
 };
 
 // A PUT's door change comes as `event: door` with the log's seq as its id

@@ -33,6 +33,13 @@ class Server {
  public:
   Server(const std::filesystem::path& dir, std::vector<std::string> args) : err_(dir / "serve.err") {
     args.insert(args.begin(), {HESTIA_BIN, "serve", "--listen", "127.0.0.1:0"});
+    // The controller loop only where a test asks for it (--sim, --robot,
+    // --controller): the house's tasks on the real clock would add
+    // decisions and poses to the log and the stream whenever a test runs
+    // near one of the thesis house's task times.
+    bool loop_asked = false;
+    for (const auto& a : args) loop_asked |= a == "--sim" || a == "--robot" || a == "--controller";
+    if (!loop_asked) args.insert(args.end(), {"--controller", "off"});
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

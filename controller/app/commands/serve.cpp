@@ -1,6 +1,7 @@
 // hestia serve: the knowledge base as an HTTP/JSON service (serve/server.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <map>
 
 #include "command.hpp"
 #include "serve/server.hpp"
@@ -30,13 +31,33 @@ Registered add(CLI::App& cmd) {
   cmd.add_option("--heartbeat", a->heartbeat_s, "seconds between heartbeat comments on an idle event stream")
       ->check(CLI::Range(1, 3600))
       ->capture_default_str();
+  cmd.add_option("--controller", a->controller,
+                 "on: run the controller loop (due tasks start, routes are planned, the simulated base drives "
+                 "them; every decision goes to the event log, poses to the event stream); off: the API only")
+      ->transform(CLI::IsMember(std::map<std::string, bool>{{"on", true}, {"off", false}}))
+      ->default_str("on");
+  cmd.add_option("--sim", a->loop.script,
+                 "play this task script (docs/controller.md) on the loop's clock: its start, robot, tasks and "
+                 "timed events (doors, people, hazards, task_done); the loop idles after its end")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--speed", a->loop.speed,
+                 "run the loop's clock this many times faster than real time (60: a minute a second); "
+                 "1 is real time")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd.add_option("--robot", a->loop.robot,
+                 "without --sim: the node where the simulated base starts (default: the first node by name "
+                 "with a waypoint/4)");
   add_kb_options(&cmd, a->kb);
   cmd.footer(
       "Prints `hestia: serving HOUSE on http://HOST:PORT (Ctrl-C stops)` on stderr once it listens;\n"
       "SIGINT/SIGTERM stop it cleanly (exit 0). One server per state file. Every endpoint but\n"
       "/api/v1/health needs `Authorization: Bearer TOKEN` (hestia token create). docs/serve.md\n"
-      "lists the endpoints and roles.\n"
-      "Example: hestia serve --listen 127.0.0.1:8450 --state /tmp/state.db");
+      "lists the endpoints and roles. The controller loop runs the house's tasks on the real clock,\n"
+      "or --sim SCRIPT at --speed N; decisions reach\n"
+      "GET /api/v1/events as `decision` events, the robot's pose as `pose` events (at most 5 Hz).\n"
+      "Example: hestia serve --listen 127.0.0.1:8450 --state /tmp/state.db\n"
+      "Example: hestia serve --sim examples/scripts/thesis_morning.pl --speed 10 --state /tmp/state.db");
   return {[a](std::ostream& out, std::ostream& err) -> int {
             if (a->routes) {
               out << controller::serve::routes_json().dump() << "\n";

@@ -147,6 +147,9 @@ class Service {
 
   // The feed of GET /api/v1/events (events.hpp); set before install().
   void stream_events(EventFeed& feed) { events_ = &feed; }
+  // The controller loop whose robot GET /api/v1/state shows (loop.hpp);
+  // none: "robot" is null. Set before install().
+  void drive(const ControllerLoop* loop) { loop_ = loop; }
 
   void install(httplib::Server& s) {
     s.Get("/api/v1/health", [this](const httplib::Request&, httplib::Response& res) { health(res); });
@@ -159,7 +162,7 @@ class Service {
     s.Put(R"(/api/v1/doors/([^/]+))", guarded(Role::Robot, [this](const httplib::Request& q, httplib::Response& r,
                                                                    const TokenInfo& t) { put_door(q, r, t); }));
     s.Get("/api/v1/state", guarded(Role::Viewer, [this](const httplib::Request&, httplib::Response& r,
-                                                         const TokenInfo&) { send_json(r, 200, state_json(kb_)); }));
+                                                         const TokenInfo&) { state(r); }));
     install_endpoints(s);
     // A known path with another method: 405 with Allow, registered for
     // every method httplib routes, so it never falls through to a 404.
@@ -279,6 +282,13 @@ class Service {
     send_json(res, r.found ? 200 : 422, r.to_json());
   }
 
+  // `hestia state --json`, and the robot as the controller loop has it.
+  void state(httplib::Response& res) {
+    json s = state_json(kb_);
+    s["robot"] = loop_ ? loop_->state() : json(nullptr);
+    send_json(res, 200, s);
+  }
+
   void doors(httplib::Response& res) {
     json list = json::array();
     for (const auto& d : kb::api::door_states(kb_.engine())) list.push_back(door_json(d));
@@ -306,6 +316,7 @@ class Service {
 
   kb::KnowledgeBase& kb_;
   EventFeed* events_ = nullptr;
+  const ControllerLoop* loop_ = nullptr;
   TokenStore& tokens_;
   std::string house_;
   std::chrono::steady_clock::time_point started_;
@@ -351,6 +362,10 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   eo.heartbeat = std::chrono::seconds(o.heartbeat_s);
   EventFeed events(kb, eo, err);  // declared before the server, so it outlives the streams
   service.stream_events(events);
+  // The controller loop (a bad --sim script stops here, before listening).
+  std::optional<ControllerLoop> loop;
+  if (o.controller) loop.emplace(kb, events, o.loop, err);
+  service.drive(loop ? &*loop : nullptr);
 
   httplib::Server server;
   // One pool thread per open event stream, on top of the request workers:
@@ -394,9 +409,11 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
     // a signal right after the start line must wait for it.
     while (!server.is_running() && !listened) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     server.stop();  // stops accepting; the pool finishes the requests in flight
+    if (loop) loop->stop();  // the run ends at once; its last decisions are logged
     events.close();  // and the event streams end now
   });
   events.start();
+  if (loop) loop->start();
   const bool ok = server.listen_after_bind();
   listened = true;
   if (!stopping) pthread_kill(watcher.native_handle(), SIGTERM);  // listen ended by itself: wake the watcher

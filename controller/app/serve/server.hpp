@@ -20,6 +20,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "loop.hpp"
 
 namespace hestia::controller::serve {
 
@@ -31,6 +32,8 @@ struct ServeOptions {
   bool routes = false;                    // --routes: print routes_json() instead of serving
   int max_streams = 64;                   // open event streams (each holds a pool thread of its own)
   int heartbeat_s = 15;                   // seconds between heartbeats on an idle event stream
+  bool controller = true;                 // --controller on|off: run the controller loop (loop.hpp)
+  LoopOptions loop;                       // --sim, --speed, --robot
 };
 
 // The routes the server answers: [{"path": the path as a regular

@@ -7,11 +7,18 @@
 //   t is earlier), so a simulated run is as fast as its computations and
 //   gives the same answers every time. RealClock::sleep_until blocks the
 //   calling thread.
-// - Thread safety: a Clock is used by one thread at a time.
+// - ScaledClock is the real clock run `speed` times faster from a chosen
+//   start (hestia serve --sim --speed): its sleep_until blocks for the
+//   wall time that takes, and interrupt() ends every wait at once.
+// - Thread safety: a Clock is used by one thread at a time, except
+//   ScaledClock, whose now(), interrupt() and interrupted() may be called
+//   from any thread.
 // - Nothing here throws but std::bad_alloc.
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -54,6 +61,31 @@ class RealClock final : public Clock {
     const double wait = t - now();
     if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
   }
+};
+
+// now() = start + speed * (wall seconds since construction), on the
+// system clock: with speed 1 and start = the time now, it is the real
+// clock (and follows its adjustments). sleep_until(t) waits the wall time
+// until now() reaches t, or until interrupt(); a time already passed
+// returns at once.
+class ScaledClock final : public Clock {
+ public:
+  // Throws std::invalid_argument for a speed that is not a finite number > 0.
+  ScaledClock(double start, double speed);
+  double now() const override;
+  void sleep_until(double t) override;
+  // Ends the current wait and every later one at once (for a stop).
+  void interrupt();
+  bool interrupted() const;
+  double speed() const { return speed_; }
+
+ private:
+  using Wall = std::chrono::system_clock;
+  double start_, speed_;
+  Wall::time_point wall0_;
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  bool interrupted_ = false;
 };
 
 }  // namespace hestia::controller

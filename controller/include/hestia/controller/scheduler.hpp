@@ -38,6 +38,7 @@
 //   kb::Error (a node on a route without waypoint/4), naming the problem.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -66,6 +67,11 @@ class TimelineSink {
   virtual void entry(const TimelineEntry& e) = 0;
   // Called once per tick after the tick's entries: for progress displays.
   virtual void tick(double /*now*/, const std::string& /*status*/) {}
+  // Called once per tick after tick(): where the base is now (map frame,
+  // metres and radians) and what the robot is doing (tick()'s status).
+  // For live displays (hestia serve's pose events); runs on the
+  // controller's thread.
+  virtual void robot(double /*now*/, const Pose& /*pose*/, const std::string& /*status*/) {}
 };
 
 struct TaskOutcome {
@@ -95,6 +101,14 @@ struct RunSummary {
 struct ControllerOptions {
   double tick_s = 1.0;            // simulated seconds per tick, > 0
   std::string source = "controller";  // recorded with the sightings it makes
+  // Asked after every tick: true ends the run there, as the script's end
+  // does (the task under way is "unfinished", the end entry follows).
+  // Empty: the run lasts until the script's end. A Script::end that is not
+  // finite (+infinity) runs until stop says so.
+  std::function<bool()> stop;
+  // Keep RunSummary::trails (the polylines driven, for pictures). A run
+  // that lasts months (hestia serve) turns this off so memory stays flat.
+  bool keep_trails = true;
 };
 
 class Controller {
