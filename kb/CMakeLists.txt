@@ -6,6 +6,7 @@ add_library(hestia_kb
   src/route_graph.cpp
   src/prolog_graph.cpp
   src/limit_scan.cpp
+  src/time_zone.cpp
   src/sqlite.cpp
   src/state_schema.cpp
   src/state_store.cpp
@@ -18,7 +19,10 @@ add_library(hestia::kb ALIAS hestia_kb)
 target_include_directories(hestia_kb PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(SQLite3 REQUIRED)
-target_link_libraries(hestia_kb PUBLIC PkgConfig::SWIPL PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json $<BUILD_INTERFACE:hestia_warnings>)
+# Time zones (tasks in the house's local time): Howard Hinnant's date
+# library over the system's tz database (time_zone.hpp).
+find_package(date REQUIRED)
+target_link_libraries(hestia_kb PUBLIC PkgConfig::SWIPL PRIVATE date::date-tz SQLite::SQLite3 nlohmann_json::nlohmann_json $<BUILD_INTERFACE:hestia_warnings>)
 
 # Each rule module's plunit file is its own ctest entry (see tests/kb).
 file(GLOB HESTIA_PLUNIT_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/prolog/*.plt)

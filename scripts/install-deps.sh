@@ -9,6 +9,8 @@ PACKAGES=(
   build-essential cmake ninja-build git pkg-config ccache
   # knowledge base
   swi-prolog-nox libsqlite3-dev sqlite3
+  # tasks in the house's time zone: the date library over the system's tz database
+  libhowardhinnant-date-dev tzdata
   # perception and navigation
   libeigen3-dev libpcl-dev libopencv-dev libopencv-contrib-dev opencv-data liboctomap-dev libompl-dev
   # the font pictures draw names in (UTF-8, through OpenCV's freetype module)

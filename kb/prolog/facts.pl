@@ -314,6 +314,7 @@ valid_arg(path, X)      :- ( atom(X), X \== [] ; string(X), X \== "" ).
 valid_arg(schedule, X)  :- valid_schedule(X).
 valid_arg(minutes, X)   :- finite(X), X > 0.
 valid_arg(integer, X)   :- integer(X).
+valid_arg(zone, X)      :- zone:valid_zone(X).
 valid_arg(direction, X) :- atom(X), direction(X).
 valid_arg(cost, X)      :- finite(X), X > 0.
 valid_arg(metres, X)    :- finite(X).
@@ -343,6 +344,7 @@ type_description(path, "a file name such as 'maps/house.yaml', relative to this 
 type_description(schedule, "a schedule: at(date(2026,12,13), 9:00), daily(9:00), weekly([mon,thu], 9:00) or every(30)").
 type_description(minutes, "a number of minutes greater than 0").
 type_description(integer, "an integer").
+type_description(zone, "an IANA time zone name the tz database knows, such as 'Europe/Berlin' or 'UTC' (the names under /usr/share/zoneinfo; `timedatectl list-timezones` lists them)").
 type_description(metres, "a number of metres").
 type_description(positive_metres, "a number of metres greater than 0").
 type_description(radians, "an angle in radians").

@@ -215,6 +215,18 @@ test(digits_in_comments_and_quotes_ignored, Codes == []) :-
     format(string(T), "% ~w~nroom(a). /* ~w */~n", [D, D]),
     codes(T, Codes).
 
+% A time zone the tz database does not know: an error at the argument,
+% naming what is wanted and where the names are listed.
+test(bad_timezone_at_argument, Diags == [d(2, 10, error, type)]) :-
+    check_text("room(a).\ntimezone('Europe/Berln').\n", Diags).
+test(bad_timezone_message, true(sub_string(Msg, _, _, _, "timedatectl list-timezones"))) :-
+    message_of("room(a).\ntimezone('Europe/Berln').\n", type, Msg).
+test(good_timezone, Diags == []) :-
+    check_text("room(a).\ntimezone('Europe/Berlin').\n", Diags).
+test(two_timezones, Codes == [contradiction]) :-
+    codes("room(a).\ntimezone('Europe/Berlin').\ntimezone('UTC').\n", Codes0),
+    sort(Codes0, Codes).
+
 :- end_tests(facts).
 
 :- begin_tests(facts_loading, [setup(thesis_house), cleanup(thesis_house)]).

@@ -18,6 +18,7 @@ foreign predicates that only the hestia binary registers.
 :- user:use_module(people).
 :- user:use_module(objects).
 :- user:use_module(waypoints).
+:- user:use_module(zone).
 :- user:use_module(tasks).
 :- user:use_module(task_script).
 :- user:use_module(house_check).

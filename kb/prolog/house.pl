@@ -16,6 +16,7 @@
             task_duration/2,            % ?Task, ?Minutes
             task_priority/2,            % ?Task, ?Priority
             task_reminder/2,            % ?Task, ?Minutes
+            timezone/1,                 % ?Zone
             valid_schedule/1,           % @Schedule
             week_day/2,                 % ?Name, ?Number
             fact_schema/2,              % ?Head, ?Doc
@@ -53,7 +54,8 @@ To = door_one, Dir = east, Cost = 100.
     task/5,
     task_duration/2,
     task_priority/2,
-    task_reminder/2.
+    task_reminder/2,
+    timezone/1.
 
 %!  room(?Room) is nondet.
 %   Room is a tagged room (thesis Table 4.1 node type `room`).
@@ -125,6 +127,9 @@ clock(H:M) :- integer(H), integer(M), between(0, 23, H), between(0, 59, M).
 week_day(mon, 1). week_day(tue, 2). week_day(wed, 3). week_day(thu, 4).
 week_day(fri, 5). week_day(sat, 6). week_day(sun, 7).
 
+%!  timezone(?Zone) is semidet.
+%   The house's time zone, an IANA name ('Europe/Berlin'): tasks' dates
+%   and clock times are local to it (zone:house_zone/1).
 %!  week_day(?Name, ?Number) is nondet.
 %   Day names of weekly/2 schedules; 1 is Monday (day_of_the_week/2).
 
@@ -140,7 +145,8 @@ week_day(fri, 5). week_day(sat, 6). week_day(sun, 7).
 %   (circle(X, Y, R) with R > 0, or polygon(Points)), `id` (an atom) and
 %   `name` (an atom or a string), `path` (a file name, an atom or a
 %   string, relative to the facts file), `schedule` (valid_schedule/1),
-%   `minutes` (a number > 0) and `integer`.
+%   `minutes` (a number > 0), `integer` and `zone` (an IANA time zone
+%   name the tz database knows, zone:valid_zone/1).
 
 fact_type(node).
 fact_type(direction).
@@ -156,6 +162,7 @@ fact_type(path).
 fact_type(schedule).
 fact_type(minutes).
 fact_type(integer).
+fact_type(zone).
 
 %!  fact_schema(?Head, ?Doc) is nondet.
 %
@@ -181,3 +188,4 @@ fact_schema(task(id, id, id, node, schedule), "a scheduled task of a person in a
 fact_schema(task_duration(id, minutes), "how long a task takes").
 fact_schema(task_priority(id, integer), "of tasks due at once, the higher first").
 fact_schema(task_reminder(id, minutes), "how long before its start a task is due").
+fact_schema(timezone(zone), "the house's time zone, an IANA name such as 'Europe/Berlin': tasks' times are local to it (default: the machine's)").

@@ -204,6 +204,7 @@ single_key(task(Id, _, _, _, _), task(Id)).
 single_key(task_duration(Id, _), task_duration(Id)).
 single_key(task_priority(Id, _), task_priority(Id)).
 single_key(task_reminder(Id, _), task_reminder(Id)).
+single_key(timezone(_), timezone).
 
 key_text(waypoint(N), T) :- format(string(T), "waypoint for ~w", [N]).
 key_text(region(N), T) :- format(string(T), "region for ~w", [N]).
@@ -212,6 +213,7 @@ key_text(hazard(N), T) :- format(string(T), "hazard with id ~w", [N]).
 key_text(person(N), T) :- format(string(T), "person with id ~w", [N]).
 key_text(default_room(N), T) :- format(string(T), "default room for ~w", [N]).
 key_text(map, "map/1 fact").
+key_text(timezone, "timezone/1 fact").
 key_text(task(N), T) :- format(string(T), "task with id ~w", [N]).
 key_text(task_duration(N), T) :- format(string(T), "duration for task ~w", [N]).
 key_text(task_priority(N), T) :- format(string(T), "priority for task ~w", [N]).

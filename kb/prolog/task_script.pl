@@ -5,6 +5,7 @@
             leg_route/4,                % +From, +To, +Policies, -Leg
             path_poses/2                % +Path, -Poses
           ]).
+:- use_module(zone).
 :- use_module(library(error)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
@@ -42,7 +43,7 @@ doors, rooms, people and tasks it names must exist.
 %   it means. A script holds exactly one start/2, robot/1 and run_for/1;
 %   either tasks(house) or its own task/5 facts; any number of at/2.
 
-script_schema(start(date, clock), "when the run starts (UTC): start(date(2026,12,13), 8:50)").
+script_schema(start(date, clock), "when the run starts (the house's local time, timezone/1): start(date(2026,12,13), 8:50)").
 script_schema(robot(robot_start), "where the robot starts: a node (robot(kitchen)) or pose(X, Y, Yaw) in metres, radians").
 script_schema(speed(speed), "the simulated base's speed in m/s (default 0.5, at most 3)").
 script_schema(turn_rate(turn_rate), "how fast the base turns in place, rad/s (default 1.0, at most 10)").
@@ -263,7 +264,7 @@ check_whole(Terms, File, Script, Diags) :-
         date_time_stamp(date(Y, Mo, Dd, 0, 0, 0, 0, -, -), Day0),
         Day is integer(Day0),
         clock_seconds(Clock, CS),
-        Start is Day + CS,
+        script_time(Day, CS, Start),
         RunT = run_for(Minutes),
         End is Start + round(Minutes * 60),
         robot_term(RobotT, Robot),
@@ -277,6 +278,15 @@ check_whole(Terms, File, Script, Diags) :-
         Diags = D8
     ;   Script = none, Diags = D0
     ).
+
+%   script_time(+Day, +ClockSeconds, -Stamp): a script's clock time on
+%   its day (Day: the local midnight as wall seconds) in UTC. A script's
+%   dates and times are the house's local time, as its tasks' are
+%   (zone:house_zone/1), so a run and the rules agree on what is due.
+script_time(Day, CS, Stamp) :-
+    house_zone(Z),
+    L is Day + CS,
+    local_to_utc(Z, L, Stamp).
 
 robot_term(robot(pose(X, Y, Yaw)), pose(X, Y, Yaw)) :- !.
 robot_term(robot(N), node(N)).
@@ -354,7 +364,7 @@ duplicate_task_problems(Own, File, Diags) :-
 events_of(Located, File, Day, Start, End, TaskIds, Events, Diags) :-
     findall(X, ( member(at(Clock, E)-L-C, Located),
                  clock_seconds(Clock, CS),
-                 T is Day + CS,
+                 script_time(Day, CS, T),
                  event_at(T, E, L, C, File, Start, End, TaskIds, X) ),
             Xs),
     partition(is_event, Xs, Events, Diags).

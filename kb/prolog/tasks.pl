@@ -16,6 +16,7 @@
 :- use_module(house).
 :- use_module(routing).
 :- use_module(people).
+:- use_module(zone).
 
 /** <module> Scheduled tasks: what is due, what is next, how to get there
 
@@ -30,7 +31,9 @@ already due; default 0). A Schedule is one of:
   - weekly(Days, H:Min)        Days a list of mon, tue, wed, thu, fri, sat, sun
   - every(Minutes)             from midnight, every Minutes
 
-Times are seconds since the Unix epoch; dates and clock times are UTC.
+Times are seconds since the Unix epoch; dates and clock times are the
+house's local time (zone:house_zone/1: its timezone/1 fact, else the
+machine's zone), so a daily(9:00) is at 09:00 local all year.
 
 ```
 ?- date_time_stamp(date(2026,12,13,9,0,0,0,-,-), Now), due_task(Now, T).
@@ -61,33 +64,48 @@ task_occurrence(Task, Now, Start) :-
     sort(Starts0, Starts),
     member(Start, Starts).
 
+% Candidates are computed in the house's local wall time (seconds
+% counted as if local time were UTC, where every day is 86400 s long),
+% then turned into UTC: a daily 09:00 is 09:00 local on the days the
+% clocks change too.
 candidate(at(date(Y, M, D), H:Min), _, S) :-
-    date_time_stamp(date(Y, M, D, H, Min, 0, 0, -, -), S0),
-    S is integer(S0).
+    house_zone(Z),
+    date_time_stamp(date(Y, M, D, H, Min, 0, 0, -, -), L0),
+    L is integer(L0),
+    local_to_utc(Z, L, S).
 candidate(daily(H:Min), Now, S) :-
-    day_start(Now, Day),
+    day_start(Now, Z, Day),
     between(-1, 1, K),
-    S is Day + K * 86400 + H * 3600 + Min * 60.
+    L is Day + K * 86400 + H * 3600 + Min * 60,
+    local_to_utc(Z, L, S).
 candidate(weekly(Days, H:Min), Now, S) :-
-    day_start(Now, Day),
+    day_start(Now, Z, Day),
     between(-7, 7, K),
-    S0 is Day + K * 86400,
-    stamp_date_time(S0, date(Y, M, D, _, _, _, _, _, _), 'UTC'),
+    L0 is Day + K * 86400,
+    stamp_date_time(L0, date(Y, M, D, _, _, _, _, _, _), 'UTC'),
     day_of_the_week(date(Y, M, D), WD),
     house:week_day(Name, WD),
     memberchk(Name, Days),
-    S is S0 + H * 3600 + Min * 60.
+    L is L0 + H * 3600 + Min * 60,
+    local_to_utc(Z, L, S).
 candidate(every(Minutes), Now, S) :-
-    day_start(Now, Day),
+    day_start(Now, Z, Day),
+    utc_offset(Z, Now, Off),
     Period is Minutes * 60,
-    K0 is (integer(Now) - Day) // Period,
+    K0 is (integer(Now) + Off - Day) // Period,
     between(-1, 1, DK),
     K is K0 + DK,
     K >= 0,
-    S is Day + K * Period.
+    L is Day + K * Period,
+    local_to_utc(Z, L, S).
 
-day_start(Now, Day) :-
-    stamp_date_time(Now, date(Y, M, D, _, _, _, _, _, _), 'UTC'),
+%   day_start(+Now, -Zone, -Day): Day is the local midnight of the day
+%   Now is in, in the house's zone Zone, as local wall seconds.
+day_start(Now, Zone, Day) :-
+    house_zone(Zone),
+    utc_offset(Zone, Now, Off),
+    Local is Now + Off,
+    stamp_date_time(Local, date(Y, M, D, _, _, _, _, _, _), 'UTC'),
     date_time_stamp(date(Y, M, D, 0, 0, 0, 0, -, -), Day0),
     Day is integer(Day0).
 

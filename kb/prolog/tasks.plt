@@ -84,6 +84,41 @@ test(plan_unknown_task, error(existence_error(task, nap))) :-
 
 :- end_tests(tasks).
 
+% The thesis house in Europe/Berlin: the daily 09:00 medication stays at
+% 09:00 local across the 2026 changes (29 March, 25 October), so its UTC
+% start moves by an hour.
+berlin :- thesis_house, assertz(house:timezone('Europe/Berlin')).
+no_zone :- retractall(house:timezone(_)).
+utc(Y, M, D, H, Min, S) :-
+    date_time_stamp(date(Y, M, D, H, Min, 0, 0, 'UTC', -), S0),
+    S is integer(S0).
+medication_start(Y, M, D, Text) :-
+    utc(Y, M, D, 0, 30, Now),                 % 01:30 or 02:30 local: before 09:00
+    task_window(medication, Now, Start, _),
+    format_time(atom(Text), '%FT%TZ', Start, posix).
+
+:- begin_tests(tasks_time_zone, [setup(berlin), cleanup(no_zone)]).
+
+test(winter_before_march, T == '2026-03-28T08:00:00Z') :- medication_start(2026, 3, 28, T).
+test(summer_on_march_change, T == '2026-03-29T07:00:00Z') :- medication_start(2026, 3, 29, T).
+test(summer_before_october, T == '2026-10-24T07:00:00Z') :- medication_start(2026, 10, 24, T).
+test(winter_on_october_change, T == '2026-10-25T08:00:00Z') :- medication_start(2026, 10, 25, T).
+test(due_at_local_nine_in_summer, true(memberchk(medication, Ts))) :-
+    utc(2026, 7, 1, 7, 0, Now), due_tasks(Now, Ts).
+test(not_due_at_utc_nine_in_summer, fail) :-
+    utc(2026, 7, 1, 9, 0, Now), due_task(Now, medication).
+% Sunday 13 December 2026 in Berlin: the weekly call is at 09:00 CET.
+test(weekly_local, Start == S) :-
+    utc(2026, 12, 13, 7, 0, Now), utc(2026, 12, 13, 8, 0, S),
+    task_window(video_call, Now, Start, _).
+% After 23:00 UTC it is already the next day in Berlin.
+test(local_day_after_utc_midnight, T == '2026-07-02T07:00:00Z') :-
+    utc(2026, 7, 1, 23, 30, Now),
+    task_window(medication, Now, Start, _),
+    format_time(atom(T), '%FT%TZ', Start, posix).
+
+:- end_tests(tasks_time_zone).
+
 :- begin_tests(tasks_check).
 
 codes_of(Text, Codes) :-

@@ -552,6 +552,7 @@ Engine::Engine() {
   std::setlocale(LC_NUMERIC, "C");
   register_graph_predicates();
   register_limit_predicates();
+  register_zone_predicates();
   const fs::path main = rules_dir() / "hestia.pl";
   if (!fs::exists(main))
     throw Error("rule modules not found: " + main.string() + " does not exist; set HESTIA_RULES_DIR");

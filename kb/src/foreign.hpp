@@ -5,4 +5,5 @@
 namespace hestia::kb {
 void register_graph_predicates();   // module hestia_graph (routing.pl)
 void register_limit_predicates();   // module facts (facts.pl)
+void register_zone_predicates();    // module zone (zone.pl)
 }  // namespace hestia::kb
