@@ -53,8 +53,8 @@ Registered add(CLI::App& cmd) {
       "Prints `hestia: serving HOUSE on http://HOST:PORT (Ctrl-C stops)` on stderr once it listens;\n"
       "SIGINT/SIGTERM stop it cleanly (exit 0). One server per state file. Every endpoint but\n"
       "/api/v1/health needs `Authorization: Bearer TOKEN` (hestia token create). docs/serve.md\n"
-      "lists the endpoints and roles. The controller loop runs the house's tasks on the real clock,\n"
-      "or --sim SCRIPT at --speed N; decisions reach\n"
+      "lists the endpoints and roles. The controller loop runs the house's tasks on the real clock\n"
+      "(in the house's time zone, timezone/1), or --sim SCRIPT at --speed N; decisions reach\n"
       "GET /api/v1/events as `decision` events, the robot's pose as `pose` events (at most 5 Hz).\n"
       "Example: hestia serve --listen 127.0.0.1:8450 --state /tmp/state.db\n"
       "Example: hestia serve --sim examples/scripts/thesis_morning.pl --speed 10 --state /tmp/state.db");
