@@ -55,7 +55,7 @@ install(FILES ${PROJECT_BINARY_DIR}/HestiaConfig.cmake ${PROJECT_BINARY_DIR}/Hes
 # the font the pictures are drawn with.
 execute_process(COMMAND dpkg-query -W -f=\${Version} swi-prolog-nox
   OUTPUT_VARIABLE HESTIA_SWIPL_DEB_VERSION RESULT_VARIABLE _swipl_deb ERROR_QUIET)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-dejavu-core")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-dejavu-core, tzdata")  # tzdata: the zone rules tasks use (time_zone.hpp)
 if(_swipl_deb EQUAL 0 AND HESTIA_SWIPL_DEB_VERSION)
   string(PREPEND CPACK_DEBIAN_PACKAGE_DEPENDS "swi-prolog-nox (= ${HESTIA_SWIPL_DEB_VERSION}), ")
 else()
