@@ -189,6 +189,9 @@ class Service {
   void stream_events(EventFeed& feed) { events_ = &feed; }
   // The limits; set before install().
   void limit(Limits& l) { limits_ = &l; }
+  // The controller loop whose robot GET /api/v1/state shows (loop.hpp);
+  // none: "robot" is null. Set before install().
+  void drive(const ControllerLoop* loop) { loop_ = loop; }
 
   void install(httplib::Server& s) {
     s.Get("/api/v1/health", [this](const httplib::Request&, httplib::Response& res) { health(res); });
@@ -201,7 +204,7 @@ class Service {
     s.Put(R"(/api/v1/doors/([^/]+))", guarded(Role::Robot, [this](const httplib::Request& q, httplib::Response& r,
                                                                    const TokenInfo& t) { put_door(q, r, t); }));
     s.Get("/api/v1/state", guarded(Role::Viewer, [this](const httplib::Request&, httplib::Response& r,
-                                                         const TokenInfo&) { send_json(r, 200, state_json(kb_)); }));
+                                                         const TokenInfo&) { state(r); }));
     install_endpoints(s);
     // A known path with another method: 405 with Allow, registered for
     // every method httplib routes, so it never falls through to a 404.
@@ -427,6 +430,13 @@ class Service {
     send_json(res, r.found ? 200 : 422, r.to_json());
   }
 
+  // `hestia state --json`, and the robot as the controller loop has it.
+  void state(httplib::Response& res) {
+    json s = state_json(kb_);
+    s["robot"] = loop_ ? loop_->state() : json(nullptr);
+    send_json(res, 200, s);
+  }
+
   void doors(httplib::Response& res) {
     json list = json::array();
     for (const auto& d : kb::api::door_states(kb_.engine())) list.push_back(door_json(d));
@@ -455,6 +465,7 @@ class Service {
   kb::KnowledgeBase& kb_;
   EventFeed* events_ = nullptr;
   Limits* limits_ = nullptr;
+  const ControllerLoop* loop_ = nullptr;
   TokenStore& tokens_;
   std::string house_;
   std::chrono::steady_clock::time_point started_;
@@ -556,6 +567,10 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   EventFeed events(kb, eo, slog.stream());  // declared before the server, so it outlives the streams
   service.stream_events(events);
   service.limit(limits);
+  // The controller loop (a bad --sim script stops here, before listening).
+  std::optional<ControllerLoop> loop;
+  if (o.controller) loop.emplace(kb, events, o.loop, err);
+  service.drive(loop ? &*loop : nullptr);
 
   ConnectionWatch::Options wo;
   wo.deadline = std::chrono::milliseconds(static_cast<long>(std::lround(o.request_deadline_s * 1000)));
@@ -626,9 +641,11 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
     // a signal right after the start line must wait for it.
     while (!server.is_running() && !listened) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     server.stop();  // stops accepting; the pool finishes the requests in flight
+    if (loop) loop->stop();  // the run ends at once; its last decisions are logged
     events.close();  // and the event streams end now
   });
   events.start();
+  if (loop) loop->start();
   const bool ok = server.listen_after_bind();
   listened = true;
   if (!stopping) pthread_kill(watcher.native_handle(), SIGTERM);  // listen ended by itself: wake the watcher

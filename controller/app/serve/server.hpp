@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "loop.hpp"
 
 namespace hestia::controller::serve {
 
@@ -55,6 +56,8 @@ struct ServeOptions {
   double rate_burst = 0;                  // the token bucket's size; 0: one second's worth
   std::vector<std::string> cors_origins;  // origins answered with CORS headers; none: CORS off
   std::string tls_cert, tls_key;          // PEM files: serve HTTPS (both or neither)
+  bool controller = true;                 // --controller on|off: run the controller loop (loop.hpp)
+  LoopOptions loop;                       // --sim, --speed, --robot
 };
 
 // The routes the server answers: [{"path": the path as a regular
