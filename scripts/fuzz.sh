@@ -8,7 +8,9 @@
 # a 2 GiB memory limit. A crash, hang, leak or sanitizer report is written to
 # DIR/fuzz-findings/TARGET/ and makes the script exit 1 (after the other
 # targets have run). The table at the end gives executions, executions per
-# second and coverage (libFuzzer's cov: edges, ft: features) per target.
+# second (of wall time, and of the fuzzer's CPU time, which does not vary
+# with the machine's load) and coverage (libFuzzer's cov: edges, ft:
+# features) per target.
 # Defaults: 15 s per target (CI's smoke run), DIR=build-fuzz, configured and
 # built first if needed (clang, -DHESTIA_FUZZ=ON).
 set -uo pipefail
@@ -21,7 +23,7 @@ while [ $# -gt 0 ]; do
     --runs) runs=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -55,21 +57,27 @@ for t in "${targets[@]}"; do
   done
   echo "== $name: ${seconds} s from $(ls "$corpus" | wc -l) inputs"
   start=$(date +%s%N)
-  "$bin" "$corpus" -dict="$dict" -max_total_time="$seconds" -runs="$runs" -timeout=0 -rss_limit_mb=2048 \
-    -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 >"$log" 2>&1
+  # The CPU time too (bash's time: user + system of the fuzzer and its
+  # threads): on a shared machine the wall-clock rate varies with the load,
+  # executions per CPU second compare across runs.
+  TIMEFORMAT='%U %S'
+  { time "$bin" "$corpus" -dict="$dict" -max_total_time="$seconds" -runs="$runs" -timeout=0 -rss_limit_mb=2048 \
+      -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 >"$log" 2>&1 ; } 2>"$log.cpu"
   rc=$?
   took_ns=$(( $(date +%s%N) - start ))
+  cpu_ms=$(awk '{ printf "%d", ($1 + $2) * 1000 }' "$log.cpu")
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+' "$log" | tail -1)
   rate=$(( ${execs:-0} * 1000000000 / (took_ns > 0 ? took_ns : 1) ))
+  cpu_rate=$(( ${execs:-0} * 1000 / (${cpu_ms:-0} > 0 ? ${cpu_ms:-0} : 1) ))
   if [ $rc -ne 0 ]; then
     status=1
     echo "   FOUND something (exit $rc): $log; the input is in $findings/"
     grep -E "ERROR: |SUMMARY: |broken promise" "$log" | head -5 | sed 's/^/   /'
   fi
-  summary+=("$(printf '%-11s %10s %8s/s  %-22s  %s' "$name" "${execs:-?}" "$rate" "${cov:-?}" "$([ $rc -eq 0 ] && echo ok || echo FOUND)")")
+  summary+=("$(printf '%-11s %10s %8s/s %8s/s  %-22s  %s' "$name" "${execs:-?}" "$rate" "$cpu_rate" "${cov:-?}" "$([ $rc -eq 0 ] && echo ok || echo FOUND)")")
 done
 echo
-printf '%-11s %10s %10s  %-22s  %s\n' target executions rate coverage result
+printf '%-11s %10s %10s %10s  %-22s  %s\n' target executions rate 'per CPU s' coverage result
 printf '%s\n' "${summary[@]}"
 exit $status

@@ -113,13 +113,16 @@ start_worker(Goal, Inferences, Stack, worker(Id, In, Out)) :-
 % The worker: each solution is sent as sol(Goal, Det), Det bound to
 % `true` when it was the last; the caller answers `next` (backtrack) or
 % `stop`. The end is `done` or error(E).
+% Its last act is `ended` (not after an abort): from then on a join
+% waits only for the thread to exit.
 worker(Goal, Inferences, In, Out) :-
     catch(setup_call_cleanup(
               silence_streams(Streams),
               worker_solutions(Goal, Inferences, In, Out),
               close_streams(Streams)),
           E,
-          catch(thread_send_message(Out, error(E)), _, true)).
+          catch(thread_send_message(Out, error(E)), _, true)),
+    catch(thread_send_message(Out, ended), _, true).
 
 % A goal's output would mix with the host's (and break its JSON), and
 % its reads would take the host's input: in the worker, current and user
@@ -258,14 +261,17 @@ await_end_(Id, Deadline) :-
     ;   fail
     ).
 
+% A worker that answers `stop` with `ended` (within 0.1 s) is joined
+% at once: waiting for `ended` instead of polling the thread's status
+% (1 ms sleeps) saves a millisecond or more on every limited goal.
 stop_worker(W) :-
-    W = worker(Id, In, _),
+    W = worker(Id, In, Out),
     (   worker_ended(Id)
-    ->  true
+    ->  release_worker(W)
     ;   catch(thread_send_message(In, stop), _, true),
-        ignore(await_end(Id, 0.1))
-    ),
-    (   worker_ended(Id)
+        thread_get_message(Out, ended, [timeout(0.1)])
+    ->  release_worker(W)
+    ;   worker_ended(Id)
     ->  release_worker(W)
     ;   thread_create(reap(W), _, [detached(true)])
     ).

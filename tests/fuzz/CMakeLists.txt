@@ -9,6 +9,8 @@ set(HESTIA_FUZZ_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 add_library(hestia_fuzz_support STATIC fuzz_support.cpp)
 target_link_libraries(hestia_fuzz_support PUBLIC hestia::kb PRIVATE hestia_warnings)
 target_include_directories(hestia_fuzz_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Where kb_watch.pl is read from (fuzz_engine()).
+target_compile_definitions(hestia_fuzz_support PRIVATE HESTIA_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 if(HESTIA_FUZZ)
   add_custom_target(hestia_fuzz)
@@ -61,4 +63,7 @@ hestia_fuzz_target(pcd DICT pcd.dict LIBS hestia::perception::scene hestia::navi
 hestia_fuzz_target(map DICT map.dict LIBS hestia::navigation SEEDS ${HESTIA_FUZZ_DIR}/seeds/map)
 hestia_fuzz_target(perception_json DICT json.dict LIBS hestia::perception::scene SEEDS ${HESTIA_FUZZ_DIR}/seeds/perception_json)
 hestia_fuzz_target(image DICT image.dict LIBS hestia::perception_people SEEDS ${HESTIA_FUZZ_DIR}/seeds/image)
+# hestia serve's request handling (controller/app/serve), through the real
+# server on a loopback port inside the fuzzing process.
+hestia_fuzz_target(http DICT http.dict LIBS hestia_app_heavy_cli hestia_app SEEDS ${HESTIA_FUZZ_DIR}/seeds/http)
 file(COPY_FILE ${PROJECT_BINARY_DIR}/fuzz-targets.txt.new ${PROJECT_BINARY_DIR}/fuzz-targets.txt ONLY_IF_DIFFERENT)

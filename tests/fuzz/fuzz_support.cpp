@@ -56,13 +56,42 @@ const std::filesystem::path& ScratchFile::write(std::string_view text) const {
   return write(reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
 }
 
+namespace {
+// The check every Prolog target relies on, checked once per process (so
+// every fuzz.replay.* run fails if it stops seeing a change): a fact added
+// is seen, the same fact removed again is not a change.
+void self_check(kb::Engine& e) {
+  KbSnapshot s = kb_snapshot(e);
+  e.assertz("doors:state(fuzz_self_check, open)");
+  const bool seen = !kb_unchanged(e, s);
+  e.retract("doors:state(fuzz_self_check, open)");
+  if (!seen || !kb_unchanged(e, s) || !kb_unchanged(e, s)) {
+    std::cerr << "hestia fuzz: the knowledge-base check (kb_unchanged) does not work: "
+              << (seen ? "an undone change is reported" : "an added fact is not seen") << "\n";
+    std::abort();
+  }
+}
+}  // namespace
+
 kb::Engine& fuzz_engine() {
   static kb::Engine& e = [] () -> kb::Engine& {
     kb::Engine& engine = kb::Engine::instance();
     engine.load_facts({kb::Engine::default_house()});
+    watch_kb(engine);
     return engine;
   }();
   return e;
+}
+
+void watch_kb(kb::Engine& e) {
+  e.consult(std::filesystem::path(HESTIA_FUZZ_DIR) / "kb_watch.pl");
+  e.holds("fuzz_kb_watch:watch_dynamic");
+  self_check(e);
+}
+
+double& hang_limit_s() {
+  static double limit = 1.0;
+  return limit;
 }
 
 std::string kb_fingerprint(kb::Engine& e) {
@@ -74,7 +103,24 @@ std::string kb_fingerprint(kb::Engine& e) {
   out += "|";
   for (const auto& d : api::door_states(e)) out += d.door + "=" + d.state + ",";
   out += "|" + api::robot_state_snapshot(e).to_prolog();
+  out += "|" + e.first("fuzz_kb_watch:kb_clauses_hash(H)")->get<std::string>("H");
   return out;
+}
+
+namespace {
+std::int64_t kb_generation(kb::Engine& e) {
+  return e.first("fuzz_kb_watch:kb_generation(G)")->get<std::int64_t>("G");
+}
+}  // namespace
+
+KbSnapshot kb_snapshot(kb::Engine& e) { return {kb_generation(e), kb_fingerprint(e)}; }
+
+bool kb_unchanged(kb::Engine& e, KbSnapshot& s) {
+  const std::int64_t now = kb_generation(e);
+  if (now == s.generation) return true;
+  if (kb_fingerprint(e) != s.content) return false;
+  s.generation = now;
+  return true;
 }
 
 void broken_promise(const std::string& what) {

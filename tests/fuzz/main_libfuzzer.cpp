@@ -5,7 +5,7 @@
 // code into a Prolog exception, or a crash when it lands in malloc (seen in
 // the first runs). scripts/fuzz.sh runs with -timeout=0 and this watchdog
 // thread aborts when one input has used more than HESTIA_FUZZ_HANG_S
-// seconds (default 1) of the process's CPU time, or 20 times that in wall
+// seconds (default 1, or what the target set: hang_limit_s()) of the process's CPU time, or 20 times that in wall
 // time (an input that blocks); libFuzzer's SIGABRT handler then saves the
 // input. CPU time, because on a shared machine (CI, helpers building) wall
 // time per input varies tenfold with the load.
@@ -64,7 +64,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   hestia_fuzz_one(nullptr, 0);
   for (std::size_t i = 0; i < sizeof fatal / sizeof fatal[0]; ++i) sigaction(fatal[i], &before[i], nullptr);
   const char* env = std::getenv("HESTIA_FUZZ_HANG_S");
-  const double limit = env && *env ? std::atof(env) : 1.0;
+  const double limit = env && *env ? std::atof(env) : hestia::fuzz::hang_limit_s();
   std::thread(watchdog, limit > 0 ? limit : 1.0).detach();
   return 0;
 }

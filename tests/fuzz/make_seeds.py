@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes the generated seed inputs of tests/fuzz/seeds (PCD, map, image,
-goal, perception JSON). Run it again after changing it; the files are committed so that a
+goal, perception JSON, HTTP requests). Run it again after changing it; the files are committed so that a
 fuzz run needs nothing but the tree. Facts files, task scripts and house
 tests need no generated seeds: their targets start from the project's own
 test data (tests/fuzz/CMakeLists.txt names the folders)."""
@@ -110,7 +110,75 @@ def perception_json_seeds():
     put("perception_json/frames_optical.bin", b'\x03{"cloud": "a.pcd", "pose": [0, 0, 0, -1.5708, 0, -1.5708], "labels": {"cup": 1}}')
 
 
+def http_request(method, path, token=None, body=None, extra=""):
+    head = f"{method} {path} HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+    if token:
+        head += f"Authorization: Bearer TOKEN_{token.upper()}\r\n"
+    head += extra
+    if body is not None:
+        head += f"Content-Type: application/json\r\nContent-Length: {len(body.encode())}\r\n"
+    return head + "\r\n" + (body or "")
+
+
+def http_seeds():
+    """The requests of tests/controller/serve_e2e_test.cpp, good and bad, for
+    target_http.cpp (which replaces TOKEN_VIEWER, TOKEN_ROBOT and
+    TOKEN_CARETAKER with its real tokens)."""
+    hazard = '{"id":"box_1","kind":"obstacle","room":"corridor","shape":"circle","center":[3,0],"radius":0.2}'
+    box = ('{"id":"bag_1","kind":"obstacle","room":"corridor","shape":"box","center":[3.0,0.2,0.3],'
+           '"size":[0.5,0.4,0.6],"yaw":0.5,"confidence":0.8,"source":"camera"}')
+    requests = [
+        ("GET", "/api/v1/health", None, None),
+        ("GET", "/api/v1/openapi.json", None, None),
+        ("GET", "/api/v1/route?from=kitchen&to=bedroom", "viewer", None),
+        ("GET", "/api/v1/route?from=kitchn&to=bedroom", "viewer", None),
+        ("GET", "/api/v1/route?from=kitchen&to=bedroom&closed=door_one&unknown_doors=forbid&avoid=corridor", "viewer", None),
+        ("GET", "/api/v1/route?from=kitchen", "viewer", None),
+        ("GET", "/api/v1/waypoints?from=kitchen&to=bedroom", "viewer", None),
+        ("GET", "/api/v1/doors", "viewer", None),
+        ("GET", "/api/v1/doors", None, None),
+        ("GET", "/api/v1/state", "viewer", None),
+        ("GET", "/api/v1/hazards", "robot", None),
+        ("GET", "/api/v1/people", "caretaker", None),
+        ("GET", "/api/v1/people", "viewer", None),
+        ("GET", "/api/v1/tasks?now=2026-12-13T09:00:00Z", "viewer", None),
+        ("GET", "/api/v1/log?since=2h&limit=5", "viewer", None),
+        ("GET", "/api/v1/log?since=yesterday", "viewer", None),
+        ("GET", "/api/v1/events", "viewer", None),
+        ("GET", "/api/v1/nowhere", "viewer", None),
+        ("DELETE", "/api/v1/doors", "caretaker", None),
+        ("PUT", "/api/v1/doors/door_four", "robot", '{"state": "closed", "source": "camera"}'),
+        ("PUT", "/api/v1/doors/door_one", "viewer", '{"state":"unknown"}'),
+        ("PUT", "/api/v1/doors/door_one", "robot", '{"state": 1e400}'),
+        ("PUT", "/api/v1/doors/door_one", "robot", '{"state": "ajar"}'),
+        ("PUT", "/api/v1/doors/no_such_door", "robot", '{"state": "open"}'),
+        ("PUT", "/api/v1/doors/door_one", "robot", '{"state":'),
+        ("POST", "/api/v1/hazards", "robot", hazard),
+        ("POST", "/api/v1/hazards", "robot", box),
+        ("POST", "/api/v1/hazards", "robot", '{"id":"a","confidence":1.5,"kind":"obstacle","room":"corridor","shape":"circle","center":[3,0],"radius":0.2}'),
+        ("POST", "/api/v1/hazards", "robot", "[1,2]"),
+        ("DELETE", "/api/v1/hazards/box_1", "caretaker", None),
+        ("DELETE", "/api/v1/hazards/nothing", "caretaker", None),
+        ("POST", "/api/v1/query", "viewer", '{"goal":"door(D)"}'),
+        ("POST", "/api/v1/query", "viewer", '{"goal":"door(D"}'),
+        ("POST", "/api/v1/query", "viewer", '{"goal":"shell(ls)"}'),
+        ("POST", "/api/v1/query", "viewer", '{"goal":"door(D)","limit":3}'),
+        ("POST", "/api/v1/facts/check", "viewer", "room(attic)."),
+        ("POST", "/api/v1/facts/check", "viewer", "room(x"),
+        ("PUT", "/api/v1/facts/thesis_house.pl", "caretaker", "room(x"),
+        ("PUT", "/api/v1/facts/../x.pl", "caretaker", "room(attic)."),
+    ]
+    for i, (method, path, token, body) in enumerate(requests):
+        put(f"http/{i:02d}.txt", http_request(method, path, token, body))
+    # Two requests on one connection; a head cut short; a body longer than it says.
+    put("http/pipelined.txt", http_request("GET", "/api/v1/doors", "viewer") + http_request("GET", "/api/v1/health"))
+    put("http/cut_short.txt", "GET /api/v1/doors HTTP/1.1\r\nAuthorization: Bearer TOK")
+    put("http/body_longer.txt", http_request("POST", "/api/v1/query", "viewer", '{"goal":"true"}').replace(
+        "Content-Length: 15", "Content-Length: 99999"))
+
+
 if __name__ == "__main__":
+    http_seeds()
     perception_json_seeds()
     pcd_seeds()
     map_seeds()

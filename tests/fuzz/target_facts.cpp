@@ -1,13 +1,20 @@
 // Fuzz target: a caretaker's facts file through the real load path
 // (Engine::load_facts: the C++ lexical pre-pass, then the Prolog reader and
 // checks). Promise checked: a file that is refused changes nothing.
+//
+// A file that loads replaces the house, and the next input starts from
+// that house, not from a reloaded default one: load_facts reads and checks
+// only the files it is given (nothing in facts.pl or house_check.pl reads
+// the house in force) and replaces every house fact, so what an input does
+// does not depend on the house before it. A reload per loaded input was
+// most of this target's time (docs/fuzzing.md, "Speed").
 #include "fuzz_support.hpp"
 
 int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
   using namespace hestia;
   kb::Engine& e = fuzz::fuzz_engine();
   static const fuzz::ScratchFile file("house.pl");
-  static const std::string before = fuzz::kb_fingerprint(e);
+  static fuzz::KbSnapshot before = fuzz::kb_snapshot(e);
   file.write(data, size);
   bool loaded = false;
   try {
@@ -16,10 +23,9 @@ int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
   } catch (const kb::FactsError&) {
   } catch (const kb::Error&) {  // e.g. a file the engine cannot read
   }
-  if (loaded) e.load_facts({kb::Engine::default_house()});  // back to the house every input starts from
-  // One fingerprint per input: it costs four queries, the larger part of an input's time.
-  if (fuzz::kb_fingerprint(e) != before)
-    fuzz::broken_promise(loaded ? "reloading the default house did not restore it"
-                                : "a refused facts file changed the knowledge base");
+  if (loaded)
+    before = fuzz::kb_snapshot(e);  // the house the next input starts from
+  else if (!fuzz::kb_unchanged(e, before))
+    fuzz::broken_promise("a refused facts file changed the knowledge base");
   return 0;
 }

@@ -9,7 +9,7 @@
 int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
   using namespace hestia;
   kb::Engine& e = fuzz::fuzz_engine();
-  static const std::string before = fuzz::kb_fingerprint(e);
+  static fuzz::KbSnapshot before = fuzz::kb_snapshot(e);
   const std::string_view goal(reinterpret_cast<const char*>(data), size);
   try {
     kb::Query q = e.query(goal, {}, kb::QueryLimits{fuzz::kGoalSeconds, fuzz::kGoalInferences, true});
@@ -17,6 +17,6 @@ int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
     }
   } catch (const kb::Error&) {
   }
-  if (fuzz::kb_fingerprint(e) != before) fuzz::broken_promise("a sandboxed goal changed the knowledge base");
+  if (!fuzz::kb_unchanged(e, before)) fuzz::broken_promise("a sandboxed goal changed the knowledge base");
   return 0;
 }

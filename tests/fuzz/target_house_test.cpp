@@ -10,7 +10,7 @@ int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
   using kb::Value;
   kb::Engine& e = fuzz::fuzz_engine();
   static const fuzz::ScratchFile file("house.plt");
-  static const std::string before = fuzz::kb_fingerprint(e);
+  static fuzz::KbSnapshot before = fuzz::kb_snapshot(e);
   static const Value limits =
       Value::compound("limits", {Value::real(fuzz::kGoalSeconds), Value::integer(fuzz::kGoalInferences)});
   file.write(data, size);
@@ -20,6 +20,6 @@ int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
     }
   } catch (const kb::Error&) {
   }
-  if (fuzz::kb_fingerprint(e) != before) fuzz::broken_promise("running house tests changed the knowledge base");
+  if (!fuzz::kb_unchanged(e, before)) fuzz::broken_promise("running house tests changed the knowledge base");
   return 0;
 }

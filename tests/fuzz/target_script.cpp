@@ -8,12 +8,12 @@ int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
   using namespace hestia;
   kb::Engine& e = fuzz::fuzz_engine();
   static const fuzz::ScratchFile file("script.pl");
-  static const std::string before = fuzz::kb_fingerprint(e);
+  static fuzz::KbSnapshot before = fuzz::kb_snapshot(e);
   file.write(data, size);
   try {
     (void)kb::api::read_script(e, file.path().string());
   } catch (const kb::Error&) {
   }
-  if (fuzz::kb_fingerprint(e) != before) fuzz::broken_promise("reading a task script changed the knowledge base");
+  if (!fuzz::kb_unchanged(e, before)) fuzz::broken_promise("reading a task script changed the knowledge base");
   return 0;
 }

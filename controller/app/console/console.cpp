@@ -550,7 +550,7 @@ struct Session::Impl {
     return s;
   }
 
-  void run_goal(std::string text, const std::function<bool()>& want_more, Interrupter* intr) {
+  void run_goal(std::string text, const std::function<bool()>& ask_more, Interrupter* intr) {
     text = trim(text);
     if (!text.empty() && text.back() == '.') text.pop_back();
     if (text.size() > kMaxGoalText) {
@@ -572,13 +572,13 @@ struct Session::Impl {
         json obj = json::object();
         for (const auto& [name, value] : cur->bindings()) obj[name] = to_json(value);
         answers.push_back(std::move(obj));
-        if (want_more) {  // interactive: ask before computing the next one
+        if (ask_more) {  // interactive: ask before computing the next one
           if (cur->last()) {  // known without asking for the next (as swipl's toplevel)
             out << answer_text(*cur) << ".\n";
             break;
           }
           out << answer_text(*cur) << " " << std::flush;
-          if (!want_more()) {
+          if (!ask_more()) {
             out << ".\n";
             break;
           }
