@@ -39,6 +39,13 @@ void check_header(const std::filesystem::path& pcd) {
     if (key.empty() || key[0] == '#') continue;
     if (key == "FIELDS") {
       for (std::string f; words >> f;) x = x || f == "x", y = y || f == "y", z = z || f == "z";
+    } else if (key == "COUNT") {
+      // PCL 1.13 drops a field whose COUNT is 0 but not its SIZE and TYPE,
+      // and then reads the others misaligned (found by the fuzz target pcd:
+      // a 100 TB allocation inside PCDReader::read under ASan).
+      for (std::string c; words >> c;)
+        if (c.empty() || c.size() > 9 || c.find_first_not_of("0123456789") != std::string::npos || std::stoul(c) == 0)
+          throw MapError(pcd, "line " + std::to_string(lineno) + ": COUNT '" + c + "' is not a whole number of 1 or more");
     } else if (key == "DATA") {
       std::string kind;
       words >> kind;

@@ -84,6 +84,9 @@ void check_header(const std::filesystem::path& file) {
     } else if (key == "COUNT") {
       counts = words.size();
       for (auto& x : words) count_v.push_back(number(x));
+      // PCL drops a field with COUNT 0 and misreads the others (fuzz target pcd).
+      for (auto c : count_v)
+        if (c == 0) bad(file, n, "a COUNT of 0");
     } else if (key == "WIDTH") {
       width = number(words.empty() ? "" : words[0]);
       have_width = true;
