@@ -15,6 +15,8 @@
 #include <cstdio>
 #include <map>
 #include <numeric>
+#include <tuple>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <string>
 #include <utility>
@@ -70,34 +72,70 @@ std::vector<int> people(int first, int last) {
 
 struct Figures {
   double known_mean = 0, known_min = 100, stranger_mean = 0, stranger_min = 100;
-  int known_wrong = 0;  // named as another household member, over all draws
+  int known_wrong = 0;     // named as another household member, over all draws
+  int known_rejected = 0;  // household images called strangers, over all draws
+};
+
+// The enrolment images with, when `jitter` > 0, six shifted or scaled
+// copies of each (+-jitter of the crop's width or height, x 1 +- jitter):
+// the framing a face detector's box varies by (docs/people.md, "Faces in
+// whole frames"). Used only by the jitter measurement below.
+std::vector<pp::Feature> with_jitter(int s, int i, double jitter) {
+  static const pp::LbpExtractor ex;
+  std::vector<pp::Feature> out{feature(s, i)};
+  if (jitter <= 0) return out;
+  const cv::Mat g = pp::to_gray(pp::read_image(orl_image(s, i)));
+  for (auto [dx, dy, z] : std::vector<std::tuple<double, double, double>>{
+           {jitter, 0, 1}, {-jitter, 0, 1}, {0, jitter, 1}, {0, -jitter, 1}, {0, 0, 1 + jitter}, {0, 0, 1 - jitter}}) {
+    cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(g.cols / 2.0f, g.rows / 2.0f), 0, z), w;
+    m.at<double>(0, 2) += dx * g.cols;
+    m.at<double>(1, 2) += dy * g.rows;
+    cv::warpAffine(g, w, m, g.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    out.push_back(ex.extract(pp::aligned_crop(w, pp::Target::Face)));
+  }
+  return out;
+}
+
+struct Jitter {
+  double enrol = 0;     // jitter of the household's enrolment images
+  bool cohort = false;  // the cohort's images jittered the same way
 };
 
 // Enrols each draw's household (images 1-5), gives the recogniser its
 // cohort (all 10 images of each cohort person), identifies the household's
 // images 6-10 and every image of the strangers.
-Figures run(const char* what, const std::vector<Draw>& ds, pp::RecognizerOptions o) {
+// `per_draw`: print each draw's confusion (named, rejected, wrong).
+Figures run(const char* what, const std::vector<Draw>& ds, pp::RecognizerOptions o, Jitter jitter = {},
+            bool per_draw = false) {
   Figures f;
   for (const Draw& d : ds) {
     pp::Recognizer r(o);
     std::map<std::string, std::vector<pp::Feature>> cohort;
     for (int s : d.cohort)
-      for (int i = 1; i <= 10; ++i) cohort[orl_name(s)].push_back(feature(s, i));
+      for (int i = 1; i <= 10; ++i) {
+        const auto fs = with_jitter(s, i, jitter.cohort ? jitter.enrol : 0);
+        cohort[orl_name(s)].insert(cohort[orl_name(s)].end(), fs.begin(), fs.end());
+      }
     r.set_cohort(cohort);
     for (int s : d.household) {
       std::vector<pp::Feature> train;
-      for (int i = 1; i <= 5; ++i) train.push_back(feature(s, i));
-
+      for (int i = 1; i <= 5; ++i) {
+        const auto fs = with_jitter(s, i, jitter.enrol);
+        train.insert(train.end(), fs.begin(), fs.end());
+      }
       r.add(orl_name(s), train);
     }
-    int known = 0, total = 0, rejected = 0, strangers = 0;
+    int known = 0, total = 0, rejected = 0, strangers = 0, known_rejected = 0, wrong = 0;
     for (int s : d.household)
       for (int i = 6; i <= 10; ++i) {
         const pp::Identity id = r.identify(feature(s, i));
         ++total;
         known += id.known && *id.person == orl_name(s);
-        f.known_wrong += id.known && *id.person != orl_name(s);
+        wrong += id.known && *id.person != orl_name(s);
+        known_rejected += !id.known;
       }
+    f.known_wrong += wrong;
+    f.known_rejected += known_rejected;
     for (int s : d.strangers)
       for (int i = 1; i <= 10; ++i) {
         const pp::Identity id = r.identify(feature(s, i));
@@ -106,16 +144,23 @@ Figures run(const char* what, const std::vector<Draw>& ds, pp::RecognizerOptions
         EXPECT_TRUE(id.warning.empty()) << id.warning;
       }
     const double k = 100.0 * known / total, u = 100.0 * rejected / strangers;
+    if (per_draw) {
+      std::string who;
+      for (int s : d.household) who += (who.empty() ? "" : " ") + orl_name(s);
+      std::printf("  draw (%s): %d of %d named, %d rejected, %d wrong; strangers %d of %d rejected\n", who.c_str(), known,
+                  total, known_rejected, wrong, rejected, strangers);
+    }
     f.known_mean += k / static_cast<double>(ds.size());
     f.stranger_mean += u / static_cast<double>(ds.size());
     f.known_min = std::min(f.known_min, k);
     f.stranger_min = std::min(f.stranger_min, u);
   }
   std::printf("%s, %s, %s rule, %s norm, cohort_far %.2f, %zu people enrolled, %zu in the cohort, %zu draws: household "
-              "named %.1f %% (worst %.1f %%, %d wrong in all), strangers rejected %.1f %% (worst %.1f %%)\n",
+              "named %.1f %% (worst %.1f %%, %d rejected and %d wrong in all), strangers rejected %.1f %% (worst %.1f %%)%s\n",
               what, pp::to_string(o.c1), pp::to_string(o.rule), pp::to_string(o.cohort_norm), o.cohort_far, ds.front().household.size(),
-              ds.front().cohort.size(), ds.size(), f.known_mean, f.known_min, f.known_wrong, f.stranger_mean,
-              f.stranger_min);
+              ds.front().cohort.size(), ds.size(), f.known_mean, f.known_min, f.known_rejected, f.known_wrong, f.stranger_mean,
+              f.stranger_min,
+              jitter.enrol > 0 ? (jitter.cohort ? ", enrolment and cohort jittered" : ", enrolment jittered") : "");
   return f;
 }
 
@@ -169,7 +214,7 @@ struct Targets {
 
 void expect_households(int household, const Targets& t) {
   const auto ds = draws(people(1, 20), household, 10, kDraws, 200u + static_cast<unsigned>(household));
-  const Figures f = run("test", ds, pp::RecognizerOptions{});
+  const Figures f = run("test", ds, pp::RecognizerOptions{}, {}, true);
   EXPECT_GE(f.known_mean, t.known_mean);
   EXPECT_GE(f.stranger_mean, t.stranger_mean);
   EXPECT_GE(f.known_min, t.known_min);
@@ -252,6 +297,30 @@ TEST(HouseholdProtocol, FifteenPeopleWithASmallCohort) {
   EXPECT_EQ(wrong, 0);
   EXPECT_GE(known_mean, 88.0);
   EXPECT_GE(stranger_mean, 85.0);
+}
+
+}  // namespace
+
+
+namespace {
+
+// Enrolment images jittered as a face detector's box is (issue #18: the
+// crops of whole frames are shifted and scaled by a few per cent from the
+// enrolled photo's framing), on the development draws only. Measured, not
+// adopted: docs/people.md ("Households: why naming stalls").
+TEST(HouseholdProtocol, EnrolmentJitterOnTheDevelopmentDraws) {
+  HESTIA_REQUIRE_ORL();
+  for (int h : {1, 2, 3}) {
+    const auto ds = draws(people(1, 10), h, 5, kDraws, 100u + static_cast<unsigned>(h));
+    const Figures none = run("development", ds, pp::RecognizerOptions{});
+    for (double j : {0.03, 0.05})
+      for (bool c : {false, true}) run("development", ds, pp::RecognizerOptions{}, {j, c});
+    const Figures both = run("development", ds, pp::RecognizerOptions{}, {0.05, true});
+    // Measured: +-5 % jitter on both sides named 100 / 98 / 96 % and
+    // rejected 92.2 / 98.7 / 98.0 % (without: 98 / 98 / 95.3 and 91.5 /
+    // 96.3 / 96.0 %).
+    EXPECT_GE(both.known_mean + both.stranger_mean, none.known_mean + none.stranger_mean) << h;
+  }
 }
 
 }  // namespace
