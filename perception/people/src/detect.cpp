@@ -183,7 +183,7 @@ cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t, const FaceFra
   cv::Rect face = cv::Rect(box.x, box.y, box.w, box.h) & bounds;
   if (face.area() == 0) throw PeopleError("the box lies outside the image");
   // Level the eyes when both are found in the upper half of the face.
-  if (cv::CascadeClassifier* eyes = eye_cascade()) {
+  if (cv::CascadeClassifier* eyes = framing.level_eyes ? eye_cascade() : nullptr) {
     cv::Mat upper = gray(cv::Rect(face.x, face.y, face.width, face.height / 2));
     std::vector<cv::Rect> es;
     const int min_eye = std::max(8, face.width / 8);

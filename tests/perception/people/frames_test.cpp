@@ -24,6 +24,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -279,6 +280,192 @@ TEST(Frames, BodyDetectorOnFramesWithoutBodies) {
   // Measured 2026-12-17: 5 of 42 (12 %).
   EXPECT_EQ(frames, 42);
   EXPECT_LE(with_body, 8);
+}
+
+}  // namespace
+
+namespace {
+
+double distance(const pp::Feature& a, const pp::Feature& b) {
+  double d = 0;
+  for (std::size_t j = 0; j < a.size(); ++j) d += (a[j] - b[j]) * (a[j] - b[j]);
+  return std::sqrt(d);
+}
+
+// A gray image shifted by (dx, dy) of its size and scaled by z about its
+// centre, the border replicated: the jitter of a detector's box.
+cv::Mat jitter(const cv::Mat& g, double dx, double dy, double z) {
+  cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(g.cols / 2.0f, g.rows / 2.0f), 0, z), out;
+  m.at<double>(0, 2) += dx * g.cols;
+  m.at<double>(1, 2) += dy * g.rows;
+  cv::warpAffine(g, out, m, g.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  return out;
+}
+
+// Issue #18, part 2, on s01-s10 only (the development people): where the
+// gap between whole frames and --aligned comes from, and what was tried.
+// (1) The face detector on the ORL crops themselves gives the mean box in
+// an ORL crop, hence the framing that would reproduce the enrolled crop;
+// (2) how far LBP features move under resampling and a 3 % shift; (3) the
+// development draws (household 1 or 3 of s01-s10, cohort 5 of the others,
+// the rest strangers) identified on frames with each variant. Prints the
+// figures of docs/people.md ("Why identification after detection fails").
+TEST(Frames, WhereTheGapComesFromOnTheDevelopmentPeople) {
+  if (!data_present()) GTEST_SKIP() << "ORL faces, the PCL clouds or opencv-data absent";
+  const pp::LbpExtractor ex;
+  const pp::FaceDetector det;
+  // (1) The detector on the ORL crops, at 1, 2 and 3 times their size.
+  double cx = 0, cy = 0, bw = 0, bh = 0;
+  int found = 0, tried = 0;
+  for (int s = 1; s <= 10; ++s)
+    for (int i = 1; i <= 10; ++i) {
+      const cv::Mat g = pp::to_gray(pp::read_image(orl_image(s, i)));
+      for (double scale : {1.0, 2.0, 3.0}) {
+        cv::Mat up;
+        cv::resize(g, up, cv::Size(), scale, scale, cv::INTER_LINEAR);
+        ++tried;
+        const auto boxes = det.detect(up, 20);
+        if (boxes.empty()) continue;
+        const pp::Box& b = boxes.front();
+        cx += (b.x + b.w / 2.0) / up.cols;
+        cy += (b.y + b.h / 2.0) / up.rows;
+        bw += static_cast<double>(b.w) / up.cols;
+        bh += static_cast<double>(b.h) / up.rows;
+        ++found;
+      }
+    }
+  cx /= found, cy /= found, bw /= found, bh /= found;
+  // The ORL crop around that box: 1 / bw box widths wide, 112 / (92 bw) tall,
+  // its centre (0.5 - cy) of the crop's height from the box's centre.
+  const pp::FaceFraming learned{1.0 / bw, 112.0 / (92.0 * bw), (0.5 - cy) / bh};
+  std::printf("detector on the ORL crops: %d of %d found; box centre (%.3f, %.3f), size %.3f x %.3f of the crop; "
+              "the crop is %.3f x %.3f box widths, centred %.3f box heights down\n",
+              found, tried, cx, cy, bw, bh, learned.width, learned.height, learned.down);
+  EXPECT_GE(found, tried * 8 / 10);
+  // (2) Sensitivity of the features.
+  for (double w : {40.0, 80.0, 120.0}) {
+    double resampled = 0, shifted = 0;
+    for (int s = 1; s <= 10; ++s)
+      for (int i = 1; i <= 10; ++i) {
+        const cv::Mat g = pp::to_gray(pp::read_image(orl_image(s, i)));
+        cv::Mat up;
+        cv::resize(g, up, cv::Size(), w / (kFaceShare * 92), w / (kFaceShare * 92), cv::INTER_LINEAR);
+        const auto a = ex.extract(pp::aligned_crop(g, pp::Target::Face));
+        resampled += distance(a, ex.extract(pp::aligned_crop(up, pp::Target::Face))) / 100;
+        shifted += distance(a, ex.extract(pp::aligned_crop(jitter(up, 0.03, 0.03, 1.0), pp::Target::Face))) / 100;
+      }
+    std::printf("an ORL crop scaled to a %.0f px face and back: mean distance %.3f to itself; shifted 3 %% right and "
+                "down: %.3f\n", w, resampled, shifted);
+  }
+  // (3) The development draws on frames.
+  struct Seen {
+    Frame f;
+    std::vector<pp::Box> boxes;
+    int on = -1;  // the box on the face
+  };
+  std::map<std::pair<int, int>, Seen> seen;
+  for (int s = 1; s <= 10; ++s)
+    for (int i = 1; i <= 10; ++i) {
+      Seen x{compose(s, i), {}, -1};
+      x.boxes = det.detect(x.f.image);
+      for (std::size_t k = 0; k < x.boxes.size() && x.on < 0; ++k) {
+        const pp::Box& b = x.boxes[k];
+        if (x.f.crop.contains(cv::Point(b.x + b.w / 2, b.y + b.h / 2)) && b.w >= x.f.face_width / 2 &&
+            b.w <= x.f.face_width * 2)
+          x.on = static_cast<int>(k);
+      }
+      seen[{s, i}] = std::move(x);
+    }
+  struct Variant {
+    const char* what;
+    pp::FaceFraming framing;
+    double jitter = 0;  // enrolment and cohort images jittered by +-this
+    bool cut = false;   // the aligned crops cut to the same framing around the mean box
+  };
+  const std::vector<Variant> variants{
+      {"framing chosen before (1.0 x 1.22, 8 % up)", {}},
+      {"framing of issue #8 (1.1 x 1.34, 8 % down)", {1.1, 1.34, 0.08}},
+      {"framing learned from the detector on ORL crops", learned},
+      {"framing 0.9 x 1.1, 8 % up", {0.9, 1.1, -0.08}},
+      {"framing chosen before, eyes not levelled", {1.0, 1.22, -0.08, false}},
+      {"framing chosen before, enrolment and cohort jittered +-5 %", {}, 0.05},
+      {"inner face (0.8 x 1.0) on frames and aligned crops alike", {0.8, 1.0, 0.0}, 0, true},
+  };
+  double first_named = 0;
+  for (const Variant& v : variants) {
+    std::map<std::pair<int, int>, std::vector<pp::Feature>> photo, frame;  // photo[0]: the aligned crop
+    for (auto& [k, x] : seen) {
+      const cv::Mat g = pp::to_gray(pp::read_image(orl_image(k.first, k.second)));
+      cv::Mat crop = g;
+      if (v.cut) {
+        const double b = bw * g.cols, w = v.framing.width * b, h = v.framing.height * b;
+        const cv::Rect r = cv::Rect(static_cast<int>(std::lround(cx * g.cols - w / 2)),
+                                    static_cast<int>(std::lround(cy * g.rows + v.framing.down * b - h / 2)),
+                                    static_cast<int>(std::lround(w)), static_cast<int>(std::lround(h))) &
+                           cv::Rect(0, 0, g.cols, g.rows);
+        crop = g(r);
+      }
+      photo[k].push_back(ex.extract(pp::aligned_crop(crop, pp::Target::Face)));
+      if (v.jitter > 0)
+        for (auto [dx, dy, z] : std::vector<std::tuple<double, double, double>>{
+                 {v.jitter, 0, 1}, {-v.jitter, 0, 1}, {0, v.jitter, 1}, {0, -v.jitter, 1}, {0, 0, 1 + v.jitter}, {0, 0, 1 - v.jitter}})
+          photo[k].push_back(ex.extract(pp::aligned_crop(jitter(crop, dx, dy, z), pp::Target::Face)));
+      for (const pp::Box& b : x.boxes) frame[k].push_back(ex.extract(pp::align_crop(x.f.image, b, pp::Target::Face, v.framing)));
+    }
+    for (int h : {1, 3}) {
+      std::vector<int> pool(10);
+      std::iota(pool.begin(), pool.end(), 1);
+      std::mt19937 rng(100u + static_cast<unsigned>(h));  // household_test.cpp's development draws
+      double named = 0, named_aligned = 0, rejected = 0, distance_sum = 0;
+      int distances = 0;
+      for (int d = 0; d < 10; ++d) {
+        std::shuffle(pool.begin(), pool.end(), rng);
+        pp::Recognizer r;
+        std::map<std::string, std::vector<pp::Feature>> cohort;
+        for (int q = h; q < h + 5; ++q)
+          for (int i = 1; i <= 10; ++i) {
+            const auto& fs = photo[{pool[q], i}];
+            cohort[orl_name(pool[q])].insert(cohort[orl_name(pool[q])].end(), fs.begin(), fs.end());
+          }
+        r.set_cohort(cohort);
+        for (int q = 0; q < h; ++q) {
+          std::vector<pp::Feature> t;
+          for (int i = 1; i <= 5; ++i) t.insert(t.end(), photo[{pool[q], i}].begin(), photo[{pool[q], i}].end());
+          r.add(orl_name(pool[q]), t);
+        }
+        int k = 0, ka = 0, total = 0, u = 0, strangers = 0;
+        for (int q = 0; q < h; ++q)
+          for (int i = 6; i <= 10; ++i) {
+            ++total;
+            const auto ida = r.identify(photo[{pool[q], i}][0]);
+            ka += ida.known && *ida.person == orl_name(pool[q]);
+            const Seen& x = seen[{pool[q], i}];
+            if (x.on < 0) continue;
+            const pp::Feature& f = frame[{pool[q], i}][static_cast<std::size_t>(x.on)];
+            distance_sum += distance(f, photo[{pool[q], i}][0]);
+            ++distances;
+            const auto id = r.identify(f);
+            k += id.known && *id.person == orl_name(pool[q]);
+          }
+        for (int q = h + 5; q < 10; ++q)
+          for (int i = 1; i <= 10; ++i) {
+            ++strangers;
+            bool any = false;
+            for (const auto& f : frame[{pool[q], i}]) any = any || r.identify(f).known;
+            u += !any;
+          }
+        named += 100.0 * k / total / 10;
+        named_aligned += 100.0 * ka / total / 10;
+        rejected += 100.0 * u / strangers / 10;
+      }
+      if (&v == &variants.front() && h == 1) first_named = named;
+      std::printf("development, %d enrolled, %s: frames named %.1f %% (--aligned %.1f %%), strangers' frames with no one "
+                  "named %.1f %%; a frame's crop is %.3f from its own photo's\n",
+                  h, v.what, named, named_aligned, rejected, distance_sum / distances);
+    }
+  }
+  // Measured 2026-12-17: 36 % named (1 person) with the framing chosen before.
+  EXPECT_GE(first_named, 30.0);
 }
 
 }  // namespace

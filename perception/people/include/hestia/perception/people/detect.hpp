@@ -91,9 +91,11 @@ cv::Mat to_gray(const cv::Mat& image);
 // `FaceFraming` says how a face box is widened: the crop is `width` x the
 // box's width wide, `height` x its width tall, centred `down` x its height
 // below the box's centre (defaults: docs/people.md says how they were
-// measured).
+// measured). `level_eyes` false: no eye detection and no rotation (measured
+// too: it changes nothing on the composited frames).
 struct FaceFraming {
   double width = 1.0, height = 1.22, down = -0.08;
+  bool level_eyes = true;
 };
 cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t, const FaceFraming& framing = {});
 // An aligned image used whole: to_gray, resized to crop_size(t), equalised.
