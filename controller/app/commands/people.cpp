@@ -62,7 +62,7 @@ void add_vision_options(CLI::App* cmd, PeopleArgs& a) {
                   "an ONNX embedding model (OpenCV DNN, CPU) instead of the built-in LBP features");
   cmd->add_option("--cascade", a.cascade,
                   "face cascade XML (default: /usr/share/opencv4/haarcascades/"
-                  "haarcascade_frontalface_default.xml from opencv-data)");
+                  "haarcascade_frontalface_alt2.xml from opencv-data)");
 }
 
 }  // namespace

@@ -98,15 +98,19 @@ cv::Mat read_image(const fs::path& file) {
 
 struct FaceDetector::Impl {
   mutable cv::CascadeClassifier cascade;
+  CascadeOptions options;
 };
 
 fs::path FaceDetector::default_cascade() {
   if (const char* e = std::getenv("HESTIA_FACE_CASCADE"); e && *e) return e;
-  return fs::path(kCascadeDir) / "haarcascade_frontalface_default.xml";
+  return fs::path(kCascadeDir) / "haarcascade_frontalface_alt2.xml";
 }
 
-FaceDetector::FaceDetector(const fs::path& cascade) : impl_(std::make_unique<Impl>()) {
+FaceDetector::FaceDetector(const fs::path& cascade, CascadeOptions options) : impl_(std::make_unique<Impl>()) {
+  if (!(options.scale_factor > 1.0) || options.min_neighbours < 0)
+    throw PeopleError("a cascade's scale factor must be above 1 and its neighbours at least 0");
   impl_->cascade = load_cascade(cascade);
+  impl_->options = options;
 }
 FaceDetector::~FaceDetector() = default;
 FaceDetector::FaceDetector(FaceDetector&&) noexcept = default;
@@ -117,7 +121,8 @@ std::vector<Box> FaceDetector::detect(const cv::Mat& image, int min_size) const 
   cv::Mat eq;
   cv::equalizeHist(gray, eq);
   std::vector<cv::Rect> found;
-  impl_->cascade.detectMultiScale(eq, found, 1.1, 4, 0, cv::Size(min_size, min_size));
+  impl_->cascade.detectMultiScale(eq, found, impl_->options.scale_factor, impl_->options.min_neighbours, 0,
+                                  cv::Size(min_size, min_size));
   std::sort(found.begin(), found.end(), [](const cv::Rect& a, const cv::Rect& b) {
     return a.area() != b.area() ? a.area() > b.area() : (a.y != b.y ? a.y < b.y : a.x < b.x);
   });

@@ -469,3 +469,85 @@ TEST(Frames, WhereTheGapComesFromOnTheDevelopmentPeople) {
 }
 
 }  // namespace
+
+namespace {
+
+// Cascade and its parameters, on s01-s10's frames and the development draws
+// (docs/people.md, "Cascade parameters"): detection, false boxes, and
+// identification after detection. 1.05 scale steps were measured too
+// (they double the time and change nothing that matters; docs/people.md).
+TEST(Frames, CascadeSweepOnTheDevelopmentPeople) {
+  if (!data_present()) GTEST_SKIP() << "ORL faces, the PCL clouds or opencv-data absent";
+  const pp::LbpExtractor ex;
+  std::map<std::pair<int, int>, pp::Feature> photo;
+  std::map<std::pair<int, int>, Frame> frames;
+  for (int s = 1; s <= 10; ++s)
+    for (int i = 1; i <= 10; ++i) {
+      photo[{s, i}] = ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face));
+      frames[{s, i}] = compose(s, i);
+    }
+  struct C { const char* cascade; pp::CascadeOptions o; };
+  const std::string dir = "/usr/share/opencv4/haarcascades/";
+  std::map<std::string, int> found_by;
+  for (const C& c : std::vector<C>{{"haarcascade_frontalface_default.xml", {1.1, 4}},
+                                   {"haarcascade_frontalface_default.xml", {1.1, 8}},
+                                   {"haarcascade_frontalface_alt2.xml", {1.1, 4}}}) {
+    const pp::FaceDetector det(dir + c.cascade, c.o);
+    std::map<std::pair<int, int>, Detected> seen;
+    int found = 0, falses = 0;
+    double dsum = 0;
+    for (auto& [k, f] : frames) {
+      seen[k] = detect(f, det, ex);
+      found += seen[k].found;
+      falses += static_cast<int>(seen[k].others.size());
+      if (seen[k].found) dsum += distance(seen[k].face, photo[k]);
+    }
+    found_by[std::string(c.cascade) + (c.o.min_neighbours == 4 ? "" : " 8")] = found;
+    for (int h : {1, 3}) {
+      std::vector<int> pool(10);
+      std::iota(pool.begin(), pool.end(), 1);
+      std::mt19937 rng(100u + static_cast<unsigned>(h));
+      double named = 0, rejected = 0;
+      for (int d = 0; d < 10; ++d) {
+        std::shuffle(pool.begin(), pool.end(), rng);
+        pp::Recognizer r;
+        std::map<std::string, std::vector<pp::Feature>> cohort;
+        for (int q = h; q < h + 5; ++q)
+          for (int i = 1; i <= 10; ++i) cohort[orl_name(pool[q])].push_back(photo[{pool[q], i}]);
+        r.set_cohort(cohort);
+        for (int q = 0; q < h; ++q) {
+          std::vector<pp::Feature> t;
+          for (int i = 1; i <= 5; ++i) t.push_back(photo[{pool[q], i}]);
+          r.add(orl_name(pool[q]), t);
+        }
+        int k = 0, total = 0, u = 0, st = 0;
+        for (int q = 0; q < h; ++q)
+          for (int i = 6; i <= 10; ++i) {
+            ++total;
+            const Detected& x = seen[{pool[q], i}];
+            if (!x.found) continue;
+            const auto id = r.identify(x.face);
+            k += id.known && *id.person == orl_name(pool[q]);
+          }
+        for (int q = h + 5; q < 10; ++q)
+          for (int i = 1; i <= 10; ++i) {
+            ++st;
+            const Detected& x = seen[{pool[q], i}];
+            bool any = x.found && r.identify(x.face).known;
+            for (const auto& f : x.others) any = any || r.identify(f).known;
+            u += !any;
+          }
+        named += 100.0 * k / total / 10;
+        rejected += 100.0 * u / st / 10;
+      }
+      std::printf("development, %d enrolled, %s scale %.2f neighbours %d: %d of 100 faces found, %d other boxes; "
+                  "crop %.3f from its photo; frames named %.1f %%, strangers' frames with no one named %.1f %%\n",
+                  h, c.cascade, c.o.scale_factor, c.o.min_neighbours, found, falses, found ? dsum / found : 0.0, named, rejected);
+    }
+  }
+  // Measured 2026-12-17: default 93 faces (22 other boxes), alt2 99 (0).
+  EXPECT_GE(found_by["haarcascade_frontalface_alt2.xml"], 95);
+  EXPECT_GE(found_by["haarcascade_frontalface_alt2.xml"], found_by["haarcascade_frontalface_default.xml"]);
+}
+
+}  // namespace

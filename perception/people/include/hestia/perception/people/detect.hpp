@@ -45,13 +45,22 @@ const char* to_string(Target t);
 // Faces: 80 x 96 (the 92 x 112 ORL aspect); bodies: 64 x 128 (HOG's window).
 cv::Size crop_size(Target t);
 
+// The cascade's search: scale step and the neighbours a detection needs
+// (OpenCV's detectMultiScale scaleFactor and minNeighbors; docs/people.md
+// says how the defaults were measured).
+struct CascadeOptions {
+  double scale_factor = 1.1;
+  int min_neighbours = 4;
+};
+
 class FaceDetector {
  public:
-  // Debian's /usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml
+  // Debian's /usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml (measured
+  // against the default one: docs/people.md, "Cascade parameters")
   // (or $HESTIA_FACE_CASCADE when set).
   static std::filesystem::path default_cascade();
   // Throws PeopleError if the file is missing or not a cascade.
-  explicit FaceDetector(const std::filesystem::path& cascade = default_cascade());
+  explicit FaceDetector(const std::filesystem::path& cascade = default_cascade(), CascadeOptions options = {});
   ~FaceDetector();
   FaceDetector(FaceDetector&&) noexcept;
   FaceDetector& operator=(FaceDetector&&) noexcept;
