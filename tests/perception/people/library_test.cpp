@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -115,6 +116,20 @@ TEST(Detect, MissingCascadeIsAClearError) {
   } catch (const pp::PeopleError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/cascade.xml"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("opencv-data"), std::string::npos);
+  }
+}
+
+TEST(Detect, BadCascadeOptionsAreAClearErrorAndTheDefaultIsAlt2) {
+  if (std::getenv("HESTIA_FACE_CASCADE") == nullptr) {
+    EXPECT_EQ(pp::FaceDetector::default_cascade().filename(), "haarcascade_frontalface_alt2.xml");
+  }
+  for (const pp::CascadeOptions o : {pp::CascadeOptions{1.0, 4}, pp::CascadeOptions{1.1, -1}}) {
+    try {
+      pp::FaceDetector d(pp::FaceDetector::default_cascade(), o);
+      ADD_FAILURE() << "no error";
+    } catch (const pp::PeopleError& e) {
+      EXPECT_NE(std::string(e.what()).find("scale factor must be above 1"), std::string::npos) << e.what();
+    }
   }
 }
 
