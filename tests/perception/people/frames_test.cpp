@@ -203,6 +203,7 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
     }
   const double detection = 100.0 * found / frames;
   std::printf("frames: %d of %d faces detected (%.1f %%)\n", found, frames, detection);
+  std::map<int, double> named_by, rejected_by;
   for (int h : {1, 5}) {
     double named = 0, rejected = 0, named_aligned = 0, rejected_aligned = 0, named_detected = 0;
     int draws = 0;
@@ -251,12 +252,20 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
     std::printf("frames, %d people enrolled, %d draws: named %.1f %% of held-out frames (%.1f %% of those detected; "
                 "--aligned %.1f %%), strangers' frames with no one named %.1f %% (--aligned %.1f %%)\n",
                 h, draws, named, named_detected, named_aligned, rejected, rejected_aligned);
+    named_by[h] = named;
+    rejected_by[h] = rejected;
   }
-  // Measured 2026-12-17: 190 of 200 detected (95 %); named 32.0 % (1
-  // person) and 17.2 % (5 people) of the held-out frames against 100 % and
-  // 89.2 % --aligned; strangers' frames with no one named 98.0 % and
-  // 99.4 %. Far from the "within 5 points" (docs/people.md).
-  EXPECT_GE(detection, 92.0);
+  // Measured 2026-12-17 with haarcascade_frontalface_alt2 (the default
+  // now): 198 of 200 detected (99 %); named 32.0 % (1 person) and 22.8 %
+  // (5 people) of the held-out frames against 100 % and 89.2 % --aligned;
+  // strangers' frames with no one named 99.1 % and 99.0 %. (With
+  // frontalface_default: 95 %, 32.0 %, 17.2 %, 98.0 %, 99.4 %.) Far from
+  // the "within 5 points" (docs/people.md).
+  EXPECT_GE(detection, 96.0);
+  EXPECT_GE(named_by[1], 26.0);
+  EXPECT_GE(named_by[5], 17.0);
+  EXPECT_GE(rejected_by[1], 96.0);
+  EXPECT_GE(rejected_by[5], 96.0);
 }
 
 // --body: OpenCV's HOG people detector on the same frames. There is no
