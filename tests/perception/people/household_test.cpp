@@ -82,8 +82,10 @@ struct Figures {
 // whole frames"). Used only by the jitter measurement below.
 std::vector<pp::Feature> with_jitter(int s, int i, double jitter) {
   static const pp::LbpExtractor ex;
+  static std::map<std::tuple<int, int, double>, std::vector<pp::Feature>> cache;  // the draws share images
+  if (jitter <= 0) return {feature(s, i)};
+  if (auto it = cache.find({s, i, jitter}); it != cache.end()) return it->second;
   std::vector<pp::Feature> out{feature(s, i)};
-  if (jitter <= 0) return out;
   const cv::Mat g = pp::to_gray(pp::read_image(orl_image(s, i)));
   for (auto [dx, dy, z] : std::vector<std::tuple<double, double, double>>{
            {jitter, 0, 1}, {-jitter, 0, 1}, {0, jitter, 1}, {0, -jitter, 1}, {0, 0, 1 + jitter}, {0, 0, 1 - jitter}}) {
@@ -93,6 +95,7 @@ std::vector<pp::Feature> with_jitter(int s, int i, double jitter) {
     cv::warpAffine(g, w, m, g.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     out.push_back(ex.extract(pp::aligned_crop(w, pp::Target::Face)));
   }
+  cache[{s, i, jitter}] = out;
   return out;
 }
 
@@ -313,8 +316,9 @@ TEST(HouseholdProtocol, EnrolmentJitterOnTheDevelopmentDraws) {
   for (int h : {1, 2, 3}) {
     const auto ds = draws(people(1, 10), h, 5, kDraws, 100u + static_cast<unsigned>(h));
     const Figures none = run("development", ds, pp::RecognizerOptions{});
-    for (double j : {0.03, 0.05})
-      for (bool c : {false, true}) run("development", ds, pp::RecognizerOptions{}, {j, c});
+    run("development", ds, pp::RecognizerOptions{}, {0.03, false});
+    run("development", ds, pp::RecognizerOptions{}, {0.03, true});
+    run("development", ds, pp::RecognizerOptions{}, {0.05, false});
     const Figures both = run("development", ds, pp::RecognizerOptions{}, {0.05, true});
     // Measured: +-5 % jitter on both sides named 100 / 98 / 96 % and
     // rejected 92.2 / 98.7 / 98.0 % (without: 98 / 98 / 95.3 and 91.5 /

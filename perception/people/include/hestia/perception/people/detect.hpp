@@ -55,11 +55,12 @@ struct CascadeOptions {
 
 class FaceDetector {
  public:
-  // Debian's /usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml (measured
-  // against the default one: docs/people.md, "Cascade parameters")
-  // (or $HESTIA_FACE_CASCADE when set).
+  // Debian's /usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml
+  // (or $HESTIA_FACE_CASCADE when set); chosen over frontalface_default on
+  // the development frames (docs/people.md, "Where the gap comes from").
   static std::filesystem::path default_cascade();
-  // Throws PeopleError if the file is missing or not a cascade.
+  // Throws PeopleError if the file is missing or not a cascade, or if
+  // options.scale_factor <= 1 or options.min_neighbours < 0.
   explicit FaceDetector(const std::filesystem::path& cascade = default_cascade(), CascadeOptions options = {});
   ~FaceDetector();
   FaceDetector(FaceDetector&&) noexcept;
@@ -101,7 +102,7 @@ cv::Mat to_gray(const cv::Mat& image);
 // box's width wide, `height` x its width tall, centred `down` x its height
 // below the box's centre (defaults: docs/people.md says how they were
 // measured). `level_eyes` false: no eye detection and no rotation (measured
-// too: it changes nothing on the composited frames).
+// too: on the composited frames it changes a face or two, within noise).
 struct FaceFraming {
   double width = 1.0, height = 1.22, down = -0.08;
   bool level_eyes = true;
