@@ -45,13 +45,23 @@ const char* to_string(Target t);
 // Faces: 80 x 96 (the 92 x 112 ORL aspect); bodies: 64 x 128 (HOG's window).
 cv::Size crop_size(Target t);
 
+// The cascade's search: scale step and the neighbours a detection needs
+// (OpenCV's detectMultiScale scaleFactor and minNeighbors; docs/people.md
+// says how the defaults were measured).
+struct CascadeOptions {
+  double scale_factor = 1.1;
+  int min_neighbours = 4;
+};
+
 class FaceDetector {
  public:
-  // Debian's /usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml
-  // (or $HESTIA_FACE_CASCADE when set).
+  // Debian's /usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml
+  // (or $HESTIA_FACE_CASCADE when set); chosen over frontalface_default on
+  // the development frames (docs/people.md, "Where the gap comes from").
   static std::filesystem::path default_cascade();
-  // Throws PeopleError if the file is missing or not a cascade.
-  explicit FaceDetector(const std::filesystem::path& cascade = default_cascade());
+  // Throws PeopleError if the file is missing or not a cascade, or if
+  // options.scale_factor <= 1 or options.min_neighbours < 0.
+  explicit FaceDetector(const std::filesystem::path& cascade = default_cascade(), CascadeOptions options = {});
   ~FaceDetector();
   FaceDetector(FaceDetector&&) noexcept;
   FaceDetector& operator=(FaceDetector&&) noexcept;
@@ -91,9 +101,11 @@ cv::Mat to_gray(const cv::Mat& image);
 // `FaceFraming` says how a face box is widened: the crop is `width` x the
 // box's width wide, `height` x its width tall, centred `down` x its height
 // below the box's centre (defaults: docs/people.md says how they were
-// measured).
+// measured). `level_eyes` false: no eye detection and no rotation (measured
+// too: on the composited frames it changes a face or two, within noise).
 struct FaceFraming {
   double width = 1.0, height = 1.22, down = -0.08;
+  bool level_eyes = true;
 };
 cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t, const FaceFraming& framing = {});
 // An aligned image used whole: to_gray, resized to crop_size(t), equalised.
