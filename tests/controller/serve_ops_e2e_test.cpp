@@ -15,8 +15,7 @@
 #include <vector>
 
 #include "hestia/kb/state_store.hpp"
-#include "serve_process.hpp"
-#include "temp_dir_fixture.hpp"
+#include "serve_fixture.hpp"
 
 namespace {
 
@@ -39,40 +38,14 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-class ServeOpsTest : public hestia::testing::TempDirTest {
+class ServeOpsTest : public hestia::testing::ServeFixture {
  protected:
-  void SetUp() override {
-    TempDirTest::SetUp();
-    state_ = (dir_ / "state.db").string();
-    fs::create_directories(dir_ / "cli");
-  }
-  hestia::testing::Run cli(std::vector<std::string> args) {
-    args.insert(args.end(), {"--state", state_});
-    hestia::testing::Run r = hestia::testing::run_program(HESTIA_BIN, std::move(args), dir_ / "cli");
-    if (!r.started) ADD_FAILURE() << "cannot start " << HESTIA_BIN;
-    return r;
-  }
-  std::string token(const std::string& name, const std::string& role) {
-    const hestia::testing::Run r = cli({"token", "create", name, "--role", role});
-    EXPECT_EQ(r.code, 0) << r.err;
-    return r.out.substr(0, r.out.find('\n'));
-  }
-  void start(std::vector<std::string> args = {}) {
-    args.insert(args.begin(), {"--state", state_});
-    server_ = std::make_unique<Server>(dir_, std::move(args));
-    port_ = server_->wait_port();
-    ASSERT_GT(port_, 0) << server_->err();
-  }
   httplib::Client client(const std::string& token) {
     httplib::Client c("127.0.0.1", port_);
     c.set_read_timeout(10, 0);
     if (!token.empty()) c.set_bearer_token_auth(token.c_str());
     return c;
   }
-
-  std::string state_;
-  std::unique_ptr<Server> server_;
-  int port_ = 0;
 };
 
 TEST_F(ServeOpsTest, JsonLogIsOneObjectPerLineWithAnAccessLinePerRequestAndNoSecrets) {
