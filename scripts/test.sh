@@ -26,8 +26,13 @@ if [ "${HESTIA_SKIP_SANITIZE:-0}" != 1 ]; then
   # signal stack in each thread it runs in, which ASan's would fight with
   # when the thread exits ("unable to unmap"): ASan keeps off it. Every
   # other check stays on.
+  # The people studies (sweeps over framings, cascades and enrolment
+  # jitter on the development people, ~40 s each) run in the first pass
+  # only: they repeat, through OpenCV (not instrumented), the code paths
+  # the other people tests take, and cost two minutes here.
   ASAN_OPTIONS=detect_leaks=0:use_sigaltstack=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600
+    ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600 \
+      -E '^people\.(Frames\.(WhereTheGapComesFrom|CascadeSweep|FramingSweep)OnTheDevelopmentPeople|HouseholdProtocol\.(EnrolmentJitterOnTheDevelopmentDraws|DevelopmentSweep))$'
 fi
 
 if [ "${HESTIA_SKIP_FUZZ:-0}" != 1 ]; then
