@@ -124,11 +124,15 @@ class CountingStream {
   std::thread thread_;
 };
 
-// One `hestia serve` with a robot token and 50 open streams.
+// One `hestia serve`, a robot token per client (each client is a device of
+// its own, and the server's rate limit is per token: one token shared by 50
+// closed-loop clients would be throttled at --rate-limit's 2000/s), and 50
+// open streams.
 struct Service {
   HouseSpec house;
   fs::path dir;
-  std::string state, token;
+  std::string state;
+  std::vector<std::string> tokens;
   std::unique_ptr<hestia::testing::Server> server;
   std::vector<std::unique_ptr<CountingStream>> streams;
   int port = 0;
@@ -137,14 +141,16 @@ struct Service {
   explicit Service(HouseSpec h, const fs::path& root) : house(std::move(h)), dir(root / house.name) {
     fs::create_directories(dir / "cli");
     state = (dir / "state.db").string();
-    std::vector<std::string> args{"token", "create", "load", "--role", "robot", "--state", state};
-    for (const auto& f : house.facts) args.insert(args.end(), {"--facts", f});
-    const auto t = hestia::testing::run_program(HESTIA_BIN, args, dir / "cli");
-    if (t.code != 0) {
-      error = "hestia token create: " + t.err;
-      return;
+    for (int c = 0; c < kClients; ++c) {
+      std::vector<std::string> args{"token", "create", "load" + std::to_string(c), "--role", "robot", "--state", state};
+      for (const auto& f : house.facts) args.insert(args.end(), {"--facts", f});
+      const auto t = hestia::testing::run_program(HESTIA_BIN, args, dir / "cli");
+      if (t.code != 0) {
+        error = "hestia token create: " + t.err;
+        return;
+      }
+      tokens.push_back(t.out.substr(0, t.out.find('\n')));
     }
-    token = t.out.substr(0, t.out.find('\n'));
     std::vector<std::string> serve{"--state", state};
     if (g.workers > 0) serve.insert(serve.end(), {"--workers", std::to_string(g.workers)});
     for (const auto& f : house.facts) serve.insert(serve.end(), {"--facts", f});
@@ -154,7 +160,7 @@ struct Service {
       error = "the server did not start: " + server->err();
       return;
     }
-    for (int i = 0; i < kStreams; ++i) streams.push_back(std::make_unique<CountingStream>(port, token));
+    for (int i = 0; i < kStreams; ++i) streams.push_back(std::make_unique<CountingStream>(port, tokens[static_cast<std::size_t>(i) % tokens.size()]));
     for (int i = 0; i < 500; ++i) {
       if (std::all_of(streams.begin(), streams.end(), [](auto& s) { return s->status() == 200; })) return;
       std::this_thread::sleep_for(10ms);
@@ -243,7 +249,7 @@ Result run_load(Service& s, long total, double rate, long every = 0,
   for (int c = 0; c < kClients; ++c)
     clients.emplace_back([&, c] {
       httplib::Client client("127.0.0.1", s.port);
-      client.set_bearer_token_auth(s.token.c_str());
+      client.set_bearer_token_auth(s.tokens[static_cast<std::size_t>(c) % s.tokens.size()].c_str());
       client.set_keep_alive(true);
       client.set_tcp_nodelay(true);
       client.set_read_timeout(30, 0);
