@@ -8,7 +8,6 @@
 #include <stdexcept>
 #include <cstdint>
 #include <limits>
-#include <unordered_map>
 #include <utility>
 
 #include "hestia/perception/obstacles.hpp"
@@ -196,6 +195,26 @@ void floor_band(const std::vector<Point3>& pts, const OgtParams& p, std::vector<
     if (std::abs(q.z) <= band) low.push_back(q);
 }
 
+// The floor of both paths: find_floor on the band around z = 0 (into low),
+// checked to be a surface and an acceptable floor. False: no floor, the
+// reason in res.message; true: f is the floor, res.floor_found and res.plane
+// are set.
+bool floor_step(const std::vector<Point3>& pts, const OgtParams& p, const Point3& sensor, std::vector<Point3>& low,
+                PlaneFit& f, OgtResult& res) {
+  floor_band(pts, p, low);
+  std::vector<Point3> sample;
+  std::vector<int> inliers;
+  f = find_floor(low, p, sample, inliers);
+  if (!is_floor_surface(f, sample, inliers)) {
+    res.message = no_floor_message(p);
+    return false;
+  }
+  if (!accept_floor(f, p, sensor, res.message)) return false;
+  res.floor_found = true;
+  res.plane = f.coeffs;
+  return true;
+}
+
 struct Cluster {
   std::vector<float> xy;
   double top = 0;
@@ -377,20 +396,9 @@ OgtResult detect_obstacles(const Cloud& cloud, const SensorPose& pose, const Ogt
   if (p.floor_prior == OgtParams::FloorPrior::DominantPlane && !to_plane_frame(pts, t, p, res.message)) return res;
   const Point3 sensor = sensor_in_frame(t, p);
 
-  // 2. The floor: the search both paths share (find_floor), on the points
-  //    in a band around z = 0.
-  std::vector<Point3>& low = scratch.low;
-  floor_band(pts, p, low);
-  std::vector<Point3> reps;
-  std::vector<int> inl;
-  PlaneFit f = find_floor(low, p, reps, inl);
-  if (!is_floor_surface(f, reps, inl)) {
-    res.message = no_floor_message(p);
-    return res;
-  }
-  if (!accept_floor(f, p, sensor, res.message)) return res;
-  res.floor_found = true;
-  res.plane = f.coeffs;
+  // 2. The floor: the step both paths share (floor_step).
+  PlaneFit f;
+  if (!floor_step(pts, p, sensor, scratch.low, f, res)) return res;
 
   // 3. Obstacle points: above the floor threshold, below max_height, in
   //    range; grouped as Euclidean clustering at cluster_tolerance groups
@@ -457,17 +465,9 @@ OgtResult detect_obstacles_baseline(const Cloud& cloud, const SensorPose& pose, 
   const Point3 sensor = sensor_in_frame(t, p);
   // The same floor as the fast path: the paths differ in what comes after.
   std::vector<Point3> low;
-  floor_band(pts, p, low);
-  std::vector<Point3> reps;
+  PlaneFit f;
+  if (!floor_step(pts, p, sensor, low, f, res)) return res;
   std::vector<int> inliers;
-  PlaneFit f = find_floor(low, p, reps, inliers);
-  if (!is_floor_surface(f, reps, inliers)) {
-    res.message = no_floor_message(p);
-    return res;
-  }
-  if (!accept_floor(f, p, sensor, res.message)) return res;
-  res.floor_found = true;
-  res.plane = f.coeffs;
   // The floor: the points within floor_threshold of that plane.
   inliers.clear();
   for (std::size_t i = 0; i < pts.size(); ++i)
