@@ -141,6 +141,10 @@ Served start_server() {
   o.listen = "127.0.0.1:0";
   o.workers = 2;
   o.max_streams = 0;
+  // The controller loop acts on the real clock (a task that falls due
+  // writes its decisions to the state), which the read-only check below
+  // would take for a request's doing; requests are what this target fuzzes.
+  o.controller = false;
   std::thread([] {
     try {
       const int code = serve::run_server(o, out, err);
