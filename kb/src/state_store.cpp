@@ -242,9 +242,8 @@ struct StateStore::Impl {
     if (!fs::is_regular_file(st))
       throw StateError(Code::NotAFile, file, "it is not a regular file",
                        "give the path of a Hestia state file");
-    check_header();
-
     conn.emplace(file, file, opt.read_only, opt.busy_timeout_ms);
+    check_header(*conn);
     if (!opt.read_only && sqlite3_db_readonly(conn->get(), "main") == 1)
       throw StateError(Code::ReadOnly, file, "it is write-protected",
                        "make it writable (chmod u+w), or open it read-only");
@@ -263,18 +262,34 @@ struct StateStore::Impl {
     }
   }
 
-  // The first bytes of an existing file, checked before SQLite sees it.
-  void check_header() const {
-    Fd fd(::open(file.c_str(), O_RDONLY | O_CLOEXEC));
-    if (fd.get() < 0) throw_errno(file, errno, "cannot read it");
-    std::array<char, 16> head{};
-    ssize_t n = ::read(fd.get(), head.data(), head.size());
-    if (n < 0) throw_errno(file, errno, "cannot read it");
-    if (n == 0)
+  // The first bytes of an existing file, checked before SQLite reads or
+  // writes it (a read-write connection would make an empty file a new
+  // database). Read through the connection's own file handle
+  // (SQLITE_FCNTL_FILE_POINTER: sqlite3_open_v2 has opened the file but
+  // read nothing), never a descriptor of our own: POSIX record locks
+  // belong to the process, and closing any descriptor of the file drops
+  // them all, including the shared lock another StateStore's connection in
+  // this process holds on it in WAL mode. Without that lock a second
+  // process closing the file would take itself for the last user,
+  // checkpoint and delete the WAL under the first store. SQLite's own
+  // descriptors are safe: its unix VFS defers closing them while another
+  // connection of the process holds locks on the file.
+  void check_header(Conn& c) const {
+    sqlite3_file* f = nullptr;
+    if (sqlite3_file_control(c.get(), "main", SQLITE_FCNTL_FILE_POINTER, &f) != SQLITE_OK || !f ||
+        !f->pMethods)
+      throw StateError(Code::Io, file, "cannot read it (SQLite opened no file for it)",
+                       "check that it is a local file you may read");
+    sqlite3_int64 size = 0;
+    if (f->pMethods->xFileSize(f, &size) != SQLITE_OK) throw_errno(file, EIO, "cannot read its size");
+    if (size == 0)
       throw StateError(Code::Corrupt, file, "it is empty (0 bytes), so not a Hestia state file",
                        kLeftAsIs);
+    std::array<char, 16> head{};
+    const int rc = f->pMethods->xRead(f, head.data(), static_cast<int>(head.size()), 0);
+    if (rc != SQLITE_OK && rc != SQLITE_IOERR_SHORT_READ) throw_errno(file, EIO, "cannot read it");
     static constexpr char kMagic[] = "SQLite format 3";  // and its NUL: 16 bytes
-    if (n < 16 || std::memcmp(head.data(), kMagic, 16) != 0)
+    if (rc == SQLITE_IOERR_SHORT_READ || std::memcmp(head.data(), kMagic, 16) != 0)
       throw StateError(Code::Corrupt, file,
                        "it is not an SQLite database (it does not start "
                        "with 'SQLite format 3')",

@@ -294,6 +294,42 @@ TEST_F(StateCrash, TwoKilledWritersOnOneFile) {
   done_with(dir);
 }
 
+// POSIX record locks belong to the process and go with any close() of the
+// file. SQLite in WAL mode holds a shared lock on the database file for as
+// long as a connection is open; that lock is what tells another process,
+// closing its own connection, that it is not the last one, so it must not
+// checkpoint and delete the WAL. A second StateStore opened and destroyed
+// in this process must leave the first one's lock in place: else the
+// child's close deletes the WAL under store `a`, whose next change then
+// goes into an unlinked file that no other process ever reads (a fresh
+// process reuses its seq).
+TEST(StateStoreLocks, ASecondStoreInTheProcessKeepsTheFirstOnesLock) {
+  const fs::path dir = fs::temp_directory_path() / ("hestia-locks-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path db = dir / "state.db";
+  {
+    StateStore a(db);
+    a.set_door({"door_a", "closed", "test", 1.0});
+    { StateStore b(db); }  // opened and destroyed: a's locks must survive
+    {
+      Child other(db, 1, "first");
+      ASSERT_TRUE(other.read_acks(1));
+      EXPECT_EQ(other.wait(), 0);
+    }
+    EXPECT_TRUE(fs::exists(db.string() + "-wal"))
+        << "the other process's close took the WAL away: it did not see this process's lock";
+    const std::int64_t mine = a.set_door({"door_a", "open", "test", 2.0});
+    Child later(db, 1, "later");
+    ASSERT_TRUE(later.read_acks(1));
+    EXPECT_EQ(later.wait(), 0);
+    EXPECT_GT(later.acks.at(0).seq, mine) << "another process did not see this store's change " << mine;
+  }
+  StateStore check(db);
+  EXPECT_EQ(check.events().size(), 4u);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace hestia::kb
 

@@ -136,12 +136,10 @@ struct EventFeed::Impl {
   }
 
   void watch() {
-    // The knowledge base's own connection, not a second one: opening the
-    // state file again in this process (StateStore reads its header with
-    // open()/close()) would release this process's POSIX locks on it, and
-    // a CLI command closing the file would then take this server's WAL
-    // away. A poll is one small read (sqlite_sequence) under the store's
-    // mutex.
+    // The knowledge base's own connection, not a second one: a second
+    // StateStore would be safe for the locks (state_store.hpp) but is a
+    // second connection to keep. A poll is one small read
+    // (sqlite_sequence) under the store's mutex.
     const kb::StateStore& store = *kb.store();
     std::unique_lock lock(mu);
     std::int64_t seen = published;

@@ -3,8 +3,7 @@
 //
 // The one path: a watcher thread polls the state file (StateStore::
 // last_seq() on the knowledge base's own connection, every
-// EventOptions::poll; never a second StateStore on the file in this
-// process, see events.cpp) and, when any connection committed something (this server's own PUT, or a `hestia`
+// EventOptions::poll, see events.cpp) and, when any connection committed something (this server's own PUT, or a `hestia`
 // CLI command on the same file), calls KnowledgeBase::sync() so the engine
 // believes it, and only then publishes each new log record to every open
 // stream. So the server's own changes and the CLI's reach the streams the

@@ -47,7 +47,12 @@
 //   another's transaction before failing with StateError::Code::Locked.
 //   Opening read-write takes the write lock once (to migrate, or to check
 //   that it can), so a file locked for longer than the timeout is refused
-//   at opening. Readers are never blocked by a writer (WAL).
+//   at opening. Readers are never blocked by a writer (WAL). Opening or
+//   destroying a second StateStore in a process leaves the first one's
+//   SQLite locks in place (the file is only ever opened and closed through
+//   SQLite, whose unix VFS keeps a process's POSIX locks across its own
+//   closes), so another process still sees the first store as a user of
+//   the WAL.
 // - Thread safety: every member function may be called from any thread;
 //   calls on one StateStore are serialised by an internal mutex (one SQLite
 //   connection per StateStore). Use one StateStore per thread for parallel
