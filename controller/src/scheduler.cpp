@@ -5,11 +5,13 @@
 #include "hestia/controller/route.hpp"
 #include "hestia/kb/api.hpp"
 #include "hestia/kb/hazard_shape_json.hpp"
+#include "hestia/kb/time_zone.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -19,9 +21,9 @@ namespace hestia::controller {
 using kb::Value;
 using json = nlohmann::ordered_json;
 
-std::string clock_text(double t) {
+std::string clock_text(double t, long utc_offset) {
   if (!std::isfinite(t)) return "??:??:??";
-  const std::time_t secs = static_cast<std::time_t>(std::floor(t));
+  const std::time_t secs = static_cast<std::time_t>(std::floor(t)) + utc_offset;
   std::tm tm{};
   gmtime_r(&secs, &tm);
   char buf[16];
@@ -95,6 +97,11 @@ struct Controller::Impl {
   std::string waiting_for;
   RunSummary summary;
   std::size_t next_event = 0;
+  std::string zone;  // the house's (api:house_zone/1), for the clock times people read
+  // ControllerOptions::follow_changes: the door states and observed
+  // hazards as the controller last knew them (its own changes included).
+  std::map<std::string, std::string> doors_known;
+  std::set<std::string> hazards_known;
 
   Impl(kb::KnowledgeBase& k, Clock& c, Script s, TimelineSink& out, ControllerOptions o)
       : kb(k), e(k.engine()), clock(c), script(std::move(s)), sink(out), opt(std::move(o)),
@@ -108,6 +115,7 @@ struct Controller::Impl {
   void emit(const std::string& kind, const std::string& subject, const std::string& message,
             json detail = json::object()) {
     TimelineEntry en{clock.now(), kind, subject, message, std::move(detail)};
+    en.utc_offset = kb::utc_offset(zone, en.time);
     if (kind == "decision" || kind == "route") {
       json logged{{"kind", kind}, {"message", message}};
       for (auto& [k, v] : en.detail.items()) logged[k] = v;
@@ -129,6 +137,11 @@ struct Controller::Impl {
     finished.insert({task, start});
     pending.erase({task, start});
     summary.tasks.push_back({task, start, result, clock.now()});
+  }
+
+  // A time as people read it: the house's local clock.
+  std::string local_clock(double t) const {
+    return clock_text(t, std::isfinite(t) ? kb::utc_offset(zone, t) : 0);
   }
 
   // --- where things are ----------------------------------------------------
@@ -181,6 +194,7 @@ struct Controller::Impl {
   // --- the loop ----------------------------------------------------------------
 
   RunSummary run() {
+    zone = kb::api::house_zone(e);
     load_geometry();
     if (!script.house_tasks) {
       std::vector<Value> facts = script.task_facts;
@@ -193,11 +207,12 @@ struct Controller::Impl {
     }
     summary.start = script.start;
     summary.end = script.end;
+    if (opt.follow_changes) know_changes();
     const Location l0 = here();
     emit("start", "",
          (script.title.empty() ? std::string("run") : script.title) + ": robot in " + describe(l0) + " " +
              pose_text(base.pose()) + ", speed " + fixed(script.speed) + " m/s; " +
-             (std::isfinite(script.end) ? "until " + clock_text(script.end) : std::string("until stopped")),
+             (std::isfinite(script.end) ? "until " + local_clock(script.end) : std::string("until stopped")),
          {{"script", script.file.string()},
           {"title", script.title},
           {"robot", pose_json(base.pose())},
@@ -209,6 +224,7 @@ struct Controller::Impl {
 
     for (double t = script.start;; t = std::min(t + opt.tick_s, script.end)) {
       clock.sleep_until(t);
+      if (opt.follow_changes) follow_changes();
       apply_events(t);
       check_missed(t);
       if (mode == Mode::Idle) schedule(t);
@@ -265,7 +281,7 @@ struct Controller::Impl {
       base.stop();
       close_trail();
       decide(job->task, "missed",
-             job->task + ": missed; its time ended at " + clock_text(job->end) + " before it was done (" + status() +
+             job->task + ": missed; its time ended at " + local_clock(job->end) + " before it was done (" + status() +
                  ")",
              {{"ended", iso_time(job->end)}});
       outcome(job->task, job->start, "missed");
@@ -277,7 +293,7 @@ struct Controller::Impl {
       auto occ = occurrence(task, start);
       const double end = occ ? occ->second : start;
       if (t >= end) {
-        decide(task, "missed", task + ": missed; its time ended at " + clock_text(end) + " while the robot was busy",
+        decide(task, "missed", task + ": missed; its time ended at " + local_clock(end) + " while the robot was busy",
                {{"ended", iso_time(end)}});
         outcome(task, start, "missed");
       }
@@ -318,7 +334,7 @@ struct Controller::Impl {
     job = j;
     decide(task, "serve",
            task + ": serve it now: " + j.activity + " for " + j.person + " in " + j.room + ", " +
-               clock_text(j.start) + " to " + clock_text(j.end),
+               local_clock(j.start) + " to " + local_clock(j.end),
            {{"person", j.person}, {"activity", j.activity}, {"room", j.room}, {"start", iso_time(j.start)}, {"end", iso_time(j.end)}});
     find_person();
   }
@@ -337,7 +353,7 @@ struct Controller::Impl {
     j.where = s->room;
     const Value& how = s->how;
     const std::string how_text =
-        how.is_atom() ? "default room" : "seen at " + clock_text(how.args().at(0).as_double());
+        how.is_atom() ? "default room" : "seen at " + local_clock(how.args().at(0).as_double());
     const Location l = here();
     decide(j.task, "locate", j.task + ": " + j.person + " is in " + j.where + " (" + how_text + "); the robot is in " + describe(l),
            {{"person", j.person}, {"room", j.where}, {"how", how.is_atom() ? "default" : "seen"}, {"robot", l.node}});
@@ -528,6 +544,70 @@ struct Controller::Impl {
 
   bool moving() const { return mode == Mode::ToPerson || mode == Mode::Guiding; }
 
+  // --- reactions: to the script's events and to changes made by others ---
+
+  void door_changed(const std::string& door, bool closed) {
+    if (!job) return;
+    if (closed && moving() && ahead(door)) return replan(door + " closed on the way ahead");
+    if (closed && mode == Mode::ToPerson) return warn_guide_leg();
+    if (!closed && mode == Mode::Waiting) return replan(door + " opened");
+  }
+
+  void hazard_added(const std::string& id, const std::string& kind, const std::string& room) {
+    if (!job) return;
+    auto r = kb::api::hazard_response(e, kind, script.policies);
+    if (!r) throw kb::Error("hazard_response/3 gave no response for " + kind);  // it is det
+    const Value resp = *r;
+    const std::string rule = resp.is_atom() ? "avoid it" : "pass it at a penalty of " + cost_text(resp.args()[0].as_double());
+    if (moving() && ahead(room))
+      return replan("hazard " + id + " (" + kind + ") in " + room + " on the route ahead; the rules say " + rule);
+    if (mode == Mode::ToPerson) return warn_guide_leg();
+  }
+
+  void hazard_cleared(const std::string& id) {
+    if (job && mode == Mode::Waiting) return replan("hazard " + id + " cleared");
+  }
+
+  // ControllerOptions::follow_changes: what the engine believes now, taken
+  // as known without reacting (at the start of the run).
+  void know_changes() {
+    doors_known.clear();
+    for (const auto& d : kb::api::door_states(e)) doors_known[d.door] = d.state;
+    hazards_known.clear();
+    for (const auto& h : kb::api::observed_hazards(e)) hazards_known.insert(h.id);
+  }
+
+  // Changes others made since the last tick, each reacted to as the
+  // script's event of its kind. A door counts as closed or opened (from
+  // closed); open and unknown are alike to a route that is under way. A
+  // change undone within one tick goes unseen, as it changed nothing.
+  void follow_changes() {
+    for (const auto& d : kb::api::door_states(e)) {
+      std::string& known = doors_known[d.door];
+      if (known == d.state) continue;
+      const bool closed = d.state == "closed", opened = known == "closed";
+      known = d.state;
+      if (!closed && !opened) continue;
+      emit("event", d.door, d.door + (closed ? " closed" : " opened") + " (by " + d.source + ", outside the run)",
+           {{"event", closed ? "door_closed" : "door_opened"}, {"door", d.door}, {"source", d.source}, {"outside", true}});
+      door_changed(d.door, closed);
+    }
+    std::set<std::string> now_known;
+    for (const auto& h : kb::api::observed_hazards(e)) {
+      now_known.insert(h.id);
+      if (hazards_known.count(h.id)) continue;
+      emit("event", h.id, "hazard " + h.id + " (" + h.kind + ") in " + h.room + " (reported from outside the run)",
+           {{"event", "hazard"}, {"hazard", h.id}, {"kind", h.kind}, {"room", h.room}, {"outside", true}});
+      hazard_added(h.id, h.kind, h.room);
+    }
+    for (const std::string& id : std::set(hazards_known)) {
+      if (now_known.count(id)) continue;
+      emit("event", id, "hazard " + id + " cleared (from outside the run)", {{"event", "hazard_cleared"}, {"hazard", id}, {"outside", true}});
+      hazard_cleared(id);
+    }
+    hazards_known = std::move(now_known);
+  }
+
   void apply(const ScriptEvent& ev, double t) {
     const auto& a = ev.term.args();
     const std::string src = "script";
@@ -536,13 +616,10 @@ struct Controller::Impl {
       const std::string door = a.at(0).as_atom();
       const bool closed = ev.kind == "door_closed";
       kb.set_door_state(door, closed ? "closed" : "open", src, t);
+      doors_known[door] = closed ? "closed" : "open";
       d["door"] = door;
       emit("event", door, door + (closed ? " closed" : " opened"), d);
-      if (!job) return;
-      if (closed && moving() && ahead(door)) return replan(door + " closed on the way ahead");
-      if (closed && mode == Mode::ToPerson) return warn_guide_leg();
-      if (!closed && mode == Mode::Waiting) return replan(door + " opened");
-      return;
+      return door_changed(door, closed);
     }
     if (ev.kind == "person_seen") {
       const std::string person = a.at(0).as_atom(), room = a.at(1).as_atom();
@@ -570,28 +647,21 @@ struct Controller::Impl {
       // The script checked the shape when it was read (task_script.pl).
       const kb::HazardShape shape = kb::shape_from_term(a.at(3));
       kb.add_hazard({id, kind, room, shape, 1.0, src, t});
+      hazards_known.insert(id);
       d["hazard"] = id;
       d["kind"] = kind;
       d["room"] = room;
       d.update(kb::shape_to_json<json>(shape));  // the hazard's one shape form (hazard_shape_json.hpp)
       emit("event", id, "hazard " + id + " (" + kind + ") in " + room, d);
-      if (!job) return;
-      auto r = kb::api::hazard_response(e, kind, script.policies);
-      if (!r) throw kb::Error("hazard_response/3 gave no response for " + kind);  // it is det
-      const Value resp = *r;
-      const std::string rule = resp.is_atom() ? "avoid it" : "pass it at a penalty of " + cost_text(resp.args()[0].as_double());
-      if (moving() && ahead(room))
-        return replan("hazard " + id + " (" + kind + ") in " + room + " on the route ahead; the rules say " + rule);
-      if (mode == Mode::ToPerson) return warn_guide_leg();
-      return;
+      return hazard_added(id, kind, room);
     }
     if (ev.kind == "hazard_cleared") {
       const std::string id = name_of(a.at(0));
       const bool had = kb.remove_hazard(id, src, t) != 0;
+      hazards_known.erase(id);
       d["hazard"] = id;
       emit("event", id, "hazard " + id + (had ? " cleared" : " cleared (it was not known)"), d);
-      if (job && mode == Mode::Waiting) return replan("hazard " + id + " cleared");
-      return;
+      return hazard_cleared(id);
     }
     if (ev.kind == "task_done") {
       const std::string task = a.at(0).as_atom();

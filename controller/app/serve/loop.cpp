@@ -93,6 +93,9 @@ struct ControllerLoop::Impl : TimelineSink {
       co.tick_s = std::min(1.0, kWallTick * opt.speed);
       co.source = "controller";
       co.keep_trails = false;  // months of driving: memory stays flat
+      // A PUT /doors, a POST /hazards or a CLI change the watcher synced:
+      // reacted to as `hestia run` reacts to its script's events.
+      co.follow_changes = true;
       co.stop = [this] { return clock->interrupted(); };
       Controller ctl(kb, *clock, script, *this, co);
       ctl.run();

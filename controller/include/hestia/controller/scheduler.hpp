@@ -21,6 +21,9 @@
 // Contract
 // - Times are seconds since the Unix epoch; the controller waits on the
 //   Clock it is given (SimClock: deterministic, as fast as it can go).
+//   Clock times in messages are the house's local time (timezone/1, else
+//   the machine's zone), as the rules read tasks' times; each entry
+//   carries the zone's offset (TimelineEntry::utc_offset).
 //   In an entry's JSON detail a time is iso_time() text (the task's
 //   "start"/"end", a missed task's "ended"), epoch seconds only in a field
 //   named so ("end_epoch" of the start entry); a hazard event carries the
@@ -57,8 +60,11 @@ struct TimelineEntry {
   // start, event, decision, route, waypoints, reached, end
   std::string kind;
   std::string subject;  // what it is about: a task, door, node ("" for start/end)
-  std::string message;  // one readable line
+  std::string message;  // one readable line (its clock times in the house's time zone)
   nlohmann::ordered_json detail = nlohmann::ordered_json::object();
+  // The house's time zone (timezone/1, else the machine's) at `time`:
+  // seconds east of UTC, for printing `time` as the house's local time.
+  long utc_offset = 0;
 };
 
 class TimelineSink {
@@ -109,6 +115,16 @@ struct ControllerOptions {
   // Keep RunSummary::trails (the polylines driven, for pictures). A run
   // that lasts months (hestia serve) turns this off so memory stays flat.
   bool keep_trails = true;
+  // Follow changes that others make to the knowledge base during the run
+  // (hestia serve: a PUT /api/v1/doors, a POST /api/v1/hazards, a `hestia
+  // door close` that the server's watcher synced into the engine): each
+  // tick, before the script's events, the controller compares the
+  // engine's door states and observed hazards with what it last knew and
+  // reacts to a door closed or opened and a hazard added or cleared
+  // exactly as to the script's event of that kind (an "event" entry with
+  // detail "outside": true, then a re-plan, a wait or a warning). Off for
+  // `hestia run`, where nothing else changes its knowledge base.
+  bool follow_changes = false;
 };
 
 class Controller {
@@ -127,7 +143,8 @@ class Controller {
   std::unique_ptr<Impl> impl_;
 };
 
-// "08:55:07" (UTC) for a time in seconds since the epoch.
-std::string clock_text(double t);
+// "08:55:07" for a time in seconds since the epoch, in a zone `utc_offset`
+// seconds east of UTC (TimelineEntry::utc_offset; 0: UTC).
+std::string clock_text(double t, long utc_offset = 0);
 
 }  // namespace hestia::controller
