@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <stdexcept>
 
@@ -27,6 +29,16 @@ std::string iso_time(double t) {
     out += "." + frac;
   }
   return out + "Z";
+}
+
+std::string iso_time(double t, long utc_offset) {
+  if (utc_offset == 0 || !std::isfinite(t)) return iso_time(t);
+  std::string out = iso_time(t + static_cast<double>(utc_offset));
+  out.pop_back();  // the Z: this is local time
+  const long a = std::labs(utc_offset);
+  char buf[48];  // zones are within 18 h of UTC; the size is for the compiler's range
+  std::snprintf(buf, sizeof buf, "%c%02ld:%02ld", utc_offset < 0 ? '-' : '+', a / 3600 % 100, a / 60 % 60);
+  return out + buf;
 }
 
 ScaledClock::ScaledClock(double start, double speed) : start_(start), speed_(speed), wall0_(Wall::now()) {

@@ -60,6 +60,7 @@
             reachable/3,                % +From, -Nodes, +Options
             route_poses/3,              % +From, +To, -Poses
             % tasks and task scripts
+            house_zone/1,               % -Zone
             due_tasks/2,                % +Now, -Tasks
             task_window/4,              % +Task, +Now, -Start, -End
             task_preference/4,          % +Now, +First, +Second, -Why
@@ -94,6 +95,7 @@
 :- reexport(routing, [route/3, route/4, route_blockers/3, route_blockers/4,
                       route_hazard_blockers/4, reachable/2, reachable/3]).
 :- reexport(waypoints, [route_poses/3]).
+:- reexport(zone, [house_zone/1]).
 :- reexport(tasks, [due_tasks/2, task_window/4, task_preference/4]).
 :- reexport(task_script, [read_script/3, install_script_tasks/1, leg_route/4, path_poses/2]).
 :- reexport(house_tests, [house_test_results/4]).

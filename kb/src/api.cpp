@@ -362,6 +362,11 @@ std::optional<Value> route_poses(Engine& e, const std::string& from, const std::
 
 // --- tasks and task scripts --------------------------------------------------
 
+std::string house_zone(Engine& e) {
+  if (auto z = first_of(e, "api:house_zone(Z)", {}, "Z")) return z->text();
+  throw Error("api:house_zone/1 gave no zone");  // it is det
+}
+
 std::vector<std::string> due_tasks(Engine& e, double now) {
   if (auto ts = first_of(e, "api:due_tasks(Now, Ts)", {{"Now", Value::real(now)}}, "Ts")) return ts->as_atoms();
   return {};

@@ -164,6 +164,19 @@ TEST(Clock, IsoTimeHasAFractionOnlyWhenTheTimeHasOne) {
   EXPECT_EQ(iso_time(std::nan("")), "?");
 }
 
+// A house's local time (the timelines of hestia run): the clock shifted by
+// the zone's offset, ISO with the offset instead of the Z.
+TEST(Clock, LocalTimeCarriesTheZonesOffset) {
+  constexpr double kNine = 1797411600.0;  // 2026-12-16T09:00:00Z
+  EXPECT_EQ(iso_time(kNine, 3600), "2026-12-16T10:00:00+01:00");
+  EXPECT_EQ(iso_time(kNine + 0.5, 3600), "2026-12-16T10:00:00.5+01:00");
+  EXPECT_EQ(iso_time(kNine, -(9 * 3600 + 30 * 60)), "2026-12-15T23:30:00-09:30");
+  EXPECT_EQ(iso_time(kNine, 0), iso_time(kNine));
+  EXPECT_EQ(clock_text(kNine, 3600), "10:00:00");
+  EXPECT_EQ(clock_text(kNine, -3600), "08:00:00");
+  EXPECT_EQ(clock_text(kNine), "09:00:00");
+}
+
 // --- the loop on the real engine ------------------------------------------------
 
 class Collect : public TimelineSink {

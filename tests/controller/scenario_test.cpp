@@ -309,6 +309,42 @@ TEST_F(RunCmd, ReactsToTheDoorAndServesTheTask) {
   EXPECT_NE(r.out.find("end: pills done;"), std::string::npos) << r.out;
 }
 
+// The timeline is in the house's time zone (timezone/1), as the rules read
+// tasks' times and the script's start/at times: a Berlin house (UTC+1 in
+// December) prints, in text, the very lines a house on UTC prints, though
+// every instant is an hour earlier; --json's "time" is that local time with
+// its offset, "time_epoch" the instant.
+TEST_F(RunCmd, TimelineIsInTheHousesTimeZone) {
+  const std::string house = slurp(kSource / "facts" / "thesis_house.pl");
+  for (const char* zone : {"berlin", "utc"}) fs::create_directories(dir_ / zone);
+  write("berlin/house.pl", house + "\ntimezone('Europe/Berlin').\n");
+  write("utc/house.pl", house + "\ntimezone('UTC').\n");
+  const std::string s = write("s.pl", kSmall).string();
+  const Result berlin = hestia({"run", s, "--facts", (dir_ / "berlin" / "house.pl").string()});
+  const Result utc = hestia({"run", s, "--facts", (dir_ / "utc" / "house.pl").string()});
+  ASSERT_EQ(berlin.code, 0) << berlin.err;
+  ASSERT_EQ(utc.code, 0) << utc.err;
+  EXPECT_EQ(berlin.out.substr(0, 10), "08:54:00  ") << berlin.out;
+  EXPECT_NE(berlin.out.find("medication for ana in kitchen, 09:00:00 to"), std::string::npos) << berlin.out;
+  EXPECT_EQ(berlin.out, utc.out);
+
+  const Result bj = hestia({"run", s, "--facts", (dir_ / "berlin" / "house.pl").string(), "--json"});
+  const Result uj = hestia({"run", s, "--facts", (dir_ / "utc" / "house.pl").string(), "--json"});
+  ASSERT_EQ(bj.code, 0) << bj.err;
+  ASSERT_EQ(uj.code, 0) << uj.err;
+  const json b0 = json::parse(lines_of(bj.out).at(0)), u0 = json::parse(lines_of(uj.out).at(0));
+  EXPECT_EQ(b0["time"], "2026-12-13T08:54:00+01:00") << b0.dump();
+  EXPECT_EQ(u0["time"], "2026-12-13T08:54:00Z") << u0.dump();
+  EXPECT_DOUBLE_EQ(u0["time_epoch"].get<double>() - b0["time_epoch"].get<double>(), 3600.0);
+  // A task's window in the detail stays UTC (docs/json.md): 09:00 in Berlin.
+  for (const auto& l : lines_of(bj.out)) {
+    const json j = json::parse(l);
+    if (j.value("decision", "") == "serve") {
+      EXPECT_EQ(j["start"], "2026-12-13T08:00:00Z") << l;
+    }
+  }
+}
+
 TEST_F(RunCmd, LeavesNoStateBehindWithoutStateOption) {
   const Result r = hestia({"run", write("s.pl", kSmall).string()});
   ASSERT_EQ(r.code, 0) << r.err;

@@ -6,6 +6,10 @@
 2. Every described operation is called on the real server (a copy of the
    thesis house, a temp state file) and each answer validates against the
    schema the description gives for its status (python3-jsonschema).
+3. Every operation describes the refusals the server makes before any
+   endpoint sees a request (414 uri_too_long, 431 headers_too_large) and,
+   behind authentication, 429 rate_limited; a real 431 and a real 429
+   (the server runs with a small rate limit) match what is described.
 
 Usage: serve_openapi_test.py HESTIA_BINARY FACTS_FOLDER
 """
@@ -31,6 +35,18 @@ def fail(msg):
     print("FAIL: " + msg)
 
 
+def resolve(doc, response):
+    """A response object, or the shared one its $ref names (#/components/responses/...)."""
+    ref = response.get("$ref")
+    if ref is None:
+        return response
+    prefix = "#/components/responses/"
+    if not ref.startswith(prefix) or ref[len(prefix):] not in doc["components"].get("responses", {}):
+        fail("a response refers to %s, which openapi.json does not have" % ref)
+        return {"content": {"application/json": {"schema": {}}}}
+    return doc["components"]["responses"][ref[len(prefix):]]
+
+
 def template_regex(path):
     """/api/v1/doors/{door} -> /api/v1/doors/[^/]+ (the routes' syntax)."""
     return re.sub(r"\{[^}]+\}", "[^/]+", path)
@@ -50,9 +66,12 @@ def main():
 
     routes = json.loads(hestia("serve", "--routes"))
     tokens = {r: hestia("token", "create", "t_" + r, "--role", r, "--facts", house, "--state", state)
-              for r in ("viewer", "caretaker")}
+              for r in ("viewer", "caretaker", "robot")}
     err = open(os.path.join(tmp, "serve.err"), "w+")
-    server = subprocess.Popen([HESTIA, "serve", "--listen", "127.0.0.1:0", "--facts", house, "--state", state],
+    # A small rate limit, so that a real 429 is quick to get (the robot's
+    # token below); the other tokens' calls stay well within its burst.
+    server = subprocess.Popen([HESTIA, "serve", "--listen", "127.0.0.1:0", "--facts", house, "--state", state,
+                               "--rate-limit", "20/s", "--rate-burst", "60"],
                               env=env, stdout=subprocess.DEVNULL, stderr=err)
     try:
         port = None
@@ -70,18 +89,22 @@ def main():
             fail("the server did not start: " + err.read())
             return
 
-        def call(method, path, body=None, token="caretaker", ctype="application/json"):
+        def call(method, path, body=None, token="caretaker", ctype="application/json", headers=None, full=False):
             data = None if body is None else (body if isinstance(body, bytes) else json.dumps(body).encode())
             req = urllib.request.Request("http://127.0.0.1:%d%s" % (port, path), data=data, method=method)
             if token:
                 req.add_header("Authorization", "Bearer " + tokens[token])
             if data is not None:
                 req.add_header("Content-Type", ctype)
+            for k, v in (headers or {}).items():
+                req.add_header(k, v)
             try:
                 with urllib.request.urlopen(req, timeout=60) as r:
-                    return r.status, r.headers.get("Content-Type"), json.loads(r.read())
+                    answer = (r.status, r.headers.get("Content-Type"), json.loads(r.read()))
+                    return answer + (r.headers,) if full else answer
             except urllib.error.HTTPError as e:
-                return e.code, e.headers.get("Content-Type"), json.loads(e.read())
+                answer = (e.code, e.headers.get("Content-Type"), json.loads(e.read()))
+                return answer + (e.headers,) if full else answer
 
         status, _, doc = call("GET", "/api/v1/openapi.json", token=None)
         if status != 200:
@@ -96,6 +119,14 @@ def main():
             fail("route %s %s is served but not described in openapi.json" % (r[1], r[0]))
         for r in sorted(described - served):
             fail("openapi.json describes %s %s, which the server does not route" % (r[1], r[0]))
+
+        # 3a. The refusals before any endpoint, described everywhere.
+        for p, ops in doc["paths"].items():
+            for m, op in ops.items():
+                want = ["414", "431"] + ([] if op.get("x-hestia-role") == "none" else ["429"])
+                for code in want:
+                    if code not in op["responses"]:
+                        fail("%s %s does not describe its %s answer" % (m.upper(), p, code))
 
         # 2. Each operation, called for real, against its schema.
         text = open(os.path.join(house, "thesis_house.pl")).read()
@@ -158,13 +189,45 @@ def main():
             if described_resp is None:
                 fail("%s: status %d is not described" % (what, status))
                 continue
-            schema = described_resp["content"]["application/json"]["schema"]
+            schema = resolve(doc, described_resp)["content"]["application/json"]["schema"]
             try:
                 jsonschema.validate(answer, dict(schema, components=doc["components"]),
                                     cls=jsonschema.Draft202012Validator)
             except jsonschema.ValidationError as e:
                 fail("%s (%d): the answer does not match its schema: %s at %s" %
                      (what, status, e.message, list(e.absolute_path)))
+        # 3b. A real 431 (more than 100 headers) and a real 429 (the robot's
+        # token over the small rate limit), against what is described.
+        def check_refusal(what, status, ctype_got, answer, code, error):
+            if status != code or ctype_got != "application/json" or answer.get("error") != error:
+                fail("%s: %d %s %s, expected %d %s" % (what, status, ctype_got, json.dumps(answer)[:300], code, error))
+                return
+            described_resp = doc["paths"]["/api/v1/doors"]["get"]["responses"].get(str(code))
+            if described_resp is None:
+                return  # reported above
+            schema = resolve(doc, described_resp)["content"]["application/json"]["schema"]
+            try:
+                jsonschema.validate(answer, dict(schema, components=doc["components"]),
+                                    cls=jsonschema.Draft202012Validator)
+            except jsonschema.ValidationError as e:
+                fail("%s (%d): the answer does not match its schema: %s" % (what, code, e.message))
+
+        many = {"X-Pad-%d" % i: "x" for i in range(120)}
+        status, ctype_got, answer = call("GET", "/api/v1/doors", token="viewer", headers=many)
+        check_refusal("GET /api/v1/doors with 120 headers", status, ctype_got, answer, 431, "headers_too_large")
+        for _ in range(5000):
+            status, ctype_got, answer, headers = call("GET", "/api/v1/doors", token="robot", full=True)
+            if status != 200:
+                break
+        check_refusal("GET /api/v1/doors over the rate limit", status, ctype_got, answer, 429, "rate_limited")
+        if status == 429:
+            retry = headers.get("Retry-After", "")
+            if not retry.isdigit():
+                fail("429 without a Retry-After of whole seconds: %r" % retry)
+            if "Retry-After" not in resolve(doc, doc["paths"]["/api/v1/doors"]["get"]["responses"]["429"]).get(
+                    "headers", {}):
+                fail("the 429 response does not describe its Retry-After header")
+
         # The event stream: its first event (the door change above, from the
         # log) has the form the description gives, and its data is an Event.
         req = urllib.request.Request("http://127.0.0.1:%d/api/v1/events" % port)

@@ -73,6 +73,7 @@ TEST_F(BerlinHouse, DailyTaskAndScriptTimesAreLocal) {
   o.facts = {fs::path(HESTIA_SOURCE_DIR) / "facts" / "thesis_house.pl", dir_ / "zone.pl"};
   KnowledgeBase kb(o);
   Engine& e = kb.engine();
+  EXPECT_EQ(api::house_zone(e), "Europe/Berlin");  // what the controller's timelines print in
   struct Day {
     int m, d;
     int utc_hour;

@@ -52,9 +52,13 @@ class ProgressTimeline : public TextTimeline {
       start_ = e.time;
       end_ = e.detail.value("end_epoch", e.time);
     }
+    offset_ = e.utc_offset;
     clear();
     TextTimeline::entry(e);
   }
+
+  // The house's zone's offset at the last entry (seconds east of UTC).
+  long utc_offset() const { return offset_; }
 
   void tick(double now, const std::string& status) override {
     if (!show_ || end_ <= start_) return;
@@ -62,7 +66,7 @@ class ProgressTimeline : public TextTimeline {
     const int filled = static_cast<int>(f * kWidth + 0.5);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(kWidth, '.');
-    out_ << "\r\033[K[" << bar << "] " << clock_text(now) << "  " << status.substr(0, 60) << std::flush;
+    out_ << "\r\033[K[" << bar << "] " << clock_text(now, offset_) << "  " << status.substr(0, 60) << std::flush;
     shown_ = true;
     if (!pace_) return;
     const double ticks = std::max(1.0, end_ - start_);
@@ -80,6 +84,7 @@ class ProgressTimeline : public TextTimeline {
   bool show_, pace_;
   bool shown_ = false;
   double start_ = 0, end_ = 0;
+  long offset_ = 0;
 };
 
 fs::path default_script() {
@@ -103,7 +108,7 @@ int cmd_demo(const DemoArgs& a, std::ostream& out, std::ostream& err) {
     std::string done_text;
     for (const auto& o : s.tasks) {
       tasks.push_back({{"task", o.task}, {"start", iso_time(o.start)}, {"outcome", o.outcome}, {"at", iso_time(o.time)}});
-      done_text += (done_text.empty() ? "" : "; ") + o.task + " " + o.outcome + " at " + clock_text(o.time);
+      done_text += (done_text.empty() ? "" : "; ") + o.task + " " + o.outcome + " at " + clock_text(o.time, text.utc_offset());
     }
     if (c.json_mode()) {
       out << json{{"summary",

@@ -17,11 +17,11 @@ namespace hestia::controller {
 namespace fs = std::filesystem;
 
 void TextTimeline::entry(const TimelineEntry& e) {
-  out_ << clock_text(e.time) << "  " << pad(e.kind, 9) << "  " << e.message << "\n";
+  out_ << clock_text(e.time, e.utc_offset) << "  " << pad(e.kind, 9) << "  " << e.message << "\n";
 }
 
 json entry_json(const TimelineEntry& e) {
-  json j{{"time", iso_time(e.time)}, {"time_epoch", e.time}, {"kind", e.kind}, {"subject", e.subject}, {"message", e.message}};
+  json j{{"time", iso_time(e.time, e.utc_offset)}, {"time_epoch", e.time}, {"kind", e.kind}, {"subject", e.subject}, {"message", e.message}};
   for (auto& [k, v] : e.detail.items())
     if (!j.contains(k)) j[k] = v;
   return j;

@@ -11,7 +11,8 @@
 
 namespace hestia::controller {
 
-// "HH:MM:SS  kind       message", one line per entry.
+// "HH:MM:SS  kind       message", one line per entry, the time in the
+// house's time zone (TimelineEntry::utc_offset), as the rules read tasks.
 class TextTimeline : public TimelineSink {
  public:
   explicit TextTimeline(std::ostream& out) : out_(out) {}
@@ -21,8 +22,9 @@ class TextTimeline : public TimelineSink {
   std::ostream& out_;
 };
 
-// One JSON object per line: {"time" (iso_time), "time_epoch" (seconds since the
-// epoch), "kind","subject","message",...detail}.
+// One JSON object per line: {"time" (iso_time in the house's time zone,
+// with its offset: 2026-12-13T08:50:00+01:00; ...Z in UTC), "time_epoch"
+// (seconds since the epoch), "kind","subject","message",...detail}.
 class JsonTimeline : public TimelineSink {
  public:
   explicit JsonTimeline(std::ostream& out) : out_(out) {}

@@ -31,6 +31,10 @@ namespace hestia::controller {
 // zeros dropped: 2026-12-16T09:00:00.5Z, ...:00.125Z. A time that is not
 // finite is "?". Pure: safe from any thread.
 std::string iso_time(double t);
+// The same time in a zone `utc_offset` seconds east of UTC (the house's
+// local time, kb/time_zone.hpp): 2026-12-16T10:00:00+01:00; offset 0 is
+// iso_time(t), with its Z. Pure: safe from any thread.
+std::string iso_time(double t, long utc_offset);
 
 class Clock {
  public:

@@ -231,6 +231,10 @@ std::optional<Value> route_poses(Engine& e, const std::string& from, const std::
 
 // --- tasks and task scripts --------------------------------------------------
 
+// The house's time zone, an IANA name: its timezone/1 fact, else the
+// machine's (api:house_zone/1). Tasks' times and the timelines people read
+// are in it; kb/time_zone.hpp turns it into offsets.
+std::string house_zone(Engine& e);
 std::vector<std::string> due_tasks(Engine& e, double now);  // api:due_tasks/2
 // Start and end of the occurrence of `task` not ended at `now`
 // (api:task_window/4); none if it has none.
