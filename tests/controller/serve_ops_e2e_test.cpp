@@ -79,21 +79,31 @@ TEST_F(ServeOpsTest, JsonLogIsOneObjectPerLineWithAnAccessLinePerRequestAndNoSec
   EXPECT_EQ(events.front(), "start");
   EXPECT_EQ(events.back(), "stop");
   ASSERT_EQ(requests.size(), 5u) << err;
-  auto expect = [&](std::size_t i, const char* method, const char* path, int status, const json& tok) {
-    EXPECT_EQ(requests[i]["method"], method);
-    EXPECT_EQ(requests[i]["path"], path);
-    EXPECT_EQ(requests[i]["status"], status);
-    EXPECT_EQ(requests[i]["token"], tok);
-    EXPECT_EQ(requests[i]["remote"], "127.0.0.1");
-    EXPECT_GE(requests[i]["duration_ms"].get<double>(), 0.0);
-    EXPECT_LT(requests[i]["duration_ms"].get<double>(), 10000.0);
+  // httplib writes the access line after the answer has gone out, so the
+  // next request, on another worker, may be logged first: find each by path.
+  auto find = [&](const char* path) -> const json& {
+    static const json none;
+    for (const json& r : requests)
+      if (r["path"] == path) return r;
+    ADD_FAILURE() << "no access line for " << path << " in:\n" << err;
+    return none;
   };
-  expect(0, "GET", "/api/v1/health", 200, nullptr);
-  expect(1, "GET", "/api/v1/route", 200, "bot");
-  expect(2, "PUT", "/api/v1/doors/door_one", 200, "bot");
-  expect(3, "GET", "/api/v1/doors", 401, nullptr);
-  expect(4, "GET", "/api/v1/nowhere", 404, nullptr);
-  EXPECT_GT(requests[1]["duration_ms"].get<double>(), 0.0);  // a route takes some time
+  auto expect = [&](const char* method, const char* path, int status, const json& tok) {
+    const json& r = find(path);
+    if (r.is_null()) return;
+    EXPECT_EQ(r["method"], method);
+    EXPECT_EQ(r["status"], status);
+    EXPECT_EQ(r["token"], tok);
+    EXPECT_EQ(r["remote"], "127.0.0.1");
+    EXPECT_GE(r["duration_ms"].get<double>(), 0.0);
+    EXPECT_LT(r["duration_ms"].get<double>(), 10000.0);
+  };
+  expect("GET", "/api/v1/health", 200, nullptr);
+  expect("GET", "/api/v1/route", 200, "bot");
+  expect("PUT", "/api/v1/doors/door_one", 200, "bot");
+  expect("GET", "/api/v1/doors", 401, nullptr);
+  expect("GET", "/api/v1/nowhere", 404, nullptr);
+  EXPECT_GT(find("/api/v1/route")["duration_ms"].get<double>(), 0.0);  // a route takes some time
 }
 
 TEST_F(ServeOpsTest, TextLogKeepsTheStartLineAndAddsOneAccessLinePerRequest) {
