@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets of tests/fuzz (docs/fuzzing.md).
-#   scripts/fuzz.sh [--seconds N] [--runs N] [--build DIR] [--jobs J] [TARGET...]
+#   scripts/fuzz.sh [--seconds N] [--runs N] [--build DIR] [--jobs J] [--no-leaks] [TARGET...]
 # With no TARGET, every target. Each starts from its corpus in
 # DIR/fuzz-corpus/TARGET (kept between runs) plus its seeds, with its
 # dictionary, leak detection on (tests/fuzz/lsan.supp), a 1 s hang limit (the
@@ -11,11 +11,15 @@
 # second (of wall time, and of the fuzzer's CPU time, which does not vary
 # with the machine's load) and coverage (libFuzzer's cov: edges, ft:
 # features) per target.
+# --no-leaks: no leak detection while fuzzing (a campaign's speed: a Prolog
+# input that creates an atom costs a second run and a heap scan otherwise);
+# then replay the grown corpus with leaks on: `--runs 0` runs every input
+# of the corpus once, leak detection included (docs/fuzzing.md).
 # Defaults: 15 s per target (CI's smoke run), DIR=build-fuzz, configured and
 # built first if needed (clang, -DHESTIA_FUZZ=ON).
 set -uo pipefail
 cd "$(dirname "$0")/.."
-seconds=15 runs=-1 build=build-fuzz jobs=$(nproc)
+seconds=15 runs=-1 build=build-fuzz jobs=$(nproc) leaks=1
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -23,7 +27,8 @@ while [ $# -gt 0 ]; do
     --runs) runs=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --no-leaks) leaks=0; shift ;;
+    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -41,7 +46,7 @@ if [ ${#targets[@]} -eq 0 ]; then
   mapfile -t targets < <(cut -d'|' -f1 "$list")
 fi
 
-export ASAN_OPTIONS="detect_leaks=1:use_sigaltstack=0:abort_on_error=0:symbolize=1"
+export ASAN_OPTIONS="detect_leaks=$leaks:use_sigaltstack=0:abort_on_error=0:symbolize=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 status=0
@@ -62,7 +67,7 @@ for t in "${targets[@]}"; do
   # executions per CPU second compare across runs.
   TIMEFORMAT='%U %S'
   { time "$bin" "$corpus" -dict="$dict" -max_total_time="$seconds" -runs="$runs" -timeout=0 -rss_limit_mb=2048 \
-      -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 >"$log" 2>&1 ; } 2>"$log.cpu"
+      -max_len=65536 -detect_leaks=$leaks -artifact_prefix="$findings/" -print_final_stats=1 >"$log" 2>&1 ; } 2>"$log.cpu"
   rc=$?
   took_ns=$(( $(date +%s%N) - start ))
   cpu_ms=$(awk '{ printf "%d", ($1 + $2) * 1000 }' "$log.cpu")

@@ -14,5 +14,5 @@ add_library(hestia::perception::scene ALIAS hestia_perception_scene)
 target_include_directories(hestia_perception_scene PUBLIC include PRIVATE src)
 target_include_directories(hestia_perception_scene SYSTEM PRIVATE ${PCL_COMMON_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(hestia_perception_scene
-  PRIVATE pcl_segmentation pcl_filters pcl_sample_consensus pcl_search pcl_kdtree pcl_io pcl_common opencv_core opencv_imgproc Eigen3::Eigen
+  PRIVATE hestia::perception::pcd pcl_segmentation pcl_filters pcl_sample_consensus pcl_search pcl_kdtree pcl_io pcl_common opencv_core opencv_imgproc Eigen3::Eigen
           nlohmann_json::nlohmann_json hestia_warnings)

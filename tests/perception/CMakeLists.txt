@@ -1,2 +1,3 @@
+add_subdirectory(pcd)
 add_subdirectory(scene)
 add_subdirectory(people)

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <vector>
 #include <system_error>
 
 #include "hestia/perception/cloud.hpp"
+#include "hestia/perception/pcd_header.hpp"
 
 namespace hestia::perception {
 
@@ -40,95 +40,15 @@ struct Header {
   Eigen::Quaternionf orientation;
 };
 
-[[noreturn]] void bad(const std::filesystem::path& file, int line, const std::string& what) {
-  throw CloudError(file.string() + ":" + std::to_string(line) + ":1: not a readable PCD file: " + what +
-                   "; check that it is a PCD v0.7 file");
-}
-
-// PCL's reader trusts the header and can crash on a damaged one, so the
-// header is checked here first: the keys, their numbers, and that the data
-// the header promises is in the file.
-void check_header(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::string line;
-  int n = 0;
-  std::size_t fields = 0, sizes = 0, types = 0, counts = 0, point_step = 0;
-  unsigned long long width = 0, height = 1, points = 0;
-  bool have_fields = false, have_width = false, have_points = false;
-  std::string data;
-  std::vector<unsigned long long> size_v, count_v;
-  auto number = [&](const std::string& word) -> unsigned long long {
-    if (word.empty() || word.size() > 12 || word.find_first_not_of("0123456789") != std::string::npos)
-      bad(file, n, "'" + word + "' is not a whole number");
-    return std::stoull(word);
-  };
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.size() > 4096) bad(file, n, "a header line is too long");
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ls(line);
-    std::string key, w;
-    ls >> key;
-    std::vector<std::string> words;
-    while (ls >> w) words.push_back(w);
-    if (key == "VERSION" || key == "VIEWPOINT") {
-    } else if (key == "FIELDS") {
-      fields = words.size();
-      have_fields = true;
-    } else if (key == "SIZE") {
-      sizes = words.size();
-      for (auto& x : words) size_v.push_back(number(x));
-    } else if (key == "TYPE") {
-      types = words.size();
-    } else if (key == "COUNT") {
-      counts = words.size();
-      for (auto& x : words) count_v.push_back(number(x));
-      // PCL drops a field with COUNT 0 and misreads the others (fuzz target pcd).
-      for (auto c : count_v)
-        if (c == 0) bad(file, n, "a COUNT of 0");
-    } else if (key == "WIDTH") {
-      width = number(words.empty() ? "" : words[0]);
-      have_width = true;
-    } else if (key == "HEIGHT") {
-      height = number(words.empty() ? "" : words[0]);
-    } else if (key == "POINTS") {
-      points = number(words.empty() ? "" : words[0]);
-      have_points = true;
-    } else if (key == "DATA") {
-      data = words.empty() ? "" : words[0];
-      break;
-    } else {
-      bad(file, n, "unexpected '" + key + "' in the header");
-    }
-  }
-  if (!have_fields || fields == 0) bad(file, n, "no FIELDS line");
-  if (sizes != fields || types != fields || (counts != 0 && counts != fields))
-    bad(file, n, "FIELDS, SIZE, TYPE and COUNT do not have the same number of entries");
-  if (!have_width || !have_points) bad(file, n, "no WIDTH or POINTS line");
-  if (width * height != points) bad(file, n, "WIDTH x HEIGHT is not POINTS");
-  if (points > 100'000'000ULL) bad(file, n, "more than 100 million points");
-  for (std::size_t i = 0; i < fields; ++i) point_step += size_v[i] * (counts ? count_v[i] : 1);
-  if (data != "ascii" && data != "binary" && data != "binary_compressed")
-    bad(file, n, "DATA must be ascii, binary or binary_compressed");
-  const std::streamoff start = in.tellg();
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  const unsigned long long rest = start < 0 ? 0 : static_cast<unsigned long long>(size - start);
-  if (data == "binary" && rest < points * point_step) bad(file, n, "the binary data is shorter than POINTS says");
-  if (data == "binary_compressed") {
-    if (rest < 8) bad(file, n, "the compressed data is missing");
-    in.seekg(start);
-    std::uint32_t sz[2] = {0, 0};
-    in.read(reinterpret_cast<char*>(sz), 8);
-    if (sz[0] > rest - 8) bad(file, n, "the compressed data is shorter than its header says");
-    if (sz[1] != points * point_step) bad(file, n, "the compressed data does not hold POINTS points");
-  }
-}
-
 void read(const std::filesystem::path& file, Header& h, bool header_only) {
   check_readable(file);
-  check_header(file);
+  // PCL's reader trusts the header and can crash on a damaged one (see
+  // pcd_header.hpp): the shared check runs first.
+  try {
+    (void)pcd::check_header(file);
+  } catch (const pcd::HeaderError& e) {
+    throw CloudError(std::string(e.what()) + "; check that it is a PCD v0.7 file");
+  }
   QuietPcl quiet;
   pcl::PCDReader reader;
   int version = 0, type = 0;
