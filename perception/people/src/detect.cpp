@@ -6,7 +6,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
+#include <fstream>
 #include <system_error>
+#include <vector>
+
+#include "image_size.hpp"
 
 namespace hestia::perception::people {
 namespace fs = std::filesystem;
@@ -84,9 +88,30 @@ cv::Mat to_gray(const cv::Mat& image) {
 cv::Mat read_image(const fs::path& file) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw PeopleError("image '" + file.string() + "' does not exist");
+  // Bounded before decoding: OpenCV allocates what the header declares
+  // (up to 2^30 pixels, 3 GiB in colour), and a PNG of a few kilobytes can
+  // declare that much (the fuzz target image).
+  const std::uintmax_t bytes = fs::file_size(file, ec);
+  if (ec) throw PeopleError("image '" + file.string() + "' cannot be read (" + ec.message() + ")");
+  if (bytes > kMaxImageBytes)
+    throw PeopleError("image '" + file.string() + "' is " + std::to_string(bytes) + " bytes; Hestia reads image files of " +
+                      std::to_string(kMaxImageBytes >> 20) + " MiB at most: scale it down");
+  std::vector<unsigned char> data(static_cast<std::size_t>(bytes));
+  std::ifstream in(file, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size())))
+    throw PeopleError("image '" + file.string() + "' cannot be read; check its permissions");
+  const auto size = detail::declared_size(data.data(), data.size());
+  if (!size)
+    throw PeopleError("image '" + file.string() +
+                      "' cannot be read as an image: Hestia reads PNG, JPEG, PGM/PPM and BMP files (convert it to PNG)");
+  if (size->width > kMaxImageSide || size->height > kMaxImageSide || size->width * size->height > kMaxImagePixels)
+    throw PeopleError("image '" + file.string() + "' is a " + size->format + " of " + std::to_string(size->width) +
+                      " x " + std::to_string(size->height) + " pixels; Hestia reads images of " +
+                      std::to_string(kMaxImageSide) + " pixels a side and " + std::to_string(kMaxImagePixels / 1000000) +
+                      " megapixels at most: scale it down");
   cv::Mat m;
   try {
-    m = cv::imread(file.string(), cv::IMREAD_COLOR);
+    m = cv::imdecode(data, cv::IMREAD_COLOR);
   } catch (const cv::Exception&) {
   }
   if (m.empty())

@@ -29,3 +29,8 @@ target_link_libraries(people_frames_tests PRIVATE hestia::perception_people pcl_
   GTest::gtest_main hestia_warnings)
 target_compile_definitions(people_frames_tests PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(people_frames_tests TEST_PREFIX "people." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# read_image's bounds (size, declared pixels) before decoding (issue #16).
+add_executable(people_image_tests image_read_test.cpp)
+target_link_libraries(people_image_tests PRIVATE hestia::perception_people GTest::gtest GTest::gtest_main hestia_warnings)
+gtest_discover_tests(people_image_tests TEST_PREFIX "people." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

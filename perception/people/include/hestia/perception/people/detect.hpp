@@ -18,6 +18,7 @@
 //   naming the file or the value and what to do next.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -111,8 +112,13 @@ cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t, const FaceFra
 // An aligned image used whole: to_gray, resized to crop_size(t), equalised.
 cv::Mat aligned_crop(const cv::Mat& image, Target t);
 
-// Reads an image file (PGM, PNG, JPEG, ...). Throws PeopleError naming the
-// file when it is missing or not an image.
+// Reads an image file (PNG, JPEG, PGM/PPM or BMP) as 8-bit colour. Throws
+// PeopleError naming the file when it is missing, not one of those formats
+// or not decodable, larger than kMaxImageBytes, or when its header declares
+// more than kMaxImageSide pixels a side or kMaxImagePixels in all (checked
+// before decoding: a small PNG can declare gigabytes of pixels).
+inline constexpr std::uintmax_t kMaxImageBytes = std::uintmax_t{100} << 20;
+inline constexpr std::uint64_t kMaxImageSide = 16384, kMaxImagePixels = 50'000'000;
 cv::Mat read_image(const std::filesystem::path& file);
 
 }  // namespace hestia::perception::people
