@@ -46,7 +46,11 @@ if [ ${#targets[@]} -eq 0 ]; then
   mapfile -t targets < <(cut -d'|' -f1 "$list")
 fi
 
-export ASAN_OPTIONS="detect_leaks=$leaks:use_sigaltstack=0:abort_on_error=0:symbolize=1"
+# ASan's allocator serves SWI-Prolog's, OpenCV's and PCL's (uninstrumented)
+# allocations too: its default fill of every new block (4 KiB of 0xbe), its
+# 30-frame allocation stacks and its 256 MiB quarantine (fresh pages, page
+# faults) were a tenth of the facts target's CPU time (perf; docs/fuzzing.md).
+export ASAN_OPTIONS="detect_leaks=$leaks:use_sigaltstack=0:abort_on_error=0:symbolize=1:max_malloc_fill_size=0:malloc_context_size=10:quarantine_size_mb=64"
 export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 status=0
