@@ -4,7 +4,8 @@
 
 #include <array>
 #include <fstream>
-#include <limits>
+#include <locale>
+#include <sstream>
 
 namespace hestia::perception::pcd {
 
@@ -82,6 +83,8 @@ class Checker {
       if (!seen[k]) fail("no " + std::string(kNames[k]) + " line before DATA");
     h_.data_offset = static_cast<std::uint64_t>(in.tellg());
     h_.data_line = line_;
+    check_after_data(in);
+    line_ = h_.data_line;  // what the data lacks is the DATA line's to say
     check_sizes(in);
     return h_;
   }
@@ -210,6 +213,32 @@ class Checker {
       case kKeys:
         break;
     }
+  }
+
+  // PCL's readHeader does not stop at DATA: it reads on while the next
+  // line (empty lines and '#' comments skipped) starts with a header key,
+  // matched by prefix, and takes it as header. A FIELDS line after DATA
+  // then gave the body reader a larger point than the buffer it had sized
+  // at POINTS: a heap overflow in readBodyASCII (the fuzz target pcd; the
+  // heap corruption that kept pcd out of the CI smoke run).
+  void check_after_data(std::ifstream& in) {
+    std::string line;
+    while (std::getline(in, line)) {
+      ++line_;
+      if (line.empty()) continue;
+      std::istringstream words(line);
+      words.imbue(std::locale::classic());
+      std::string first;
+      words >> first;
+      if (!first.empty() && first[0] == '#') continue;
+      for (std::string_view key : kNames)
+        if (first.compare(0, key.size(), key) == 0)
+          fail("a " + std::string(key) + " line after DATA, which PCL would take as header: the data must follow DATA");
+      if (first.compare(0, 7, "COLUMNS") == 0)
+        fail("a COLUMNS line after DATA, which PCL would take as header: the data must follow DATA");
+      break;
+    }
+    in.clear();
   }
 
   // What the header promises against what the file holds: PCL allocates

@@ -143,6 +143,13 @@ TEST_F(PcdHeader, RefusesWhatPclWouldMisreadNamingTheLine) {
       {"FIELDS x\vy z\n", 1, "a control character (byte 11)"},
       {"FIELDS x y z\n\r\n", 2, "only a carriage return"},
       {"VERSION 0.7\n", 1, "no DATA line"},
+      // PCL reads header lines after DATA too: a FIELDS line there made
+      // its ascii reader write past the buffer (fuzz target pcd,
+      // regressions/pcd/fields_after_data_overflows_ascii_body.pcd).
+      {kHead + "POINTS 2\nDATA ascii\n\n# c\nFIELDS x y z w\n1 2 3 4\n1 2 3 4\n", 12,
+       "a FIELDS line after DATA, which PCL would take as header"},
+      {kHead + "POINTS 2\nDATA ascii\n  DATAX\n1 2 3\n1 2 3\n", 10, "a DATA line after DATA"},
+      {kHead + "POINTS 2\nDATA binary\nCOLUMNS" + std::string(17, '\0'), 10, "a COLUMNS line after DATA"},
       {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 0\nPOINTS 0\nDATA ascii\n", 7, ""},
   };
   for (const Case& c : cases) {
