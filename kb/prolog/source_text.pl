@@ -548,16 +548,27 @@ run_words(_, _, To, To).
 %   other. Layout and comments are skipped.
 tokens([], _, []).
 tokens([C|Cs], O, Ts) :-
-    (   code_type(C, space)
-    ->  O1 is O + 1, tokens(Cs, O1, Ts)
-    ;   C == 0'%
-    ->  O0 is O + 1, skip_line(Cs, O0, Rest, O1), tokens(Rest, O1, Ts)
-    ;   C == 0'/, Cs = [0'*|Cs1]
-    ->  O2 is O + 2, skip_block(Cs1, O2, Rest, O1), tokens(Rest, O1, Ts)
-    ;   token(C, Cs, O, Kind, Rest, O1)
-    ->  Ts = [tok(Kind, O, O1)|Ts1], tokens(Rest, O1, Ts1)
-    ;   O1 is O + 1, Ts = [tok(other, O, O1)|Ts1], tokens(Cs, O1, Ts1)
-    ).
+    code_class(C, Class),
+    tokens_(Class, C, Cs, O, Ts).
+
+tokens_(space, _, Cs, O, Ts) :-
+    !,
+    O1 is O + 1,
+    tokens(Cs, O1, Ts).
+tokens_(percent, _, Cs, O, Ts) :-
+    !,
+    O0 is O + 1,
+    skip_line(Cs, O0, Rest, O1),
+    tokens(Rest, O1, Ts).
+tokens_(slash, _, [0'*|Cs1], O, Ts) :-
+    !,
+    O2 is O + 2,
+    skip_block(Cs1, O2, Rest, O1),
+    tokens(Rest, O1, Ts).
+tokens_(Class, C, Cs, O, [tok(Kind, O, O1)|Ts]) :-
+    O0 is O + 1,
+    token(Class, C, Cs, O0, Kind, Rest, O1),
+    tokens(Rest, O1, Ts).
 
 skip_line([], O, [], O).
 skip_line([C|Cs], O, Rest, O1) :-
@@ -568,27 +579,71 @@ skip_block([], O, [], O).
 skip_block([0'*, 0'/|Cs], O, Cs, O1) :- !, O1 is O + 2.
 skip_block([_|Cs], O, Rest, O1) :- O2 is O + 1, skip_block(Cs, O2, Rest, O1).
 
-token(C, Cs, O, Kind, Rest, O1) :-
-    O0 is O + 1,
-    (   code_type(C, lower)
-    ->  Kind = word, span(csym, Cs, O0, Rest, O1)
-    ;   code_type(C, csymf)
-    ->  Kind = var, span(csym, Cs, O0, Rest, O1)
-    ;   code_type(C, digit)
-    ->  Kind = number, number_rest(Cs, O0, Rest, O1)
-    ;   memberchk(C, [0'\', 0'", 0'`])
-    ->  Kind = quoted, quoted(Cs, C, O0, Rest, O1)
-    ;   memberchk(C, [0'(, 0'[, 0'{])
-    ->  Kind = open(C), Rest = Cs, O1 = O0
-    ;   memberchk(C, [0'), 0'], 0'}])
-    ->  Kind = close(C), Rest = Cs, O1 = O0
-    ;   memberchk(C, [0',, 0'|])
-    ->  Kind = punct(C), Rest = Cs, O1 = O0
-    ;   C == 0'., ( Cs == [] ; Cs = [N|_], ( code_type(N, space) ; N == 0'% ) )
-    ->  Kind = end, Rest = Cs, O1 = O0
-    ;   symbol_char(C)
-    ->  Kind = symbol, span_symbol(Cs, O0, Rest, O1)
+%   token(+Class, +C, +Cs, +O0, -Kind, -Rest, -O1): the token that starts
+%   with C (of code_class Class), its Kind, and the codes after it.
+token(word, _, Cs, O0, word, Rest, O1) :- !, span(csym, Cs, O0, Rest, O1).
+token(var, _, Cs, O0, var, Rest, O1) :- !, span(csym, Cs, O0, Rest, O1).
+token(digit, _, Cs, O0, number, Rest, O1) :- !, number_rest(Cs, O0, Rest, O1).
+token(quote, C, Cs, O0, quoted, Rest, O1) :- !, quoted(Cs, C, O0, Rest, O1).
+token(open, C, Cs, O0, open(C), Cs, O0) :- !.
+token(close, C, Cs, O0, close(C), Cs, O0) :- !.
+token(punct, C, Cs, O0, punct(C), Cs, O0) :- !.
+token(dot, _, Cs, O0, end, Cs, O0) :-
+    ( Cs == [] ; Cs = [N|_], ( code_type(N, space) ; N == 0'% ) ),
+    !.
+token(Class, _, Cs, O0, symbol, Rest, O1) :-
+    symbol_class(Class),
+    !,
+    span_symbol(Cs, O0, Rest, O1).
+token(_, _, Cs, O0, other, Cs, O0).
+
+symbol_class(symbol).
+symbol_class(dot).
+symbol_class(slash).
+
+%   code_class(+C, -Class): how the tokenizer takes the code C: space,
+%   percent, slash, word (lower case), var (upper case or _), digit,
+%   quote, open, close, punct, dot, symbol or other. The classes of ASCII
+%   are a table made when this module is compiled (ascii_class/2, one
+%   indexed lookup instead of the tests of char_class/2 for every code of
+%   every clause with a syntax error: the facts fuzz target's largest
+%   cost, docs/fuzzing.md).
+code_class(C, Class) :-
+    (   C < 128
+    ->  ascii_class(C, Class)
+    ;   letter_class(C, Class)
     ).
+
+% No quote, bracket, punctuation or symbol character is beyond ASCII.
+letter_class(C, Class) :-
+    (   code_type(C, space) -> Class = space
+    ;   code_type(C, lower) -> Class = word
+    ;   code_type(C, csymf) -> Class = var
+    ;   code_type(C, digit) -> Class = digit
+    ;   Class = other
+    ).
+
+symbol_char(C) :- memberchk(C, `#$&*+-./:<=>?@^~\\`).
+
+char_class(C, Class) :-
+    (   code_type(C, space) -> Class = space
+    ;   C == 0'% -> Class = percent
+    ;   C == 0'/ -> Class = slash
+    ;   code_type(C, lower) -> Class = word
+    ;   code_type(C, csymf) -> Class = var
+    ;   code_type(C, digit) -> Class = digit
+    ;   memberchk(C, [0'\', 0'", 0'`]) -> Class = quote
+    ;   memberchk(C, [0'(, 0'[, 0'{]) -> Class = open
+    ;   memberchk(C, [0'), 0'], 0'}]) -> Class = close
+    ;   memberchk(C, [0',, 0'|]) -> Class = punct
+    ;   C == 0'. -> Class = dot
+    ;   symbol_char(C) -> Class = symbol
+    ;   Class = other
+    ).
+
+term_expansion(ascii_class_table, Clauses) :-
+    findall(ascii_class(C, Class), ( between(0, 127, C), char_class(C, Class) ), Clauses).
+ascii_class_table.
 
 span(Type, [C|Cs], O, Rest, O1) :-
     code_type(C, Type), !,
@@ -615,10 +670,11 @@ quoted([C|Cs], Q, O, Rest, O1) :-
     ;   quoted(Cs, Q, O2, Rest, O1)
     ).
 
-symbol_char(C) :- memberchk(C, `#$&*+-./:<=>?@^~\\`).
 
 span_symbol([C|Cs], O, Rest, O1) :-
-    symbol_char(C), !,
+    code_class(C, Class),
+    symbol_class(Class),
+    !,
     O2 is O + 1,
     span_symbol(Cs, O2, Rest, O1).
 span_symbol(Cs, O, Cs, O).
