@@ -51,8 +51,16 @@ class Scanner {
   unsigned char at(std::size_t k) const { return k < s_.size() ? static_cast<unsigned char>(s_[k]) : 0; }
 
   // Advances one byte, keeping line and column (columns count characters).
+  // A code point that Unicode does not have (a UTF-16 surrogate, or above
+  // U+10FFFF: SWI-Prolog's reader lets both through from a damaged UTF-8
+  // file) is refused here: sub_string/5 cannot represent it, and reading
+  // the file on ended in that internal error (found by the fuzz target
+  // facts; tests/data/facts/broken has the case).
   void advance() {
     unsigned char c = at(i_);
+    if ((c == 0xED && at(i_ + 1) >= 0xA0) || (c == 0xF4 && at(i_ + 1) >= 0x90) || c >= 0xF5)
+      report(line_, col_, "not_unicode",
+             "a character that is not Unicode (the file is not valid UTF-8 here); save the file as UTF-8");
     ++i_;
     if (c == '\n') {
       ++line_;

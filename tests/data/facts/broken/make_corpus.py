@@ -331,6 +331,11 @@ case("yaw_in_degrees",
      "the bedroom's yaw written in degrees (90) instead of radians",
      house(replace=[("waypoint(bedroom, 3.0, 0.0, 0.0).", "waypoint(bedroom, 3.0, 0.0, 90).")]),
      ["14 error yaw_range"])
+case("not_unicode",
+     "a UTF-16 surrogate and a code above U+10FFFF in names (damaged UTF-8; found by the fuzz target facts)",
+     None, ["15 error not_unicode", "16 error not_unicode"],
+     raw=("% a UTF-16 surrogate and a code above U+10FFFF in names (damaged UTF-8; found by the fuzz target facts)\n"
+          .encode() + house().encode() + b"person(jose, 'Jos\xed\xa0\x80').\nroom(b\xf4\x90\x80\x80d).\n"))
 # A task script among the files is skipped with a note: tested through
 # `hestia check` in facts_corpus_test.cpp (CheckFiles), since the corpus
 # holds house facts only.
