@@ -36,8 +36,5 @@ if [ "${HESTIA_SKIP_SANITIZE:-0}" != 1 ]; then
 fi
 
 if [ "${HESTIA_SKIP_FUZZ:-0}" != 1 ]; then
-  # pcd is left out until its open findings inside PCL's readers are
-  # guarded (docs/fuzzing.md, "Open"): a smoke run must not fail at random.
-  ./scripts/fuzz.sh --seconds 15 --build build-fuzz --jobs "$jobs" \
-    facts script house_test goal map perception_json image http
+  ./scripts/fuzz.sh --seconds 15 --build build-fuzz --jobs "$jobs"
 fi
