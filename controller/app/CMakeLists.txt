@@ -23,7 +23,8 @@ add_library(hestia_app STATIC
   dispatch.cpp ${HESTIA_LIGHT_COMMANDS}
   shared/command.cpp shared/errors.cpp shared/route_answer.cpp shared/time_text.cpp shared/json_value.cpp
   shared/house_test_run.cpp shared/play_script.cpp shared/hazard_shapes.cpp shared/text_width.cpp
-  shared/state_json.cpp shared/answers.cpp shared/split.cpp shared/temp_dir.cpp shared/retention.cpp console/console.cpp console/console_edit.cpp serve/server.cpp serve/tokens.cpp)
+  shared/state_json.cpp shared/answers.cpp shared/split.cpp shared/temp_dir.cpp shared/retention.cpp console/console.cpp console/console_edit.cpp serve/server.cpp serve/tokens.cpp
+  serve/heavy_endpoints.cpp)
 target_include_directories(hestia_app PUBLIC ${HESTIA_APP_INCLUDES})
 target_link_libraries(hestia_app
   PUBLIC hestia::controller hestia::kb
@@ -67,14 +68,17 @@ set_target_properties(hestia_app_heavy_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD
 # for both targets that compile these files.)
 set_source_files_properties(${HESTIA_HEAVY_COMMANDS} PROPERTIES UNITY_GROUP heavy_commands)
 
-add_library(hestia_app_heavy OBJECT ${HESTIA_HEAVY_COMMANDS} shared/house_picture.cpp)
+add_library(hestia_app_heavy OBJECT ${HESTIA_HEAVY_COMMANDS} shared/house_picture.cpp shared/plan_answer.cpp
+  shared/perceive_run.cpp
+  serve/heavy_handlers.cpp)  # hestia serve's heavy endpoints (serve/heavy_endpoints.hpp)
 target_compile_definitions(hestia_app_heavy PRIVATE HESTIA_FULL_BINARY=1)
 find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
 target_link_libraries(hestia_app_heavy
   PUBLIC hestia_app hestia::navigation
          hestia::perception_people opencv_videoio  # hestia people (issue #8)
          hestia::perception::scene                 # hestia perceive (issue #7)
-  PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json hestia_warnings)
+  PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json hestia_warnings
+          PkgConfig::CPPHTTPLIB)  # serve/heavy_handlers.cpp: httplib's types with hestia_app's definitions
 set_target_properties(hestia_app_heavy PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
 
 # Both executables stay where they always were, build/controller/, which the

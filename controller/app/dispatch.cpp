@@ -37,8 +37,10 @@ const std::vector<Subcommand>& subcommands() {
       {"log", "The history of every change to the dynamic state", W::Light, c::log::add},
       {"waypoints", "A route as metric poses for a robot base (Nav2-style YAML, or JSON)", W::Light,
        c::waypoints::add},
+      // Heavy: its plan and cloud endpoints run hestia-full's code (serve/heavy_endpoints.hpp);
+      // the command itself is light, linked into both (commands/serve.cpp).
       {"serve", "The knowledge base as an HTTP/JSON service for tablets, the console and robots (docs/serve.md)",
-       W::Light, c::serve::add},
+       W::Heavy, c::serve::add},
       {"token", "Bearer tokens of `hestia serve`: create (printed once), list, revoke", W::Light, c::token::add},
       {"console", "Interactive query console: friendly commands and read-only Prolog goals", W::Light,
        c::console::add},

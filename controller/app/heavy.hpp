@@ -16,3 +16,11 @@
 // subcommand.hpp. If hestia-full cannot be found or started the dispatcher
 // prints why and what to do, and exits 1.
 #pragma once
+
+namespace hestia::controller::serve {
+// hestia-full only (serve/heavy_handlers.cpp; main.cpp calls it first): the
+// handlers of `hestia serve`'s GET /api/v1/plan and POST
+// /api/v1/observations/cloud into the server's registry
+// (serve/heavy_endpoints.hpp). Without them those routes answer 501.
+void register_heavy_endpoints();
+}  // namespace hestia::controller::serve

@@ -71,3 +71,14 @@ add_test(NAME serve.OpenApiDescribesEveryRouteAndEveryAnswerMatches
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/serve_openapi_test.py $<TARGET_FILE:hestia>
           ${PROJECT_SOURCE_DIR}/facts)
 set_tests_properties(serve.OpenApiDescribesEveryRouteAndEveryAnswerMatches PROPERTIES TIMEOUT 180)
+# `hestia serve`'s heavy endpoints, GET /api/v1/plan and POST
+# /api/v1/observations/cloud (serve_heavy_e2e_test.cpp), against `hestia
+# plan` and `hestia perceive`; the clouds are perception's synthetic scenes.
+add_executable(serve_heavy_e2e_tests serve_heavy_e2e_test.cpp)
+target_include_directories(serve_heavy_e2e_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/perception/scene)
+target_link_libraries(serve_heavy_e2e_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json
+  PkgConfig::CPPHTTPLIB_TEST hestia_synthetic_scene hestia_warnings)
+target_compile_definitions(serve_heavy_e2e_tests PRIVATE HESTIA_BIN="$<TARGET_FILE:hestia>"
+  HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(serve_heavy_e2e_tests hestia)
+gtest_discover_tests(serve_heavy_e2e_tests TEST_PREFIX "serve." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180)

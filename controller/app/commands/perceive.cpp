@@ -24,7 +24,7 @@
 #include <set>
 #include <sstream>
 
-#include "hazard_shapes.hpp"
+#include "perceive_run.hpp"
 #include "hestia/perception/cloud.hpp"
 #include "hestia/perception/doors.hpp"
 #include "hestia/perception/detections_io.hpp"
@@ -77,78 +77,21 @@ using kb::Value;
 
 namespace {
 
-constexpr const char* kSource = "perception";
+constexpr const char* kSource = kPerceptionSource;
 
 hp::SensorPose pose_of(const PerceiveArgs& a, const std::string& cloud) {
-  hp::SensorPose p;
-  if (a.pose.empty()) {
-    try {
-      p = hp::pcd_viewpoint(cloud);
-    } catch (const hp::CloudError& e) {
-      throw InputError("cloud_error", e.what());
-    }
-  } else {
-    const auto n = parse_number_list(a.pose, 6);
-    if (!n)
-      throw InputError("bad_pose", "--pose '" + a.pose +
-                                       "': expected six numbers x,y,z,roll,pitch,yaw (metres, radians), e.g. 1,0,1.2,0,0.7,0");
-    const auto& v = *n;
-    p = {v[0], v[1], v[2], v[3], v[4], v[5], false};
-  }
-  p.optical = a.optical;
-  return p;
+  return sensor_pose(a.pose, "--pose", a.optical, cloud);
 }
 
-hp::Cloud cloud_of(const std::string& file) {
-  try {
-    return hp::load_pcd(file);
-  } catch (const hp::CloudError& e) {
-    throw InputError("cloud_error", e.what());
-  }
-}
+hp::Cloud cloud_of(const std::string& file) { return read_cloud(file); }
 
-std::string num(double v) {
-  std::ostringstream o;
-  o << std::fixed << std::setprecision(4) << (std::abs(v) < 5e-5 ? 0.0 : v);
-  return o.str();
-}
+std::string num(double v) { return zone_number(v); }
 
 std::string shape_term(const hp::Zone& z) {
   if (z.shape == hp::Zone::Shape::Sphere)
     return "sphere(" + num(z.cx) + "," + num(z.cy) + "," + num(z.cz) + "," + num(z.radius) + ")";
   return "box(" + num(z.cx) + "," + num(z.cy) + "," + num(z.cz) + "," + num(z.sx) + "," + num(z.sy) + "," +
          num(z.sz) + "," + num(z.yaw) + ")";
-}
-
-// The stored shape of a zone, rounded as shape_term() prints it (0.1 mm).
-kb::HazardShape shape_of(const hp::Zone& z) {
-  auto r = [](double v) { return std::abs(v) < 5e-5 ? 0.0 : std::round(v * 1e4) / 1e4; };
-  if (z.shape == hp::Zone::Shape::Sphere) return kb::hazard::Sphere{{r(z.cx), r(z.cy), r(z.cz)}, r(z.radius)};
-  return kb::hazard::Box{{r(z.cx), r(z.cy), r(z.cz)}, {r(z.sx), r(z.sy), r(z.sz)}, r(z.yaw)};
-}
-
-std::optional<hp::Zone> zone_of(const kb::HazardShape& s) {
-  hp::Zone z;
-  if (const auto* b = std::get_if<kb::hazard::Box>(&s)) {
-    z.shape = hp::Zone::Shape::Box;
-    z.cx = b->center[0], z.cy = b->center[1], z.cz = b->center[2];
-    z.sx = b->size[0], z.sy = b->size[1], z.sz = b->size[2], z.yaw = b->yaw;
-    return z;
-  }
-  if (const auto* sp = std::get_if<kb::hazard::Sphere>(&s)) {
-    z.shape = hp::Zone::Shape::Sphere;
-    z.cx = sp->center[0], z.cy = sp->center[1], z.cz = sp->center[2], z.radius = sp->radius;
-    return z;
-  }
-  return std::nullopt;
-}
-
-// The id's name part: an atom-safe version of the kind.
-std::string id_stem(const std::string& kind) {
-  std::string s;
-  for (char ch : kind) s += std::isalnum(static_cast<unsigned char>(ch)) ? static_cast<char>(std::tolower(ch)) : '_';
-  if (s.empty() || !std::islower(static_cast<unsigned char>(s[0]))) s = "hazard_" + s;
-  return s;
 }
 
 std::vector<hp::Detection> load_detections(const std::string& file) {
@@ -160,17 +103,6 @@ std::vector<hp::Detection> load_detections(const std::string& file) {
   } catch (const hp::InputFormatError& e) {
     throw InputError("detections_error", e.what());
   }
-}
-
-// The hazard object of `hestia hazards --json` (hazard_shapes.hpp) of the
-// record the zone is saved as, plus the cloud points it holds and whether
-// it is new or updated. ("cloud_points", not "points": that is a polygon's
-// corners in the one shape form.)
-json zone_json(const kb::HazardRecord& h, std::size_t cloud_points, const std::string& status) {
-  json j = observed_hazard_json(h);
-  j["cloud_points"] = cloud_points;
-  j["status"] = status;
-  return j;
 }
 
 int perceive_hazards(Command& c, const PerceiveArgs& a) {
@@ -186,92 +118,16 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
   p.max_height = t.max_height;
   p.max_range = t.max_range;
   p.stride = t.stride;
-  hp::OgtResult ogt;
-  try {
-    ogt = a.baseline ? hp::detect_obstacles_baseline(cloud, pose, p) : hp::detect_obstacles(cloud, pose, p);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("bad_option", e.what());
-  }
-  std::vector<hp::Zone> fresh = ogt.zones;
-  std::vector<std::string> notes;
-  if (!ogt.floor_found || ogt.zones.empty()) notes.push_back(a.cloud + ": " + ogt.message);
-  if (!a.detections.empty()) {
-    const auto dets = load_detections(a.detections);
-    hp::SodParams sp;
-    sp.scale = t.sod_scale;
-    try {
-      hp::SodResult sod = hp::detect_superficial(cloud, pose, dets, sp);
-      for (auto& z : sod.zones) fresh.push_back(std::move(z));
-      for (auto& s : sod.skipped) notes.push_back(a.detections + ": " + s);
-    } catch (const std::invalid_argument& e) {
-      throw InputError("bad_cloud", a.cloud + ": " + e.what());
-    }
-  }
+  const std::vector<hp::Detection> dets =
+      a.detections.empty() ? std::vector<hp::Detection>{} : load_detections(a.detections);
+  const DetectedZones found = detect_zones(cloud, pose, p, a.baseline, a.cloud, dets, a.detections, t.sod_scale);
+  const hp::OgtResult& ogt = found.ogt;
 
   kb::KnowledgeBase& kb = c.kb(/*writes=*/!a.dry_run);
-  kb::Engine& e = kb.engine();
-  const double now = kb::KnowledgeBase::now();
-  const Value opts = a.ttl >= 0 ? Value::list({Value::compound("ttl", {Value::real(a.ttl)})}) : Value::list({});
-  std::vector<std::string> expired;
-  std::vector<hp::Zone> known;
-  // Expired hazards go first, so that nothing merges with them.
-  if (const kb::StateStore* store = kb.store()) {
-    for (const kb::HazardRecord& h : store->hazards()) {
-      const auto st = kb::api::hazard_status(e, h.id, h.time, now, opts);
-      if (st && st->is_atom() && st->as_atom() == "expired") {
-        expired.push_back(h.id);
-        if (!a.dry_run) kb.remove_hazard(h.id, "expiry", now);
-        continue;
-      }
-      if (h.source != kSource || !st) continue;
-      if (auto z = zone_of(h.shape)) {
-        z->id = h.id;
-        z->kind = h.kind;
-        z->confidence = h.confidence;
-        known.push_back(*z);
-      }
-    }
-  }
-  const hp::MergeResult m = hp::merge_zones(known, fresh);
-  std::set<std::string> ids;
-  for (const auto& z : kb::api::hazard_zones(e)) ids.insert(z.id);
-  if (const kb::StateStore* store = kb.store())
-    for (const auto& h : store->hazards()) ids.insert(h.id);
-  const std::set<std::string> changed(m.changed.begin(), m.changed.end());
-  json list = json::array();
-  std::vector<std::pair<hp::Zone, std::string>> shown;  // zone, room
-  std::vector<std::string> statuses;
-  for (hp::Zone z : m.zones) {
-    std::string status;
-    if (z.id.empty()) {
-      const std::string stem = id_stem(z.kind);
-      for (int k = 1;; ++k)
-        if (!ids.count(stem + "_" + std::to_string(k))) {
-          z.id = stem + "_" + std::to_string(k);
-          break;
-        }
-      ids.insert(z.id);
-      status = "new";
-    } else if (changed.count(z.id)) {
-      status = "updated";
-    } else {
-      continue;  // known, not seen in this frame
-    }
-    const auto r = kb::api::room_at(e, z.cx, z.cy);
-    if (!r)
-      throw InputError("no_room", "no room for the zone at " + num(z.cx) + ", " + num(z.cy) +
-                                      ": the house has neither regions nor waypoints");
-    const std::string room = *r;
-    const kb::HazardRecord record{z.id, z.kind, room, shape_of(z), std::clamp(z.confidence, 0.0, 1.0), kSource, now};
-    if (!a.dry_run) kb.add_hazard(record);
-    list.push_back(zone_json(record, z.points, status));
-    shown.emplace_back(z, room);
-    statuses.push_back(status);
-  }
-  for (const auto& id : m.removed)
-    if (!a.dry_run) kb.remove_hazard(id, kSource, now);
+  const SavedZones saved = save_zones(kb, found, a.ttl, a.dry_run, kSource);
+  const json& list = saved.list;
 
-  for (const auto& n : notes) c.err() << "hestia: note: " << n << "\n";
+  for (const auto& n : found.notes) c.err() << "hestia: note: " << n << "\n";
   const bool nothing = !ogt.floor_found && list.empty();
   if (c.json_mode()) {
     c.out() << list.dump() << "\n";
@@ -282,54 +138,29 @@ int perceive_hazards(Command& c, const PerceiveArgs& a) {
               << " z + " << num(ogt.plane[3]) << " = 0; " << ogt.obstacle_points << " of " << ogt.finite_points
               << " points above it)";
     c.out() << (a.dry_run ? ", not saved (--dry-run)" : "") << "\n";
-    for (std::size_t i = 0; i < shown.size(); ++i) {
-      const auto& [z, room] = shown[i];
-      c.out() << "  " << pad(z.id, 14) << pad(z.kind, 10) << pad(room, 14) << pad(statuses[i], 8)
+    for (const auto& [z, room, status] : saved.shown)
+      c.out() << "  " << pad(z.id, 14) << pad(z.kind, 10) << pad(room, 14) << pad(status, 8)
               << shape_term(z) << "  confidence " << std::fixed << std::setprecision(2) << z.confidence << "\n";
-    }
-    for (const auto& id : m.removed) c.out() << "  " << id << " merged into another zone\n";
-    for (const auto& id : expired) c.out() << "  " << id << " expired" << (a.dry_run ? " (would be removed)" : ", removed") << "\n";
+    for (const auto& id : saved.removed) c.out() << "  " << id << " merged into another zone\n";
+    for (const auto& id : saved.expired) c.out() << "  " << id << " expired" << (a.dry_run ? " (would be removed)" : ", removed") << "\n";
   }
   return nothing ? kNoAnswer : kOk;
 }
 
 int perceive_door(Command& c, const PerceiveArgs& a) {
   kb::KnowledgeBase& kb = c.kb(/*writes=*/!a.dry_run);
-  kb::Engine& e = kb.engine();
-  // existence_error(door, D) with suggestions for an unknown door
-  const std::string previous = kb::api::door_state(e, a.door).state;
-  const auto wp = kb::api::waypoint(e, a.door);
-  if (!wp)
-    throw InputError("no_waypoint", "door '" + a.door + "' has no waypoint/4: its doorway pose is unknown",
-                     "add one to the facts");
-  hp::Doorway d;
-  d.x = wp->x;
-  d.y = wp->y;
-  d.yaw = wp->yaw;
-  if (auto w = kb::api::door_width(e, a.door)) d.width = *w;
-  else c.err() << "hestia: note: door " << a.door << " has no door_width/2; assuming " << d.width << " m\n";
+  const DoorToSee d = door_to_see(kb.engine(), a.door, c.err());
   const hp::SensorPose pose = pose_of(a, a.cloud);
   const hp::Cloud cloud = cloud_of(a.cloud);
-  hp::DoorObservation o;
-  try {
-    o = hp::observe_door(cloud, pose, d);
-  } catch (const std::invalid_argument& ex) {
-    throw InputError("bad_door", "door '" + a.door + "': " + ex.what());
-  }
-  std::int64_t seq = 0;
-  const double now = kb::KnowledgeBase::now();
-  if (!a.dry_run) seq = kb.set_door_state(a.door, o.state, kSource, now);
+  const SeenDoor s = see_door(kb, a.door, d, cloud, pose, a.dry_run, kSource);
+  const hp::DoorObservation& o = s.seen;
   if (c.json_mode()) {
-    json j{{"door", a.door}, {"state", o.state}, {"previous", previous}, {"confidence", o.confidence},
-           {"closed_rays", o.closed_rays}, {"open_rays", o.open_rays}, {"occluded_rays", o.occluded_rays},
-           {"reason", o.reason}, {"source", kSource}, {"saved", !a.dry_run}};
-    if (!a.dry_run) j["seq"] = seq;
-    c.out() << j.dump() << "\n";
+    c.out() << s.to_json(a.door, d.previous, kSource, !a.dry_run).dump() << "\n";
   } else {
     c.out() << a.door << ": " << o.state << " (confidence " << std::fixed << std::setprecision(2) << o.confidence
             << "; " << o.reason << "; rays: " << o.closed_rays << " stop in the doorway, " << o.open_rays
             << " pass, " << o.occluded_rays << " hidden)" << (a.dry_run ? ", not saved (--dry-run)" : "") << "\n";
-    if (!a.dry_run) c.out() << "  was " << previous << "; saved as event " << seq << "\n";
+    if (!a.dry_run) c.out() << "  was " << d.previous << "; saved as event " << s.seq << "\n";
   }
   return kOk;
 }

@@ -13,8 +13,10 @@
 #include <iostream>
 #include <stdexcept>
 
+#include <optional>
+
 #include "house_picture.hpp"
-#include "route_answer.hpp"
+#include "plan_answer.hpp"
 #include "text_width.hpp"
 #endif
 
@@ -40,70 +42,26 @@ int cmd_plan(const PlanArgs& a, std::ostream& out, std::ostream& err) {
   kb::Engine& e = c.kb().engine();
   const std::string map_file = map_path(e, a.map);
   if (map_file.empty()) throw InputError("no_map", "no map: pass --map MAP.yaml");
-  json route;
-  std::vector<std::string> path;
-  const RouteAnswer r = find_route(e, a.from, a.to);
-  if (!r.found) {
-    c.err() << "hestia: " << r.no_route_text() << "\n";
-    if (c.json_mode()) out << r.to_json().dump() << "\n";
+  std::optional<nav::OccupancyMap> map;
+  const PlanRequest req{a.from, a.to, a.robot_radius, a.unknown_free, a.time_budget, a.attempts};
+  PlanAnswer p = plan_answer(e, req, [&]() -> const nav::OccupancyMap& { return map.emplace(load_map(map_file)); },
+                             c.err());
+  if (!p.route.found) {
+    c.err() << "hestia: " << p.route.no_route_text() << "\n";
+    if (c.json_mode()) out << p.to_json().dump() << "\n";
     return kNoAnswer;
   }
-  path = r.route.path;
-  route = r.to_json();
-
-  std::vector<nav::Waypoint> waypoints;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    auto w = waypoint_of(e, path[i]);
-    if (w) {
-      waypoints.push_back(*w);
-    } else if (i == 0 || i + 1 == path.size()) {
-      throw InputError("no_waypoint", "node " + path[i] + " has no waypoint",
-                       "add waypoint(" + path[i] + ", X, Y, Yaw) to the facts", {{"node", path[i]}});
-    } else {
-      err << "hestia: warning: node " << path[i] << " has no waypoint; the path goes straight past it\n";
-    }
-  }
-  const nav::OccupancyMap map = load_map(map_file);
-  nav::Scene scene = scene_of(c, e);
-  // A room the route only crosses (not its start or goal) is a way through,
-  // not a place to visit: the path goes straight from door to door when
-  // that is free, instead of detouring to the room's centre waypoint.
-  for (std::size_t i = 1; i + 1 < waypoints.size(); ++i)
-    for (const auto& n : scene.nodes)
-      if (n.name == waypoints[i].node && n.kind == nav::SceneNode::Kind::Room) waypoints[i].pass_through = true;
-  nav::PlanOptions opt;
-  opt.robot_radius = a.robot_radius;
-  opt.unknown_is_free = a.unknown_free;
-  opt.time_budget_s = a.time_budget;
-  opt.attempts = a.attempts;
-  std::vector<nav::Segment> segments;
-  try {
-    segments = nav::plan_route(map, waypoints, scene.hazards, opt);
-  } catch (const nav::BlockedWaypointError& be) {
-    throw InputError("waypoint_blocked", be.what(), {}, {{"node", be.node()}, {"reason", be.reason()}});
-  } catch (const nav::NoPathError& ne) {
-    throw InputError("no_path", ne.what(), {}, {{"from", ne.from()}, {"to", ne.to()}});
-  } catch (const std::invalid_argument& ie) {
-    throw UsageError(ie.what());
-  }
-
-  double length = 0, ms = 0;
-  json segs = json::array();
-  for (const auto& s : segments) {
-    length += s.length_m;
-    ms += s.planning_ms;
-    json poses = json::array();
-    for (const auto& p : s.poses) poses.push_back({{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}});
-    segs.push_back({{"from", s.from}, {"to", s.to}, {"passed", s.passed}, {"poses", poses},
-                    {"length_m", s.length_m}, {"planning_ms", s.planning_ms}});
-  }
+  const json route = p.route.to_json();
+  const std::vector<nav::Segment>& segments = p.segments;
+  const double length = p.length_m, ms = p.planning_ms;
+  nav::Scene& scene = p.scene;
   int w = 0, h = 0;
   if (!a.png.empty()) {
     scene.segments = segments;
-    write_picture(c, map, scene, a.png, w, h);
+    write_picture(c, *map, scene, a.png, w, h);
   }
   if (c.json_mode()) {
-    out << json{{"route", route}, {"segments", segs}, {"length_m", length}, {"planning_ms", ms}}.dump() << "\n";
+    out << p.to_json().dump() << "\n";
     return kOk;
   }
   out << a.from << " -> " << a.to << ": " << segments.size() << (segments.size() == 1 ? " segment, " : " segments, ")

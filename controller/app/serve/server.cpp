@@ -24,6 +24,7 @@
 
 #include "endpoints.hpp"
 #include "errors.hpp"
+#include "heavy_endpoints.hpp"
 #include "openapi.hpp"
 #include "route_answer.hpp"
 #include "split.hpp"
@@ -153,6 +154,8 @@ const std::vector<RouteSpec>& route_specs() {
       {"/api/v1/facts/[^/]+", {"PUT"}},  // after facts/check, whose 405 comes first
       {"/api/v1/tests", {"POST"}},
       {"/api/v1/openapi.json", {"GET"}},
+      {"/api/v1/plan", {"GET"}},                 // heavy_endpoints.hpp
+      {"/api/v1/observations/cloud", {"POST"}},  // heavy_endpoints.hpp
   };
   return specs;
 }
@@ -257,6 +260,13 @@ class Service {
     s.Put(R"(/api/v1/facts/(.+))",
           guarded(Role::Caretaker, [this](Q q, R r, T t) { put_facts(here_, q, r, t); }));
     s.Post("/api/v1/tests", guarded(Role::Viewer, [this](Q, R r, T) { tests(here_, r); }));
+    // hestia-full's handlers, or 501 where there are none (heavy_endpoints.hpp).
+    s.Get("/api/v1/plan", guarded(Role::Viewer, [this](Q q, R r, T t) {
+            serve_heavy(heavy_endpoints().plan, "a metric plan", here_, q, r, t);
+          }));
+    s.Post("/api/v1/observations/cloud", guarded(Role::Robot, [this](Q q, R r, T t) {
+             serve_heavy(heavy_endpoints().cloud, "perception of a point cloud", here_, q, r, t);
+           }));
   }
 
   // Before routing (the headers are in, the body is not): CORS, and the

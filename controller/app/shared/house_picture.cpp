@@ -71,13 +71,13 @@ std::optional<nav::Hazard> hazard_of(const std::string& id, const std::string& k
   return std::nullopt;
 }
 
-std::vector<nav::Hazard> hazards_of(Command& c, kb::Engine& e) {
+std::vector<nav::Hazard> hazards_of(std::ostream& warn, kb::Engine& e) {
   std::vector<nav::Hazard> out;
   for (const auto& z : kb::api::hazard_zones(e)) {
     if (auto h = hazard_of(z.id, z.kind, z.shape))
       out.push_back(std::move(*h));
     else
-      c.err() << "hestia: warning: hazard " << z.id << " has a shape that is not circle/3, polygon/1, box/7 or sphere/4: "
+      warn << "hestia: warning: hazard " << z.id << " has a shape that is not circle/3, polygon/1, box/7 or sphere/4: "
               << z.shape.to_prolog() << "; ignored\n";
   }
   return out;
@@ -85,7 +85,9 @@ std::vector<nav::Hazard> hazards_of(Command& c, kb::Engine& e) {
 
 }  // namespace
 
-nav::Scene scene_of(Command& c, kb::Engine& e) {
+nav::Scene scene_of(Command& c, kb::Engine& e) { return scene_of(c.err(), e); }
+
+nav::Scene scene_of(std::ostream& warn, kb::Engine& e) {
   nav::Scene sc;
   for (const auto& w : kb::api::waypoints(e)) {
     nav::SceneNode n;
@@ -101,7 +103,7 @@ nav::Scene scene_of(Command& c, kb::Engine& e) {
     sc.nodes.push_back(std::move(n));
   }
   for (const auto& k : kb::api::connections(e)) sc.edges.push_back({k.from, k.to});
-  sc.hazards = hazards_of(c, e);
+  sc.hazards = hazards_of(warn, e);
   return sc;
 }
 

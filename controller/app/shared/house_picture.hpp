@@ -29,6 +29,8 @@ std::optional<navigation::Waypoint> waypoint_of(kb::Engine& e, const std::string
 // the hazards (shapes that are not circle, polygon, box or sphere are
 // ignored with a warning).
 navigation::Scene scene_of(Command& c, kb::Engine& e);
+// The same, its warnings to `warn` (the server's log: no Command there).
+navigation::Scene scene_of(std::ostream& warn, kb::Engine& e);
 // Renders and writes the picture; its size in pixels into width, height.
 void write_picture(Command& c, const navigation::OccupancyMap& map, const navigation::Scene& scene,
                    const std::string& png, int& width, int& height);
