@@ -182,6 +182,10 @@ TEST_F(ServeTest, EveryEndpointAnswersEachRoleAsTheTableSays) {
       // the role check.
       {"PUT", "/api/v1/facts/thesis_house.pl", {401, 403, 403, 422}, "room(x"},
       {"POST", "/api/v1/tests", {401, 200, 200, 200}, ""},
+      // The thesis house has no occupancy map: 409 no_map past the role
+      // check (plans: serve_heavy_e2e_test.cpp); a body that is no PCD: 400.
+      {"GET", "/api/v1/plan?from=kitchen&to=bedroom", {401, 409, 409, 409}},
+      {"POST", "/api/v1/observations/cloud?pose=0,0,1,0,0,0", {401, 403, 400, 400}, "not a PCD"},
   };
   for (const auto& row : table)
     for (std::size_t i = 0; i < roles.size(); ++i) {

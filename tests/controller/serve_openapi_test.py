@@ -43,6 +43,21 @@ def main():
     os.makedirs(house)
     for f in ("thesis_house.pl", "thesis_house.plt"):
         shutil.copy(os.path.join(FACTS, f), house)
+    # GET /api/v1/plan plans over the house's map/1: a blank occupancy map
+    # under the thesis house (which has none of its own).
+    with open(os.path.join(house, "map.pgm"), "wb") as f:
+        f.write(b"P5\n400 400\n255\n" + bytes([254]) * 160000)
+    with open(os.path.join(house, "map.yaml"), "w") as f:
+        f.write("image: map.pgm\nresolution: 0.05\norigin: [-5.0, -6.0, 0.0]\nnegate: 0\n"
+                "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    with open(os.path.join(house, "thesis_house.pl"), "a") as f:
+        f.write("\nmap('map.yaml').\n")
+    # POST /api/v1/observations/cloud: a floor, 2 m x 2 m of points at z = 0
+    # in front of door_one (an ASCII PCD).
+    points = ["%.2f %.2f 0" % (-1.5 + 0.05 * i, -1 + 0.05 * j) for i in range(40) for j in range(40)]
+    floor_pcd = ("# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH %d\n"
+                 "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS %d\nDATA ascii\n%s\n"
+                 % (len(points), len(points), "\n".join(points))).encode()
     state = os.path.join(tmp, "state.db")
 
     def hestia(*args):
@@ -50,7 +65,7 @@ def main():
 
     routes = json.loads(hestia("serve", "--routes"))
     tokens = {r: hestia("token", "create", "t_" + r, "--role", r, "--facts", house, "--state", state)
-              for r in ("viewer", "caretaker")}
+              for r in ("viewer", "robot", "caretaker")}
     err = open(os.path.join(tmp, "serve.err"), "w+")
     server = subprocess.Popen([HESTIA, "serve", "--listen", "127.0.0.1:0", "--facts", house, "--state", state],
                               env=env, stdout=subprocess.DEVNULL, stderr=err)
@@ -105,12 +120,22 @@ def main():
             ("GET", "/api/v1/route?from=kitchen&to=bedroom", None, "viewer", 200),
             ("GET", "/api/v1/route?from=kitchen&to=bedroom&closed=door_one", None, "viewer", 422),
             ("GET", "/api/v1/route?from=kitchn&to=bedroom", None, "viewer", 400),
+            ("GET", "/api/v1/plan?from=kitchen&to=bedroom", None, "viewer", 200),
+            ("GET", "/api/v1/plan?from=kitchn&to=bedroom", None, "viewer", 400),
+            ("GET", "/api/v1/plan?from=kitchen&to=bedroom&attempts=0", None, "viewer", 400),
+            ("POST", "/api/v1/observations/cloud?pose=0,0,1,0,0,0&dry_run=true", floor_pcd, "robot", 200),
+            ("POST", "/api/v1/observations/cloud?door=door_one&pose=-1.5,0,1.2,0,0,0&dry_run=true", floor_pcd,
+             "robot", 200),
+            ("POST", "/api/v1/observations/cloud?door=door_uno", floor_pcd, "robot", 404),
+            ("POST", "/api/v1/observations/cloud", b"not a PCD", "robot", 400),
+            ("POST", "/api/v1/observations/cloud", floor_pcd, "viewer", 403),
             ("GET", "/api/v1/waypoints?from=kitchen&to=bedroom", None, "viewer", 200),
             ("GET", "/api/v1/waypoints?from=kitchen", None, "viewer", 400),
             ("GET", "/api/v1/doors", None, "viewer", 200),
             ("PUT", "/api/v1/doors/door_one", {"state": "closed", "source": "test"}, "caretaker", 200),
             ("PUT", "/api/v1/doors/door_one", {"state": "ajar"}, "caretaker", 400),
             ("PUT", "/api/v1/doors/door_one", {"state": "open"}, "viewer", 403),
+            ("GET", "/api/v1/plan?from=kitchen&to=bedroom", None, "viewer", 422),  # door_one closed above
             ("GET", "/api/v1/state", None, "viewer", 200),
             ("POST", "/api/v1/hazards", {"id": "bag_1", "kind": "obstacle", "room": "corridor", "shape": "circle",
                                          "center": [3.0, 0.2], "radius": 0.3}, "caretaker", 201),
