@@ -1,7 +1,8 @@
 #!/bin/sh
 # What `hestia serve` costs to start (docs/serve.md "Two binaries"): the
 # time from exec to the first 200 of GET /api/v1/health, and the resident
-# memory (VmRSS) once it answers, over N runs (default 7), median and max.
+# memory once it answers (VmRSS, and of it RssAnon: the process's own pages,
+# not the shared libraries' file pages), over N runs (default 7), median and max.
 # Usage: bench/serve_start_cost.sh [HESTIA_BINARY] [N] (default build/controller/hestia, 7)
 set -eu
 bin=${1:-build/controller/hestia}
@@ -10,6 +11,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 times=""
 rss=""
+anon=""
 i=0
 while [ "$i" -lt "$n" ]; do
   i=$((i + 1))
@@ -24,9 +26,11 @@ while [ "$i" -lt "$n" ]; do
   end=$(date +%s%N)
   times="$times $(( (end - start) / 1000000 ))"
   rss="$rss $(awk '/VmRSS/ {print $2}' /proc/$pid/status)"
+  anon="$anon $(awk '/RssAnon/ {print $2}' /proc/$pid/status)"
   kill -TERM "$pid"
   wait "$pid" || true
 done
 stats() { printf '%s\n' $1 | sort -n | awk '{a[NR]=$1} END {printf "median %s, max %s", a[int((NR+1)/2)], a[NR]}'; }
 echo "start to first health answer (ms): $(stats "$times")   [$times ]"
 echo "VmRSS after start (KiB):           $(stats "$rss")   [$rss ]"
+echo "RssAnon after start (KiB):         $(stats "$anon")   [$anon ]"
