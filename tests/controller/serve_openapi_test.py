@@ -4,7 +4,7 @@
 1. Every route `hestia serve --routes` lists is described, with the same
    methods, and every described path is a route (both ways).
 2. Every described operation is called on the real server (a copy of the
-   thesis house, a temp state file) and each answer validates against the
+   thesis house with a blank map, a temp state file) and each answer validates against the
    schema the description gives for its status (python3-jsonschema).
 
 Usage: serve_openapi_test.py HESTIA_BINARY FACTS_FOLDER
@@ -71,7 +71,7 @@ def main():
                               env=env, stdout=subprocess.DEVNULL, stderr=err)
     try:
         port = None
-        for _ in range(3000):
+        for _ in range(6000):
             err.seek(0)
             m = re.search(r"on http://127\.0\.0\.1:(\d+) ", err.read())
             if m:

@@ -66,10 +66,12 @@ class Server {
     }
   }
   // The port from "hestia: serving ... on http(s)://127.0.0.1:PORT (Ctrl-C
-  // stops)", or 0 if the process ended or 30 s passed first.
+  // stops)", or 0 if the process ended or 60 s passed first. (The server
+  // runs in hestia-full, whose libraries took 15 s to load on this machine
+  // at a load average of 20: docs/benchmarks.md.)
   int wait_port() {
     static const std::regex line(R"(serving .* on https?://127\.0\.0\.1:([0-9]+) \(Ctrl-C stops\))");
-    for (int i = 0; i < 3000; ++i) {
+    for (int i = 0; i < 6000; ++i) {
       std::smatch m;
       const std::string text = slurp(err_);
       if (std::regex_search(text, m, line)) return std::stoi(m[1]);
