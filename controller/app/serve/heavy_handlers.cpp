@@ -4,15 +4,14 @@
 // Compiled into hestia_app_heavy only.
 #include <algorithm>
 #include <charconv>
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <semaphore>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "errors.hpp"
