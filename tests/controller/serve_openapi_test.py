@@ -4,7 +4,7 @@
 1. Every route `hestia serve --routes` lists is described, with the same
    methods, and every described path is a route (both ways).
 2. Every described operation is called on the real server (a copy of the
-   thesis house, a temp state file) and each answer validates against the
+   thesis house with a blank map, a temp state file) and each answer validates against the
    schema the description gives for its status (python3-jsonschema).
 3. Every operation describes the refusals the server makes before any
    endpoint sees a request (414 uri_too_long, 431 headers_too_large) and,
@@ -59,6 +59,21 @@ def main():
     os.makedirs(house)
     for f in ("thesis_house.pl", "thesis_house.plt"):
         shutil.copy(os.path.join(FACTS, f), house)
+    # GET /api/v1/plan plans over the house's map/1: a blank occupancy map
+    # under the thesis house (which has none of its own).
+    with open(os.path.join(house, "map.pgm"), "wb") as f:
+        f.write(b"P5\n400 400\n255\n" + bytes([254]) * 160000)
+    with open(os.path.join(house, "map.yaml"), "w") as f:
+        f.write("image: map.pgm\nresolution: 0.05\norigin: [-5.0, -6.0, 0.0]\nnegate: 0\n"
+                "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    with open(os.path.join(house, "thesis_house.pl"), "a") as f:
+        f.write("\nmap('map.yaml').\n")
+    # POST /api/v1/observations/cloud: a floor, 2 m x 2 m of points at z = 0
+    # in front of door_one (an ASCII PCD).
+    points = ["%.2f %.2f 0" % (-1.5 + 0.05 * i, -1 + 0.05 * j) for i in range(40) for j in range(40)]
+    floor_pcd = ("# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH %d\n"
+                 "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS %d\nDATA ascii\n%s\n"
+                 % (len(points), len(points), "\n".join(points))).encode()
     state = os.path.join(tmp, "state.db")
 
     def hestia(*args):
@@ -75,7 +90,7 @@ def main():
                               env=env, stdout=subprocess.DEVNULL, stderr=err)
     try:
         port = None
-        for _ in range(3000):
+        for _ in range(6000):
             err.seek(0)
             m = re.search(r"on http://127\.0\.0\.1:(\d+) ", err.read())
             if m:
@@ -136,12 +151,22 @@ def main():
             ("GET", "/api/v1/route?from=kitchen&to=bedroom", None, "viewer", 200),
             ("GET", "/api/v1/route?from=kitchen&to=bedroom&closed=door_one", None, "viewer", 422),
             ("GET", "/api/v1/route?from=kitchn&to=bedroom", None, "viewer", 400),
+            ("GET", "/api/v1/plan?from=kitchen&to=bedroom", None, "viewer", 200),
+            ("GET", "/api/v1/plan?from=kitchn&to=bedroom", None, "viewer", 400),
+            ("GET", "/api/v1/plan?from=kitchen&to=bedroom&attempts=0", None, "viewer", 400),
+            ("POST", "/api/v1/observations/cloud?pose=0,0,1,0,0,0&dry_run=true", floor_pcd, "robot", 200),
+            ("POST", "/api/v1/observations/cloud?door=door_one&pose=-1.5,0,1.2,0,0,0&dry_run=true", floor_pcd,
+             "robot", 200),
+            ("POST", "/api/v1/observations/cloud?door=door_uno", floor_pcd, "robot", 404),
+            ("POST", "/api/v1/observations/cloud", b"not a PCD", "robot", 400),
+            ("POST", "/api/v1/observations/cloud", floor_pcd, "viewer", 403),
             ("GET", "/api/v1/waypoints?from=kitchen&to=bedroom", None, "viewer", 200),
             ("GET", "/api/v1/waypoints?from=kitchen", None, "viewer", 400),
             ("GET", "/api/v1/doors", None, "viewer", 200),
             ("PUT", "/api/v1/doors/door_one", {"state": "closed", "source": "test"}, "caretaker", 200),
             ("PUT", "/api/v1/doors/door_one", {"state": "ajar"}, "caretaker", 400),
             ("PUT", "/api/v1/doors/door_one", {"state": "open"}, "viewer", 403),
+            ("GET", "/api/v1/plan?from=kitchen&to=bedroom", None, "viewer", 422),  # door_one closed above
             ("GET", "/api/v1/state", None, "viewer", 200),
             ("POST", "/api/v1/hazards", {"id": "bag_1", "kind": "obstacle", "room": "corridor", "shape": "circle",
                                          "center": [3.0, 0.2], "radius": 0.3}, "caretaker", 201),
