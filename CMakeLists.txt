@@ -16,7 +16,11 @@ if(CMAKE_CXX_FLAGS_RELWITHDEBINFO STREQUAL "-O2 -g -DNDEBUG")
 endif()
 
 option(HESTIA_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
-option(HESTIA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# HESTIA_SANITIZE: OFF; ON (or address): AddressSanitizer and
+# UndefinedBehaviorSanitizer; thread: ThreadSanitizer (scripts/test.sh
+# builds only the server's concurrency tests with it, docs/testing.md).
+set(HESTIA_SANITIZE OFF CACHE STRING "Sanitizers: OFF, ON or address (ASan + UBSan), thread (TSan)")
+set_property(CACHE HESTIA_SANITIZE PROPERTY STRINGS OFF ON address thread)
 option(HESTIA_BENCH "Build the benchmarks under bench/" ON)
 # libFuzzer targets (tests/fuzz, docs/fuzzing.md): needs clang; turns the
 # sanitizers on and gives every Hestia file libFuzzer's coverage hooks.
@@ -25,7 +29,7 @@ if(HESTIA_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "HESTIA_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  set(HESTIA_SANITIZE ON CACHE BOOL "" FORCE)
+  set(HESTIA_SANITIZE ON CACHE STRING "" FORCE)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
@@ -43,7 +47,12 @@ if(HESTIA_WERROR)
   # (a known false positive, GCC bug 105329): kept a warning, not an error.
   target_compile_options(hestia_warnings INTERFACE -Werror $<$<CXX_COMPILER_ID:GNU>:-Wno-error=restrict>)
 endif()
-if(HESTIA_SANITIZE)
+if(HESTIA_SANITIZE STREQUAL "thread")
+  # Only Hestia's code is instrumented; what TSan cannot see inside
+  # SWI-Prolog, sqlite and cpp-httplib is in tests/tsan/suppressions.txt.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(HESTIA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
   # Eigen stops trusting malloc's 16-byte alignment when it sees

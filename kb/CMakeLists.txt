@@ -37,7 +37,10 @@ target_link_libraries(hestia-rules-state PRIVATE hestia_kb hestia_warnings)
 add_custom_command(OUTPUT ${HESTIA_RULES_STATE_FILE}
   # In the sanitizer build: SWI-Prolog keeps its tables until exit, which
   # LeakSanitizer would report (as scripts/test.sh says for the tests).
+  # In the ThreadSanitizer build, what TSan cannot judge inside SWI-Prolog
+  # is suppressed as for the tests (tests/tsan/suppressions.txt).
   COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0:use_sigaltstack=0
+          TSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/tsan/suppressions.txt
           $<TARGET_FILE:hestia-rules-state> ${HESTIA_RULES_STATE_FILE}
   DEPENDS hestia-rules-state ${HESTIA_RULE_SOURCES}
   COMMENT "Saving the rule modules as a SWI-Prolog state")

@@ -3,7 +3,9 @@
 # In the sanitizer build the installed static libraries are instrumented:
 # the consumer is compiled and linked with the same flags.
 set(consumer_flags "")
-if(HESTIA_SANITIZE)
+if(HESTIA_SANITIZE STREQUAL "thread")
+  set(consumer_flags "-fsanitize=thread")
+elseif(HESTIA_SANITIZE)
   set(consumer_flags "-fsanitize=address,undefined")
 endif()
 add_test(NAME install.prefix
