@@ -63,6 +63,10 @@ class SharedText final : public std::streambuf {
     std::lock_guard lock(mu_);
     return text_;
   }
+  void clear() {
+    std::lock_guard lock(mu_);
+    text_.clear();
+  }
 
  protected:
   int_type overflow(int_type c) override {
@@ -120,8 +124,13 @@ class ServeConcurrencyTest : public ::testing::Test {
     return store.create(name, role, 0);
   }
 
-  // run_server on a thread; the port from its start line.
-  void start() {
+  // run_server on a thread; the port from its start line. `ask`: and a
+  // first request answered (see below); without it, start() returns as
+  // soon as the start line is out, before the server may even listen.
+  void start(bool ask = true) {
+    ended_ = false;
+    port_ = 0;
+    err_.clear();  // the start line looked for is this start's
     server_ = std::thread([this] {
       try {
         code_ = serve::run_server(options_, out_stream_, err_stream_);
@@ -137,6 +146,7 @@ class ServeConcurrencyTest : public ::testing::Test {
       const std::string text = err_.text();
       if (std::regex_search(text, m, url)) {
         port_ = std::stoi(m[1]);
+        if (!ask) return;
         // A first request from this thread, before any client thread
         // exists: libcpp-httplib (not instrumented) compiles its response
         // line's regex as a function-local static on first use, and the
@@ -379,6 +389,23 @@ TEST_F(ServeConcurrencyTest, TokensChangeAndTheRateLimitHoldsUnderContention) {
   // The burst, plus at most one a second since the first took from it.
   EXPECT_GE(passed.load(), 8);
   EXPECT_LE(passed.load(), 8 + static_cast<int>(std::ceil(elapsed)) + 1) << elapsed << " s";
+  EXPECT_EQ(stop(), 0) << err_.text();
+}
+
+// SIGTERM the moment the start line is out, while the server's main
+// thread starts the feed, the loop and listening, and its signal thread
+// waits for httplib to be running before it may stop it: each time it
+// stops cleanly with 0, and the next start on the same state file is
+// not refused (the lock went with the last).
+TEST_F(ServeConcurrencyTest, SigtermRightAfterTheStartLineStopsCleanly) {
+  options_.loop.robot = "kitchen";
+  for (int i = 0; i < 3; ++i) {
+    start(/*ask=*/false);
+    ASSERT_GT(port_, 0);
+    EXPECT_EQ(stop(), 0) << err_.text();
+  }
+  start();
+  ASSERT_GT(port_, 0);
   EXPECT_EQ(stop(), 0) << err_.text();
 }
 

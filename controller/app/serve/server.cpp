@@ -632,6 +632,13 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   LogRetention retention(kb, retention_policy, std::chrono::seconds(o.log_prune_every_s), slog);
   retention.start();
 
+  // The feed and the loop start before the signal thread exists, so its
+  // stop() of them is ordered after their start() by its own creation.
+  // (Started after it, the only order was httplib's is_running(), an
+  // atomic inside libcpp-httplib: ThreadSanitizer reported a SIGTERM at
+  // start-up as loop->stop() racing loop->start() on the loop's thread.)
+  events.start();
+  if (loop) loop->start();
   std::atomic<bool> stopping{false}, listened{false};
   std::thread watcher([&] {
     int sig = 0;
@@ -644,8 +651,6 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
     if (loop) loop->stop();  // the run ends at once; its last decisions are logged
     events.close();  // and the event streams end now
   });
-  events.start();
-  if (loop) loop->start();
   const bool ok = server.listen_after_bind();
   listened = true;
   if (!stopping) pthread_kill(watcher.native_handle(), SIGTERM);  // listen ended by itself: wake the watcher
