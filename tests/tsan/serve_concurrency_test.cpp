@@ -409,6 +409,62 @@ TEST_F(ServeConcurrencyTest, SigtermRightAfterTheStartLineStopsCleanly) {
   EXPECT_EQ(stop(), 0) << err_.text();
 }
 
+// The event log's retention prunes (every second, to 2 KiB) while robots
+// change doors and streams resume from the start of the log (read from
+// the store page by page as the pruning deletes): every change is
+// committed, each stream's ids only grow, none comes twice, and what a
+// stream missed to the pruning it is told of (a gap) instead.
+TEST_F(ServeConcurrencyTest, RetentionPrunesWhileDoorsChangeAndStreamsResume) {
+  const std::string robot = token("bot", serve::Role::Robot);
+  options_.log_max_size = "2KiB";
+  options_.log_prune_every_s = 1;
+  options_.controller = false;  // only the doors write to the log
+  start();
+  ASSERT_GT(port_, 0);
+  std::atomic<int> committed{0}, refused{0};
+  std::atomic<std::int64_t> last_seq{0};
+  std::vector<std::unique_ptr<EventStream>> streams;
+  std::vector<std::thread> writers;
+  for (int c = 0; c < 3; ++c)
+    writers.emplace_back([&, c] {
+      httplib::Client bot = client(robot);
+      const std::string door = c == 0 ? "door_one" : c == 1 ? "door_two" : "door_four";
+      for (int i = 0; i < 25; ++i) {
+        const auto r = bot.Put(("/api/v1/doors/" + door).c_str(), json{{"state", i % 2 ? "open" : "closed"}}.dump(),
+                               "application/json");
+        if (!r || r->status != 200) {
+          ++refused;
+          continue;
+        }
+        ++committed;
+        const std::int64_t seq = json::parse(r->body).at("seq").get<std::int64_t>();
+        for (std::int64_t was = last_seq; seq > was && !last_seq.compare_exchange_weak(was, seq);) {
+        }
+        std::this_thread::sleep_for(20ms);  // spread over a few prunes
+      }
+    });
+  for (int k = 0; k < 3; ++k) {  // resumed from the start while the others write and the log is pruned
+    std::this_thread::sleep_for(400ms);
+    streams.push_back(std::make_unique<EventStream>(port_, robot, httplib::Headers{}, "/api/v1/events?since=0"));
+  }
+  for (auto& t : writers) t.join();
+  EXPECT_EQ(refused.load(), 0);
+  EXPECT_EQ(committed.load(), 75);
+  for (auto& s : streams) {
+    ASSERT_EQ(s->status(kArrives), 200) << s->text();
+    const auto last = s->wait_for([&](const SseEvent& e) { return e.id == std::to_string(last_seq.load()); }, kArrives);
+    EXPECT_TRUE(last) << s->text();
+    std::int64_t previous = 0;
+    for (const auto& e : s->events()) {
+      if (e.id.empty()) continue;  // a gap, a pose: no id
+      EXPECT_GT(std::stoll(e.id), previous) << s->text();
+      previous = std::stoll(e.id);
+    }
+  }
+  EXPECT_EQ(stop(), 0) << err_.text();
+  EXPECT_NE(err_.text().find("pruned "), std::string::npos) << err_.text();
+}
+
 // The house replaced (PUT /facts: checked, renamed, reloaded) while
 // clients ask routes and queries, check facts, post and delete hazards:
 // every answer is whole and of the house before or after an edit, never
