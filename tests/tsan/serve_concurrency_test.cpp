@@ -206,11 +206,15 @@ TEST_F(ServeConcurrencyTest, ManyClientsAndStreamsAtOnceThenSigterm) {
   start();
   ASSERT_GT(port_, 0);
 
+  // One stream after the other has its first line: libcpp-httplib (not
+  // instrumented) makes a static string of its chunked encoding on first
+  // use, and two streams' first chunks at once were reported as a race
+  // inside it (its guard's fast path is invisible to TSan, as below).
   std::vector<std::unique_ptr<EventStream>> streams;
-  for (int i = 0; i < 4; ++i) streams.push_back(std::make_unique<EventStream>(port_, i % 2 ? robot : viewer));
-  for (auto& s : streams) {
-    ASSERT_EQ(s->status(kArrives), 200) << s->text();
-    ASSERT_TRUE(s->wait_text(": hestia events", kArrives)) << s->text();
+  for (int i = 0; i < 4; ++i) {
+    streams.push_back(std::make_unique<EventStream>(port_, i % 2 ? robot : viewer));
+    ASSERT_EQ(streams.back()->status(kArrives), 200) << streams.back()->text();
+    ASSERT_TRUE(streams.back()->wait_text(": hestia events", kArrives)) << streams.back()->text();
   }
 
   constexpr int kClients = 6, kRequests = 30;
@@ -450,6 +454,8 @@ TEST_F(ServeConcurrencyTest, RetentionPrunesWhileDoorsChangeAndStreamsResume) {
   for (int k = 0; k < 3; ++k) {  // resumed from the start while the others write and the log is pruned
     std::this_thread::sleep_for(400ms);
     streams.push_back(std::make_unique<EventStream>(port_, robot, httplib::Headers{}, "/api/v1/events?since=0"));
+    // Its first chunk before the next stream's (see ManyClients... above).
+    ASSERT_TRUE(streams.back()->wait_text(": hestia events", kArrives)) << streams.back()->text();
   }
   for (auto& t : writers) t.join();
   EXPECT_EQ(refused.load(), 0);
