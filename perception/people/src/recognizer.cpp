@@ -21,6 +21,18 @@ cv::Mat as_rows(const std::vector<Feature>& fs, int dims) {
   return m;
 }
 
+// Rows minus `mean`, each scaled to unit length (a zero row stays zero).
+cv::Mat centre_rows(const cv::Mat& rows, const cv::Mat& mean) {
+  cv::Mat out(rows.rows, rows.cols, CV_32F);
+  for (int i = 0; i < rows.rows; ++i) {
+    cv::Mat r = out.row(i);
+    cv::subtract(rows.row(i), mean, r);
+    const double n = cv::norm(r);
+    if (n > 0) r /= n;
+  }
+  return out;
+}
+
 cv::Mat squared_norms(const cv::Mat& rows) {
   cv::Mat n(rows.rows, 1, CV_32F);
   for (int i = 0; i < rows.rows; ++i) n.at<float>(i) = static_cast<float>(rows.row(i).dot(rows.row(i)));
@@ -120,7 +132,8 @@ void Recognizer::add(const std::string& person, const std::vector<Feature>& feat
   if (fresh) names_.push_back(person);
   const int label = it->second;
 
-  const cv::Mat rows = as_rows(features, dims);
+  const cv::Mat raw = as_rows(features, dims);
+  const cv::Mat rows = in_space(raw);
   const cv::Mat nrows = squared_norms(rows);
   const int n = data_.rows, m = rows.rows;
   cv::Mat dist(n + m, n + m, CV_32F);
@@ -137,9 +150,11 @@ void Recognizer::add(const std::string& person, const std::vector<Feature>& feat
   if (n == 0) {
     data_ = rows.clone();
     norms_ = nrows.clone();
+    raw_ = raw.clone();
   } else {
     cv::vconcat(data_, rows, data_);
     cv::vconcat(norms_, nrows, norms_);
+    cv::vconcat(raw_, raw, raw_);
   }
   labels_.insert(labels_.end(), static_cast<std::size_t>(m), label);
   assign_.insert(assign_.end(), static_cast<std::size_t>(m), -1);
@@ -156,11 +171,12 @@ std::size_t Recognizer::remove(const std::string& person) {
     if (labels_[static_cast<std::size_t>(i)] != label) keep.push_back(i);
   const std::size_t removed = static_cast<std::size_t>(data_.rows) - keep.size();
   const int k = static_cast<int>(keep.size());
-  cv::Mat data(k, data_.cols, CV_32F), norms(k, 1, CV_32F), dist(k, k, CV_32F);
+  cv::Mat data(k, data_.cols, CV_32F), raw(k, data_.cols, CV_32F), norms(k, 1, CV_32F), dist(k, k, CV_32F);
   std::vector<int> labels, assign;
   for (int a = 0; a < k; ++a) {
     const int i = keep[static_cast<std::size_t>(a)];
     data_.row(i).copyTo(data.row(a));
+    raw_.row(i).copyTo(raw.row(a));
     norms.at<float>(a) = norms_.at<float>(i);
     for (int b = 0; b < k; ++b) dist.at<float>(a, b) = dist_.at<float>(i, keep[static_cast<std::size_t>(b)]);
     const int l = labels_[static_cast<std::size_t>(i)];
@@ -182,6 +198,7 @@ std::size_t Recognizer::remove(const std::string& person) {
     assign.push_back(c >= 0 ? new_row[static_cast<std::size_t>(c)] : -1);
   }
   data_ = k ? data : cv::Mat();
+  raw_ = k ? raw : cv::Mat();
   norms_ = norms;
   dist_ = dist;
   labels_ = std::move(labels);
@@ -315,7 +332,20 @@ void Recognizer::set_cohort(const std::map<std::string, std::vector<Feature>>& p
   cohort_to_cohort_centres_ = cv::Mat();
   cohort_dist_ = cv::Mat();
   cohort_names_ = 0;
+  cohort_raw_ = cv::Mat();
+  mean_ = cv::Mat();
   const bool clusters = opt_.c1 == OutlierMethod::Cluster || opt_.c1 == OutlierMethod::ClusterRatio;
+  // Centring on the cohort's mean (options().cohort_centre): the mean of
+  // every cohort sample, taken before the cohort is put into that space.
+  if (centring())
+    for (const auto& [person, features] : people)
+      for (const auto& f : features) {
+        const int d = dims() ? dims() : static_cast<int>(f.size());
+        if (static_cast<int>(f.size()) != d) break;  // reported below
+        cohort_raw_.push_back(cv::Mat(1, d, CV_32F, const_cast<float*>(f.data())));
+      }
+  if (!cohort_raw_.empty()) cv::reduce(cohort_raw_, mean_, 0, cv::REDUCE_AVG);
+  cohort_raw_ = cv::Mat();
   for (const auto& [person, features] : people) {
     if (features.empty()) continue;
     const int d = dims() ? dims() : static_cast<int>(features.front().size());
@@ -323,10 +353,12 @@ void Recognizer::set_cohort(const std::map<std::string, std::vector<Feature>>& p
       if (static_cast<int>(f.size()) != d)
         throw PeopleError("a cohort feature of '" + person + "' has " + std::to_string(f.size()) + " values where " +
                           std::to_string(d) + " were expected: make the cohort with the enrolled people's extractor");
-    const cv::Mat rows = as_rows(features, d);
+    const cv::Mat raw = as_rows(features, d);
+    const cv::Mat rows = in_space(raw);
     const int n = rows.rows;
     const int who = static_cast<int>(cohort_names_++);
     cohort_.push_back(rows);
+    if (!mean_.empty()) cohort_raw_.push_back(raw);
     cohort_label_.insert(cohort_label_.end(), static_cast<std::size_t>(n), who);
     if (clusters) {  // only the cluster detectors use the cohort's centres
       const int k = std::min(n, (n + opt_.cluster_size - 1) / opt_.cluster_size);
@@ -342,12 +374,62 @@ void Recognizer::set_cohort(const std::map<std::string, std::vector<Feature>>& p
       cohort_to_cohort_centres_ = cross_distances(cohort_, n, cohort_centres_, squared_norms(cohort_centres_));
     cohort_dist_ = cross_distances(cohort_, n, cohort_, n);
   }
+  // The enrolled samples move into the new space: every distance and
+  // cluster is recomputed from their features as given.
+  if (!raw_.empty()) {
+    data_ = in_space(raw_);
+    norms_ = squared_norms(data_);
+    dist_ = cross_distances(data_, norms_, data_, norms_);
+    for (int i = 0; i < dist_.rows; ++i) dist_.at<float>(i, i) = 0.0f;
+    for (int l = 0; l < static_cast<int>(names_.size()); ++l) dirty_.push_back(l);
+  }
   refit();
+}
+
+bool Recognizer::centring() const {
+  return opt_.cohort_centre && opt_.rule == ThresholdRule::Cohort && opt_.c1 == OutlierMethod::Distance &&
+         opt_.cohort_norm == CohortNorm::None;
+}
+
+cv::Mat Recognizer::in_space(const cv::Mat& rows) const { return mean_.empty() ? rows : centre_rows(rows, mean_); }
+
+double Recognizer::centred_cohort_threshold() {
+  // Each cohort person's samples are scored in the space centred on the
+  // mean of the *other* cohort people (jackknife): centred on a mean that
+  // includes them, they would sit farther from everyone than a real
+  // stranger does, and the threshold would let strangers in.
+  const double total = static_cast<double>(cohort_raw_.rows);
+  cv::Mat sum;
+  cv::reduce(cohort_raw_, sum, 0, cv::REDUCE_SUM, CV_64F);
+  const bool per_person = opt_.cohort_per_person;
+  std::vector<double> scores;
+  std::vector<std::vector<double>> by_person(per_person ? names_.size() : 0);
+  for (int who = 0; who < static_cast<int>(cohort_names_); ++who) {
+    cv::Mat own(0, cohort_raw_.cols, CV_32F);
+    for (int i = 0; i < cohort_raw_.rows; ++i)
+      if (cohort_label_[static_cast<std::size_t>(i)] == who) own.push_back(cohort_raw_.row(i));
+    cv::Mat own_sum, mean;
+    cv::reduce(own, own_sum, 0, cv::REDUCE_SUM, CV_64F);
+    const double rest = total - own.rows;
+    if (rest <= 0) continue;  // a cohort of one person: no mean without them
+    cv::Mat(((sum - own_sum) / rest)).convertTo(mean, CV_32F);
+    const cv::Mat e = centre_rows(raw_, mean), q = centre_rows(own, mean);
+    const cv::Mat d = cross_distances(q, squared_norms(q), e, squared_norms(e));
+    for (int i = 0; i < d.rows; ++i) {
+      if (const double s = nn_distance(d.ptr<float>(i), -1, -1); std::isfinite(s)) scores.push_back(s);
+      for (std::size_t l = 0; l < by_person.size(); ++l)
+        if (const double s = nn_distance(d.ptr<float>(i), -1, -1, static_cast<int>(l)); std::isfinite(s))
+          by_person[l].push_back(s);
+    }
+  }
+  for (std::size_t l = 0; l < by_person.size(); ++l) person_threshold_[l] = quantile(by_person[l], opt_.cohort_far);
+  return quantile(scores, opt_.cohort_far);
 }
 
 double Recognizer::cohort_threshold() {
   person_threshold_.assign(names_.size(), kNoCohort);
   if (cohort_.empty()) return kNoCohort;
+  if (!mean_.empty()) return centred_cohort_threshold();
   // Each cohort sample scored as a stranger would be, its own cohort
   // person left out of d2: against the nearest enrolled person (one
   // threshold), and against each enrolled person (theirs).
@@ -492,7 +574,7 @@ double Recognizer::raw_score(const Feature& feature, int only_label) const {
   if (static_cast<int>(feature.size()) != data_.cols)
     throw PeopleError("a feature has " + std::to_string(feature.size()) + " values where " +
                       std::to_string(data_.cols) + " were expected: use the extractor the people were enrolled with");
-  const cv::Mat q(1, data_.cols, CV_32F, const_cast<float*>(feature.data()));
+  const cv::Mat q = in_space(cv::Mat(1, data_.cols, CV_32F, const_cast<float*>(feature.data())));
   const cv::Mat d = row_distances(q);
   const bool clusters = opt_.c1 == OutlierMethod::Cluster || opt_.c1 == OutlierMethod::ClusterRatio;
   const cv::Mat cd = clusters ? centre_distances(q) : cv::Mat();
@@ -535,7 +617,7 @@ Identity Recognizer::identify(const Feature& feature) const {
     return id;
   }
   double raw = raw_score(feature);  // also checks the length
-  const cv::Mat q(1, data_.cols, CV_32F, const_cast<float*>(feature.data()));
+  const cv::Mat q = in_space(cv::Mat(1, data_.cols, CV_32F, const_cast<float*>(feature.data())));
   const cv::Mat d = row_distances(q);
   cv::Point min_loc;
   double min_val = 0;

@@ -328,3 +328,39 @@ TEST(HouseholdProtocol, EnrolmentJitterOnTheDevelopmentDraws) {
 }
 
 }  // namespace
+
+namespace {
+
+// Issue #18, third pass: features centred on the cohort's mean
+// (RecognizerOptions::cohort_centre), on the development people only, in
+// two designs: household_test's development draws (cohort 5 of s01-s10),
+// and the shipped cohort's case (cohort s11-s20, as data/people/cohort;
+// household and strangers from s01-s10). Measured, not adopted: the test
+// draws (run once after) did not follow (docs/people.md).
+TEST(HouseholdProtocol, CohortCentringOnTheDevelopmentPeople) {
+  HESTIA_REQUIRE_ORL();
+  std::map<std::pair<int, bool>, Figures> got;
+  for (bool shipped : {false, true})
+    for (int h : {1, 2, 3}) {
+      auto ds = draws(people(1, 10), h, shipped ? 0 : 5, kDraws, 100u + static_cast<unsigned>(h));
+      if (shipped)
+        for (Draw& d : ds) d.cohort = people(11, 20);
+      for (bool centre : {false, true}) {
+        pp::RecognizerOptions o;
+        o.cohort_centre = centre;
+        const Figures f = run(centre ? (shipped ? "development, cohort s11-s20, centred" : "development, centred")
+                                     : (shipped ? "development, cohort s11-s20" : "development"),
+                              ds, o);
+        if (shipped) got[{h, centre}] = f;
+      }
+    }
+  // Measured 2026-12-17, cohort s11-s20: named 94.0 / 95.0 / 94.7 % (worst
+  // 40 / 60 / 73.3) uncentred, 100 / 99.0 / 96.0 % (worst 100 / 90 / 86.7)
+  // centred; rejected 96.1 / 96.6 / 97.3 % against 95.9 / 95.8 / 95.4 %.
+  for (int h : {1, 2, 3}) {
+    EXPECT_GE((got[std::pair{h, true}].known_mean), (got[std::pair{h, false}].known_mean)) << h;
+    EXPECT_GE((got[std::pair{h, true}].stranger_mean), 94.0) << h;
+  }
+}
+
+}  // namespace

@@ -318,6 +318,64 @@ TEST(Recognizer, CohortThresholdLetsInAboutFarOfTheCohort) {
   EXPECT_FALSE(r.identify({0.97f, 0.03f}).known);
 }
 
+// Centring on the cohort (RecognizerOptions::cohort_centre): distances are
+// between faces minus the cohort's mean, rescaled to unit length, and a
+// vector added to every face (enrolled, cohort and queried alike) changes
+// no distance and no decision.
+TEST(Recognizer, CentringOnTheCohortMeasuresFacesFromTheCohortMean) {
+  const std::vector<pp::Feature> a{{1.0f, 0.0f, 0.0f}, {0.9f, 0.1f, 0.0f}, {0.95f, 0.0f, 0.05f}};
+  const std::map<std::string, std::vector<pp::Feature>> cohort{
+      {"b", {{0.0f, 1.0f, 0.0f}, {0.1f, 0.9f, 0.0f}}}, {"c", {{0.0f, 0.0f, 1.0f}, {0.0f, 0.1f, 0.9f}}}};
+  const std::vector<pp::Feature> queries{{0.97f, 0.03f, 0.0f}, {0.5f, 0.5f, 0.0f}, {0.05f, 0.9f, 0.05f}};
+  auto shifted = [](pp::Feature f) {
+    for (float& v : f) v += 0.7f;
+    return f;
+  };
+  pp::RecognizerOptions o;
+  o.cohort_centre = true;
+  o.cohort_far = 0.5;
+  pp::Recognizer plain(o), moved(o);
+  plain.add("a", a);
+  plain.set_cohort(cohort);
+  std::map<std::string, std::vector<pp::Feature>> cohort2;
+  for (const auto& [who, fs] : cohort)
+    for (const auto& f : fs) cohort2[who].push_back(shifted(f));
+  moved.set_cohort(cohort2);  // the cohort before the person this time: the order does not matter
+  std::vector<pp::Feature> a2;
+  for (const auto& f : a) a2.push_back(shifted(f));
+  moved.add("a", a2);
+  EXPECT_NEAR(plain.threshold(), moved.threshold(), 1e-5);
+  for (const auto& q : queries) {
+    const pp::Identity x = plain.identify(q), y = moved.identify(shifted(q));
+    EXPECT_EQ(x.known, y.known);
+    EXPECT_NEAR(x.distance, y.distance, 1e-5);
+  }
+  // By hand: the mean of the four cohort faces, then the nearest of a's
+  // three samples to the first query, both centred and unit length.
+  std::vector<double> mean(3, 0.0);
+  for (const auto& [who, fs] : cohort)
+    for (const auto& f : fs)
+      for (int k = 0; k < 3; ++k) mean[static_cast<std::size_t>(k)] += f[static_cast<std::size_t>(k)] / 4.0;
+  auto centred = [&](const pp::Feature& f) {
+    std::vector<double> v(3);
+    double n = 0;
+    for (std::size_t k = 0; k < 3; ++k) n += (v[k] = f[k] - mean[k]) * v[k];
+    for (double& x : v) x /= std::sqrt(n);
+    return v;
+  };
+  double best = 1e9;
+  for (const auto& e : a) {
+    const auto p = centred(queries[0]), r = centred(e);
+    best = std::min(best, std::sqrt((p[0] - r[0]) * (p[0] - r[0]) + (p[1] - r[1]) * (p[1] - r[1]) + (p[2] - r[2]) * (p[2] - r[2])));
+  }
+  EXPECT_NEAR(plain.identify(queries[0]).distance, best, 1e-5);
+  o.cohort_centre = false;
+  pp::Recognizer raw(o);
+  raw.add("a", a);
+  raw.set_cohort(cohort);
+  EXPECT_GT(std::abs(raw.identify(queries[0]).distance - best), 1e-3);  // not the same space
+}
+
 // A person with fewer than min_person_samples samples is never named, under
 // any rule: the face is unknown with a warning saying who and what to do.
 TEST(Recognizer, TooFewSamplesOfTheNearestPersonIsAWarning) {

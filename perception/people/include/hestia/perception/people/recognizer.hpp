@@ -38,6 +38,13 @@
 //   out): about `far` of strangers like the cohort's are accepted, however
 //   many people are enrolled. With no cohort the rule cannot judge: every
 //   face is unknown with a warning (Identity::warning).
+// - Centring (cohort_centre, off by default; the distance detector with the cohort
+//   rule and no cohort_norm): every feature, enrolled, cohort or queried, is
+//   taken minus the mean of the cohort's samples and rescaled to unit
+//   length, so that what all faces share weighs nothing in a distance. The
+//   cohort's own scores, which set the threshold, are taken in the space
+//   centred on the mean of the other cohort people (jackknife), as a
+//   stranger's would be. Identity::distance is in that space.
 // - Trust: a face whose nearest enrolled person has fewer than
 //   `min_person_samples` samples is unknown with a warning, under every
 //   rule (a threshold says nothing about a person it barely knows).
@@ -87,6 +94,10 @@ struct RecognizerOptions {
   double cohort_far = 0.02;     // Cohort: quantile of the cohort's scores
   CohortNorm cohort_norm = CohortNorm::None;  // Cohort with the distance detector
   bool cohort_per_person = false;  // Cohort: a threshold per enrolled person (else one for all)
+  // Cohort, distance detector, no cohort_norm: features centred on the
+  // cohort's mean and rescaled to unit length before any distance (below).
+  // Off: measured, not adopted (docs/people.md, "Centring on the cohort").
+  bool cohort_centre = false;
   std::size_t min_person_samples = 3;  // fewer: unknown, with a warning
   double quantile = 0.95;       // Genuine: of the leave-one-out scores of enrolled samples
   double margin = 1.03;         // Genuine: threshold = quantile score * margin
@@ -150,6 +161,9 @@ class Recognizer {
   // person_threshold_ too.
   double cohort_threshold();
   double raw_score(const Feature& feature, int only_label) const;
+  bool centring() const;                            // options ask for centring
+  cv::Mat in_space(const cv::Mat& rows) const;      // centred when mean_ is set
+  double centred_cohort_threshold();                // the jackknife cohort scores' quantile
   // d1 normalised (options().cohort_norm) by the face's distances to the
   // cohort samples, the cohort person `exclude_cohort` left out.
   double cohort_normalise(double d1, const float* cohort_dists, int exclude_cohort) const;
@@ -161,7 +175,10 @@ class Recognizer {
   RecognizerOptions opt_;
   std::vector<std::string> names_;     // label -> name
   std::map<std::string, int> label_;   // name -> label
-  cv::Mat data_;                       // n x d, CV_32F
+  cv::Mat data_;                       // n x d, CV_32F, in the space (centred when mean_ is set)
+  cv::Mat raw_;                        // n x d, the features as given
+  cv::Mat mean_;                       // 1 x d, the cohort's mean (empty: no centring)
+  cv::Mat cohort_raw_;                 // cohort samples as given (only when centring)
   cv::Mat norms_;                      // n x 1, squared norms
   std::vector<int> labels_;            // n
   cv::Mat dist_;                       // n x n Euclidean, CV_32F
