@@ -220,4 +220,75 @@ cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t, const FaceFra
   return finish(src(r), t);
 }
 
+// --- registration -------------------------------------------------------------
+
+cv::Mat mean_face(const std::vector<cv::Mat>& crops) {
+  if (crops.empty()) throw PeopleError("a mean face needs at least one aligned face crop");
+  const cv::Size size = crop_size(Target::Face);
+  cv::Mat sum(size, CV_32F, cv::Scalar(0)), f;
+  for (const cv::Mat& c : crops) {
+    if (c.type() != CV_8UC1 || c.size() != size)
+      throw PeopleError("a mean face is made of aligned face crops (8-bit gray, 80 x 96): make them with aligned_crop()");
+    c.convertTo(f, CV_32F);
+    sum += f;
+  }
+  return sum / static_cast<double>(crops.size());
+}
+
+cv::Mat registered_crop(const cv::Mat& image, const Box& box, const cv::Mat& mean) {
+  const cv::Size size = crop_size(Target::Face);
+  if (mean.type() != CV_32FC1 || mean.size() != size)
+    throw PeopleError("the registration template must be a mean face (mean_face(): 32-bit float, 80 x 96)");
+  if (box.w <= 0 || box.h <= 0) throw PeopleError("the box is empty");
+  const cv::Mat gray = to_gray(image);
+  // Chosen on the development people's frames (docs/people.md): the ORL
+  // framing of a cascade box, the search around it, the part matched.
+  constexpr double kWidth = 1.22, kHeight = 1.485, kDown = -0.10, kSearch = 0.15, kBlur = 3.0;
+  const cv::Rect inner(10, 12, 60, 72);
+  cv::Mat tmpl;
+  cv::GaussianBlur(mean(inner), tmpl, cv::Size(0, 0), kBlur);
+  // Windows may reach past the image: its border is replicated.
+  const int pad = std::max(gray.cols, gray.rows) / 2;
+  cv::Mat big;
+  cv::copyMakeBorder(gray, big, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+  const double cx = box.x + box.w / 2.0, cy = box.y + box.h / 2.0 + kDown * box.h;
+  double best = -2;
+  cv::Rect2d best_rect;
+  for (double s : {0.84, 0.92, 1.0, 1.09, 1.19}) {
+    const double cw = kWidth * box.w * s, ch = kHeight * box.w * s, mx = kSearch * cw, my = kSearch * ch;
+    const cv::Rect region(static_cast<int>(std::lround(cx - cw / 2 - mx)) + pad,
+                          static_cast<int>(std::lround(cy - ch / 2 - my)) + pad,
+                          static_cast<int>(std::lround(cw + 2 * mx)), static_cast<int>(std::lround(ch + 2 * my)));
+    if ((region & cv::Rect(0, 0, big.cols, big.rows)) != region || region.area() == 0) continue;
+    // The region at the template's scale: a window of cw x ch becomes 80 x 96.
+    cv::Mat r, rf;
+    cv::resize(big(region), r,
+               cv::Size(static_cast<int>(std::lround(region.width * size.width / cw)),
+                        static_cast<int>(std::lround(region.height * size.height / ch))),
+               0, 0, cv::INTER_AREA);
+    if (r.cols < size.width || r.rows < size.height) continue;
+    cv::equalizeHist(r, r);
+    r.convertTo(rf, CV_32F);
+    cv::GaussianBlur(rf, rf, cv::Size(0, 0), kBlur);
+    cv::Mat res;
+    cv::matchTemplate(rf, tmpl, res, cv::TM_CCOEFF_NORMED);
+    double v = 0;
+    cv::Point at;
+    cv::minMaxLoc(res, nullptr, &v, nullptr, &at);
+    if (v > best) {
+      best = v;
+      const double kx = static_cast<double>(r.cols) / region.width, ky = static_cast<double>(r.rows) / region.height;
+      best_rect = cv::Rect2d(region.x - pad + (at.x - inner.x) / kx, region.y - pad + (at.y - inner.y) / ky,
+                             size.width / kx, size.height / ky);
+    }
+  }
+  // A box so large that no window fits the padded image: its ORL framing, unsearched.
+  if (best < -1) return align_crop(image, box, Target::Face, {kWidth, kHeight, kDown, false});
+  cv::Rect r(static_cast<int>(std::lround(best_rect.x)), static_cast<int>(std::lround(best_rect.y)),
+             static_cast<int>(std::lround(best_rect.width)), static_cast<int>(std::lround(best_rect.height)));
+  r &= cv::Rect(0, 0, gray.cols, gray.rows);
+  if (r.area() == 0) throw PeopleError("the box lies outside the image");
+  return finish(gray(r), Target::Face);
+}
+
 }  // namespace hestia::perception::people

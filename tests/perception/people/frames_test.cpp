@@ -113,14 +113,19 @@ struct Detected {
   std::vector<pp::Feature> others;  // boxes elsewhere (false detections)
 };
 
+const cv::Mat& shipped_mean_face();
+
 // A box is on the face when its centre is inside the pasted crop and its
 // width is within a factor 2 of the face's.
-Detected detect(const Frame& f, const pp::FaceDetector& det, const pp::FeatureExtractor& ex) {
+// `registered`: crops registered to the shipped cohort's mean face
+// (registered_crop, what `hestia people` does), else the fixed framing.
+Detected detect(const Frame& f, const std::vector<pp::Box>& boxes, const pp::FeatureExtractor& ex, bool registered = false) {
   Detected d;
-  for (const pp::Box& b : det.detect(f.image)) {
+  for (const pp::Box& b : boxes) {
     const cv::Point c(b.x + b.w / 2, b.y + b.h / 2);
     const bool on = f.crop.contains(c) && b.w >= f.face_width / 2 && b.w <= f.face_width * 2;
-    pp::Feature feat = ex.extract(pp::align_crop(f.image, b, pp::Target::Face));
+    pp::Feature feat = ex.extract(registered ? pp::registered_crop(f.image, b, shipped_mean_face())
+                                             : pp::align_crop(f.image, b, pp::Target::Face));
     if (on && !d.found) {
       d.found = true;
       d.face = std::move(feat);
@@ -190,21 +195,25 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
   ASSERT_EQ(backgrounds().size(), 2u);
   const pp::LbpExtractor ex;
   const pp::FaceDetector det;
-  std::map<std::pair<int, int>, Detected> seen;
+  std::map<std::pair<int, int>, Detected> fixed, registered;
   std::map<std::pair<int, int>, pp::Feature> aligned;
   int found = 0, frames = 0;
   for (int s = 1; s <= 20; ++s)
     for (int i = 1; i <= 10; ++i) {
       aligned[{s, i}] = ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face));
-      const Detected d = detect(compose(s, i), det, ex);
-      found += d.found;
+      const Frame f = compose(s, i);
+      const std::vector<pp::Box> boxes = det.detect(f.image);
+      fixed[{s, i}] = detect(f, boxes, ex);
+      registered[{s, i}] = detect(f, boxes, ex, true);
+      found += fixed[{s, i}].found;
       ++frames;
-      seen[{s, i}] = d;
     }
   const double detection = 100.0 * found / frames;
   std::printf("frames: %d of %d faces detected (%.1f %%)\n", found, frames, detection);
-  std::map<int, double> named_by, rejected_by;
+  std::map<std::pair<bool, int>, double> named_by, rejected_by;
+  for (bool reg : {false, true})
   for (int h : {1, 5}) {
+    const auto& seen = reg ? registered : fixed;
     double named = 0, rejected = 0, named_aligned = 0, rejected_aligned = 0, named_detected = 0;
     int draws = 0;
     for (int d = 0; d < 10; ++d) {
@@ -226,7 +235,7 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
           ++total;
           const auto ida = r.identify(aligned[{s, i}]);
           ka += ida.known && *ida.person == orl_name(s);
-          const Detected& dt = seen[{s, i}];
+          const Detected& dt = seen.at({s, i});
           if (!dt.found) continue;
           ++detected;
           const auto id = r.identify(dt.face);
@@ -237,7 +246,7 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
         for (int i = 1; i <= 10; ++i) {
           ++strangers_total;
           ua += !r.identify(aligned[{s, i}]).known;
-          const Detected& dt = seen[{s, i}];
+          const Detected& dt = seen.at({s, i});
           bool any = dt.found && r.identify(dt.face).known;
           for (const auto& o : dt.others) any = any || r.identify(o).known;
           u += !any;
@@ -249,23 +258,33 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
       rejected_aligned += 100.0 * ua / strangers_total / 10;
       ++draws;
     }
-    std::printf("frames, %d people enrolled, %d draws: named %.1f %% of held-out frames (%.1f %% of those detected; "
-                "--aligned %.1f %%), strangers' frames with no one named %.1f %% (--aligned %.1f %%)\n",
-                h, draws, named, named_detected, named_aligned, rejected, rejected_aligned);
-    named_by[h] = named;
-    rejected_by[h] = rejected;
+    std::printf("frames, %s, %d people enrolled, %d draws: named %.1f %% of held-out frames (%.1f %% of those "
+                "detected; --aligned %.1f %%), strangers' frames with no one named %.1f %% (--aligned %.1f %%)\n",
+                reg ? "registered to the mean face" : "fixed framing", h, draws, named, named_detected, named_aligned,
+                rejected, rejected_aligned);
+    named_by[{reg, h}] = named;
+    rejected_by[{reg, h}] = rejected;
   }
   // Measured 2026-12-17 with haarcascade_frontalface_alt2 (the default
   // now): 198 of 200 detected (99 %); named 32.0 % (1 person) and 22.8 %
   // (5 people) of the held-out frames against 100 % and 89.2 % --aligned;
   // strangers' frames with no one named 99.1 % and 99.0 %. (With
   // frontalface_default: 95 %, 32.0 %, 17.2 %, 98.0 %, 99.4 %.) Far from
-  // the issue's "within 5 points" (docs/people.md).
+  // the issue's "within 5 points" (docs/people.md). Registered to the mean
+  // face (not adopted): 32.0 % and 12.4 % named, 99.7 % and 99.8 % of
+  // strangers' frames with no one named.
   EXPECT_GE(detection, 96.0);
-  EXPECT_GE(named_by[1], 26.0);
-  EXPECT_GE(named_by[5], 17.0);
-  EXPECT_GE(rejected_by[1], 96.0);
-  EXPECT_GE(rejected_by[5], 96.0);
+  const double fixed1 = named_by[{false, 1}], fixed5 = named_by[{false, 5}];
+  const double reg1 = named_by[{true, 1}], reg5 = named_by[{true, 5}];
+  EXPECT_GE(fixed1, 26.0);
+  EXPECT_GE(fixed5, 17.0);
+  EXPECT_GE(reg1, 26.0);
+  EXPECT_GE(reg5, 8.0);
+  for (bool reg : {false, true})
+    for (int h : {1, 5}) {
+      const double r = rejected_by[{reg, h}];
+      EXPECT_GE(r, 96.0) << reg << " " << h;
+    }
 }
 
 // --body: OpenCV's HOG people detector on the same frames. There is no
@@ -481,6 +500,56 @@ TEST(Frames, WhereTheGapComesFromOnTheDevelopmentPeople) {
 
 namespace {
 
+struct DevelopmentFigures {
+  double named = 0, rejected = 0;  // means over the draws, per cent
+};
+
+// household_test's development draws on s01-s10's frames: household `h`,
+// cohort 5 of the others, the rest strangers; enrolled (images 1-5) and
+// cohort from the aligned photos' features `photo`; held-out images 6-10
+// named through the box on the face, strangers' frames with no one named
+// by any box. `seen`: each frame's detections.
+DevelopmentFigures development_draws(int h, const std::map<std::pair<int, int>, pp::Feature>& photo,
+                                     const std::map<std::pair<int, int>, Detected>& seen) {
+  std::vector<int> pool(10);
+  std::iota(pool.begin(), pool.end(), 1);
+  std::mt19937 rng(100u + static_cast<unsigned>(h));  // household_test.cpp's development draws
+  DevelopmentFigures out;
+  for (int d = 0; d < 10; ++d) {
+    std::shuffle(pool.begin(), pool.end(), rng);
+    pp::Recognizer r;
+    std::map<std::string, std::vector<pp::Feature>> cohort;
+    for (int q = h; q < h + 5; ++q)
+      for (int i = 1; i <= 10; ++i) cohort[orl_name(pool[q])].push_back(photo.at({pool[q], i}));
+    r.set_cohort(cohort);
+    for (int q = 0; q < h; ++q) {
+      std::vector<pp::Feature> t;
+      for (int i = 1; i <= 5; ++i) t.push_back(photo.at({pool[q], i}));
+      r.add(orl_name(pool[q]), t);
+    }
+    int k = 0, total = 0, u = 0, st = 0;
+    for (int q = 0; q < h; ++q)
+      for (int i = 6; i <= 10; ++i) {
+        ++total;
+        const Detected& x = seen.at({pool[q], i});
+        if (!x.found) continue;
+        const auto id = r.identify(x.face);
+        k += id.known && *id.person == orl_name(pool[q]);
+      }
+    for (int q = h + 5; q < 10; ++q)
+      for (int i = 1; i <= 10; ++i) {
+        ++st;
+        const Detected& x = seen.at({pool[q], i});
+        bool any = x.found && r.identify(x.face).known;
+        for (const auto& f : x.others) any = any || r.identify(f).known;
+        u += !any;
+      }
+    out.named += 100.0 * k / total / 10;
+    out.rejected += 100.0 * u / st / 10;
+  }
+  return out;
+}
+
 // Cascade and its parameters, on s01-s10's frames and the development draws
 // (docs/people.md, "Cascade parameters"): detection, false boxes, and
 // identification after detection. 1.05 scale steps were measured too
@@ -506,57 +575,90 @@ TEST(Frames, CascadeSweepOnTheDevelopmentPeople) {
     int found = 0, falses = 0;
     double dsum = 0;
     for (auto& [k, f] : frames) {
-      seen[k] = detect(f, det, ex);
+      seen[k] = detect(f, det.detect(f.image), ex);
       found += seen[k].found;
       falses += static_cast<int>(seen[k].others.size());
       if (seen[k].found) dsum += distance(seen[k].face, photo[k]);
     }
     found_by[std::string(c.cascade) + (c.o.min_neighbours == 4 ? "" : " 8")] = found;
     for (int h : {1, 3}) {
-      std::vector<int> pool(10);
-      std::iota(pool.begin(), pool.end(), 1);
-      std::mt19937 rng(100u + static_cast<unsigned>(h));
-      double named = 0, rejected = 0;
-      for (int d = 0; d < 10; ++d) {
-        std::shuffle(pool.begin(), pool.end(), rng);
-        pp::Recognizer r;
-        std::map<std::string, std::vector<pp::Feature>> cohort;
-        for (int q = h; q < h + 5; ++q)
-          for (int i = 1; i <= 10; ++i) cohort[orl_name(pool[q])].push_back(photo[{pool[q], i}]);
-        r.set_cohort(cohort);
-        for (int q = 0; q < h; ++q) {
-          std::vector<pp::Feature> t;
-          for (int i = 1; i <= 5; ++i) t.push_back(photo[{pool[q], i}]);
-          r.add(orl_name(pool[q]), t);
-        }
-        int k = 0, total = 0, u = 0, st = 0;
-        for (int q = 0; q < h; ++q)
-          for (int i = 6; i <= 10; ++i) {
-            ++total;
-            const Detected& x = seen[{pool[q], i}];
-            if (!x.found) continue;
-            const auto id = r.identify(x.face);
-            k += id.known && *id.person == orl_name(pool[q]);
-          }
-        for (int q = h + 5; q < 10; ++q)
-          for (int i = 1; i <= 10; ++i) {
-            ++st;
-            const Detected& x = seen[{pool[q], i}];
-            bool any = x.found && r.identify(x.face).known;
-            for (const auto& f : x.others) any = any || r.identify(f).known;
-            u += !any;
-          }
-        named += 100.0 * k / total / 10;
-        rejected += 100.0 * u / st / 10;
-      }
+      const DevelopmentFigures f = development_draws(h, photo, seen);
       std::printf("development, %d enrolled, %s scale %.2f neighbours %d: %d of 100 faces found, %d other boxes; "
                   "crop %.3f from its photo; frames named %.1f %%, strangers' frames with no one named %.1f %%\n",
-                  h, c.cascade, c.o.scale_factor, c.o.min_neighbours, found, falses, found ? dsum / found : 0.0, named, rejected);
+                  h, c.cascade, c.o.scale_factor, c.o.min_neighbours, found, falses, found ? dsum / found : 0.0,
+                  f.named, f.rejected);
     }
   }
   // Measured 2026-12-17: default 93 faces (22 other boxes), alt2 99 (0).
   EXPECT_GE(found_by["haarcascade_frontalface_alt2.xml"], 95);
   EXPECT_GE(found_by["haarcascade_frontalface_alt2.xml"], found_by["haarcascade_frontalface_default.xml"]);
+}
+
+}  // namespace
+
+namespace {
+
+// The mean face Hestia registers detected faces to: that of its shipped
+// cohort (data/people/cohort, ORL s11-s20), as `hestia people` does.
+const cv::Mat& shipped_mean_face() {
+  static const cv::Mat mean = [] {
+    std::vector<cv::Mat> crops;
+    for (int s = 11; s <= 20; ++s)
+      for (int i = 1; i <= 10; ++i)
+        crops.push_back(pp::aligned_crop(
+            pp::read_image(fs::path(HESTIA_SOURCE_DIR) / "data/people/cohort" / orl_name(s) / (std::to_string(i) + ".pgm")),
+            pp::Target::Face));
+    return pp::mean_face(crops);
+  }();
+  return mean;
+}
+
+// Issue #18, third pass: the detected box registered to the mean face
+// (registered_crop) against the fixed framing, on s01-s10's frames and
+// household_test's development draws (household 1 or 3, cohort 5 of the
+// others, the rest strangers). The search's parameters were chosen here
+// (docs/people.md, "Registration"); the --aligned figures do not change
+// (enrolment crops are not registered).
+TEST(Frames, RegistrationOnTheDevelopmentPeople) {
+  if (!data_present()) GTEST_SKIP() << "ORL faces, the PCL clouds or opencv-data absent";
+  const pp::LbpExtractor ex;
+  const pp::FaceDetector det;
+  std::map<std::pair<int, int>, pp::Feature> photo;
+  std::map<std::pair<int, int>, Detected> fixed, registered;
+  for (int s = 1; s <= 10; ++s)
+    for (int i = 1; i <= 10; ++i) {
+      photo[{s, i}] = ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face));
+      const Frame f = compose(s, i);
+      const std::vector<pp::Box> boxes = det.detect(f.image);
+      fixed[{s, i}] = detect(f, boxes, ex);
+      registered[{s, i}] = detect(f, boxes, ex, true);
+    }
+  std::map<std::pair<bool, int>, double> named_by;
+  std::map<bool, double> distance_by;
+  for (bool reg : {false, true}) {
+    const auto& seen = reg ? registered : fixed;
+    int found = 0;
+    for (const auto& [k, x] : seen)
+      if (x.found) {
+        distance_by[reg] += distance(x.face, photo[k]);
+        ++found;
+      }
+    distance_by[reg] /= found;
+    for (int h : {1, 3}) {
+      const DevelopmentFigures f = development_draws(h, photo, seen);
+      named_by[{reg, h}] = f.named;
+      std::printf("development, %d enrolled, %s: frames named %.1f %%, strangers' frames with no one named %.1f %%; a "
+                  "frame's crop is %.3f from its own photo's (%d faces)\n",
+                  h, reg ? "registered to the mean face" : "fixed framing (1.0 x 1.22, 8 % up)", f.named, f.rejected,
+                  distance_by[reg], found);
+    }
+  }
+  // Measured 2026-12-17: named 36.0 / 26.7 % fixed, 38.0 / 38.0 % registered.
+  for (int h : {1, 3}) {
+    const double registered_named = named_by[{true, h}], fixed_named = named_by[{false, h}];
+    EXPECT_GE(registered_named, fixed_named) << h;
+  }
+  EXPECT_LT(distance_by[true], distance_by[false] - 0.02);
 }
 
 }  // namespace

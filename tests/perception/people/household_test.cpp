@@ -7,13 +7,17 @@
 // The decision (detector, rule, cohort_far) was chosen on the development
 // draws, which use s01-s10 only (household 1-3, cohort 5, the rest
 // strangers); the test draws use all 20 people and were run once after
-// that choice. Assertions are a few points below the measured figures
-// (docs/people.md, "Households").
+// that choice. Assertions are just below the measured figures (one image
+// is 2-10 points; docs/people.md, "Households"), so that a change that
+// loses a face fails.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <functional>
+#include <opencv2/objdetect.hpp>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <tuple>
 #include <opencv2/imgproc.hpp>
@@ -104,26 +108,34 @@ struct Jitter {
   bool cohort = false;  // the cohort's images jittered the same way
 };
 
+// Where an image's features come from: feature() unless a variant is
+// measured (FeatureVariantsOnTheDevelopmentPeople).
+using Source = std::function<pp::Feature(int, int)>;
+
 // Enrols each draw's household (images 1-5), gives the recogniser its
 // cohort (all 10 images of each cohort person), identifies the household's
 // images 6-10 and every image of the strangers.
 // `per_draw`: print each draw's confusion (named, rejected, wrong).
 Figures run(const char* what, const std::vector<Draw>& ds, pp::RecognizerOptions o, Jitter jitter = {},
-            bool per_draw = false) {
+            bool per_draw = false, const Source& source = {}) {
   Figures f;
+  auto features_of = [&](int s, int i, double j) {
+    return source ? std::vector<pp::Feature>{source(s, i)} : with_jitter(s, i, j);
+  };
+  auto one = [&](int s, int i) { return source ? source(s, i) : feature(s, i); };
   for (const Draw& d : ds) {
     pp::Recognizer r(o);
     std::map<std::string, std::vector<pp::Feature>> cohort;
     for (int s : d.cohort)
       for (int i = 1; i <= 10; ++i) {
-        const auto fs = with_jitter(s, i, jitter.cohort ? jitter.enrol : 0);
+        const auto fs = features_of(s, i, jitter.cohort ? jitter.enrol : 0);
         cohort[orl_name(s)].insert(cohort[orl_name(s)].end(), fs.begin(), fs.end());
       }
     r.set_cohort(cohort);
     for (int s : d.household) {
       std::vector<pp::Feature> train;
       for (int i = 1; i <= 5; ++i) {
-        const auto fs = with_jitter(s, i, jitter.enrol);
+        const auto fs = features_of(s, i, jitter.enrol);
         train.insert(train.end(), fs.begin(), fs.end());
       }
       r.add(orl_name(s), train);
@@ -131,7 +143,7 @@ Figures run(const char* what, const std::vector<Draw>& ds, pp::RecognizerOptions
     int known = 0, total = 0, rejected = 0, strangers = 0, known_rejected = 0, wrong = 0;
     for (int s : d.household)
       for (int i = 6; i <= 10; ++i) {
-        const pp::Identity id = r.identify(feature(s, i));
+        const pp::Identity id = r.identify(one(s, i));
         ++total;
         known += id.known && *id.person == orl_name(s);
         wrong += id.known && *id.person != orl_name(s);
@@ -141,7 +153,7 @@ Figures run(const char* what, const std::vector<Draw>& ds, pp::RecognizerOptions
     f.known_rejected += known_rejected;
     for (int s : d.strangers)
       for (int i = 1; i <= 10; ++i) {
-        const pp::Identity id = r.identify(feature(s, i));
+        const pp::Identity id = r.identify(one(s, i));
         ++strangers;
         rejected += !id.known;
         EXPECT_TRUE(id.warning.empty()) << id.warning;
@@ -229,26 +241,26 @@ TEST(HouseholdProtocol, OnePerson) {
   HESTIA_REQUIRE_ORL();
   // Measured: named 100 % (worst draw 100 %), strangers rejected 95.6 %
   // (worst 81.1 %): all four of the issue's targets met.
-  expect_households(1, {97.0, 92.0, 95.0, 78.0});
+  expect_households(1, {99.0, 95.0, 99.0, 80.5});
 }
 
 TEST(HouseholdProtocol, TwoPeople) {
   HESTIA_REQUIRE_ORL();
   // Measured: named 91.0 % (worst 70 %), rejected 96.0 % (worst 85 %):
   // below the issue's 95 % / 85 % for the household (docs/people.md).
-  expect_households(2, {88.0, 93.0, 65.0, 80.0});
+  expect_households(2, {90.0, 95.0, 69.0, 84.0});
 }
 
 TEST(HouseholdProtocol, ThreePeople) {
   HESTIA_REQUIRE_ORL();
   // Measured: named 93.3 % (worst 73.3 %), rejected 97.0 % (worst 92.9 %).
-  expect_households(3, {90.0, 94.0, 70.0, 88.0});
+  expect_households(3, {92.5, 96.5, 72.5, 92.0});
 }
 
 TEST(HouseholdProtocol, FivePeople) {
   HESTIA_REQUIRE_ORL();
   // Measured: named 89.2 % (worst 80 %), rejected 97.8 % (worst 92 %).
-  expect_households(5, {86.0, 95.0, 75.0, 88.0});
+  expect_households(5, {88.5, 97.0, 79.0, 91.0});
 }
 
 // Issue #8's 15-person protocol (s01-s15 enrolled with images 1-7, their
@@ -298,8 +310,8 @@ TEST(HouseholdProtocol, FifteenPeopleWithASmallCohort) {
   // (97.8 % / 90 %, people.Protocol.DefaultDetectorMeetsTheTargets).
   EXPECT_EQ(n, 10);
   EXPECT_EQ(wrong, 0);
-  EXPECT_GE(known_mean, 88.0);
-  EXPECT_GE(stranger_mean, 85.0);
+  EXPECT_GE(known_mean, 90.5);
+  EXPECT_GE(stranger_mean, 87.5);
 }
 
 }  // namespace
@@ -361,6 +373,92 @@ TEST(HouseholdProtocol, CohortCentringOnTheDevelopmentPeople) {
     EXPECT_GE((got[std::pair{h, true}].known_mean), (got[std::pair{h, false}].known_mean)) << h;
     EXPECT_GE((got[std::pair{h, true}].stranger_mean), 94.0) << h;
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Issue #18, third pass: other features for the open-set decision, on the
+// development people only (s01-s10 households and strangers), in both
+// development designs: household_test's development draws (cohort 5 of
+// s01-s10) and the shipped cohort's (cohort s11-s20, data/people/cohort).
+TEST(HouseholdProtocol, FeatureVariantsOnTheDevelopmentPeople) {
+  HESTIA_REQUIRE_ORL();
+  const cv::Size size = pp::crop_size(pp::Target::Face);
+  auto crop = [](int s, int i) { return pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face); };
+  auto cached = [](std::function<pp::Feature(int, int)> f) {
+    auto cache = std::make_shared<std::map<std::pair<int, int>, pp::Feature>>();
+    return Source([f, cache](int s, int i) {
+      auto it = cache->find({s, i});
+      if (it == cache->end()) it = cache->emplace(std::pair{s, i}, f(s, i)).first;
+      return it->second;
+    });
+  };
+  auto unit = [](pp::Feature f) {
+    double n = 0;
+    for (float v : f) n += static_cast<double>(v) * v;
+    for (float& v : f) v = static_cast<float>(v / std::sqrt(std::max(n, 1e-12)));
+    return f;
+  };
+  const pp::LbpExtractor lbp;
+  const cv::HOGDescriptor hog(size, cv::Size(16, 16), cv::Size(8, 8), cv::Size(8, 8), 9);
+  auto hog_of = [&](const cv::Mat& c) {
+    std::vector<float> d;
+    hog.compute(c, d);
+    for (float& v : d) v = std::sqrt(std::max(0.0f, v));
+    return unit(d);
+  };
+  struct Variant {
+    const char* what;
+    Source source;
+  };
+  std::vector<Variant> vs{
+      {"as shipped", {}},
+      {"crop blurred sigma 1.5 first", cached([&](int s, int i) {
+         cv::Mat c = crop(s, i);
+         cv::GaussianBlur(c, c, cv::Size(0, 0), 1.5);
+         return lbp.extract(c);
+       })},
+      {"LBP + its mirror image's LBP", cached([&](int s, int i) {
+         cv::Mat c = crop(s, i), m;
+         cv::flip(c, m, 1);
+         pp::Feature a = lbp.extract(c);
+         const pp::Feature b = lbp.extract(m);
+         for (std::size_t k = 0; k < a.size(); ++k) a[k] += b[k];
+         return unit(a);
+       })},
+      {"LBP and HOG (8 px cells, square-rooted), equal weight", cached([&](int s, int i) {
+         const cv::Mat c = crop(s, i);
+         pp::Feature a = lbp.extract(c);
+         const pp::Feature b = hog_of(c);
+         a.insert(a.end(), b.begin(), b.end());
+         return unit(a);
+       })},
+      {"LBP grids 5x6 + 3x3 + 2x2 + 1x1", cached([&, ex = pp::LbpExtractor(pp::Target::Face, {{5, 6}, {3, 3}, {2, 2}, {1, 1}})](
+                                                    int s, int i) { return ex.extract(crop(s, i)); })},
+      {"LBP grids 3x3 + 1x1", cached([&, ex = pp::LbpExtractor(pp::Target::Face, {{3, 3}, {1, 1}})](int s, int i) {
+         return ex.extract(crop(s, i));
+       })},
+  };
+  for (bool shipped : {false, true})
+    for (int h : {1, 2, 3}) {
+      auto ds = draws(people(1, 10), h, shipped ? 0 : 5, kDraws, 100u + static_cast<unsigned>(h));
+      if (shipped)
+        for (Draw& d : ds) d.cohort = people(11, 20);
+      for (const Variant& v : vs) {
+        const Figures f = run((std::string(shipped ? "development, cohort s11-s20, " : "development, ") + v.what).c_str(),
+                              ds, {}, {}, false, v.source);
+        if (&v == &vs.front() && !shipped) {  // as people.HouseholdProtocol.DevelopmentSweep's default
+          EXPECT_GE(f.known_mean, 93.0) << h;
+          EXPECT_GE(f.stranger_mean, 89.0) << h;
+        }
+      }
+    }
+  // Measured 2026-12-17 (docs/people.md, "Other features"): no variant beats
+  // the shipped features on both designs and the worst draws; the blurred
+  // crop comes nearest (better means, worst rejection 80 / 75 % at 2 / 3
+  // people in the first design against 93.3 / 90 %).
 }
 
 }  // namespace

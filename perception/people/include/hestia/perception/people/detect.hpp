@@ -111,6 +111,25 @@ cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t, const FaceFra
 // An aligned image used whole: to_gray, resized to crop_size(t), equalised.
 cv::Mat aligned_crop(const cv::Mat& image, Target t);
 
+// Registration of a detected face to the enrolment crops' framing (issue
+// #18): the cascade's box jitters by more than the features tolerate, so
+// the crop is searched for instead of cut at a fixed offset. `mean` is the
+// mean of aligned face crops (mean_face(): Hestia uses its background
+// cohort's), the crop's expected look. Around the ORL framing of the box
+// (1.22 x its width wide, 1.485 x tall, centred 10 % of its height up: the
+// mean box of the cascade on the ORL crops themselves, docs/people.md), at
+// five scales (x 0.84 to 1.19) and shifts of up to 15 % of the crop each
+// way, the window whose inner face (the mean's central 60 x 72 pixels, both
+// blurred with sigma 3, equalised) correlates best with the mean's
+// (normalised cross-correlation) is cut, clipped to the image, resized to
+// crop_size and equalised. No eye levelling. `mean`: CV_32F, crop_size of
+// faces; throws PeopleError otherwise or for an empty box.
+cv::Mat registered_crop(const cv::Mat& image, const Box& box, const cv::Mat& mean);
+// The mean of aligned face crops (8-bit gray, crop_size(Target::Face), as
+// aligned_crop() makes them): CV_32F. Throws PeopleError when `crops` is
+// empty or a crop is not such a crop.
+cv::Mat mean_face(const std::vector<cv::Mat>& crops);
+
 // Reads an image file (PGM, PNG, JPEG, ...). Throws PeopleError naming the
 // file when it is missing or not an image.
 cv::Mat read_image(const std::filesystem::path& file);
