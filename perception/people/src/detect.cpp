@@ -220,6 +220,16 @@ cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t, const FaceFra
   return finish(src(r), t);
 }
 
+cv::Mat photo_as_detected(const cv::Mat& photo, const FaceDetector& detector, const FaceFraming& framing, bool* found) {
+  const cv::Mat g = to_gray(photo);
+  cv::Mat up, padded;
+  cv::resize(g, up, cv::Size(), 2.0, 2.0, cv::INTER_LINEAR);
+  cv::copyMakeBorder(up, padded, up.rows / 2, up.rows / 2, up.cols / 2, up.cols / 2, cv::BORDER_REPLICATE);
+  const std::vector<Box> boxes = detector.detect(padded, 40);
+  if (found) *found = !boxes.empty();
+  return boxes.empty() ? aligned_crop(g, Target::Face) : align_crop(padded, boxes.front(), Target::Face, framing);
+}
+
 // --- registration -------------------------------------------------------------
 
 cv::Mat mean_face(const std::vector<cv::Mat>& crops) {

@@ -190,30 +190,47 @@ TEST(Frames, FramingSweepOnTheDevelopmentPeople) {
       }
 }
 
+// An enrolment photo's features through the detector (photo_as_detected);
+// `found` counts the photos where it found a face.
+pp::Feature through_detector(const cv::Mat& photo, const pp::FaceDetector& det, const pp::FeatureExtractor& ex,
+                             int* found = nullptr) {
+  bool one = false;
+  const cv::Mat crop = pp::photo_as_detected(photo, det, {}, &one);
+  if (found) *found += one;
+  return ex.extract(crop);
+}
+
 TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
   if (!data_present()) GTEST_SKIP() << "ORL faces, the PCL clouds or opencv-data absent";
   ASSERT_EQ(backgrounds().size(), 2u);
   const pp::LbpExtractor ex;
   const pp::FaceDetector det;
-  std::map<std::pair<int, int>, Detected> fixed, registered;
-  std::map<std::pair<int, int>, pp::Feature> aligned;
-  int found = 0, frames = 0;
+  std::map<std::pair<int, int>, Detected> fixed;
+  std::map<std::pair<int, int>, pp::Feature> aligned, through;
+  int found = 0, frames = 0, photos_found = 0;
   for (int s = 1; s <= 20; ++s)
     for (int i = 1; i <= 10; ++i) {
       aligned[{s, i}] = ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face));
+      through[{s, i}] = through_detector(pp::read_image(orl_image(s, i)), det, ex, &photos_found);
       const Frame f = compose(s, i);
       const std::vector<pp::Box> boxes = det.detect(f.image);
       fixed[{s, i}] = detect(f, boxes, ex);
-      registered[{s, i}] = detect(f, boxes, ex, true);
       found += fixed[{s, i}].found;
       ++frames;
     }
   const double detection = 100.0 * found / frames;
-  std::printf("frames: %d of %d faces detected (%.1f %%)\n", found, frames, detection);
-  std::map<std::pair<bool, int>, double> named_by, rejected_by;
-  for (bool reg : {false, true})
+  std::printf("frames: %d of %d faces detected (%.1f %%); enrolment photos: a face in %d\n", found, frames, detection,
+              photos_found);
+  // 0: enrolled from the aligned crops (the default); 2: enrolment and
+  // cohort photos through the detector (photo_as_detected; its "--aligned"
+  // figures are then the held-out photos through the detector too). Mode 1,
+  // the frames registered to the mean face, was measured once and left out
+  // for the test's time (docs/people.md).
+  std::map<std::pair<int, int>, double> named_by, rejected_by;
+  for (int mode : {0, 2})
   for (int h : {1, 5}) {
-    const auto& seen = reg ? registered : fixed;
+    const auto& seen = fixed;
+    const auto& photo = mode == 2 ? through : aligned;
     double named = 0, rejected = 0, named_aligned = 0, rejected_aligned = 0, named_detected = 0;
     int draws = 0;
     for (int d = 0; d < 10; ++d) {
@@ -222,18 +239,18 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
       pp::Recognizer r;
       std::map<std::string, std::vector<pp::Feature>> cohort;
       for (int s : cohort_people)
-        for (int i = 1; i <= 10; ++i) cohort[orl_name(s)].push_back(aligned[{s, i}]);
+        for (int i = 1; i <= 10; ++i) cohort[orl_name(s)].push_back(photo.at({s, i}));
       r.set_cohort(cohort);
       for (int s : household) {
         std::vector<pp::Feature> t;
-        for (int i = 1; i <= 5; ++i) t.push_back(aligned[{s, i}]);
+        for (int i = 1; i <= 5; ++i) t.push_back(photo.at({s, i}));
         r.add(orl_name(s), t);
       }
       int k = 0, ka = 0, kd = 0, detected = 0, total = 0, u = 0, ua = 0, strangers_total = 0;
       for (int s : household)
         for (int i = 6; i <= 10; ++i) {
           ++total;
-          const auto ida = r.identify(aligned[{s, i}]);
+          const auto ida = r.identify(photo.at({s, i}));
           ka += ida.known && *ida.person == orl_name(s);
           const Detected& dt = seen.at({s, i});
           if (!dt.found) continue;
@@ -245,7 +262,7 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
       for (int s : strangers)
         for (int i = 1; i <= 10; ++i) {
           ++strangers_total;
-          ua += !r.identify(aligned[{s, i}]).known;
+          ua += !r.identify(photo.at({s, i})).known;
           const Detected& dt = seen.at({s, i});
           bool any = dt.found && r.identify(dt.face).known;
           for (const auto& o : dt.others) any = any || r.identify(o).known;
@@ -260,10 +277,10 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
     }
     std::printf("frames, %s, %d people enrolled, %d draws: named %.1f %% of held-out frames (%.1f %% of those "
                 "detected; --aligned %.1f %%), strangers' frames with no one named %.1f %% (--aligned %.1f %%)\n",
-                reg ? "registered to the mean face" : "fixed framing", h, draws, named, named_detected, named_aligned,
+                mode == 0 ? "fixed framing" : (mode == 1 ? "registered to the mean face" : "enrolled through the detector"), h, draws, named, named_detected, named_aligned,
                 rejected, rejected_aligned);
-    named_by[{reg, h}] = named;
-    rejected_by[{reg, h}] = rejected;
+    named_by[{mode, h}] = named;
+    rejected_by[{mode, h}] = rejected;
   }
   // Measured 2026-12-17 with haarcascade_frontalface_alt2 (the default
   // now): 198 of 200 detected (99 %); named 32.0 % (1 person) and 22.8 %
@@ -272,18 +289,22 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
   // frontalface_default: 95 %, 32.0 %, 17.2 %, 98.0 %, 99.4 %.) Far from
   // the issue's "within 5 points" (docs/people.md). Registered to the mean
   // face (not adopted): 32.0 % and 12.4 % named, 99.7 % and 99.8 % of
-  // strangers' frames with no one named.
+  // strangers' frames with no one named. Enrolment and cohort through the
+  // detector: 52.0 % and 35.2 % named (--aligned, the photos through the
+  // detector, 92.0 % and 81.2 %), strangers' frames 98.9 % and 99.6 %.
   EXPECT_GE(detection, 96.0);
-  const double fixed1 = named_by[{false, 1}], fixed5 = named_by[{false, 5}];
-  const double reg1 = named_by[{true, 1}], reg5 = named_by[{true, 5}];
-  EXPECT_GE(fixed1, 26.0);
-  EXPECT_GE(fixed5, 17.0);
-  EXPECT_GE(reg1, 26.0);
-  EXPECT_GE(reg5, 8.0);
-  for (bool reg : {false, true})
+  const double fixed1 = named_by[{0, 1}], fixed5 = named_by[{0, 5}];
+  const double through1 = named_by[{2, 1}], through5 = named_by[{2, 5}];
+  EXPECT_GE(fixed1, 28.0);
+  EXPECT_GE(fixed5, 19.0);
+  EXPECT_GE(through1, 48.0);
+  EXPECT_GE(through5, 31.0);
+  EXPECT_GT(through1, fixed1 + 10);
+  EXPECT_GT(through5, fixed5 + 8);
+  for (int mode : {0, 2})
     for (int h : {1, 5}) {
-      const double r = rejected_by[{reg, h}];
-      EXPECT_GE(r, 96.0) << reg << " " << h;
+      const double r = rejected_by[{mode, h}];
+      EXPECT_GE(r, 96.0) << mode << " " << h;
     }
 }
 
@@ -659,6 +680,45 @@ TEST(Frames, RegistrationOnTheDevelopmentPeople) {
     EXPECT_GE(registered_named, fixed_named) << h;
   }
   EXPECT_LT(distance_by[true], distance_by[false] - 0.02);
+}
+
+}  // namespace
+
+namespace {
+
+// Issue #18, third pass: the enrolment photos (and the cohort's) put
+// through the same detector and framing as the frames (photo_as_detected),
+// so that both sides are cut around a cascade box. s01-s10 only; chosen
+// here, then measured once on the test draws
+// (DetectionThenIdentificationOnCompositedRooms).
+TEST(Frames, EnrolmentThroughTheDetectorOnTheDevelopmentPeople) {
+  if (!data_present()) GTEST_SKIP() << "ORL faces, the PCL clouds or opencv-data absent";
+  const pp::LbpExtractor ex;
+  const pp::FaceDetector det;
+  std::map<std::pair<int, int>, pp::Feature> photo, through;
+  std::map<std::pair<int, int>, Detected> seen, photos_as_frames;
+  int found = 0;
+  for (int s = 1; s <= 10; ++s)
+    for (int i = 1; i <= 10; ++i) {
+      const cv::Mat g = pp::read_image(orl_image(s, i));
+      photo[{s, i}] = ex.extract(pp::aligned_crop(g, pp::Target::Face));
+      through[{s, i}] = through_detector(g, det, ex, &found);
+      const Frame f = compose(s, i);
+      seen[{s, i}] = detect(f, det.detect(f.image), ex);
+      Detected x;  // the held-out photo itself, through the detector
+      x.found = true;
+      x.face = through[{s, i}];
+      photos_as_frames[{s, i}] = x;
+    }
+  std::printf("enrolment photos through the detector: a face in %d of 100\n", found);
+  for (int h : {1, 3}) {
+    const DevelopmentFigures base = development_draws(h, photo, seen), both = development_draws(h, through, seen),
+                             photos = development_draws(h, through, photos_as_frames);
+    std::printf("development, %d enrolled: frames named %.1f %% (strangers' frames %.1f %%) enrolled from aligned "
+                "crops; %.1f %% (%.1f %%) enrolled through the detector; the photos themselves through the detector "
+                "%.1f %% (%.1f %%)\n",
+                h, base.named, base.rejected, both.named, both.rejected, photos.named, photos.rejected);
+  }
 }
 
 }  // namespace

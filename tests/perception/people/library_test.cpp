@@ -163,6 +163,56 @@ TEST(Detect, FindsAnOrlFacePastedIntoAPicture) {
   EXPECT_EQ(crop.type(), CV_8UC1);
 }
 
+// An enrolment photo through the detector (photo_as_detected): a face crop
+// of the usual size, cut around the cascade's box, so nearer the crop a
+// frame of the same photo gives than the aligned crop is; a photo with no
+// face falls back to the aligned crop and says so.
+TEST(Detect, PhotoAsDetectedIsCutAroundTheCascadeBox) {
+  HESTIA_REQUIRE_ORL();
+  if (!fs::exists(pp::FaceDetector::default_cascade())) GTEST_SKIP() << "opencv-data absent";
+  const pp::FaceDetector faces;
+  const pp::LbpExtractor ex;
+  const cv::Mat photo = pp::read_image(orl_image(4, 9));
+  bool found = false;
+  const cv::Mat crop = pp::photo_as_detected(photo, faces, {}, &found);
+  EXPECT_TRUE(found);
+  EXPECT_EQ(crop.size(), pp::crop_size(pp::Target::Face));
+  EXPECT_EQ(crop.type(), CV_8UC1);
+  // The same photo pasted at 1.5 x into a picture and detected there.
+  cv::Mat canvas(300, 400, CV_8UC1, cv::Scalar(90)), big;
+  cv::resize(pp::to_gray(photo), big, cv::Size(), 1.5, 1.5);
+  big.copyTo(canvas(cv::Rect(150, 60, big.cols, big.rows)));
+  const auto boxes = faces.detect(canvas);
+  ASSERT_FALSE(boxes.empty());
+  const pp::Feature framed = ex.extract(pp::align_crop(canvas, boxes[0], pp::Target::Face));
+  auto dist = [](const pp::Feature& a, const pp::Feature& b) {
+    double d = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) d += (a[k] - b[k]) * (a[k] - b[k]);
+    return std::sqrt(d);
+  };
+  EXPECT_LT(dist(ex.extract(crop), framed), dist(ex.extract(pp::aligned_crop(photo, pp::Target::Face)), framed));
+  const cv::Mat flat(112, 92, CV_8UC1, cv::Scalar(128));
+  const cv::Mat fallback = pp::photo_as_detected(flat, faces, {}, &found);
+  EXPECT_FALSE(found);
+  EXPECT_EQ(cv::norm(fallback, pp::aligned_crop(flat, pp::Target::Face), cv::NORM_INF), 0.0);
+}
+
+// The registration template: a mean of aligned face crops; anything else
+// is a clear error, as is a template of the wrong shape.
+TEST(Detect, MeanFaceAndRegisteredCropCheckTheirInput) {
+  EXPECT_THROW(pp::mean_face({}), pp::PeopleError);
+  EXPECT_THROW(pp::mean_face({cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))}), pp::PeopleError);
+  const cv::Mat a(96, 80, CV_8UC1, cv::Scalar(100)), b(96, 80, CV_8UC1, cv::Scalar(200));
+  const cv::Mat mean = pp::mean_face({a, b});
+  EXPECT_EQ(mean.type(), CV_32FC1);
+  EXPECT_FLOAT_EQ(mean.at<float>(5, 5), 150.0f);
+  const cv::Mat image(240, 320, CV_8UC1, cv::Scalar(90));
+  EXPECT_THROW(pp::registered_crop(image, {100, 80, 60, 60}, cv::Mat(10, 10, CV_32FC1)), pp::PeopleError);
+  EXPECT_THROW(pp::registered_crop(image, {100, 80, 0, 60}, mean), pp::PeopleError);
+  const cv::Mat crop = pp::registered_crop(image, {100, 80, 60, 60}, mean);
+  EXPECT_EQ(crop.size(), pp::crop_size(pp::Target::Face));
+}
+
 pp::Feature orl_feature(int s, int i) {
   static const pp::LbpExtractor ex;
   return ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face));

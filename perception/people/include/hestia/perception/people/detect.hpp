@@ -114,8 +114,9 @@ cv::Mat aligned_crop(const cv::Mat& image, Target t);
 // Registration of a detected face to the enrolment crops' framing (issue
 // #18): the cascade's box jitters by more than the features tolerate, so
 // the crop is searched for instead of cut at a fixed offset. `mean` is the
-// mean of aligned face crops (mean_face(): Hestia uses its background
-// cohort's), the crop's expected look. Around the ORL framing of the box
+// mean of aligned face crops (mean_face(), e.g. of the background cohort),
+// the crop's expected look. Measured, not adopted: `hestia people` still
+// uses align_crop() (docs/people.md, "Registration to the mean face"). Around the ORL framing of the box
 // (1.22 x its width wide, 1.485 x tall, centred 10 % of its height up: the
 // mean box of the cascade on the ORL crops themselves, docs/people.md), at
 // five scales (x 0.84 to 1.19) and shifts of up to 15 % of the crop each
@@ -125,6 +126,16 @@ cv::Mat aligned_crop(const cv::Mat& image, Target t);
 // crop_size and equalised. No eye levelling. `mean`: CV_32F, crop_size of
 // faces; throws PeopleError otherwise or for an empty box.
 cv::Mat registered_crop(const cv::Mat& image, const Box& box, const cv::Mat& mean);
+// An enrolment photo (a face crop, as --aligned takes) cut the way a face
+// in a whole frame is: the photo scaled x 2, its border replicated by half
+// its size each way (so that the framing may reach past the crop), the
+// largest face `detector` finds (at least 40 pixels) cropped with
+// align_crop(framing). Enrolment and cohort features made this way meet
+// the detector's framing and jitter on both sides (docs/people.md, "Enrolment
+// through the detector"). When no face is found: aligned_crop(photo), and
+// *found (if given) is false.
+cv::Mat photo_as_detected(const cv::Mat& photo, const FaceDetector& detector, const FaceFraming& framing = {},
+                          bool* found = nullptr);
 // The mean of aligned face crops (8-bit gray, crop_size(Target::Face), as
 // aligned_crop() makes them): CV_32F. Throws PeopleError when `crops` is
 // empty or a crop is not such a crop.
