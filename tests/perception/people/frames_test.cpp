@@ -113,14 +113,19 @@ struct Detected {
   std::vector<pp::Feature> others;  // boxes elsewhere (false detections)
 };
 
+const cv::Mat& shipped_mean_face();
+
 // A box is on the face when its centre is inside the pasted crop and its
 // width is within a factor 2 of the face's.
-Detected detect(const Frame& f, const pp::FaceDetector& det, const pp::FeatureExtractor& ex) {
+// `registered`: crops registered to the shipped cohort's mean face
+// (registered_crop, what `hestia people` does), else the fixed framing.
+Detected detect(const Frame& f, const std::vector<pp::Box>& boxes, const pp::FeatureExtractor& ex, bool registered = false) {
   Detected d;
-  for (const pp::Box& b : det.detect(f.image)) {
+  for (const pp::Box& b : boxes) {
     const cv::Point c(b.x + b.w / 2, b.y + b.h / 2);
     const bool on = f.crop.contains(c) && b.w >= f.face_width / 2 && b.w <= f.face_width * 2;
-    pp::Feature feat = ex.extract(pp::align_crop(f.image, b, pp::Target::Face));
+    pp::Feature feat = ex.extract(registered ? pp::registered_crop(f.image, b, shipped_mean_face())
+                                             : pp::align_crop(f.image, b, pp::Target::Face));
     if (on && !d.found) {
       d.found = true;
       d.face = std::move(feat);
@@ -185,26 +190,47 @@ TEST(Frames, FramingSweepOnTheDevelopmentPeople) {
       }
 }
 
+// An enrolment photo's features through the detector (photo_as_detected);
+// `found` counts the photos where it found a face.
+pp::Feature through_detector(const cv::Mat& photo, const pp::FaceDetector& det, const pp::FeatureExtractor& ex,
+                             int* found = nullptr) {
+  bool one = false;
+  const cv::Mat crop = pp::photo_as_detected(photo, det, {}, &one);
+  if (found) *found += one;
+  return ex.extract(crop);
+}
+
 TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
   if (!data_present()) GTEST_SKIP() << "ORL faces, the PCL clouds or opencv-data absent";
   ASSERT_EQ(backgrounds().size(), 2u);
   const pp::LbpExtractor ex;
   const pp::FaceDetector det;
-  std::map<std::pair<int, int>, Detected> seen;
-  std::map<std::pair<int, int>, pp::Feature> aligned;
-  int found = 0, frames = 0;
+  std::map<std::pair<int, int>, Detected> fixed;
+  std::map<std::pair<int, int>, pp::Feature> aligned, through;
+  int found = 0, frames = 0, photos_found = 0;
   for (int s = 1; s <= 20; ++s)
     for (int i = 1; i <= 10; ++i) {
       aligned[{s, i}] = ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face));
-      const Detected d = detect(compose(s, i), det, ex);
-      found += d.found;
+      through[{s, i}] = through_detector(pp::read_image(orl_image(s, i)), det, ex, &photos_found);
+      const Frame f = compose(s, i);
+      const std::vector<pp::Box> boxes = det.detect(f.image);
+      fixed[{s, i}] = detect(f, boxes, ex);
+      found += fixed[{s, i}].found;
       ++frames;
-      seen[{s, i}] = d;
     }
   const double detection = 100.0 * found / frames;
-  std::printf("frames: %d of %d faces detected (%.1f %%)\n", found, frames, detection);
-  std::map<int, double> named_by, rejected_by;
+  std::printf("frames: %d of %d faces detected (%.1f %%); enrolment photos: a face in %d\n", found, frames, detection,
+              photos_found);
+  // 0: enrolled from the aligned crops (the default); 2: enrolment and
+  // cohort photos through the detector (photo_as_detected; its "--aligned"
+  // figures are then the held-out photos through the detector too). Mode 1,
+  // the frames registered to the mean face, was measured once and left out
+  // for the test's time (docs/people.md).
+  std::map<std::pair<int, int>, double> named_by, rejected_by;
+  for (int mode : {0, 2})
   for (int h : {1, 5}) {
+    const auto& seen = fixed;
+    const auto& photo = mode == 2 ? through : aligned;
     double named = 0, rejected = 0, named_aligned = 0, rejected_aligned = 0, named_detected = 0;
     int draws = 0;
     for (int d = 0; d < 10; ++d) {
@@ -213,20 +239,20 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
       pp::Recognizer r;
       std::map<std::string, std::vector<pp::Feature>> cohort;
       for (int s : cohort_people)
-        for (int i = 1; i <= 10; ++i) cohort[orl_name(s)].push_back(aligned[{s, i}]);
+        for (int i = 1; i <= 10; ++i) cohort[orl_name(s)].push_back(photo.at({s, i}));
       r.set_cohort(cohort);
       for (int s : household) {
         std::vector<pp::Feature> t;
-        for (int i = 1; i <= 5; ++i) t.push_back(aligned[{s, i}]);
+        for (int i = 1; i <= 5; ++i) t.push_back(photo.at({s, i}));
         r.add(orl_name(s), t);
       }
       int k = 0, ka = 0, kd = 0, detected = 0, total = 0, u = 0, ua = 0, strangers_total = 0;
       for (int s : household)
         for (int i = 6; i <= 10; ++i) {
           ++total;
-          const auto ida = r.identify(aligned[{s, i}]);
+          const auto ida = r.identify(photo.at({s, i}));
           ka += ida.known && *ida.person == orl_name(s);
-          const Detected& dt = seen[{s, i}];
+          const Detected& dt = seen.at({s, i});
           if (!dt.found) continue;
           ++detected;
           const auto id = r.identify(dt.face);
@@ -236,8 +262,8 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
       for (int s : strangers)
         for (int i = 1; i <= 10; ++i) {
           ++strangers_total;
-          ua += !r.identify(aligned[{s, i}]).known;
-          const Detected& dt = seen[{s, i}];
+          ua += !r.identify(photo.at({s, i})).known;
+          const Detected& dt = seen.at({s, i});
           bool any = dt.found && r.identify(dt.face).known;
           for (const auto& o : dt.others) any = any || r.identify(o).known;
           u += !any;
@@ -249,23 +275,37 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
       rejected_aligned += 100.0 * ua / strangers_total / 10;
       ++draws;
     }
-    std::printf("frames, %d people enrolled, %d draws: named %.1f %% of held-out frames (%.1f %% of those detected; "
-                "--aligned %.1f %%), strangers' frames with no one named %.1f %% (--aligned %.1f %%)\n",
-                h, draws, named, named_detected, named_aligned, rejected, rejected_aligned);
-    named_by[h] = named;
-    rejected_by[h] = rejected;
+    std::printf("frames, %s, %d people enrolled, %d draws: named %.1f %% of held-out frames (%.1f %% of those "
+                "detected; --aligned %.1f %%), strangers' frames with no one named %.1f %% (--aligned %.1f %%)\n",
+                mode == 0 ? "fixed framing" : (mode == 1 ? "registered to the mean face" : "enrolled through the detector"), h, draws, named, named_detected, named_aligned,
+                rejected, rejected_aligned);
+    named_by[{mode, h}] = named;
+    rejected_by[{mode, h}] = rejected;
   }
   // Measured 2026-12-17 with haarcascade_frontalface_alt2 (the default
   // now): 198 of 200 detected (99 %); named 32.0 % (1 person) and 22.8 %
   // (5 people) of the held-out frames against 100 % and 89.2 % --aligned;
   // strangers' frames with no one named 99.1 % and 99.0 %. (With
   // frontalface_default: 95 %, 32.0 %, 17.2 %, 98.0 %, 99.4 %.) Far from
-  // the issue's "within 5 points" (docs/people.md).
+  // the issue's "within 5 points" (docs/people.md). Registered to the mean
+  // face (not adopted): 32.0 % and 12.4 % named, 99.7 % and 99.8 % of
+  // strangers' frames with no one named. Enrolment and cohort through the
+  // detector: 52.0 % and 35.2 % named (--aligned, the photos through the
+  // detector, 92.0 % and 81.2 %), strangers' frames 98.9 % and 99.6 %.
   EXPECT_GE(detection, 96.0);
-  EXPECT_GE(named_by[1], 26.0);
-  EXPECT_GE(named_by[5], 17.0);
-  EXPECT_GE(rejected_by[1], 96.0);
-  EXPECT_GE(rejected_by[5], 96.0);
+  const double fixed1 = named_by[{0, 1}], fixed5 = named_by[{0, 5}];
+  const double through1 = named_by[{2, 1}], through5 = named_by[{2, 5}];
+  EXPECT_GE(fixed1, 28.0);
+  EXPECT_GE(fixed5, 19.0);
+  EXPECT_GE(through1, 48.0);
+  EXPECT_GE(through5, 31.0);
+  EXPECT_GT(through1, fixed1 + 10);
+  EXPECT_GT(through5, fixed5 + 8);
+  for (int mode : {0, 2})
+    for (int h : {1, 5}) {
+      const double r = rejected_by[{mode, h}];
+      EXPECT_GE(r, 96.0) << mode << " " << h;
+    }
 }
 
 // --body: OpenCV's HOG people detector on the same frames. There is no
@@ -481,6 +521,56 @@ TEST(Frames, WhereTheGapComesFromOnTheDevelopmentPeople) {
 
 namespace {
 
+struct DevelopmentFigures {
+  double named = 0, rejected = 0;  // means over the draws, per cent
+};
+
+// household_test's development draws on s01-s10's frames: household `h`,
+// cohort 5 of the others, the rest strangers; enrolled (images 1-5) and
+// cohort from the aligned photos' features `photo`; held-out images 6-10
+// named through the box on the face, strangers' frames with no one named
+// by any box. `seen`: each frame's detections.
+DevelopmentFigures development_draws(int h, const std::map<std::pair<int, int>, pp::Feature>& photo,
+                                     const std::map<std::pair<int, int>, Detected>& seen) {
+  std::vector<int> pool(10);
+  std::iota(pool.begin(), pool.end(), 1);
+  std::mt19937 rng(100u + static_cast<unsigned>(h));  // household_test.cpp's development draws
+  DevelopmentFigures out;
+  for (int d = 0; d < 10; ++d) {
+    std::shuffle(pool.begin(), pool.end(), rng);
+    pp::Recognizer r;
+    std::map<std::string, std::vector<pp::Feature>> cohort;
+    for (int q = h; q < h + 5; ++q)
+      for (int i = 1; i <= 10; ++i) cohort[orl_name(pool[q])].push_back(photo.at({pool[q], i}));
+    r.set_cohort(cohort);
+    for (int q = 0; q < h; ++q) {
+      std::vector<pp::Feature> t;
+      for (int i = 1; i <= 5; ++i) t.push_back(photo.at({pool[q], i}));
+      r.add(orl_name(pool[q]), t);
+    }
+    int k = 0, total = 0, u = 0, st = 0;
+    for (int q = 0; q < h; ++q)
+      for (int i = 6; i <= 10; ++i) {
+        ++total;
+        const Detected& x = seen.at({pool[q], i});
+        if (!x.found) continue;
+        const auto id = r.identify(x.face);
+        k += id.known && *id.person == orl_name(pool[q]);
+      }
+    for (int q = h + 5; q < 10; ++q)
+      for (int i = 1; i <= 10; ++i) {
+        ++st;
+        const Detected& x = seen.at({pool[q], i});
+        bool any = x.found && r.identify(x.face).known;
+        for (const auto& f : x.others) any = any || r.identify(f).known;
+        u += !any;
+      }
+    out.named += 100.0 * k / total / 10;
+    out.rejected += 100.0 * u / st / 10;
+  }
+  return out;
+}
+
 // Cascade and its parameters, on s01-s10's frames and the development draws
 // (docs/people.md, "Cascade parameters"): detection, false boxes, and
 // identification after detection. 1.05 scale steps were measured too
@@ -506,57 +596,129 @@ TEST(Frames, CascadeSweepOnTheDevelopmentPeople) {
     int found = 0, falses = 0;
     double dsum = 0;
     for (auto& [k, f] : frames) {
-      seen[k] = detect(f, det, ex);
+      seen[k] = detect(f, det.detect(f.image), ex);
       found += seen[k].found;
       falses += static_cast<int>(seen[k].others.size());
       if (seen[k].found) dsum += distance(seen[k].face, photo[k]);
     }
     found_by[std::string(c.cascade) + (c.o.min_neighbours == 4 ? "" : " 8")] = found;
     for (int h : {1, 3}) {
-      std::vector<int> pool(10);
-      std::iota(pool.begin(), pool.end(), 1);
-      std::mt19937 rng(100u + static_cast<unsigned>(h));
-      double named = 0, rejected = 0;
-      for (int d = 0; d < 10; ++d) {
-        std::shuffle(pool.begin(), pool.end(), rng);
-        pp::Recognizer r;
-        std::map<std::string, std::vector<pp::Feature>> cohort;
-        for (int q = h; q < h + 5; ++q)
-          for (int i = 1; i <= 10; ++i) cohort[orl_name(pool[q])].push_back(photo[{pool[q], i}]);
-        r.set_cohort(cohort);
-        for (int q = 0; q < h; ++q) {
-          std::vector<pp::Feature> t;
-          for (int i = 1; i <= 5; ++i) t.push_back(photo[{pool[q], i}]);
-          r.add(orl_name(pool[q]), t);
-        }
-        int k = 0, total = 0, u = 0, st = 0;
-        for (int q = 0; q < h; ++q)
-          for (int i = 6; i <= 10; ++i) {
-            ++total;
-            const Detected& x = seen[{pool[q], i}];
-            if (!x.found) continue;
-            const auto id = r.identify(x.face);
-            k += id.known && *id.person == orl_name(pool[q]);
-          }
-        for (int q = h + 5; q < 10; ++q)
-          for (int i = 1; i <= 10; ++i) {
-            ++st;
-            const Detected& x = seen[{pool[q], i}];
-            bool any = x.found && r.identify(x.face).known;
-            for (const auto& f : x.others) any = any || r.identify(f).known;
-            u += !any;
-          }
-        named += 100.0 * k / total / 10;
-        rejected += 100.0 * u / st / 10;
-      }
+      const DevelopmentFigures f = development_draws(h, photo, seen);
       std::printf("development, %d enrolled, %s scale %.2f neighbours %d: %d of 100 faces found, %d other boxes; "
                   "crop %.3f from its photo; frames named %.1f %%, strangers' frames with no one named %.1f %%\n",
-                  h, c.cascade, c.o.scale_factor, c.o.min_neighbours, found, falses, found ? dsum / found : 0.0, named, rejected);
+                  h, c.cascade, c.o.scale_factor, c.o.min_neighbours, found, falses, found ? dsum / found : 0.0,
+                  f.named, f.rejected);
     }
   }
   // Measured 2026-12-17: default 93 faces (22 other boxes), alt2 99 (0).
   EXPECT_GE(found_by["haarcascade_frontalface_alt2.xml"], 95);
   EXPECT_GE(found_by["haarcascade_frontalface_alt2.xml"], found_by["haarcascade_frontalface_default.xml"]);
+}
+
+}  // namespace
+
+namespace {
+
+// The mean face Hestia registers detected faces to: that of its shipped
+// cohort (data/people/cohort, ORL s11-s20), as `hestia people` does.
+const cv::Mat& shipped_mean_face() {
+  static const cv::Mat mean = [] {
+    std::vector<cv::Mat> crops;
+    for (int s = 11; s <= 20; ++s)
+      for (int i = 1; i <= 10; ++i)
+        crops.push_back(pp::aligned_crop(
+            pp::read_image(fs::path(HESTIA_SOURCE_DIR) / "data/people/cohort" / orl_name(s) / (std::to_string(i) + ".pgm")),
+            pp::Target::Face));
+    return pp::mean_face(crops);
+  }();
+  return mean;
+}
+
+// Issue #18, third pass: the detected box registered to the mean face
+// (registered_crop) against the fixed framing, on s01-s10's frames and
+// household_test's development draws (household 1 or 3, cohort 5 of the
+// others, the rest strangers). The search's parameters were chosen here
+// (docs/people.md, "Registration"); the --aligned figures do not change
+// (enrolment crops are not registered).
+TEST(Frames, RegistrationOnTheDevelopmentPeople) {
+  if (!data_present()) GTEST_SKIP() << "ORL faces, the PCL clouds or opencv-data absent";
+  const pp::LbpExtractor ex;
+  const pp::FaceDetector det;
+  std::map<std::pair<int, int>, pp::Feature> photo;
+  std::map<std::pair<int, int>, Detected> fixed, registered;
+  for (int s = 1; s <= 10; ++s)
+    for (int i = 1; i <= 10; ++i) {
+      photo[{s, i}] = ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face));
+      const Frame f = compose(s, i);
+      const std::vector<pp::Box> boxes = det.detect(f.image);
+      fixed[{s, i}] = detect(f, boxes, ex);
+      registered[{s, i}] = detect(f, boxes, ex, true);
+    }
+  std::map<std::pair<bool, int>, double> named_by;
+  std::map<bool, double> distance_by;
+  for (bool reg : {false, true}) {
+    const auto& seen = reg ? registered : fixed;
+    int found = 0;
+    for (const auto& [k, x] : seen)
+      if (x.found) {
+        distance_by[reg] += distance(x.face, photo[k]);
+        ++found;
+      }
+    distance_by[reg] /= found;
+    for (int h : {1, 3}) {
+      const DevelopmentFigures f = development_draws(h, photo, seen);
+      named_by[{reg, h}] = f.named;
+      std::printf("development, %d enrolled, %s: frames named %.1f %%, strangers' frames with no one named %.1f %%; a "
+                  "frame's crop is %.3f from its own photo's (%d faces)\n",
+                  h, reg ? "registered to the mean face" : "fixed framing (1.0 x 1.22, 8 % up)", f.named, f.rejected,
+                  distance_by[reg], found);
+    }
+  }
+  // Measured 2026-12-17: named 36.0 / 26.7 % fixed, 38.0 / 38.0 % registered.
+  for (int h : {1, 3}) {
+    const double registered_named = named_by[{true, h}], fixed_named = named_by[{false, h}];
+    EXPECT_GE(registered_named, fixed_named) << h;
+  }
+  EXPECT_LT(distance_by[true], distance_by[false] - 0.02);
+}
+
+}  // namespace
+
+namespace {
+
+// Issue #18, third pass: the enrolment photos (and the cohort's) put
+// through the same detector and framing as the frames (photo_as_detected),
+// so that both sides are cut around a cascade box. s01-s10 only; chosen
+// here, then measured once on the test draws
+// (DetectionThenIdentificationOnCompositedRooms).
+TEST(Frames, EnrolmentThroughTheDetectorOnTheDevelopmentPeople) {
+  if (!data_present()) GTEST_SKIP() << "ORL faces, the PCL clouds or opencv-data absent";
+  const pp::LbpExtractor ex;
+  const pp::FaceDetector det;
+  std::map<std::pair<int, int>, pp::Feature> photo, through;
+  std::map<std::pair<int, int>, Detected> seen, photos_as_frames;
+  int found = 0;
+  for (int s = 1; s <= 10; ++s)
+    for (int i = 1; i <= 10; ++i) {
+      const cv::Mat g = pp::read_image(orl_image(s, i));
+      photo[{s, i}] = ex.extract(pp::aligned_crop(g, pp::Target::Face));
+      through[{s, i}] = through_detector(g, det, ex, &found);
+      const Frame f = compose(s, i);
+      seen[{s, i}] = detect(f, det.detect(f.image), ex);
+      Detected x;  // the held-out photo itself, through the detector
+      x.found = true;
+      x.face = through[{s, i}];
+      photos_as_frames[{s, i}] = x;
+    }
+  std::printf("enrolment photos through the detector: a face in %d of 100\n", found);
+  for (int h : {1, 3}) {
+    const DevelopmentFigures base = development_draws(h, photo, seen), both = development_draws(h, through, seen),
+                             photos = development_draws(h, through, photos_as_frames);
+    std::printf("development, %d enrolled: frames named %.1f %% (strangers' frames %.1f %%) enrolled from aligned "
+                "crops; %.1f %% (%.1f %%) enrolled through the detector; the photos themselves through the detector "
+                "%.1f %% (%.1f %%)\n",
+                h, base.named, base.rejected, both.named, both.rejected, photos.named, photos.rejected);
+  }
 }
 
 }  // namespace

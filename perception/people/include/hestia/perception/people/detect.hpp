@@ -112,6 +112,36 @@ cv::Mat align_crop(const cv::Mat& image, const Box& box, Target t, const FaceFra
 // An aligned image used whole: to_gray, resized to crop_size(t), equalised.
 cv::Mat aligned_crop(const cv::Mat& image, Target t);
 
+// Registration of a detected face to the enrolment crops' framing (issue
+// #18): the cascade's box jitters by more than the features tolerate, so
+// the crop is searched for instead of cut at a fixed offset. `mean` is the
+// mean of aligned face crops (mean_face(), e.g. of the background cohort),
+// the crop's expected look. Measured, not adopted: `hestia people` still
+// uses align_crop() (docs/people.md, "Registration to the mean face"). Around the ORL framing of the box
+// (1.22 x its width wide, 1.485 x tall, centred 10 % of its height up: the
+// mean box of the cascade on the ORL crops themselves, docs/people.md), at
+// five scales (x 0.84 to 1.19) and shifts of up to 15 % of the crop each
+// way, the window whose inner face (the mean's central 60 x 72 pixels, both
+// blurred with sigma 3, equalised) correlates best with the mean's
+// (normalised cross-correlation) is cut, clipped to the image, resized to
+// crop_size and equalised. No eye levelling. `mean`: CV_32F, crop_size of
+// faces; throws PeopleError otherwise or for an empty box.
+cv::Mat registered_crop(const cv::Mat& image, const Box& box, const cv::Mat& mean);
+// An enrolment photo (a face crop, as --aligned takes) cut the way a face
+// in a whole frame is: the photo scaled x 2, its border replicated by half
+// its size each way (so that the framing may reach past the crop), the
+// largest face `detector` finds (at least 40 pixels) cropped with
+// align_crop(framing). Enrolment and cohort features made this way meet
+// the detector's framing and jitter on both sides (docs/people.md, "Enrolment
+// through the detector"). When no face is found: aligned_crop(photo), and
+// *found (if given) is false.
+cv::Mat photo_as_detected(const cv::Mat& photo, const FaceDetector& detector, const FaceFraming& framing = {},
+                          bool* found = nullptr);
+// The mean of aligned face crops (8-bit gray, crop_size(Target::Face), as
+// aligned_crop() makes them): CV_32F. Throws PeopleError when `crops` is
+// empty or a crop is not such a crop.
+cv::Mat mean_face(const std::vector<cv::Mat>& crops);
+
 // Reads an image file (PNG, JPEG, PGM/PPM or BMP) as 8-bit colour. Throws
 // PeopleError naming the file when it is missing, not one of those formats
 // or not decodable, larger than kMaxImageBytes, or when its header declares
