@@ -3,10 +3,12 @@
 # time from exec to the first 200 of GET /api/v1/health, and the resident
 # memory once it answers (VmRSS, and of it RssAnon: the process's own pages,
 # not the shared libraries' file pages), over N runs (default 7), median and max.
-# Usage: bench/serve_start_cost.sh [HESTIA_BINARY] [N] (default build/controller/hestia, 7)
+# Usage: bench/serve_start_cost.sh [HESTIA_BINARY] [N] [SERVE OPTION]...
+# (default build/controller/hestia, 7; e.g. `... hestia 7 --heavy-routes off`)
 set -eu
 bin=${1:-build/controller/hestia}
 n=${2:-7}
+[ $# -ge 2 ] && shift 2 || shift $#
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 times=""
@@ -17,7 +19,7 @@ while [ "$i" -lt "$n" ]; do
   i=$((i + 1))
   port=$((20000 + ($$ + i) % 20000))
   start=$(date +%s%N)
-  XDG_DATA_HOME=$tmp/xdg "$bin" serve --listen 127.0.0.1:$port --state "$tmp/s$i.db" --controller off 2>"$tmp/err" &
+  XDG_DATA_HOME=$tmp/xdg "$bin" serve --listen 127.0.0.1:$port --state "$tmp/s$i.db" --controller off "$@" 2>"$tmp/err" &
   pid=$!
   until curl -sf "http://127.0.0.1:$port/api/v1/health" >/dev/null 2>&1; do
     kill -0 "$pid" 2>/dev/null || { cat "$tmp/err"; exit 1; }

@@ -40,7 +40,7 @@ const std::vector<Subcommand>& subcommands() {
       // Heavy: its plan and cloud endpoints run hestia-full's code (serve/heavy_endpoints.hpp);
       // the command itself is light, linked into both (commands/serve.cpp).
       {"serve", "The knowledge base as an HTTP/JSON service for tablets, the console and robots (docs/serve.md)",
-       W::Heavy, c::serve::add},
+       W::HeavyWithOptions, c::serve::add},
       {"token", "Bearer tokens of `hestia serve`: create (printed once), list, revoke", W::Light, c::token::add},
       {"console", "Interactive query console: friendly commands and read-only Prolog goals", W::Light,
        c::console::add},

@@ -59,9 +59,10 @@ class ServeTest : public hestia::testing::TempDirTest {
     return t;
   }
   // Starts the server; its port, or a test failure.
-  void start() {
+  void start(const std::vector<std::string>& extra = {}) {
     std::vector<std::string> args{"--state", state_};
     args.insert(args.end(), facts_.begin(), facts_.end());
+    args.insert(args.end(), extra.begin(), extra.end());
     server_ = std::make_unique<Server>(dir_, args);
     port_ = server_->wait_port();
     ASSERT_GT(port_, 0) << server_->err();
@@ -154,7 +155,7 @@ TEST_F(ServeTest, EveryEndpointAnswersEachRoleAsTheTableSays) {
   const std::vector<std::string> roles{"", "viewer", "robot", "caretaker"};
   std::vector<std::string> tokens{""};
   for (std::size_t i = 1; i < roles.size(); ++i) tokens.push_back(token("t_" + roles[i], roles[i]));
-  start();
+  start({"--heavy-routes", "on"});  // the plan and cloud rows are hestia-full's handlers
   struct Row {
     std::string method, path;
     std::vector<int> status;  // none, viewer, robot, caretaker

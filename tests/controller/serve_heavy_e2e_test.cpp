@@ -33,6 +33,12 @@ constexpr auto kArrives = 10s;
 
 class ServeHeavyTest : public hestia::testing::ServeFixture {
  protected:
+  // These tests are about the heavy routes, which serve_process.hpp leaves
+  // off unless asked.
+  void start(std::vector<std::string> args = {}) {
+    args.insert(args.end(), {"--heavy-routes", "on"});
+    ServeFixture::start(std::move(args));
+  }
   httplib::Client client(const std::string& token) {
     httplib::Client c("127.0.0.1", port_);
     c.set_read_timeout(30, 0);
@@ -145,6 +151,34 @@ TEST_F(ServeHeavyTest, AHouseWithoutAMapIs409NoMap) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 409) << r->body;
   EXPECT_EQ(json::parse(r->body)["error"], "no_map");
+}
+
+// --heavy-routes off: the server stays in the light binary, and the two
+// routes say so (after the token and the role), naming the option.
+TEST_F(ServeHeavyTest, HeavyRoutesOffServesFromTheLightBinaryAndAnswers501) {
+  const std::string viewer = aws_token("tablet", "viewer");
+  const std::string robot = aws_token("bot", "robot");
+  ServeFixture::start({"--facts", aws_, "--heavy-routes", "off"});
+  const fs::path exe = fs::read_symlink("/proc/" + std::to_string(server_->pid()) + "/exe");
+  EXPECT_EQ(exe.filename(), "hestia") << exe;
+  const auto plan = client(viewer).Get("/api/v1/plan?from=bedroom&to=kitchen");
+  ASSERT_TRUE(plan);
+  EXPECT_EQ(plan->status, 501) << plan->body;
+  const json j = json::parse(plan->body);
+  EXPECT_EQ(j["error"], "not_available");
+  EXPECT_NE(j["hint"].get<std::string>().find("--heavy-routes on"), std::string::npos) << plan->body;
+  const auto cloud = client(robot).Post("/api/v1/observations/cloud", "x", "application/octet-stream");
+  ASSERT_TRUE(cloud);
+  EXPECT_EQ(cloud->status, 501) << cloud->body;
+  EXPECT_EQ(client(viewer).Post("/api/v1/observations/cloud", "x", "application/octet-stream")->status, 403);
+}
+
+// On (the default; serve_openapi_test.py starts servers without the
+// option and gets plans), the server runs in hestia-full.
+TEST_F(ServeHeavyTest, HeavyRoutesOnServesFromHestiaFull) {
+  start({"--facts", aws_});
+  const fs::path exe = fs::read_symlink("/proc/" + std::to_string(server_->pid()) + "/exe");
+  EXPECT_EQ(exe.filename(), "hestia-full") << exe;
 }
 
 // At most two plans at once; more are refused at once, 503 busy with

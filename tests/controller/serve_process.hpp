@@ -40,6 +40,12 @@ class Server {
     bool loop_asked = false;
     for (const auto& a : args) loop_asked |= a == "--sim" || a == "--robot" || a == "--controller";
     if (!loop_asked) args.insert(args.end(), {"--controller", "off"});
+    // And from the light binary unless a test asks for the heavy routes:
+    // hestia-full's start (its 314 libraries) costs each server seconds
+    // under load and under ASan.
+    bool heavy_asked = false;
+    for (const auto& a : args) heavy_asked |= a == "--heavy-routes";
+    if (!heavy_asked) args.insert(args.end(), {"--heavy-routes", "off"});
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

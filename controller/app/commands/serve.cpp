@@ -75,6 +75,12 @@ Registered add(CLI::App& cmd) {
                  "them; every decision goes to the event log, poses to the event stream); off: the API only")
       ->transform(CLI::IsMember(std::map<std::string, bool>{{"on", true}, {"off", false}}))
       ->default_str("on");
+  cmd.add_option("--heavy-routes", a->heavy_routes,
+                 "on: GET /api/v1/plan and POST /api/v1/observations/cloud, for which the server runs in "
+                 "hestia-full (OMPL, PCL: about 1 s more to start and 100 MiB more resident); off: those two "
+                 "answer 501 and the server stays in the light binary")
+      ->transform(CLI::IsMember(std::map<std::string, bool>{{"on", true}, {"off", false}}))
+      ->default_str("on");
   cmd.add_option("--sim", a->loop.script,
                  "play this task script (docs/controller.md) on the loop's clock: its start, robot, tasks and "
                  "timed events (doors, people, hazards, task_done); the loop idles after its end")
@@ -105,7 +111,7 @@ Registered add(CLI::App& cmd) {
             }
             return controller::serve::run_server(*a, out, err);
           },
-          {}, a};
+          [a] { return a->heavy_routes && !a->routes; }, a};
 }
 
 }  // namespace hestia::controller::commands::serve

@@ -24,9 +24,9 @@ void serve_heavy(const HeavyHandler& handler, const char* what, House& h, const 
   if (!handler)
     throw RequestError(501, "not_available",
                        req.method + " " + req.path + " (" + what +
-                           ") needs hestia-full, and this server runs without it",
-                       "run the server as `hestia serve` from an installation with hestia-full beside hestia "
-                       "(it starts hestia-full), or ask the CLI: hestia plan / hestia perceive");
+                           ") needs hestia-full, and this server runs without it (--heavy-routes off)",
+                       "restart it with --heavy-routes on (the default; hestia-full must be installed beside "
+                       "hestia), or ask the CLI: hestia plan / hestia perceive");
   handler(h, req, res, who);
 }
 

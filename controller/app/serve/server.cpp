@@ -192,6 +192,9 @@ class Service {
   void stream_events(EventFeed& feed) { events_ = &feed; }
   // The limits; set before install().
   void limit(Limits& l) { limits_ = &l; }
+  // The handlers of GET /plan and POST /observations/cloud (none: 501,
+  // heavy_endpoints.hpp); set before install().
+  void serve_heavy_with(HeavyEndpoints h) { heavy_ = std::move(h); }
   // The controller loop whose robot GET /api/v1/state shows (loop.hpp);
   // none: "robot" is null. Set before install().
   void drive(const ControllerLoop* loop) { loop_ = loop; }
@@ -262,10 +265,10 @@ class Service {
     s.Post("/api/v1/tests", guarded(Role::Viewer, [this](Q, R r, T) { tests(here_, r); }));
     // hestia-full's handlers, or 501 where there are none (heavy_endpoints.hpp).
     s.Get("/api/v1/plan", guarded(Role::Viewer, [this](Q q, R r, T t) {
-            serve_heavy(heavy_endpoints().plan, "a metric plan", here_, q, r, t);
+            serve_heavy(heavy_.plan, "a metric plan", here_, q, r, t);
           }));
     s.Post("/api/v1/observations/cloud", guarded(Role::Robot, [this](Q q, R r, T t) {
-             serve_heavy(heavy_endpoints().cloud, "perception of a point cloud", here_, q, r, t);
+             serve_heavy(heavy_.cloud, "perception of a point cloud", here_, q, r, t);
            }));
   }
 
@@ -476,6 +479,7 @@ class Service {
   EventFeed* events_ = nullptr;
   Limits* limits_ = nullptr;
   const ControllerLoop* loop_ = nullptr;
+  HeavyEndpoints heavy_;
   TokenStore& tokens_;
   std::string house_;
   std::chrono::steady_clock::time_point started_;
@@ -581,6 +585,7 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   std::optional<ControllerLoop> loop;
   if (o.controller) loop.emplace(kb, events, o.loop, err);
   service.drive(loop ? &*loop : nullptr);
+  if (o.heavy_routes) service.serve_heavy_with(heavy_endpoints());
 
   ConnectionWatch::Options wo;
   wo.deadline = std::chrono::milliseconds(static_cast<long>(std::lround(o.request_deadline_s * 1000)));

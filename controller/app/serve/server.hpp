@@ -57,6 +57,11 @@ struct ServeOptions {
   std::vector<std::string> cors_origins;  // origins answered with CORS headers; none: CORS off
   std::string tls_cert, tls_key;          // PEM files: serve HTTPS (both or neither)
   bool controller = true;                 // --controller on|off: run the controller loop (loop.hpp)
+  // --heavy-routes on|off: GET /api/v1/plan and POST /api/v1/observations/cloud
+  // with the handlers hestia-full registers (heavy_endpoints.hpp); off: they
+  // answer 501, and `hestia serve` runs in the light binary (a tenth of the
+  // start time, a sixth of the resident memory: docs/serve.md "Two binaries").
+  bool heavy_routes = true;
   LoopOptions loop;                       // --sim, --speed, --robot
 };
 
