@@ -7,6 +7,8 @@
 #include <httplib.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -104,6 +106,34 @@ TEST_F(ServeOpsTest, JsonLogIsOneObjectPerLineWithAnAccessLinePerRequestAndNoSec
   expect("GET", "/api/v1/doors", 401, nullptr);
   expect("GET", "/api/v1/nowhere", 404, nullptr);
   EXPECT_GT(find("/api/v1/route")["duration_ms"].get<double>(), 0.0);  // a route takes some time
+}
+
+// The controller loop's warnings (here its --sim script's) are lines of the
+// server's log like any other: JSON objects with --log-format json.
+TEST_F(ServeOpsTest, JsonLogCarriesTheSimScriptsWarningsAsObjects) {
+  const std::filesystem::path script = dir_ / "late.pl";
+  int late_line = 1;
+  {
+    std::ifstream in(std::filesystem::path(HESTIA_SCRIPTS_DIR) / "thesis_morning.pl");
+    std::ofstream out(script);
+    for (std::string l; std::getline(in, l); ++late_line) out << l << "\n";
+    out << "at(9:30, door_opened(door_one)).\n";  // after run_for(20): a warning
+  }
+  start({"--log-format", "json", "--sim", script.string(), "--speed", "50"});
+  ASSERT_EQ(server_->stop(SIGTERM), 0) << server_->err();
+  int warnings = 0;
+  for (const std::string& l : lines(server_->err())) {
+    json j;
+    ASSERT_NO_THROW(j = json::parse(l)) << "not one JSON object: " << l;
+    if (j["level"] != "warning") continue;
+    ++warnings;
+    EXPECT_EQ(j["code"], "after_end") << l;
+    EXPECT_EQ(j["file"], script.string()) << l;
+    EXPECT_EQ(j["line"], late_line) << l;
+    EXPECT_EQ(j["column"], 1) << l;
+    EXPECT_NE(j["message"].get<std::string>().find("never happens"), std::string::npos) << l;
+  }
+  EXPECT_EQ(warnings, 1) << server_->err();
 }
 
 TEST_F(ServeOpsTest, TextLogKeepsTheStartLineAndAddsOneAccessLinePerRequest) {

@@ -52,13 +52,13 @@ Script house_script(kb::Engine& e, const std::string& robot) {
 }  // namespace
 
 struct ControllerLoop::Impl : TimelineSink {
-  Impl(kb::KnowledgeBase& k, EventFeed& f, const LoopOptions& o, std::ostream& e)
-      : kb(k), events(f), opt(o), err(e) {}
+  Impl(kb::KnowledgeBase& k, EventFeed& f, const LoopOptions& o, ServerLog& l)
+      : kb(k), events(f), opt(o), log(l) {}
 
   kb::KnowledgeBase& kb;
   EventFeed& events;
   const LoopOptions opt;
-  std::ostream& err;
+  ServerLog& log;
   Script script;
   std::optional<ScaledClock> clock;
   std::thread thread;
@@ -108,13 +108,13 @@ struct ControllerLoop::Impl : TimelineSink {
         running = false;
         status = "stopped by an error";
       }
-      err << "hestia: warning: the controller loop stopped: " << e.what() << std::endl;
+      log.warn(std::string("the controller loop stopped: ") + e.what(), {{"event", "loop_stopped"}});
     }
   }
 };
 
-ControllerLoop::ControllerLoop(kb::KnowledgeBase& kb, EventFeed& events, const LoopOptions& o, std::ostream& err)
-    : impl_(std::make_unique<Impl>(kb, events, o, err)) {
+ControllerLoop::ControllerLoop(kb::KnowledgeBase& kb, EventFeed& events, const LoopOptions& o, ServerLog& log)
+    : impl_(std::make_unique<Impl>(kb, events, o, log)) {
   if (!(std::isfinite(o.speed) && o.speed > 0))
     throw InputError("input", "--speed must be a number greater than 0 (1: real time)");
   if (!o.script.empty() && !o.robot.empty())
@@ -123,7 +123,8 @@ ControllerLoop::ControllerLoop(kb::KnowledgeBase& kb, EventFeed& events, const L
     impl_->script = house_script(kb.engine(), o.robot);
   } else {
     impl_->script = load_script(kb.engine(), o.script);  // a ScriptError is reported at the boundary
-    for (const auto& w : impl_->script.warnings) err << w.to_string() << "\n";
+    for (const auto& w : impl_->script.warnings)
+      log.warn(w.to_string(), {{"file", w.file}, {"line", w.line}, {"column", w.column}, {"code", w.code}});
   }
   impl_->clock.emplace(impl_->script.start, o.speed);
 }

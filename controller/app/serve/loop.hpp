@@ -35,6 +35,7 @@
 #include <string>
 
 #include "events.hpp"
+#include "server_log.hpp"
 #include "hestia/kb/knowledge_base.hpp"
 
 namespace hestia::controller::serve {
@@ -52,8 +53,10 @@ class ControllerLoop {
   // thread, so that a bad one stops `hestia serve` before it listens.
   // Throws ScriptError (file:line:col), InputError for a bad --speed or
   // --robot, and what the knowledge base throws. `kb` and `events` must
-  // outlive the loop. Problems of the running loop are reported on `err`.
-  ControllerLoop(kb::KnowledgeBase& kb, EventFeed& events, const LoopOptions& options, std::ostream& err);
+  // outlive the loop. The script's warnings, and the running loop's
+  // problems, are warnings of the server's log `log` (which serialises
+  // the lines of its threads, and writes JSON with --log-format json).
+  ControllerLoop(kb::KnowledgeBase& kb, EventFeed& events, const LoopOptions& options, ServerLog& log);
   ~ControllerLoop();  // stop()
   ControllerLoop(const ControllerLoop&) = delete;
   ControllerLoop& operator=(const ControllerLoop&) = delete;

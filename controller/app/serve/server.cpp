@@ -583,7 +583,7 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   service.limit(limits);
   // The controller loop (a bad --sim script stops here, before listening).
   std::optional<ControllerLoop> loop;
-  if (o.controller) loop.emplace(kb, events, o.loop, err);
+  if (o.controller) loop.emplace(kb, events, o.loop, slog);
   service.drive(loop ? &*loop : nullptr);
   if (o.heavy_routes) service.serve_heavy_with(heavy_endpoints());
 
