@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <thread>
@@ -584,6 +585,53 @@ TEST_F(ServeTest, TasksAreTodaysScheduleWithStatus) {
   EXPECT_EQ(monday["tasks"][0]["status"], "ended");
   EXPECT_EQ(monday["tasks"][2]["status"], "upcoming");
   EXPECT_EQ(call("GET", viewer, "/api/v1/tasks?now=soon", "", 400)["parameter"], "now");
+}
+
+// The day is the house's: in Berlin, 23:30 UTC on Sunday is already
+// Monday (no video call), and Monday's 09:00 medication is 08:00 UTC.
+TEST_F(ServeTest, TasksAreTheHousesLocalDay) {
+  use_house_copy();
+  std::ofstream(dir_ / "house" / "thesis_house.pl", std::ios::app) << "\ntimezone('Europe/Berlin').\n";
+  const std::string viewer = token("tablet", "viewer");
+  start();
+  const json j = call("GET", viewer, "/api/v1/tasks?now=2026-12-13T23:30:00Z", "", 200);
+  EXPECT_EQ(j["date"], "2026-12-14") << j;
+  EXPECT_EQ(j["zone"], "Europe/Berlin");
+  ASSERT_EQ(j["tasks"].size(), 3u) << j;
+  EXPECT_EQ(j["tasks"][0]["task"], "medication");
+  EXPECT_EQ(j["tasks"][0]["start"], "2026-12-14T08:00:00Z");
+  EXPECT_EQ(j["tasks"][0]["status"], "upcoming");
+}
+
+// A task's status is the controller loop's last decision on it (from the
+// event log) once there is one: the morning script played at speed 200
+// sets out to serve the medication (at its reminder, before its window
+// opens), then Ana takes it (task_done at 09:03).
+TEST_F(ServeTest, TasksStatusIsTheLoopsDecisionsOnThem) {
+  const std::string viewer = token("tablet", "viewer");
+  start({"--sim", std::string(HESTIA_SCRIPTS_DIR) + "/thesis_morning.pl", "--speed", "200"});
+  std::string served_at, done_at;
+  for (int i = 0; i < 600 && done_at.empty(); ++i) {
+    for (const json& ev : call("GET", viewer, "/api/v1/log?limit=1000", "", 200))
+      if (ev["kind"] == "decision" && ev["subject"] == "medication" && ev["detail"].is_object()) {
+        if (ev["detail"]["decision"] == "serve" && served_at.empty()) served_at = ev["time"];
+        if (ev["detail"]["decision"] == "done") done_at = ev["time"];
+      }
+    if (done_at.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_FALSE(served_at.empty());
+  ASSERT_FALSE(done_at.empty());
+  auto status_at = [&](const std::string& now, const std::string& task) {
+    const json day = call("GET", viewer, "/api/v1/tasks?now=" + now, "", 200);
+    for (const json& t : day["tasks"])
+      if (t["task"] == task) return t["status"].get<std::string>();
+    ADD_FAILURE() << "no " << task << " at " << now << ": " << day;
+    return std::string("(none)");
+  };
+  EXPECT_EQ(status_at(served_at, "medication"), "serving");
+  EXPECT_EQ(status_at(done_at, "medication"), "done");
+  EXPECT_EQ(status_at("2026-12-13T08:51:00Z", "medication"), "upcoming");  // before any decision
+  EXPECT_EQ(status_at(done_at, "walk"), "upcoming");
 }
 
 TEST_F(ServeTest, LogIsTheCliLogBoundedAndFiltered) {

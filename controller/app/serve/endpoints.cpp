@@ -207,7 +207,7 @@ void tasks(House& h, const httplib::Request& req, httplib::Response& res) {
                        {{"parameter", "now"}});
     }
   }
-  send_json(res, 200, tasks_json(h.kb.engine(), now));
+  send_json(res, 200, tasks_json(h.kb, now));
 }
 
 void log(House& h, const httplib::Request& req, httplib::Response& res) {

@@ -7,6 +7,9 @@
 
 #include "hazard_shapes.hpp"
 #include "hestia/kb/api.hpp"
+#include "hestia/kb/knowledge_base.hpp"
+#include "hestia/kb/state_store.hpp"
+#include "hestia/kb/time_zone.hpp"
 #include "json_value.hpp"
 #include "state_json.hpp"
 #include "time_text.hpp"
@@ -134,29 +137,67 @@ json people_json(kb::KnowledgeBase& kb, bool biometric) {
   return people;
 }
 
-json tasks_json(kb::Engine& e, double now) {
-  const double day = std::floor(now / 86400.0) * 86400.0, next_day = day + 86400.0;
+namespace {
+
+// The controller's decisions on tasks that say where a task stands (the
+// scheduler's decide(task, ...)), logged as "decision" events whose subject
+// is the task; what GET /api/v1/tasks calls each.
+const std::map<std::string, std::string>& task_outcomes() {
+  static const std::map<std::string, std::string> m{{"serve", "serving"},     {"done", "done"},
+                                                     {"missed", "missed"},    {"unserved", "unserved"},
+                                                     {"unfinished", "unfinished"}};
+  return m;
+}
+
+}  // namespace
+
+json tasks_json(kb::KnowledgeBase& kb, double now) {
+  kb::Engine& e = kb.engine();
+  const std::string zone = kb::api::house_zone(e);
+  const double local_day = std::floor((now + static_cast<double>(kb::utc_offset(zone, now))) / 86400.0) * 86400.0;
+  const double day = kb::local_to_utc(zone, local_day), next_day = kb::local_to_utc(zone, local_day + 86400.0);
+  // The day's decisions on tasks, by task, in time order.
+  std::map<std::string, std::vector<std::pair<double, std::string>>> decided;
+  if (const kb::StateStore* store = kb.store())
+    for (const kb::Event& ev : store->events(day)) {
+      if (ev.kind != "decision" || ev.time >= next_day) continue;
+      const json d = json::parse(ev.detail, nullptr, /*allow_exceptions=*/false);
+      if (!d.is_object() || !d.contains("decision") || !d["decision"].is_string()) continue;
+      const auto o = task_outcomes().find(d["decision"].get<std::string>());
+      if (o != task_outcomes().end()) decided[ev.subject].push_back({ev.time, o->second});
+    }
   std::vector<std::pair<double, json>> rows;
   for (const kb::api::TaskFact& t : kb::api::tasks(e)) {
     const std::string& id = t.id;
+    std::vector<std::pair<double, double>> windows;
     // Each occurrence not ended at `at`, from the day's start on.
     double at = day;
     for (int guard = 0; guard < 1440; ++guard) {
       const auto w = kb::api::task_window(e, id, at);
       if (!w || w->first >= next_day || w->second <= at) break;
-      if (w->first >= day) {
-        const char* status = now < w->first ? "upcoming" : now < w->second ? "due" : "ended";
-        rows.push_back({w->first, {{"task", id}, {"person", t.person}, {"activity", to_json(t.activity)},
-                                   {"room", t.room}, {"start", iso_time(w->first)},
-                                   {"end", iso_time(w->second)}, {"status", status}}});
-      }
+      if (w->first >= day) windows.push_back(*w);
       at = w->second;
+    }
+    for (std::size_t i = 0; i < windows.size(); ++i) {
+      const auto [start, end] = windows[i];
+      // An occurrence's decisions: from the previous one's end (a reminder
+      // sets out before the window opens) to the next one's start.
+      const double from = i > 0 ? windows[i - 1].second : day;
+      const double until = i + 1 < windows.size() ? windows[i + 1].first : next_day;
+      std::string status = now < start ? "upcoming" : now < end ? "due" : "ended";
+      for (const auto& [when, what] : decided[id])
+        // (now + 0.5 ms: the API shows times to the millisecond, so a
+        // `now` copied from the log takes in the event it was copied from.)
+        if (when >= from && when < until && when <= now + 0.0005) status = what;
+      rows.push_back({start, {{"task", id}, {"person", t.person}, {"activity", to_json(t.activity)},
+                              {"room", t.room}, {"start", iso_time(start)}, {"end", iso_time(end)},
+                              {"status", status}}});
     }
   }
   std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   json tasks = json::array();
   for (auto& [start, j] : rows) tasks.push_back(std::move(j));
-  return {{"date", iso_time(day).substr(0, 10)}, {"now", iso_time(now)}, {"tasks", tasks}};
+  return {{"date", iso_time(local_day).substr(0, 10)}, {"zone", zone}, {"now", iso_time(now)}, {"tasks", tasks}};
 }
 
 json diagnostics_json(const std::vector<kb::Diagnostic>& diags) {

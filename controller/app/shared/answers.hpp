@@ -65,13 +65,19 @@ std::map<std::string, std::string> display_names(kb::KnowledgeBase& kb);
 // "extractors") are left out.
 json people_json(kb::KnowledgeBase& kb, bool biometric = true);
 
-// Today's schedule (the UTC day of `now`, epoch seconds) for GET
-// /api/v1/tasks: {"date":"YYYY-MM-DD","now":iso,"tasks":[{"task","person",
-// "activity","room","start","end","status"}]}, every occurrence of every
-// task/5 whose window (tasks:task_window/4) starts that day, by start.
-// status: "upcoming" (now < start), "due" (start <= now < end) or "ended";
-// whether an ended one was done or missed is the controller loop's to say.
-json tasks_json(kb::Engine& e, double now);
+// Today's schedule for GET /api/v1/tasks: the day of `now` (epoch seconds)
+// in the house's time zone (api::house_zone), {"date":"YYYY-MM-DD" (local),
+// "zone","now":iso,"tasks":[{"task","person","activity","room","start",
+// "end","status"}]}, every occurrence of every task/5 whose window
+// (tasks:task_window/4) starts that day, by start. status: what the
+// controller's last decision on the task up to `now` says, from the event
+// log (an occurrence's decisions: from the previous one's end, or the
+// day's start, to the next one's start): "serving"
+// (it went to serve it), "done", "missed", "unserved" or "unfinished";
+// without one, by the clock: "upcoming" (now < start), "due" (start <= now
+// < end) or "ended". Reads the state store's events of that day (none
+// without a store). Throws what the engine and the store throw.
+json tasks_json(kb::KnowledgeBase& kb, double now);
 
 // The diagnostics as `hestia check --json` prints them: [diagnostic_json()].
 json diagnostics_json(const std::vector<kb::Diagnostic>& diags);
