@@ -29,13 +29,13 @@ if [ "${HESTIA_SKIP_SANITIZE:-0}" != 1 ]; then
   # signal stack in each thread it runs in, which ASan's would fight with
   # when the thread exits ("unable to unmap"): ASan keeps off it. Every
   # other check stays on.
-  # The people studies (sweeps over framings, cascades and enrolment
-  # jitter on the development people, ~40 s each) run in the first pass
+  # The people studies on the development people (sweeps over framings,
+  # cascades, features and enrolment jitter, 10-40 s each) run in the first pass
   # only: they repeat, through OpenCV (not instrumented), the code paths
   # the other people tests take, and cost two minutes here.
   ASAN_OPTIONS=detect_leaks=0:use_sigaltstack=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600 \
-      -E '^people\.(Frames\.(WhereTheGapComesFrom|CascadeSweep|FramingSweep)OnTheDevelopmentPeople|HouseholdProtocol\.(EnrolmentJitterOnTheDevelopmentDraws|DevelopmentSweep))$'
+      -E '^people\.(Frames\.[A-Za-z]+OnTheDevelopmentPeople|HouseholdProtocol\.([A-Za-z]+OnTheDevelopment(People|Draws)|DevelopmentSweep))$'
 fi
 
 if [ "${HESTIA_SKIP_TSAN:-0}" != 1 ]; then
