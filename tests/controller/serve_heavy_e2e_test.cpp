@@ -276,7 +276,8 @@ TEST_F(ServeHeavyTest, ARobotsCloudBecomesHazardsOnTheStreamAndInTheState) {
   const auto again = post_cloud(robot, query, body);
   ASSERT_TRUE(again);
   ASSERT_EQ(again->status, 200) << again->body;
-  for (const auto& z : json::parse(again->body)["zones"]) EXPECT_EQ(z["status"], "updated") << z;
+  const json seen_again = json::parse(again->body);  // (a range over a temporary's member would dangle)
+  for (const auto& z : seen_again["zones"]) EXPECT_EQ(z["status"], "updated") << z;
 }
 
 TEST_F(ServeHeavyTest, ADoorsCloudSetsItsStateAsPerceiveDoorDoes) {
