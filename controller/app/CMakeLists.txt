@@ -47,6 +47,11 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/serve/openapi.json HESTIA_OPENAPI_TEXT)
 configure_file(serve/openapi.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/serve/openapi.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/serve/openapi.json)
 target_sources(hestia_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/serve/openapi.cpp serve/endpoints.cpp)
+# The description is one raw string of more than 64 KiB, which clang's
+# -Wpedantic (the fuzz build) flags as longer than C++ promises to support;
+# GCC and clang both compile it.
+set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/serve/openapi.cpp PROPERTIES
+  COMPILE_OPTIONS -Wno-overlength-strings SKIP_UNITY_BUILD_INCLUSION ON)
 # Its limits on clients: request deadlines, byte budgets, rate limits.
 target_sources(hestia_app PRIVATE serve/limits.cpp)
 # (Alone: its <linux/tcp.h> clashes with the <netinet/tcp.h> of httplib.h.)
