@@ -14,16 +14,22 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 jobs=$(nproc)
+# Each stage says how long it took, so a CI run over its budget shows where.
+stage_start=$SECONDS
+stage_done() { echo "test.sh: stage '$1' took $((SECONDS - stage_start)) s (total $SECONDS s)" >&2; stage_start=$SECONDS; }
 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHESTIA_WERROR=ON >/dev/null
 cmake --build build -j "$jobs"
+stage_done build
 ctest --test-dir build -j "$jobs" --output-on-failure --timeout 300
+stage_done test
 
 if [ "${HESTIA_SKIP_SANITIZE:-0}" != 1 ]; then
   # -g1 (line tables) is all a sanitizer report needs, and compiles faster.
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O0 -g1" \
         -DHESTIA_WERROR=ON -DHESTIA_SANITIZE=ON -DHESTIA_BENCH=OFF >/dev/null
   cmake --build build-asan -j "$jobs"
+  stage_done asan-build
   # SWI-Prolog keeps its atom and clause tables until exit: that is not a
   # leak of ours, so leak detection is off. It also installs its own
   # signal stack in each thread it runs in, which ASan's would fight with
@@ -36,6 +42,7 @@ if [ "${HESTIA_SKIP_SANITIZE:-0}" != 1 ]; then
   ASAN_OPTIONS=detect_leaks=0:use_sigaltstack=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600 \
       -E '^people\.(Frames\.[A-Za-z]+OnTheDevelopmentPeople|HouseholdProtocol\.([A-Za-z]+OnTheDevelopment(People|Draws)|DevelopmentSweep))$'
+  stage_done asan-test
 fi
 
 if [ "${HESTIA_SKIP_TSAN:-0}" != 1 ]; then
@@ -52,8 +59,10 @@ if [ "${HESTIA_SKIP_TSAN:-0}" != 1 ]; then
   TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tests/tsan/suppressions.txt" \
     ctest --test-dir build-tsan -j "$jobs" --output-on-failure --timeout 600 \
       -R '^(tsan\.|app\.(EventFeed|ServeLimits)\.)'
+  stage_done tsan
 fi
 
 if [ "${HESTIA_SKIP_FUZZ:-0}" != 1 ]; then
   ./scripts/fuzz.sh --seconds 15 --build build-fuzz --jobs "$jobs"
+  stage_done fuzz
 fi

@@ -613,9 +613,13 @@ TEST_F(ServeTest, TasksStatusIsTheLoopsDecisionsOnThem) {
   std::string served_at, done_at;
   for (int i = 0; i < 600 && done_at.empty(); ++i) {
     for (const json& ev : call("GET", viewer, "/api/v1/log?limit=1000", "", 200))
-      if (ev["kind"] == "decision" && ev["subject"] == "medication" && ev["detail"].is_object()) {
-        if (ev["detail"]["decision"] == "serve" && served_at.empty()) served_at = ev["time"];
-        if (ev["detail"]["decision"] == "done") done_at = ev["time"];
+      // Route records are logged as decisions too, with no "decision" key:
+      // value() because operator[] on a const json's missing key is UB.
+      if (ev.value("kind", "") == "decision" && ev.value("subject", "") == "medication" &&
+          ev.contains("detail") && ev["detail"].is_object()) {
+        const std::string what = ev["detail"].value("decision", "");
+        if (what == "serve" && served_at.empty()) served_at = ev["time"];
+        if (what == "done") done_at = ev["time"];
       }
     if (done_at.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
