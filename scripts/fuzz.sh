@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets of tests/fuzz (docs/fuzzing.md).
-#   scripts/fuzz.sh [--seconds N] [--runs N] [--build DIR] [--jobs J] [--no-leaks] [TARGET...]
+#   scripts/fuzz.sh [--seconds N] [--runs N] [--build DIR] [--jobs J] [--parallel P] [--no-leaks] [TARGET...]
 # With no TARGET, every target. Each starts from its corpus in
 # DIR/fuzz-corpus/TARGET (kept between runs) plus its seeds, with its
 # dictionary, leak detection on (tests/fuzz/lsan.supp), a 1 s hang limit (the
@@ -15,11 +15,12 @@
 # input that creates an atom costs a second run and a heap scan otherwise);
 # then replay the grown corpus with leaks on: `--runs 0` runs every input
 # of the corpus once, leak detection included (docs/fuzzing.md).
+# --parallel P: P targets at a time (default 1), each on a core of its own.
 # Defaults: 15 s per target (CI's smoke run), DIR=build-fuzz, configured and
 # built first if needed (clang, -DHESTIA_FUZZ=ON).
 set -uo pipefail
 cd "$(dirname "$0")/.."
-seconds=15 runs=-1 build=build-fuzz jobs=$(nproc) leaks=1
+seconds=15 runs=-1 build=build-fuzz jobs=$(nproc) leaks=1 parallel=1
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -28,7 +29,8 @@ while [ $# -gt 0 ]; do
     --build) build=$2; shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
     --no-leaks) leaks=0; shift ;;
-    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --parallel) parallel=$2; shift 2 ;;
+    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -53,10 +55,11 @@ fi
 export ASAN_OPTIONS="detect_leaks=$leaks:use_sigaltstack=0:abort_on_error=0:symbolize=1:max_malloc_fill_size=0:malloc_context_size=10:quarantine_size_mb=64"
 export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-status=0
-summary=()
-for t in "${targets[@]}"; do
-  line=$(grep "^$t|" "$list") || { echo "fuzz.sh: no target '$t'; the targets are: $(cut -d'|' -f1 "$list" | tr '\n' ' ')" >&2; exit 2; }
+# One target: its run, then its summary line in $build/fuzz-logs/NAME.row
+# and its verdict in NAME.rc (run_one may run in the background).
+run_one() {
+  local t=$1 line name bin dict seeds corpus findings log start rc took_ns cpu_ms execs cov rate cpu_rate
+  line=$(grep "^$t|" "$list")
   IFS='|' read -r name bin dict seeds <<<"$line"
   corpus="$build/fuzz-corpus/$name" findings="$build/fuzz-findings/$name" log="$build/fuzz-logs/$name.log"
   mkdir -p "$corpus" "$findings" "$(dirname "$log")"
@@ -80,11 +83,37 @@ for t in "${targets[@]}"; do
   rate=$(( ${execs:-0} * 1000000000 / (took_ns > 0 ? took_ns : 1) ))
   cpu_rate=$(( ${execs:-0} * 1000 / (${cpu_ms:-0} > 0 ? ${cpu_ms:-0} : 1) ))
   if [ $rc -ne 0 ]; then
-    status=1
-    echo "   FOUND something (exit $rc): $log; the input is in $findings/"
+    echo "   $name FOUND something (exit $rc): $log; the input is in $findings/"
     grep -E "ERROR: |SUMMARY: |broken promise" "$log" | head -5 | sed 's/^/   /'
   fi
-  summary+=("$(printf '%-11s %10s %8s/s %8s/s  %-22s  %s' "$name" "${execs:-?}" "$rate" "$cpu_rate" "${cov:-?}" "$([ $rc -eq 0 ] && echo ok || echo FOUND)")")
+  printf '%-11s %10s %8s/s %8s/s  %-22s  %s\n' "$name" "${execs:-?}" "$rate" "$cpu_rate" "${cov:-?}" \
+    "$([ $rc -eq 0 ] && echo ok || echo FOUND)" >"$build/fuzz-logs/$name.row"
+  echo $rc >"$build/fuzz-logs/$name.rc"
+}
+
+for t in "${targets[@]}"; do
+  grep -q "^$t|" "$list" || { echo "fuzz.sh: no target '$t'; the targets are: $(cut -d'|' -f1 "$list" | tr '\n' ' ')" >&2; exit 2; }
+done
+mkdir -p "$build/fuzz-logs"
+# --parallel N: N targets at a time (one core each; CI's smoke run uses
+# every core, a campaign beside other work one).
+running=0
+for t in "${targets[@]}"; do
+  rm -f "$build/fuzz-logs/$t.row" "$build/fuzz-logs/$t.rc"
+  run_one "$t" &
+  running=$((running + 1))
+  if [ "$running" -ge "$parallel" ]; then
+    wait -n
+    running=$((running - 1))
+  fi
+done
+wait
+status=0
+summary=()
+for t in "${targets[@]}"; do
+  rc=$(cat "$build/fuzz-logs/$t.rc" 2>/dev/null || echo 1)
+  [ "$rc" = 0 ] || status=1
+  summary+=("$(cat "$build/fuzz-logs/$t.row" 2>/dev/null || echo "$t (no result)")")
 done
 echo
 printf '%-11s %10s %10s %10s  %-22s  %s\n' target executions rate 'per CPU s' coverage result

@@ -63,6 +63,6 @@ if [ "${HESTIA_SKIP_TSAN:-0}" != 1 ]; then
 fi
 
 if [ "${HESTIA_SKIP_FUZZ:-0}" != 1 ]; then
-  ./scripts/fuzz.sh --seconds 15 --build build-fuzz --jobs "$jobs"
+  ./scripts/fuzz.sh --seconds 15 --build build-fuzz --jobs "$jobs" --parallel "$jobs"
   stage_done fuzz
 fi

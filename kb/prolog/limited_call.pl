@@ -47,6 +47,11 @@ ERROR: Time limit exceeded
 %   @error resource_error(inferences) when the inferences run out.
 %   @error resource_error(stack) (or another resource_error) when the
 %   stacks run out.
+%   @error resource_error(answer_size) when a solution (Goal with its
+%   bindings) is larger than 250 000 cells (max_answer_cells/1): it is
+%   refused in the worker, before it is copied to the caller, since the
+%   copy (and the host's copy of it out of Prolog) would take seconds
+%   that no limit counts (`length(L, 1000000)` took 1.6 s of CPU so).
 %   @error permission_error(call, sandboxed, G) for an unsafe Goal.
 
 :- meta_predicate limited_call(0, +).
@@ -146,6 +151,7 @@ worker_solutions(Goal, Inferences, In, Out) :-
     statistics(inferences, I0),
     (   call_cleanup(inference_limited(Goal, Inferences), Det = true),
         check_inferences(I0, Inferences),
+        check_answer_size(Goal),
         thread_send_message(Out, sol(Goal, Det)),
         thread_get_message(In, Cmd),
         Cmd == stop
@@ -153,6 +159,19 @@ worker_solutions(Goal, Inferences, In, Out) :-
     ;   check_inferences(I0, Inferences),
         thread_send_message(Out, done)
     ).
+
+% A solution's size in cells (term_size/2: 3 000 000 for a list of a
+% million variables, measured in 0.03 s), refused above the limit.
+check_answer_size(Goal) :-
+    max_answer_cells(Max),
+    term_size(Goal, Cells),
+    (   Cells > Max
+    ->  throw(error(resource_error(answer_size),
+                    context(limited_call/2, answer_cells(Cells, Max))))
+    ;   true
+    ).
+
+max_answer_cells(250000).
 
 check_inferences(_, 0) :- !.
 check_inferences(I0, Inferences) :-

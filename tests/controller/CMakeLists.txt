@@ -86,6 +86,6 @@ gtest_discover_tests(serve_heavy_e2e_tests TEST_PREFIX "serve." DISCOVERY_TIMEOU
 # and the heavy commands' options, as the light binary and the fuzz target):
 # 501 not_available, in process.
 add_executable(app_serve_heavy_absent_tests serve_heavy_absent_test.cpp)
-target_link_libraries(app_serve_heavy_absent_tests PRIVATE hestia_app_heavy_cli hestia_app GTest::gtest GTest::gtest_main
+target_link_libraries(app_serve_heavy_absent_tests PRIVATE hestia_app_heavy_cli hestia_app hestia_test_support GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json PkgConfig::CPPHTTPLIB_TEST hestia_warnings)
 gtest_discover_tests(app_serve_heavy_absent_tests TEST_PREFIX "app." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

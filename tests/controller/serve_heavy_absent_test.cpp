@@ -23,6 +23,7 @@
 #include "hestia/kb/knowledge_base.hpp"
 #include "serve/heavy_endpoints.hpp"
 #include "serve/server.hpp"
+#include "server_text.hpp"
 #include "serve/tokens.hpp"
 
 namespace {
@@ -30,49 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace serve = hestia::controller::serve;
 using nlohmann::json;
-
-// The server's error stream, written from its thread: the start line
-// names the port.
-class StartLine : public std::streambuf {
- public:
-  int wait_port() {
-    std::unique_lock lock(mu_);
-    static const std::regex port(R"(on http://127\.0\.0\.1:([0-9]+))");
-    std::smatch m;
-    cv_.wait_for(lock, std::chrono::seconds(60), [&] { return std::regex_search(text_, m, port) || ended_; });
-    return m.empty() ? 0 : std::stoi(m[1]);
-  }
-  void end() {
-    std::lock_guard lock(mu_);
-    ended_ = true;
-    cv_.notify_all();
-  }
-  std::string text() {
-    std::lock_guard lock(mu_);
-    return text_;
-  }
-
- protected:
-  int overflow(int c) override {
-    if (c != traits_type::eof()) {
-      const char ch = static_cast<char>(c);
-      xsputn(&ch, 1);
-    }
-    return c;
-  }
-  std::streamsize xsputn(const char* s, std::streamsize n) override {
-    std::lock_guard lock(mu_);
-    text_.append(s, static_cast<std::size_t>(n));
-    cv_.notify_all();
-    return n;
-  }
-
- private:
-  std::mutex mu_;
-  std::condition_variable cv_;
-  std::string text_;
-  bool ended_ = false;
-};
 
 TEST(ServeWithoutHeavyHandlers, PlanAndCloudAnswer501NotAvailableAfterAuthAndRole) {
   ASSERT_FALSE(serve::heavy_endpoints().plan);  // nothing registered in this binary
@@ -99,7 +57,7 @@ TEST(ServeWithoutHeavyHandlers, PlanAndCloudAnswer501NotAvailableAfterAuthAndRol
   sigemptyset(&stop);
   sigaddset(&stop, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop, nullptr);
-  StartLine log;
+  hestia::testing::ServerText log;
   std::ostream err(&log), out(&log);
   int code = -1;
   std::thread server([&] {
@@ -110,7 +68,7 @@ TEST(ServeWithoutHeavyHandlers, PlanAndCloudAnswer501NotAvailableAfterAuthAndRol
     }
     log.end();
   });
-  const int port = log.wait_port();
+  const int port = log.wait_port(std::chrono::seconds(60));
   if (port > 0) {
     httplib::Client c("127.0.0.1", port);
     c.set_read_timeout(10, 0);

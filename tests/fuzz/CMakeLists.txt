@@ -65,5 +65,5 @@ hestia_fuzz_target(perception_json DICT json.dict LIBS hestia::perception::scene
 hestia_fuzz_target(image DICT image.dict LIBS hestia::perception_people SEEDS ${HESTIA_FUZZ_DIR}/seeds/image)
 # hestia serve's request handling (controller/app/serve), through the real
 # server on a loopback port inside the fuzzing process.
-hestia_fuzz_target(http DICT http.dict LIBS hestia_app_heavy_cli hestia_app SEEDS ${HESTIA_FUZZ_DIR}/seeds/http)
+hestia_fuzz_target(http DICT http.dict LIBS hestia_app_heavy_cli hestia_app hestia_test_support SEEDS ${HESTIA_FUZZ_DIR}/seeds/http)
 file(COPY_FILE ${PROJECT_BINARY_DIR}/fuzz-targets.txt.new ${PROJECT_BINARY_DIR}/fuzz-targets.txt ONLY_IF_DIFFERENT)

@@ -55,6 +55,7 @@
 #include <vector>
 
 #include "fuzz_support.hpp"
+#include "server_text.hpp"
 #include "hestia/kb/knowledge_base.hpp"
 #include "serve/server.hpp"
 #include "serve/tokens.hpp"
@@ -64,52 +65,9 @@ namespace {
 namespace fs = std::filesystem;
 namespace serve = hestia::controller::serve;
 
-// What the server writes to its error stream, from its own thread; the
-// fuzzing thread waits here for the start line that names the port.
-class StartLine : public std::streambuf {
- public:
-  int wait_port(std::chrono::seconds limit) {
-    std::unique_lock lock(mu_);
-    static const std::regex port(R"(on http://127\.0\.0\.1:([0-9]+))");
-    std::smatch m;
-    cv_.wait_for(lock, limit, [&] { return std::regex_search(text_, m, port) || failed_; });
-    return !failed_ && !m.empty() ? std::stoi(m[1]) : 0;
-  }
-  void fail() {
-    std::lock_guard lock(mu_);
-    failed_ = true;
-    cv_.notify_all();
-  }
-  std::string text() {
-    std::lock_guard lock(mu_);
-    return text_;
-  }
-
- protected:
-  int overflow(int c) override {
-    if (c != traits_type::eof()) {
-      const char ch = static_cast<char>(c);
-      xsputn(&ch, 1);
-    }
-    return c;
-  }
-  std::streamsize xsputn(const char* s, std::streamsize n) override {
-    std::lock_guard lock(mu_);
-    if (text_.size() < 65536) text_.append(s, static_cast<std::size_t>(n));
-    cv_.notify_all();
-    return n;
-  }
-
- private:
-  std::mutex mu_;
-  std::condition_variable cv_;
-  std::string text_;
-  bool failed_ = false;
-};
-
 // The server's error stream (its start line, warnings).
-StartLine& server_log() {
-  static StartLine log;
+hestia::testing::ServerText& server_log() {
+  static hestia::testing::ServerText log(65536);
   return log;
 }
 
@@ -133,7 +91,7 @@ Served start_server() {
                 {"TOKEN_ROBOT", store.create("robot", serve::Role::Robot, now)},
                 {"TOKEN_CARETAKER", store.create("caretaker", serve::Role::Caretaker, now)}};
   }
-  static StartLine& log = server_log();
+  static hestia::testing::ServerText& log = server_log();
   static std::ostream err(&log), out(&log);
   static serve::ServeOptions o;
   o.kb.facts = {(s.dir / "house").string()};
@@ -152,7 +110,7 @@ Served start_server() {
     } catch (const std::exception& e) {
       err << "hestia fuzz: run_server threw: " << e.what() << "\n";
     }
-    log.fail();
+    log.end();
   }).detach();
   s.port = log.wait_port(std::chrono::seconds(60));
   if (s.port == 0) {

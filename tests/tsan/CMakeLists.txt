@@ -10,7 +10,7 @@ target_include_directories(serve_tsan_tests PRIVATE ${PROJECT_SOURCE_DIR}/contro
 # run_server opens the knowledge base through Command, whose translation
 # unit (the CLI registration group) names every subcommand: the heavy ones'
 # options come with it, as in `hestia` (no OpenCV, PCL or OMPL).
-target_link_libraries(serve_tsan_tests PRIVATE hestia_app_heavy_cli hestia_app PkgConfig::CPPHTTPLIB_TSAN GTest::gtest GTest::gtest_main
+target_link_libraries(serve_tsan_tests PRIVATE hestia_app_heavy_cli hestia_app PkgConfig::CPPHTTPLIB_TSAN hestia_test_support GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json hestia_warnings)
 # HESTIA_BIN: serve_process.hpp (its EventStream is used) names the binary for
 # its Server, which these tests do not start.

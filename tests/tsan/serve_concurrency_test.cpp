@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "serve/server.hpp"
+#include "server_text.hpp"
 #include "serve/tokens.hpp"
 #include "serve_process.hpp"  // EventStream: a client of GET /api/v1/events on a thread of its own
 
@@ -54,37 +55,6 @@ using Clock = std::chrono::steady_clock;
 // Generous: a ThreadSanitizer build runs 5-15 times slower, on a shared machine.
 constexpr auto kArrives = 60s;
 constexpr const char* kMorning = HESTIA_SCRIPTS_DIR "/thesis_morning.pl";
-
-// The server's stdout and stderr: written by its threads, read by the
-// test's. Each write is whole under one mutex (as std::cerr's are).
-class SharedText final : public std::streambuf {
- public:
-  std::string text() const {
-    std::lock_guard lock(mu_);
-    return text_;
-  }
-  void clear() {
-    std::lock_guard lock(mu_);
-    text_.clear();
-  }
-
- protected:
-  int_type overflow(int_type c) override {
-    if (c == traits_type::eof()) return traits_type::not_eof(c);
-    std::lock_guard lock(mu_);
-    text_.push_back(traits_type::to_char_type(c));
-    return c;
-  }
-  std::streamsize xsputn(const char* s, std::streamsize n) override {
-    std::lock_guard lock(mu_);
-    text_.append(s, static_cast<std::size_t>(n));
-    return n;
-  }
-
- private:
-  mutable std::mutex mu_;
-  std::string text_;
-};
 
 // SIGTERM and SIGINT blocked in the test's thread before any other starts,
 // so every thread inherits the mask and the process's SIGTERM waits for
@@ -178,7 +148,7 @@ class ServeConcurrencyTest : public ::testing::Test {
 
   fs::path dir_;
   serve::ServeOptions options_;
-  SharedText out_, err_;
+  hestia::testing::ServerText out_, err_;
   std::ostream out_stream_{&out_}, err_stream_{&err_};
   std::thread server_;
   std::atomic<int> code_{-1};

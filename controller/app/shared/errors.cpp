@@ -174,6 +174,10 @@ ErrorReport from_prolog(const kb::PrologError& e, const ErrorContext& ctx) {
     if (memory)
       return make(formal, "stopped: the goal ran out of memory (" + resource + " limit)", "ask a narrower question",
                   kInputError, 503, {{"limit", resource}});
+    if (resource == "answer_size")
+      return make(formal, "stopped: the answer is too large to copy out (answer size limit)",
+                  "ask for less: count the solutions (aggregate_all(count, Goal, N)) or take a part of a list",
+                  kInputError, 503, {{"limit", resource}});
     // Another resource (query_size, ...): Prolog's own words name it.
     return make(formal, e.what(), {}, kInputError, 503, {{"limit", resource}});
   }

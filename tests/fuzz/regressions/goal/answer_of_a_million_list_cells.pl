@@ -1,0 +1,1 @@
+length(Ldoor1_one, 1000000)
