@@ -679,6 +679,10 @@ TEST_F(ServeTest, QueryIsTheCliQuerySandboxedAndLimited) {
   const json limit = call("POST", viewer, "/api/v1/query", R"({"goal":"repeat, fail"})", 503);
   EXPECT_EQ(limit["error"], "resource_error");
   EXPECT_EQ(limit["limit"], "inferences");
+  // An answer too large to copy out is refused in the worker, quickly.
+  const json huge = call("POST", viewer, "/api/v1/query", R"j({"goal":"length(L, 1000000)"})j", 503);
+  EXPECT_EQ(huge["limit"], "answer_size") << huge;
+  EXPECT_NE(huge["hint"].get<std::string>().find("aggregate_all(count"), std::string::npos) << huge;
   EXPECT_EQ(call("POST", viewer, "/api/v1/query", R"j({"goal":"door(D)","limit":3})j", 400)["field"], "limit");
   EXPECT_EQ(call("POST", viewer, "/api/v1/query", R"({"goal":42})", 400)["field"], "goal");
   // Still serving, the house unchanged.
