@@ -34,3 +34,10 @@ gtest_discover_tests(people_frames_tests TEST_PREFIX "people." DISCOVERY_TIMEOUT
 add_executable(people_image_tests image_read_test.cpp)
 target_link_libraries(people_image_tests PRIVATE hestia::perception_people GTest::gtest GTest::gtest_main hestia_warnings)
 gtest_discover_tests(people_image_tests TEST_PREFIX "people." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# ResnetExtractor (issue #18) against face-api.js's own forward pass in node.
+add_executable(people_resnet_tests resnet_test.cpp)
+target_link_libraries(people_resnet_tests PRIVATE hestia::perception_people nlohmann_json::nlohmann_json GTest::gtest
+  GTest::gtest_main hestia_warnings)
+target_compile_definitions(people_resnet_tests PRIVATE HESTIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(people_resnet_tests TEST_PREFIX "people." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

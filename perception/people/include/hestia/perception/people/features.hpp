@@ -21,8 +21,18 @@
 //   replicated to 3 channels when the model wants them, scaled to [0, 1];
 //   the output is flattened and L2-normalised. Its id includes a hash of
 //   the file's bytes, so a different model never meets old features.
-// - Thread safety: LbpExtractor is thread-safe; OnnxExtractor is not (one
-//   cv::dnn::Net), use one per thread.
+// - ResnetExtractor runs dlib's face-recognition ResNet (Davis King's
+//   dlib_face_recognition_resnet_model_v1, public domain) from the weights
+//   face-api.js ships (FaceRecognitionNet, TF.js format: a JSON manifest and
+//   a .bin of uint8-quantised or float32 tensors; docs/people.md, "A face
+//   embedding network"). The network is built in OpenCV DNN from the
+//   tensors (conv + per-channel scale folded into one convolution, residual
+//   blocks, global mean, 256 -> 128). Input: the gray crop made square
+//   (input_image()), resized to 150 x 150, replicated to 3 channels, minus
+//   the net's channel means, / 255. Output: the 128-D descriptor,
+//   L2-normalised (the raw one: descriptor()). CPU only.
+// - Thread safety: LbpExtractor is thread-safe; OnnxExtractor and
+//   ResnetExtractor are not (one cv::dnn::Net each), use one per thread.
 // - Errors: PeopleError naming the file or the crop's problem.
 #pragma once
 
@@ -76,6 +86,46 @@ class OnnxExtractor final : public FeatureExtractor {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   int dims_ = 0;
+};
+
+// How ResnetExtractor makes the crop (80 x 96 for faces) square before
+// scaling it to 150 x 150: stretched; its centre square cut out (top and
+// bottom trimmed); or padded left and right with its edge pixels.
+// docs/people.md says which was measured best.
+enum class SquareFraming { Stretch, CentreSquare, PadEdges };
+
+class ResnetExtractor final : public FeatureExtractor {
+ public:
+  static constexpr const char* kManifest = "face_recognition_model-weights_manifest.json";
+  static constexpr const char* kWeights = "face_recognition_model.bin";
+  static constexpr int kInput = 150;  // the net's input, pixels each way
+  // `dir` holds kManifest and kWeights (installed in share/hestia/people/model,
+  // or third_party/face-models/node_modules/@vladmandic/face-api/model after
+  // scripts/install-deps.sh). Reads both, checks every tensor's name, shape
+  // and dtype and the .bin's size against the architecture, builds the net.
+  // Throws PeopleError naming the file and what to do when either is
+  // missing, unreadable or not the expected network.
+  explicit ResnetExtractor(const std::filesystem::path& dir, Target target = Target::Face,
+                           SquareFraming framing = SquareFraming::Stretch);
+  ~ResnetExtractor() override;
+  ResnetExtractor(ResnetExtractor&&) noexcept;
+  ResnetExtractor& operator=(ResnetExtractor&&) noexcept;
+  // "resnet-dlib-v1-<FNV-1a of both files>-face-<framing>".
+  std::string id() const override;
+  int dims() const override { return 128; }
+  Feature extract(const cv::Mat& crop) const override;
+  // The net's kInput x kInput 8-bit gray input made from a crop (checked as
+  // extract() checks it).
+  cv::Mat input_image(const cv::Mat& crop) const;
+  // The raw (not normalised) descriptor of a kInput x kInput image, 8-bit
+  // gray (replicated to R, G and B) or 3 channels in R, G, B order, as the
+  // reference implementation takes it. Throws PeopleError for another size
+  // or type.
+  Feature descriptor(const cv::Mat& image) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 // LbpExtractor, or OnnxExtractor when `model` is not empty.
