@@ -286,7 +286,7 @@ int spatial_after_conv(int n, int k, int stride, int pad) { return (n + 2 * pad 
 struct ResnetExtractor::Impl {
   mutable cv::dnn::Net net;
   Target target = Target::Face;
-  SquareFraming framing = SquareFraming::Stretch;
+  SquareFraming framing;
   std::string id;
 };
 
@@ -341,10 +341,11 @@ ResnetExtractor::ResnetExtractor(const fs::path& dir, Target target, SquareFrami
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a over both files
   for (const std::string* bytes : {&manifest, &bin})
     for (unsigned char c : *bytes) h = (h ^ c) * 1099511628211ull;
-  static constexpr const char* kFraming[] = {"stretch", "centre", "pad"};
+  if (!(framing.side > 0.2 && framing.side <= 3 && framing.centre_y >= 0 && framing.centre_y <= 1))
+    throw PeopleError("a face net framing needs side in (0.2, 3] and centre_y in [0, 1]");
   std::ostringstream id;
-  id << "resnet-dlib-v1-" << std::hex << h << "-" << to_string(target) << "-"
-     << kFraming[static_cast<int>(framing)];
+  id << "resnet-dlib-v1-" << std::hex << h << std::dec << "-" << to_string(target) << "-sq" << framing.side << "-y"
+     << framing.centre_y;
   impl_->id = id.str();
   try {
     if (descriptor(cv::Mat(kInput, kInput, CV_8UC1, cv::Scalar(128))).size() != 128)
@@ -367,24 +368,15 @@ cv::Mat ResnetExtractor::input_image(const cv::Mat& crop) const {
     throw PeopleError(std::string("a ") + to_string(impl_->target) + " crop must be 8-bit gray, " +
                       std::to_string(want.width) + " x " + std::to_string(want.height) +
                       " pixels: make it with align_crop() or aligned_crop()");
-  cv::Mat square;
-  const int w = crop.cols, h = crop.rows;
-  switch (impl_->framing) {
-    case SquareFraming::Stretch:
-      square = crop;
-      break;
-    case SquareFraming::CentreSquare: {
-      const int s = std::min(w, h);
-      square = crop(cv::Rect((w - s) / 2, (h - s) / 2, s, s));
-      break;
-    }
-    case SquareFraming::PadEdges: {
-      const int s = std::max(w, h);
-      cv::copyMakeBorder(crop, square, (s - h) / 2, s - h - (s - h) / 2, (s - w) / 2, s - w - (s - w) / 2,
-                         cv::BORDER_REPLICATE);
-      break;
-    }
-  }
+  const int side = static_cast<int>(std::lround(impl_->framing.side * crop.cols));
+  const int x0 = (crop.cols - side) / 2;
+  const int y0 = static_cast<int>(std::lround(impl_->framing.centre_y * crop.rows)) - side / 2;
+  // The square in a copy padded by its edges wherever it leaves the crop.
+  const int top = std::max(0, -y0), left = std::max(0, -x0);
+  const int bottom = std::max(0, y0 + side - crop.rows), right = std::max(0, x0 + side - crop.cols);
+  cv::Mat padded;
+  cv::copyMakeBorder(crop, padded, top, bottom, left, right, cv::BORDER_REPLICATE);
+  const cv::Mat square = padded(cv::Rect(x0 + left, y0 + top, side, side));
   cv::Mat out;
   cv::resize(square, out, cv::Size(kInput, kInput), 0, 0, cv::INTER_LINEAR);
   return out;

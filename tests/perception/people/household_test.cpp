@@ -29,6 +29,7 @@
 #include "hestia/perception/people/detect.hpp"
 #include "hestia/perception/people/features.hpp"
 #include "hestia/perception/people/recognizer.hpp"
+#include "face_model.hpp"
 #include "orl.hpp"
 
 namespace {
@@ -45,6 +46,23 @@ const pp::Feature& feature(int s, int i) {
     it = cache.emplace(std::pair{s, i}, ex.extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face)))
              .first;
   return it->second;
+}
+
+// The face-embedding network's features (issue #18), each ORL image's
+// computed once per process and framing (about 15 ms each).
+const pp::Feature& resnet_feature(int s, int i, pp::SquareFraming framing = {}) {
+  using Key = std::tuple<int, int, double, double>;
+  static std::map<Key, pp::Feature> cache;
+  static std::map<std::pair<double, double>, std::unique_ptr<pp::ResnetExtractor>> extractors;
+  const Key key{s, i, framing.side, framing.centre_y};
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  auto& ex = extractors[{framing.side, framing.centre_y}];
+  if (!ex) ex = std::make_unique<pp::ResnetExtractor>(hestia::testing::face_model_dir(), pp::Target::Face, framing);
+  return cache
+      .emplace(key,
+               ex->extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face)))
+      .first->second;
 }
 
 struct Draw {
@@ -237,6 +255,62 @@ void expect_households(int household, const Targets& t) {
   EXPECT_EQ(f.known_wrong, 0);
 }
 
+// The same test draws with the face-embedding network (issue #18), with
+// the decision chosen for it on the development draws
+// (ResnetDevelopmentSweep: cluster-ratio detector, cohort_far 0.01).
+pp::RecognizerOptions resnet_options() {
+  pp::RecognizerOptions o;
+  o.c1 = pp::OutlierMethod::ClusterRatio;
+  o.cohort_far = 0.01;
+  return o;
+}
+
+Figures resnet_households(int household) {
+  const auto ds = draws(people(1, 20), household, 10, kDraws, 200u + static_cast<unsigned>(household));
+  return run("test, resnet", ds, resnet_options(), {}, true, [](int s, int i) { return resnet_feature(s, i); });
+}
+
+void expect_resnet_households(int household, const Targets& t, int wrong = 0) {
+  const Figures f = resnet_households(household);
+  EXPECT_GE(f.known_mean, t.known_mean);
+  EXPECT_GE(f.stranger_mean, t.stranger_mean);
+  EXPECT_GE(f.known_min, t.known_min);
+  EXPECT_GE(f.stranger_min, t.stranger_min);
+  EXPECT_LE(f.known_wrong, wrong);
+}
+
+TEST(HouseholdProtocol, ResnetOnePerson) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  // Measured: named 100 % (worst 100 %), rejected 94.4 % (worst 84.4 %);
+  // LBP: 100 (100) / 95.6 (81.1) %.
+  expect_resnet_households(1, {99.0, 93.5, 99.0, 83.5});
+}
+
+TEST(HouseholdProtocol, ResnetTwoPeople) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  // Measured: named 94.0 % (worst 60 %), rejected 94.6 % (worst 78.8 %);
+  // LBP: 91.0 (70) / 96.0 (85) %.
+  expect_resnet_households(2, {93.0, 93.5, 59.0, 77.5});
+}
+
+TEST(HouseholdProtocol, ResnetThreePeople) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  // Measured: named 100 % (worst 100 %), rejected 95.7 % (worst 87.1 %);
+  // LBP: 93.3 (73.3) / 97.0 (92.9) %.
+  expect_resnet_households(3, {99.0, 95.0, 99.0, 86.0});
+}
+
+TEST(HouseholdProtocol, ResnetFivePeople) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  // Measured: named 92.4 % (worst 84 %; 17 rejected, 2 named wrongly in
+  // all), rejected 96.4 % (worst 86 %); LBP: 89.2 (80) / 97.8 (92) %.
+  expect_resnet_households(5, {91.5, 95.5, 83.0, 85.0}, 2);
+}
+
 TEST(HouseholdProtocol, OnePerson) {
   HESTIA_REQUIRE_ORL();
   // Measured: named 100 % (worst draw 100 %), strangers rejected 95.6 %
@@ -266,33 +340,37 @@ TEST(HouseholdProtocol, FivePeople) {
 // Issue #8's 15-person protocol (s01-s15 enrolled with images 1-7, their
 // images 8-10 held out) with the cohort rule: of s16-s20, 2 are the cohort
 // and 3 the strangers, over the 10 ways to choose the 2.
-TEST(HouseholdProtocol, FifteenPeopleWithASmallCohort) {
-  HESTIA_REQUIRE_ORL();
+struct Fifteen {
+  double known_mean, stranger_mean, known_min, stranger_min;
+  int wrong, n;
+};
+
+Fifteen fifteen_people(const char* what, pp::RecognizerOptions o, const Source& source) {
   double known_mean = 0, stranger_mean = 0, known_min = 100, stranger_min = 100;
   int wrong = 0, n = 0;
   for (int a = 16; a <= 20; ++a)
     for (int b = a + 1; b <= 20; ++b) {
-      pp::Recognizer r;
+      pp::Recognizer r(o);
       std::map<std::string, std::vector<pp::Feature>> cohort;
       for (int s : {a, b})
-        for (int i = 1; i <= 10; ++i) cohort[orl_name(s)].push_back(feature(s, i));
+        for (int i = 1; i <= 10; ++i) cohort[orl_name(s)].push_back(source(s, i));
       r.set_cohort(cohort);
       for (int s = 1; s <= 15; ++s) {
         std::vector<pp::Feature> train;
-        for (int i = 1; i <= 7; ++i) train.push_back(feature(s, i));
+        for (int i = 1; i <= 7; ++i) train.push_back(source(s, i));
         r.add(orl_name(s), train);
       }
       int known = 0, rejected = 0, strangers = 0;
       for (int s = 1; s <= 15; ++s)
         for (int i = 8; i <= 10; ++i) {
-          const pp::Identity id = r.identify(feature(s, i));
+          const pp::Identity id = r.identify(source(s, i));
           known += id.known && *id.person == orl_name(s);
           wrong += id.known && *id.person != orl_name(s);
         }
       for (int s = 16; s <= 20; ++s)
         if (s != a && s != b)
           for (int i = 1; i <= 10; ++i) {
-            rejected += !r.identify(feature(s, i)).known;
+            rejected += !r.identify(source(s, i)).known;
             ++strangers;
           }
       const double k = 100.0 * known / 45, u = 100.0 * rejected / strangers;
@@ -302,9 +380,16 @@ TEST(HouseholdProtocol, FifteenPeopleWithASmallCohort) {
       stranger_min = std::min(stranger_min, u);
       ++n;
     }
-  std::printf("15 people enrolled, cohort 2 of s16-s20, strangers the other 3, %d draws: named %.1f %% (worst %.1f "
+  std::printf("%s, 15 people enrolled, cohort 2 of s16-s20, strangers the other 3, %d draws: named %.1f %% (worst %.1f "
               "%%, %d wrong in all), strangers rejected %.1f %% (worst %.1f %%)\n",
-              n, known_mean, known_min, wrong, stranger_mean, stranger_min);
+              what, n, known_mean, known_min, wrong, stranger_mean, stranger_min);
+  return {known_mean, stranger_mean, known_min, stranger_min, wrong, n};
+}
+
+TEST(HouseholdProtocol, FifteenPeopleWithASmallCohort) {
+  HESTIA_REQUIRE_ORL();
+  const auto [known_mean, stranger_mean, known_min, stranger_min, wrong, n] =
+      fifteen_people("lbp", pp::RecognizerOptions{}, [](int s, int i) { return feature(s, i); });
   // Measured: named 91.1 % (every draw; 0 wrong), rejected 88.3 % (worst
   // 63.3 %). The impostor rule, which needs no cohort, does better here
   // (97.8 % / 90 %, people.Protocol.DefaultDetectorMeetsTheTargets).
@@ -312,6 +397,20 @@ TEST(HouseholdProtocol, FifteenPeopleWithASmallCohort) {
   EXPECT_EQ(wrong, 0);
   EXPECT_GE(known_mean, 90.5);
   EXPECT_GE(stranger_mean, 87.5);
+}
+
+TEST(HouseholdProtocol, ResnetFifteenPeopleWithASmallCohort) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  const auto [known_mean, stranger_mean, known_min, stranger_min, wrong, n] =
+      fifteen_people("resnet", resnet_options(), [](int s, int i) { return resnet_feature(s, i); });
+  // Measured: named 94.0 % (worst 91.1 %, 6 named wrongly in all),
+  // rejected 93.0 % (worst 66.7 %); LBP: 91.1 / 88.3 %.
+  EXPECT_EQ(n, 10);
+  EXPECT_LE(wrong, 6);
+  EXPECT_GE(known_mean, 93.0);
+  EXPECT_GE(stranger_mean, 92.0);
+  EXPECT_GE(known_min, 90.0);
 }
 
 }  // namespace
@@ -459,6 +558,42 @@ TEST(HouseholdProtocol, FeatureVariantsOnTheDevelopmentPeople) {
   // the shipped features on both designs and the worst draws; the blurred
   // crop comes nearest (better means, worst rejection 80 / 75 % at 2 / 3
   // people in the first design against 93.3 / 90 %).
+}
+
+}  // namespace
+
+namespace {
+
+// The face-embedding network (ResnetExtractor, issue #18) on the
+// development draws only: how the crop is made square, and the cohort
+// rule's detector and cohort_far for its distance scale. Prints the table
+// (docs/people.md, "A face embedding network") and checks that the chosen
+// setting (side 1.15, centre 0.65, cluster-ratio, cohort_far 0.01) meets
+// the issue's targets there, as it had to to be chosen.
+TEST(HouseholdProtocol, ResnetDevelopmentSweep) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  for (int h : {1, 2, 3}) {
+    const auto ds = draws(people(1, 10), h, 5, kDraws, 100u + static_cast<unsigned>(h));
+    for (double side : {0.85, 1.0, 1.15, 1.3})
+      for (double cy : {0.55, 0.65, 0.7, 0.75}) {
+        const pp::SquareFraming framing{side, cy};
+        const Source src = [framing](int s, int i) { return resnet_feature(s, i, framing); };
+        char name[64];
+        std::snprintf(name, sizeof name, "development, resnet side %.2f y %.2f", side, cy);
+        for (auto c1 : {pp::OutlierMethod::Distance, pp::OutlierMethod::ClusterRatio})
+          for (double far : {0.01, 0.02, 0.05})
+            run(name, ds, options(c1, pp::ThresholdRule::Cohort, far, false), {}, false, src);
+      }
+    // Measured: 100 / 96.2, 99.0 / 95.3, 97.3 / 97.5 % (worst draws 100 / 85,
+    // 90 / 86.7, 93.3 / 80).
+    const Figures f = run("development, resnet chosen", ds, resnet_options(), {}, false,
+                          [](int s, int i) { return resnet_feature(s, i); });
+    EXPECT_GE(f.known_mean, 96.5) << h;
+    EXPECT_GE(f.stranger_mean, 94.5) << h;
+    EXPECT_GE(f.known_min, 89.0) << h;
+    EXPECT_GE(f.stranger_min, 79.0) << h;
+  }
 }
 
 }  // namespace

@@ -88,11 +88,16 @@ class OnnxExtractor final : public FeatureExtractor {
   int dims_ = 0;
 };
 
-// How ResnetExtractor makes the crop (80 x 96 for faces) square before
-// scaling it to 150 x 150: stretched; its centre square cut out (top and
-// bottom trimmed); or padded left and right with its edge pixels.
-// docs/people.md says which was measured best.
-enum class SquareFraming { Stretch, CentreSquare, PadEdges };
+// The square ResnetExtractor cuts from the crop (80 x 96 for faces) and
+// scales to 150 x 150: `side` x the crop's width, centred across, its
+// centre `centre_y` x the crop's height from the top; pixels past the
+// crop's edge repeat the edge. The default (1.15 x the width, centred 65 %
+// down: the ORL crop's face sits below its centre, under the hair) was
+// chosen on the development people (docs/people.md, "A face embedding
+// network").
+struct SquareFraming {
+  double side = 1.15, centre_y = 0.65;
+};
 
 class ResnetExtractor final : public FeatureExtractor {
  public:
@@ -106,7 +111,7 @@ class ResnetExtractor final : public FeatureExtractor {
   // Throws PeopleError naming the file and what to do when either is
   // missing, unreadable or not the expected network.
   explicit ResnetExtractor(const std::filesystem::path& dir, Target target = Target::Face,
-                           SquareFraming framing = SquareFraming::Stretch);
+                           SquareFraming framing = {});
   ~ResnetExtractor() override;
   ResnetExtractor(ResnetExtractor&&) noexcept;
   ResnetExtractor& operator=(ResnetExtractor&&) noexcept;
