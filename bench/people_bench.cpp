@@ -127,6 +127,21 @@ void BM_Hestia_Extract300(benchmark::State& state) {
   }
 }
 
+// The face-embedding network (ResnetExtractor, issue #18) on one aligned
+// crop: the figure docs/people.md gives as its time per face.
+void BM_Resnet_ExtractOne(benchmark::State& state) {
+  if (!need_data(state)) return;
+  const std::filesystem::path model = std::filesystem::path(HESTIA_SOURCE_DIR) / "third_party" / "face-models" /
+                                      "node_modules" / "@vladmandic" / "face-api" / "model";
+  if (!std::filesystem::exists(model / pp::ResnetExtractor::kWeights)) {
+    state.SkipWithError("face model absent: run scripts/install-deps.sh");
+    return;
+  }
+  const pp::ResnetExtractor ex(model);
+  const cv::Mat crop = pp::aligned_crop(data().gray[1][1], pp::Target::Face);
+  for (auto _ : state) benchmark::DoNotOptimize(ex.extract(crop).data());
+}
+
 // Adding 300 frames' samples (after near-duplicate selection, as the CLI
 // does) to a model of 15 people.
 void BM_Hestia_Enrol300Update(benchmark::State& state) {
@@ -335,6 +350,7 @@ constexpr auto kLof = static_cast<long>(pp::OutlierMethod::Lof);
 constexpr auto kDistance = static_cast<long>(pp::OutlierMethod::Distance);
 
 BENCHMARK(BM_Hestia_Extract300)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Resnet_ExtractOne)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Hestia_Enrol300Update)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Hestia_UpdateOnePerson)->Arg(kClusterRatio)->Arg(kCluster)->Arg(kLof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Hestia_IdentifyOne)

@@ -31,6 +31,7 @@
 #include "hestia/perception/people/detect.hpp"
 #include "hestia/perception/people/features.hpp"
 #include "hestia/perception/people/recognizer.hpp"
+#include "face_model.hpp"
 #include "orl.hpp"
 
 namespace {
@@ -119,13 +120,14 @@ const cv::Mat& shipped_mean_face();
 // width is within a factor 2 of the face's.
 // `registered`: crops registered to the shipped cohort's mean face
 // (registered_crop, what `hestia people` does), else the fixed framing.
-Detected detect(const Frame& f, const std::vector<pp::Box>& boxes, const pp::FeatureExtractor& ex, bool registered = false) {
+Detected detect(const Frame& f, const std::vector<pp::Box>& boxes, const pp::FeatureExtractor& ex, bool registered = false,
+                const pp::FaceFraming& framing = {}) {
   Detected d;
   for (const pp::Box& b : boxes) {
     const cv::Point c(b.x + b.w / 2, b.y + b.h / 2);
     const bool on = f.crop.contains(c) && b.w >= f.face_width / 2 && b.w <= f.face_width * 2;
     pp::Feature feat = ex.extract(registered ? pp::registered_crop(f.image, b, shipped_mean_face())
-                                             : pp::align_crop(f.image, b, pp::Target::Face));
+                                             : pp::align_crop(f.image, b, pp::Target::Face, framing));
     if (on && !d.found) {
       d.found = true;
       d.face = std::move(feat);
@@ -193,9 +195,9 @@ TEST(Frames, FramingSweepOnTheDevelopmentPeople) {
 // An enrolment photo's features through the detector (photo_as_detected);
 // `found` counts the photos where it found a face.
 pp::Feature through_detector(const cv::Mat& photo, const pp::FaceDetector& det, const pp::FeatureExtractor& ex,
-                             int* found = nullptr) {
+                             int* found = nullptr, const pp::FaceFraming& framing = {}) {
   bool one = false;
-  const cv::Mat crop = pp::photo_as_detected(photo, det, {}, &one);
+  const cv::Mat crop = pp::photo_as_detected(photo, det, framing, &one);
   if (found) *found += one;
   return ex.extract(crop);
 }
@@ -306,6 +308,122 @@ TEST(Frames, DetectionThenIdentificationOnCompositedRooms) {
       const double r = rejected_by[{mode, h}];
       EXPECT_GE(r, 96.0) << mode << " " << h;
     }
+}
+
+// The face-embedding network (ResnetExtractor, issue #18) on the same
+// frames and test draws, with the household protocol's decision for it
+// (cluster-ratio, cohort_far 0.01), the detected box cut with the default
+// framing. (The ORL crop's own framing, 1.22 x 1.485 box widths, 10 % up,
+// is as near the photos on s01-s10's frames, 0.286 against 0.287, and was
+// measured once on these draws: 82.0 / 76.8 % named; docs/people.md.)
+TEST(Frames, ResnetDetectionThenIdentificationOnCompositedRooms) {
+  if (!data_present()) GTEST_SKIP() << "ORL faces, the PCL clouds or opencv-data absent";
+  HESTIA_REQUIRE_FACE_MODEL();
+  ASSERT_EQ(backgrounds().size(), 2u);
+  const pp::ResnetExtractor ex(hestia::testing::face_model_dir());
+  const pp::FaceDetector det;
+  const std::pair<const char*, pp::FaceFraming> framings[] = {{"default framing", pp::FaceFraming{}}};
+  constexpr int kFramings = 1;
+  std::map<std::tuple<int, int, int>, Detected> seen;
+  std::map<std::tuple<int, int, int>, pp::Feature> through;
+  std::map<std::pair<int, int>, pp::Feature> aligned;
+  int found[kFramings] = {0};
+  double dev_distance[kFramings] = {0};
+  int dev_faces[kFramings] = {0};
+  for (int s = 1; s <= 20; ++s)
+    for (int i = 1; i <= 10; ++i) {
+      const cv::Mat photo = pp::read_image(orl_image(s, i));
+      aligned[{s, i}] = ex.extract(pp::aligned_crop(photo, pp::Target::Face));
+      const Frame f = compose(s, i);
+      const std::vector<pp::Box> boxes = det.detect(f.image);
+      for (int k = 0; k < kFramings; ++k) {
+        through[{k, s, i}] = through_detector(photo, det, ex, nullptr, framings[k].second);
+        const Detected d = detect(f, boxes, ex, false, framings[k].second);
+        found[k] += d.found;
+        if (d.found && s <= 10) {
+          double dist = 0;
+          for (std::size_t j = 0; j < d.face.size(); ++j)
+            dist += (d.face[j] - aligned[{s, i}][j]) * (d.face[j] - aligned[{s, i}][j]);
+          dev_distance[k] += std::sqrt(dist);
+          ++dev_faces[k];
+        }
+        seen[{k, s, i}] = d;
+      }
+    }
+  for (int k = 0; k < kFramings; ++k)
+    std::printf("resnet frames, %s: %d of 200 faces detected; s01-s10: frame crop to its photo's aligned crop %.4f "
+                "(%d faces)\n",
+                framings[k].first, found[k], dev_distance[k] / std::max(1, dev_faces[k]), dev_faces[k]);
+  pp::RecognizerOptions o;
+  o.c1 = pp::OutlierMethod::ClusterRatio;
+  o.cohort_far = 0.01;
+  // named / rejected by (framing, enrolment through the detector, household size)
+  std::map<std::tuple<int, int, int>, std::pair<double, double>> figures;
+  for (int k = 0; k < kFramings; ++k)
+    for (int mode : {0, 2})
+      for (int h : {1, 5}) {
+        double named = 0, rejected = 0, named_aligned = 0, rejected_aligned = 0;
+        for (int d = 0; d < 10; ++d) {
+          std::vector<int> cohort_people, strangers;
+          const auto household = shuffled_draw(h, d, &cohort_people, &strangers);
+          const auto photo = [&](int s, int i) -> const pp::Feature& {
+            return mode == 2 ? through.at({k, s, i}) : aligned.at({s, i});
+          };
+          pp::Recognizer r(o);
+          std::map<std::string, std::vector<pp::Feature>> cohort;
+          for (int s : cohort_people)
+            for (int i = 1; i <= 10; ++i) cohort[orl_name(s)].push_back(photo(s, i));
+          r.set_cohort(cohort);
+          for (int s : household) {
+            std::vector<pp::Feature> t;
+            for (int i = 1; i <= 5; ++i) t.push_back(photo(s, i));
+            r.add(orl_name(s), t);
+          }
+          int kn = 0, ka = 0, total = 0, u = 0, ua = 0, strangers_total = 0;
+          for (int s : household)
+            for (int i = 6; i <= 10; ++i) {
+              ++total;
+              const auto ida = r.identify(photo(s, i));
+              ka += ida.known && *ida.person == orl_name(s);
+              const Detected& dt = seen.at({k, s, i});
+              if (!dt.found) continue;
+              const auto id = r.identify(dt.face);
+              kn += id.known && *id.person == orl_name(s);
+            }
+          for (int s : strangers)
+            for (int i = 1; i <= 10; ++i) {
+              ++strangers_total;
+              ua += !r.identify(photo(s, i)).known;
+              const Detected& dt = seen.at({k, s, i});
+              bool any = dt.found && r.identify(dt.face).known;
+              for (const auto& other : dt.others) any = any || r.identify(other).known;
+              u += !any;
+            }
+          named += 100.0 * kn / total / 10;
+          named_aligned += 100.0 * ka / total / 10;
+          rejected += 100.0 * u / strangers_total / 10;
+          rejected_aligned += 100.0 * ua / strangers_total / 10;
+        }
+        std::printf("resnet frames, %s, %s, %d people enrolled, 10 draws: named %.1f %% of held-out frames "
+                    "(--aligned %.1f %%), strangers' frames with no one named %.1f %% (--aligned %.1f %%)\n",
+                    framings[k].first, mode == 0 ? "enrolled from the aligned crops" : "enrolled through the detector",
+                    h, named, named_aligned, rejected, rejected_aligned);
+        figures[{k, mode, h}] = {named, rejected};
+      }
+  // Measured 2026-12-24: 198 of 200 detected; enrolled from the aligned
+  // crops, named 96.0 % (1 person) and 90.0 % (5 people) of the held-out
+  // frames against 100 % and 92.4 % --aligned (LBP: 32.0 / 22.8 % against
+  // 100 / 89.2 %), strangers' frames with no one named 95.1 / 98.2 %;
+  // enrolment and cohort through the detector, 100 / 96.4 % named, 97.1 /
+  // 95.4 % of strangers' frames.
+  const auto fig = [&](int mode, int h) { return figures.at({0, mode, h}); };
+  EXPECT_GE(found[0], 192);
+  EXPECT_GE(fig(0, 1).first, 92.0);
+  EXPECT_GE(fig(0, 5).first, 87.0);
+  EXPECT_GE(fig(2, 1).first, 96.0);
+  EXPECT_GE(fig(2, 5).first, 93.0);
+  for (int mode : {0, 2})
+    for (int h : {1, 5}) EXPECT_GE(fig(mode, h).second, 93.0) << mode << " " << h;
 }
 
 // --body: OpenCV's HOG people detector on the same frames. There is no

@@ -16,6 +16,7 @@
 #include "hestia/perception/people/detect.hpp"
 #include "hestia/perception/people/features.hpp"
 #include "hestia/perception/people/recognizer.hpp"
+#include "face_model.hpp"
 #include "orl.hpp"
 
 namespace {
@@ -196,6 +197,24 @@ TEST(Protocol, PreviousDefaultAsMeasured) {
   const Figures f = run(kProtocol, pp::OutlierMethod::Cluster, pp::ThresholdRule::Genuine, &v1);
   EXPECT_GE(f.known(), 84.0);
   EXPECT_GE(f.unknown(), 96.0);
+}
+
+// Issue #8's protocol with the face-embedding network (issue #18), the
+// impostor rule as for LBP (no cohort). Development split first, then the
+// protocol; only the figures are asserted, a few points below measured.
+TEST(Protocol, ResnetAsMeasured) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  const pp::ResnetExtractor ex(hestia::testing::face_model_dir());
+  for (auto c1 : {pp::OutlierMethod::ClusterRatio, pp::OutlierMethod::Distance}) run(kDevelopment, c1, pp::ThresholdRule::Impostor, &ex);
+  const Figures f = run(kProtocol, pp::OutlierMethod::ClusterRatio, pp::ThresholdRule::Impostor, &ex);
+  run(kProtocol, pp::OutlierMethod::Distance, pp::ThresholdRule::Impostor, &ex);
+  // Measured: C2 44/45; known 43 correct, 1 rejected, 1 wrong (95.6 %);
+  // unknown 47/50 rejected (94 %). LBP: 45/45; 44 correct; 45/50.
+  EXPECT_EQ(f.known_total, 45);
+  EXPECT_GE(f.c2(), 95.0);
+  EXPECT_GE(f.known(), 93.0);
+  EXPECT_GE(f.unknown(), 92.0);
 }
 
 }  // namespace
