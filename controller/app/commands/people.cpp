@@ -12,6 +12,7 @@
 
 #if HESTIA_FULL_BINARY
 #include <chrono>
+#include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -45,9 +46,10 @@ struct PeopleArgs {
   int max_frames = 3000;            // enroll --max-frames: frames read at most
   bool aligned = false;             // --aligned: each image is one face (or body) crop, no detection
   bool body = false;                // --body: full bodies (HOG) instead of faces
-  std::string model;                // --model: an ONNX embedding model instead of LBP
+  std::string model;                // --model: an ONNX embedding model instead of the built-in features
+  std::string features = "auto";    // --features: auto (the face net when its weights are found) | resnet | lbp
   std::string cascade;              // --cascade: face cascade XML (default: Debian's opencv-data)
-  std::string c1 = "distance";      // --c1: distance | cluster-ratio | cluster | lof (measured: docs/people.md)
+  std::string c1;                   // --c1: distance | cluster-ratio | cluster | lof (default: per features, docs/people.md)
   std::string room;                 // identify --room: record person_seen(Person, Room, Time)
   std::string cohort;               // identify --cohort: background faces (default: the bundled ones)
   bool keep_images = false;         // enroll --keep-images: store the aligned crops too
@@ -59,7 +61,13 @@ void add_vision_options(CLI::App* cmd, PeopleArgs& a) {
                 "each image is already one face crop (e.g. the AT&T/ORL faces): use it whole, detect nothing");
   cmd->add_flag("--body", a.body, "full bodies (OpenCV HOG people detector) instead of faces");
   cmd->add_option("--model", a.model,
-                  "an ONNX embedding model (OpenCV DNN, CPU) instead of the built-in LBP features");
+                  "an ONNX embedding model (OpenCV DNN, CPU) instead of the built-in features");
+  cmd->add_option("--features", a.features,
+                  "face features: resnet (dlib's face-recognition net, share/hestia/people/model), lbp (LBP "
+                  "histograms), auto (resnet when its weights are installed, else lbp with a warning); bodies "
+                  "always use lbp")
+      ->check(CLI::IsMember({"auto", "resnet", "lbp"}))
+      ->capture_default_str();
   cmd->add_option("--cascade", a.cascade,
                   "face cascade XML (default: /usr/share/opencv4/haarcascades/"
                   "haarcascade_frontalface_alt2.xml from opencv-data)");
@@ -84,15 +92,57 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+const char* const kFaceModelHint =
+    "run scripts/install-deps.sh and re-run cmake (a build tree), or reinstall Hestia's data files "
+    "(share/hestia/people/model); --features lbp uses the LBP features instead";
+
+// Where the face net's weights are: $HESTIA_FACE_MODEL_DIR when set (and
+// then only there); else share/hestia/people/model beside the cohort of an
+// installed Hestia, or in the build tree above the binary (CMake copies
+// them to <build>/share/hestia/people/model). Empty when none has both
+// files; `looked` then lists the places.
+std::filesystem::path face_model_dir(std::string& looked) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> places;
+  if (const char* env = std::getenv("HESTIA_FACE_MODEL_DIR"); env && *env) {
+    places.emplace_back(env);
+  } else {
+    try {
+      if (const fs::path cohort = kb::resources().people_cohort; !cohort.empty())
+        places.push_back(cohort.parent_path() / "model");
+    } catch (const kb::Error&) {
+    }
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    int up = 0;
+    for (fs::path d = exe.parent_path(); !ec && !d.empty() && up < 4; d = d.parent_path(), ++up) {
+      places.push_back(d / "share" / "hestia" / "people" / "model");
+      if (d == d.root_path()) break;
+    }
+  }
+  std::error_code ec;
+  for (const fs::path& d : places)
+    if (fs::is_regular_file(d / pp::ResnetExtractor::kWeights, ec) &&
+        fs::is_regular_file(d / pp::ResnetExtractor::kManifest, ec))
+      return d;
+  for (const fs::path& d : places) looked += (looked.empty() ? "" : ", ") + d.string();
+  return {};
+}
+
 // The pieces of the pipeline a command needs, built from its options.
 struct Pipeline {
   pp::Target target = pp::Target::Face;
   bool aligned = false;
+  bool face_net = false;  // the extractor is the face net (ResnetExtractor)
+  std::string warning;    // for the command to print (the face net's weights not found)
   std::optional<pp::FaceDetector> faces;
   std::optional<pp::BodyDetector> bodies;
   std::unique_ptr<pp::FeatureExtractor> extractor;
 
   Pipeline(const PeopleArgs& a) : target(a.body ? pp::Target::Body : pp::Target::Face), aligned(a.aligned) {
+    if (a.features == "resnet" && (a.body || !a.model.empty()))
+      throw UsageError(a.body ? "--features resnet describes faces; --body uses the LBP features"
+                              : "--features and --model both choose the features: give one");
     try {
       if (!aligned) {
         if (target == pp::Target::Face)
@@ -100,9 +150,28 @@ struct Pipeline {
         else
           bodies.emplace();
       }
-      extractor = pp::make_extractor(a.model, target);
     } catch (const pp::PeopleError& e) {
-      throw InputError(a.model.empty() ? "detector_error" : "model_error", e.what());
+      throw InputError("detector_error", e.what());
+    }
+    try {
+      if (a.model.empty() && target == pp::Target::Face && a.features != "lbp") {
+        std::string looked;
+        const std::filesystem::path dir = face_model_dir(looked);
+        if (!dir.empty()) {
+          extractor = std::make_unique<pp::ResnetExtractor>(dir, target);
+          face_net = true;
+        } else if (a.features == "resnet") {
+          throw InputError("model_error", "the face net's weights (" + std::string(pp::ResnetExtractor::kWeights) +
+                                              ") were not found in " + looked,
+                           kFaceModelHint);
+        } else {
+          warning = "the face net's weights were not found (looked in " + looked + "); using LBP features: " +
+                    kFaceModelHint;
+        }
+      }
+      if (!extractor) extractor = pp::make_extractor(a.model, target);
+    } catch (const pp::PeopleError& e) {
+      throw InputError("model_error", e.what(), a.model.empty() ? kFaceModelHint : "");
     }
   }
 
@@ -193,6 +262,7 @@ int enroll(Command& c, const PeopleArgs& a) {
     throw UsageError("give images of the person, or --video FILE");
   kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
   const Pipeline p(a);
+  if (!p.warning.empty()) c.err() << "hestia: warning: " << p.warning << "\n";
   const double now = kb::KnowledgeBase::now();
   std::vector<kb::PersonSample> samples;
   std::vector<pp::Feature> features;
@@ -314,9 +384,14 @@ int identify(Command& c, const PeopleArgs& a) {
     kb::api::must_be_node(kb.engine(), a.room);
   }
   const Pipeline p(a);
+  if (!p.warning.empty()) c.err() << "hestia: warning: " << p.warning << "\n";
   pp::RecognizerOptions opt;
+  // The decision each kind of features was measured best with on the
+  // development draws (docs/people.md): the face net, cluster-ratio with
+  // the cohort's 1st percentile; LBP, distance with its 2nd.
+  if (p.face_net) opt.cohort_far = 0.01;
   try {
-    opt.c1 = pp::outlier_method_from_string(a.c1);
+    opt.c1 = pp::outlier_method_from_string(!a.c1.empty() ? a.c1 : p.face_net ? "cluster-ratio" : "distance");
   } catch (const pp::PeopleError& e) {
     throw UsageError(e.what());
   }
@@ -325,7 +400,7 @@ int identify(Command& c, const PeopleArgs& a) {
   if (model.samples() == 0) {
     std::string m = "nobody is enrolled with these features (" + p.extractor->id() + ")";
     m += other ? "; " + std::to_string(other) +
-                     " samples were made with other options (--model, --body) or an older feature extractor:" +
+                     " samples were made with other options (--features, --model, --body) or an older feature extractor:" +
                      " enrol the people again to use them"
                : "; enrol people first: hestia people enroll NAME IMAGE...";
     throw NoAnswer("nobody_enrolled", m);
@@ -486,9 +561,10 @@ Registered add(CLI::App& cmd) {
   identify->add_option("--cohort", a->cohort,
                        "faces of people never enrolled, one sub-folder of face crops per person, that strangers "
                        "are told by (default: the bundled ORL cohort, share/hestia/people/cohort)");
-  identify->add_option("--c1", a->c1, "the known/unknown detector: distance (default), cluster-ratio, cluster, lof")
-      ->check(CLI::IsMember({"cluster-ratio", "cluster", "lof", "distance"}))
-      ->capture_default_str();
+  identify->add_option("--c1", a->c1,
+                       "the known/unknown detector: distance, cluster-ratio, cluster, lof (default: cluster-ratio "
+                       "with the face net, distance with LBP)")
+      ->check(CLI::IsMember({"cluster-ratio", "cluster", "lof", "distance"}));
   add_vision_options(identify, *a);
   add_kb_options(identify, a->kb);
   identify->callback([a] { a->action = "identify"; });

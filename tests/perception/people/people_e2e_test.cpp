@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "face_model.hpp"
 #include "orl.hpp"
 #include "run_hestia.hpp"
 
@@ -57,8 +58,9 @@ class PeopleCli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  Result run(const std::string& bin, std::vector<std::string> args, const fs::path& input = "/dev/null") {
-    const auto r = ::hestia::testing::run_program(bin, std::move(args), dir_, input);
+  Result run(const std::string& bin, std::vector<std::string> args, const fs::path& input = "/dev/null",
+             const std::vector<std::string>& env = {}) {
+    const auto r = ::hestia::testing::run_program(bin, std::move(args), dir_, input, env);
     if (!r.started) ADD_FAILURE() << "cannot start " << bin;
     return {r.code, r.out, r.err};
   }
@@ -66,6 +68,12 @@ class PeopleCli : public ::testing::Test {
     args.push_back("--state");
     args.push_back(state_.string());
     return run(HESTIA_BIN, std::move(args));
+  }
+  // The same with extra environment entries (NAME=value).
+  Result hestia_env(std::vector<std::string> args, const std::vector<std::string>& env) {
+    args.push_back("--state");
+    args.push_back(state_.string());
+    return run(HESTIA_BIN, std::move(args), "/dev/null", env);
   }
   // enroll ID with ORL subject s, images first..last, --aligned.
   Result enroll(const std::string& id, int s, int first = 1, int last = 7, std::vector<std::string> extra = {}) {
@@ -325,7 +333,8 @@ TEST_F(PeopleCli, SamplesOfAnOlderExtractorAreKeptApart) {
   const std::string img = orl_image(3, 9).string();
   r = hestia({"people", "identify", img, "--aligned"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("7 samples were made with other options (--model, --body) or an older feature extractor"),
+  EXPECT_NE(r.err.find("7 samples were made with other options (--features, --model, --body) or an older feature "
+                       "extractor"),
             std::string::npos)
       << r.err;
   ASSERT_EQ(enroll("s03", 3).code, 0);
@@ -335,7 +344,52 @@ TEST_F(PeopleCli, SamplesOfAnOlderExtractorAreKeptApart) {
   r = hestia({"people", "list", "--json"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find(v1), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("5x6+3x3+1x1"), std::string::npos) << r.out;
+  // The features in use: the face net's when its weights are built in, else LBP's.
+  EXPECT_TRUE(r.out.find("resnet-dlib-v1-") != std::string::npos || r.out.find("5x6+3x3+1x1") != std::string::npos)
+      << r.out;
+}
+
+// The face net (issue #18) is the default face features when its weights
+// are found; --features lbp keeps LBP, and the two never meet; without the
+// weights the default falls back to LBP with a warning saying what to do,
+// and --features resnet is an error that says it.
+TEST_F(PeopleCli, FaceNetByDefaultLbpOnRequestAndAMissingModelSaysWhatToDo) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  auto r = enroll("s03", 3, 1, 7, {"--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json_lines(r.out).at(0)["extractor"].get<std::string>().rfind("resnet-dlib-v1-", 0), 0u) << r.out;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  const std::string img = orl_image(3, 9).string();
+  r = hestia({"people", "identify", img, "--aligned", "--json"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json_lines(r.out).at(0)["person"], "s03") << r.out;
+  // LBP asked for: the face net's samples are not compared with it.
+  r = hestia({"people", "identify", img, "--aligned", "--features", "lbp"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("nobody is enrolled with these features (lbp-"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("7 samples were made with other options (--features"), std::string::npos) << r.err;
+  ASSERT_EQ(enroll("s03", 3, 1, 7, {"--features", "lbp"}).code, 0);
+  r = hestia({"people", "identify", img, "--aligned", "--features", "lbp", "--json"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json_lines(r.out).at(0)["person"], "s03") << r.out;
+  // The net describes faces only.
+  r = hestia({"people", "enroll", "s04", orl_image(4, 1).string(), "--aligned", "--body", "--features", "resnet"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--body uses the LBP features"), std::string::npos) << r.err;
+  // The weights missing.
+  const fs::path empty = dir_ / "no-model";
+  fs::create_directories(empty);
+  const std::vector<std::string> env{"HESTIA_FACE_MODEL_DIR=" + empty.string()};
+  r = hestia_env({"people", "enroll", "s05", orl_image(5, 1).string(), "--aligned", "--features", "resnet"}, env);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("were not found in " + empty.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("scripts/install-deps.sh"), std::string::npos) << r.err;
+  r = hestia_env({"people", "identify", img, "--aligned", "--json"}, env);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: the face net's weights were not found"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--features lbp"), std::string::npos) << r.err;
+  EXPECT_EQ(json_lines(r.out).at(0)["person"], "s03") << r.out;  // by the LBP samples
 }
 
 // `people list` and `identify` show the display name the facts give
@@ -467,7 +521,10 @@ TEST_F(PeopleCli, NoCohortMeansUnknownWithAWarningAndNoSighting) {
 
 // The issue's case: one resident enrolled, every other ORL person not in
 // the bundled cohort (s02-s10, all ten images) shown. Before the cohort 12
-// of 19 strangers' first images were named as her; measured now: 0 of 90.
+// of 19 strangers' first images were named as her; measured with the LBP
+// features 0 of 90 (and her own images 8-10 rejected), with the face net
+// (the default when its weights are built) 2 of 90, and her images 8-10
+// named (scores 0.54-0.93; docs/people.md).
 TEST_F(PeopleCli, OneResidentDoesNotLetStrangersIn) {
   HESTIA_REQUIRE_ORL();
   ASSERT_EQ(enroll("s01", 1).code, 0);
@@ -481,6 +538,12 @@ TEST_F(PeopleCli, OneResidentDoesNotLetStrangersIn) {
   for (const auto& l : lines) accepted += l["known"].get<bool>();
   EXPECT_LE(accepted, 3) << r.out;
   EXPECT_EQ(r.code, accepted ? 0 : 2);
+  if (!hestia::testing::face_model_present()) return;
+  const auto own = hestia({"people", "identify", orl_image(1, 8).string(), orl_image(1, 9).string(),
+                           orl_image(1, 10).string(), "--aligned", "--json"});
+  int named = 0;
+  for (const auto& l : json_lines(own.out)) named += l["person"] == "s01";
+  EXPECT_EQ(named, 3) << own.out << own.err;
 }
 
 }  // namespace
