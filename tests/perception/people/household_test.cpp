@@ -257,7 +257,7 @@ void expect_households(int household, const Targets& t) {
 
 // The same test draws with the face-embedding network (issue #18), with
 // the decision chosen for it on the development draws
-// (ResnetDevelopmentSweep: cluster-ratio detector, cohort_far 0.01).
+// (ResnetInputAndRuleOnTheDevelopmentDraws: cluster-ratio detector, cohort_far 0.01).
 pp::RecognizerOptions resnet_options() {
   pp::RecognizerOptions o;
   o.c1 = pp::OutlierMethod::ClusterRatio;
@@ -570,7 +570,7 @@ namespace {
 // (docs/people.md, "A face embedding network") and checks that the chosen
 // setting (side 1.15, centre 0.65, cluster-ratio, cohort_far 0.01) meets
 // the issue's targets there, as it had to to be chosen.
-TEST(HouseholdProtocol, ResnetDevelopmentSweep) {
+TEST(HouseholdProtocol, ResnetInputAndRuleOnTheDevelopmentDraws) {
   HESTIA_REQUIRE_ORL();
   HESTIA_REQUIRE_FACE_MODEL();
   for (int h : {1, 2, 3}) {
