@@ -27,10 +27,11 @@
 //   a .bin of uint8-quantised or float32 tensors; docs/people.md, "A face
 //   embedding network"). The network is built in OpenCV DNN from the
 //   tensors (conv + per-channel scale folded into one convolution, residual
-//   blocks, global mean, 256 -> 128). Input: the gray crop made square
-//   (input_image()), resized to 150 x 150, replicated to 3 channels, minus
-//   the net's channel means, / 255. Output: the 128-D descriptor,
-//   L2-normalised (the raw one: descriptor()). CPU only.
+//   blocks, global mean, 256 -> 128). Input: a square cut from the crop
+//   (SquareFraming), resized to 150 x 150, gray replicated to 3 channels
+//   (input_image()), minus the net's channel means, / 255. Output: the
+//   128-D descriptor, L2-normalised (the raw one: descriptor()). CPU only:
+//   about 11 ms per crop; building the net from the files about 0.15 s.
 // - Thread safety: LbpExtractor is thread-safe; OnnxExtractor and
 //   ResnetExtractor are not (one cv::dnn::Net each), use one per thread.
 // - Errors: PeopleError naming the file or the crop's problem.
