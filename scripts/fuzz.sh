@@ -16,11 +16,12 @@
 # then replay the grown corpus with leaks on: `--runs 0` runs every input
 # of the corpus once, leak detection included (docs/fuzzing.md).
 # --parallel P: P targets at a time (default 1), each on a core of its own.
+# --build-only: configure and build the targets, run nothing.
 # Defaults: 15 s per target (CI's smoke run), DIR=build-fuzz, configured and
 # built first if needed (clang, -DHESTIA_FUZZ=ON).
 set -uo pipefail
 cd "$(dirname "$0")/.."
-seconds=15 runs=-1 build=build-fuzz jobs=$(nproc) leaks=1 parallel=1
+seconds=15 runs=-1 build=build-fuzz jobs=$(nproc) leaks=1 parallel=1 build_only=0
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -30,7 +31,8 @@ while [ $# -gt 0 ]; do
     --jobs) jobs=$2; shift 2 ;;
     --no-leaks) leaks=0; shift ;;
     --parallel) parallel=$2; shift 2 ;;
-    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --build-only) build_only=1; shift ;;
+    -h|--help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -41,6 +43,7 @@ if [ ! -f "$build/build.ninja" ]; then
     -DHESTIA_WERROR=ON -DHESTIA_FUZZ=ON -DHESTIA_BENCH=OFF >/dev/null || exit 2
 fi
 cmake --build "$build" -j "$jobs" --target hestia_fuzz || exit 2
+[ "$build_only" = 1 ] && exit 0
 
 list="$build/fuzz-targets.txt"
 [ -f "$list" ] || { echo "fuzz.sh: $list is missing; is $build configured with -DHESTIA_FUZZ=ON?" >&2; exit 2; }
