@@ -54,10 +54,15 @@ bg_start() {
   local log=$1
   shift
   mkdir -p "$(dirname "$log")"
-  # A session of its own (setsid), so that stopping it stops ninja and
-  # the compilers under it too.
-  setsid "$@" >"$log" 2>&1 </dev/null &
+  # A process group of its own (set -m), so that stopping it stops ninja
+  # and the compilers under it too; but the same session: with the
+  # kernel's autogroup scheduling (on here), nice only ranks processes
+  # within a session, and a build in a session of its own (setsid) took
+  # half the CPU from the tests whatever its nice.
+  set -m
+  "$@" >"$log" 2>&1 </dev/null &
   bg_pid=$!
+  set +m
 }
 bg_wait() {
   if [ -n "$bg_pid" ]; then
