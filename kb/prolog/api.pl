@@ -4,6 +4,7 @@
             message_text/2,             % +Term, -String
             load_rules/1,               % +File
             limited_call/2,             % :Goal, +Limits
+            limited_query/2,            % :Goal, +Limits
             load_house/2,               % +Files, -Diagnostics
             check_house/3,              % +Files, -Facts, -Diagnostics
             % robot-set state (robot_state.pl)
@@ -77,7 +78,7 @@
           ]).
 :- use_module(library(error)).
 :- reexport(host, [parse_goal/3, message_text/2, load_rules/1]).
-:- reexport(limited_call, [limited_call/2]).
+:- reexport(limited_call, [limited_call/2, limited_query/2]).
 :- reexport(facts, [load_house/2, check_house/3]).
 :- reexport(robot_state, [clear_robot_state/0, robot_state_snapshot/1, restore_robot_state/1]).
 :- reexport(house, [room/1, door/1, connection/4, waypoint/4, region/2, door_width/2,

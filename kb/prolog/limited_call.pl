@@ -1,5 +1,6 @@
 :- module(limited_call,
           [ limited_call/2,             % :Goal, +Limits
+            limited_query/2,            % :Goal, +Limits
             check_read_only/1,          % :Goal
             read_only_goal/1            % +Goal
           ]).
@@ -32,7 +33,11 @@ ERROR: Time limit exceeded
 %   most Inferences (0: none),
 %   at most StackBytes of Prolog stacks (limits/3: 256 MB), and if
 %   Sandbox is `true`, only when library(sandbox) finds Goal free of side
-%   effects (no files, shell, assert, halt, ...).
+%   effects (no files, shell, assert, halt, ...). limits(Seconds,
+%   Inferences, Sandbox, StackBytes, AnswerCells) also refuses a
+%   solution (Goal with its bindings) larger than AnswerCells cells (0:
+%   no limit; limits/3 and limits/4 have none), in the worker, before it
+%   is copied to the caller: see limited_query/2.
 %
 %   Goal runs in a Prolog thread of its own, one solution at a time; the
 %   caller waits for it with a timeout and checks its inference count,
@@ -47,11 +52,8 @@ ERROR: Time limit exceeded
 %   @error resource_error(inferences) when the inferences run out.
 %   @error resource_error(stack) (or another resource_error) when the
 %   stacks run out.
-%   @error resource_error(answer_size) when a solution (Goal with its
-%   bindings) is larger than 250 000 cells (max_answer_cells/1): it is
-%   refused in the worker, before it is copied to the caller, since the
-%   copy (and the host's copy of it out of Prolog) would take seconds
-%   that no limit counts (`length(L, 1000000)` took 1.6 s of CPU so).
+%   @error resource_error(answer_size) when a solution is larger than
+%   AnswerCells cells (limits/5).
 %   @error permission_error(call, sandboxed, G) for an unsafe Goal.
 
 :- meta_predicate limited_call(0, +).
@@ -59,19 +61,43 @@ ERROR: Time limit exceeded
 limited_call(Goal, limits(Seconds, Inferences, Sandbox)) :-
     !,
     default_stack_limit(Stack),
-    limited_call(Goal, limits(Seconds, Inferences, Sandbox, Stack)).
+    limited_call(Goal, limits(Seconds, Inferences, Sandbox, Stack, 0)).
 limited_call(Goal, limits(Seconds, Inferences, Sandbox, Stack)) :-
+    !,
+    limited_call(Goal, limits(Seconds, Inferences, Sandbox, Stack, 0)).
+limited_call(Goal, limits(Seconds, Inferences, Sandbox, Stack, Cells)) :-
     must_be(nonneg, Inferences),
     must_be(number, Seconds),
     must_be(nonneg, Stack),
+    must_be(nonneg, Cells),
     (   Sandbox == true
     ->  check_read_only(Goal)
     ;   true
     ),
-    (   Seconds =:= 0, Inferences =:= 0, Stack =:= 0
+    (   Seconds =:= 0, Inferences =:= 0, Stack =:= 0, Cells =:= 0
     ->  call(Goal)
-    ;   threaded_call(Goal, Seconds, Inferences, Stack)
+    ;   threaded_call(Goal, Seconds, Inferences, Stack, Cells)
     ).
+
+%!  limited_query(:Goal, +Limits) is nondet.
+%
+%   limited_call/2 for a goal whose answers the host copies out of
+%   Prolog (the console, `hestia query`, POST /api/v1/query): Limits is
+%   limits(Seconds, Inferences, Sandbox) as for limited_call/2, with the
+%   default stack limit and an answer limit of max_answer_cells/1
+%   (250 000 cells, 2 MB). A larger answer would be copied twice (to the
+%   caller's thread, then out of Prolog) in time that no limit counts:
+%   `length(L, 1000000)` took 1.6 s of CPU so before it was refused.
+%
+%   @error resource_error(answer_size) for a larger answer; and the
+%   errors of limited_call/2.
+
+:- meta_predicate limited_query(0, +).
+
+limited_query(Goal, limits(Seconds, Inferences, Sandbox)) :-
+    default_stack_limit(Stack),
+    max_answer_cells(Cells),
+    limited_call(Goal, limits(Seconds, Inferences, Sandbox, Stack, Cells)).
 
 %!  check_read_only(:Goal) is det.
 %
@@ -96,34 +122,34 @@ default_stack_limit(268435456).
 % inference count.
 poll_interval(0.05).
 
-threaded_call(Goal, Seconds, Inferences, Stack) :-
+threaded_call(Goal, Seconds, Inferences, Stack, Cells) :-
     (   Seconds > 0
     ->  get_time(Now),
         Deadline is Now + Seconds
     ;   Deadline = inf
     ),
     setup_call_cleanup(
-        start_worker(Goal, Inferences, Stack, W),
+        start_worker(Goal, Inferences, Stack, Cells, W),
         answers(W, Goal, Deadline, Inferences),
         stop_worker(W)).
 
 % Two queues per call: In (caller to worker: next, stop) and Out (worker
 % to caller: sol(Goal, Det), done, error(E)).
-start_worker(Goal, Inferences, Stack, worker(Id, In, Out)) :-
+start_worker(Goal, Inferences, Stack, Cells, worker(Id, In, Out)) :-
     message_queue_create(In),
     message_queue_create(Out),
     (   Stack > 0 -> Opts = [stack_limit(Stack)] ; Opts = [] ),
-    thread_create(worker(Goal, Inferences, In, Out), Id, Opts).
+    thread_create(worker(Goal, Inferences, Cells, In, Out), Id, Opts).
 
 % The worker: each solution is sent as sol(Goal, Det), Det bound to
 % `true` when it was the last; the caller answers `next` (backtrack) or
 % `stop`. The end is `done` or error(E).
 % Its last act is `ended` (not after an abort): from then on a join
 % waits only for the thread to exit.
-worker(Goal, Inferences, In, Out) :-
+worker(Goal, Inferences, Cells, In, Out) :-
     catch(setup_call_cleanup(
               silence_streams(Streams),
-              worker_solutions(Goal, Inferences, In, Out),
+              worker_solutions(Goal, Inferences, Cells, In, Out),
               close_streams(Streams)),
           E,
           catch(thread_send_message(Out, error(E)), _, true)),
@@ -147,11 +173,11 @@ close_streams(Streams) :-
 % A goal may catch the inference limit's exception and go on: so the
 % worker also compares its own inference count with the limit after
 % each solution and at the end.
-worker_solutions(Goal, Inferences, In, Out) :-
+worker_solutions(Goal, Inferences, Cells, In, Out) :-
     statistics(inferences, I0),
     (   call_cleanup(inference_limited(Goal, Inferences), Det = true),
         check_inferences(I0, Inferences),
-        check_answer_size(Goal),
+        check_answer_size(Goal, Cells),
         thread_send_message(Out, sol(Goal, Det)),
         thread_get_message(In, Cmd),
         Cmd == stop
@@ -162,8 +188,8 @@ worker_solutions(Goal, Inferences, In, Out) :-
 
 % A solution's size in cells (term_size/2: 3 000 000 for a list of a
 % million variables, measured in 0.03 s), refused above the limit.
-check_answer_size(Goal) :-
-    max_answer_cells(Max),
+check_answer_size(_, 0) :- !.
+check_answer_size(Goal, Max) :-
     term_size(Goal, Cells),
     (   Cells > Max
     ->  throw(error(resource_error(answer_size),

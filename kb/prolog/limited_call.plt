@@ -65,18 +65,26 @@ test(nested_looping_recoveries_stopped, [Outcome-Fast == time_limit_exceeded-tru
 test(stack_limit, Outcome == resource_error) :-
     limited_outcome(length(_, 100000000), limits(5, 0, true, 16000000), Outcome, _).
 
-% A huge answer is refused in the worker, quickly, before any copy; one
-% just under the limit comes back whole.
+% A huge answer of a query is refused in the worker, quickly, before any
+% copy; one just under the limit comes back whole; limited_call/2 (house
+% tests, whose answers stay in Prolog) has no answer limit.
 test(huge_answer_refused, [Outcome-Fast == answer_size-true]) :-
     get_time(T0),
-    catch(( limited_call(length(_, 1000000), limits(5, 100000, true)), Outcome = none ),
+    catch(( limited_query(length(_, 1000000), limits(5, 100000, true)), Outcome = none ),
           error(resource_error(R), _), Outcome = R),
     get_time(T1),
     ( T1 - T0 < 1.0 -> Fast = true ; Fast = T1 - T0 ).
 
 test(answer_under_the_limit_comes_back, N == 80000) :-
-    limited_call(length(L, 80000), limits(5, 100000, true)),
+    limited_query(length(L, 80000), limits(5, 100000, true)),
     length(L, N).
+
+test(limited_call_has_no_answer_limit, N == 1000000) :-
+    limited_call(length(L, 1000000), limits(5, 100000, true)),
+    length(L, N).
+
+test(answer_limit_of_limits_5, error(resource_error(answer_size))) :-
+    limited_call(length(_, 1000), limits(5, 0, false, 0, 100)).
 
 % The caller's pauses between solutions (0.8 s in all) do not count
 % against the goal's 0.5 s; the goal's own time after backtracking does.

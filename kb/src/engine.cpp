@@ -724,7 +724,7 @@ Query Engine::query(std::string_view goal, const Bindings& bindings, const Query
       throw Error("cannot build a limited query");
   }
   impl->qid = PL_open_query(user_module(), PL_Q_NODEBUG | PL_Q_CATCH_EXCEPTION | PL_Q_EXT_STATUS,
-                            limited ? PL_predicate("limited_call", 2, kApi)
+                            limited ? PL_predicate("limited_query", 2, kApi)
                                     : PL_predicate("call", 1, "system"),
                             g);
   if (!impl->qid) throw Error("cannot open a Prolog query");
