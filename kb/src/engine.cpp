@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "foreign.hpp"
+#include "utf8.hpp"
 #include "hestia/kb/resources.hpp"
 
 namespace hestia::kb {
@@ -306,6 +307,15 @@ bool call_once(const char* name, int arity, const char* module, term_t args) {
 // Returns the named variables, in order.
 std::vector<std::pair<std::string, term_t>> parse(std::string_view text, const Bindings& bindings,
                                                   term_t term) {
+  // SWI-Prolog 9.0.4's reader reads freed memory on some malformed UTF-8
+  // (AddressSanitizer, heap-use-after-free under strtol inside
+  // read_term; fuzz finding 14): such text never reaches it.
+  if (const auto bad = utf8::first_invalid(text))
+    throw PrologError("the text is not valid UTF-8 at byte " + std::to_string(*bad + 1) +
+                          "; type it again, or save the file it came from as UTF-8",
+                      Value::compound("error", {Value::compound("syntax_error", {Value::atom("not_utf8")}),
+                                                Value::compound("string", {Value::string(std::string()),
+                                                                           Value::integer(static_cast<std::int64_t>(*bad))})}));
   term_t a = PL_new_term_refs(3);
   if (!PL_unify_chars(a, PL_STRING | REP_UTF8, text.size(), text.data()))
     throw Error("cannot pass goal text to Prolog");

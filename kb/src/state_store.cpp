@@ -27,6 +27,7 @@
 #include "hestia/kb/hazard_shape_json.hpp"
 #include "sqlite.hpp"
 #include "state_schema.hpp"
+#include "utf8.hpp"
 
 namespace hestia::kb {
 namespace fs = std::filesystem;
@@ -81,10 +82,10 @@ using Json = nlohmann::ordered_json;
 
 // A value quoted for a message: control characters and bad bytes escaped,
 // long values shortened.
-bool valid_utf8(std::string_view s);
+bool valid_utf8(std::string_view s) { return utf8::valid(s); }
 
 std::string quote_value(std::string_view s) {
-  const bool utf8 = valid_utf8(s);
+  const bool is_utf8 = valid_utf8(s);
   std::string out = "'";
   std::size_t n = 0;
   for (unsigned char c : s) {
@@ -92,7 +93,7 @@ std::string quote_value(std::string_view s) {
       out += "...";
       break;
     }
-    if (c < 0x20 || c == 0x7f || (c >= 0x80 && !utf8)) {
+    if (c < 0x20 || c == 0x7f || (c >= 0x80 && !is_utf8)) {
       char buf[8];
       std::snprintf(buf, sizeof buf, "\\x%02x", c);
       out += buf;
@@ -101,40 +102,6 @@ std::string quote_value(std::string_view s) {
     }
   }
   return out + "'";
-}
-
-bool valid_utf8(std::string_view s) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    auto c = static_cast<unsigned char>(s[i]);
-    std::size_t len;
-    std::uint32_t cp;
-    if (c < 0x80) {
-      ++i;
-      continue;
-    } else if ((c & 0xe0) == 0xc0) {
-      len = 2;
-      cp = c & 0x1f;
-    } else if ((c & 0xf0) == 0xe0) {
-      len = 3;
-      cp = c & 0x0f;
-    } else if ((c & 0xf8) == 0xf0) {
-      len = 4;
-      cp = c & 0x07;
-    } else {
-      return false;
-    }
-    if (i + len > s.size()) return false;
-    for (std::size_t k = 1; k < len; ++k) {
-      auto d = static_cast<unsigned char>(s[i + k]);
-      if ((d & 0xc0) != 0x80) return false;
-      cp = (cp << 6) | (d & 0x3f);
-    }
-    static constexpr std::uint32_t kMin[] = {0, 0, 0x80, 0x800, 0x10000};
-    if (cp < kMin[len] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return false;
-    i += len;
-  }
-  return true;
 }
 
 std::string number(double v) { return Json(v).dump(); }

@@ -493,6 +493,24 @@ TEST_F(EngineTest, SyntaxErrorInTheGoal) {
   EXPECT_TRUE(engine().holds("true"));
 }
 
+// Malformed UTF-8 never reaches SWI-Prolog's reader (whose 9.0.4 read
+// freed memory on some of it: fuzz finding 14); the error names the byte.
+TEST_F(EngineTest, TextThatIsNotUtf8IsASyntaxErrorNamingTheByte) {
+  for (const std::string& goal : {std::string("X = '\xff'"), std::string("member(X, [a]), X = \xc3"),
+                                 std::string("X = \"\xed\xa0\x80\"")}) {  // a lone byte, a cut sequence, a surrogate
+    SCOPED_TRACE(goal);
+    try {
+      Query q = engine().query(goal, {}, QueryLimits{1, 100000, true});
+      FAIL() << "query() did not throw";
+    } catch (const PrologError& e) {
+      EXPECT_EQ(e.formal_name(), "syntax_error") << e.what();
+      EXPECT_NE(std::string(e.what()).find("not valid UTF-8 at byte " + std::to_string(goal.find_first_of("\xff\xc3\xed") + 1)),
+                std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(engine().holds("X = 'caf\xc3\xa9'"));  // well-formed UTF-8 still reads
+}
+
 TEST_F(EngineTest, OtherBadGoals) {
   auto formal = [](const char* goal) {
     try {
