@@ -2,6 +2,7 @@
           [ limited_call/2,             % :Goal, +Limits
             limited_query/2,            % :Goal, +Limits
             check_read_only/1,          % :Goal
+            check_read_only/2,          % :Goal, +Seconds
             read_only_goal/1            % +Goal
           ]).
 :- use_module(library(error)).
@@ -71,7 +72,10 @@ limited_call(Goal, limits(Seconds, Inferences, Sandbox, Stack, Cells)) :-
     must_be(nonneg, Stack),
     must_be(nonneg, Cells),
     (   Sandbox == true
-    ->  check_read_only(Goal)
+    ->  (   Seconds > 0
+        ->  check_read_only(Goal, Seconds)
+        ;   check_read_only(Goal)
+        )
     ;   true
     ),
     (   Seconds =:= 0, Inferences =:= 0, Stack =:= 0, Cells =:= 0
@@ -100,6 +104,7 @@ limited_query(Goal, limits(Seconds, Inferences, Sandbox)) :-
     limited_call(Goal, limits(Seconds, Inferences, Sandbox, Stack, Cells)).
 
 %!  check_read_only(:Goal) is det.
+%!  check_read_only(:Goal, +Seconds) is det.
 %
 %   Succeeds if Goal only reads the knowledge base, the test that
 %   limited_call/2 applies to a sandboxed goal: library(sandbox) finds
@@ -107,14 +112,64 @@ limited_query(Goal, limits(Seconds, Inferences, Sandbox)) :-
 %   database change anywhere. For callers that run Goal later, or
 %   inside code of their own, under limited_call/2 without the sandbox.
 %
-%   @error permission_error(call, sandboxed, G) for an unsafe Goal.
+%   library(sandbox)'s analysis runs in a thread of its own under a
+%   wall-time limit of Seconds (check_read_only/1: sandbox_check_seconds/1,
+%   2 s; limited_call/2: the goal's own time limit), because it does not
+%   always end: in SWI-Prolog 9.0.4, safe_goal/1 of a format/1,2,3 call
+%   whose format text is only partly given (`format("~w"*[X])`,
+%   `format([0'a|T], [])`) enumerates code lists for ever, counting no
+%   inferences (fuzz finding 15, docs/fuzzing.md). Such a format text
+%   written in Goal itself is refused at once with an instantiation
+%   error; one inside a predicate that Goal calls (a house test's
+%   helper) is refused when the time runs out. A goal whose safety is
+%   not decided in time is not allowed.
+%
+%   @error permission_error(call, sandboxed, G) for an unsafe Goal, or
+%   one whose check did not end within Seconds.
 %   @error permission_error(modify, database, T) for a database change.
+%   @error instantiation_error for a format text only partly given.
 
-:- meta_predicate check_read_only(0).
+:- meta_predicate check_read_only(0), check_read_only(0, +).
 
 check_read_only(Goal) :-
+    sandbox_check_seconds(Seconds),
+    check_read_only(Goal, Seconds).
+
+check_read_only(Goal, Seconds) :-
+    must_be(number, Seconds),
     read_only_goal(Goal),
-    safe_goal(Goal).
+    format_text_given(Goal),
+    bounded_safe_goal(Goal, Seconds).
+
+sandbox_check_seconds(2).
+
+% The format calls whose format text the sandbox would enumerate: the
+% text of format/1 and format/2, the second argument of format/3.
+format_text_given(Goal) :-
+    (   sub_term(T, Goal),
+        compound(T),
+        format_text_of(T, Text),
+        nonvar(Text),
+        \+ ground(Text)
+    ->  functor(T, Name, Arity),
+        format(string(Msg), "the format text ~p is only partly given; write it out in full", [Text]),
+        throw(error(instantiation_error, context(system:Name/Arity, Msg)))
+    ;   true
+    ).
+
+format_text_of(format(Text), Text).
+format_text_of(format(Text, _), Text).
+format_text_of(format(_, Text, _), Text).
+
+% safe_goal/1 in a worker thread (threaded_call/5: the caller's deadline,
+% then abort), so that an analysis that does not end is stopped.
+bounded_safe_goal(Goal, Seconds) :-
+    default_stack_limit(Stack),
+    catch(once(threaded_call(safe_goal(Goal), Seconds, 0, Stack, 0)),
+          time_limit_exceeded,
+          (   format(string(Msg), "library(sandbox) could not tell within ~w s whether it is safe", [Seconds]),
+              throw(error(permission_error(call, sandboxed, Goal), context(limited_call/2, Msg)))
+          )).
 
 default_stack_limit(268435456).
 

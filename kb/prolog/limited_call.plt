@@ -120,4 +120,33 @@ test(no_threads_left_after_limits, Left == true) :-
     limited_outcome((repeat, fail), limits(0.1, 0, true), _, _),
     ( no_worker_left -> Left = true ; Left = false ).
 
+% Fuzz finding 15: library(sandbox) of SWI-Prolog 9.0.4 never ends on a
+% format text that is only partly given. In the goal itself it is
+% refused at once; inside a predicate the goal calls, when the check's
+% time (the goal's own) runs out, and the worker is stopped.
+test(partial_format_text_refused_at_once, [Outcome-Fast == instantiation_error-true]) :-
+    limited_outcome(format("~w~r"*[_]), limits(1, 0, true), Outcome, Secs),
+    ( Secs < 0.5 -> Fast = true ; Fast = Secs ).
+
+test(partial_format_text_in_format_3, error(instantiation_error)) :-
+    limited_call(format(atom(_), [0'a|_], []), limits(1, 0, true)).
+
+test(sandbox_check_that_does_not_end_is_refused, [Outcome-Fast-Left == permission_error-true-true]) :-
+    limited_outcome(sandbox_never_decides, limits(0.3, 0, true), Outcome, Secs),
+    ( Secs < 1.5 -> Fast = true ; Fast = Secs ),
+    ( between(1, 200, _), ( no_worker_left -> true ; sleep(0.1), fail ) -> Left = true ; Left = false ).
+
+test(check_read_only_is_bounded_too, error(permission_error(call, sandboxed, _))) :-
+    check_read_only(sandbox_never_decides, 0.2).
+
+test(full_format_text_still_allowed, Out == "") :-
+    with_output_to(string(Out), limited_call(format("~w ~a~n", [x, y]), limits(1, 0, true))).
+
 :- end_tests(limited_call).
+
+% A predicate whose body library(sandbox) cannot finish checking (the
+% format text is a partial list); never called.
+sandbox_never_decides :-
+    Tail = _,
+    format([0'a|Tail], []).
+

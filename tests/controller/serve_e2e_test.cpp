@@ -683,6 +683,11 @@ TEST_F(ServeTest, QueryIsTheCliQuerySandboxedAndLimited) {
   const json huge = call("POST", viewer, "/api/v1/query", R"j({"goal":"length(L, 1000000)"})j", 503);
   EXPECT_EQ(huge["limit"], "answer_size") << huge;
   EXPECT_NE(huge["hint"].get<std::string>().find("aggregate_all(count"), std::string::npos) << huge;
+  // A format text only partly given, on which library(sandbox) never
+  // ends (fuzz finding 15), is refused at once.
+  const json partial = call("POST", viewer, "/api/v1/query", R"j({"goal":"format(\"~w~r\"*[Hello])"})j", 422);
+  EXPECT_EQ(partial["error"], "instantiation_error") << partial;
+  EXPECT_NE(partial["message"].get<std::string>().find("only partly given"), std::string::npos) << partial;
   EXPECT_EQ(call("POST", viewer, "/api/v1/query", R"j({"goal":"door(D)","limit":3})j", 400)["field"], "limit");
   EXPECT_EQ(call("POST", viewer, "/api/v1/query", R"({"goal":42})", 400)["field"], "goal");
   // Still serving, the house unchanged.

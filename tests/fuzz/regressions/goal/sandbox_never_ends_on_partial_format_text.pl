@@ -1,0 +1,1 @@
+format("~w~r"* [Hello])
