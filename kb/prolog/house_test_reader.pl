@@ -247,6 +247,13 @@ test_head(Head, Vars, Clause, HPos, Loc, Open, Seen, Body, BPos, Result) :-
     Loc = loc(File, _, _),
     loc_line_col(Loc, Line, _),
     conjuncts(Body, BPos, Goals, GoalPoss),
+    (   nth1(K, Goals, G), var(G)
+    ->  nth1(K, GoalPoss, GPos),
+        (   member(VName=V, Vars), V == G -> true ; VName = '_' ),
+        format(string(M3), "~w is a variable where a goal should be: write the goal itself", [VName]),
+        bad(not_a_goal, GPos, M3)
+    ;   true
+    ),
     maplist(subterm_text(Loc), GoalPoss, GoalTexts),
     (   BPos == none -> BodyText = "true" ; subterm_text(Loc, BPos, BodyText) ),
     Test = house_test(File, Line, Unit, Name, Spec, Goals, Vars,
@@ -304,9 +311,12 @@ singleton_warnings(Vars, Clause, What, Loc, Warnings) :-
                                  (write _~w if it is meant)", [VName, What, VName]) ),
             Warnings).
 
-% The top-level conjuncts of a body with their layouts.
+% The top-level conjuncts of a body with their layouts. A variable
+% conjunct is one goal: unifying it with (A, B) recursed until the
+% stacks ran out (1 GB, 9 s: fuzz finding 17).
 conjuncts(Body, Pos, Goals, Poss) :-
-    (   Body = (A, B)
+    (   nonvar(Body),
+        Body = (A, B)
     ->  (   nonvar(Pos), Pos = term_position(_, _, _, _, [PA, PB]) -> true ; PA = none, PB = none ),
         conjuncts(A, PA, GA, PsA),
         conjuncts(B, PB, GB, PsB),

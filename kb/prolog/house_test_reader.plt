@@ -32,4 +32,11 @@ test(unknown_door_in_setup, [true(sub_string(M, _, _, _, "unknown door 'door_on'
 test(options_documented, [true(Count > 10)]) :-
     aggregate_all(count, house_test_option(_, _), Count).
 
+% Fuzz finding 17: a variable among a test's goals made the reader recurse
+% until the stacks ran out (9 s); it is a not_a_goal error at the variable.
+test(variable_goal_is_not_a_goal, L-C-Code-Named == 2-40-not_a_goal-true) :-
+    read_text(":- begin_tests(u).\ntest(a) :- route(kitchen, bedroom, _), Where.\n:- end_tests(u).\n", _, Diags),
+    Diags = [diagnostic(_, L, C, error, Code, M)],
+    ( sub_string(M, 0, _, _, "Where is a variable") -> Named = true ; Named = M ).
+
 :- end_tests(house_test_reader).

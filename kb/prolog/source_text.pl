@@ -21,7 +21,10 @@ Caretaker facts files and house test files are read the same careful way:
 the file's size and, before any parsing, the length of its numbers and
 names and the tokens per clause are checked (a scanner in C++,
 `facts:'$scan_limits'/3`, registered by the embedding program, because
-SWI-Prolog's reader cannot be stopped inside a huge integer); then each
+SWI-Prolog's reader cannot be stopped inside a huge integer), and so
+is, on the bytes, that the file is well-formed UTF-8
+(`facts:'$utf8_problem'/2`: 9.0.4's reader reads freed memory on a
+damaged sequence, docs/fuzzing.md findings 14 and 16); then each
 term is read with its layout, a syntax error becomes a diagnostic at its
 line and column and reading goes on after it. Nothing read is ever
 called here: what to do with each term is the caller's Check.
@@ -85,6 +88,11 @@ read_source(File, Check, Options, Values, Diagnostics) :-
         format(string(M), "~w is ~D bytes, over the limit of ~D; ~w",
                [Doc, Bytes, Limits.max_bytes, Advice]),
         Diagnostics = [diagnostic(File, 1, 1, error, file_too_large, M)]
+    ;   facts:'$utf8_problem'(File, Problem),
+        Problem \== none
+    ->  Values = [],
+        limit_diagnostic(File, Problem, D),
+        Diagnostics = [D]
     ;   catch(read_file_to_string(File, Text, [encoding(utf8)]), E, true),
         (   nonvar(E)
         ->  message_text(E, M),

@@ -124,6 +124,18 @@ test(path_poses_face_the_next, Poses == [pose(kitchen, -2.0, 0.0, 0.0), pose(doo
 test(path_poses_no_waypoint, error(existence_error(waypoint, nowhere))) :-
     path_poses([nowhere], _).
 
+% Fuzz finding 16: SWI-Prolog 9.0.4's reader read freed memory on a
+% damaged UTF-8 sequence; the bytes are checked first, and the first bad
+% one is named at its line and column.
+test(damaged_utf8_refused_at_its_byte, L-C-Code == 2-8-not_utf8) :-
+    tmp_file_stream(File, Out, [encoding(octet)]),
+    format(Out, "robot(kitchen).~nspeed(0", []),
+    put_byte(Out, 0xB9),
+    format(Out, ").~n", []),
+    close(Out),
+    call_cleanup(read_script(File, _, Diags), delete_file(File)),
+    Diags = [diagnostic(_, L, C, error, Code, _)].
+
 :- end_tests(task_script).
 
 % A house with two ways from a to b: through m (cheap) or n.

@@ -11,11 +11,15 @@
 #include <SWI-Prolog.h>
 
 #include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "foreign.hpp"
+#include "utf8.hpp"
 
 namespace hestia::kb {
 namespace {
@@ -201,11 +205,51 @@ foreign_t pl_scan_limits(term_t text, term_t limits, term_t problems) {
   return PL_unify_nil(list);
 }
 
+// facts:'$utf8_problem'(+File, -Problem): `none`, or problem(Line, Col,
+// not_utf8, Message) at the first byte of File that does not begin a
+// well-formed UTF-8 sequence. Checked on the bytes, before SWI-Prolog
+// decodes the file: its decoder lets a damaged sequence through, and its
+// reader then read freed memory on such text (heap-use-after-free in
+// 9.0.4, found by the fuzz targets goal and script: docs/fuzzing.md,
+// findings 14 and 16). A file that cannot be opened is `none`: reading it
+// then gives the reader's own "unreadable" diagnostic.
+foreign_t pl_utf8_problem(term_t file, term_t problem) {
+  char* name = nullptr;
+  if (!PL_get_file_name(file, &name, 0)) return false;
+  std::ifstream in(name, std::ios::binary);
+  if (!in) return PL_unify_atom_chars(problem, "none");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto bad = utf8::first_invalid(bytes);
+  if (!bad) return PL_unify_atom_chars(problem, "none");
+  std::size_t line = 1, col = 1;
+  for (std::size_t k = 0; k < *bad; ++k) {
+    const auto c = static_cast<unsigned char>(bytes[k]);
+    if (c == '\n') {
+      ++line;
+      col = 1;
+    } else if ((c & 0xC0) != 0x80) {
+      ++col;
+    }
+  }
+  char hex[8];
+  std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(bytes[*bad]));
+  const std::string msg = std::string("the file is not valid UTF-8 here (byte ") + hex +
+                          " cannot start a character); save the file as UTF-8";
+  term_t args = PL_new_term_refs(4);
+  term_t item = PL_new_term_ref();
+  return PL_put_int64(args + 0, static_cast<std::int64_t>(line)) &&
+         PL_put_int64(args + 1, static_cast<std::int64_t>(col)) && PL_put_atom_chars(args + 2, "not_utf8") &&
+         PL_unify_chars(args + 3, PL_STRING | REP_UTF8, msg.size(), msg.c_str()) &&
+         PL_cons_functor_v(item, PL_new_functor(PL_new_atom("problem"), 4), args) && PL_unify(problem, item);
+}
+
 }  // namespace
 
 void register_limit_predicates() {
   PL_register_foreign_in_module("facts", "$scan_limits", 3,
                                 reinterpret_cast<pl_function_t>(pl_scan_limits), 0);
+  PL_register_foreign_in_module("facts", "$utf8_problem", 2,
+                                reinterpret_cast<pl_function_t>(pl_utf8_problem), 0);
 }
 
 }  // namespace hestia::kb

@@ -72,7 +72,7 @@ std::vector<std::string> read_expected(const fs::path& p) {
     ADD_FAILURE() << "cannot read " << p;
     return lines;
   }
-  static const std::regex kLine(R"(([0-9]+) (error|warning|note) ([a-z_]+))");
+  static const std::regex kLine(R"(([0-9]+) (error|warning|note) ([a-z0-9_]+))");
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {

@@ -188,7 +188,7 @@ Figures run(const char* what, const std::vector<Draw>& ds, pp::RecognizerOptions
     f.known_min = std::min(f.known_min, k);
     f.stranger_min = std::min(f.stranger_min, u);
   }
-  std::printf("%s, %s, %s rule, %s norm, cohort_far %.2f, %zu people enrolled, %zu in the cohort, %zu draws: household "
+  std::printf("%s, %s, %s rule, %s norm, cohort_far %.3g, %zu people enrolled, %zu in the cohort, %zu draws: household "
               "named %.1f %% (worst %.1f %%, %d rejected and %d wrong in all), strangers rejected %.1f %% (worst %.1f %%)%s\n",
               what, pp::to_string(o.c1), pp::to_string(o.rule), pp::to_string(o.cohort_norm), o.cohort_far, ds.front().household.size(),
               ds.front().cohort.size(), ds.size(), f.known_mean, f.known_min, f.known_rejected, f.known_wrong, f.stranger_mean,
@@ -594,6 +594,62 @@ TEST(HouseholdProtocol, ResnetInputAndRuleOnTheDevelopmentDraws) {
     EXPECT_GE(f.known_min, 89.0) << h;
     EXPECT_GE(f.stranger_min, 79.0) << h;
   }
+}
+
+}  // namespace
+
+namespace {
+
+// The face-embedding network with the cohort rule's other decisions
+// (issue #18, fifth pass), on the development people only, in both
+// development designs: household_test's development draws (s01-s10,
+// cohort 5 of them, households of 1-3) and the shipped cohort's (cohort
+// s11-s20, as data/people/cohort; households of 1-5 and the strangers from
+// s01-s10, so 5 people leave 5 strangers). The rules: the distance and
+// cluster-ratio detectors with one threshold or one per enrolled person,
+// and the distance detector's score normalised by the cohort (ratio to the
+// nearest cohort person, T-norm). Prints the table of docs/people.md ("The
+// net's decision, again"); asserts only that the shipped decision is
+// among those measured, at the figures its choice was made on.
+TEST(HouseholdProtocol, ResnetDecisionRulesOnTheDevelopmentPeople) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  const Source src = [](int s, int i) { return resnet_feature(s, i); };
+  struct Rule {
+    const char* what;
+    pp::OutlierMethod c1;
+    bool per_person;
+    pp::CohortNorm norm;
+  };
+  const std::vector<Rule> rules{
+      {"cluster-ratio, one threshold", pp::OutlierMethod::ClusterRatio, false, pp::CohortNorm::None},
+      {"cluster-ratio, per person", pp::OutlierMethod::ClusterRatio, true, pp::CohortNorm::None},
+      {"distance, one threshold", pp::OutlierMethod::Distance, false, pp::CohortNorm::None},
+      {"distance, per person", pp::OutlierMethod::Distance, true, pp::CohortNorm::None},
+      {"distance, ratio to the nearest cohort person", pp::OutlierMethod::Distance, false, pp::CohortNorm::Ratio},
+      {"distance, ratio, per person", pp::OutlierMethod::Distance, true, pp::CohortNorm::Ratio},
+      {"distance, T-norm", pp::OutlierMethod::Distance, false, pp::CohortNorm::TNorm},
+      {"distance, T-norm, per person", pp::OutlierMethod::Distance, true, pp::CohortNorm::TNorm},
+  };
+  Figures shipped_rule;
+  for (bool shipped : {false, true})
+    for (int h = 1; h <= (shipped ? 5 : 3); ++h) {
+      auto ds = draws(people(1, 10), h, shipped ? 0 : 5, kDraws, 100u + static_cast<unsigned>(h));
+      if (shipped)
+        for (Draw& d : ds) d.cohort = people(11, 20);
+      for (const Rule& r : rules)
+        for (double far : {0.005, 0.01, 0.02, 0.05}) {
+          const std::string what =
+              std::string(shipped ? "development, cohort s11-s20, resnet, " : "development, resnet, ") + r.what;
+          const Figures f = run(what.c_str(), ds, options(r.c1, pp::ThresholdRule::Cohort, far, r.per_person, r.norm),
+                                {}, false, src);
+          if (!shipped && h == 1 && r.c1 == pp::OutlierMethod::ClusterRatio && !r.per_person && far == 0.01)
+            shipped_rule = f;
+        }
+    }
+  // As ResnetInputAndRuleOnTheDevelopmentDraws measured for h = 1.
+  EXPECT_GE(shipped_rule.known_mean, 96.5);
+  EXPECT_GE(shipped_rule.stranger_mean, 94.5);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-% a person's name saved in Latin-1 (Jos\xe9) instead of UTF-8
+% a person's name saved in Latin-1 (Jos\xe9) instead of UTF-8: refused at that byte, with "save the file as UTF-8" (SWI-Prolog 9.0.4's reader misreads damaged UTF-8)
 room(kitchen).
 room(bedroom).
 door(kitchen_door).
