@@ -27,7 +27,11 @@ T = "unknown node 'bathrom'".
 */
 
 unsafe_message(E, Message) :-
-    (   E = error(permission_error(call, sandboxed, G), _)
+    (   E = error(permission_error(call, sandboxed, G), context(_, Undecided)),
+        string(Undecided)               % limited_call:check_read_only/2's timeout
+    ->  goal_pi_text(G, PI),
+        format(string(Why), "~w: ~w", [PI, Undecided])
+    ;   E = error(permission_error(call, sandboxed, G), _)
     ->  goal_pi_text(G, PI),
         format(string(Why), "~w may have side effects", [PI])
     ;   E = error(permission_error(modify, database, G), _)

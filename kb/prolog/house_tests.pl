@@ -117,7 +117,7 @@ run_checked(Test, Mod, Limits, Status, Message) :-
     expect_goals(Expect, ExpGoals),
     (   ForAll == none -> Gens = [] ; Gens = [ForAll] ),
     append([Gens, [Body], ExpGoals], ToCheck),
-    (   catch(( forall(member(G, ToCheck), check_read_only(Mod:G)), Safe = true ),
+    (   catch(( forall(member(G, ToCheck), checked_read_only(Mod:G, Limits)), Safe = true ),
               E, ( Safe = false, unsafe_message(E, Message) ))
     ->  true
     ;   Safe = false, Message = "the test could not be checked"
@@ -129,6 +129,15 @@ run_checked(Test, Mod, Limits, Status, Message) :-
         )
     ;   Status = failed
     ).
+
+% The sandbox check under the test's own time limit (library(sandbox)
+% may not end: limited_call:check_read_only/2).
+checked_read_only(Goal, limits(S, _)) :-
+    number(S), S > 0,
+    !,
+    check_read_only(Goal, S).
+checked_read_only(Goal, _) :-
+    check_read_only(Goal).
 
 goals_conj([G], G) :- !.
 goals_conj([G|Gs], (G, C)) :- goals_conj(Gs, C).

@@ -207,6 +207,17 @@ test(helper_with_side_effects_is_refused, true(has(M, "not allowed: shell/2"))) 
     result(T, t, failed, M),
     assertion(\+ exists_file('/tmp/hestia_house_test_pwned')).
 
+% Fuzz finding 15: library(sandbox) never ends on a helper whose format
+% text is only partly given; the check runs under the test's time limit
+% and the test fails as not allowed, soon.
+test(helper_the_sandbox_cannot_decide_is_refused_in_time, true(Secs-Found == fast-true)) :-
+    unit("stuck :- T = _, format([0'a|T], []).\ntest(t) :- stuck.", T),
+    get_time(T0),
+    results(T, limits(0.3, 1000000), [t-failed-M]),
+    get_time(T1),
+    ( T1 - T0 < 2.0 -> Secs = fast ; Secs = T1 - T0 ),
+    ( has(M, "could not tell within 0.3 s") -> Found = true ; Found = M ).
+
 test(helpers_do_not_outlive_the_test, true(\+ current_predicate(_:my_helper_xyz/0))) :-
     unit("my_helper_xyz.\ntest(t) :- my_helper_xyz.", T),
     result(T, t, passed, _).
