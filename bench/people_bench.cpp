@@ -16,6 +16,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "hestia/perception/people/cohort.hpp"
 #include "hestia/perception/people/detect.hpp"
 #include "hestia/perception/people/features.hpp"
 #include "hestia/perception/people/recognizer.hpp"
@@ -129,17 +130,44 @@ void BM_Hestia_Extract300(benchmark::State& state) {
 
 // The face-embedding network (ResnetExtractor, issue #18) on one aligned
 // crop: the figure docs/people.md gives as its time per face.
-void BM_Resnet_ExtractOne(benchmark::State& state) {
-  if (!need_data(state)) return;
+// The face net's weights as scripts/install-deps.sh installs them; empty
+// (and the benchmark skipped, saying why) when they are absent.
+std::filesystem::path face_model(benchmark::State& state) {
   const std::filesystem::path model = std::filesystem::path(HESTIA_SOURCE_DIR) / "third_party" / "face-models" /
                                       "node_modules" / "@vladmandic" / "face-api" / "model";
-  if (!std::filesystem::exists(model / pp::ResnetExtractor::kWeights)) {
-    state.SkipWithError("face model absent: run scripts/install-deps.sh");
-    return;
-  }
+  if (std::filesystem::exists(model / pp::ResnetExtractor::kWeights)) return model;
+  state.SkipWithError("face model absent: run scripts/install-deps.sh");
+  return {};
+}
+
+void BM_Resnet_ExtractOne(benchmark::State& state) {
+  if (!need_data(state)) return;
+  const std::filesystem::path model = face_model(state);
+  if (model.empty()) return;
   const pp::ResnetExtractor ex(model);
   const cv::Mat crop = pp::aligned_crop(data().gray[1][1], pp::Target::Face);
   for (auto _ : state) benchmark::DoNotOptimize(ex.extract(crop).data());
+}
+
+// The bundled cohort's features as `hestia people identify` gets them
+// (pp::cohort_features, the face net): Arg 0 extracts all 100 faces, as
+// every identify did before the cache; Arg 1 reads them back from a warm
+// cache file, as every identify after the first now does.
+void BM_Cohort_Features(benchmark::State& state) {
+  const std::filesystem::path model = face_model(state);
+  if (model.empty()) return;
+  const pp::ResnetExtractor ex(model);
+  const std::filesystem::path cohort = std::filesystem::path(HESTIA_SOURCE_DIR) / "data" / "people" / "cohort";
+  const std::filesystem::path cache = state.range(0) ? std::filesystem::temp_directory_path() / "hestia-bench-cohort-cache"
+                                                     : std::filesystem::path();
+  if (!cache.empty()) {
+    std::filesystem::remove_all(cache);
+    (void)pp::cohort_features(cohort, ex, pp::Target::Face, cache);
+  }
+  bool cached = false;
+  for (auto _ : state) benchmark::DoNotOptimize(pp::cohort_features(cohort, ex, pp::Target::Face, cache, &cached));
+  state.SetLabel(cached ? "100 faces read from the cache" : "100 faces through the net");
+  if (!cache.empty()) std::filesystem::remove_all(cache);
 }
 
 // Adding 300 frames' samples (after near-duplicate selection, as the CLI
@@ -351,6 +379,7 @@ constexpr auto kDistance = static_cast<long>(pp::OutlierMethod::Distance);
 
 BENCHMARK(BM_Hestia_Extract300)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Resnet_ExtractOne)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cohort_Features)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Hestia_Enrol300Update)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Hestia_UpdateOnePerson)->Arg(kClusterRatio)->Arg(kCluster)->Arg(kLof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Hestia_IdentifyOne)

@@ -37,7 +37,7 @@ inline std::string slurp(const std::filesystem::path& p) {
 // Runs `bin args...` with its output captured in files under `dir`, stdin
 // read from `input` (not a terminal), and XDG_DATA_HOME set to dir/xdg so
 // that no test touches the user's state. `extra_env` entries (NAME=value)
-// are added to the environment.
+// are added to the environment, replacing an inherited NAME.
 inline Run run_program(const std::string& bin, std::vector<std::string> args, const std::filesystem::path& dir,
                        const std::filesystem::path& input = "/dev/null",
                        const std::vector<std::string>& extra_env = {}) {
@@ -46,8 +46,16 @@ inline Run run_program(const std::string& bin, std::vector<std::string> args, co
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   std::vector<std::string> env_store;
+  auto overridden = [&](std::string_view e) {
+    if (e.substr(0, 14) == "XDG_DATA_HOME=") return true;
+    for (const std::string& x : extra_env) {
+      const auto eq = x.find('=');
+      if (eq != std::string::npos && e.substr(0, eq + 1) == std::string_view(x).substr(0, eq + 1)) return true;
+    }
+    return false;
+  };
   for (char** e = environ; *e; ++e)
-    if (std::string_view(*e).substr(0, 14) != "XDG_DATA_HOME=") env_store.emplace_back(*e);
+    if (!overridden(*e)) env_store.emplace_back(*e);
   env_store.push_back("XDG_DATA_HOME=" + (dir / "xdg").string());
   env_store.insert(env_store.end(), extra_env.begin(), extra_env.end());
   std::vector<char*> envp;

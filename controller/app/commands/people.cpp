@@ -25,6 +25,7 @@
 
 #include "answers.hpp"
 #include "hestia/kb/resources.hpp"
+#include "hestia/perception/people/cohort.hpp"
 #include "hestia/perception/people/detect.hpp"
 #include "hestia/perception/people/features.hpp"
 #include "hestia/perception/people/recognizer.hpp"
@@ -223,6 +224,19 @@ pp::Recognizer load_model(const kb::StateStore* store, const pp::FeatureExtracto
   return r;
 }
 
+// Where cohort features are cached between runs (pp::cohort_features):
+// $HESTIA_CACHE_DIR ("off": no cache), else $XDG_CACHE_HOME/hestia, else
+// ~/.cache/hestia; no cache when none is set. The cache only saves time
+// (1.1 s of face-net work per identify), so a folder that cannot be
+// written costs nothing but that.
+std::filesystem::path cohort_cache_dir() {
+  if (const char* d = std::getenv("HESTIA_CACHE_DIR"); d && *d)
+    return std::string(d) == "off" ? std::filesystem::path() : std::filesystem::path(d);
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::filesystem::path(x) / "hestia";
+  if (const char* h = std::getenv("HOME"); h && *h) return std::filesystem::path(h) / ".cache" / "hestia";
+  return {};
+}
+
 // The background cohort (faces of people never enrolled): one folder per
 // person under `dir`, each image an aligned face crop. A folder named like
 // an enrolled person is left out (their own faces are no strangers). No
@@ -231,28 +245,20 @@ pp::Recognizer load_model(const kb::StateStore* store, const pp::FeatureExtracto
 // then warns).
 std::map<std::string, std::vector<pp::Feature>> load_cohort(const PeopleArgs& a, const Pipeline& p,
                                                             const pp::Recognizer& model) {
-  std::map<std::string, std::vector<pp::Feature>> cohort;
-  if (p.target != pp::Target::Face) return cohort;
+  if (p.target != pp::Target::Face) return {};
   const std::filesystem::path dir = a.cohort.empty() ? kb::resources().people_cohort : std::filesystem::path(a.cohort);
   std::error_code ec;
   if (!a.cohort.empty() && !std::filesystem::is_directory(dir, ec))
     throw InputError("bad_cohort", "cohort folder '" + a.cohort + "' does not exist",
                      "give a folder with one sub-folder of face crops per person");
-  if (dir.empty() || !std::filesystem::is_directory(dir, ec)) return cohort;
-  const std::vector<std::string> enrolled = model.people();
-  std::vector<std::filesystem::path> people;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
-    if (e.is_directory()) people.push_back(e.path());
-  std::sort(people.begin(), people.end());
-  for (const auto& person : people) {
-    const std::string who = person.filename().string();
-    if (std::binary_search(enrolled.begin(), enrolled.end(), who)) continue;
-    std::vector<std::filesystem::path> files;
-    for (const auto& e : std::filesystem::directory_iterator(person, ec))
-      if (e.is_regular_file() && e.path().extension() != ".md") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    for (const auto& f : files) cohort[who].push_back(p.extractor->extract(pp::aligned_crop(read_image(f), p.target)));
+  if (dir.empty() || !std::filesystem::is_directory(dir, ec)) return {};
+  std::map<std::string, std::vector<pp::Feature>> cohort;
+  try {
+    cohort = pp::cohort_features(dir, *p.extractor, p.target, cohort_cache_dir());
+  } catch (const pp::PeopleError& e) {
+    throw InputError("bad_image", e.what());
   }
+  for (const std::string& who : model.people()) cohort.erase(who);
   return cohort;
 }
 

@@ -55,6 +55,9 @@ class PeopleCli : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     state_ = dir_ / "state.db";
+    // identify caches the cohort's features (pp::cohort_features): here in
+    // the test's own folder, never in the user's ~/.cache.
+    ::setenv("HESTIA_CACHE_DIR", (dir_ / "cache").c_str(), 1);
   }
   void TearDown() override { fs::remove_all(dir_); }
 
@@ -86,6 +89,34 @@ class PeopleCli : public ::testing::Test {
 
   fs::path dir_, state_;
 };
+
+// The cohort's features are extracted once and read back on later runs
+// (1.1 s of face-net work per identify otherwise): the answers are the
+// same, one cache file is kept, and HESTIA_CACHE_DIR=off keeps none.
+TEST_F(PeopleCli, IdentifyCachesTheCohortsFeaturesBetweenRuns) {
+  HESTIA_REQUIRE_ORL();
+  ASSERT_EQ(enroll("s01", 1, 1, 5).code, 0);
+  const std::vector<std::string> ask{"people", "identify", hestia::testing::orl_image(1, 8).string(),
+                                     hestia::testing::orl_image(2, 1).string(), "--aligned", "--json"};
+  auto count_caches = [&] {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir_ / "cache", ec)) n += e.path().extension() == ".bin";
+    return n;
+  };
+  const Result first = hestia(ask);
+  ASSERT_EQ(first.code, 0) << first.err;
+  EXPECT_EQ(count_caches(), 1);
+  const Result second = hestia(ask);
+  ASSERT_EQ(second.code, 0) << second.err;
+  EXPECT_EQ(json_lines(second.out), json_lines(first.out));
+  EXPECT_EQ(count_caches(), 1);
+  fs::remove_all(dir_ / "cache");
+  const Result off = hestia_env(ask, {"HESTIA_CACHE_DIR=off"});
+  ASSERT_EQ(off.code, 0) << off.err;
+  EXPECT_EQ(json_lines(off.out), json_lines(first.out));
+  EXPECT_FALSE(fs::exists(dir_ / "cache"));
+}
 
 // quintessa is ORL s03: s01, the first subject, is one the cohort rule
 // rejects (its images 8-10 score 1.05-1.12, docs/people.md).
