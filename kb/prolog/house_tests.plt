@@ -156,7 +156,7 @@ test(unknown_predicate_with_suggestion, true(has(M, "unknown predicate rout/3; d
     result(T, t, failed, M).
 
 test(long_values_are_shortened, true(has(M, "... (100,000 characters)"))) :-
-    unit("test(t, true(A == b)) :- length(L, 100000), maplist(=(0'a), L), atom_codes(A, L).", T),
+    unit("test(t, true(A == b)) :- length(L, 100000), maplist(=(97), L), atom_codes(A, L).", T),
     result(T, t, failed, M).
 
 test(thrown_non_error_terms, true(has(M, "it raised an error: my_ball (thrown, not an error"))) :-
@@ -211,7 +211,7 @@ test(helper_with_side_effects_is_refused, true(has(M, "not allowed: shell/2"))) 
 % text is only partly given; the check runs under the test's time limit
 % and the test fails as not allowed, soon.
 test(helper_the_sandbox_cannot_decide_is_refused_in_time, true(Secs-Found == fast-true)) :-
-    unit("stuck :- T = _, format([0'a|T], []).\ntest(t) :- stuck.", T),
+    unit("stuck :- T = _, format([97|T], []).\ntest(t) :- stuck.", T),
     get_time(T0),
     results(T, limits(0.3, 1000000), [t-failed-M]),
     get_time(T1),

@@ -188,9 +188,61 @@ check_terms([t(Term, Vars, TermPos)|Ts], R, Pos0, Pos, Values, Tail, Acc0, Acc, 
     R = r(File, Text, _, r(Check, _, _)),
     term_start(TermPos, Start),
     advance(Text, Start, Pos0, Pos1),
-    call(Check, Term, Vars, TermPos, loc(File, Text, Pos1), Result),
+    Loc = loc(File, Text, Pos1),
+    (   empty_compound(Term, TermPos, Empty, EPos)
+    ->  compound_name_arity(Empty, Name, 0),
+        subterm_line_col(Loc, EPos, ELine, ECol),
+        format(string(M), "~q() has empty brackets: write ~q without them, or give its arguments", [Name, Name]),
+        Result = error(diagnostic(File, ELine, ECol, error, empty_arguments, M))
+    ;   call(Check, Term, Vars, TermPos, Loc, Result)
+    ),
     add_result(Result, Values, Values1, Acc0, Acc1, N0, N1),
     check_terms(Ts, R, Pos1, Pos, Values1, Tail, Acc1, Acc, N1, N).
+
+% SWI-Prolog 7 reads name() as a compound of no arguments, which most
+% builtins refuse (functor/3: "compound_non_zero_arity expected"): inside
+% any reader's checks that became an internal error instead of a
+% diagnostic (fuzz finding 18). The first such subterm, with its layout
+% when read_term/3 gave one.
+empty_compound(Term, Pos, Empty, EPos) :-
+    compound(Term),
+    (   compound_name_arity(Term, _, 0)
+    ->  Empty = Term, EPos = Pos
+    ;   compound_name_arity(Term, _, Arity),
+        between(1, Arity, N),
+        arg(N, Term, Arg),
+        arg_layout(Pos, Term, N, ArgPos),
+        empty_compound(Arg, ArgPos, Empty, EPos)
+    ->  true
+    ).
+
+% The layout of argument N, where read_term/3's positions give it (a
+% compound's arguments; a list's elements and tail); otherwise none.
+arg_layout(Pos, _, N, ArgPos) :-
+    nonvar(Pos),
+    Pos = term_position(_, _, _, _, ArgsPos),
+    nth1(N, ArgsPos, ArgPos0),
+    !,
+    ArgPos = ArgPos0.
+arg_layout(Pos, _, N, ArgPos) :-
+    nonvar(Pos),
+    Pos = parentheses_term_position(_, _, Inner),
+    !,
+    arg_layout(Inner, _, N, ArgPos).
+arg_layout(Pos, [_|_], N, ArgPos) :-
+    nonvar(Pos),
+    Pos = list_position(_, _, [H|Es], Tail),
+    !,
+    (   N =:= 1
+    ->  ArgPos = H
+    ;   Es = [E|More]
+    ->  term_start(E, From),
+        ArgPos = list_position(From, _, [E|More], Tail)
+    ;   Tail == none
+    ->  ArgPos = none
+    ;   ArgPos = Tail
+    ).
+arg_layout(_, _, _, none).
 
 add_result(Result, Values, Rest, Acc0, Acc, N0, N) :-
     (   Result == ok

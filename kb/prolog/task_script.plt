@@ -124,6 +124,14 @@ test(path_poses_face_the_next, Poses == [pose(kitchen, -2.0, 0.0, 0.0), pose(doo
 test(path_poses_no_waypoint, error(existence_error(waypoint, nowhere))) :-
     path_poses([nowhere], _).
 
+% Fuzz finding 18: name() (a compound of no arguments) made functor/3 throw
+% inside the checks; it is a diagnostic at the brackets' name.
+test(empty_brackets_are_a_diagnostic, Diags = [d(2, 1, error, empty_arguments, _)]) :-
+    script_text("robot(kitchen).\nat().\n", _, Diags).
+
+test(empty_brackets_inside_a_term, [L-C == 1-15]) :-
+    script_text("at(8:55, door(f(), x)).\n", _, [d(L, C, error, empty_arguments, _)]).
+
 % Fuzz finding 16: SWI-Prolog 9.0.4's reader read freed memory on a
 % damaged UTF-8 sequence; the bytes are checked first, and the first bad
 % one is named at its line and column.

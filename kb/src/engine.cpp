@@ -316,6 +316,14 @@ std::vector<std::pair<std::string, term_t>> parse(std::string_view text, const B
                       Value::compound("error", {Value::compound("syntax_error", {Value::atom("not_utf8")}),
                                                 Value::compound("string", {Value::string(std::string()),
                                                                            Value::integer(static_cast<std::int64_t>(*bad))})}));
+  if (const auto at = first_char_code(text)) {
+    std::int64_t chars = 0;  // the reader's positions count characters
+    for (std::size_t k = 0; k < *at; ++k) chars += (static_cast<unsigned char>(text[k]) & 0xC0) != 0x80;
+    throw PrologError(char_code_message(),
+                      Value::compound("error", {Value::compound("syntax_error", {Value::atom("char_code")}),
+                                                Value::compound("string", {Value::string(std::string(text)),
+                                                                           Value::integer(chars)})}));
+  }
   term_t a = PL_new_term_refs(3);
   if (!PL_unify_chars(a, PL_STRING | REP_UTF8, text.size(), text.data()))
     throw Error("cannot pass goal text to Prolog");

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,6 +40,10 @@ bool is_symbol(unsigned char c) {
 }
 bool is_layout(unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
 
+const char* const kCharCodeMessage =
+    "a 0'c character code: write the character's code as a number instead (0'a is 97), or the character "
+    "itself in quotes";
+
 class Scanner {
  public:
   Scanner(std::string_view text, std::size_t max_digits, std::size_t max_name,
@@ -50,6 +55,8 @@ class Scanner {
     while (i_ < s_.size() && problems_.size() < max_problems_) step();
     return std::move(problems_);
   }
+  // The byte offset of the first 0'c character code (npos: none), after run().
+  std::size_t first_char_code() const { return first_char_code_; }
 
  private:
   unsigned char at(std::size_t k) const { return k < s_.size() ? static_cast<unsigned char>(s_[k]) : 0; }
@@ -118,6 +125,12 @@ class Scanner {
     } else if (is_digit(c)) {
       token(line, col);
       if (c == '0' && at(i_ + 1) == '\'') {  // 0'c character code
+        // SWI-Prolog 9.0.4's reader reads freed memory when such a code
+        // straddles its 512-byte buffer's end (AddressSanitizer,
+        // heap-use-after-free under strtol; fuzz findings 14, 16 and 19):
+        // outside text may not hold one at all.
+        if (first_char_code_ == std::string_view::npos) first_char_code_ = i_;
+        report(line, col, "char_code", kCharCodeMessage);
         advance();
         advance();
         if (at(i_) == '\\') advance();
@@ -160,7 +173,7 @@ class Scanner {
 
   std::string_view s_;
   std::size_t max_digits_, max_name_, max_tokens_, max_problems_;
-  std::size_t i_ = 0, line_ = 1, col_ = 1, tokens_ = 0;
+  std::size_t i_ = 0, line_ = 1, col_ = 1, tokens_ = 0, first_char_code_ = std::string_view::npos;
   std::vector<Problem> problems_;
 };
 
@@ -244,6 +257,15 @@ foreign_t pl_utf8_problem(term_t file, term_t problem) {
 }
 
 }  // namespace
+
+std::optional<std::size_t> first_char_code(std::string_view text) {
+  Scanner sc(text, text.size() + 1, text.size() + 1, text.size() + 1, 1);
+  (void)sc.run();
+  if (sc.first_char_code() == std::string_view::npos) return std::nullopt;
+  return sc.first_char_code();
+}
+
+const char* char_code_message() { return kCharCodeMessage; }
 
 void register_limit_predicates() {
   PL_register_foreign_in_module("facts", "$scan_limits", 3,

@@ -2,11 +2,15 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <iostream>
+#include <string>
 #include <system_error>
+#include <vector>
 
 #include "hestia/kb/api.hpp"
 
@@ -121,6 +125,47 @@ bool kb_unchanged(kb::Engine& e, KbSnapshot& s) {
   if (kb_fingerprint(e) != s.content) return false;
   s.generation = now;
   return true;
+}
+
+std::string kb_change(kb::Engine& e, const KbSnapshot& before) {
+  static const char* const kSections[] = {"nodes", "connections", "doors", "robot state", "clauses hash"};
+  auto split = [](const std::string& f) {
+    std::vector<std::string> parts(1);
+    for (char c : f) {
+      if (c == '|') parts.emplace_back();
+      else parts.back() += c;
+    }
+    return parts;
+  };
+  const auto a = split(before.content), b = split(kb_fingerprint(e));
+  auto cut = [](const std::string& x) { return x.size() > 200 ? x.substr(0, 200) + "..." : x; };
+  for (std::size_t i = 0; i < std::max(a.size(), b.size()); ++i) {
+    const std::string x = i < a.size() ? a[i] : "", y = i < b.size() ? b[i] : "";
+    if (x == y) continue;
+    if (i == 4) {  // the clauses: name the predicates whose clauses differ
+      auto entries = [](const std::string& h) {
+        std::vector<std::string> v(1);
+        for (char c : h) {
+          if (c == ';') v.emplace_back();
+          else v.back() += c;
+        }
+        std::sort(v.begin(), v.end());
+        return v;
+      };
+      const auto ea = entries(x), eb = entries(y);
+      std::vector<std::string> diff;
+      std::set_symmetric_difference(ea.begin(), ea.end(), eb.begin(), eb.end(), std::back_inserter(diff));
+      std::string names;
+      for (const std::string& d : diff) {
+        const std::string pred = d.substr(0, d.find('='));
+        if (names.find(pred) == std::string::npos) names += (names.empty() ? "" : ", ") + pred;
+      }
+      return "the clauses of " + cut(names) + " changed";
+    }
+    return std::string(i < std::size(kSections) ? kSections[i] : "section") + " was [" + cut(x) + "], now [" +
+           cut(y) + "]";
+  }
+  return "the same content, another generation";
 }
 
 void broken_promise(const std::string& what) {

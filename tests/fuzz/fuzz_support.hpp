@@ -87,6 +87,12 @@ KbSnapshot kb_snapshot(kb::Engine& e);
 // if equal, `s` takes the new generation so that the next check is fast.
 bool kb_unchanged(kb::Engine& e, KbSnapshot& s);
 
+// What differs between `before`'s fingerprint and the knowledge base's
+// now, for a broken promise's message: the first differing section
+// (nodes, connections, doors, robot state, clauses hash), before and
+// after, each cut to 200 characters.
+std::string kb_change(kb::Engine& e, const KbSnapshot& before);
+
 // Called when an input breaks a promise the reader makes (e.g. a rejected
 // facts file changed the house): prints what and aborts, so the fuzzer
 // keeps the input as a crash.

@@ -29,8 +29,12 @@ When it moved, kb_clauses_hash/1 compares what they hold.
 %
 %   Watch every dynamic predicate defined (not imported) in a module of
 %   class user (Hestia's rule modules, user, prolog), except thread-local
-%   ones (per-thread scratch tables, not the knowledge base) and this
-%   module's own list.
+%   ones (per-thread scratch tables, not the knowledge base), multifile
+%   ones (hooks such as user:term_expansion/2 and user:message_hook/3,
+%   which a library extends when a goal first autoloads it: a program
+%   change that library(sandbox) allows, not a change of the knowledge
+%   base, whose predicates are not multifile) and this module's own
+%   list.
 
 watch_dynamic :-
     retractall(watched(_)),
@@ -40,7 +44,8 @@ watch_dynamic :-
              functor(H, N, A),
              predicate_property(M:H, dynamic),
              \+ predicate_property(M:H, imported_from(_)),
-             \+ predicate_property(M:H, thread_local) ),
+             \+ predicate_property(M:H, thread_local),
+             \+ predicate_property(M:H, multifile) ),
            assertz(watched(M:H))).
 
 %!  kb_generation(-Generation) is det.
@@ -54,9 +59,18 @@ kb_generation(G) :-
 
 %!  kb_clauses_hash(-Hash) is det.
 %
-%   A SHA-1 (as an atom) of the clauses of every watched predicate, in
-%   database order.
+%   For every watched predicate that has clauses, `Module:Name/Arity=SHA1`
+%   of its clauses in database order, joined by `;` (an atom): equal when
+%   nothing changed, and a broken promise's message can name the
+%   predicates that did (fuzz_support.cpp, kb_change()).
 
 kb_clauses_hash(Hash) :-
-    findall(P-Clauses, ( watched(P), findall(P-B, clause(P, B), Clauses) ), All),
-    variant_sha1(All, Hash).
+    findall(Text,
+            ( watched(P),
+              findall(B, clause(P, B), Clauses),
+              Clauses \== [],
+              P = M:H, functor(H, N, A),
+              variant_sha1(P-Clauses, Sha),
+              format(atom(Text), "~w:~w/~w=~w", [M, N, A, Sha]) ),
+            Texts),
+    atomic_list_concat(Texts, ';', Hash).

@@ -33,6 +33,6 @@ int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
   if (loaded)
     before = fuzz::kb_snapshot(e);  // the house the next input starts from
   else if (!fuzz::kb_unchanged(e, before))
-    fuzz::broken_promise("a refused facts file changed the knowledge base");
+    fuzz::broken_promise("a refused facts file changed the knowledge base: " + fuzz::kb_change(e, before));
   return 0;
 }

@@ -20,6 +20,6 @@ int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
     }
   } catch (const kb::Error&) {
   }
-  if (!fuzz::kb_unchanged(e, before)) fuzz::broken_promise("running house tests changed the knowledge base");
+  if (!fuzz::kb_unchanged(e, before)) fuzz::broken_promise("running house tests changed the knowledge base: " + fuzz::kb_change(e, before));
   return 0;
 }

@@ -277,7 +277,7 @@ int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
     kb_before = fuzz::kb_snapshot(e);
     files_before = files_fingerprint(served.dir);
   } else {
-    if (!fuzz::kb_unchanged(e, kb_before)) fuzz::broken_promise("a read-only request changed the knowledge base");
+    if (!fuzz::kb_unchanged(e, kb_before)) fuzz::broken_promise("a read-only request changed the knowledge base: " + fuzz::kb_change(e, kb_before));
     if (files_fingerprint(served.dir) != files_before)
       fuzz::broken_promise("a read-only request changed the state or the house files");
   }

@@ -18,6 +18,6 @@ int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
   } catch (const kb::Error& err) {
     fuzz::broken_promise(std::string("the task script reader failed instead of giving diagnostics: ") + err.what());
   }
-  if (!fuzz::kb_unchanged(e, before)) fuzz::broken_promise("reading a task script changed the knowledge base");
+  if (!fuzz::kb_unchanged(e, before)) fuzz::broken_promise("reading a task script changed the knowledge base: " + fuzz::kb_change(e, before));
   return 0;
 }

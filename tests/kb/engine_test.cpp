@@ -511,6 +511,32 @@ TEST_F(EngineTest, TextThatIsNotUtf8IsASyntaxErrorNamingTheByte) {
   EXPECT_TRUE(engine().holds("X = 'caf\xc3\xa9'"));  // well-formed UTF-8 still reads
 }
 
+// Fuzz finding 19: SWI-Prolog 9.0.4's reader reads freed memory when a 0'c
+// character code straddles its 512-byte buffer's end (the goal below is
+// that input; the release build reads it silently). No 0'c reaches it:
+// it is a syntax_error(char_code) at its character, wherever it is.
+TEST_F(EngineTest, CharacterCodeLiteralsAreRefusedAtTheirPosition) {
+  for (const std::string& goal : std::vector<std::string>{"X = 0'a", "L" + std::string(510, ' ') + "0'", "X = [caf\xc3\xa9, 0'\\n]"}) {
+    SCOPED_TRACE(goal.substr(0, 40));
+    try {
+      Query q = engine().query(goal, {}, QueryLimits{1, 100000, true});
+      FAIL() << "query() did not throw";
+    } catch (const PrologError& e) {
+      EXPECT_EQ(e.formal_name(), "syntax_error") << e.what();
+      EXPECT_NE(std::string(e.what()).find("0'a is 97"), std::string::npos) << e.what();
+      const Value& where = e.term().args()[1];
+      const std::size_t bytes = goal.find("0'");
+      const std::int64_t chars = goal.find("\xc3") == std::string::npos ? static_cast<std::int64_t>(bytes)
+                                                                        : static_cast<std::int64_t>(bytes) - 1;
+      EXPECT_EQ(where.args()[1].as_int(), chars);
+    }
+  }
+  // Quoted, or inside a name or a radix number, it is not a character code.
+  EXPECT_TRUE(engine().holds("X = 'it''s 0''k', atom_length(X, 8)"));
+  EXPECT_TRUE(engine().holds("atom_codes(A, \"0'a\"), atom_length(A, 3)"));
+  EXPECT_TRUE(engine().holds("X = 16'ff, X =:= 255"));
+}
+
 TEST_F(EngineTest, OtherBadGoals) {
   auto formal = [](const char* goal) {
     try {

@@ -293,10 +293,12 @@ case("too_many_errors",
      "210 waypoints pasted with a misspelt predicate; checking stops after 200 errors",
      house(typos),
      ["0 error too_many_errors"] + ["%d error unknown_predicate" % (15 + i) for i in range(200)])
+LATIN1 = ("a person's name saved in Latin-1 (Jos\\xe9) instead of UTF-8: refused at that byte, with "
+          "\"save the file as UTF-8\" (SWI-Prolog 9.0.4's reader misreads damaged UTF-8)")
 case("latin1_bytes",
-     "a person's name saved in Latin-1 (Jos\\xe9) instead of UTF-8",
-     None, [],
-     raw=("% a person's name saved in Latin-1 (Jos\\xe9) instead of UTF-8\n".encode()
+     LATIN1,
+     None, ["15 error not_utf8"],
+     raw=(("%% %s\n" % LATIN1).encode()
           + house().encode() + b"person(jose, 'Jos\xe9').\n"))
 case("windows_notepad",
      "saved by Windows Notepad: UTF-8 byte order mark and CRLF line ends; kitchen pasted twice (warning only)",
@@ -333,9 +335,17 @@ case("yaw_in_degrees",
      ["14 error yaw_range"])
 case("not_unicode",
      "a UTF-16 surrogate and a code above U+10FFFF in names (damaged UTF-8; found by the fuzz target facts)",
-     None, ["15 error not_unicode", "16 error not_unicode"],
+     None, ["15 error not_utf8"],
      raw=("% a UTF-16 surrogate and a code above U+10FFFF in names (damaged UTF-8; found by the fuzz target facts)\n"
           .encode() + house().encode() + b"person(jose, 'Jos\xed\xa0\x80').\nroom(b\xf4\x90\x80\x80d).\n"))
+case("empty_brackets",
+     "a fact written with empty brackets, room(), and a name() inside a fact (found by the fuzz target script)",
+     house() + "room().\nconnection(hall, kitchen_door(), west, 100).\n",
+     ["15 error empty_arguments", "16 error empty_arguments"])
+case("char_code",
+     "a person's initial written as a character code, 0'k (refused: write 107 or 'k')",
+     house() + "person(kim, 0'k).\n",
+     ["15 error char_code"])
 # A task script among the files is skipped with a note: tested through
 # `hestia check` in facts_corpus_test.cpp (CheckFiles), since the corpus
 # holds house facts only.

@@ -1,0 +1,16 @@
+% a fact written with empty brackets, room(), and a name() inside a fact (found by the fuzz target script)
+room(kitchen).
+room(bedroom).
+door(kitchen_door).
+interior(hall).
+
+connection(kitchen, kitchen_door, east, 100).
+connection(kitchen_door, hall, east, 100).
+connection(hall, bedroom, east, 100).
+
+waypoint(kitchen, 0.0, 0.0, 0.0).
+waypoint(kitchen_door, 1.0, 0.0, 0.0).
+waypoint(hall, 2.0, 0.0, 0.0).
+waypoint(bedroom, 3.0, 0.0, 0.0).
+room().
+connection(hall, kitchen_door(), west, 100).
