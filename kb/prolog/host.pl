@@ -41,8 +41,9 @@ check_caps(Text) :-
     (   Len > 65536
     ->  resource_error(query_size)
     ;   facts:'$scan_limits'(Text, limits(1000, 4096, 100000, 1), Problems),
-        (   Problems = [problem(_, _, char_code, _)|_]
-        ->  syntax_error(char_code)     % (the C++ host refuses it first)
+        (   Problems = [problem(_, _, Quoted, _)|_],
+            memberchk(Quoted, [char_code, radix_number])
+        ->  syntax_error(Quoted)        % (the C++ host refuses it first)
         ;   Problems = [problem(_, _, Code, Message)|_]
         ->  throw(error(resource_error(query_size), context(Code, Message)))
         ;   true

@@ -316,11 +316,14 @@ std::vector<std::pair<std::string, term_t>> parse(std::string_view text, const B
                       Value::compound("error", {Value::compound("syntax_error", {Value::atom("not_utf8")}),
                                                 Value::compound("string", {Value::string(std::string()),
                                                                            Value::integer(static_cast<std::int64_t>(*bad))})}));
-  if (const auto at = first_char_code(text)) {
+  // Nor a number written with a quote (0'c, 16'ff): the same reader reads
+  // freed memory when one straddles its 512-byte buffer's end (findings
+  // 19 and 21).
+  if (const auto q = first_quoted_number(text)) {
     std::int64_t chars = 0;  // the reader's positions count characters
-    for (std::size_t k = 0; k < *at; ++k) chars += (static_cast<unsigned char>(text[k]) & 0xC0) != 0x80;
-    throw PrologError(char_code_message(),
-                      Value::compound("error", {Value::compound("syntax_error", {Value::atom("char_code")}),
+    for (std::size_t k = 0; k < q->offset; ++k) chars += (static_cast<unsigned char>(text[k]) & 0xC0) != 0x80;
+    throw PrologError(q->message,
+                      Value::compound("error", {Value::compound("syntax_error", {Value::atom(q->code)}),
                                                 Value::compound("string", {Value::string(std::string(text)),
                                                                            Value::integer(chars)})}));
   }

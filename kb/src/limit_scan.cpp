@@ -43,6 +43,8 @@ bool is_layout(unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c
 const char* const kCharCodeMessage =
     "a 0'c character code: write the character's code as a number instead (0'a is 97), or the character "
     "itself in quotes";
+const char* const kRadixMessage =
+    "a number followed by a quote (a radix number such as 16'ff): write the number in decimal";
 
 class Scanner {
  public:
@@ -55,8 +57,9 @@ class Scanner {
     while (i_ < s_.size() && problems_.size() < max_problems_) step();
     return std::move(problems_);
   }
-  // The byte offset of the first 0'c character code (npos: none), after run().
-  std::size_t first_char_code() const { return first_char_code_; }
+  // The first number written with a quote (0'c or Radix'Digits), after
+  // run(): its byte offset (npos: none), code and message.
+  const QuotedNumber& first_quoted() const { return first_quoted_; }
 
  private:
   unsigned char at(std::size_t k) const { return k < s_.size() ? static_cast<unsigned char>(s_[k]) : 0; }
@@ -79,6 +82,12 @@ class Scanner {
     } else if ((c & 0xC0) != 0x80) {
       ++col_;
     }
+  }
+
+  void quoted_number(std::size_t line, std::size_t col, const char* code, const char* msg,
+                     std::size_t at = std::string_view::npos) {
+    if (first_quoted_.offset == std::string_view::npos) first_quoted_ = {at == std::string_view::npos ? i_ : at, code, msg};
+    report(line, col, code, msg);
   }
 
   void report(std::size_t line, std::size_t col, const char* code, std::string msg) {
@@ -129,8 +138,7 @@ class Scanner {
         // straddles its 512-byte buffer's end (AddressSanitizer,
         // heap-use-after-free under strtol; fuzz findings 14, 16 and 19):
         // outside text may not hold one at all.
-        if (first_char_code_ == std::string_view::npos) first_char_code_ = i_;
-        report(line, col, "char_code", kCharCodeMessage);
+        quoted_number(line, col, "char_code", kCharCodeMessage);
         advance();
         advance();
         if (at(i_) == '\\') advance();
@@ -138,10 +146,13 @@ class Scanner {
         return;
       }
       std::size_t len = 0;
+      const std::size_t start = i_;
       while (i_ < s_.size() && is_alnum(at(i_))) {
         advance();
         ++len;
       }
+      // Radix'Digits (16'ff): the same reader bug as 0'c (fuzz finding 21).
+      if (at(i_) == '\'') quoted_number(line, col, "radix_number", kRadixMessage, start);
       if (len > max_digits_)
         report(line, col, "number_too_long",
                "a number of " + std::to_string(len) + " digits, over the limit of " +
@@ -173,7 +184,8 @@ class Scanner {
 
   std::string_view s_;
   std::size_t max_digits_, max_name_, max_tokens_, max_problems_;
-  std::size_t i_ = 0, line_ = 1, col_ = 1, tokens_ = 0, first_char_code_ = std::string_view::npos;
+  std::size_t i_ = 0, line_ = 1, col_ = 1, tokens_ = 0;
+  QuotedNumber first_quoted_{std::string_view::npos, nullptr, nullptr};
   std::vector<Problem> problems_;
 };
 
@@ -258,14 +270,12 @@ foreign_t pl_utf8_problem(term_t file, term_t problem) {
 
 }  // namespace
 
-std::optional<std::size_t> first_char_code(std::string_view text) {
+std::optional<QuotedNumber> first_quoted_number(std::string_view text) {
   Scanner sc(text, text.size() + 1, text.size() + 1, text.size() + 1, 1);
   (void)sc.run();
-  if (sc.first_char_code() == std::string_view::npos) return std::nullopt;
-  return sc.first_char_code();
+  if (sc.first_quoted().offset == std::string_view::npos) return std::nullopt;
+  return sc.first_quoted();
 }
-
-const char* char_code_message() { return kCharCodeMessage; }
 
 void register_limit_predicates() {
   PL_register_foreign_in_module("facts", "$scan_limits", 3,

@@ -511,30 +511,36 @@ TEST_F(EngineTest, TextThatIsNotUtf8IsASyntaxErrorNamingTheByte) {
   EXPECT_TRUE(engine().holds("X = 'caf\xc3\xa9'"));  // well-formed UTF-8 still reads
 }
 
-// Fuzz finding 19: SWI-Prolog 9.0.4's reader reads freed memory when a 0'c
-// character code straddles its 512-byte buffer's end (the goal below is
-// that input; the release build reads it silently). No 0'c reaches it:
-// it is a syntax_error(char_code) at its character, wherever it is.
-TEST_F(EngineTest, CharacterCodeLiteralsAreRefusedAtTheirPosition) {
-  for (const std::string& goal : std::vector<std::string>{"X = 0'a", "L" + std::string(510, ' ') + "0'", "X = [caf\xc3\xa9, 0'\\n]"}) {
-    SCOPED_TRACE(goal.substr(0, 40));
+// Fuzz findings 19 and 21: SWI-Prolog 9.0.4's reader reads freed memory
+// when a number written with a quote (0'c, Radix'Digits) straddles its
+// 512-byte buffer's end (the second and fourth goals below are such
+// inputs; the release build reads them silently). None reaches it: each
+// is a syntax error at its character, wherever it is.
+TEST_F(EngineTest, NumbersWrittenWithAQuoteAreRefusedAtTheirPosition) {
+  struct Case {
+    std::string goal, syntax, words;
+    std::size_t at;  // its character
+  };
+  const std::string pad(510, ' ');
+  for (const Case& c : std::vector<Case>{{"X = 0'a", "char_code", "0'a is 97", 4},
+                                         {"L" + pad + "0'", "char_code", "0'a is 97", 511},
+                                         {"X = [caf\xc3\xa9, 0'\\n]", "char_code", "0'a is 97", 11},
+                                         {"L" + pad + "1'", "radix_number", "in decimal", 511},
+                                         {"X = 16'ff", "radix_number", "in decimal", 4}}) {
+    SCOPED_TRACE(c.goal.substr(0, 40));
     try {
-      Query q = engine().query(goal, {}, QueryLimits{1, 100000, true});
+      Query q = engine().query(c.goal, {}, QueryLimits{1, 100000, true});
       FAIL() << "query() did not throw";
     } catch (const PrologError& e) {
       EXPECT_EQ(e.formal_name(), "syntax_error") << e.what();
-      EXPECT_NE(std::string(e.what()).find("0'a is 97"), std::string::npos) << e.what();
-      const Value& where = e.term().args()[1];
-      const std::size_t bytes = goal.find("0'");
-      const std::int64_t chars = goal.find("\xc3") == std::string::npos ? static_cast<std::int64_t>(bytes)
-                                                                        : static_cast<std::int64_t>(bytes) - 1;
-      EXPECT_EQ(where.args()[1].as_int(), chars);
+      EXPECT_EQ(e.term().args()[0].args()[0].as_atom(), c.syntax);
+      EXPECT_NE(std::string(e.what()).find(c.words), std::string::npos) << e.what();
+      EXPECT_EQ(e.term().args()[1].args()[1].as_int(), static_cast<std::int64_t>(c.at));
     }
   }
-  // Quoted, or inside a name or a radix number, it is not a character code.
+  // Quoted, or inside a name, it is not a number.
   EXPECT_TRUE(engine().holds("X = 'it''s 0''k', atom_length(X, 8)"));
-  EXPECT_TRUE(engine().holds("atom_codes(A, \"0'a\"), atom_length(A, 3)"));
-  EXPECT_TRUE(engine().holds("X = 16'ff, X =:= 255"));
+  EXPECT_TRUE(engine().holds("atom_codes(A, \"0'a 16'ff\"), atom_length(A, 9)"));
 }
 
 TEST_F(EngineTest, OtherBadGoals) {

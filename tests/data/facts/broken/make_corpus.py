@@ -346,6 +346,10 @@ case("char_code",
      "a person's initial written as a character code, 0'k (refused: write 107 or 'k')",
      house() + "person(kim, 0'k).\n",
      ["15 error char_code"])
+case("radix_number",
+     "a cost written as a radix number, 16'64 (refused: write 100)",
+     house(replace=[("connection(hall, bedroom, east, 100).", "connection(hall, bedroom, east, 16'64).")]),
+     ["9 error radix_number"])
 # A task script among the files is skipped with a note: tested through
 # `hestia check` in facts_corpus_test.cpp (CheckFiles), since the corpus
 # holds house facts only.
