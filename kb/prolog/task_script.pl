@@ -310,6 +310,9 @@ optional_once(Pattern, Located, File, Default, Term, Diags) :-
     (   Found = [] -> Term = Default, Diags = []
     ;   Found = [Term-_-_] -> Diags = []
     ;   Found = [_, _-L-C|_],
+        % Term too: the caller reads it before it looks at Diags (two
+        % title/1 terms left it unbound for atom_string/2: fuzz finding 22).
+        Term = Default,
         format(string(M), "a second ~w/~w; a script has at most one", [F, A]),
         Diags = [diagnostic(File, L, C, error, duplicate, M)]
     ).

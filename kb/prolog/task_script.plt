@@ -124,6 +124,12 @@ test(path_poses_face_the_next, Poses == [pose(kitchen, -2.0, 0.0, 0.0), pose(doo
 test(path_poses_no_waypoint, error(existence_error(waypoint, nowhere))) :-
     path_poses([nowhere], _).
 
+% Fuzz finding 22: a second title/1 (or speed/1, turn_rate/1) is a
+% duplicate diagnostic, not an instantiation error.
+test(second_title_is_a_duplicate, [L-Code == 2-duplicate]) :-
+    script_text("title(\"a\").\ntitle(\"b\").\nstart(date(2026,12,13), 8:50).\nrobot(kitchen).\nrun_for(30).\ntasks(house).\n",
+                _, [d(L, _, error, Code, _)]).
+
 % Fuzz finding 18: name() (a compound of no arguments) made functor/3 throw
 % inside the checks; it is a diagnostic at the brackets' name.
 test(empty_brackets_are_a_diagnostic, Diags = [d(2, 1, error, empty_arguments, _)]) :-
