@@ -131,13 +131,9 @@ run_checked(Test, Mod, Limits, Status, Message) :-
     ).
 
 % The sandbox check under the test's own time limit (library(sandbox)
-% may not end: limited_call:check_read_only/2).
+% may not end: limited_call:check_read_only/2; none: its default).
 checked_read_only(Goal, limits(S, _)) :-
-    number(S), S > 0,
-    !,
-    check_read_only(Goal, S).
-checked_read_only(Goal, _) :-
-    check_read_only(Goal).
+    (   number(S) -> check_read_only(Goal, S) ; check_read_only(Goal) ).
 
 goals_conj([G], G) :- !.
 goals_conj([G|Gs], (G, C)) :- goals_conj(Gs, C).

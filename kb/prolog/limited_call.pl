@@ -72,10 +72,7 @@ limited_call(Goal, limits(Seconds, Inferences, Sandbox, Stack, Cells)) :-
     must_be(nonneg, Stack),
     must_be(nonneg, Cells),
     (   Sandbox == true
-    ->  (   Seconds > 0
-        ->  check_read_only(Goal, Seconds)
-        ;   check_read_only(Goal)
-        )
+    ->  check_read_only(Goal, Seconds)
     ;   true
     ),
     (   Seconds =:= 0, Inferences =:= 0, Stack =:= 0, Cells =:= 0
@@ -113,8 +110,9 @@ limited_query(Goal, limits(Seconds, Inferences, Sandbox)) :-
 %   inside code of their own, under limited_call/2 without the sandbox.
 %
 %   library(sandbox)'s analysis runs in a thread of its own under a
-%   wall-time limit of Seconds (check_read_only/1: sandbox_check_seconds/1,
-%   2 s; limited_call/2: the goal's own time limit), because it does not
+%   wall-time limit of Seconds (0 or less, and check_read_only/1:
+%   sandbox_check_seconds/1, 2 s; limited_call/2: the goal's own time
+%   limit), because it does not
 %   always end: in SWI-Prolog 9.0.4, safe_goal/1 of a format/1,2,3 call
 %   whose format text is only partly given (`format("~w"*[X])`,
 %   `format([0'a|T], [])`) enumerates code lists for ever, counting no
@@ -135,8 +133,9 @@ check_read_only(Goal) :-
     sandbox_check_seconds(Seconds),
     check_read_only(Goal, Seconds).
 
-check_read_only(Goal, Seconds) :-
-    must_be(number, Seconds),
+check_read_only(Goal, Seconds0) :-
+    must_be(number, Seconds0),
+    (   Seconds0 > 0 -> Seconds = Seconds0 ; sandbox_check_seconds(Seconds) ),
     read_only_goal(Goal),
     format_text_given(Goal),
     bounded_safe_goal(Goal, Seconds).

@@ -127,32 +127,28 @@ bool kb_unchanged(kb::Engine& e, KbSnapshot& s) {
   return true;
 }
 
+namespace {
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> parts(1);
+  for (char c : s) {
+    if (c == sep) parts.emplace_back();
+    else parts.back() += c;
+  }
+  return parts;
+}
+}  // namespace
+
 std::string kb_change(kb::Engine& e, const KbSnapshot& before) {
   static const char* const kSections[] = {"nodes", "connections", "doors", "robot state", "clauses hash"};
-  auto split = [](const std::string& f) {
-    std::vector<std::string> parts(1);
-    for (char c : f) {
-      if (c == '|') parts.emplace_back();
-      else parts.back() += c;
-    }
-    return parts;
-  };
-  const auto a = split(before.content), b = split(kb_fingerprint(e));
+  const auto a = split(before.content, '|'), b = split(kb_fingerprint(e), '|');
   auto cut = [](const std::string& x) { return x.size() > 200 ? x.substr(0, 200) + "..." : x; };
   for (std::size_t i = 0; i < std::max(a.size(), b.size()); ++i) {
     const std::string x = i < a.size() ? a[i] : "", y = i < b.size() ? b[i] : "";
     if (x == y) continue;
     if (i == 4) {  // the clauses: name the predicates whose clauses differ
-      auto entries = [](const std::string& h) {
-        std::vector<std::string> v(1);
-        for (char c : h) {
-          if (c == ';') v.emplace_back();
-          else v.back() += c;
-        }
-        std::sort(v.begin(), v.end());
-        return v;
-      };
-      const auto ea = entries(x), eb = entries(y);
+      auto ea = split(x, ';'), eb = split(y, ';');
+      std::sort(ea.begin(), ea.end());
+      std::sort(eb.begin(), eb.end());
       std::vector<std::string> diff;
       std::set_symmetric_difference(ea.begin(), ea.end(), eb.begin(), eb.end(), std::back_inserter(diff));
       std::string names;
