@@ -250,6 +250,7 @@ conjunct_result(Term, Vars0, Pos, Loc0, Result) :-
 var_in(Vs, _=V) :- member(W, Vs), W == V, !.
 
 harmless_declaration(Directive) :-
+    compound(Directive),                % `:- X.` is a directive too, and not harmless
     Directive =.. [Decl, Spec],
     memberchk(Decl, [dynamic, discontiguous]),
     comma_list(Spec, PIs),

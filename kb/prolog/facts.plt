@@ -56,6 +56,10 @@ test(directive_not_run) :-
     check_text(T, _),
     assertion(\+ exists_file(Marker)).
 
+% Fuzz finding 24: a variable directive reached =../2 unbound.
+test(variable_directive_rejected, Codes == [directive, directive]) :-
+    codes(":- X.\n:- dynamic X.\nroom(a).\n", Codes).
+
 test(rule_rejected, Codes == [rule]) :-
     codes("room(X) :- shell(ls).\n", Codes).
 
