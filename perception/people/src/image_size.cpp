@@ -53,6 +53,11 @@ std::optional<DeclaredSize> jpeg(const unsigned char* b, std::size_t n) {
 
 // PNM (P1-P6): the magic, then width and height as decimal numbers,
 // separated by white space and '#' comments that run to the end of a line.
+// Read as OpenCV 4.6's PxM decoder reads it, which is what allocates: a
+// number ends at the first byte that is not a digit and that byte is
+// consumed, so in `1255#539111\n5` the '#' starts no comment and the height
+// is 539111 (netpbm's reading, 1255 x 5, let a 676-megapixel image past this
+// bound: fuzz finding 23).
 std::optional<DeclaredSize> pnm(const unsigned char* b, std::size_t n) {
   std::size_t i = 2;
   std::uint64_t v[2] = {0, 0};
@@ -70,6 +75,7 @@ std::optional<DeclaredSize> pnm(const unsigned char* b, std::size_t n) {
     for (; i < n && std::isdigit(b[i]); ++i)
       if (++digits <= 12) x = x * 10 + static_cast<std::uint64_t>(b[i] - '0');
     if (digits > 12) x = ~std::uint64_t{0};  // far beyond any limit
+    if (i < n) ++i;                           // the byte that ended the number
   }
   return DeclaredSize{"PNM", v[0], v[1]};
 }

@@ -68,6 +68,15 @@ TEST_F(ImageRead, ReadsEachFormatItBoundsAtItsSize) {
   }
 }
 
+// The bound reads a PNM header as the decoder does: here 3 x 7, maximum 2.
+TEST_F(ImageRead, APnmHeaderIsBoundedAsOpenCvDecodesIt) {
+  std::string pgm = "P2\n3#7\n2\n";
+  for (int i = 0; i < 21; ++i) pgm += std::to_string(i % 3) + " ";
+  const cv::Mat m = pp::read_image(write("hash.pgm", std::vector<unsigned char>(pgm.begin(), pgm.end())));
+  EXPECT_EQ(m.cols, 3);
+  EXPECT_EQ(m.rows, 7);
+}
+
 TEST_F(ImageRead, APngDeclaringHugeDimensionsIsRefusedBeforeDecoding) {
   std::vector<unsigned char> png = encode(".png", 4, 4);
   put_be(png, 16, 30000, 4);  // IHDR width
@@ -90,6 +99,12 @@ TEST_F(ImageRead, EachLimitAndFormatIsChecked) {
   const std::string pgm = "P5\n# a comment\n20000 3\n255\n";
   EXPECT_NE(refusal(write("tall.pgm", std::vector<unsigned char>(pgm.begin(), pgm.end())))
                 .find("is a PNM of 20000 x 3 pixels"),
+            std::string::npos);
+  // A '#' right after the width starts no comment for OpenCV, which reads
+  // the height after it (fuzz finding 23: netpbm's reading would say 1255 x 5).
+  const std::string hash = "P2\n1255#539111\n5P";
+  EXPECT_NE(refusal(write("hash.pgm", std::vector<unsigned char>(hash.begin(), hash.end())))
+                .find("is a PNM of 1255 x 539111 pixels"),
             std::string::npos);
   std::vector<unsigned char> bmp = encode(".bmp", 4, 4);
   put_le(bmp, 22, static_cast<std::uint32_t>(-70000));  // a top-down image 70 000 rows tall
