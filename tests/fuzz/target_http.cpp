@@ -99,6 +99,11 @@ Served start_server() {
   o.listen = "127.0.0.1:0";
   o.workers = 2;
   o.max_streams = 0;
+  // A request the harness's framing leaves open (a POST with no length)
+  // waits out the read timeout: 5 s made such inputs most of a campaign's
+  // time (9 inputs a second); 0.05 s keeps them cheap (a whole request is
+  // sent at once, so only one left open waits).
+  o.read_timeout_s = 0.05;
   // The controller loop acts on the real clock (a task that falls due
   // writes its decisions to the state), which the read-only check below
   // would take for a request's doing; requests are what this target fuzzes.
@@ -138,12 +143,12 @@ std::size_t first_answer_end(const std::string& answer, int& status) {
 // buffer), and it drops its answer if the client has closed its sending
 // side (it peeks first). So an input is one request on its own connection,
 // which the harness closes after the first answer; and so that the request
-// is not left waiting for bytes (the server would wait out its 5 s read
+// is not left waiting for bytes (the server would wait out its read
 // timeout), the harness completes what the input leaves open: a head
 // without its blank line gets one, a body shorter than its Content-Length
 // is padded with spaces, a chunked body gets its last chunk. This framing
 // is the harness's own rough reading; where it differs from httplib's the
-// input just takes up to those 5 s.
+// input just takes up to that timeout (0.05 s here, 5 s in a real server).
 std::string framed(std::string in) {
   const std::size_t head_end = in.find("\r\n\r\n");
   if (head_end == std::string::npos) return in + "\r\n\r\n";
@@ -173,7 +178,7 @@ std::string send_and_read(int port, std::string_view bytes) {
   char buf[16384];
   std::size_t sent = 0;
   int status = 0;
-  // The server's read timeout (5 s) ends any connection it waits on.
+  // The server's read timeout (0.05 s) ends any connection it waits on.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (first_answer_end(answer, status) == std::string::npos) {
     const bool sending = sent < bytes.size();

@@ -57,7 +57,7 @@ struct BodyLimit {
   std::size_t bytes;
 };
 constexpr BodyLimit kLargeBodies[] = {{"/api/v1/observations/cloud", 64u << 20}};
-constexpr time_t kReadTimeoutS = 5, kWriteTimeoutS = 5, kKeepAliveS = 2;  // keep-alive bounds the stop (<= 2 s)
+constexpr time_t kKeepAliveS = 2;  // keep-alive bounds the stop (<= 2 s)
 constexpr const char* kVersion = "0.1.0";  // as `hestia --version`
 
 struct Listen {
@@ -610,8 +610,10 @@ int run_server(const ServeOptions& o, std::ostream& out, std::ostream& err) {
   const auto threads = static_cast<std::size_t>(o.workers) + eo.max_streams;
   server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   server.set_payload_max_length(limits.largest_body());
-  server.set_read_timeout(kReadTimeoutS, 0);
-  server.set_write_timeout(kWriteTimeoutS, 0);
+  const auto io_timeout = std::chrono::duration_cast<std::chrono::microseconds>(
+      std::chrono::duration<double>(std::clamp(o.read_timeout_s, 0.001, 3600.0)));
+  server.set_read_timeout(io_timeout);
+  server.set_write_timeout(io_timeout);
   server.set_keep_alive_timeout(kKeepAliveS);
   server.set_keep_alive_max_count(100);
   // Small writes (a response's head and body, an event) go out at once:

@@ -51,6 +51,11 @@ struct ServeOptions {
   int log_prune_every_s = 3600;           // seconds between applications of the retention policy
   // The limits on clients (limits.hpp, docs/serve.md "Limits").
   double request_deadline_s = 10;         // to read one whole request, headers and body
+  // How long a connection may stay silent in the middle of a request (or a
+  // write of an answer may stall) before it is closed. A POST that declares
+  // no length waits this long for its body, so the HTTP fuzz target sets it
+  // far lower to keep such inputs from costing 5 s each.
+  double read_timeout_s = 5;
   long long max_body = 64 * 1024;         // bytes of a request body (a PCD upload has its own, larger limit)
   std::string rate_limit = "2000/s";      // requests a second per token ("N/s" or "off")
   double rate_burst = 0;                  // the token bucket's size; 0: one second's worth
