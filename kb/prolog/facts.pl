@@ -311,7 +311,8 @@ range_problem(waypoint(_, _, _, Yaw), 4, yaw_range, M) :-
 valid_arg(node, X)      :- atom(X), X \== [].
 valid_arg(id, X)        :- atom(X), X \== [].
 valid_arg(name, X)      :- ( atom(X), X \== [] ; string(X) ).
-valid_arg(path, X)      :- ( atom(X), X \== [] ; string(X), X \== "" ).
+valid_arg(path, X)      :- ( atom(X), X \== [] ; string(X), X \== "" ),
+                           \+ sub_atom(X, _, _, _, '\0\').    % no file name holds a NUL
 valid_arg(schedule, X)  :- valid_schedule(X).
 valid_arg(minutes, X)   :- finite(X), X > 0.
 valid_arg(integer, X)   :- integer(X).
@@ -341,7 +342,7 @@ type_description(direction, "north, south, east or west").
 type_description(cost, "a cost, a number greater than 0").
 type_description(id, "a name (an atom such as ana)").
 type_description(name, "a name, an atom or a string such as \"Ana\"").
-type_description(path, "a file name such as 'maps/house.yaml', relative to this file").
+type_description(path, "a file name such as 'maps/house.yaml', relative to this file (with no NUL character)").
 type_description(schedule, "a schedule: at(date(2026,12,13), 9:00), daily(9:00), weekly([mon,thu], 9:00) or every(30)").
 type_description(minutes, "a number of minutes greater than 0").
 type_description(integer, "an integer").

@@ -60,6 +60,10 @@ test(directive_not_run) :-
 test(variable_directive_rejected, Codes == [directive, directive]) :-
     codes(":- X.\n:- dynamic X.\nroom(a).\n", Codes).
 
+% Fuzz finding 25: a map file name holding a NUL reached is_absolute_file_name/1.
+test(map_path_with_nul_is_a_type_error, Codes == [type]) :-
+    codes("map('maps/a\\0\\b.yaml').\n", Codes).
+
 test(rule_rejected, Codes == [rule]) :-
     codes("room(X) :- shell(ls).\n", Codes).
 
