@@ -57,4 +57,5 @@ rules_state=${HESTIA_RULES_STATE_FILE}
 facts=${PROJECT_SOURCE_DIR}/facts
 examples=${PROJECT_SOURCE_DIR}/examples
 people_cohort=${PROJECT_SOURCE_DIR}/data/people/cohort
+people_model=${PROJECT_BINARY_DIR}/share/hestia/people/model
 ]])

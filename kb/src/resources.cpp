@@ -46,8 +46,10 @@ Resources read_marker(const fs::path& file) {
       throw Error(file.string() + ": no '" + key + "=' line; re-run cmake to write the file again");
     *out = it->second;
   }
-  // Optional: a marker written before the cohort existed has no such line.
+  // Optional: a marker written before the cohort or the face net existed
+  // has no such line.
   if (const auto it = paths.find("people_cohort"); it != paths.end()) r.people_cohort = it->second;
+  if (const auto it = paths.find("people_model"); it != paths.end()) r.people_model = it->second;
   r.origin = "the build tree (" + file.string() + ")";
   return r;
 }
@@ -55,8 +57,8 @@ Resources read_marker(const fs::path& file) {
 }  // namespace
 
 Resources installed_layout(const fs::path& dir, std::string origin) {
-  return {dir / "prolog", dir / "hestia-rules.prc", dir / "facts", dir / "examples", dir / "people" / "cohort",
-          std::move(origin)};
+  return {dir / "prolog",           dir / "hestia-rules.prc",     dir / "facts", dir / "examples",
+          dir / "people" / "cohort", dir / "people" / "model", std::move(origin)};
 }
 
 Resources find_resources(const fs::path& exe, const std::string& data_dir) {

@@ -59,6 +59,7 @@ TEST_F(ResourcesTest, DataDirOverrideIsTheInstalledLayout) {
   EXPECT_EQ(r.facts, root_ / "data" / "facts");
   EXPECT_EQ(r.examples, root_ / "data" / "examples");
   EXPECT_EQ(r.people_cohort, root_ / "data" / "people" / "cohort");
+  EXPECT_EQ(r.people_model, root_ / "data" / "people" / "model");
   EXPECT_EQ(r.origin, "$HESTIA_DATA_DIR");
 }
 
@@ -88,9 +89,13 @@ TEST_F(ResourcesTest, BuildTreeMarkerInAFolderAboveTheExecutable) {
   EXPECT_EQ(r.facts, "/s/facts");
   EXPECT_EQ(r.examples, "/s/examples");
   EXPECT_TRUE(r.people_cohort.empty());  // optional: markers from before the cohort have no line
+  EXPECT_TRUE(r.people_model.empty());
   EXPECT_NE(r.origin.find(m.string()), std::string::npos) << r.origin;
-  put("build/hestia-resources.txt", marker("rules=/s/kb/prolog") + "people_cohort=/s/data/people/cohort\n");
-  EXPECT_EQ(find_resources(root_ / "build" / "hestia", "").people_cohort, "/s/data/people/cohort");
+  put("build/hestia-resources.txt", marker("rules=/s/kb/prolog") +
+                                        "people_cohort=/s/data/people/cohort\npeople_model=/b/share/hestia/people/model\n");
+  const auto with = find_resources(root_ / "build" / "hestia", "");
+  EXPECT_EQ(with.people_cohort, "/s/data/people/cohort");
+  EXPECT_EQ(with.people_model, "/b/share/hestia/people/model");
 }
 
 TEST_F(ResourcesTest, BrokenMarkerNamesItsLineAndTheFix) {

@@ -98,35 +98,31 @@ const char* const kFaceModelHint =
     "(share/hestia/people/model); --features lbp uses the LBP features instead";
 
 // Where the face net's weights are: $HESTIA_FACE_MODEL_DIR when set (and
-// then only there); else share/hestia/people/model beside the cohort of an
-// installed Hestia, or in the build tree above the binary (CMake copies
-// them to <build>/share/hestia/people/model). Empty when none has both
-// files; `looked` then lists the places.
+// then only there), else resources().people_model (share/hestia/people/model
+// of an installed Hestia; in a build tree, where CMake copies them). Empty
+// when it lacks either file; `looked` then names the place.
 std::filesystem::path face_model_dir(std::string& looked) {
   namespace fs = std::filesystem;
-  std::vector<fs::path> places;
+  fs::path dir;
   if (const char* env = std::getenv("HESTIA_FACE_MODEL_DIR"); env && *env) {
-    places.emplace_back(env);
+    dir = env;
   } else {
     try {
-      if (const fs::path cohort = kb::resources().people_cohort; !cohort.empty())
-        places.push_back(cohort.parent_path() / "model");
-    } catch (const kb::Error&) {
+      dir = kb::resources().people_model;
+    } catch (const kb::Error& e) {
+      looked = e.what();
+      return {};
     }
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    int up = 0;
-    for (fs::path d = exe.parent_path(); !ec && !d.empty() && up < 4; d = d.parent_path(), ++up) {
-      places.push_back(d / "share" / "hestia" / "people" / "model");
-      if (d == d.root_path()) break;
+    if (dir.empty()) {
+      looked = "this build tree's hestia-resources.txt, which names no people_model (re-run cmake)";
+      return {};
     }
   }
   std::error_code ec;
-  for (const fs::path& d : places)
-    if (fs::is_regular_file(d / pp::ResnetExtractor::kWeights, ec) &&
-        fs::is_regular_file(d / pp::ResnetExtractor::kManifest, ec))
-      return d;
-  for (const fs::path& d : places) looked += (looked.empty() ? "" : ", ") + d.string();
+  if (fs::is_regular_file(dir / pp::ResnetExtractor::kWeights, ec) &&
+      fs::is_regular_file(dir / pp::ResnetExtractor::kManifest, ec))
+    return dir;
+  looked = dir.string();
   return {};
 }
 
@@ -135,12 +131,12 @@ struct Pipeline {
   pp::Target target = pp::Target::Face;
   bool aligned = false;
   bool face_net = false;  // the extractor is the face net (ResnetExtractor)
-  std::string warning;    // for the command to print (the face net's weights not found)
   std::optional<pp::FaceDetector> faces;
   std::optional<pp::BodyDetector> bodies;
   std::unique_ptr<pp::FeatureExtractor> extractor;
 
-  Pipeline(const PeopleArgs& a) : target(a.body ? pp::Target::Body : pp::Target::Face), aligned(a.aligned) {
+  // Warnings (the face net's weights not found) go to `warnings`.
+  Pipeline(const PeopleArgs& a, std::ostream& warnings) : target(a.body ? pp::Target::Body : pp::Target::Face), aligned(a.aligned) {
     if (a.features == "resnet" && (a.body || !a.model.empty()))
       throw UsageError(a.body ? "--features resnet describes faces; --body uses the LBP features"
                               : "--features and --model both choose the features: give one");
@@ -166,8 +162,8 @@ struct Pipeline {
                                               ") were not found in " + looked,
                            kFaceModelHint);
         } else {
-          warning = "the face net's weights were not found (looked in " + looked + "); using LBP features: " +
-                    kFaceModelHint;
+          warnings << "hestia: warning: the face net's weights were not found (looked in " << looked
+                   << "); using LBP features: " << kFaceModelHint << "\n";
         }
       }
       if (!extractor) extractor = pp::make_extractor(a.model, target);
@@ -267,8 +263,7 @@ int enroll(Command& c, const PeopleArgs& a) {
   if (a.images.empty() && a.video.empty())
     throw UsageError("give images of the person, or --video FILE");
   kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
-  const Pipeline p(a);
-  if (!p.warning.empty()) c.err() << "hestia: warning: " << p.warning << "\n";
+  const Pipeline p(a, c.err());
   const double now = kb::KnowledgeBase::now();
   std::vector<kb::PersonSample> samples;
   std::vector<pp::Feature> features;
@@ -389,8 +384,7 @@ int identify(Command& c, const PeopleArgs& a) {
   if (!a.room.empty()) {
     kb::api::must_be_node(kb.engine(), a.room);
   }
-  const Pipeline p(a);
-  if (!p.warning.empty()) c.err() << "hestia: warning: " << p.warning << "\n";
+  const Pipeline p(a, c.err());
   pp::RecognizerOptions opt;
   // The decision each kind of features was measured best with on the
   // development draws (docs/people.md): the face net, cluster-ratio with

@@ -15,8 +15,8 @@
 //      folder above it: the build tree. CMake writes it at configure time
 //      into the top of the build folder; it names each path on a line of
 //      its own, `key=absolute path`, keys rules, rules_state, facts and
-//      examples, and optionally people_cohort (lines starting with # are
-//      comments).
+//      examples, and optionally people_cohort and people_model (lines
+//      starting with # are comments).
 //   Else it throws Error saying what it looked for and what to do.
 // - The installed layout, under one folder D:
 //     D/prolog/            the rule modules (hestia.pl loads the others)
@@ -25,6 +25,7 @@
 //     D/examples/          example houses and task scripts
 //     D/people/cohort/     faces of people never enrolled, one folder per
 //                          person (perception/people's background cohort)
+//     D/people/model/      the face net's weights (third_party/face-models)
 // - The finer overrides ($HESTIA_RULES_DIR, $HESTIA_RULES_STATE,
 //   $HESTIA_FACTS_DIR, $HESTIA_SCRIPTS_DIR) are applied by their users
 //   (Engine, hestia demo) on top of these.
@@ -43,6 +44,7 @@ struct Resources {
   std::filesystem::path facts;        // bundled houses
   std::filesystem::path examples;     // example houses and task scripts
   std::filesystem::path people_cohort;  // background faces; may not exist (empty: none)
+  std::filesystem::path people_model;   // the face net's weights; may not exist (empty: none)
   std::string origin;                 // how they were found, for messages
 };
 
