@@ -718,8 +718,16 @@ std::int64_t StateStore::forget_person(const std::string& person, double time) {
       Stmt q(c, "SELECT name FROM person WHERE id = ?1", what);
       if (q.bind(1, person).step()) name = q.text(0);
     }
+    // Counted as persons() counts them: an image cut a second way is one sample.
+    static const std::string count_sql = "SELECT count(*) FROM person_sample WHERE person = ?1 AND extractor NOT LIKE '%" +
+                                         std::string(kSecondFramingSuffix) + "'";
+    std::int64_t samples = 0;
+    {
+      Stmt q(c, count_sql.c_str(), what);
+      if (q.bind(1, person).step()) samples = q.integer(0);
+    }
     Stmt del_samples(c, "DELETE FROM person_sample WHERE person = ?1", what);
-    const auto samples = del_samples.bind(1, person).run();
+    del_samples.bind(1, person).run();
     Stmt del_person(c, "DELETE FROM person WHERE id = ?1", what);
     del_person.bind(1, person).run();
     Stmt del_seen(c, "DELETE FROM person_seen WHERE person = ?1", what);
@@ -912,9 +920,11 @@ void StateStore::set_house(const std::string& house) {
 }
 
 std::vector<PersonRecord> StateStore::persons() const {
+  static const std::string sql =
+      "SELECT p.id, p.name, p.time, (SELECT count(*) FROM person_sample m WHERE m.person = p.id "
+      "AND m.extractor NOT LIKE '%" + std::string(kSecondFramingSuffix) + "') FROM person p ORDER BY p.id";
   return impl_->rows<PersonRecord>(
-      "SELECT p.id, p.name, p.time, (SELECT count(*) FROM person_sample m WHERE m.person = p.id) "
-      "FROM person p ORDER BY p.id",
+      sql.c_str(),
       "reading enrolled people", [](Stmt& q) {
         return PersonRecord{q.text(0), q.text(1), q.real(2), static_cast<std::size_t>(q.integer(3))};
       });

@@ -135,13 +135,16 @@ struct Pipeline {
   std::optional<pp::BodyDetector> bodies;
   std::unique_ptr<pp::FeatureExtractor> extractor;
 
-  // Warnings (the face net's weights not found) go to `warnings`.
-  Pipeline(const PeopleArgs& a, std::ostream& warnings) : target(a.body ? pp::Target::Body : pp::Target::Face), aligned(a.aligned) {
+  // Warnings (the face net's weights not found) go to `warnings`. With
+  // `enrolling`, a face detector is made even for --aligned photos: each is
+  // also cut as the detector would cut it (second_framing()).
+  Pipeline(const PeopleArgs& a, std::ostream& warnings, bool enrolling = false)
+      : target(a.body ? pp::Target::Body : pp::Target::Face), aligned(a.aligned) {
     if (a.features == "resnet" && (a.body || !a.model.empty()))
       throw UsageError(a.body ? "--features resnet describes faces; --body uses the LBP features"
                               : "--features and --model both choose the features: give one");
     try {
-      if (!aligned) {
+      if (!aligned || (enrolling && target == pp::Target::Face)) {
         if (target == pp::Target::Face)
           faces.emplace(a.cascade.empty() ? pp::FaceDetector::default_cascade() : std::filesystem::path(a.cascade));
         else
@@ -170,6 +173,17 @@ struct Pipeline {
     } catch (const pp::PeopleError& e) {
       throw InputError("model_error", e.what(), a.model.empty() ? kFaceModelHint : "");
     }
+  }
+
+  // The id of samples cut the second way, as the face detector cuts a face
+  // in a whole frame (faces only; docs/people.md, "Enrolment through the
+  // detector"). Frames are identified against these.
+  std::string second_id() const { return extractor->id() + kb::kSecondFramingSuffix; }
+  // `crop` of `image` cut as the detector would cut it in a frame: an
+  // --aligned photo through photo_as_detected; a crop the detector found
+  // already is.
+  cv::Mat second_framing(const cv::Mat& image, const cv::Mat& crop) const {
+    return aligned ? pp::photo_as_detected(image, *faces) : crop;
   }
 
   // Boxes and crops of every face (body) in the image, largest first; the
@@ -205,18 +219,17 @@ void check_id(const std::string& id) {
                      "and give the full name with --name");
 }
 
-pp::Recognizer load_model(const kb::StateStore* store, const pp::FeatureExtractor& ex,
-                          const pp::RecognizerOptions& opt, std::size_t* other_samples = nullptr) {
+// The people enrolled with samples of extractor id `id`.
+pp::Recognizer load_model(const kb::StateStore* store, const std::string& id, const pp::RecognizerOptions& opt) {
   pp::Recognizer r(opt);
   if (!store) return r;
   std::map<std::string, std::vector<pp::Feature>> by_person;
-  for (auto& s : store->person_samples(ex.id())) by_person[s.person].push_back(std::move(s.feature));
+  for (auto& s : store->person_samples(id)) by_person[s.person].push_back(std::move(s.feature));
   try {
     for (const auto& [p, fs] : by_person) r.add(p, fs);
   } catch (const pp::PeopleError& e) {
     throw InputError("state_invalid", std::string("the stored samples do not fit together: ") + e.what());
   }
-  if (other_samples) *other_samples = store->person_samples().size() - r.samples();
   return r;
 }
 
@@ -240,7 +253,7 @@ std::filesystem::path cohort_cache_dir() {
 // not a folder is an error; a missing bundled one is no cohort (identify
 // then warns).
 std::map<std::string, std::vector<pp::Feature>> load_cohort(const PeopleArgs& a, const Pipeline& p,
-                                                            const pp::Recognizer& model) {
+                                                            const pp::Recognizer& model, bool second_framing) {
   if (p.target != pp::Target::Face) return {};
   const std::filesystem::path dir = a.cohort.empty() ? kb::resources().people_cohort : std::filesystem::path(a.cohort);
   std::error_code ec;
@@ -250,7 +263,8 @@ std::map<std::string, std::vector<pp::Feature>> load_cohort(const PeopleArgs& a,
   if (dir.empty() || !std::filesystem::is_directory(dir, ec)) return {};
   std::map<std::string, std::vector<pp::Feature>> cohort;
   try {
-    cohort = pp::cohort_features(dir, *p.extractor, p.target, cohort_cache_dir());
+    cohort = pp::cohort_features(dir, *p.extractor, p.target, cohort_cache_dir(), nullptr,
+                                 second_framing ? &*p.faces : nullptr);
   } catch (const pp::PeopleError& e) {
     throw InputError("bad_image", e.what());
   }
@@ -263,26 +277,36 @@ int enroll(Command& c, const PeopleArgs& a) {
   if (a.images.empty() && a.video.empty())
     throw UsageError("give images of the person, or --video FILE");
   kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
-  const Pipeline p(a, c.err());
+  const Pipeline p(a, c.err(), /*enrolling=*/true);
   const double now = kb::KnowledgeBase::now();
-  std::vector<kb::PersonSample> samples;
+  // A face gives two samples of one image: as enrolled (an aligned crop, or
+  // the detector's box), and cut as the detector cuts faces in whole
+  // frames (`twins`, id second_id()), which identify compares frames with.
+  std::vector<kb::PersonSample> samples, twins;
   std::vector<pp::Feature> features;
   double extract_ms = 0;
-  auto add_crop = [&](const cv::Mat& crop) {
-    const auto t0 = std::chrono::steady_clock::now();
-    pp::Feature f = p.extractor->extract(crop);
-    extract_ms += ms_since(t0);
+  auto sample = [&](const std::string& id, const cv::Mat& crop, pp::Feature f) {
     kb::PersonSample s;
     s.person = a.person;
-    s.extractor = p.extractor->id();
-    s.feature = f;
+    s.extractor = id;
+    s.feature = std::move(f);
     s.time = now;
     if (a.keep_images) {
       std::vector<unsigned char> png;
       cv::imencode(".png", crop, png);
       s.image.assign(png.begin(), png.end());
     }
-    samples.push_back(std::move(s));
+    return s;
+  };
+  auto add_crop = [&](const cv::Mat& image, const cv::Mat& crop) {
+    const auto t0 = std::chrono::steady_clock::now();
+    pp::Feature f = p.extractor->extract(crop);
+    if (p.target == pp::Target::Face) {
+      const cv::Mat second = p.second_framing(image, crop);
+      twins.push_back(sample(p.second_id(), second, p.aligned ? p.extractor->extract(second) : f));
+    }
+    extract_ms += ms_since(t0);
+    samples.push_back(sample(p.extractor->id(), crop, f));
     features.push_back(std::move(f));
   };
   std::size_t skipped_images = 0;
@@ -298,7 +322,7 @@ int enroll(Command& c, const PeopleArgs& a) {
     if (crops.size() > 1)
       c.err() << "hestia: warning: " << crops.size() << " " << what_kind(p) << (p.target == pp::Target::Face ? "s" : "ies")
               << " in image '" << file << "'; the largest is used\n";
-    add_crop(crops.front().second);
+    add_crop(image, crops.front().second);
   }
   std::size_t frames_read = 0, frames_used = 0;
   if (!a.video.empty()) {
@@ -318,7 +342,7 @@ int enroll(Command& c, const PeopleArgs& a) {
       const auto crops = p.crops(frame);
       if (crops.empty()) continue;
       ++frames_used;
-      add_crop(crops.front().second);
+      add_crop(frame, crops.front().second);
     }
     if (frames_used == 0 && samples.empty())
       throw InputError("no_face", "no " + std::string(what_kind(p)) + " found in the " +
@@ -338,32 +362,37 @@ int enroll(Command& c, const PeopleArgs& a) {
   const std::size_t candidates = samples.size();
   {
     const auto keep = pp::novel_samples(features, existing);
-    std::vector<kb::PersonSample> ks;
+    std::vector<kb::PersonSample> ks, kt;
     std::vector<pp::Feature> kf;
     for (std::size_t i : keep) {
       ks.push_back(std::move(samples[i]));
       kf.push_back(std::move(features[i]));
+      if (!twins.empty()) kt.push_back(std::move(twins[i]));
     }
     samples = std::move(ks);
     features = std::move(kf);
+    twins = std::move(kt);
   }
   const std::size_t duplicates = candidates - samples.size();
   // The model update an enrolment costs: the stored people, then these
   // samples added to them (online, no refit from scratch).
-  pp::Recognizer model = load_model(kb.store(), *p.extractor, {});
+  pp::Recognizer model = load_model(kb.store(), p.extractor->id(), {});
   const auto t0 = std::chrono::steady_clock::now();
   model.add(a.person, features);
   const double update_ms = ms_since(t0);
   const std::string name = a.name.empty() ? a.person : a.name;
   std::int64_t seq = 0;
   if (!samples.empty()) {
-    seq = kb.enroll_person({a.person, name, now}, samples, "cli");
+    std::vector<kb::PersonSample> both = samples;
+    both.insert(both.end(), twins.begin(), twins.end());
+    seq = kb.enroll_person({a.person, name, now}, both, "cli");
   }
   const std::size_t total = model.samples(a.person);
   if (c.json_mode()) {
     json j{{"person", a.person},     {"name", name},
            {"samples", samples.size()}, {"duplicates_skipped", duplicates}, {"images_skipped", skipped_images}, {"total_samples", total},
            {"images_kept", a.keep_images}, {"extractor", p.extractor->id()},
+           {"second_framing", twins.empty() ? json(nullptr) : json(p.second_id())},
            {"extract_ms", extract_ms},   {"update_ms", update_ms},
            {"seq", seq}};
     if (!a.video.empty()) j["video"] = {{"frames_read", frames_read}, {"frames_used", frames_used}};
@@ -395,8 +424,36 @@ int identify(Command& c, const PeopleArgs& a) {
   } catch (const pp::PeopleError& e) {
     throw UsageError(e.what());
   }
+  // Faces found in whole frames are compared with the samples cut the same
+  // way (enroll's second framing), the cohort cut so too; unless someone was
+  // enrolled before Hestia kept those, when all are compared as enrolled.
+  bool second = false;
   std::size_t other = 0;
-  pp::Recognizer model = load_model(kb.store(), *p.extractor, opt, &other);
+  if (const kb::StateStore* store = kb.store()) {
+    std::set<std::string> as_enrolled, as_detected;
+    for (const auto& s : store->person_samples()) {
+      if (s.extractor == p.extractor->id())
+        as_enrolled.insert(s.person);
+      else if (s.extractor == p.second_id())
+        as_detected.insert(s.person);
+      else if (!s.extractor.ends_with(kb::kSecondFramingSuffix))
+        ++other;
+    }
+    if (!p.aligned && p.target == pp::Target::Face && !as_enrolled.empty()) {
+      std::vector<std::string> missing;
+      std::set_difference(as_enrolled.begin(), as_enrolled.end(), as_detected.begin(), as_detected.end(),
+                          std::back_inserter(missing));
+      second = missing.empty();
+      if (!second) {
+        std::string who;
+        for (const std::string& m : missing) who += (who.empty() ? "" : ", ") + m;
+        c.err() << "hestia: note: " << who << (missing.size() == 1 ? " was" : " were")
+                << " enrolled before Hestia cut each photo as its face detector does; faces in whole frames are "
+                   "named better once they are enrolled again (hestia people forget, then enroll)\n";
+      }
+    }
+  }
+  pp::Recognizer model = load_model(kb.store(), second ? p.second_id() : p.extractor->id(), opt);
   if (model.samples() == 0) {
     std::string m = "nobody is enrolled with these features (" + p.extractor->id() + ")";
     m += other ? "; " + std::to_string(other) +
@@ -405,7 +462,7 @@ int identify(Command& c, const PeopleArgs& a) {
                : "; enrol people first: hestia people enroll NAME IMAGE...";
     throw NoAnswer("nobody_enrolled", m);
   }
-  model.set_cohort(load_cohort(a, p, model));
+  model.set_cohort(load_cohort(a, p, model, second));
   std::map<std::string, std::string> names = display_names(c.kb());
   std::set<std::string> seen;
   std::size_t faces = 0, untrusted = 0;

@@ -54,13 +54,13 @@ std::vector<Image> list_images(const fs::path& dir) {
   return out;
 }
 
-std::string cache_key(const fs::path& dir, const FeatureExtractor& ex, Target target,
+std::string cache_key(const fs::path& dir, const FeatureExtractor& ex, Target target, const FaceDetector* through,
                       const std::vector<Image>& images) {
   std::error_code ec;
   fs::path where = fs::canonical(dir, ec);
   if (ec) where = fs::absolute(dir).lexically_normal();
   std::string key = "hestia cohort cache 1\n" + ex.id() + "\n" + std::to_string(static_cast<int>(target)) + "\n" +
-                    where.string() + "\n";
+                    (through ? "detected by " + through->id() : std::string("aligned")) + "\n" + where.string() + "\n";
   for (const Image& im : images)
     key += im.relative + "\t" + std::to_string(im.size) + "\t" + std::to_string(im.mtime_ns) + "\n";
   return key;
@@ -198,13 +198,14 @@ void write_cache(const fs::path& dir, const fs::path& file, const std::string& b
 }  // namespace
 
 CohortFeatures cohort_features(const fs::path& dir, const FeatureExtractor& extractor, Target target,
-                               const fs::path& cache_dir, bool* from_cache) {
+                               const fs::path& cache_dir, bool* from_cache, const FaceDetector* through) {
+  if (through && target != Target::Face) throw PeopleError("a cohort is cut by a face detector only for faces");
   if (from_cache) *from_cache = false;
   const std::vector<Image> images = list_images(dir);
   std::string key;
   fs::path file;
   if (!cache_dir.empty()) {
-    key = cache_key(dir, extractor, target, images);
+    key = cache_key(dir, extractor, target, through, images);
     file = cache_dir / ("cohort-" + hex_fnv1a(key) + ".bin");
     if (const auto bytes = read_file(file))
       if (auto c = decode(*bytes, key, extractor.dims())) {
@@ -213,7 +214,10 @@ CohortFeatures cohort_features(const fs::path& dir, const FeatureExtractor& extr
       }
   }
   CohortFeatures c;
-  for (const Image& im : images) c[im.person].push_back(extractor.extract(aligned_crop(read_image(im.file), target)));
+  for (const Image& im : images) {
+    const cv::Mat photo = read_image(im.file);
+    c[im.person].push_back(extractor.extract(through ? photo_as_detected(photo, *through) : aligned_crop(photo, target)));
+  }
   if (!cache_dir.empty()) write_cache(cache_dir, file, encode(key, c));
   return c;
 }

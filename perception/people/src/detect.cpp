@@ -7,6 +7,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 #include <fstream>
+#include <sstream>
+#include <string>
 #include <system_error>
 #include <vector>
 
@@ -124,6 +126,7 @@ cv::Mat read_image(const fs::path& file) {
 struct FaceDetector::Impl {
   mutable cv::CascadeClassifier cascade;
   CascadeOptions options;
+  std::string id;
 };
 
 fs::path FaceDetector::default_cascade() {
@@ -136,7 +139,12 @@ FaceDetector::FaceDetector(const fs::path& cascade, CascadeOptions options) : im
     throw PeopleError("a cascade's scale factor must be above 1 and its neighbours at least 0");
   impl_->cascade = load_cascade(cascade);
   impl_->options = options;
+  std::ostringstream id;
+  id << "cascade " << fs::absolute(cascade).lexically_normal().string() << " scale " << options.scale_factor
+     << " neighbours " << options.min_neighbours;
+  impl_->id = id.str();
 }
+const std::string& FaceDetector::id() const { return impl_->id; }
 FaceDetector::~FaceDetector() = default;
 FaceDetector::FaceDetector(FaceDetector&&) noexcept = default;
 FaceDetector& FaceDetector::operator=(FaceDetector&&) noexcept = default;

@@ -86,6 +86,27 @@ TEST_F(CohortCache, AnEditedCohortAnotherExtractorOrADamagedCacheIsNotRead) {
   EXPECT_TRUE(cached);  // rewritten whole
 }
 
+// Cut as a face detector would cut them (photo_as_detected): other
+// features, cached apart from the aligned ones and from another detector's.
+TEST_F(CohortCache, FacesCutByADetectorAreCachedApart) {
+  bool cached = true;
+  const pp::CohortFeatures aligned = pp::cohort_features(cohort_, lbp_, pp::Target::Face, cache_, &cached);
+  const pp::FaceDetector faces;
+  const pp::CohortFeatures detected = pp::cohort_features(cohort_, lbp_, pp::Target::Face, cache_, &cached, &faces);
+  EXPECT_FALSE(cached);
+  EXPECT_EQ(cache_files(), 2);
+  ASSERT_EQ(detected.at("s11").size(), 3u);
+  EXPECT_NE(detected.at("s11")[0], aligned.at("s11")[0]);
+  EXPECT_EQ(detected.at("s11")[0],
+            lbp_.extract(pp::photo_as_detected(pp::read_image(cohort_ / "s11" / "1.pgm"), faces)));
+  EXPECT_EQ(pp::cohort_features(cohort_, lbp_, pp::Target::Face, cache_, &cached, &faces), detected);
+  EXPECT_TRUE(cached);
+  const pp::FaceDetector stricter(pp::FaceDetector::default_cascade(), {1.1, 6});
+  (void)pp::cohort_features(cohort_, lbp_, pp::Target::Face, cache_, &cached, &stricter);
+  EXPECT_FALSE(cached);
+  EXPECT_THROW((void)pp::cohort_features(cohort_, lbp_, pp::Target::Body, cache_, &cached, &faces), pp::PeopleError);
+}
+
 TEST_F(CohortCache, KeepsAtMostEightCachesAndNeedsNoWritableFolder) {
   for (int k = 0; k < 11; ++k) {
     const fs::path dir = root_ / ("cohort" + std::to_string(k));

@@ -86,6 +86,16 @@ class PeopleCli : public ::testing::Test {
     args.insert(args.end(), extra.begin(), extra.end());
     return hestia(args);
   }
+  // ORL subject s's image i, scaled x 1.5 into a 400 x 300 grey picture
+  // (x 120 + 10 i, y 50): a face the cascade finds in a larger frame.
+  std::string picture(int s, int i) const {
+    cv::Mat canvas(300, 400, CV_8UC3, cv::Scalar(90, 90, 90)), big;
+    cv::resize(cv::imread(orl_image(s, i).string()), big, cv::Size(), 1.5, 1.5);
+    big.copyTo(canvas(cv::Rect(120 + 10 * i, 50, big.cols, big.rows)));
+    const fs::path p = dir_ / ("s" + std::to_string(s) + "_" + std::to_string(i) + ".png");
+    cv::imwrite(p.string(), canvas);
+    return p.string();
+  }
 
   fs::path dir_, state_;
 };
@@ -208,7 +218,9 @@ TEST_F(PeopleCli, SightingThenForgetLeavesNoNameInTheDbOrWal) {
                                       "SELECT count(*) FROM person_sample WHERE image IS NOT NULL;"
                                       "SELECT count(*) FROM event WHERE kind = 'person_forgotten' AND subject = '';"
                                       "SELECT count(*) FROM person_sample;"});
-    EXPECT_EQ(q.out, "0\n0\n0\n1\n4\n") << q.err;
+    // The 4 samples of the two people left, each image also cut as the face
+    // detector cuts it (kb::kSecondFramingSuffix): 8 rows.
+    EXPECT_EQ(q.out, "0\n0\n0\n1\n8\n") << q.err;
   }
   r = hestia({"log", "--json"});
   EXPECT_EQ(r.out.find("quintessa"), std::string::npos) << r.out;
@@ -262,14 +274,6 @@ TEST_F(PeopleCli, EnrolFromVideoWithFrameskip) {
 // misses are skipped with a warning), and identify reports boxes on them.
 TEST_F(PeopleCli, DetectsFacesWithoutAligned) {
   HESTIA_REQUIRE_ORL();
-  auto picture = [&](int s, int i) {
-    cv::Mat canvas(300, 400, CV_8UC3, cv::Scalar(90, 90, 90)), big;
-    cv::resize(cv::imread(orl_image(s, i).string()), big, cv::Size(), 1.5, 1.5);
-    big.copyTo(canvas(cv::Rect(120 + 10 * i, 50, big.cols, big.rows)));
-    const fs::path p = dir_ / ("s" + std::to_string(s) + "_" + std::to_string(i) + ".png");
-    cv::imwrite(p.string(), canvas);
-    return p.string();
-  };
   std::vector<std::string> args{"people", "enroll", "s04", "--json"};
   for (int i = 1; i <= 7; ++i) args.push_back(picture(4, i));
   auto r = hestia(args);
@@ -351,6 +355,56 @@ TEST_F(PeopleCli, ErrorsAfterEnrolment) {
   EXPECT_NE(r.out.find("3 samples"), std::string::npos) << r.out;
 }
 
+// Photos enrolled --aligned are also cut as the face detector cuts a face
+// in a whole frame (docs/people.md, "Enrolment through the detector": 90.0
+// -> 96.4 % of five people's frames named), and frames are compared with
+// those; list counts each photo once. A state from before keeps working,
+// compared as enrolled, with a note saying to enrol again.
+TEST_F(PeopleCli, FramesAreComparedWithEachPhotoCutAsTheDetectorCutsIt) {
+  HESTIA_REQUIRE_ORL();
+  auto r = enroll("s04", 4, 1, 5, {"--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_EQ(j["samples"], 5);
+  const std::string as_enrolled = j["extractor"], second = j["second_framing"];
+  EXPECT_EQ(second, as_enrolled + "+detected");
+  ASSERT_EQ(enroll("s07", 7, 1, 5).code, 0);
+  r = hestia({"people", "list", "--json"});
+  j = json::parse(r.out);
+  ASSERT_EQ(j.size(), 2u) << r.out;
+  EXPECT_EQ(j[0]["samples"], 5) << r.out;
+  EXPECT_EQ(j[0]["extractors"], json::array({as_enrolled, second})) << r.out;
+
+  for (int i : {8, 9}) {
+    r = hestia({"people", "identify", picture(4, i), "--json"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err.find("note:"), std::string::npos) << r.err;
+    ASSERT_EQ(json_lines(r.out).size(), 1u) << r.out << r.err;
+    EXPECT_EQ(json_lines(r.out)[0]["person"], "s04") << r.out;
+  }
+  r = hestia({"people", "identify", orl_image(4, 9).string(), "--aligned", "--json"});
+  EXPECT_EQ(json_lines(r.out).at(0)["person"], "s04") << r.out;
+  // The cohort too, each way: two cache files.
+  std::size_t caches = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "cache")) caches += e.path().extension() == ".bin";
+  EXPECT_EQ(caches, 2u);
+
+  if (!fs::exists("/usr/bin/sqlite3")) GTEST_SKIP() << "/usr/bin/sqlite3 absent: the older state is not made";
+  // s04 as enrolled before the second framing: the frame is compared as
+  // enrolled, for everyone, and the note names whom to enrol again.
+  ASSERT_EQ(run("/usr/bin/sqlite3", {state_.string(), "DELETE FROM person_sample WHERE person = 's04' AND "
+                                                      "extractor LIKE '%+detected';"})
+                .code,
+            0);
+  r = hestia({"people", "identify", picture(4, 9), "--json"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("hestia: note: s04 was enrolled before Hestia cut each photo as its face detector does"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("forget, then enroll"), std::string::npos) << r.err;
+  EXPECT_EQ(json_lines(r.out).at(0)["person"], "s04") << r.out;
+}
+
 // A state file from before the pyramid extractor (v1, one 5 x 6 grid): its
 // samples are kept but never compared with new features; identify says so,
 // and enrolling again makes the person known with the new features.
@@ -359,7 +413,9 @@ TEST_F(PeopleCli, SamplesOfAnOlderExtractorAreKeptApart) {
   if (!fs::exists("/usr/bin/sqlite3")) GTEST_SKIP() << "/usr/bin/sqlite3 absent";
   ASSERT_EQ(enroll("s03", 3).code, 0);
   const std::string v1 = "lbp-u2-8-1-5x6-face-80x96-g1-sqrt-v1";
-  auto r = run("/usr/bin/sqlite3", {state_.string(), "UPDATE person_sample SET extractor = '" + v1 + "';"});
+  // As such a file was: one sample per image (no second framing).
+  auto r = run("/usr/bin/sqlite3", {state_.string(), "DELETE FROM person_sample WHERE extractor LIKE '%+detected';"
+                                                     "UPDATE person_sample SET extractor = '" + v1 + "';"});
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string img = orl_image(3, 9).string();
   r = hestia({"people", "identify", img, "--aligned"});

@@ -151,8 +151,14 @@ struct PersonRecord {
   std::string id;
   std::string name;
   double time = 0.0;         // seconds since the Unix epoch
-  std::size_t samples = 0;   // filled in by persons(); ignored by enroll_person()
+  std::size_t samples = 0;   // filled in by persons() (second framings not counted); ignored by enroll_person()
 };
+
+// A sample whose extractor id ends with this is an enrolled image cut a
+// second way: as the face detector cuts a face in a whole frame
+// (docs/people.md, "Enrolment through the detector"). It is the same image
+// as the sample stored beside it, so persons() does not count it.
+inline constexpr const char* kSecondFramingSuffix = "+detected";
 
 // One stored sample of a person: a feature vector made by `extractor` (an
 // id naming the extractor and its parameters; features of different

@@ -69,6 +69,9 @@ class FaceDetector {
 
   // Faces at least `min_size` pixels wide, largest first.
   std::vector<Box> detect(const cv::Mat& image, int min_size = 40) const;
+  // The cascade file (absolute) and the options: what makes two detectors
+  // find the same boxes, for keys of cached features (cohort.hpp).
+  const std::string& id() const;
 
  private:
   struct Impl;
