@@ -303,29 +303,39 @@ bool call_once(const char* name, int arity, const char* module, term_t args) {
   return rc != 0;
 }
 
+// The characters of UTF-8 `text` before byte `offset` (the reader's
+// positions count characters): its bytes that do not continue one.
+std::int64_t chars_before(std::string_view text, std::size_t offset) {
+  std::int64_t chars = 0;
+  for (std::size_t k = 0; k < offset && k < text.size(); ++k)
+    chars += (static_cast<unsigned char>(text[k]) & 0xC0) != 0x80;
+  return chars;
+}
+
 // Parse Prolog text into `term`, binding named variables from `bindings`.
 // Returns the named variables, in order.
 std::vector<std::pair<std::string, term_t>> parse(std::string_view text, const Bindings& bindings,
                                                   term_t term) {
   // SWI-Prolog 9.0.4's reader reads freed memory on some malformed UTF-8
   // (AddressSanitizer, heap-use-after-free under strtol inside
-  // read_term; fuzz finding 14): such text never reaches it.
+  // read_term; fuzz finding 14): such text never reaches it. Its position
+  // is a character's, as for every other syntax error (the text before
+  // the bad byte is UTF-8); the message names the byte too.
   if (const auto bad = utf8::first_invalid(text))
-    throw PrologError("the text is not valid UTF-8 at byte " + std::to_string(*bad + 1) +
-                          "; type it again, or save the file it came from as UTF-8",
+    throw PrologError("the text is not valid UTF-8 at byte " + std::to_string(*bad + 1) + " (after " +
+                          std::to_string(chars_before(text, *bad)) +
+                          " characters); type it again, or save the file it came from as UTF-8",
                       Value::compound("error", {Value::compound("syntax_error", {Value::atom("not_utf8")}),
                                                 Value::compound("string", {Value::string(std::string()),
-                                                                           Value::integer(static_cast<std::int64_t>(*bad))})}));
+                                                                           Value::integer(chars_before(text, *bad))})}));
   // Nor a number written with a quote (0'c, 16'ff): the same reader reads
   // freed memory when one straddles its 512-byte buffer's end (findings
   // 19 and 21).
   if (const auto q = first_quoted_number(text)) {
-    std::int64_t chars = 0;  // the reader's positions count characters
-    for (std::size_t k = 0; k < q->offset; ++k) chars += (static_cast<unsigned char>(text[k]) & 0xC0) != 0x80;
     throw PrologError(q->message,
                       Value::compound("error", {Value::compound("syntax_error", {Value::atom(q->code)}),
                                                 Value::compound("string", {Value::string(std::string(text)),
-                                                                           Value::integer(chars)})}));
+                                                                           Value::integer(chars_before(text, q->offset))})}));
   }
   term_t a = PL_new_term_refs(3);
   if (!PL_unify_chars(a, PL_STRING | REP_UTF8, text.size(), text.data()))

@@ -494,18 +494,29 @@ TEST_F(EngineTest, SyntaxErrorInTheGoal) {
 }
 
 // Malformed UTF-8 never reaches SWI-Prolog's reader (whose 9.0.4 read
-// freed memory on some of it: fuzz finding 14); the error names the byte.
+// freed memory on some of it: fuzz finding 14); the error names the byte,
+// and its position is the character's, as for other syntax errors.
 TEST_F(EngineTest, TextThatIsNotUtf8IsASyntaxErrorNamingTheByte) {
-  for (const std::string& goal : {std::string("X = '\xff'"), std::string("member(X, [a]), X = \xc3"),
-                                 std::string("X = \"\xed\xa0\x80\"")}) {  // a lone byte, a cut sequence, a surrogate
-    SCOPED_TRACE(goal);
+  struct Case {
+    std::string goal;
+    std::size_t byte, at;  // the bad byte (from 1), the characters before it
+  };
+  for (const Case& c : std::vector<Case>{{"X = '\xff'", 6, 5},
+                                         {"member(X, [a]), X = \xc3", 21, 20},                  // a cut sequence
+                                         {"X = \"\xed\xa0\x80\"", 6, 5},                      // a surrogate
+                                         {"X = 'caf\xc3\xa9', Y = '\xff'", 19, 17}}) {      // after a 2-byte character
+    SCOPED_TRACE(c.goal);
     try {
-      Query q = engine().query(goal, {}, QueryLimits{1, 100000, true});
+      Query q = engine().query(c.goal, {}, QueryLimits{1, 100000, true});
       FAIL() << "query() did not throw";
     } catch (const PrologError& e) {
       EXPECT_EQ(e.formal_name(), "syntax_error") << e.what();
-      EXPECT_NE(std::string(e.what()).find("not valid UTF-8 at byte " + std::to_string(goal.find_first_of("\xff\xc3\xed") + 1)),
-                std::string::npos) << e.what();
+      EXPECT_EQ(e.term().args()[0].args()[0].as_atom(), "not_utf8");
+      EXPECT_NE(std::string(e.what()).find("not valid UTF-8 at byte " + std::to_string(c.byte) + " (after " +
+                                           std::to_string(c.at) + " characters)"),
+                std::string::npos)
+          << e.what();
+      EXPECT_EQ(e.term().args()[1].args()[1].as_int(), static_cast<std::int64_t>(c.at));
     }
   }
   EXPECT_TRUE(engine().holds("X = 'caf\xc3\xa9'"));  // well-formed UTF-8 still reads
