@@ -135,16 +135,16 @@ struct Pipeline {
   std::optional<pp::BodyDetector> bodies;
   std::unique_ptr<pp::FeatureExtractor> extractor;
 
-  // Warnings (the face net's weights not found) go to `warnings`. With
-  // `enrolling`, a face detector is made even for --aligned photos: each is
-  // also cut as the detector would cut it (second_framing()).
-  Pipeline(const PeopleArgs& a, std::ostream& warnings, bool enrolling = false)
+  // Warnings (the face net's weights not found) go to `warnings`. A face
+  // detector is made even for --aligned photos: each is also cut as the
+  // detector would cut it (second_framing()).
+  Pipeline(const PeopleArgs& a, std::ostream& warnings)
       : target(a.body ? pp::Target::Body : pp::Target::Face), aligned(a.aligned) {
     if (a.features == "resnet" && (a.body || !a.model.empty()))
       throw UsageError(a.body ? "--features resnet describes faces; --body uses the LBP features"
                               : "--features and --model both choose the features: give one");
     try {
-      if (!aligned || (enrolling && target == pp::Target::Face)) {
+      if (!aligned || target == pp::Target::Face) {
         if (target == pp::Target::Face)
           faces.emplace(a.cascade.empty() ? pp::FaceDetector::default_cascade() : std::filesystem::path(a.cascade));
         else
@@ -277,7 +277,7 @@ int enroll(Command& c, const PeopleArgs& a) {
   if (a.images.empty() && a.video.empty())
     throw UsageError("give images of the person, or --video FILE");
   kb::KnowledgeBase& kb = c.kb(/*writes=*/true);
-  const Pipeline p(a, c.err(), /*enrolling=*/true);
+  const Pipeline p(a, c.err());
   const double now = kb::KnowledgeBase::now();
   // A face gives two samples of one image: as enrolled (an aligned crop, or
   // the detector's box), and cut as the detector cuts faces in whole
@@ -415,18 +415,18 @@ int identify(Command& c, const PeopleArgs& a) {
   }
   const Pipeline p(a, c.err());
   pp::RecognizerOptions opt;
-  // The decision each kind of features was measured best with on the
-  // development draws (docs/people.md): the face net, cluster-ratio with
-  // the cohort's 1st percentile; LBP, distance with its 2nd.
-  if (p.face_net) opt.cohort_far = 0.01;
   try {
     opt.c1 = pp::outlier_method_from_string(!a.c1.empty() ? a.c1 : p.face_net ? "cluster-ratio" : "distance");
   } catch (const pp::PeopleError& e) {
     throw UsageError(e.what());
   }
-  // Faces found in whole frames are compared with the samples cut the same
-  // way (enroll's second framing), the cohort cut so too; unless someone was
-  // enrolled before Hestia kept those, when all are compared as enrolled.
+  // Faces are compared with the samples cut as the face detector cuts them
+  // (enroll's second framing), the cohort cut so too: faces found in whole
+  // frames, and with the face net --aligned photos too, which are then put
+  // through the detector (LBP names photos better as aligned crops;
+  // docs/people.md, "Every photo through the detector"). Unless someone was
+  // enrolled before Hestia kept those: then all are compared as enrolled.
+  const bool wants_second = p.target == pp::Target::Face && (!p.aligned || p.face_net);
   bool second = false;
   std::size_t other = 0;
   if (const kb::StateStore* store = kb.store()) {
@@ -439,7 +439,7 @@ int identify(Command& c, const PeopleArgs& a) {
       else if (!s.extractor.ends_with(kb::kSecondFramingSuffix))
         ++other;
     }
-    if (!p.aligned && p.target == pp::Target::Face && !as_enrolled.empty()) {
+    if (wants_second && !as_enrolled.empty()) {
       std::vector<std::string> missing;
       std::set_difference(as_enrolled.begin(), as_enrolled.end(), as_detected.begin(), as_detected.end(),
                           std::back_inserter(missing));
@@ -448,11 +448,16 @@ int identify(Command& c, const PeopleArgs& a) {
         std::string who;
         for (const std::string& m : missing) who += (who.empty() ? "" : ", ") + m;
         c.err() << "hestia: note: " << who << (missing.size() == 1 ? " was" : " were")
-                << " enrolled before Hestia cut each photo as its face detector does; faces in whole frames are "
-                   "named better once they are enrolled again (hestia people forget, then enroll)\n";
+                << " enrolled before Hestia cut each photo as its face detector does; faces are named better "
+                   "once they are enrolled again (hestia people forget, then enroll)\n";
       }
     }
   }
+  // The decision each kind of features was measured best with on the
+  // development draws (docs/people.md): the face net, cluster-ratio with
+  // the cohort's 0.5th percentile on the second framing (1st as enrolled);
+  // LBP, distance with its 2nd.
+  if (p.face_net) opt.cohort_far = second ? 0.005 : 0.01;
   pp::Recognizer model = load_model(kb.store(), second ? p.second_id() : p.extractor->id(), opt);
   if (model.samples() == 0) {
     std::string m = "nobody is enrolled with these features (" + p.extractor->id() + ")";
@@ -472,7 +477,7 @@ int identify(Command& c, const PeopleArgs& a) {
     if (crops.empty()) c.err() << "hestia: no " << what_kind(p) << " found in image '" << file << "'\n";
     for (const auto& [box, crop] : crops) {
       ++faces;
-      pp::Identity id = model.identify(p.extractor->extract(crop));
+      pp::Identity id = model.identify(p.extractor->extract(second ? p.second_framing(image, crop) : crop));
       if (id.known) seen.insert(*id.person);
       if (!id.warning.empty()) {
         ++untrusted;
@@ -617,7 +622,7 @@ Registered add(CLI::App& cmd) {
   identify->add_option("--room", a->room, "also record that each known person was seen in this room, now");
   identify->add_option("--cohort", a->cohort,
                        "faces of people never enrolled, one sub-folder of face crops per person, that strangers "
-                       "are told by (default: the bundled ORL cohort, share/hestia/people/cohort)");
+                       "are told by; give at least 10 people (default: the bundled ORL cohort of 10, share/hestia/people/cohort)");
   identify->add_option("--c1", a->c1,
                        "the known/unknown detector: distance, cluster-ratio, cluster, lof (default: cluster-ratio "
                        "with the face net, distance with LBP)")

@@ -356,18 +356,20 @@ TEST(Frames, ResnetDetectionThenIdentificationOnCompositedRooms) {
                 framings[k].first, found[k], dev_distance[k] / std::max(1, dev_faces[k]), dev_faces[k]);
   pp::RecognizerOptions o;
   o.c1 = pp::OutlierMethod::ClusterRatio;
-  o.cohort_far = 0.01;
-  // named / rejected by (framing, enrolment through the detector, household size)
+  // named / rejected by (framing, enrolment through the detector, household size);
+  // mode 3 is mode 2 at cohort_far 0.005, what `hestia people` does since
+  // the sixth pass (docs/people.md, "Every photo through the detector").
   std::map<std::tuple<int, int, int>, std::pair<double, double>> figures;
   for (int k = 0; k < kFramings; ++k)
-    for (int mode : {0, 2})
+    for (int mode : {0, 2, 3})
       for (int h : {1, 5}) {
+        o.cohort_far = mode == 3 ? 0.005 : 0.01;
         double named = 0, rejected = 0, named_aligned = 0, rejected_aligned = 0;
         for (int d = 0; d < 10; ++d) {
           std::vector<int> cohort_people, strangers;
           const auto household = shuffled_draw(h, d, &cohort_people, &strangers);
           const auto photo = [&](int s, int i) -> const pp::Feature& {
-            return mode == 2 ? through.at({k, s, i}) : aligned.at({s, i});
+            return mode >= 2 ? through.at({k, s, i}) : aligned.at({s, i});
           };
           pp::Recognizer r(o);
           std::map<std::string, std::vector<pp::Feature>> cohort;
@@ -404,10 +406,10 @@ TEST(Frames, ResnetDetectionThenIdentificationOnCompositedRooms) {
           rejected += 100.0 * u / strangers_total / 10;
           rejected_aligned += 100.0 * ua / strangers_total / 10;
         }
-        std::printf("resnet frames, %s, %s, %d people enrolled, 10 draws: named %.1f %% of held-out frames "
-                    "(--aligned %.1f %%), strangers' frames with no one named %.1f %% (--aligned %.1f %%)\n",
+        std::printf("resnet frames, %s, %s, cohort_far %.3g, %d people enrolled, 10 draws: named %.1f %% of held-out "
+                    "frames (--aligned %.1f %%), strangers' frames with no one named %.1f %% (--aligned %.1f %%)\n",
                     framings[k].first, mode == 0 ? "enrolled from the aligned crops" : "enrolled through the detector",
-                    h, named, named_aligned, rejected, rejected_aligned);
+                    o.cohort_far, h, named, named_aligned, rejected, rejected_aligned);
         figures[{k, mode, h}] = {named, rejected};
       }
   // Measured 2026-12-24: 198 of 200 detected; enrolled from the aligned
@@ -415,14 +417,18 @@ TEST(Frames, ResnetDetectionThenIdentificationOnCompositedRooms) {
   // frames against 100 % and 92.4 % --aligned (LBP: 32.0 / 22.8 % against
   // 100 / 89.2 %), strangers' frames with no one named 95.1 / 98.2 %;
   // enrolment and cohort through the detector, 100 / 96.4 % named, 97.1 /
-  // 95.4 % of strangers' frames.
+  // 95.4 % of strangers' frames; at cohort_far 0.005 (2026-12-25, what
+  // `hestia people` does), 100 / 96.0 % named against 100 / 98.8 % of the
+  // photos through the detector, 97.3 / 96.0 % of strangers' frames.
   const auto fig = [&](int mode, int h) { return figures.at({0, mode, h}); };
   EXPECT_GE(found[0], 192);
   EXPECT_GE(fig(0, 1).first, 92.0);
   EXPECT_GE(fig(0, 5).first, 87.0);
   EXPECT_GE(fig(2, 1).first, 96.0);
   EXPECT_GE(fig(2, 5).first, 93.0);
-  for (int mode : {0, 2})
+  EXPECT_GE(fig(3, 1).first, 99.0);
+  EXPECT_GE(fig(3, 5).first, 95.0);
+  for (int mode : {0, 2, 3})
     for (int h : {1, 5}) EXPECT_GE(fig(mode, h).second, 93.0) << mode << " " << h;
 }
 

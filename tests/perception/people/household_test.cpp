@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <opencv2/objdetect.hpp>
@@ -62,6 +63,20 @@ const pp::Feature& resnet_feature(int s, int i, pp::SquareFraming framing = {}) 
   return cache
       .emplace(key,
                ex->extract(pp::aligned_crop(pp::read_image(orl_image(s, i)), pp::Target::Face)))
+      .first->second;
+}
+
+// The same, of each ORL photo cut as the face detector cuts a face in a
+// whole frame (photo_as_detected): what `hestia people` compares with the
+// net (docs/people.md, "Every photo through the detector").
+const pp::Feature& resnet_detected_feature(int s, int i) {
+  static std::map<std::pair<int, int>, pp::Feature> cache;
+  static const pp::FaceDetector det;
+  static std::unique_ptr<pp::ResnetExtractor> ex;
+  auto it = cache.find({s, i});
+  if (it != cache.end()) return it->second;
+  if (!ex) ex = std::make_unique<pp::ResnetExtractor>(hestia::testing::face_model_dir(), pp::Target::Face);
+  return cache.emplace(std::pair{s, i}, ex->extract(pp::photo_as_detected(pp::read_image(orl_image(s, i)), det)))
       .first->second;
 }
 
@@ -270,8 +285,18 @@ Figures resnet_households(int household) {
   return run("test, resnet", ds, resnet_options(), {}, true, [](int s, int i) { return resnet_feature(s, i); });
 }
 
-void expect_resnet_households(int household, const Targets& t, int wrong = 0) {
-  const Figures f = resnet_households(household);
+// What `hestia people` does since the sixth pass: every photo through the
+// detector, cohort_far 0.005 (ResnetFramingsOnTheDevelopmentPeople).
+Figures resnet_detected_households(int household) {
+  const auto ds = draws(people(1, 20), household, 10, kDraws, 200u + static_cast<unsigned>(household));
+  pp::RecognizerOptions o = resnet_options();
+  o.cohort_far = 0.005;
+  return run("test, resnet, every photo through the detector", ds, o, {}, true,
+             [](int s, int i) { return resnet_detected_feature(s, i); });
+}
+
+void expect_resnet_households(int household, const Targets& t, int wrong = 0, bool detected = false) {
+  const Figures f = detected ? resnet_detected_households(household) : resnet_households(household);
   EXPECT_GE(f.known_mean, t.known_mean);
   EXPECT_GE(f.stranger_mean, t.stranger_mean);
   EXPECT_GE(f.known_min, t.known_min);
@@ -309,6 +334,38 @@ TEST(HouseholdProtocol, ResnetFivePeople) {
   // Measured: named 92.4 % (worst 84 %; 17 rejected, 2 named wrongly in
   // all), rejected 96.4 % (worst 86 %); LBP: 89.2 (80) / 97.8 (92) %.
   expect_resnet_households(5, {91.5, 95.5, 83.0, 85.0}, 2);
+}
+
+// What `hestia people` does (the sixth pass): every photo through the
+// detector, cohort_far 0.005, chosen on the development people
+// (ResnetFramingsOnTheDevelopmentPeople) and then run once here.
+TEST(HouseholdProtocol, ResnetDetectedOnePerson) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  // Measured: named 100 % (worst 100 %), rejected 97.9 % (worst 88.9 %).
+  expect_resnet_households(1, {99.0, 97.0, 99.0, 88.0}, 0, true);
+}
+
+TEST(HouseholdProtocol, ResnetDetectedTwoPeople) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  // Measured: named 100 % (worst 100 %), rejected 94.8 % (worst 86.2 %).
+  expect_resnet_households(2, {99.0, 94.0, 99.0, 85.5}, 0, true);
+}
+
+TEST(HouseholdProtocol, ResnetDetectedThreePeople) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  // Measured: named 100 % (worst 100 %), rejected 97.6 % (worst 87.1 %).
+  expect_resnet_households(3, {99.0, 97.0, 99.0, 86.5}, 0, true);
+}
+
+TEST(HouseholdProtocol, ResnetDetectedFivePeople) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  // Measured: named 98.8 % (worst 92 %; 3 rejected, none named wrongly),
+  // rejected 96.2 % (worst 82 %).
+  expect_resnet_households(5, {98.0, 95.5, 91.0, 81.0}, 0, true);
 }
 
 TEST(HouseholdProtocol, OnePerson) {
@@ -397,6 +454,23 @@ TEST(HouseholdProtocol, FifteenPeopleWithASmallCohort) {
   EXPECT_EQ(wrong, 0);
   EXPECT_GE(known_mean, 90.5);
   EXPECT_GE(stranger_mean, 87.5);
+}
+
+TEST(HouseholdProtocol, ResnetDetectedFifteenPeopleWithASmallCohort) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  pp::RecognizerOptions o = resnet_options();
+  o.cohort_far = 0.005;
+  const auto [known_mean, stranger_mean, known_min, stranger_min, wrong, n] =
+      fifteen_people("resnet, every photo through the detector", o,
+                     [](int s, int i) { return resnet_detected_feature(s, i); });
+  // Measured: named 100 % (every draw, none wrongly), rejected 94.3 %
+  // (worst 70 %); as enrolled (below): 94.0 / 93.0 %, 6 named wrongly.
+  EXPECT_EQ(n, 10);
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GE(known_mean, 99.0);
+  EXPECT_GE(stranger_mean, 93.5);
+  EXPECT_GE(known_min, 99.0);
 }
 
 TEST(HouseholdProtocol, ResnetFifteenPeopleWithASmallCohort) {
@@ -653,3 +727,51 @@ TEST(HouseholdProtocol, ResnetDecisionRulesOnTheDevelopmentPeople) {
 }
 
 }  // namespace
+
+namespace {
+
+// Issue #18, sixth pass (2026-12-25): every photo (enrolment, cohort,
+// held-out, strangers) cut as the face detector cuts a face in a whole
+// frame (photo_as_detected), against the aligned crops, and the two
+// descriptors added ("both"); the net's shipped rule (cluster-ratio, one
+// threshold) at three cohort_far values; both development designs. Prints
+// the table of docs/people.md ("Every photo through the detector");
+// asserts that the choice made on it (detected, 0.005) meets the issue's
+// targets at every size of the shipped cohort's design, as it must have to
+// be chosen.
+TEST(HouseholdProtocol, ResnetFramingsOnTheDevelopmentPeople) {
+  HESTIA_REQUIRE_ORL();
+  HESTIA_REQUIRE_FACE_MODEL();
+  const Source detected = [](int s, int i) { return resnet_detected_feature(s, i); };
+  const Source aligned = [](int s, int i) { return resnet_feature(s, i); };
+  const Source both = [&](int s, int i) {
+    pp::Feature a = resnet_feature(s, i), d = detected(s, i);
+    double n = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) { a[k] += d[k]; n += double(a[k]) * a[k]; }
+    for (float& v : a) v = static_cast<float>(v / std::sqrt(n));
+    return a;
+  };
+  for (bool shipped : {false, true})
+    for (int h = 1; h <= (shipped ? 5 : 3); ++h) {
+      auto ds = draws(people(1, 10), h, shipped ? 0 : 5, kDraws, 100u + static_cast<unsigned>(h));
+      if (shipped)
+        for (Draw& d : ds) d.cohort = people(11, 20);
+      for (double far : {0.005, 0.01, 0.02}) {
+        const auto o = options(pp::OutlierMethod::ClusterRatio, pp::ThresholdRule::Cohort, far, false);
+        run(shipped ? "development, cohort s11-s20, aligned" : "development, aligned", ds, o, {}, false, aligned);
+        const Figures f =
+            run(shipped ? "development, cohort s11-s20, detected" : "development, detected", ds, o, {}, false, detected);
+        run(shipped ? "development, cohort s11-s20, both" : "development, both", ds, o, {}, false, both);
+        if (shipped && far == 0.005) {
+          SCOPED_TRACE(h);
+          EXPECT_GE(f.known_mean, 95.0);
+          EXPECT_GE(f.stranger_mean, 90.0);
+          EXPECT_GE(f.known_min, 85.0);
+          EXPECT_GE(f.stranger_min, 80.0);
+        }
+      }
+    }
+}
+
+}  // namespace
+

@@ -384,10 +384,21 @@ TEST_F(PeopleCli, FramesAreComparedWithEachPhotoCutAsTheDetectorCutsIt) {
   }
   r = hestia({"people", "identify", orl_image(4, 9).string(), "--aligned", "--json"});
   EXPECT_EQ(json_lines(r.out).at(0)["person"], "s04") << r.out;
-  // The cohort too, each way: two cache files.
-  std::size_t caches = 0;
-  for (const auto& e : fs::directory_iterator(dir_ / "cache")) caches += e.path().extension() == ".bin";
-  EXPECT_EQ(caches, 2u);
+  // The cohort cut so too, for frames and (with the face net) photos alike:
+  // one cache file; with LBP --aligned photos stay aligned crops: a second.
+  auto caches = [&] {
+    std::size_t n = 0;
+    for (const auto& e : fs::directory_iterator(dir_ / "cache")) n += e.path().extension() == ".bin";
+    return n;
+  };
+  const bool net = hestia::testing::face_model_present();  // else the default is LBP, and photos stay aligned
+  EXPECT_EQ(caches(), net ? 1u : 2u);
+  ASSERT_EQ(enroll("s05", 5, 1, 5, {"--features", "lbp"}).code, 0);
+  r = hestia({"people", "identify", orl_image(5, 9).string(), "--aligned", "--features", "lbp", "--json"});
+  EXPECT_EQ(json_lines(r.out).at(0)["person"], "s05") << r.out;
+  r = hestia({"people", "identify", picture(5, 9), "--features", "lbp", "--json"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(caches(), net ? 3u : 2u);
 
   if (!fs::exists("/usr/bin/sqlite3")) GTEST_SKIP() << "/usr/bin/sqlite3 absent: the older state is not made";
   // s04 as enrolled before the second framing: the frame is compared as
@@ -623,7 +634,7 @@ TEST_F(PeopleCli, OneResidentDoesNotLetStrangersIn) {
   ASSERT_EQ(lines.size(), 90u) << r.err;
   int accepted = 0;
   for (const auto& l : lines) accepted += l["known"].get<bool>();
-  EXPECT_LE(accepted, 3) << r.out;
+  EXPECT_LE(accepted, 1) << r.out;  // measured: 0 (the net, each photo through the detector; LBP: 0)
   EXPECT_EQ(r.code, accepted ? 0 : 2);
   if (!hestia::testing::face_model_present()) return;
   const auto own = hestia({"people", "identify", orl_image(1, 8).string(), orl_image(1, 9).string(),
