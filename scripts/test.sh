@@ -92,7 +92,7 @@ stage_done test
 # They ran in the first pass; here they cost seven minutes (2026-12-24).
 studies=(
   'people\.Frames\..*'
-  'people\.HouseholdProtocol\.(Resnet(Two|Three|Five|Fifteen)[A-Za-z]*|[A-Za-z]+OnTheDevelopment(People|Draws)|DevelopmentSweep)'
+  'people\.HouseholdProtocol\.(Resnet(Detected)?(Two|Three|Five|Fifteen)[A-Za-z]*|[A-Za-z]+OnTheDevelopment(People|Draws)|DevelopmentSweep)'
   'people\.Protocol\.(ResnetAsMeasured|DevelopmentSweep)'
   'nav\.OctoMapAgreement\.RayCache(WithoutStopping|MarksWhatPlainInsertionMarksOnAFurnished|UpdatesAMapLoadedFromBt)[A-Za-z]*'
   'perception\.Samples/PclClouds\.[A-Za-z]+/"(person|milk_cartoon_all_small_clorox|capture0001|table_scene_mug_stereo_textured)"'
