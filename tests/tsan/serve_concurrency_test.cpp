@@ -399,15 +399,20 @@ TEST_F(ServeConcurrencyTest, RetentionPrunesWhileDoorsChangeAndStreamsResume) {
   options_.controller = false;  // only the doors write to the log
   start();
   ASSERT_GT(port_, 0);
-  std::atomic<int> committed{0}, refused{0};
+  std::atomic<int> committed{0}, refused{0}, sent{0};
   std::atomic<std::int64_t> last_seq{0};
   std::vector<std::unique_ptr<EventStream>> streams;
   std::vector<std::thread> writers;
+  // 25 changes each at least, and on until the log has been pruned while
+  // they write (once a second): under TSan and a loaded machine 25 could
+  // all land before the first prune (CI, 2026-12-25). At most 400 each.
+  const auto pruned = [&] { return err_.text().find("pruned ") != std::string::npos; };
   for (int c = 0; c < 3; ++c)
     writers.emplace_back([&, c] {
       httplib::Client bot = client(robot);
       const std::string door = c == 0 ? "door_one" : c == 1 ? "door_two" : "door_four";
-      for (int i = 0; i < 25; ++i) {
+      for (int i = 0; i < 400 && (i < 25 || !pruned()); ++i) {
+        ++sent;
         const auto r = bot.Put(("/api/v1/doors/" + door).c_str(), json{{"state", i % 2 ? "open" : "closed"}}.dump(),
                                "application/json");
         if (!r || r->status != 200) {
@@ -429,7 +434,9 @@ TEST_F(ServeConcurrencyTest, RetentionPrunesWhileDoorsChangeAndStreamsResume) {
   }
   for (auto& t : writers) t.join();
   EXPECT_EQ(refused.load(), 0);
-  EXPECT_EQ(committed.load(), 75);
+  EXPECT_GE(committed.load(), 75);
+  EXPECT_EQ(committed.load(), sent.load());
+  EXPECT_TRUE(pruned()) << err_.text();
   for (auto& s : streams) {
     ASSERT_EQ(s->status(kArrives), 200) << s->text();
     const auto last = s->wait_for([&](const SseEvent& e) { return e.id == std::to_string(last_seq.load()); }, kArrives);
