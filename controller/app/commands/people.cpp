@@ -177,7 +177,8 @@ struct Pipeline {
 
   // The id of samples cut the second way, as the face detector cuts a face
   // in a whole frame (faces only; docs/people.md, "Enrolment through the
-  // detector"). Frames are identified against these.
+  // detector"). Faces in frames, and with the face net --aligned photos,
+  // are identified against these ("Every photo through the detector").
   std::string second_id() const { return extractor->id() + kb::kSecondFramingSuffix; }
   // `crop` of `image` cut as the detector would cut it in a frame: an
   // --aligned photo through photo_as_detected; a crop the detector found
