@@ -212,7 +212,16 @@ worker(Goal, Inferences, Cells, In, Out) :-
 % A goal's output would mix with the host's (and break its JSON), and
 % its reads would take the host's input: in the worker, current and user
 % streams are a null stream (output, dropped) and an empty string (input).
-silence_streams([Null, Empty]) :-
+% The thread's own streams are put back before the two are closed: SWI-
+% Prolog 9.0.4 never frees a closed stream that is still a thread's
+% user_input, user_output or user_error (about 560 bytes a query, every
+% query, in `hestia serve`; docs/serve.md, "Memory").
+silence_streams(silenced([Null, Empty], In0, Out0, Err0, Cur0, CurOut0)) :-
+    once(stream_property(In0, alias(user_input))),
+    once(stream_property(Out0, alias(user_output))),
+    once(stream_property(Err0, alias(user_error))),
+    current_input(Cur0),
+    current_output(CurOut0),
     open_null_stream(Null),
     open_string("", Empty),
     set_input(Empty),
@@ -221,7 +230,12 @@ silence_streams([Null, Empty]) :-
     set_stream(Null, alias(user_output)),
     set_stream(Null, alias(user_error)).
 
-close_streams(Streams) :-
+close_streams(silenced(Streams, In0, Out0, Err0, Cur0, CurOut0)) :-
+    set_stream(In0, alias(user_input)),
+    set_stream(Out0, alias(user_output)),
+    set_stream(Err0, alias(user_error)),
+    set_input(Cur0),
+    set_output(CurOut0),
     forall(member(S, Streams), close(S, [force(true)])).
 
 % A goal may catch the inference limit's exception and go on: so the

@@ -142,7 +142,31 @@ test(check_read_only_is_bounded_too, error(permission_error(call, sandboxed, _))
 test(full_format_text_still_allowed, Out == "") :-
     with_output_to(string(Out), limited_call(format("~w ~a~n", [x, y]), limits(1, 0, true))).
 
+% The worker's null and string streams are freed with it: SWI-Prolog
+% 9.0.4 kept every closed stream that was still a thread's user_output
+% (about 560 bytes a worker, two workers a sandboxed query: 5.6 MB over
+% these 5 000 calls). The resident size may still move with the
+% allocator; 3 MB leaves room for that and none for the leak.
+test(workers_leave_no_memory_behind, true(Grew < 3000)) :-
+    forall(between(1, 1000, _), limited_call(true, limits(1, 0, true))),
+    garbage_collect, garbage_collect_atoms,
+    resident_kb(Before),
+    forall(between(1, 5000, _), limited_call(true, limits(1, 0, true))),
+    garbage_collect, garbage_collect_atoms,
+    resident_kb(After),
+    Grew is After - Before.
+
 :- end_tests(limited_call).
+
+resident_kb(KB) :-
+    read_file_to_string('/proc/self/status', Status, []),
+    split_string(Status, "\n", "", Lines),
+    member(Line, Lines),
+    string_concat("VmRSS:", Rest, Line),
+    !,
+    split_string(Rest, " \t", " \t", Parts),
+    exclude(==(""), Parts, [N|_]),
+    number_string(KB, N).
 
 % A predicate whose body library(sandbox) cannot finish checking (the
 % format text is a partial list); never called.
