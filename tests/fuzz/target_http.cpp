@@ -127,14 +127,17 @@ Served start_server() {
 
 // Where the first answer in `answer` ends (its head and Content-Length
 // bytes of body), or npos if it is not all there yet; `status` its code.
-std::size_t first_answer_end(const std::string& answer, int& status) {
+// The answer to a HEAD request ends at its head: its Content-Length is the
+// GET's, with no body (RFC 9110 9.3.2; found by fuzzing, round 5).
+std::size_t first_answer_end(const std::string& answer, int& status, bool head_request) {
   const std::size_t head_end = answer.find("\r\n\r\n");
   if (head_end == std::string::npos) return std::string::npos;
   status = answer.compare(0, 9, "HTTP/1.1 ") == 0 ? std::atoi(answer.c_str() + 9) : 0;
   std::string head = answer.substr(0, head_end);
   std::transform(head.begin(), head.end(), head.begin(), [](unsigned char c) { return std::tolower(c); });
   const std::size_t cl = head.find("\r\ncontent-length: ");
-  const std::size_t end = head_end + 4 + (cl == std::string::npos ? 0 : std::strtoul(head.c_str() + cl + 18, nullptr, 10));
+  const std::size_t end =
+      head_end + 4 + (cl == std::string::npos || head_request ? 0 : std::strtoul(head.c_str() + cl + 18, nullptr, 10));
   return end <= answer.size() ? end : std::string::npos;
 }
 
@@ -180,7 +183,8 @@ std::string send_and_read(int port, std::string_view bytes) {
   int status = 0;
   // The server's read timeout (0.05 s) ends any connection it waits on.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (first_answer_end(answer, status) == std::string::npos) {
+  const bool head_request = bytes.starts_with("HEAD ");
+  while (first_answer_end(answer, status, head_request) == std::string::npos) {
     const bool sending = sent < bytes.size();
     pollfd p{fd, static_cast<short>(POLLIN | (sending ? POLLOUT : 0)), 0};
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
@@ -267,7 +271,7 @@ int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
 
   const std::string answer = send_and_read(served.port, framed(request));
   int status = 0;
-  if (!answer.empty() && first_answer_end(answer, status) == std::string::npos)
+  if (!answer.empty() && first_answer_end(answer, status, request.starts_with("HEAD ")) == std::string::npos)
     fuzz::broken_promise("the answer is cut short or has no HTTP/1.1 head:\n" + answer.substr(0, 2000));
   if (status == 500) fuzz::broken_promise("a request got 500 (an unexpected exception):\n" + answer.substr(0, 2000));
   if (!answer.empty() && status == 0) fuzz::broken_promise("the answer is not HTTP/1.1:\n" + answer.substr(0, 2000));
