@@ -146,8 +146,12 @@ test(full_format_text_still_allowed, Out == "") :-
 % 9.0.4 kept every closed stream that was still a thread's user_output
 % (about 560 bytes a worker, two workers a sandboxed query: 5.6 MB over
 % these 5 000 calls). The resident size may still move with the
-% allocator; 3 MB leaves room for that and none for the leak.
-test(workers_leave_no_memory_behind, true(Grew < 3000)) :-
+% allocator; 3 MB leaves room for that and none for the leak. Not under a
+% sanitizer, whose quarantine holds freed memory back (200 MB here).
+test(workers_leave_no_memory_behind,
+     [ condition(current_prolog_flag(hestia_sanitized, false)),
+       true(Grew < 3000)
+     ]) :-
     forall(between(1, 1000, _), limited_call(true, limits(1, 0, true))),
     garbage_collect, garbage_collect_atoms,
     resident_kb(Before),
