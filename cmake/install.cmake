@@ -30,9 +30,11 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/people/ DESTINATION ${HESTIA_INSTAL
 # The libraries other projects can build on, with their public headers.
 set_target_properties(hestia_kb PROPERTIES EXPORT_NAME kb)
 set_target_properties(hestia_navigation PROPERTIES EXPORT_NAME navigation)
-# navigation's read_pcd links the PCD header check (perception/pcd).
+# navigation's read_pcd links the PCD header check (perception/pcd), its
+# map loader the image header check (perception/image).
 set_target_properties(hestia_pcd_header PROPERTIES EXPORT_NAME pcd_header)
-install(TARGETS hestia_kb hestia_navigation hestia_pcd_header EXPORT HestiaTargets
+set_target_properties(hestia_image_header PROPERTIES EXPORT_NAME image_header)
+install(TARGETS hestia_kb hestia_navigation hestia_pcd_header hestia_image_header EXPORT HestiaTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/kb/include/hestia/kb DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hestia)

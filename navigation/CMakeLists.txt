@@ -14,7 +14,7 @@ target_include_directories(hestia_navigation PUBLIC $<BUILD_INTERFACE:${CMAKE_CU
 target_include_directories(hestia_navigation SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(hestia_navigation
   PUBLIC opencv_core opencv_imgproc opencv_imgcodecs
-  PRIVATE opencv_freetype hestia_ompl yaml-cpp Eigen3::Eigen $<BUILD_INTERFACE:hestia_warnings>)
+  PRIVATE hestia::perception::image opencv_freetype hestia_ompl yaml-cpp Eigen3::Eigen $<BUILD_INTERFACE:hestia_warnings>)
 
 # OctoMap from point clouds (octomap.cpp) and PCD reading (pcd_io.cpp, the
 # only file here that includes PCL: its headers are slow to compile).

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets of tests/fuzz (docs/fuzzing.md).
-#   scripts/fuzz.sh [--seconds N] [--runs N] [--build DIR] [--jobs J] [--parallel P] [--no-leaks] [TARGET...]
+#   scripts/fuzz.sh [--seconds N] [--runs N] [--build DIR] [--jobs J] [--parallel P] [--lanes L] [--no-leaks] [TARGET...]
 # With no TARGET, every target. Each starts from its corpus in
 # DIR/fuzz-corpus/TARGET (kept between runs) plus its seeds, with its
 # dictionary, leak detection on (tests/fuzz/lsan.supp), a 1 s hang limit (the
@@ -16,12 +16,17 @@
 # then replay the grown corpus with leaks on: `--runs 0` runs every input
 # of the corpus once, leak detection included (docs/fuzzing.md).
 # --parallel P: P targets at a time (default 1), each on a core of its own.
+# --lanes L: L fuzzer processes per target on its one corpus (libFuzzer
+# reloads the corpus every second, so each lane picks up what the others
+# found); for a target that mostly waits, such as http on its server, and
+# for a campaign on every core. Executions and CPU time are summed over the
+# lanes, --runs is per lane, and logs are NAME.log (lane 1), NAME.2.log...
 # --build-only: configure and build the targets, run nothing.
 # Defaults: 15 s per target (CI's smoke run), DIR=build-fuzz, configured and
 # built first if needed (clang, -DHESTIA_FUZZ=ON).
 set -uo pipefail
 cd "$(dirname "$0")/.."
-seconds=15 runs=-1 build=build-fuzz jobs=$(nproc) leaks=1 parallel=1 build_only=0
+seconds=15 runs=-1 build=build-fuzz jobs=$(nproc) leaks=1 parallel=1 lanes=1 build_only=0
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -31,8 +36,9 @@ while [ $# -gt 0 ]; do
     --jobs) jobs=$2; shift 2 ;;
     --no-leaks) leaks=0; shift ;;
     --parallel) parallel=$2; shift 2 ;;
+    --lanes) lanes=$2; shift 2 ;;
     --build-only) build_only=1; shift ;;
-    -h|--help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -76,18 +82,31 @@ run_one() {
   # threads): on a shared machine the wall-clock rate varies with the load,
   # executions per CPU second compare across runs.
   TIMEFORMAT='%U %S'
-  { time "$bin" "$corpus" -dict="$dict" -max_total_time="$seconds" -runs="$runs" -timeout=0 -rss_limit_mb=2048 \
-      -max_len=65536 -detect_leaks=$leaks -artifact_prefix="$findings/" -print_final_stats=1 >"$log" 2>&1 ; } 2>"$log.cpu"
-  rc=$?
+  local lane lane_log pids=() lane_rc
+  for lane in $(seq 1 "$lanes"); do
+    lane_log=$log
+    [ "$lane" -gt 1 ] && lane_log="${log%.log}.$lane.log"
+    { time "$bin" "$corpus" -dict="$dict" -max_total_time="$seconds" -runs="$runs" -timeout=0 -rss_limit_mb=2048 \
+        -max_len=65536 -detect_leaks=$leaks -artifact_prefix="$findings/" -print_final_stats=1 >"$lane_log" 2>&1 ; } 2>"$lane_log.cpu" &
+    pids+=($!)
+  done
+  rc=0
+  for lane in "${pids[@]}"; do
+    wait "$lane"; lane_rc=$?
+    [ "$lane_rc" -ne 0 ] && rc=$lane_rc
+  done
   took_ns=$(( $(date +%s%N) - start ))
-  cpu_ms=$(awk '{ printf "%d", ($1 + $2) * 1000 }' "$log.cpu")
-  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
-  cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+' "$log" | tail -1)
+  local logs=("$log")
+  for lane in $(seq 2 "$lanes"); do logs+=("${log%.log}.$lane.log"); done
+  cpu_ms=$(for l in "${logs[@]}"; do cat "$l.cpu"; done | awk '{ s += $1 + $2 } END { printf "%d", s * 1000 }')
+  execs=$(for l in "${logs[@]}"; do grep -o 'stat::number_of_executed_units: *[0-9]*' "$l" | grep -o '[0-9]*$' | tail -1; done |
+    awk '{ s += $1 } END { if (NR) print s }')
+  cov=$(for l in "${logs[@]}"; do grep -oE 'cov: [0-9]+ ft: [0-9]+' "$l" | tail -1; done | sort -t' ' -k2,2n | tail -1)
   rate=$(( ${execs:-0} * 1000000000 / (took_ns > 0 ? took_ns : 1) ))
   cpu_rate=$(( ${execs:-0} * 1000 / (${cpu_ms:-0} > 0 ? ${cpu_ms:-0} : 1) ))
   if [ $rc -ne 0 ]; then
-    echo "   $name FOUND something (exit $rc): $log; the input is in $findings/"
-    grep -E "ERROR: |SUMMARY: |broken promise" "$log" | head -5 | sed 's/^/   /'
+    echo "   $name FOUND something (exit $rc): ${logs[*]}; the input is in $findings/"
+    grep -hE "ERROR: |SUMMARY: |broken promise" "${logs[@]}" | head -5 | sed 's/^/   /'
   fi
   printf '%-11s %10s %8s/s %8s/s  %-22s  %s\n' "$name" "${execs:-?}" "$rate" "$cpu_rate" "${cov:-?}" \
     "$([ $rc -eq 0 ] && echo ok || echo FOUND)" >"$build/fuzz-logs/$name.row"

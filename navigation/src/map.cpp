@@ -11,6 +11,8 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "hestia/perception/image/declared_size.hpp"
+
 namespace hestia::navigation {
 
 MapError::MapError(const std::filesystem::path& file, const std::string& message)
@@ -96,6 +98,47 @@ bool number_ok(double v) { return std::isfinite(v); }
 
 }  // namespace
 
+namespace {
+
+// The map's image, bounded before OpenCV decodes it: OpenCV allocates what
+// the header declares, so a PGM or PNG cut short in a copy, or damaged,
+// would cost up to 2^30 pixels of memory before it failed (fuzz target map).
+cv::Mat read_map_image(const std::filesystem::path& yaml, const std::filesystem::path& file) {
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(file, ec);
+  if (ec) throw MapError(yaml, "field 'image': cannot read " + file.string() + " (" + ec.message() + ")");
+  if (bytes > kMaxMapImageBytes)
+    throw MapError(yaml, "field 'image': " + file.string() + " is " + std::to_string(bytes) + " bytes; Hestia reads map images of " +
+                             std::to_string(kMaxMapImageBytes >> 20) + " MiB at most (save it as PNG, or crop it)");
+  std::vector<unsigned char> data(static_cast<std::size_t>(bytes));
+  std::ifstream in(file, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size())))
+    throw MapError(yaml, "field 'image': cannot read " + file.string() + "; check its permissions");
+  const auto size = perception::image::declared_size(data.data(), data.size());
+  if (!size)
+    throw MapError(yaml, "field 'image': cannot read " + file.string() + " as an image (use PGM or PNG)");
+  if (size->pixels() > kMaxMapCells)
+    throw MapError(yaml, "field 'image': " + file.string() + " is a " + size->format + " of " + std::to_string(size->width) +
+                             " x " + std::to_string(size->height) + " pixels; Hestia reads maps of " +
+                             std::to_string(kMaxMapCells) + " cells at most (coarsen the resolution, or crop it)");
+  if (!size->holdable())
+    throw MapError(yaml, "field 'image': " + file.string() + " is cut short or damaged: its " + size->format +
+                             " header declares " + std::to_string(size->width) + " x " + std::to_string(size->height) +
+                             " pixels, and its " + std::to_string(bytes) + " bytes hold at most " +
+                             std::to_string(size->most_pixels) + "; copy or save the map again");
+  cv::Mat img;
+  try {
+    img = cv::imdecode(data, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    img.release();
+  }
+  if (img.empty())
+    throw MapError(yaml, "field 'image': cannot read " + file.string() + " as an image (use PGM or PNG)");
+  return img;
+}
+
+}  // namespace
+
 OccupancyMap load_map_yaml(const std::filesystem::path& yaml) {
   YAML::Node root;
   try {
@@ -149,14 +192,7 @@ OccupancyMap load_map_yaml(const std::filesystem::path& yaml) {
   if (!std::filesystem::is_regular_file(m.image, ec))
     throw MapError(yaml, "field 'image'" + where(root["image"]) + ": no such file " + m.image.string() +
                              " (a relative path is read from the YAML's folder)");
-  cv::Mat img;
-  try {
-    img = cv::imread(m.image.string(), cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    img.release();
-  }
-  if (img.empty())
-    throw MapError(yaml, "field 'image': cannot read " + m.image.string() + " as an image (use PGM or PNG)");
+  const cv::Mat img = read_map_image(yaml, m.image);
   if (img.depth() == CV_16U) img.convertTo(img, CV_8U, 1.0 / 257.0);
   if (img.depth() != CV_8U)
     throw MapError(yaml, "field 'image': " + m.image.string() + " must be an 8- or 16-bit image");

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <vector>
 
 #include "hestia/navigation/map.hpp"
 #include "test_util.hpp"
@@ -131,6 +133,33 @@ TEST_F(MapLoad, UnreadableImage) {
   write("junk.pgm", "this is not an image");
   const std::string e = error_of(write("m.yaml", "image: junk.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n"));
   EXPECT_NE(e.find("cannot read"), std::string::npos) << e;
+}
+
+// A map image cut short (an interrupted copy) is refused from its header,
+// before OpenCV allocates what the header declares.
+TEST_F(MapLoad, AnImageCutShortIsRefusedBeforeDecoding) {
+  std::vector<unsigned char> pgm;
+  cv::imencode(".pgm", cv::Mat(400, 500, CV_8UC1, cv::Scalar(254)), pgm);
+  const auto yaml = write("m.yaml", "image: cut.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n");
+  std::ofstream(dir_ / "cut.pgm", std::ios::binary).write(reinterpret_cast<const char*>(pgm.data()), 4000);
+  const std::string e = error_of(yaml);
+  EXPECT_NE(e.find(yaml.string()), std::string::npos) << e;
+  EXPECT_NE(e.find("cut.pgm is cut short or damaged: its PNM header declares 500 x 400 pixels, and its 4000 bytes "
+                   "hold at most 4000; copy or save the map again"),
+            std::string::npos)
+      << e;
+  // The whole file reads.
+  std::ofstream(dir_ / "cut.pgm", std::ios::binary).write(reinterpret_cast<const char*>(pgm.data()),
+                                                          static_cast<std::streamsize>(pgm.size()));
+  EXPECT_EQ(load_map_yaml(yaml).cols(), 500);
+}
+
+TEST_F(MapLoad, AnImageBeyondTheCellBoundIsRefusedFromItsHeader) {
+  const auto yaml = write("m.yaml", "image: big.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n");
+  write("big.pgm", "P5\n20000 20000\n255\n");  // 4 * 10^8 cells, declared in 20 bytes
+  const std::string e = error_of(yaml);
+  EXPECT_NE(e.find("is a PNM of 20000 x 20000 pixels; Hestia reads maps of 268435456 cells at most"), std::string::npos)
+      << e;
 }
 
 TEST_F(MapLoad, MissingFields) {

@@ -1,3 +1,4 @@
 add_subdirectory(pcd)
+add_subdirectory(image)
 add_subdirectory(scene)
 add_subdirectory(people)

@@ -12,7 +12,7 @@
 #include <system_error>
 #include <vector>
 
-#include "image_size.hpp"
+#include "hestia/perception/image/declared_size.hpp"
 
 namespace hestia::perception::people {
 namespace fs = std::filesystem;
@@ -102,7 +102,7 @@ cv::Mat read_image(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size())))
     throw PeopleError("image '" + file.string() + "' cannot be read; check its permissions");
-  const auto size = detail::declared_size(data.data(), data.size());
+  const auto size = image::declared_size(data.data(), data.size());
   if (!size)
     throw PeopleError("image '" + file.string() +
                       "' cannot be read as an image: Hestia reads PNG, JPEG, PGM/PPM and BMP files (convert it to PNG)");
@@ -111,6 +111,11 @@ cv::Mat read_image(const fs::path& file) {
                       " x " + std::to_string(size->height) + " pixels; Hestia reads images of " +
                       std::to_string(kMaxImageSide) + " pixels a side and " + std::to_string(kMaxImagePixels / 1000000) +
                       " megapixels at most: scale it down");
+  if (!size->holdable())
+    throw PeopleError("image '" + file.string() + "' is cut short or damaged: its " + size->format + " header declares " +
+                      std::to_string(size->width) + " x " + std::to_string(size->height) + " pixels, and its " +
+                      std::to_string(bytes) + " bytes hold at most " + std::to_string(size->most_pixels) +
+                      "; copy or export the photo again");
   cv::Mat m;
   try {
     m = cv::imdecode(data, cv::IMREAD_COLOR);

@@ -86,6 +86,23 @@ TEST_F(ImageRead, APngDeclaringHugeDimensionsIsRefusedBeforeDecoding) {
   EXPECT_NE(e.find("16384 pixels a side and 50 megapixels at most"), std::string::npos) << e;
 }
 
+// A photo cut short (an interrupted copy) is refused from its header: its
+// bytes cannot hold the pixels it declares. OpenCV would allocate them and
+// decode a part, or nothing.
+TEST_F(ImageRead, AFileCutShortIsRefusedBeforeDecoding) {
+  std::vector<unsigned char> ppm = encode(".ppm", 300, 200);
+  ppm.resize(1000);
+  const std::string e = refusal(write("cut.ppm", ppm));
+  EXPECT_NE(e.find("is cut short or damaged: its PNM header declares 300 x 200 pixels, and its 1000 bytes hold at most "
+                   "333; copy or export the photo again"),
+            std::string::npos)
+      << e;
+  std::vector<unsigned char> png = encode(".png", 4, 4);
+  put_be(png, 16, 16000, 4);  // within every bound but what 80-odd bytes can inflate to
+  put_be(png, 20, 3000, 4);
+  EXPECT_NE(refusal(write("short.png", png)).find("its PNG header declares 16000 x 3000 pixels"), std::string::npos);
+}
+
 TEST_F(ImageRead, EachLimitAndFormatIsChecked) {
   // A real, decodable image one pixel too wide.
   EXPECT_NE(refusal(write("wide.png", encode(".png", 16385, 1))).find("16385 x 1 pixels"), std::string::npos);

@@ -111,9 +111,17 @@ class OccupancyMap {
   MapMetadata meta_;
 };
 
+// The largest map image Hestia reads: 2^28 cells (819 m a side at 5 cm)
+// and 512 MiB of file.
+inline constexpr std::uint64_t kMaxMapCells = std::uint64_t{1} << 28;
+inline constexpr std::uintmax_t kMaxMapImageBytes = std::uintmax_t{512} << 20;
+
 // Reads a map_server YAML (image, resolution, origin required; negate,
 // occupied_thresh, free_thresh, mode optional with the defaults above) and
-// its image. Throws MapError.
+// its image (PGM, PNG, JPEG or BMP). Throws MapError, naming the YAML, when
+// the YAML is wrong or the image is missing, not decodable, larger than
+// the bounds above, or declares more pixels than its bytes can hold (a
+// file cut short; checked before decoding).
 OccupancyMap load_map_yaml(const std::filesystem::path& yaml);
 
 // Writes the map as map_server does (map_saver): `yaml` plus a PGM beside

@@ -148,8 +148,10 @@ cv::Mat mean_face(const std::vector<cv::Mat>& crops);
 // Reads an image file (PNG, JPEG, PGM/PPM or BMP) as 8-bit colour. Throws
 // PeopleError naming the file when it is missing, not one of those formats
 // or not decodable, larger than kMaxImageBytes, or when its header declares
-// more than kMaxImageSide pixels a side or kMaxImagePixels in all (checked
-// before decoding: a small PNG can declare gigabytes of pixels).
+// more than kMaxImageSide pixels a side or kMaxImagePixels in all, or more
+// than its bytes can hold (a file cut short; hestia/perception/image/
+// declared_size.hpp). All checked before decoding: a small PNG can declare
+// gigabytes of pixels.
 inline constexpr std::uintmax_t kMaxImageBytes = std::uintmax_t{100} << 20;
 inline constexpr std::uint64_t kMaxImageSide = 16384, kMaxImagePixels = 50'000'000;
 cv::Mat read_image(const std::filesystem::path& file);

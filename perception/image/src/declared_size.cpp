@@ -1,12 +1,13 @@
-// Reads the width and height from the headers of the formats people images
-// come in (image_size.hpp). Only the fields the size is in are read; the
-// decoder checks the rest.
-#include "image_size.hpp"
+// Reads the width and height from the headers of the formats Hestia reads
+// images in (declared_size.hpp), and bounds the pixels the file can hold.
+// Only the fields the size and the coding are in are read; the decoder
+// checks the rest.
+#include "hestia/perception/image/declared_size.hpp"
 
 #include <algorithm>
 #include <cctype>
 
-namespace hestia::perception::people::detail {
+namespace hestia::perception::image {
 namespace {
 
 std::uint32_t be32(const unsigned char* p) {
@@ -18,10 +19,18 @@ std::uint32_t le32(const unsigned char* p) {
   return std::uint32_t{p[3]} << 24 | std::uint32_t{p[2]} << 16 | std::uint32_t{p[1]} << 8 | p[0];
 }
 
-// PNG: the signature, then IHDR first, width and height big-endian.
+// n x per_byte, saturating.
+std::uint64_t times(std::size_t n, std::uint64_t per_byte) {
+  return n > kUnbounded / per_byte ? kUnbounded : std::uint64_t{n} * per_byte;
+}
+
+// PNG: the signature, then IHDR first, width and height big-endian. The
+// image data is deflated rows of at least one bit a pixel, and deflate
+// expands at most 1032 times (a 258-byte match in two bits), so a file of n
+// bytes holds at most 8 x 1032 x n pixels.
 std::optional<DeclaredSize> png(const unsigned char* b, std::size_t n) {
   if (n < 24 || b[12] != 'I' || b[13] != 'H' || b[14] != 'D' || b[15] != 'R') return std::nullopt;
-  return DeclaredSize{"PNG", be32(b + 16), be32(b + 20)};
+  return DeclaredSize{"PNG", be32(b + 16), be32(b + 20), times(n, 8 * 1032)};
 }
 
 // JPEG: markers from SOI up to the first start of frame (SOF0-SOF15 but
@@ -43,7 +52,10 @@ std::optional<DeclaredSize> jpeg(const unsigned char* b, std::size_t n) {
     if (len < 2) return std::nullopt;
     if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) {
       if (i + 9 > n) return std::nullopt;
-      return DeclaredSize{"JPEG", be16(b + i + 7), be16(b + i + 5)};
+      // Huffman coding (SOF0-SOF7) spends at least one bit on each 8 x 8
+      // block (its DC code): at most 512 pixels a byte. Arithmetic coding
+      // (SOF9 on) has no such floor.
+      return DeclaredSize{"JPEG", be16(b + i + 7), be16(b + i + 5), m <= 0xC7 ? times(n, 512) : kUnbounded};
     }
     if (m == 0xD9 || m == 0xDA) return std::nullopt;  // end of image or scan before a frame
     i += 2 + len;
@@ -77,22 +89,42 @@ std::optional<DeclaredSize> pnm(const unsigned char* b, std::size_t n) {
     if (digits > 12) x = ~std::uint64_t{0};  // far beyond any limit
     if (i < n) ++i;                           // the byte that ended the number
   }
-  return DeclaredSize{"PNM", v[0], v[1]};
+  // Samples are stored as they are: a bit (P4), a byte (P5) or three (P6)
+  // a pixel; as text, a digit a pixel (P1, whose digits need no spaces
+  // between them), or a digit and a separator a sample (P2, and three
+  // samples a pixel in P3).
+  const char kind = static_cast<char>(b[1]);
+  const std::uint64_t most = kind == '4'   ? times(n, 8)
+                             : kind == '6' ? n / 3
+                             : kind == '2' ? (std::uint64_t{n} + 1) / 2
+                             : kind == '3' ? (std::uint64_t{n} + 1) / 6
+                                           : n;
+  return DeclaredSize{"PNM", v[0], v[1], most};
 }
 
 // BMP: the info header after the 14-byte file header; width and height
 // are 16-bit in the old core header (size 12), 32-bit signed otherwise
-// (a negative height is a top-down image).
+// (a negative height is a top-down image). Uncompressed rows (the core
+// header; compression 0, 3 or 6) hold the pixel's bits as they are (1 to
+// 32 a pixel); run-length, JPEG or PNG compression has no such floor.
 std::optional<DeclaredSize> bmp(const unsigned char* b, std::size_t n) {
   if (n < 26) return std::nullopt;
+  const auto stored = [n](std::uint32_t bits) {
+    return bits >= 1 && bits <= 32 ? times(n, 8) / bits : times(n, 8);
+  };
   const std::uint32_t header = le32(b + 14);
-  if (header == 12) return DeclaredSize{"BMP", le16(b + 18), le16(b + 20)};
+  if (header == 12) return DeclaredSize{"BMP", le16(b + 18), le16(b + 20), stored(le16(b + 24))};
   if (header < 40) return std::nullopt;
   const auto magnitude = [](std::uint32_t bits) {
     const std::int64_t x = static_cast<std::int32_t>(bits);
     return static_cast<std::uint64_t>(x < 0 ? -x : x);
   };
-  return DeclaredSize{"BMP", magnitude(le32(b + 18)), magnitude(le32(b + 22))};
+  std::uint64_t most = kUnbounded;
+  if (n >= 34) {
+    const std::uint32_t compression = le32(b + 30);
+    if (compression == 0 || compression == 3 || compression == 6) most = stored(le16(b + 28));
+  }
+  return DeclaredSize{"BMP", magnitude(le32(b + 18)), magnitude(le32(b + 22)), most};
 }
 
 }  // namespace
@@ -106,4 +138,4 @@ std::optional<DeclaredSize> declared_size(const unsigned char* b, std::size_t n)
   return std::nullopt;
 }
 
-}  // namespace hestia::perception::people::detail
+}  // namespace hestia::perception::image
