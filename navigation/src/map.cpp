@@ -103,6 +103,7 @@ namespace {
 // The map's image, bounded before OpenCV decodes it: OpenCV allocates what
 // the header declares, so a PGM or PNG cut short in a copy, or damaged,
 // would cost up to 2^30 pixels of memory before it failed (fuzz target map).
+// 16-bit images come back as 8-bit, white 255.
 cv::Mat read_map_image(const std::filesystem::path& yaml, const std::filesystem::path& file) {
   std::error_code ec;
   const std::uintmax_t bytes = std::filesystem::file_size(file, ec);
@@ -134,6 +135,14 @@ cv::Mat read_map_image(const std::filesystem::path& yaml, const std::filesystem:
   }
   if (img.empty())
     throw MapError(yaml, "field 'image': cannot read " + file.string() + " as an image (use PGM or PNG)");
+  // A PNM sample is a fraction of its maxval, as map_server reads it.
+  // OpenCV 4.6 scales only text (P2, P3) 8-bit samples to 255; binary ones
+  // (P5, P6) and every 16-bit one come as stored.
+  const bool binary_pnm = size->format == "PNM" && (data[1] == '5' || data[1] == '6');
+  if (size->format == "PNM" && size->maxval > 0 && (img.depth() == CV_16U || (binary_pnm && size->maxval != 255)))
+    img.convertTo(img, CV_8U, 255.0 / static_cast<double>(size->maxval));
+  else if (img.depth() == CV_16U)
+    img.convertTo(img, CV_8U, 1.0 / 257.0);
   return img;
 }
 
@@ -193,7 +202,6 @@ OccupancyMap load_map_yaml(const std::filesystem::path& yaml) {
     throw MapError(yaml, "field 'image'" + where(root["image"]) + ": no such file " + m.image.string() +
                              " (a relative path is read from the YAML's folder)");
   const cv::Mat img = read_map_image(yaml, m.image);
-  if (img.depth() == CV_16U) img.convertTo(img, CV_8U, 1.0 / 257.0);
   if (img.depth() != CV_8U)
     throw MapError(yaml, "field 'image': " + m.image.string() + " must be an 8- or 16-bit image");
   cv::Mat grey;

@@ -115,6 +115,29 @@ TEST_F(MapLoad, ReadsPngAndColour) {
   EXPECT_EQ(m.state({1, 1}), CellState::Occupied);
 }
 
+// A PGM sample is a fraction of the header's maxval (map_server's reading),
+// whatever OpenCV does with it (it scales only text 8-bit samples), and a
+// 16-bit PNG is scaled to 8 bits. Found by the map fuzz target (a PGM of
+// maxval 510), which first hit an in-place conversion of a const image,
+// before that change landed.
+TEST_F(MapLoad, PgmSamplesAreFractionsOfTheirMaxvalAnd16BitImagesRead) {
+  const auto yaml = write("m.yaml", "image: deep.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  static const char k16[] = "P5\n3 2\n510\n\x01\xfc\x00\x00\x01\x90\x00\x00\x01\xfc\x01\xfc";
+  static const char k15[] = "P5\n3 2\n15\n\x0f\x00\x0c\x00\x0f\x0f";
+  for (const std::string& pgm : {std::string("P2\n3 2\n510\n508 0 400\n0 508 508\n"), std::string(k16, sizeof k16 - 1),
+                                 std::string(k15, sizeof k15 - 1), std::string("P2\n3 2\n15\n15 0 12\n0 15 15\n")}) {
+    write("deep.pgm", pgm);
+    SCOPED_TRACE(pgm.substr(0, 9));
+    const OccupancyMap m = load_map_yaml(yaml);
+    EXPECT_EQ(m.state({0, 0}), CellState::Free);
+    EXPECT_EQ(m.state({0, 1}), CellState::Occupied);
+    EXPECT_EQ(m.state({0, 2}), CellState::Unknown);  // 400/510 or 12/15 of white: p = 0.22 or 0.2, between the thresholds
+  }
+  cv::Mat png(2, 2, CV_16UC1, cv::Scalar(65535));
+  png.at<std::uint16_t>(1, 0) = 0;
+  EXPECT_EQ(load_map_yaml(write_map(png, "", 0.1, "[0, 0, 0]", "deep.png")).state({1, 0}), CellState::Occupied);
+}
+
 TEST_F(MapLoad, AbsoluteImagePath) {
   write_map(small_image());
   const auto yaml = write("sub.yaml", "image: " + (dir_ / "map.pgm").string() + "\nresolution: 0.1\norigin: [0, 0, 0]\n");

@@ -72,8 +72,11 @@ std::optional<DeclaredSize> jpeg(const unsigned char* b, std::size_t n) {
 // bound: fuzz finding 23).
 std::optional<DeclaredSize> pnm(const unsigned char* b, std::size_t n) {
   std::size_t i = 2;
-  std::uint64_t v[2] = {0, 0};
-  for (std::uint64_t& x : v) {
+  // Width, height and (but in P1 and P4) the maximum sample value.
+  const bool has_maxval = b[1] != '1' && b[1] != '4';
+  std::uint64_t v[3] = {0, 0, 0};
+  for (int k = 0; k < (has_maxval ? 3 : 2); ++k) {
+    std::uint64_t& x = v[k];
     for (;;) {
       while (i < n && std::isspace(b[i])) ++i;
       if (i < n && b[i] == '#') {
@@ -82,7 +85,10 @@ std::optional<DeclaredSize> pnm(const unsigned char* b, std::size_t n) {
       }
       break;
     }
-    if (i >= n || !std::isdigit(b[i])) return std::nullopt;
+    if (i >= n || !std::isdigit(b[i])) {
+      if (k == 2) break;  // no maximum: the size is still known
+      return std::nullopt;
+    }
     int digits = 0;
     for (; i < n && std::isdigit(b[i]); ++i)
       if (++digits <= 12) x = x * 10 + static_cast<std::uint64_t>(b[i] - '0');
@@ -99,7 +105,7 @@ std::optional<DeclaredSize> pnm(const unsigned char* b, std::size_t n) {
                              : kind == '2' ? (std::uint64_t{n} + 1) / 2
                              : kind == '3' ? (std::uint64_t{n} + 1) / 6
                                            : n;
-  return DeclaredSize{"PNM", v[0], v[1], most};
+  return DeclaredSize{"PNM", v[0], v[1], most, v[2]};
 }
 
 // BMP: the info header after the 14-byte file header; width and height

@@ -31,6 +31,10 @@ struct DeclaredSize {
   // samples themselves). A header that declares more describes a file that
   // is cut short or damaged. kUnbounded where no such bound exists.
   std::uint64_t most_pixels = kUnbounded;
+  // PNM (P2, P3, P5, P6): the maximum sample value its header gives (white),
+  // 0 when none is read; 0 for other formats. OpenCV 4.6 hands 16-bit
+  // samples over as stored, not scaled to 65535.
+  std::uint64_t maxval = 0;
 
   // width x height, saturating at kUnbounded.
   std::uint64_t pixels() const {
