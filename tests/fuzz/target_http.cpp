@@ -141,6 +141,30 @@ std::size_t first_answer_end(const std::string& answer, int& status, bool head_r
   return end <= answer.size() ? end : std::string::npos;
 }
 
+// Whether httplib 0.11 takes `request` for a HEAD request, and so answers
+// with no body (Server::parse_request_line): the first line, read up to a
+// NUL, must end in CRLF; its first field between spaces, trimmed of spaces
+// and tabs, is the method. That holds also for a line that is no request
+// line, such as `HEAD` alone, whose 400 answer then has no body (round 6,
+// finding 27, a false report of the harness, which had looked for "HEAD ").
+bool is_head_request(std::string_view request) {
+  std::string_view line = request.substr(0, request.find('\n') + 1);
+  line = line.substr(0, line.find('\0'));
+  if (line.size() < 2 || !line.ends_with("\r\n")) return false;
+  line.remove_suffix(2);
+  for (std::size_t at = 0; at <= line.size();) {
+    const std::size_t end = std::min(line.find(' ', at), line.size());
+    std::string_view field = line.substr(at, end - at);
+    const std::size_t first = field.find_first_not_of(" \t");
+    if (first != std::string_view::npos) {
+      field = field.substr(first, field.find_last_not_of(" \t") - first + 1);
+      return field == "HEAD";
+    }
+    at = end + 1;
+  }
+  return false;
+}
+
 // The server reads a request ahead and, after answering it, drops what
 // else it had read (httplib 0.11 does not serve pipelined requests from its
 // buffer), and it drops its answer if the client has closed its sending
@@ -183,7 +207,7 @@ std::string send_and_read(int port, std::string_view bytes) {
   int status = 0;
   // The server's read timeout (0.05 s) ends any connection it waits on.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  const bool head_request = bytes.starts_with("HEAD ");
+  const bool head_request = is_head_request(bytes);
   while (first_answer_end(answer, status, head_request) == std::string::npos) {
     const bool sending = sent < bytes.size();
     pollfd p{fd, static_cast<short>(POLLIN | (sending ? POLLOUT : 0)), 0};
@@ -269,9 +293,10 @@ int hestia_fuzz_one(const std::uint8_t* data, std::size_t size) {
     for (std::size_t at = 0; (at = request.find(placeholder, at)) != std::string::npos; at += token.size())
       request.replace(at, placeholder.size(), token);
 
-  const std::string answer = send_and_read(served.port, framed(request));
+  const std::string sent = framed(request);
+  const std::string answer = send_and_read(served.port, sent);
   int status = 0;
-  if (!answer.empty() && first_answer_end(answer, status, request.starts_with("HEAD ")) == std::string::npos)
+  if (!answer.empty() && first_answer_end(answer, status, is_head_request(sent)) == std::string::npos)
     fuzz::broken_promise("the answer is cut short or has no HTTP/1.1 head:\n" + answer.substr(0, 2000));
   if (status == 500) fuzz::broken_promise("a request got 500 (an unexpected exception):\n" + answer.substr(0, 2000));
   if (!answer.empty() && status == 0) fuzz::broken_promise("the answer is not HTTP/1.1:\n" + answer.substr(0, 2000));
