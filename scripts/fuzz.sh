@@ -22,11 +22,13 @@
 # for a campaign on every core. Executions and CPU time are summed over the
 # lanes, --runs is per lane, and logs are NAME.log (lane 1), NAME.2.log...
 # --build-only: configure and build the targets, run nothing.
+# --runs N alone: N inputs, with no time limit; with --seconds, whichever
+# ends first.
 # Defaults: 15 s per target (CI's smoke run), DIR=build-fuzz, configured and
 # built first if needed (clang, -DHESTIA_FUZZ=ON).
 set -uo pipefail
 cd "$(dirname "$0")/.."
-seconds=15 runs=-1 build=build-fuzz jobs=$(nproc) leaks=1 parallel=1 lanes=1 build_only=0
+seconds= runs=-1 build=build-fuzz jobs=$(nproc) leaks=1 parallel=1 lanes=1 build_only=0
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -38,12 +40,17 @@ while [ $# -gt 0 ]; do
     --parallel) parallel=$2; shift 2 ;;
     --lanes) lanes=$2; shift 2 ;;
     --build-only) build_only=1; shift ;;
-    -h|--help) sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
 done
 
+# --runs alone runs that many inputs however long they take; with neither,
+# 15 s (CI's smoke run).
+if [ -z "$seconds" ]; then
+  if [ "$runs" -ge 0 ]; then seconds=0; else seconds=15; fi
+fi
 if [ ! -f "$build/build.ninja" ]; then
   CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
     -DHESTIA_WERROR=ON -DHESTIA_FUZZ=ON -DHESTIA_BENCH=OFF >/dev/null || exit 2
@@ -76,7 +83,7 @@ run_one() {
   for s in "${seed_list[@]}"; do
     if [ -d "$s" ]; then find "$s" -maxdepth 1 -type f -exec cp -n {} "$corpus/" \; ; elif [ -f "$s" ]; then cp -n "$s" "$corpus/"; fi
   done
-  echo "== $name: ${seconds} s from $(ls "$corpus" | wc -l) inputs"
+  echo "== $name: $([ "$seconds" = 0 ] && echo "$runs runs" || echo "${seconds} s") from $(ls "$corpus" | wc -l) inputs"
   start=$(date +%s%N)
   # The CPU time too (bash's time: user + system of the fuzzer and its
   # threads): on a shared machine the wall-clock rate varies with the load,
