@@ -364,8 +364,10 @@ TEST(HouseholdProtocol, ResnetDetectedFivePeople) {
   HESTIA_REQUIRE_ORL();
   HESTIA_REQUIRE_FACE_MODEL();
   // Measured: named 98.8 % (worst 92 %; 3 rejected, none named wrongly),
-  // rejected 96.2 % (worst 82 %).
-  expect_resnet_households(5, {98.0, 95.5, 91.0, 81.0}, 0, true);
+  // rejected 96.0-96.2 % (worst 80-82 %: the draw s02 s05 s06 s17 s04
+  // rejects 40 or 41 of its 50 strangers from one run to another, one image
+  // lying at the threshold, so its bound is the issue's own 80 %).
+  expect_resnet_households(5, {98.0, 95.5, 91.0, 80.0}, 0, true);
 }
 
 TEST(HouseholdProtocol, OnePerson) {
